@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+
+# Ninja and ccache make rebuilds cheap on two cores; both are optional.
+if(NOT CMAKE_GENERATOR AND NOT DEFINED ENV{CMAKE_GENERATOR})
+  find_program(BONDLINE_NINJA ninja)
+endif()
+find_program(BONDLINE_CCACHE ccache)
+if(BONDLINE_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${BONDLINE_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${BONDLINE_CCACHE})
+endif()
+
+# C is enabled because Cyclone DDS's idlc_generate emits C sources.
+project(bondline VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BONDLINE_BUILD_TESTS "Build the test suite" ON)
+option(BONDLINE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+
+add_library(bondline_warnings INTERFACE)
+target_compile_options(bondline_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+include(cmake/EmbedFiles.cmake)
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(agents)
+add_subdirectory(apps)
+
+if(BONDLINE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(BONDLINE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

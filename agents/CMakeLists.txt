@@ -1,0 +1,14 @@
+add_library(bondline_agents
+  src/control/control_status.cpp
+  src/control/position_controller.cpp
+  src/control/thrust_attitude_mapping.cpp
+  src/control/attitude_controller.cpp
+  src/control/rate_controller.cpp
+  src/control/control_allocator.cpp
+  src/control/joint_servo_controller.cpp
+  src/control/flight_control_stack.cpp
+  src/flight/straight_segment.cpp
+  src/flight/route_follower.cpp
+  src/vehicle_agent.cpp)
+target_include_directories(bondline_agents PUBLIC include)
+target_link_libraries(bondline_agents PUBLIC bondline_core PRIVATE bondline_warnings)

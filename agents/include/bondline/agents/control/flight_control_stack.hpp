@@ -1,0 +1,91 @@
+#pragma once
+// The whole on-board cascade of one vehicle, each loop run at its own rate on
+// the vehicle's clock: position and velocity (100 Hz) -> thrust and attitude ->
+// attitude (250 Hz) -> body rates (500 Hz) -> allocation -> rotor speeds, plus
+// the arm's joint servos. Time comes in as an argument; the stack never reads a clock.
+#include <optional>
+
+#include "bondline/agents/control/attitude_controller.hpp"
+#include "bondline/agents/control/control_allocator.hpp"
+#include "bondline/agents/control/joint_servo_controller.hpp"
+#include "bondline/agents/control/position_controller.hpp"
+#include "bondline/agents/control/rate_controller.hpp"
+#include "bondline/agents/control/thrust_attitude_mapping.hpp"
+#include "bondline/core/vehicle_hardware.hpp"
+
+namespace bondline::control {
+
+// What the agent believes about its vehicle, assembled from sensor readings.
+struct VehicleEstimate {
+  Pose pose;
+  Vector3 linear_velocity = Vector3::Zero();   // world
+  Vector3 angular_velocity = Vector3::Zero();  // body
+  Vector3 joint_positions = Vector3::Zero();
+  Vector3 joint_velocities = Vector3::Zero();
+  bool valid = false;
+};
+
+struct FlightSetpoint {
+  TranslationalSetpoint translation;
+  double yaw = 0.0;
+};
+
+// Fixed-rate scheduling against a time argument.
+class LoopSchedule {
+ public:
+  explicit LoopSchedule(double rate_hz) : period_(1.0 / rate_hz) {}
+  // True when the loop is due; dt is then the time since its previous run.
+  bool due(double time_s, double& dt);
+  void reset() { last_run_.reset(); }
+
+ private:
+  double period_;
+  std::optional<double> last_run_;
+};
+
+class FlightControlStack {
+ public:
+  FlightControlStack(const VehicleParameters& vehicle, const ControllerParameters& parameters, double gravity);
+
+  // Non-finite setpoints are rejected and the previous one is kept.
+  ControlStatus setFlightSetpoint(const FlightSetpoint& setpoint);
+  ControlStatus setJointSetpoint(const Vector3& joint_positions);
+  void arm();
+  void disarm();  // rotors stop; joint servos keep holding
+  bool armed() const { return armed_; }
+
+  const ActuatorCommand& update(double time_s, const VehicleEstimate& estimate);
+  void resetIntegrators();
+
+  const FlightSetpoint& flightSetpoint() const { return setpoint_; }
+  const ThrustAttitudeSetpoint& thrustAttitude() const { return thrust_attitude_; }
+  const Vector3& rateSetpoint() const { return rate_setpoint_; }
+  const Vector3& torqueSetpoint() const { return torque_setpoint_; }
+  const ControlAllocator& allocator() const { return allocator_; }
+  double modelMass() const { return mass_; }
+
+ private:
+  double mass_;
+  bool has_arm_;
+  PositionController position_controller_;
+  VelocityController velocity_controller_;
+  ThrustAttitudeMapping thrust_attitude_mapping_;
+  AttitudeController attitude_controller_;
+  RateController rate_controller_;
+  ControlAllocator allocator_;
+  JointServoController joint_servo_;
+  LoopSchedule position_schedule_;
+  LoopSchedule attitude_schedule_;
+  LoopSchedule rate_schedule_;
+  LoopSchedule joint_schedule_;
+
+  FlightSetpoint setpoint_;
+  Vector3 joint_setpoint_ = Vector3::Zero();
+  ThrustAttitudeSetpoint thrust_attitude_;
+  Vector3 rate_setpoint_ = Vector3::Zero();
+  Vector3 torque_setpoint_ = Vector3::Zero();
+  ActuatorCommand command_;
+  bool armed_ = false;
+};
+
+}  // namespace bondline::control

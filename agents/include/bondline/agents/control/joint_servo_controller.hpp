@@ -1,0 +1,22 @@
+#pragma once
+// Position servos of the three arm joints: PID to joint torque, derivative on
+// the measured joint rate, integral bounded, output limited to the servo torque.
+#include "bondline/agents/control/control_status.hpp"
+#include "bondline/core/controller_parameters.hpp"
+
+namespace bondline::control {
+
+class JointServoController {
+ public:
+  JointServoController(const JointServoParameters& parameters, const Vector3& torque_limits);
+  StepResult<Vector3> update(const Vector3& position, const Vector3& velocity, const Vector3& position_setpoint,
+                             double dt);
+  void reset();
+
+ private:
+  JointServoParameters parameters_;
+  Vector3 torque_limits_;
+  Vector3 integral_ = Vector3::Zero();
+};
+
+}  // namespace bondline::control

@@ -1,0 +1,47 @@
+#pragma once
+// Outer loops of the PX4-style cascade: position error to a velocity setpoint,
+// then velocity error (PID) to an acceleration setpoint. World frame throughout.
+#include "bondline/agents/control/control_status.hpp"
+#include "bondline/core/controller_parameters.hpp"
+
+namespace bondline::control {
+
+struct TranslationalState {
+  Vector3 position = Vector3::Zero();
+  Vector3 velocity = Vector3::Zero();
+};
+
+struct TranslationalSetpoint {
+  Vector3 position = Vector3::Zero();
+  Vector3 velocity = Vector3::Zero();      // feed-forward
+  Vector3 acceleration = Vector3::Zero();  // feed-forward
+};
+
+class PositionController {
+ public:
+  explicit PositionController(const PositionControlParameters& parameters) : parameters_(parameters) {}
+  // Returns the velocity setpoint (feed-forward plus correction), within the speed limits.
+  StepResult<Vector3> update(const TranslationalState& state, const TranslationalSetpoint& setpoint) const;
+
+ private:
+  PositionControlParameters parameters_;
+};
+
+class VelocityController {
+ public:
+  explicit VelocityController(const PositionControlParameters& parameters) : parameters_(parameters) {}
+  // Returns the acceleration setpoint, within the acceleration limits.
+  StepResult<Vector3> update(const Vector3& velocity, const Vector3& velocity_setpoint,
+                             const Vector3& acceleration_feedforward, double dt);
+  void reset();
+  const Vector3& integral() const { return integral_; }
+
+ private:
+  PositionControlParameters parameters_;
+  Vector3 integral_ = Vector3::Zero();
+  Vector3 previous_error_ = Vector3::Zero();
+  Vector3 filtered_error_rate_ = Vector3::Zero();
+  bool has_previous_ = false;
+};
+
+}  // namespace bondline::control

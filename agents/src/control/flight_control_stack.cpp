@@ -1,0 +1,102 @@
+#include "bondline/agents/control/flight_control_stack.hpp"
+
+#include <cmath>
+
+namespace bondline::control {
+
+bool LoopSchedule::due(double time_s, double& dt) {
+  // Half a microsecond of slack absorbs rounding when the physics step divides the period.
+  if (last_run_ && time_s - *last_run_ < period_ - 5e-7) return false;
+  dt = last_run_ ? time_s - *last_run_ : period_;
+  last_run_ = time_s;
+  return true;
+}
+
+FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const ControllerParameters& parameters,
+                                       double gravity)
+    : mass_(vehicle.totalMass()),
+      has_arm_(vehicle.arm.has_value()),
+      position_controller_(parameters.position),
+      velocity_controller_(parameters.position),
+      thrust_attitude_mapping_(parameters.position, vehicle.totalMass(),
+                               ControlAllocator(vehicle.airframe).maxThrust(), gravity),
+      attitude_controller_(parameters.attitude),
+      rate_controller_(parameters.attitude, vehicle.airframe.inertia_diagonal),
+      allocator_(vehicle.airframe),
+      joint_servo_(parameters.joint_servo, vehicle.arm ? vehicle.arm->joint_max_torque : Vector3::Zero()),
+      position_schedule_(parameters.rates.position_loop_hz),
+      attitude_schedule_(parameters.rates.attitude_loop_hz),
+      rate_schedule_(parameters.rates.rate_loop_hz),
+      joint_schedule_(parameters.rates.joint_servo_hz) {
+  command_.rotor_speeds.assign(vehicle.airframe.rotors.size(), 0.0);
+  if (vehicle.arm) joint_setpoint_ = vehicle.arm->home_pose;
+}
+
+ControlStatus FlightControlStack::setFlightSetpoint(const FlightSetpoint& setpoint) {
+  if (!setpoint.translation.position.allFinite() || !setpoint.translation.velocity.allFinite() ||
+      !setpoint.translation.acceleration.allFinite() || !std::isfinite(setpoint.yaw)) {
+    return ControlStatus::non_finite_input;
+  }
+  setpoint_ = setpoint;
+  return ControlStatus::ok;
+}
+
+ControlStatus FlightControlStack::setJointSetpoint(const Vector3& joint_positions) {
+  if (!joint_positions.allFinite()) return ControlStatus::non_finite_input;
+  joint_setpoint_ = joint_positions;
+  return ControlStatus::ok;
+}
+
+void FlightControlStack::arm() { armed_ = true; }
+
+void FlightControlStack::disarm() {
+  armed_ = false;
+  resetIntegrators();
+}
+
+void FlightControlStack::resetIntegrators() {
+  velocity_controller_.reset();
+  rate_controller_.reset();
+  position_schedule_.reset();
+  attitude_schedule_.reset();
+  rate_schedule_.reset();
+}
+
+const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEstimate& estimate) {
+  double dt = 0.0;
+  if (has_arm_ && joint_schedule_.due(time_s, dt) && estimate.valid) {
+    const auto servo = joint_servo_.update(estimate.joint_positions, estimate.joint_velocities, joint_setpoint_, dt);
+    if (servo.ok()) command_.joint_torques = servo.output;
+  }
+  command_.armed = armed_;
+  if (!armed_ || !estimate.valid) {
+    std::fill(command_.rotor_speeds.begin(), command_.rotor_speeds.end(), 0.0);
+    return command_;
+  }
+  if (position_schedule_.due(time_s, dt)) {
+    const TranslationalState state{estimate.pose.position, estimate.linear_velocity};
+    const auto velocity_setpoint = position_controller_.update(state, setpoint_.translation);
+    if (velocity_setpoint.ok()) {
+      const auto acceleration = velocity_controller_.update(estimate.linear_velocity, velocity_setpoint.output,
+                                                            setpoint_.translation.acceleration, dt);
+      if (acceleration.ok()) {
+        const auto mapped = thrust_attitude_mapping_.update(estimate.pose.orientation, acceleration.output,
+                                                            setpoint_.yaw);
+        if (mapped.ok()) thrust_attitude_ = mapped.output;
+      }
+    }
+  }
+  if (attitude_schedule_.due(time_s, dt)) {
+    const auto rates = attitude_controller_.update(estimate.pose.orientation, thrust_attitude_.attitude);
+    if (rates.ok()) rate_setpoint_ = rates.output;
+  }
+  if (rate_schedule_.due(time_s, dt)) {
+    const auto torque = rate_controller_.update(estimate.angular_velocity, rate_setpoint_, dt);
+    if (torque.ok()) torque_setpoint_ = torque.output;
+    const AllocationResult allocation = allocator_.allocate(torque_setpoint_, thrust_attitude_.thrust);
+    command_.rotor_speeds = allocation.rotor_speeds;
+  }
+  return command_;
+}
+
+}  // namespace bondline::control

@@ -1,0 +1,18 @@
+add_library(bondline_runner
+  runner/src/scenario_run.cpp
+  runner/src/telemetry_writer.cpp
+  runner/src/plot_writer.cpp)
+target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
+target_link_libraries(bondline_runner
+  PUBLIC bondline_core
+  PRIVATE bondline_sim bondline_agents nlohmann_json::nlohmann_json bondline_warnings)
+
+add_library(bondline_embedded_configs STATIC)
+bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
+  FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml)
+
+# CLI11 is included here only: it costs seconds per translation unit.
+add_executable(bondline bondline/main.cpp)
+target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs
+  CLI11::CLI11 bondline_warnings)
+set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

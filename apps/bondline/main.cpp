@@ -1,0 +1,154 @@
+// The bondline executable: one binary, one subcommand per job.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "bondline/core/schema_entry.hpp"
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/runner/scenario_run.hpp"
+#include "embedded_configs.hpp"
+
+namespace {
+
+constexpr int kExitCompleted = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr const char* kDefaultScenario = "fly";
+
+std::string embeddedNames() {
+  std::string names;
+  for (std::size_t i = 0; i < bondline::embedded::embeddedFileCount(); ++i) {
+    names += (i ? ", " : "") + std::string(bondline::embedded::embeddedFileName(i));
+  }
+  return names;
+}
+
+// A scenario argument is a file path, or the name of an embedded scenario.
+bondline::ScenarioParameters loadScenarioArgument(const std::string& argument) {
+  if (std::filesystem::exists(argument)) return bondline::loadScenarioFile(argument);
+  const std::string_view text = bondline::embedded::embeddedFile(argument);
+  if (text.empty()) {
+    bondline::ConfigErrors errors;
+    errors.add(argument, "no such file, and not an embedded scenario (embedded: " + embeddedNames() + ")");
+    throw bondline::ConfigError(errors);
+  }
+  return bondline::loadScenarioText(text, "embedded:" + argument);
+}
+
+std::string defaultRunDirectory(const std::string& scenario_name) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + scenario_name + "-" + stamp;
+}
+
+int runCommand(const std::string& scenario_argument, const std::string& report_path, double real_time_factor,
+               std::string output_directory, bool quiet, bool no_plots) {
+  const bondline::ScenarioParameters scenario = loadScenarioArgument(scenario_argument);
+  if (output_directory.empty()) output_directory = defaultRunDirectory(scenario.name);
+  bondline::runner::RunOptions options;
+  options.real_time_factor = real_time_factor;
+  options.output_directory = output_directory;
+  options.show_progress = !quiet;
+  options.write_plots = !no_plots;
+  const bondline::runner::RunReport report = bondline::runner::runScenario(scenario, options);
+  const std::string json = bondline::runner::toJson(report);
+  std::ofstream(output_directory + "/run.json") << json << "\n";
+  if (!report_path.empty()) {
+    std::ofstream report_file(report_path);
+    if (!report_file) {
+      std::cerr << "error: --report " << report_path << ": cannot write the file\n";
+      return kExitBadInput;
+    }
+    report_file << json << "\n";
+  }
+  std::printf("%s: %s after %.1f s simulated in %.2f s (%.0fx real time)\n", report.scenario.c_str(),
+              report.outcome.c_str(), report.sim_time_s, report.wall_time_s, report.real_time_factor);
+  if (!report.reason.empty()) std::printf("  reason: %s\n", report.reason.c_str());
+  for (const auto& vehicle : report.vehicles) {
+    std::printf("  %-12s %-11s tracking rms %.3f m, max tilt %.3f rad, energy %.0f J, collisions %d, %s\n",
+                vehicle.id.c_str(), vehicle.type.c_str(), vehicle.tracking_rms_m, vehicle.max_tilt_rad,
+                vehicle.energy_j, vehicle.collisions, vehicle.final_phase.c_str());
+  }
+  std::printf("  run folder: %s\n", output_directory.c_str());
+  return report.outcome == "completed" ? kExitCompleted : kExitRunFailed;
+}
+
+int configCheck(const std::string& path) {
+  const bondline::ScenarioParameters scenario = loadScenarioArgument(path);
+  std::printf("%s: valid scenario '%s' with %zu vehicle(s) and %zu bridge element(s)\n", path.c_str(),
+              scenario.name.c_str(), scenario.vehicles.size(), scenario.world.bridge.size());
+  return 0;
+}
+
+int configSchema() {
+  std::printf("| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n");
+  for (const bondline::SchemaEntry& entry : bondline::scenarioSchema()) {
+    std::printf("| %s | %s | %s | %s | %s | %s |\n", entry.path.c_str(), entry.type.c_str(), entry.unit.c_str(),
+                entry.default_text.c_str(), entry.range_text.c_str(), entry.description.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Bondline: two drones mount inspection sensors on bridges with a two-component adhesive.\n"
+               "Simulation, control and mission tools in one executable."};
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "Run a scenario in one process (world, agents) and write a report");
+  std::string scenario_argument = kDefaultScenario;
+  std::string report_path;
+  std::string output_directory;
+  double real_time_factor = 0.0;
+  bool quiet = false;
+  bool no_plots = false;
+  run->add_option("scenario", scenario_argument,
+                  "Scenario YAML file, or the name of an embedded scenario (default: the main job, '" +
+                      std::string(kDefaultScenario) + "')");
+  run->add_option("--report", report_path, "Also write the JSON report to this file");
+  run->add_option("--rtf", real_time_factor, "Real-time factor: 1 = wall time, 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--out", output_directory, "Run folder for telemetry, plots and run.json (default runs/NAME-TIME)");
+  run->add_flag("--quiet", quiet, "No progress line");
+  run->add_flag("--no-plots", no_plots, "Do not draw plots (CSV only)");
+
+  auto* config = app.add_subcommand("config", "Check scenario files and list every configuration key");
+  config->require_subcommand(1);
+  auto* check = config->add_subcommand("check", "Validate a scenario file and report every problem");
+  std::string check_path;
+  check->add_option("scenario", check_path, "Scenario YAML file or embedded scenario name")->required();
+  auto* schema = config->add_subcommand("schema", "Print every key with its unit, default and range (Markdown)");
+  auto* show = config->add_subcommand("show", "Print an embedded scenario");
+  std::string show_name = kDefaultScenario;
+  show->add_option("name", show_name, "Embedded scenario name");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
+    if (*check) return configCheck(check_path);
+    if (*schema) return configSchema();
+    if (*show) {
+      const std::string_view text = bondline::embedded::embeddedFile(show_name);
+      if (text.empty()) {
+        std::cerr << "error: no embedded scenario '" << show_name << "' (embedded: " << embeddedNames() << ")\n";
+        return kExitBadInput;
+      }
+      std::cout << text;
+      return 0;
+    }
+  } catch (const bondline::ConfigError& error) {
+    std::cerr << "error: the configuration is not valid; nothing was started:\n" << error.what();
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return kExitBadInput;
+  }
+  return 0;
+}

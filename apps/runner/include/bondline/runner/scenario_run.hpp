@@ -1,0 +1,46 @@
+#pragma once
+// Runs a scenario in one process: the shared world, one agent per vehicle,
+// stepped together on simulation time; writes telemetry, plots and a report.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bondline/core/scenario_parameters.hpp"
+
+namespace bondline::runner {
+
+struct RunOptions {
+  double real_time_factor = 0.0;   // 0: as fast as possible; 1: wall time
+  std::string output_directory;    // empty: no files written
+  bool show_progress = false;      // a live status line on stderr
+  bool write_plots = true;         // when gnuplot is installed
+};
+
+struct VehicleReport {
+  std::string id;
+  std::string type;
+  std::string final_phase;
+  double tracking_rms_m = 0.0;
+  double max_tracking_error_m = 0.0;
+  double max_tilt_rad = 0.0;
+  double energy_j = 0.0;
+  double remaining_flight_time_s = 0.0;
+  int collisions = 0;
+  bool finished = false;
+};
+
+struct RunReport {
+  std::string scenario;
+  std::string outcome;  // "completed" | "failed"
+  std::string reason;   // why it failed; empty when completed
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;
+  std::vector<VehicleReport> vehicles;
+  std::vector<std::string> files;  // what was written to the output directory
+};
+
+RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& options);
+std::string toJson(const RunReport& report);
+
+}  // namespace bondline::runner

@@ -1,0 +1,80 @@
+#include "plot_writer.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+namespace bondline::runner {
+namespace {
+
+// Axis-aligned outline of a bridge element in one view (rotation ignored: the
+// outline is for orientation, not measurement).
+void writeOutline(std::ofstream& script, const BridgeElement& element, int first_axis, int second_axis, int index) {
+  const double a0 = element.center[first_axis] - 0.5 * element.size[first_axis];
+  const double a1 = element.center[first_axis] + 0.5 * element.size[first_axis];
+  const double b0 = element.center[second_axis] - 0.5 * element.size[second_axis];
+  const double b1 = element.center[second_axis] + 0.5 * element.size[second_axis];
+  script << "set object " << index << " rect from " << a0 << "," << b0 << " to " << a1 << "," << b1
+         << " fc rgb '#bbbbbb' fs solid 0.4 noborder behind\n";
+}
+
+}  // namespace
+
+bool gnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+std::vector<std::string> writeFlightPlots(const std::string& directory, const ScenarioParameters& scenario,
+                                          const std::vector<std::string>& vehicle_ids) {
+  std::vector<std::string> written;
+  const std::string script_path = directory + "/trajectory.gp";
+  {
+    std::ofstream script(script_path);
+    script << "# gnuplot script written by bondline run; re-run with: gnuplot trajectory.gp\n";
+    script << "set datafile separator ','\nset terminal pngcairo size 1500,1000 font ',10'\n";
+    script << "set output 'trajectory.png'\nset multiplot layout 2,2 title '" << scenario.name
+           << ": trajectories (grey: bridge elements)'\nset key outside bottom\n";
+    const auto plotLines = [&](const std::string& x_column, const std::string& y_column, bool with_reference) {
+      script << "plot ";
+      for (std::size_t i = 0; i < vehicle_ids.size(); ++i) {
+        const std::string file = "'telemetry_" + vehicle_ids[i] + ".csv'";
+        script << (i ? ", " : "") << file << " using '" << x_column << "':'" << y_column << "' with lines lw 2 title '"
+               << vehicle_ids[i] << "'";
+        if (with_reference) {
+          script << ", " << file << " using '" << x_column << "':'ref_" << y_column
+                 << "' with lines dt 2 title '" << vehicle_ids[i] << " reference'";
+        }
+      }
+      script << "\n";
+    };
+    int object = 1;
+    script << "set title 'top view'\nset xlabel 'x east (m)'\nset ylabel 'y north (m)'\nset size ratio -1\n";
+    for (const BridgeElement& element : scenario.world.bridge) writeOutline(script, element, 0, 1, object++);
+    plotLines("x", "y", false);
+    script << "unset object\nset title 'side view'\nset xlabel 'x east (m)'\nset ylabel 'z up (m)'\n";
+    for (const BridgeElement& element : scenario.world.bridge) writeOutline(script, element, 0, 2, object++);
+    plotLines("x", "z", false);
+    script << "unset object\nset size noratio\nset title 'altitude'\nset xlabel 't (s)'\nset ylabel 'z (m)'\n";
+    script << "plot ";
+    for (std::size_t i = 0; i < vehicle_ids.size(); ++i) {
+      const std::string file = "'telemetry_" + vehicle_ids[i] + ".csv'";
+      script << (i ? ", " : "") << file << " using 't':'z' with lines lw 2 title '" << vehicle_ids[i] << "', " << file
+             << " using 't':'ref_z' with lines dt 2 title '" << vehicle_ids[i] << " reference'";
+    }
+    script << "\nset title 'tracking error'\nset ylabel 'distance to reference (m)'\nplot ";
+    for (std::size_t i = 0; i < vehicle_ids.size(); ++i) {
+      const std::string file = "'telemetry_" + vehicle_ids[i] + ".csv'";
+      script << (i ? ", " : "") << file
+             << " using 't':(sqrt((column('x')-column('ref_x'))**2+(column('y')-column('ref_y'))**2+"
+                "(column('z')-column('ref_z'))**2)) with lines title '"
+             << vehicle_ids[i] << "'";
+    }
+    script << "\nunset multiplot\n";
+  }
+  written.push_back("trajectory.gp");
+  if (gnuplotAvailable()) {
+    const std::string command = "cd '" + directory + "' && gnuplot trajectory.gp > gnuplot.log 2>&1";
+    if (std::system(command.c_str()) == 0) written.push_back("trajectory.png");
+  }
+  return written;
+}
+
+}  // namespace bondline::runner

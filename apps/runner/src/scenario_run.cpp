@@ -1,0 +1,196 @@
+#include "bondline/runner/scenario_run.hpp"
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "bondline/agents/vehicle_agent.hpp"
+#include "bondline/core/clock.hpp"
+#include "bondline/sim/world.hpp"
+#include "plot_writer.hpp"
+#include "telemetry_writer.hpp"
+
+namespace bondline::runner {
+namespace {
+
+struct TrackingStatistics {
+  double squared_error_sum = 0.0;
+  double max_error = 0.0;
+  std::size_t samples = 0;
+  double max_tilt = 0.0;
+  void add(double error) {
+    squared_error_sum += error * error;
+    max_error = std::max(max_error, error);
+    ++samples;
+  }
+  double rms() const { return samples ? std::sqrt(squared_error_sum / static_cast<double>(samples)) : 0.0; }
+};
+
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  void show(const std::string& text) {
+    if (!enabled_) return;
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  ~ProgressLine() {
+    if (shown_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+};
+
+}  // namespace
+
+RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& options) {
+  const SteadyClock wall_clock;
+  sim::World world(scenario.world, scenario.seed);
+  std::vector<std::unique_ptr<VehicleAgent>> agents;
+  std::vector<std::unique_ptr<TelemetryWriter>> telemetry;
+  std::vector<TrackingStatistics> statistics(scenario.vehicles.size());
+  RunReport report;
+  report.scenario = scenario.name;
+
+  const bool write_files = !options.output_directory.empty();
+  if (write_files) std::filesystem::create_directories(options.output_directory);
+  for (const VehicleSetup& setup : scenario.vehicles) {
+    sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
+    agents.push_back(std::make_unique<VehicleAgent>(vehicle, setup, scenario.world.gravity));
+    if (write_files) {
+      const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
+      telemetry.push_back(std::make_unique<TelemetryWriter>(options.output_directory + "/" + name,
+                                                            setup.vehicle.arm.has_value(),
+                                                            setup.vehicle.airframe.rotors.size()));
+      report.files.push_back(name);
+    }
+  }
+
+  const std::int64_t telemetry_period_ns = secondsToNanoseconds(1.0 / scenario.telemetry_rate_hz);
+  std::int64_t next_telemetry_ns = 0;
+  const std::int64_t limit_ns = secondsToNanoseconds(scenario.max_duration_s);
+  ProgressLine progress(options.show_progress);
+  double next_progress_wall = 0.0;
+  bool all_finished = false;
+  const std::int64_t pacing_interval_steps =
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::lround(0.01 / scenario.world.step_s)));
+  std::int64_t step_count = 0;
+
+  while (world.clock().nowNanoseconds() < limit_ns) {
+    const double time_s = world.timeSeconds();
+    for (auto& agent : agents) agent->update(time_s);
+    world.step();
+    const std::int64_t now_ns = world.clock().nowNanoseconds();
+
+    if (now_ns >= next_telemetry_ns) {
+      next_telemetry_ns += telemetry_period_ns;
+      for (std::size_t i = 0; i < agents.size(); ++i) {
+        const sim::VehicleTruth& truth = world.vehicle(i).truth();
+        const flight::RouteCommand& command = agents[i]->lastCommand();
+        statistics[i].max_tilt = std::max(statistics[i].max_tilt, tiltAngle(truth.pose.orientation));
+        if (command.tracking) {
+          statistics[i].add((truth.pose.position - command.setpoint.translation.position).norm());
+        }
+        if (write_files) telemetry[i]->write(world.timeSeconds(), *agents[i], truth);
+      }
+      all_finished = std::all_of(agents.begin(), agents.end(), [](const auto& agent) { return agent->finished(); });
+      if (all_finished) break;
+    }
+    // Pacing and progress are checked every 10 ms of simulation time.
+    if (++step_count % pacing_interval_steps == 0) {
+      const double wall = wall_clock.nowSeconds();
+      if (options.real_time_factor > 0.0) {
+        const double ahead = world.timeSeconds() / options.real_time_factor - wall;
+        if (ahead > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      }
+      if (wall >= next_progress_wall) {
+        next_progress_wall = wall + 0.25;
+        char text[512];
+        int written = std::snprintf(text, sizeof text, "[%s] t = %.1f s of at most %.0f s, %.0fx real time",
+                                    scenario.name.c_str(), world.timeSeconds(), scenario.max_duration_s,
+                                    world.timeSeconds() / std::max(wall, 1e-9));
+        for (const auto& agent : agents) {
+          if (written < 0 || written >= static_cast<int>(sizeof text)) break;
+          written += std::snprintf(text + written, sizeof text - static_cast<std::size_t>(written), " | %s: %s",
+                                   agent->id().c_str(), flight::toString(agent->phase()));
+        }
+        progress.show(text);
+      }
+    }
+  }
+
+  report.sim_time_s = world.timeSeconds();
+  report.wall_time_s = wall_clock.nowSeconds();
+  report.real_time_factor = report.sim_time_s / std::max(report.wall_time_s, 1e-9);
+  std::vector<std::string> problems;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const sim::VehicleTruth& truth = world.vehicle(i).truth();
+    VehicleReport vehicle;
+    vehicle.id = agents[i]->id();
+    vehicle.type = toString(scenario.vehicles[i].vehicle.type);
+    vehicle.final_phase = flight::toString(agents[i]->phase());
+    vehicle.tracking_rms_m = statistics[i].rms();
+    vehicle.max_tracking_error_m = statistics[i].max_error;
+    vehicle.max_tilt_rad = statistics[i].max_tilt;
+    vehicle.energy_j = truth.energy_used_j;
+    vehicle.remaining_flight_time_s = truth.battery.remaining_flight_time_s;
+    vehicle.collisions = truth.collisions;
+    vehicle.finished = agents[i]->finished();
+    if (!vehicle.finished) problems.push_back(vehicle.id + " did not finish its route (" + vehicle.final_phase + ")");
+    if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
+    if (truth.battery.remaining_energy_j <= 0.0) problems.push_back(vehicle.id + " ran out of battery");
+    report.vehicles.push_back(vehicle);
+  }
+  report.outcome = problems.empty() ? "completed" : "failed";
+  for (std::size_t i = 0; i < problems.size(); ++i) report.reason += (i ? "; " : "") + problems[i];
+
+  if (write_files) {
+    telemetry.clear();  // flush before plotting
+    if (options.write_plots) {
+      std::vector<std::string> ids;
+      for (const auto& agent : agents) ids.push_back(agent->id());
+      for (const std::string& plot : writeFlightPlots(options.output_directory, scenario, ids)) {
+        report.files.push_back(plot);
+      }
+    }
+  }
+  return report;
+}
+
+std::string toJson(const RunReport& report) {
+  nlohmann::ordered_json json;
+  json["scenario"] = report.scenario;
+  json["outcome"] = report.outcome;
+  if (!report.reason.empty()) json["reason"] = report.reason;
+  json["sim_time_s"] = report.sim_time_s;
+  json["wall_time_s"] = report.wall_time_s;
+  json["real_time_factor"] = report.real_time_factor;
+  json["vehicles"] = nlohmann::ordered_json::array();
+  for (const VehicleReport& vehicle : report.vehicles) {
+    nlohmann::ordered_json entry;
+    entry["id"] = vehicle.id;
+    entry["type"] = vehicle.type;
+    entry["tracking_rms_m"] = vehicle.tracking_rms_m;
+    entry["max_tracking_error_m"] = vehicle.max_tracking_error_m;
+    entry["max_tilt_rad"] = vehicle.max_tilt_rad;
+    entry["energy_j"] = vehicle.energy_j;
+    entry["remaining_flight_time_s"] = vehicle.remaining_flight_time_s;
+    entry["collisions"] = vehicle.collisions;
+    entry["final_phase"] = vehicle.final_phase;
+    json["vehicles"].push_back(entry);
+  }
+  json["files"] = report.files;
+  return json.dump(2);
+}
+
+}  // namespace bondline::runner

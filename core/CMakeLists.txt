@@ -1,0 +1,12 @@
+add_library(bondline_core
+  src/frames.cpp
+  src/random.cpp
+  src/parameter_reader.cpp
+  src/vehicle_parameters.cpp
+  src/world_parameters.cpp
+  src/scenario_parameters.cpp
+  src/clock.cpp)
+target_include_directories(bondline_core PUBLIC include)
+target_link_libraries(bondline_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp bondline_warnings)

@@ -1,0 +1,46 @@
+#pragma once
+// The static world: ground, bridge elements, wind. Contact stiffness and damping
+// are properties of the world, read by the simulation only; no controller sees them.
+#include <string>
+#include <vector>
+
+#include "bondline/core/frames.hpp"
+
+namespace bondline {
+
+struct SurfaceMaterial {
+  double stiffness = 1e5;   // N/m
+  double damping = 1e3;     // N s/m
+  double friction = 0.8;    // Coulomb coefficient
+  Vector3 color{0.6, 0.6, 0.6};  // linear RGB in [0, 1], for rendering
+};
+
+// A box of concrete or steel. Its faces are the surfaces a vehicle may touch.
+struct BridgeElement {
+  std::string name;
+  Vector3 center = Vector3::Zero();  // m, world
+  Vector3 size{1.0, 1.0, 1.0};       // m, full extents along the box axes
+  Quaternion orientation = Quaternion::Identity();
+  SurfaceMaterial material;
+};
+
+struct WindParameters {
+  Vector3 steady = Vector3::Zero();  // m/s, world
+  double gust_standard_deviation = 0.0;  // m/s per axis
+  double gust_time_constant = 2.0;       // s, correlation time of the gusts
+};
+
+struct WorldParameters {
+  double step_s = 0.001;
+  double gravity = 9.80665;  // m/s^2
+  SurfaceMaterial ground{2e5, 2e3, 1.0, Vector3(0.35, 0.45, 0.30)};
+  std::vector<BridgeElement> bridge;
+  WindParameters wind;
+};
+
+// The reference bridge: a pier wall facing -x, the deck above, and a girder
+// whose lower face is inclined so that its outward normal points 68 degrees below
+// the horizontal (approached perpendicularly at delta = 68 degrees).
+std::vector<BridgeElement> defaultBridge();
+
+}  // namespace bondline

@@ -1,0 +1,31 @@
+#pragma once
+// Private to core: section readers shared by the scenario loader.
+#include "bondline/core/controller_parameters.hpp"
+#include "bondline/core/parameter_reader.hpp"
+#include "bondline/core/vehicle_parameters.hpp"
+#include "bondline/core/world_parameters.hpp"
+
+namespace bondline::loaders {
+
+VehicleParameters readVehicle(ParameterReader& reader, const std::string& id);
+ControllerParameters readController(ParameterReader reader);
+WorldParameters readWorld(ParameterReader reader);
+SurfaceMaterial readMaterial(ParameterReader& reader, const SurfaceMaterial& defaults);
+// Orientation from `rpy_deg: [roll, pitch, yaw]` in degrees.
+Quaternion readOrientation(ParameterReader& reader, std::string_view key, std::string_view description);
+
+inline NumberRule positive(std::string_view unit, double default_value, std::string_view description) {
+  return NumberRule{unit, default_value, 0.0, {}, {}, {}, description};
+}
+inline NumberRule nonNegative(std::string_view unit, double default_value, std::string_view description) {
+  return NumberRule{unit, default_value, {}, 0.0, {}, {}, description};
+}
+inline NumberRule between(std::string_view unit, double default_value, double low, double high,
+                          std::string_view description) {
+  return NumberRule{unit, default_value, {}, low, high, {}, description};
+}
+inline NumberRule anyNumber(std::string_view unit, double default_value, std::string_view description) {
+  return NumberRule{unit, default_value, {}, {}, {}, {}, description};
+}
+
+}  // namespace bondline::loaders

@@ -1,0 +1,241 @@
+#include "bondline/core/vehicle_parameters.hpp"
+
+#include <cmath>
+
+#include "bondline/core/units.hpp"
+#include "parameter_loaders.hpp"
+
+namespace bondline {
+
+double VehicleParameters::totalMass() const {
+  double mass = airframe.mass;
+  if (arm) {
+    mass += arm->link1_mass + arm->link2_mass + arm->link3_mass + arm->tool_mass + arm->payload_mass;
+  }
+  if (sprayer) mass += sprayer->canister_mass + sprayer->resin_mass;
+  return mass;
+}
+
+std::string toString(VehicleType type) { return type == VehicleType::manipulator ? "manipulator" : "sprayer"; }
+
+std::vector<RotorParameters> makeRotorLayout(const std::string& layout, int rotor_count, double arm_length) {
+  std::vector<RotorParameters> rotors;
+  const double offset = layout == "x" ? kPi / rotor_count : 0.0;
+  for (int i = 0; i < rotor_count; ++i) {
+    const double angle = offset + 2.0 * kPi * i / rotor_count;
+    rotors.push_back(RotorParameters{Vector3(arm_length * std::cos(angle), arm_length * std::sin(angle), 0.0),
+                                     i % 2 == 0 ? 1 : -1});
+  }
+  return rotors;
+}
+
+namespace loaders {
+namespace {
+
+AirframeParameters readAirframe(ParameterReader reader) {
+  AirframeParameters defaults;
+  AirframeParameters airframe;
+  airframe.mass = reader.number("mass", positive("kg", defaults.mass, "airframe mass without arm or payload"));
+  airframe.inertia_diagonal = reader.vector3(
+      "inertia", NumberRule{"kg m^2", {}, 0.0, {}, {}, {}, "principal moments of inertia (x, y, z)"},
+      defaults.inertia_diagonal);
+  const std::string layout = reader.text("layout", "plus", {"plus", "x"}, "rotor arrangement");
+  const int rotor_count = reader.integer(
+      "rotor_count", NumberRule{"", 4, {}, 4, 12, {}, "number of rotors (even: spins alternate)"});
+  const double arm_length =
+      reader.number("arm_length", positive("m", 0.314, "distance from the centre to each rotor"));
+  if (rotor_count % 2 != 0) reader.fail("rotor_count", "must be even, got " + std::to_string(rotor_count));
+  airframe.rotors = makeRotorLayout(layout, rotor_count, arm_length);
+  airframe.thrust_constant =
+      reader.number("thrust_constant", positive("N/(rad/s)^2", defaults.thrust_constant, "thrust = k * speed^2"));
+  airframe.moment_constant = reader.number(
+      "moment_constant", positive("m", defaults.moment_constant, "rotor drag torque = this * thrust"));
+  airframe.motor_time_constant_up = reader.number(
+      "motor_time_constant_up", positive("s", defaults.motor_time_constant_up, "first-order lag, speeding up"));
+  airframe.motor_time_constant_down = reader.number(
+      "motor_time_constant_down", positive("s", defaults.motor_time_constant_down, "first-order lag, slowing"));
+  airframe.max_rotor_speed =
+      reader.number("max_rotor_speed", positive("rad/s", defaults.max_rotor_speed, "rotor speed saturation"));
+  airframe.min_rotor_speed = reader.number(
+      "min_rotor_speed", nonNegative("rad/s", defaults.min_rotor_speed, "idle speed while armed and flying"));
+  if (airframe.min_rotor_speed >= airframe.max_rotor_speed) {
+    reader.fail("min_rotor_speed", "must be < max_rotor_speed");
+  }
+  airframe.rotor_drag_coefficient = reader.number(
+      "rotor_drag_coefficient",
+      nonNegative("N s/m per rad/s", defaults.rotor_drag_coefficient, "induced drag against air-relative velocity"));
+  airframe.rotor_radius = reader.number("rotor_radius", positive("m", defaults.rotor_radius, "propeller radius"));
+  airframe.linear_drag = reader.vector3(
+      "linear_drag", NumberRule{"N s/m", {}, {}, 0.0, {}, {}, "body drag per axis against air-relative velocity"},
+      defaults.linear_drag);
+  airframe.body_size = reader.vector3("body_size", NumberRule{"m", {}, 0.0, {}, {}, {}, "collision box extents"},
+                                      defaults.body_size);
+  airframe.landing_gear_height = reader.number(
+      "landing_gear_height", positive("m", defaults.landing_gear_height, "body origin height above the feet"));
+  return airframe;
+}
+
+ArmParameters readArm(ParameterReader reader) {
+  ArmParameters defaults;
+  ArmParameters arm;
+  arm.mount_position = reader.vector3("mount_position",
+                                      NumberRule{"m", {}, {}, {}, {}, {}, "arm mount on the body (body frame)"},
+                                      defaults.mount_position);
+  arm.base_offset =
+      reader.number("base_offset", nonNegative("m", defaults.base_offset, "mount to joint 1 along body z"));
+  arm.link1_length = reader.number("link1_length", positive("m", defaults.link1_length, "joint 1 to joint 2"));
+  arm.link2_length = reader.number("link2_length", positive("m", defaults.link2_length, "joint 2 to joint 3"));
+  arm.link3_length = reader.number("link3_length", positive("m", defaults.link3_length, "joint 3 to the flange"));
+  arm.tool_length = reader.number("tool_length", positive("m", defaults.tool_length, "rod from F/T to payload"));
+  arm.link1_mass = reader.number("link1_mass", positive("kg", defaults.link1_mass, "link 1 with its servo"));
+  arm.link2_mass = reader.number("link2_mass", positive("kg", defaults.link2_mass, "link 2 with its servo"));
+  arm.link3_mass = reader.number("link3_mass", positive("kg", defaults.link3_mass, "link 3 with the F/T sensor"));
+  arm.tool_mass = reader.number("tool_mass", positive("kg", defaults.tool_mass, "the rod"));
+  arm.payload_mass = reader.number("payload_mass", positive("kg", defaults.payload_mass, "the inspection sensor"));
+  arm.payload_thickness = reader.number(
+      "payload_thickness", positive("m", defaults.payload_thickness, "sensor depth along the tool axis"));
+  arm.payload_width =
+      reader.number("payload_width", positive("m", defaults.payload_width, "side of the square contact face"));
+  const NumberRule limit_rule{"rad", {}, {}, -kPi, kPi, {}, "joint limits"};
+  arm.joint_lower_limits = reader.vector3("joint_lower_limits", limit_rule, defaults.joint_lower_limits);
+  arm.joint_upper_limits = reader.vector3("joint_upper_limits", limit_rule, defaults.joint_upper_limits);
+  arm.home_pose = reader.vector3("home_pose", NumberRule{"rad", {}, {}, -kPi, kPi, {}, "joints while flying"},
+                                 defaults.home_pose);
+  arm.joint_max_torque = reader.vector3(
+      "joint_max_torque", NumberRule{"N m", {}, 0.0, {}, {}, {}, "servo torque limit"}, defaults.joint_max_torque);
+  arm.joint_viscous_friction =
+      reader.vector3("joint_viscous_friction", NumberRule{"N m s/rad", {}, {}, 0.0, {}, {}, "joint friction"},
+                     defaults.joint_viscous_friction);
+  for (int i = 0; i < 3; ++i) {
+    if (arm.joint_lower_limits[i] >= arm.joint_upper_limits[i]) {
+      reader.fail("joint_lower_limits", "joint " + std::to_string(i + 1) + " lower limit must be below the upper");
+    }
+    if (arm.home_pose[i] < arm.joint_lower_limits[i] || arm.home_pose[i] > arm.joint_upper_limits[i]) {
+      reader.fail("home_pose", "joint " + std::to_string(i + 1) + " is outside its limits");
+    }
+  }
+  return arm;
+}
+
+SprayerPayloadParameters readSprayer(ParameterReader reader) {
+  SprayerPayloadParameters defaults;
+  SprayerPayloadParameters sprayer;
+  sprayer.canister_mass =
+      reader.number("canister_mass", positive("kg", defaults.canister_mass, "empty resin canister and nozzle"));
+  sprayer.resin_mass = reader.number("resin_mass", nonNegative("kg", defaults.resin_mass, "resin when full"));
+  sprayer.nozzle_position = reader.vector3(
+      "nozzle_position", NumberRule{"m", {}, {}, {}, {}, {}, "nozzle in the body frame"}, defaults.nozzle_position);
+  return sprayer;
+}
+
+BatteryParameters readBattery(ParameterReader reader) {
+  BatteryParameters defaults;
+  BatteryParameters battery;
+  battery.capacity_wh = reader.number(
+      "capacity_wh", nonNegative("W h", defaults.capacity_wh, "usable energy; 0 = sized for hover_endurance_s"));
+  battery.hover_endurance_s = reader.number(
+      "hover_endurance_s", positive("s", defaults.hover_endurance_s, "hover time of a full battery (capacity 0)"));
+  battery.propulsion_efficiency = reader.number(
+      "propulsion_efficiency",
+      NumberRule{"", defaults.propulsion_efficiency, 0.0, {}, 1.0, {}, "shaft power / electrical power"});
+  battery.avionics_power_w =
+      reader.number("avionics_power_w", nonNegative("W", defaults.avionics_power_w, "constant electrical load"));
+  return battery;
+}
+
+SensorParameters readSensors(ParameterReader reader) {
+  SensorParameters d;
+  SensorParameters s;
+  const auto rate = [&](std::string_view key, double value, std::string_view what) {
+    return reader.number(key, between("Hz", value, 1.0, 10000.0, what));
+  };
+  const auto noise = [&](std::string_view key, std::string_view unit, double value, std::string_view what) {
+    return reader.number(key, nonNegative(unit, value, what));
+  };
+  s.imu_rate_hz = rate("imu_rate_hz", d.imu_rate_hz, "IMU sample rate");
+  s.gyro_noise = noise("gyro_noise", "rad/s", d.gyro_noise, "gyro noise, standard deviation");
+  s.accelerometer_noise = noise("accelerometer_noise", "m/s^2", d.accelerometer_noise, "accelerometer noise");
+  s.odometry_rate_hz = rate("odometry_rate_hz", d.odometry_rate_hz, "odometry (pose and twist) rate");
+  s.odometry_position_noise = noise("odometry_position_noise", "m", d.odometry_position_noise, "position noise");
+  s.odometry_velocity_noise = noise("odometry_velocity_noise", "m/s", d.odometry_velocity_noise, "velocity noise");
+  s.odometry_attitude_noise = noise("odometry_attitude_noise", "rad", d.odometry_attitude_noise, "attitude noise");
+  s.encoder_rate_hz = rate("encoder_rate_hz", d.encoder_rate_hz, "joint encoder rate");
+  s.encoder_noise = noise("encoder_noise", "rad", d.encoder_noise, "joint angle noise");
+  s.force_torque_rate_hz = rate("force_torque_rate_hz", d.force_torque_rate_hz, "F/T sensor rate");
+  s.force_noise = noise("force_noise", "N", d.force_noise, "F/T force noise per axis");
+  s.torque_noise = noise("torque_noise", "N m", d.torque_noise, "F/T torque noise per axis");
+  return s;
+}
+
+}  // namespace
+
+VehicleParameters readVehicle(ParameterReader& reader, const std::string& id) {
+  VehicleParameters vehicle;
+  vehicle.id = id;
+  const std::string type = reader.text("type", std::nullopt, {"manipulator", "sprayer"}, "what the vehicle carries");
+  vehicle.type = type == "sprayer" ? VehicleType::sprayer : VehicleType::manipulator;
+  vehicle.airframe = readAirframe(reader.section("airframe", false, "multirotor airframe"));
+  if (vehicle.type == VehicleType::manipulator) {
+    vehicle.arm = readArm(reader.section("arm", false, "3-DoF arm, rod tool and sensor payload (manipulator)"));
+  } else if (reader.has("arm")) {
+    reader.fail("arm", "only a manipulator carries an arm");
+  }
+  if (vehicle.type == VehicleType::sprayer) {
+    vehicle.sprayer = readSprayer(reader.section("sprayer", false, "resin canister and nozzle (sprayer)"));
+  } else if (reader.has("sprayer")) {
+    reader.fail("sprayer", "only a sprayer carries a canister");
+  }
+  vehicle.battery = readBattery(reader.section("battery", false, "flight battery"));
+  vehicle.sensors = readSensors(reader.section("sensors", false, "sensor rates and noise"));
+  return vehicle;
+}
+
+ControllerParameters readController(ParameterReader reader) {
+  ControllerParameters d;
+  ControllerParameters c;
+  const NumberRule gain{"", {}, {}, 0.0, {}, {}, "gain per axis"};
+  {
+    ParameterReader p = reader.section("position", false, "position and velocity loops");
+    c.position.position_gain = p.vector3("position_gain", NumberRule{"1/s", {}, {}, 0.0, {}, {}, "velocity per position error"}, d.position.position_gain);
+    c.position.velocity_gain = p.vector3("velocity_gain", NumberRule{"1/s", {}, {}, 0.0, {}, {}, "acceleration per velocity error"}, d.position.velocity_gain);
+    c.position.velocity_integral_gain = p.vector3("velocity_integral_gain", NumberRule{"1/s^2", {}, {}, 0.0, {}, {}, "integral of velocity error"}, d.position.velocity_integral_gain);
+    c.position.velocity_derivative_gain = p.vector3("velocity_derivative_gain", gain, d.position.velocity_derivative_gain);
+    c.position.max_horizontal_speed = p.number("max_horizontal_speed", positive("m/s", d.position.max_horizontal_speed, "velocity setpoint limit"));
+    c.position.max_ascent_speed = p.number("max_ascent_speed", positive("m/s", d.position.max_ascent_speed, "climb limit"));
+    c.position.max_descent_speed = p.number("max_descent_speed", positive("m/s", d.position.max_descent_speed, "sink limit"));
+    c.position.max_horizontal_acceleration = p.number("max_horizontal_acceleration", positive("m/s^2", d.position.max_horizontal_acceleration, "acceleration limit"));
+    c.position.max_vertical_acceleration = p.number("max_vertical_acceleration", positive("m/s^2", d.position.max_vertical_acceleration, "acceleration limit"));
+    c.position.integral_limit = p.number("integral_limit", nonNegative("m/s^2", d.position.integral_limit, "anti-windup bound"));
+    c.position.max_tilt = p.number("max_tilt", NumberRule{"rad", d.position.max_tilt, 0.0, {}, 1.2, {}, "tilt limit"});
+    c.position.min_thrust_fraction = p.number("min_thrust_fraction", between("", d.position.min_thrust_fraction, 0.0, 1.0, "of maximum thrust"));
+    c.position.max_thrust_fraction = p.number("max_thrust_fraction", NumberRule{"", d.position.max_thrust_fraction, 0.0, {}, 1.0, {}, "of maximum thrust"});
+    if (c.position.min_thrust_fraction >= c.position.max_thrust_fraction) p.fail("min_thrust_fraction", "must be < max_thrust_fraction");
+  }
+  {
+    ParameterReader a = reader.section("attitude", false, "attitude and body-rate loops");
+    c.attitude.attitude_gain = a.vector3("attitude_gain", NumberRule{"1/s", {}, {}, 0.0, {}, {}, "rate per attitude error"}, d.attitude.attitude_gain);
+    c.attitude.max_rate = a.vector3("max_rate", NumberRule{"rad/s", {}, 0.0, {}, {}, {}, "body rate limit"}, d.attitude.max_rate);
+    c.attitude.rate_gain = a.vector3("rate_gain", NumberRule{"1/s", {}, {}, 0.0, {}, {}, "angular acceleration per rate error"}, d.attitude.rate_gain);
+    c.attitude.rate_integral_gain = a.vector3("rate_integral_gain", NumberRule{"1/s^2", {}, {}, 0.0, {}, {}, "integral of rate error"}, d.attitude.rate_integral_gain);
+    c.attitude.rate_derivative_gain = a.vector3("rate_derivative_gain", gain, d.attitude.rate_derivative_gain);
+    c.attitude.rate_integral_limit = a.number("rate_integral_limit", nonNegative("rad/s^2", d.attitude.rate_integral_limit, "anti-windup bound"));
+  }
+  {
+    ParameterReader j = reader.section("joint_servo", false, "arm joint position servos");
+    c.joint_servo.proportional_gain = j.vector3("proportional_gain", NumberRule{"N m/rad", {}, {}, 0.0, {}, {}, "per joint"}, d.joint_servo.proportional_gain);
+    c.joint_servo.integral_gain = j.vector3("integral_gain", NumberRule{"N m/(rad s)", {}, {}, 0.0, {}, {}, "per joint"}, d.joint_servo.integral_gain);
+    c.joint_servo.derivative_gain = j.vector3("derivative_gain", NumberRule{"N m s/rad", {}, {}, 0.0, {}, {}, "per joint"}, d.joint_servo.derivative_gain);
+    c.joint_servo.integral_limit = j.number("integral_limit", nonNegative("N m", d.joint_servo.integral_limit, "anti-windup bound"));
+  }
+  {
+    ParameterReader r = reader.section("rates", false, "loop rates, scheduled on the vehicle clock");
+    c.rates.rate_loop_hz = r.number("rate_loop_hz", between("Hz", d.rates.rate_loop_hz, 10.0, 2000.0, "body-rate loop"));
+    c.rates.attitude_loop_hz = r.number("attitude_loop_hz", between("Hz", d.rates.attitude_loop_hz, 10.0, 2000.0, "attitude loop"));
+    c.rates.position_loop_hz = r.number("position_loop_hz", between("Hz", d.rates.position_loop_hz, 5.0, 1000.0, "position and velocity loops"));
+    c.rates.joint_servo_hz = r.number("joint_servo_hz", between("Hz", d.rates.joint_servo_hz, 10.0, 2000.0, "joint servos"));
+  }
+  return c;
+}
+
+}  // namespace loaders
+}  // namespace bondline

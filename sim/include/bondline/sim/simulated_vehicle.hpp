@@ -1,0 +1,44 @@
+#pragma once
+// A vehicle in the shared ODE world, seen through the hardware interface by its
+// agent, and through `truth()` by reports and tests. ODE stays inside sim/src.
+#include <memory>
+
+#include "bondline/core/vehicle_hardware.hpp"
+
+namespace bondline::sim {
+
+struct VehicleTruth {
+  Pose pose;
+  Vector3 linear_velocity = Vector3::Zero();   // m/s, world
+  Vector3 angular_velocity = Vector3::Zero();  // rad/s, body
+  Vector3 joint_positions = Vector3::Zero();   // rad (manipulator)
+  ForceTorqueSample force_torque;              // noise-free (manipulator)
+  BatterySample battery;
+  double energy_used_j = 0.0;
+  int collisions = 0;           // contact episodes with structure, another vehicle, or the ground off the feet
+  int tool_contacts = 0;        // contact episodes of the tool or payload with structure
+  bool tool_in_contact = false;
+  bool feet_on_ground = false;
+  std::vector<double> rotor_speeds;  // rad/s
+};
+
+class World;
+
+class SimulatedVehicle final : public VehicleHardware {
+ public:
+  struct Impl;
+  explicit SimulatedVehicle(std::unique_ptr<Impl> impl);
+  ~SimulatedVehicle() override;
+
+  const VehicleParameters& parameters() const override;
+  SensorReadings read() override;
+  void write(const ActuatorCommand& command) override;
+
+  const VehicleTruth& truth() const;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bondline::sim

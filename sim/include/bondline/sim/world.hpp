@@ -1,0 +1,51 @@
+#pragma once
+// One shared ODE world: the ground, the bridge, the wind and every vehicle.
+// Stepped at a fixed period; simulation time is its clock.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "bondline/core/clock.hpp"
+#include "bondline/core/world_parameters.hpp"
+#include "bondline/sim/simulated_vehicle.hpp"
+
+namespace bondline::sim {
+
+// A free box used by tests and calibration to probe contacts: it feels
+// gravity unless told otherwise and any force applied to it.
+class ProbeBody {
+ public:
+  virtual ~ProbeBody() = default;
+  virtual void applyForce(const Vector3& force_world) = 0;  // for the next step only
+  virtual Vector3 position() const = 0;
+  virtual Vector3 velocity() const = 0;
+};
+
+class World {
+ public:
+  World(const WorldParameters& parameters, std::uint64_t seed);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // Places the vehicle with its feet at `feet_position`, heading `yaw`.
+  SimulatedVehicle& addVehicle(const VehicleParameters& vehicle, const Vector3& feet_position, double yaw);
+  ProbeBody& addProbe(const Vector3& center, const Vector3& size, double mass, bool gravity);
+
+  void step();
+  const SimulationClock& clock() const { return clock_; }
+  double timeSeconds() const { return clock_.nowSeconds(); }
+  double stepSeconds() const;
+  Vector3 windVelocity() const;
+  const WorldParameters& parameters() const;
+  std::size_t vehicleCount() const;
+  SimulatedVehicle& vehicle(std::size_t index);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  SimulationClock clock_;
+};
+
+}  // namespace bondline::sim

@@ -1,0 +1,317 @@
+#include <algorithm>
+#include <cmath>
+
+#include "bondline/core/clock.hpp"
+#include "world_internals.hpp"
+
+namespace bondline::sim {
+namespace {
+
+Vector3 toVector(const dReal* values) { return Vector3(values[0], values[1], values[2]); }
+Quaternion toQuaternion(const dReal* values) { return Quaternion(values[0], values[1], values[2], values[3]); }
+
+void setPose(dBodyID body, const Vector3& position, const Quaternion& orientation) {
+  dBodySetPosition(body, position.x(), position.y(), position.z());
+  const dQuaternion q{orientation.w(), orientation.x(), orientation.y(), orientation.z()};
+  dBodySetQuaternion(body, q);
+}
+
+// The arm moves in the body x-z plane: a positive joint angle turns the link from
+// body +x towards body +z, which is a rotation about body -y.
+Quaternion armPlaneRotation(double angle) { return Quaternion(Eigen::AngleAxisd(angle, -Vector3::UnitY())); }
+
+std::int64_t periodNanoseconds(double rate_hz) { return secondsToNanoseconds(1.0 / rate_hz); }
+
+constexpr double kLinkWidth = 0.025;  // m, square section of the arm links
+constexpr double kRodWidth = 0.012;   // m
+constexpr double kFootRadius = 0.015; // m
+
+}  // namespace
+
+SimulatedVehicle::Impl::Impl(const VehicleParameters& vehicle, int vehicle_index, dWorldID ode_world,
+                             dSpaceID parent_space, double gravity_acceleration, std::uint64_t seed)
+    : parameters(vehicle),
+      index(vehicle_index),
+      world(ode_world),
+      space(dSimpleSpaceCreate(parent_space)),
+      gravity(gravity_acceleration),
+      battery(vehicle, gravity_acceleration),
+      imu_random(seed, "vehicle/" + vehicle.id + "/imu"),
+      odometry_random(seed, "vehicle/" + vehicle.id + "/odometry"),
+      encoder_random(seed, "vehicle/" + vehicle.id + "/encoders"),
+      force_torque_random(seed, "vehicle/" + vehicle.id + "/force_torque") {
+  const AirframeParameters& airframe = vehicle.airframe;
+  for (std::size_t i = 0; i < airframe.rotors.size(); ++i) {
+    motors.emplace_back(airframe.motor_time_constant_up, airframe.motor_time_constant_down, airframe.max_rotor_speed);
+  }
+  command.rotor_speeds.assign(airframe.rotors.size(), 0.0);
+  truth.rotor_speeds.assign(airframe.rotors.size(), 0.0);
+  const SensorParameters& sensors = vehicle.sensors;
+  imu_schedule.period_ns = periodNanoseconds(sensors.imu_rate_hz);
+  odometry_schedule.period_ns = periodNanoseconds(sensors.odometry_rate_hz);
+  encoder_schedule.period_ns = periodNanoseconds(sensors.encoder_rate_hz);
+  force_torque_schedule.period_ns = periodNanoseconds(sensors.force_torque_rate_hz);
+  battery_schedule.period_ns = periodNanoseconds(10.0);
+}
+
+SimulatedVehicle::Impl::~Impl() = default;  // ODE objects go with the world
+
+GeomTag* SimulatedVehicle::Impl::tag(GeomRole role) {
+  tags.push_back(std::make_unique<GeomTag>(GeomTag{role, index, -1}));
+  return tags.back().get();
+}
+
+dGeomID SimulatedVehicle::Impl::addBox(dBodyID owner, GeomRole role, const Vector3& size, const Vector3& offset) {
+  dGeomID geom = dCreateBox(space, size.x(), size.y(), size.z());
+  dGeomSetBody(geom, owner);
+  if (!offset.isZero()) dGeomSetOffsetPosition(geom, offset.x(), offset.y(), offset.z());
+  dGeomSetData(geom, tag(role));
+  return geom;
+}
+
+void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
+  const AirframeParameters& airframe = parameters.airframe;
+  const Quaternion heading(Eigen::AngleAxisd(yaw, Vector3::UnitZ()));
+  const Vector3 body_position = feet_position + Vector3(0.0, 0.0, airframe.landing_gear_height);
+
+  body = dBodyCreate(world);
+  dMass mass;
+  dMassSetParameters(&mass, airframe.mass, 0, 0, 0, airframe.inertia_diagonal.x(), airframe.inertia_diagonal.y(),
+                     airframe.inertia_diagonal.z(), 0, 0, 0);
+  if (parameters.sprayer) {
+    dMass canister;
+    dMassSetBoxTotal(&canister, parameters.sprayer->canister_mass + parameters.sprayer->resin_mass, 0.1, 0.1, 0.2);
+    dMassAdd(&mass, &canister);
+  }
+  dBodySetMass(body, &mass);
+  setPose(body, body_position, heading);
+
+  addBox(body, GeomRole::vehicle_body, airframe.body_size, Vector3::Zero());
+  for (const RotorParameters& rotor : airframe.rotors) {
+    const double guard = 2.0 * airframe.rotor_radius;
+    addBox(body, GeomRole::rotor_guard, Vector3(guard, guard, 0.03), rotor.position + Vector3(0.0, 0.0, 0.03));
+  }
+  const double foot_offset = 0.5 * std::min(airframe.body_size.x(), airframe.body_size.y());
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      dGeomID foot = dCreateSphere(space, kFootRadius);
+      dGeomSetBody(foot, body);
+      dGeomSetOffsetPosition(foot, sx * foot_offset, sy * foot_offset, -airframe.landing_gear_height + kFootRadius);
+      dGeomSetData(foot, tag(GeomRole::foot));
+    }
+  }
+
+  if (!parameters.arm) return;
+  const ArmParameters& arm = *parameters.arm;
+  joint_zero_offsets = arm.home_pose;
+  const std::array<double, 3> lengths{arm.link1_length, arm.link2_length, arm.link3_length};
+  const std::array<double, 3> masses{arm.link1_mass, arm.link2_mass, arm.link3_mass};
+  Vector3 joint_position = arm.mount_position + Vector3(0.0, 0.0, arm.base_offset);  // body frame
+  double cumulative_angle = 0.0;
+  dBodyID parent = body;
+  for (int i = 0; i < 3; ++i) {
+    cumulative_angle += arm.home_pose[i];
+    const Quaternion link_rotation = armPlaneRotation(cumulative_angle);
+    const Vector3 direction = link_rotation * Vector3::UnitX();
+    links[i] = dBodyCreate(world);
+    dMass link_mass;
+    dMassSetBoxTotal(&link_mass, masses[i], lengths[i], kLinkWidth, kLinkWidth);
+    dBodySetMass(links[i], &link_mass);
+    setPose(links[i], body_position + heading * (joint_position + 0.5 * lengths[i] * direction),
+            heading * link_rotation);
+    addBox(links[i], GeomRole::arm_link, Vector3(lengths[i], kLinkWidth, kLinkWidth), Vector3::Zero());
+
+    hinges[i] = dJointCreateHinge(world, nullptr);
+    dJointAttach(hinges[i], links[i], parent);  // body 1 is the child: positive angle turns it about the axis
+    const Vector3 anchor = body_position + heading * joint_position;
+    const Vector3 axis = heading * -Vector3::UnitY();
+    dJointSetHingeAnchor(hinges[i], anchor.x(), anchor.y(), anchor.z());
+    dJointSetHingeAxis(hinges[i], axis.x(), axis.y(), axis.z());
+    dJointSetHingeParam(hinges[i], dParamLoStop, arm.joint_lower_limits[i] - arm.home_pose[i]);
+    dJointSetHingeParam(hinges[i], dParamHiStop, arm.joint_upper_limits[i] - arm.home_pose[i]);
+    joint_position += lengths[i] * direction;
+    parent = links[i];
+  }
+  const Quaternion tool_rotation = heading * armPlaneRotation(cumulative_angle);
+  const Vector3 tool_direction = armPlaneRotation(cumulative_angle) * Vector3::UnitX();
+  tool = dBodyCreate(world);
+  dMass tool_mass;
+  dMassSetBoxTotal(&tool_mass, arm.tool_mass, arm.tool_length, kRodWidth, kRodWidth);
+  dBodySetMass(tool, &tool_mass);
+  setPose(tool, body_position + heading * (joint_position + 0.5 * arm.tool_length * tool_direction), tool_rotation);
+  addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), Vector3::Zero());
+  sensor_point_on_tool = Vector3(-0.5 * arm.tool_length, 0.0, 0.0);
+  force_torque_joint = dJointCreateFixed(world, nullptr);
+  dJointAttach(force_torque_joint, links[2], tool);
+  dJointSetFixed(force_torque_joint);
+  dJointSetFeedback(force_torque_joint, &force_torque_feedback);
+
+  payload = dBodyCreate(world);
+  dMass payload_mass;
+  dMassSetBoxTotal(&payload_mass, arm.payload_mass, arm.payload_thickness, arm.payload_width, arm.payload_width);
+  dBodySetMass(payload, &payload_mass);
+  setPose(payload,
+          body_position + heading * (joint_position + (arm.tool_length + 0.5 * arm.payload_thickness) * tool_direction),
+          tool_rotation);
+  addBox(payload, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
+         Vector3::Zero());
+  payload_joint = dJointCreateFixed(world, nullptr);
+  dJointAttach(payload_joint, tool, payload);
+  dJointSetFixed(payload_joint);
+}
+
+void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
+  const AirframeParameters& airframe = parameters.airframe;
+  const Quaternion orientation = toQuaternion(dBodyGetQuaternion(body));
+  const Vector3 air_velocity_body =
+      orientation.conjugate() * (toVector(dBodyGetLinearVel(body)) - context.wind);
+  const Vector3 air_velocity_in_rotor_plane(air_velocity_body.x(), air_velocity_body.y(), 0.0);
+  double shaft_power = 0.0;
+  double yaw_torque = 0.0;
+  for (std::size_t i = 0; i < motors.size(); ++i) {
+    const double speed = motors[i].update(command.armed ? command.rotor_speeds[i] : 0.0, context.dt);
+    truth.rotor_speeds[i] = speed;
+    const double thrust = airframe.thrust_constant * speed * speed;
+    const RotorParameters& rotor = airframe.rotors[i];
+    const Vector3 force =
+        Vector3(0.0, 0.0, thrust) - airframe.rotor_drag_coefficient * speed * air_velocity_in_rotor_plane;
+    dBodyAddRelForceAtRelPos(body, force.x(), force.y(), force.z(), rotor.position.x(), rotor.position.y(),
+                             rotor.position.z());
+    yaw_torque -= rotor.spin_direction * airframe.moment_constant * thrust;
+    shaft_power += airframe.moment_constant * thrust * speed;
+  }
+  dBodyAddRelTorque(body, 0.0, 0.0, yaw_torque);
+  const Vector3 drag = -airframe.linear_drag.cwiseProduct(air_velocity_body);
+  dBodyAddRelForce(body, drag.x(), drag.y(), drag.z());
+  battery.update(shaft_power, context.dt);
+
+  if (parameters.arm) {
+    for (int i = 0; i < 3; ++i) {
+      const double limit = parameters.arm->joint_max_torque[i];
+      double torque = command.joint_torques[i];
+      torque = std::isfinite(torque) ? std::clamp(torque, -limit, limit) : 0.0;
+      torque -= parameters.arm->joint_viscous_friction[i] * dJointGetHingeAngleRate(hinges[i]);
+      dJointAddHingeTorque(hinges[i], torque);
+    }
+  }
+  touching_before.swap(touching_now);
+  touching_now.clear();
+  tool_touching_now = false;
+  feet_touching_now = false;
+}
+
+void SimulatedVehicle::Impl::noteContact(GeomRole own_role, int other_key, bool other_is_ground) {
+  if (own_role == GeomRole::foot && other_is_ground) {
+    feet_touching_now = true;
+    return;
+  }
+  if ((own_role == GeomRole::tool || own_role == GeomRole::payload) && other_key < vehicleKey(0) && !other_is_ground) {
+    tool_touching_now = true;
+    return;
+  }
+  if (std::find(touching_now.begin(), touching_now.end(), other_key) == touching_now.end()) {
+    touching_now.push_back(other_key);
+  }
+}
+
+void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
+  const double time_s = static_cast<double>(context.time_ns) * 1e-9;
+  const Vector3 position = toVector(dBodyGetPosition(body));
+  const Quaternion orientation = toQuaternion(dBodyGetQuaternion(body)).normalized();
+  const Vector3 velocity = toVector(dBodyGetLinearVel(body));
+  const Vector3 angular_velocity_body = orientation.conjugate() * toVector(dBodyGetAngularVel(body));
+  const Vector3 acceleration = (velocity - previous_velocity) / context.dt;
+  previous_velocity = velocity;
+
+  truth.pose = Pose{position, orientation};
+  truth.linear_velocity = velocity;
+  truth.angular_velocity = angular_velocity_body;
+  truth.energy_used_j = battery.energyUsedJoules();
+  truth.feet_on_ground = feet_touching_now;
+  for (const int key : touching_now) {
+    if (std::find(touching_before.begin(), touching_before.end(), key) == touching_before.end()) ++truth.collisions;
+  }
+  if (tool_touching_now && !truth.tool_in_contact) ++truth.tool_contacts;
+  truth.tool_in_contact = tool_touching_now;
+
+  const SensorParameters& sensors = parameters.sensors;
+  if (imu_schedule.due(context.time_ns)) {
+    ImuSample imu;
+    imu.time_s = time_s;
+    imu.angular_velocity = angular_velocity_body + imu_random.gaussianVector(sensors.gyro_noise);
+    imu.specific_force = orientation.conjugate() * (acceleration + Vector3(0.0, 0.0, gravity)) +
+                         imu_random.gaussianVector(sensors.accelerometer_noise);
+    pending.imu = imu;
+  }
+  if (odometry_schedule.due(context.time_ns)) {
+    OdometrySample odometry;
+    odometry.time_s = time_s;
+    odometry.pose.position = position + odometry_random.gaussianVector(sensors.odometry_position_noise);
+    const Vector3 attitude_error = odometry_random.gaussianVector(sensors.odometry_attitude_noise);
+    odometry.pose.orientation =
+        (orientation * Quaternion(Eigen::AngleAxisd(attitude_error.norm(),
+                                                    attitude_error.norm() > 0 ? attitude_error.normalized()
+                                                                              : Vector3::UnitZ())))
+            .normalized();
+    odometry.linear_velocity = velocity + odometry_random.gaussianVector(sensors.odometry_velocity_noise);
+    odometry.angular_velocity = angular_velocity_body + odometry_random.gaussianVector(sensors.gyro_noise);
+    pending.odometry = odometry;
+  }
+  if (parameters.arm) {
+    for (int i = 0; i < 3; ++i) truth.joint_positions[i] = dJointGetHingeAngle(hinges[i]) + joint_zero_offsets[i];
+    if (encoder_schedule.due(context.time_ns)) {
+      JointStateSample joints;
+      joints.time_s = time_s;
+      joints.position = truth.joint_positions + encoder_random.gaussianVector(sensors.encoder_noise);
+      for (int i = 0; i < 3; ++i) joints.velocity[i] = dJointGetHingeAngleRate(hinges[i]);
+      pending.joints = joints;
+    }
+    // The joint's force on the rod, moved from the rod's centre to the sensor origin.
+    const Quaternion tool_orientation = toQuaternion(dBodyGetQuaternion(tool)).normalized();
+    const Vector3 force_world = toVector(force_torque_feedback.f2);
+    const Vector3 torque_about_centre = toVector(force_torque_feedback.t2);
+    const Vector3 centre_from_sensor = tool_orientation * (-sensor_point_on_tool);
+    ForceTorqueSample& exact = truth.force_torque;
+    exact.time_s = time_s;
+    exact.force_world = force_world;
+    exact.torque_world = torque_about_centre + centre_from_sensor.cross(force_world);
+    exact.force_tool = tool_orientation.conjugate() * exact.force_world;
+    exact.torque_tool = tool_orientation.conjugate() * exact.torque_world;
+    if (force_torque_schedule.due(context.time_ns)) {
+      ForceTorqueSample measured;
+      measured.time_s = time_s;
+      measured.force_tool = exact.force_tool + force_torque_random.gaussianVector(sensors.force_noise);
+      measured.torque_tool = exact.torque_tool + force_torque_random.gaussianVector(sensors.torque_noise);
+      measured.force_world = tool_orientation * measured.force_tool;
+      measured.torque_world = tool_orientation * measured.torque_tool;
+      pending.force_torque = measured;
+    }
+  }
+  truth.battery = battery.sample(time_s);
+  if (battery_schedule.due(context.time_ns)) pending.battery = truth.battery;
+}
+
+SimulatedVehicle::SimulatedVehicle(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SimulatedVehicle::~SimulatedVehicle() = default;
+
+const VehicleParameters& SimulatedVehicle::parameters() const { return impl_->parameters; }
+
+SensorReadings SimulatedVehicle::read() {
+  SensorReadings readings = std::move(impl_->pending);
+  impl_->pending = SensorReadings{};
+  return readings;
+}
+
+void SimulatedVehicle::write(const ActuatorCommand& command) {
+  ActuatorCommand& stored = impl_->command;
+  stored.armed = command.armed;
+  const std::size_t rotor_count = stored.rotor_speeds.size();
+  for (std::size_t i = 0; i < rotor_count; ++i) {
+    stored.rotor_speeds[i] = i < command.rotor_speeds.size() ? command.rotor_speeds[i] : 0.0;
+  }
+  stored.joint_torques = command.joint_torques;
+}
+
+const VehicleTruth& SimulatedVehicle::truth() const { return impl_->truth; }
+
+}  // namespace bondline::sim

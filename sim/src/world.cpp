@@ -1,0 +1,201 @@
+#include "bondline/sim/world.hpp"
+
+#include <array>
+#include <mutex>
+
+#include "bondline/sim/contact_model.hpp"
+#include "bondline/sim/wind_field.hpp"
+#include "world_internals.hpp"
+
+namespace bondline::sim {
+namespace {
+
+void initialiseOdeOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+}
+
+constexpr int kMaxContactsPerPair = 8;
+const SurfaceMaterial kVehicleMaterial{1e5, 1e3, 0.5, Vector3(0.1, 0.1, 0.1)};
+
+class OdeProbe final : public ProbeBody {
+ public:
+  explicit OdeProbe(dBodyID body) : body_(body) {}
+  void applyForce(const Vector3& force) override { dBodyAddForce(body_, force.x(), force.y(), force.z()); }
+  Vector3 position() const override {
+    const dReal* p = dBodyGetPosition(body_);
+    return Vector3(p[0], p[1], p[2]);
+  }
+  Vector3 velocity() const override {
+    const dReal* v = dBodyGetLinearVel(body_);
+    return Vector3(v[0], v[1], v[2]);
+  }
+
+ private:
+  dBodyID body_;
+};
+
+}  // namespace
+
+struct World::Impl {
+  Impl(const WorldParameters& world_parameters, std::uint64_t random_seed)
+      : parameters(world_parameters), seed(random_seed), wind(world_parameters.wind, random_seed) {
+    initialiseOdeOnce();
+    world = dWorldCreate();
+    dWorldSetGravity(world, 0.0, 0.0, -parameters.gravity);
+    // No surface layer: penetration at rest is then exactly force / stiffness.
+    dWorldSetContactSurfaceLayer(world, 0.0);
+    dWorldSetAutoDisableFlag(world, 0);
+    static_space = dSimpleSpaceCreate(nullptr);
+    probe_space = dSimpleSpaceCreate(nullptr);
+    contact_group = dJointGroupCreate(0);
+    step_ns = secondsToNanoseconds(parameters.step_s);
+
+    static_tags.reserve(parameters.bridge.size() + 1);
+    static_tags.push_back(GeomTag{GeomRole::ground, -1, -1});
+    dGeomID ground = dCreatePlane(static_space, 0.0, 0.0, 1.0, 0.0);
+    dGeomSetData(ground, &static_tags.back());
+    for (std::size_t i = 0; i < parameters.bridge.size(); ++i) {
+      const BridgeElement& element = parameters.bridge[i];
+      dGeomID box = dCreateBox(static_space, element.size.x(), element.size.y(), element.size.z());
+      dGeomSetPosition(box, element.center.x(), element.center.y(), element.center.z());
+      const dQuaternion q{element.orientation.w(), element.orientation.x(), element.orientation.y(),
+                          element.orientation.z()};
+      dGeomSetQuaternion(box, q);
+      static_tags.push_back(GeomTag{GeomRole::structure, -1, static_cast<int>(i)});
+      dGeomSetData(box, &static_tags.back());
+    }
+  }
+
+  ~Impl() {
+    vehicles.clear();
+    dJointGroupDestroy(contact_group);
+    dSpaceDestroy(probe_space);
+    for (dSpaceID space : vehicle_spaces) dSpaceDestroy(space);
+    dSpaceDestroy(static_space);
+    dWorldDestroy(world);
+  }
+
+  const SurfaceMaterial& materialOf(const GeomTag& tag) const {
+    if (tag.role == GeomRole::ground) return parameters.ground;
+    if (tag.role == GeomRole::structure) return parameters.bridge[static_cast<std::size_t>(tag.element)].material;
+    return kVehicleMaterial;
+  }
+
+  static bool isStatic(const GeomTag& tag) { return tag.role == GeomRole::ground || tag.role == GeomRole::structure; }
+
+  void collidePair(dGeomID a, dGeomID b) {
+    std::array<dContact, kMaxContactsPerPair> contacts{};
+    const int count = dCollide(a, b, kMaxContactsPerPair, &contacts[0].geom, sizeof(dContact));
+    if (count == 0) return;
+    const GeomTag& tag_a = *static_cast<const GeomTag*>(dGeomGetData(a));
+    const GeomTag& tag_b = *static_cast<const GeomTag*>(dGeomGetData(b));
+    // Static geometry's material governs; between two moving parts, the default one.
+    const SurfaceMaterial& material = isStatic(tag_b) ? materialOf(tag_b) : materialOf(tag_a);
+    const ErpCfm soft = contactErpCfm(material.stiffness / count, material.damping / count, parameters.step_s);
+    for (int i = 0; i < count; ++i) {
+      dContact& contact = contacts[static_cast<std::size_t>(i)];
+      contact.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+      contact.surface.mu = material.friction;
+      contact.surface.soft_erp = soft.erp;
+      contact.surface.soft_cfm = soft.cfm;
+      dJointID joint = dJointCreateContact(world, contact_group, &contact);
+      dJointAttach(joint, dGeomGetBody(contact.geom.g1), dGeomGetBody(contact.geom.g2));
+    }
+    noteContact(tag_a, tag_b);
+    noteContact(tag_b, tag_a);
+  }
+
+  void noteContact(const GeomTag& own, const GeomTag& other) {
+    if (own.vehicle < 0) return;
+    const int key = other.role == GeomRole::ground ? kGroundKey
+                    : other.role == GeomRole::structure ? structureKey(other.element)
+                                                        : vehicleKey(other.vehicle);
+    vehicles[static_cast<std::size_t>(own.vehicle)]->impl().noteContact(own.role, key,
+                                                                       other.role == GeomRole::ground);
+  }
+
+  static void nearCallback(void* data, dGeomID a, dGeomID b) { static_cast<Impl*>(data)->collidePair(a, b); }
+
+  void step(SimulationClock& clock) {
+    const double dt = parameters.step_s;
+    wind.update(dt);
+    StepContext context{dt, clock.nowNanoseconds() + step_ns, wind.velocity()};
+    for (auto& vehicle : vehicles) vehicle->impl().applyForces(context);
+    for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(static_space), this,
+                     &nearCallback);
+      for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
+        dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(vehicle_spaces[j]),
+                       this, &nearCallback);
+      }
+      if (has_probes) {
+        dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(probe_space), this,
+                       &nearCallback);
+      }
+    }
+    if (has_probes) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(probe_space), reinterpret_cast<dGeomID>(static_space), this,
+                     &nearCallback);
+    }
+    dWorldStep(world, dt);
+    dJointGroupEmpty(contact_group);
+    clock.advance(step_ns);
+    for (auto& vehicle : vehicles) vehicle->impl().afterStep(context);
+  }
+
+  WorldParameters parameters;
+  std::uint64_t seed;
+  WindField wind;
+  dWorldID world = nullptr;
+  dSpaceID static_space = nullptr;
+  dSpaceID probe_space = nullptr;
+  dJointGroupID contact_group = nullptr;
+  std::int64_t step_ns = 1000000;
+  std::vector<GeomTag> static_tags;
+  std::vector<dSpaceID> vehicle_spaces;
+  std::vector<std::unique_ptr<SimulatedVehicle>> vehicles;
+  std::vector<std::unique_ptr<OdeProbe>> probes;
+  std::vector<std::unique_ptr<GeomTag>> probe_tags;
+  bool has_probes = false;
+};
+
+World::World(const WorldParameters& parameters, std::uint64_t seed) : impl_(std::make_unique<Impl>(parameters, seed)) {}
+World::~World() = default;
+
+SimulatedVehicle& World::addVehicle(const VehicleParameters& vehicle, const Vector3& feet_position, double yaw) {
+  const int index = static_cast<int>(impl_->vehicles.size());
+  auto implementation =
+      std::make_unique<SimulatedVehicle::Impl>(vehicle, index, impl_->world, nullptr, impl_->parameters.gravity, impl_->seed);
+  implementation->build(feet_position, yaw);
+  impl_->vehicle_spaces.push_back(implementation->space);
+  implementation->afterStep(StepContext{impl_->parameters.step_s, clock_.nowNanoseconds(), Vector3::Zero()});
+  implementation->pending = SensorReadings{};
+  impl_->vehicles.push_back(std::make_unique<SimulatedVehicle>(std::move(implementation)));
+  return *impl_->vehicles.back();
+}
+
+ProbeBody& World::addProbe(const Vector3& center, const Vector3& size, double mass, bool gravity) {
+  dBodyID body = dBodyCreate(impl_->world);
+  dMass box_mass;
+  dMassSetBoxTotal(&box_mass, mass, size.x(), size.y(), size.z());
+  dBodySetMass(body, &box_mass);
+  dBodySetPosition(body, center.x(), center.y(), center.z());
+  dBodySetGravityMode(body, gravity ? 1 : 0);
+  dGeomID geom = dCreateBox(impl_->probe_space, size.x(), size.y(), size.z());
+  dGeomSetBody(geom, body);
+  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1}));
+  dGeomSetData(geom, impl_->probe_tags.back().get());
+  impl_->has_probes = true;
+  impl_->probes.push_back(std::make_unique<OdeProbe>(body));
+  return *impl_->probes.back();
+}
+
+void World::step() { impl_->step(clock_); }
+double World::stepSeconds() const { return impl_->parameters.step_s; }
+Vector3 World::windVelocity() const { return impl_->wind.velocity(); }
+const WorldParameters& World::parameters() const { return impl_->parameters; }
+std::size_t World::vehicleCount() const { return impl_->vehicles.size(); }
+SimulatedVehicle& World::vehicle(std::size_t index) { return *impl_->vehicles.at(index); }
+
+}  // namespace bondline::sim

@@ -1,0 +1,101 @@
+#pragma once
+// Private to sim/: the ODE side of the world and its vehicles.
+#include <ode/ode.h>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "bondline/core/random.hpp"
+#include "bondline/sim/battery_model.hpp"
+#include "bondline/sim/motor_model.hpp"
+#include "bondline/sim/simulated_vehicle.hpp"
+
+namespace bondline::sim {
+
+enum class GeomRole { ground, structure, vehicle_body, rotor_guard, foot, arm_link, tool, payload, probe };
+
+// Attached to every geom through dGeomSetData.
+struct GeomTag {
+  GeomRole role = GeomRole::structure;
+  int vehicle = -1;   // owning vehicle index, -1 for static geometry
+  int element = -1;   // bridge element index for structures
+};
+
+struct StepContext {
+  double dt = 0.001;
+  std::int64_t time_ns = 0;  // after the step
+  Vector3 wind = Vector3::Zero();
+};
+
+// Contact partners are keyed so that a new touch can be told from a lasting one.
+constexpr int kGroundKey = -1;
+inline int structureKey(int element) { return element; }
+inline int vehicleKey(int vehicle) { return 100000 + vehicle; }
+
+struct SensorSchedule {
+  std::int64_t period_ns = 1;
+  std::int64_t next_ns = 0;
+  bool due(std::int64_t now_ns) {
+    if (now_ns < next_ns) return false;
+    next_ns += period_ns;
+    if (next_ns <= now_ns) next_ns = now_ns + period_ns;  // never fall behind by more than one
+    return true;
+  }
+};
+
+struct SimulatedVehicle::Impl {
+  Impl(const VehicleParameters& vehicle, int index, dWorldID world, dSpaceID parent_space, double gravity,
+       std::uint64_t seed);
+  ~Impl();
+
+  void build(const Vector3& feet_position, double yaw);
+  void applyForces(const StepContext& context);
+  void afterStep(const StepContext& context);
+  void noteContact(GeomRole own_role, int other_key, bool other_is_ground);
+  GeomTag* tag(GeomRole role);
+  dGeomID addBox(dBodyID body, GeomRole role, const Vector3& size, const Vector3& offset);
+
+  VehicleParameters parameters;
+  int index;
+  dWorldID world;
+  dSpaceID space;
+  double gravity;
+
+  dBodyID body = nullptr;
+  std::array<dBodyID, 3> links{};
+  dBodyID tool = nullptr;
+  dBodyID payload = nullptr;
+  std::array<dJointID, 3> hinges{};
+  dJointID force_torque_joint = nullptr;
+  dJointFeedback force_torque_feedback{};
+  dJointID payload_joint = nullptr;
+  Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
+  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root, in the tool body frame
+
+  std::vector<std::unique_ptr<GeomTag>> tags;
+  std::vector<MotorModel> motors;
+  ActuatorCommand command;
+  BatteryModel battery;
+
+  RandomStream imu_random;
+  RandomStream odometry_random;
+  RandomStream encoder_random;
+  RandomStream force_torque_random;
+  SensorSchedule imu_schedule;
+  SensorSchedule odometry_schedule;
+  SensorSchedule encoder_schedule;
+  SensorSchedule force_torque_schedule;
+  SensorSchedule battery_schedule;
+  SensorReadings pending;
+  Vector3 previous_velocity = Vector3::Zero();
+
+  std::vector<int> touching_now;
+  std::vector<int> touching_before;
+  bool tool_touching_now = false;
+  bool feet_touching_now = false;
+  VehicleTruth truth;
+};
+
+}  // namespace bondline::sim
