@@ -1,1 +1,25 @@
-# filled below
+include(GoogleTest)
+
+# One executable per layer keeps link times short and failures easy to place.
+function(bondline_test name)
+  cmake_parse_arguments(TEST "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${TEST_SOURCES})
+  target_link_libraries(${name} PRIVATE ${TEST_LIBRARIES} GTest::gtest_main GTest::gmock bondline_warnings)
+  target_compile_definitions(${name} PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               BONDLINE_BINARY="$<TARGET_FILE:bondline>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+bondline_test(core_tests
+  SOURCES core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/scenario_parameters_test.cpp
+  LIBRARIES bondline_core)
+bondline_test(sim_tests
+  SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
+  LIBRARIES bondline_sim)
+bondline_test(agents_tests
+  SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
+          agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp
+  LIBRARIES bondline_agents)
+bondline_test(flight_tests
+  SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp
+  LIBRARIES bondline_runner bondline_sim bondline_agents)

@@ -106,6 +106,9 @@ ArmParameters readArm(ParameterReader reader) {
   arm.joint_viscous_friction =
       reader.vector3("joint_viscous_friction", NumberRule{"N m s/rad", {}, {}, 0.0, {}, {}, "joint friction"},
                      defaults.joint_viscous_friction);
+  arm.joint_armature = reader.vector3(
+      "joint_armature", NumberRule{"kg m^2", {}, {}, 0.0, {}, {}, "servo rotor inertia reflected through the gearbox"},
+      defaults.joint_armature);
   for (int i = 0; i < 3; ++i) {
     if (arm.joint_lower_limits[i] >= arm.joint_upper_limits[i]) {
       reader.fail("joint_lower_limits", "joint " + std::to_string(i + 1) + " lower limit must be below the upper");

@@ -116,6 +116,7 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     links[i] = dBodyCreate(world);
     dMass link_mass;
     dMassSetBoxTotal(&link_mass, masses[i], lengths[i], kLinkWidth, kLinkWidth);
+    link_mass.I[5] += arm.joint_armature[i];  // about the link's y axis, the hinge axis
     dBodySetMass(links[i], &link_mass);
     setPose(links[i], body_position + heading * (joint_position + 0.5 * lengths[i] * direction),
             heading * link_rotation);
@@ -258,12 +259,15 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
     pending.odometry = odometry;
   }
   if (parameters.arm) {
-    for (int i = 0; i < 3; ++i) truth.joint_positions[i] = dJointGetHingeAngle(hinges[i]) + joint_zero_offsets[i];
+    for (int i = 0; i < 3; ++i) {
+      truth.joint_positions[i] = dJointGetHingeAngle(hinges[i]) + joint_zero_offsets[i];
+      truth.joint_velocities[i] = dJointGetHingeAngleRate(hinges[i]);
+    }
     if (encoder_schedule.due(context.time_ns)) {
       JointStateSample joints;
       joints.time_s = time_s;
       joints.position = truth.joint_positions + encoder_random.gaussianVector(sensors.encoder_noise);
-      for (int i = 0; i < 3; ++i) joints.velocity[i] = dJointGetHingeAngleRate(hinges[i]);
+      joints.velocity = truth.joint_velocities + encoder_random.gaussianVector(sensors.encoder_noise * 10.0);
       pending.joints = joints;
     }
     // The joint's force on the rod, moved from the rod's centre to the sensor origin.

@@ -52,6 +52,9 @@ struct ArmParameters {
   Vector3 home_pose{-0.443, 0.907, -0.463};        // rad
   Vector3 joint_max_torque{3.0, 3.0, 2.0};         // N m
   Vector3 joint_viscous_friction{0.01, 0.01, 0.005};  // N m s/rad
+  // Reflected inertia of each servo's rotor through its gearbox (rotor inertia
+  // times gear ratio squared): on small geared servos it dwarfs the links' own.
+  Vector3 joint_armature{3e-3, 3e-3, 2e-3};  // kg m^2
 
   // Distance from joint 3 to the payload's contact face along the tool axis.
   double endEffectorReach() const { return link3_length + tool_length + payload_thickness; }

@@ -12,6 +12,7 @@ struct VehicleTruth {
   Vector3 linear_velocity = Vector3::Zero();   // m/s, world
   Vector3 angular_velocity = Vector3::Zero();  // rad/s, body
   Vector3 joint_positions = Vector3::Zero();   // rad (manipulator)
+  Vector3 joint_velocities = Vector3::Zero();  // rad/s (manipulator)
   ForceTorqueSample force_torque;              // noise-free (manipulator)
   BatterySample battery;
   double energy_used_j = 0.0;

@@ -1,0 +1,48 @@
+#include "bondline/sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include "bondline/core/scenario_parameters.hpp"
+
+namespace bondline::sim {
+namespace {
+
+VehicleParameters manipulatorParameters() {
+  VehicleParameters vehicle;
+  vehicle.id = "manipulator";
+  vehicle.type = VehicleType::manipulator;
+  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
+  vehicle.arm = ArmParameters{};
+  vehicle.sensors.force_noise = 0.0;
+  vehicle.sensors.torque_noise = 0.0;
+  return vehicle;
+}
+
+WorldParameters emptyWorld() {
+  WorldParameters world;
+  world.bridge.clear();
+  return world;
+}
+
+TEST(WorldTest, GivenManipulatorAtRestWhenArmHeldThenForceTorqueReadsToolAndPayloadWeight) {
+  World world(emptyWorld(), 1);
+  SimulatedVehicle& vehicle = world.addVehicle(manipulatorParameters(), Vector3::Zero(), 0.0);
+  // Hold the arm still: the servo torques come from a stiff PD on the truth.
+  const Vector3 home = vehicle.parameters().arm->home_pose;
+  for (int step = 0; step < 3000; ++step) {
+    ActuatorCommand command;
+    command.rotor_speeds.assign(4, 0.0);
+    const Vector3 error = home - vehicle.truth().joint_positions;
+    command.joint_torques = 20.0 * error - Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    vehicle.write(command);
+    world.step();
+  }
+  const ArmParameters& arm = *vehicle.parameters().arm;
+  const double expected = (arm.tool_mass + arm.payload_mass) * world.parameters().gravity;
+  const ForceTorqueSample& reading = vehicle.truth().force_torque;
+  EXPECT_NEAR(reading.force_world.z(), expected, 0.01 * expected);
+  EXPECT_NEAR(reading.force_world.head<2>().norm(), 0.0, 0.01 * expected);
+}
+
+}  // namespace
+}  // namespace bondline::sim
