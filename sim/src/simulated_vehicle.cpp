@@ -135,30 +135,31 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   }
   const Quaternion tool_rotation = heading * armPlaneRotation(cumulative_angle);
   const Vector3 tool_direction = armPlaneRotation(cumulative_angle) * Vector3::UnitX();
+  // The rod and the sensor payload at its tip are one rigid body while carried:
+  // one body fewer in the arm's island halves the cost of each step's LCP.
   tool = dBodyCreate(world);
   dMass tool_mass;
   dMassSetBoxTotal(&tool_mass, arm.tool_mass, arm.tool_length, kRodWidth, kRodWidth);
+  dMass payload_mass;
+  dMassSetBoxTotal(&payload_mass, arm.payload_mass, arm.payload_thickness, arm.payload_width, arm.payload_width);
+  const double payload_offset = 0.5 * arm.tool_length + 0.5 * arm.payload_thickness;  // from the rod's centre
+  dMassTranslate(&payload_mass, payload_offset, 0.0, 0.0);
+  dMassAdd(&tool_mass, &payload_mass);
+  // ODE wants the body origin at the centre of mass; geoms are placed relative to it.
+  const Vector3 centre_of_mass(tool_mass.c[0], tool_mass.c[1], tool_mass.c[2]);
+  dMassTranslate(&tool_mass, -centre_of_mass.x(), -centre_of_mass.y(), -centre_of_mass.z());
   dBodySetMass(tool, &tool_mass);
-  setPose(tool, body_position + heading * (joint_position + 0.5 * arm.tool_length * tool_direction), tool_rotation);
-  addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), Vector3::Zero());
-  sensor_point_on_tool = Vector3(-0.5 * arm.tool_length, 0.0, 0.0);
+  const Vector3 rod_centre = joint_position + 0.5 * arm.tool_length * tool_direction;  // body frame
+  setPose(tool, body_position + heading * (rod_centre + armPlaneRotation(cumulative_angle) * centre_of_mass),
+          tool_rotation);
+  addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), -centre_of_mass);
+  addBox(tool, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
+         Vector3(payload_offset, 0.0, 0.0) - centre_of_mass);
+  sensor_point_on_tool = Vector3(-0.5 * arm.tool_length, 0.0, 0.0) - centre_of_mass;
   force_torque_joint = dJointCreateFixed(world, nullptr);
   dJointAttach(force_torque_joint, links[2], tool);
   dJointSetFixed(force_torque_joint);
   dJointSetFeedback(force_torque_joint, &force_torque_feedback);
-
-  payload = dBodyCreate(world);
-  dMass payload_mass;
-  dMassSetBoxTotal(&payload_mass, arm.payload_mass, arm.payload_thickness, arm.payload_width, arm.payload_width);
-  dBodySetMass(payload, &payload_mass);
-  setPose(payload,
-          body_position + heading * (joint_position + (arm.tool_length + 0.5 * arm.payload_thickness) * tool_direction),
-          tool_rotation);
-  addBox(payload, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
-         Vector3::Zero());
-  payload_joint = dJointCreateFixed(world, nullptr);
-  dJointAttach(payload_joint, tool, payload);
-  dJointSetFixed(payload_joint);
 }
 
 void SimulatedVehicle::Impl::applyForces(const StepContext& context) {

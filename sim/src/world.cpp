@@ -16,6 +16,7 @@ void initialiseOdeOnce() {
 }
 
 constexpr int kMaxContactsPerPair = 8;
+constexpr double kGroundTestMargin = 0.05;  // m
 const SurfaceMaterial kVehicleMaterial{1e5, 1e3, 0.5, Vector3(0.1, 0.1, 0.1)};
 
 class OdeProbe final : public ProbeBody {
@@ -53,7 +54,10 @@ struct World::Impl {
 
     static_tags.reserve(parameters.bridge.size() + 1);
     static_tags.push_back(GeomTag{GeomRole::ground, -1, -1});
-    dGeomID ground = dCreatePlane(static_space, 0.0, 0.0, 1.0, 0.0);
+    // The ground is kept out of the static space: its bounding box is infinite, so
+    // it would be tested against every vehicle geom every step. Vehicles whose
+    // bounding box is clear of it skip the test.
+    ground = dCreatePlane(nullptr, 0.0, 0.0, 1.0, 0.0);
     dGeomSetData(ground, &static_tags.back());
     for (std::size_t i = 0; i < parameters.bridge.size(); ++i) {
       const BridgeElement& element = parameters.bridge[i];
@@ -62,6 +66,10 @@ struct World::Impl {
       const dQuaternion q{element.orientation.w(), element.orientation.x(), element.orientation.y(),
                           element.orientation.z()};
       dGeomSetQuaternion(box, q);
+      structures.push_back(box);
+      dReal bounds[6];
+      dGeomGetAABB(box, bounds);
+      structure_bounds.push_back(std::to_array(bounds));
       static_tags.push_back(GeomTag{GeomRole::structure, -1, static_cast<int>(i)});
       dGeomSetData(box, &static_tags.back());
     }
@@ -73,6 +81,7 @@ struct World::Impl {
     dSpaceDestroy(probe_space);
     for (dSpaceID space : vehicle_spaces) dSpaceDestroy(space);
     dSpaceDestroy(static_space);
+    dGeomDestroy(ground);
     dWorldDestroy(world);
   }
 
@@ -80,6 +89,11 @@ struct World::Impl {
     if (tag.role == GeomRole::ground) return parameters.ground;
     if (tag.role == GeomRole::structure) return parameters.bridge[static_cast<std::size_t>(tag.element)].material;
     return kVehicleMaterial;
+  }
+
+  using Bounds = std::array<dReal, 6>;  // min x, max x, min y, max y, min z, max z
+  static bool overlap(const Bounds& a, const Bounds& b) {
+    return a[0] <= b[1] && b[0] <= a[1] && a[2] <= b[3] && b[2] <= a[3] && a[4] <= b[5] && b[4] <= a[5];
   }
 
   static bool isStatic(const GeomTag& tag) { return tag.role == GeomRole::ground || tag.role == GeomRole::structure; }
@@ -115,19 +129,39 @@ struct World::Impl {
                                                                        other.role == GeomRole::ground);
   }
 
-  static void nearCallback(void* data, dGeomID a, dGeomID b) { static_cast<Impl*>(data)->collidePair(a, b); }
+  static void nearCallback(void* data, dGeomID a, dGeomID b) {
+    // Between a geom and a whole space, ODE hands over the space: descend into it.
+    if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+      dSpaceCollide2(a, b, data, &nearCallback);
+      return;
+    }
+    static_cast<Impl*>(data)->collidePair(a, b);
+  }
 
   void step(SimulationClock& clock) {
     const double dt = parameters.step_s;
     wind.update(dt);
     StepContext context{dt, clock.nowNanoseconds() + step_ns, wind.velocity()};
     for (auto& vehicle : vehicles) vehicle->impl().applyForces(context);
+    vehicle_bounds.resize(vehicle_spaces.size());
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
-      dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(static_space), this,
-                     &nearCallback);
+      dReal bounds[6];
+      dGeomGetAABB(reinterpret_cast<dGeomID>(vehicle_spaces[i]), bounds);
+      vehicle_bounds[i] = std::to_array(bounds);
+    }
+    for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
+      // Our own broad phase: a vehicle's bounding box against each structure's and
+      // the ground's, so that a vehicle in open air costs almost nothing.
+      const dGeomID vehicle_space = reinterpret_cast<dGeomID>(vehicle_spaces[i]);
+      const Bounds& bounds = vehicle_bounds[i];
+      for (std::size_t k = 0; k < structures.size(); ++k) {
+        if (overlap(bounds, structure_bounds[k])) dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+      }
+      if (bounds[4] < kGroundTestMargin) dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
-        dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(vehicle_spaces[j]),
-                       this, &nearCallback);
+        if (overlap(bounds, vehicle_bounds[j])) {
+          dSpaceCollide2(vehicle_space, reinterpret_cast<dGeomID>(vehicle_spaces[j]), this, &nearCallback);
+        }
       }
       if (has_probes) {
         dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(probe_space), this,
@@ -137,6 +171,7 @@ struct World::Impl {
     if (has_probes) {
       dSpaceCollide2(reinterpret_cast<dGeomID>(probe_space), reinterpret_cast<dGeomID>(static_space), this,
                      &nearCallback);
+      dSpaceCollide2(reinterpret_cast<dGeomID>(probe_space), ground, this, &nearCallback);
     }
     dWorldStep(world, dt);
     dJointGroupEmpty(contact_group);
@@ -149,6 +184,10 @@ struct World::Impl {
   WindField wind;
   dWorldID world = nullptr;
   dSpaceID static_space = nullptr;
+  dGeomID ground = nullptr;
+  std::vector<dGeomID> structures;
+  std::vector<Bounds> structure_bounds;
+  std::vector<Bounds> vehicle_bounds;
   dSpaceID probe_space = nullptr;
   dJointGroupID contact_group = nullptr;
   std::int64_t step_ns = 1000000;

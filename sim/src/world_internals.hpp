@@ -66,13 +66,11 @@ struct SimulatedVehicle::Impl {
   dBodyID body = nullptr;
   std::array<dBodyID, 3> links{};
   dBodyID tool = nullptr;
-  dBodyID payload = nullptr;
   std::array<dJointID, 3> hinges{};
   dJointID force_torque_joint = nullptr;
   dJointFeedback force_torque_feedback{};
-  dJointID payload_joint = nullptr;
   Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
-  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root, in the tool body frame
+  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root, in the tool body frame (origin at its centre of mass)
 
   std::vector<std::unique_ptr<GeomTag>> tags;
   std::vector<MotorModel> motors;

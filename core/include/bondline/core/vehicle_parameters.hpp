@@ -74,7 +74,7 @@ struct BatteryParameters {
 };
 
 struct SensorParameters {
-  double imu_rate_hz = 1000.0;
+  double imu_rate_hz = 500.0;
   double gyro_noise = 0.003;            // rad/s, standard deviation per sample
   double accelerometer_noise = 0.05;    // m/s^2
   double odometry_rate_hz = 250.0;
@@ -83,7 +83,7 @@ struct SensorParameters {
   double odometry_attitude_noise = 0.001;  // rad
   double encoder_rate_hz = 500.0;
   double encoder_noise = 0.0005;           // rad
-  double force_torque_rate_hz = 1000.0;
+  double force_torque_rate_hz = 500.0;
   double force_noise = 0.02;               // N
   double torque_noise = 0.002;             // N m
 };
