@@ -22,4 +22,4 @@ bondline_test(agents_tests
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp
-  LIBRARIES bondline_runner bondline_sim bondline_agents)
+  LIBRARIES bondline_runner bondline_sim bondline_agents nlohmann_json::nlohmann_json)

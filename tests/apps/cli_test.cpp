@@ -1,1 +1,92 @@
-// placeholder while being written
+// The bondline executable as a user runs it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+CommandResult runBondline(const std::string& arguments) {
+  const std::string command = std::string(BONDLINE_BINARY) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+TEST(CliTest, EverySubcommandExplainsItself) {
+  for (const std::string subcommand : {"", "run", "config", "config check", "config schema", "config show"}) {
+    const CommandResult result = runBondline(subcommand + " --help");
+    EXPECT_EQ(result.exit_code, 0) << subcommand;
+    EXPECT_THAT(result.output, HasSubstr("Usage")) << subcommand;
+  }
+}
+
+TEST(CliTest, GivenInvalidScenarioThenExitTwoNamingTheKeyAndNothingRuns) {
+  const auto directory = std::filesystem::temp_directory_path() / "bondline_cli_bad";
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  const std::string path = (directory / "bad.yaml").string();
+  std::ofstream(path) << "scenario: {name: bad}\nvehicles:\n  manipulator: {type: manipulator, airframe: {mass: -2}}\n";
+  const CommandResult check = runBondline("config check " + path);
+  EXPECT_EQ(check.exit_code, 2);
+  EXPECT_THAT(check.output, HasSubstr("vehicles.manipulator.airframe.mass: must be > 0, got -2"));
+  const CommandResult run = runBondline("run " + path + " --out " + (directory / "run").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("nothing was started"));
+  EXPECT_FALSE(std::filesystem::exists(directory / "run"));
+}
+
+TEST(CliTest, GivenBadFlagsThenClearErrors) {
+  EXPECT_NE(runBondline("run --rtf -1").exit_code, 0);
+  const CommandResult missing = runBondline("run /no/such/scenario.yaml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("no such file, and not an embedded scenario"));
+}
+
+TEST(CliTest, GivenEmbeddedFlyScenarioWhenRunThenReportHasTheContractFields) {
+  const auto directory = std::filesystem::temp_directory_path() / "bondline_cli_fly";
+  std::filesystem::remove_all(directory);
+  const std::string report = (directory / "r.json").string();
+  std::filesystem::create_directories(directory);
+  const CommandResult run =
+      runBondline("run " BONDLINE_SOURCE_DIR "/configs/scenarios/fly.yaml --quiet --no-plots --out " +
+                  (directory / "run").string() + " --report " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream file(report);
+  const auto json = nlohmann::json::parse(file);
+  EXPECT_EQ(json["scenario"], "fly");
+  EXPECT_EQ(json["outcome"], "completed");
+  EXPECT_GT(json["real_time_factor"].get<double>(), 1.0);
+  ASSERT_EQ(json["vehicles"].size(), 2u);
+  for (const auto& vehicle : json["vehicles"]) {
+    EXPECT_EQ(vehicle["collisions"], 0);
+    EXPECT_LT(vehicle["tracking_rms_m"].get<double>(), 0.1);
+  }
+  EXPECT_TRUE(std::filesystem::exists(directory / "run" / "telemetry_sprayer.csv"));
+  EXPECT_TRUE(std::filesystem::exists(directory / "run" / "run.json"));
+}
+
+TEST(CliTest, SchemaListsKeysWithUnits) {
+  const CommandResult schema = runBondline("config schema");
+  EXPECT_EQ(schema.exit_code, 0);
+  EXPECT_THAT(schema.output, HasSubstr("| vehicles.<id>.airframe.mass | number | kg | 2.083 | > 0 |"));
+}
+
+}  // namespace

@@ -1,1 +1,169 @@
-// placeholder while being written
+#include "bondline/core/scenario_parameters.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace bondline {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kMinimal = R"(
+scenario: {name: minimal}
+vehicles:
+  manipulator: {type: manipulator}
+)";
+
+// Loads `text` and returns the error message, or "" when it is valid.
+std::string errorsOf(const std::string& text) {
+  try {
+    loadScenarioText(text, "test.yaml");
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(ScenarioParametersTest, GivenMinimalScenarioThenReferenceDefaultsApply) {
+  const ScenarioParameters scenario = loadScenarioText(kMinimal, "test.yaml");
+  ASSERT_EQ(scenario.vehicles.size(), 1u);
+  const VehicleParameters& vehicle = scenario.vehicles[0].vehicle;
+  EXPECT_EQ(vehicle.id, "manipulator");
+  EXPECT_DOUBLE_EQ(vehicle.airframe.mass, 2.083);
+  EXPECT_DOUBLE_EQ(vehicle.airframe.thrust_constant, 8.54858e-6);
+  EXPECT_EQ(vehicle.airframe.rotors.size(), 4u);
+  EXPECT_NEAR(vehicle.airframe.rotors[0].position.x(), 0.314, 1e-12);
+  ASSERT_TRUE(vehicle.arm.has_value());
+  EXPECT_DOUBLE_EQ(vehicle.arm->home_pose.y(), 0.907);
+  EXPECT_EQ(scenario.world.bridge.size(), 3u);  // the reference bridge
+  EXPECT_DOUBLE_EQ(scenario.world.step_s, 0.001);
+}
+
+TEST(ScenarioParametersTest, GivenNegativeMassThenErrorNamesKeyPathAndValue) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+vehicles:
+  manipulator: {type: manipulator, airframe: {mass: -2}}
+)");
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.airframe.mass: must be > 0, got -2"));
+}
+
+TEST(ScenarioParametersTest, GivenUnknownKeyThenErrorSuggestsTheKnownOne) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+vehicles:
+  manipulator: {type: manipulator, airframe: {mas: 2}}
+)");
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.airframe.mas: unknown key (did you mean 'mass'?)"));
+}
+
+TEST(ScenarioParametersTest, GivenWrongTypesThenEachIsReported) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad, seed: abc}
+world: {step_s: [1, 2], wind: {steady: [1, 2]}}
+vehicles:
+  sprayer: {type: sprayer, route: {land: perhaps}}
+)");
+  EXPECT_THAT(errors, HasSubstr("scenario.seed: expected a number, got 'abc'"));
+  EXPECT_THAT(errors, HasSubstr("world.step_s: expected a number, got a list"));
+  EXPECT_THAT(errors, HasSubstr("world.wind.steady: expected at least 3 numbers, got 2"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.sprayer.route.land: expected true or false, got 'perhaps'"));
+}
+
+TEST(ScenarioParametersTest, GivenMissingRequiredValuesThenEachIsReported) {
+  EXPECT_THAT(errorsOf("vehicles: {a: {type: sprayer}}\n"), HasSubstr("scenario: missing required section"));
+  EXPECT_THAT(errorsOf("scenario: {seed: 1}\nvehicles: {a: {type: sprayer}}\n"),
+              HasSubstr("scenario.name: missing required text value"));
+  EXPECT_THAT(errorsOf("scenario: {name: x}\n"), HasSubstr("vehicles: missing required section"));
+  EXPECT_THAT(errorsOf("scenario: {name: x}\nvehicles: {a: {}}\n"), HasSubstr("vehicles.a.type: missing required"));
+}
+
+TEST(ScenarioParametersTest, GivenOutOfRangeValuesThenRangeIsNamed) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+world: {step_s: 0.5}
+vehicles:
+  manipulator:
+    type: manipulator
+    arm: {home_pose: [0, 2.0, 0]}
+    sensors: {imu_rate_hz: 0}
+    control: {position: {max_tilt: 2}}
+    route: {waypoints: [{position: [0, 0, 0.1]}]}
+)");
+  EXPECT_THAT(errors, HasSubstr("world.step_s: must be <= 0.01, got 0.5"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.arm.home_pose: joint 2 is outside its limits"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.sensors.imu_rate_hz: must be >= 1, got 0"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.control.position.max_tilt: must be <= 1.2, got 2"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.route.waypoints[0].position: must be at least 0.3 m"));
+}
+
+TEST(ScenarioParametersTest, GivenInconsistentVehicleThenErrorsNameTheParts) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+vehicles:
+  sprayer: {type: sprayer, arm: {}}
+  other: {type: helicopter}
+  third: {type: manipulator, airframe: {rotor_count: 5}}
+)");
+  EXPECT_THAT(errors, HasSubstr("vehicles.sprayer.arm: only a manipulator carries an arm"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.other.type: must be one of manipulator | sprayer, got 'helicopter'"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.third.airframe.rotor_count: must be even"));
+  EXPECT_THAT(errors, HasSubstr("less than 1 m from vehicle"));
+}
+
+TEST(ScenarioParametersTest, GivenBrokenYamlThenLineIsNamed) {
+  EXPECT_THAT(errorsOf("scenario: {name: x\nvehicles: [\n"), HasSubstr("test.yaml: YAML syntax error at line"));
+  EXPECT_THAT(errorsOf("- just\n- a list\n"), HasSubstr("expected a YAML mapping at the top level"));
+  EXPECT_THAT(errorsOf("scenario: {name: x, seed: .nan}\nvehicles: {a: {type: sprayer}}\n"),
+              HasSubstr("scenario.seed: must be a finite number"));
+}
+
+TEST(ScenarioParametersTest, GivenBridgeListThenElementsAreRead) {
+  const ScenarioParameters scenario = loadScenarioText(R"(
+scenario: {name: bridge}
+world:
+  bridge:
+    - {name: wall, center: [5, 0, 2], size: [1, 4, 4], stiffness: 2000, damping: 30}
+    - {name: slab, center: [0, 0, 6], size: [8, 8, 0.5], rpy_deg: [0, 22, 0]}
+vehicles: {a: {type: sprayer}}
+)", "test.yaml");
+  ASSERT_EQ(scenario.world.bridge.size(), 2u);
+  EXPECT_EQ(scenario.world.bridge[0].name, "wall");
+  EXPECT_DOUBLE_EQ(scenario.world.bridge[0].material.stiffness, 2000.0);
+  EXPECT_NEAR(scenario.world.bridge[1].orientation.angularDistance(Quaternion::Identity()), 22.0 * M_PI / 180, 1e-9);
+  EXPECT_THAT(errorsOf(R"(
+scenario: {name: bridge}
+world: {bridge: [{name: a, center: [0, 0, 0], size: [1, 1, 1]}, {name: a, center: [0, 0, 0], size: [1, 1, -1]}]}
+vehicles: {a: {type: sprayer}}
+)"), HasSubstr("duplicate element name 'a'"));
+}
+
+TEST(ScenarioParametersTest, EveryShippedScenarioIsValid) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(BONDLINE_SOURCE_DIR "/configs/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(loadScenarioFile(entry.path().string())) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 1);
+}
+
+TEST(ScenarioParametersTest, SchemaListsDeclaredKeysWithUnits) {
+  const std::vector<SchemaEntry> schema = scenarioSchema();
+  bool found_mass = false;
+  for (const SchemaEntry& entry : schema) {
+    if (entry.path == "vehicles.<id>.airframe.mass") {
+      found_mass = true;
+      EXPECT_EQ(entry.unit, "kg");
+      EXPECT_EQ(entry.range_text, "> 0");
+      EXPECT_EQ(entry.default_text, "2.083");
+    }
+  }
+  EXPECT_TRUE(found_mass);
+  EXPECT_GT(schema.size(), 100u);
+}
+
+}  // namespace
+}  // namespace bondline
