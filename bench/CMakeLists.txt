@@ -1,1 +1,5 @@
-
+add_executable(bondline_bench foundation_bench.cpp)
+target_link_libraries(bondline_bench PRIVATE bondline_runner bondline_sim bondline_agents bondline_embedded_configs
+  benchmark::benchmark bondline_warnings)
+target_include_directories(bondline_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bondline)
+set_target_properties(bondline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

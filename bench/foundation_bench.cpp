@@ -1,0 +1,82 @@
+// Costs of the foundation: one world step with both vehicles flying, one
+// control-stack step, and the real-time factor of the embedded fly scenario.
+#include <benchmark/benchmark.h>
+
+#include "bondline/agents/control/flight_control_stack.hpp"
+#include "bondline/agents/vehicle_agent.hpp"
+#include "bondline/runner/scenario_run.hpp"
+#include "bondline/sim/world.hpp"
+#include "embedded_configs.hpp"
+
+namespace {
+
+bondline::ScenarioParameters flyScenario() {
+  return bondline::loadScenarioText(bondline::embedded::embeddedFile("fly"), "embedded:fly");
+}
+
+// Both vehicles airborne on their routes: each iteration is one second of
+// simulation (1000 world steps plus both agents), from t = 6 s to t = 16 s.
+void BM_SimulatedSecondBothVehiclesFlying(benchmark::State& state) {
+  const bondline::ScenarioParameters scenario = flyScenario();
+  bondline::sim::World world(scenario.world, scenario.seed);
+  std::vector<std::unique_ptr<bondline::VehicleAgent>> agents;
+  for (const auto& setup : scenario.vehicles) {
+    auto& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
+    agents.push_back(std::make_unique<bondline::VehicleAgent>(vehicle, setup, scenario.world.gravity));
+  }
+  const auto advance = [&](int steps) {
+    for (int i = 0; i < steps; ++i) {
+      for (auto& agent : agents) agent->update(world.timeSeconds());
+      world.step();
+    }
+  };
+  advance(6000);  // both have taken off
+  for (auto _ : state) {
+    advance(1000);
+    benchmark::DoNotOptimize(world.vehicle(0).truth().pose.position.x());
+  }
+  state.counters["world_steps_per_s"] = benchmark::Counter(1000.0 * static_cast<double>(state.iterations()),
+                                                           benchmark::Counter::kIsRate);
+  state.counters["collisions"] = world.vehicle(0).truth().collisions + world.vehicle(1).truth().collisions;
+}
+BENCHMARK(BM_SimulatedSecondBothVehiclesFlying)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+void BM_ControlStackStep(benchmark::State& state) {
+  const bondline::ScenarioParameters scenario = flyScenario();
+  const auto& setup = scenario.vehicles.front();
+  bondline::control::FlightControlStack stack(setup.vehicle, setup.controller, scenario.world.gravity);
+  stack.arm();
+  bondline::control::FlightSetpoint setpoint;
+  setpoint.translation.position = bondline::Vector3(1.0, 0.0, 2.0);
+  stack.setFlightSetpoint(setpoint);
+  bondline::control::VehicleEstimate estimate;
+  estimate.valid = true;
+  estimate.pose.position = bondline::Vector3(0.0, 0.0, 2.0);
+  double time = 0.0;
+  for (auto _ : state) {
+    // Every call at the physics rate, so the slower loops run on their share of calls.
+    time += 0.001;
+    benchmark::DoNotOptimize(stack.update(time, estimate).rotor_speeds.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ControlStackStep);
+
+void BM_FlyScenarioRealTimeFactor(benchmark::State& state) {
+  const bondline::ScenarioParameters scenario = flyScenario();
+  double simulated = 0.0;
+  double wall = 0.0;
+  for (auto _ : state) {
+    const bondline::runner::RunReport report = bondline::runner::runScenario(scenario, {});
+    if (report.outcome != "completed") state.SkipWithError(report.reason.c_str());
+    simulated += report.sim_time_s;
+    wall += report.wall_time_s;
+  }
+  state.counters["real_time_factor"] = simulated / wall;
+  state.counters["sim_s_per_run"] = simulated / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FlyScenarioRealTimeFactor)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();
