@@ -15,7 +15,7 @@ void writeOutline(std::ofstream& script, const BridgeElement& element, int first
   const double b0 = element.center[second_axis] - 0.5 * element.size[second_axis];
   const double b1 = element.center[second_axis] + 0.5 * element.size[second_axis];
   script << "set object " << index << " rect from " << a0 << "," << b0 << " to " << a1 << "," << b1
-         << " fc rgb '#bbbbbb' fs solid 0.4 noborder behind\n";
+         << " fc rgb '#999999' fs transparent solid 0.25 border lc rgb '#666666' behind\n";
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "telemetry_writer.hpp"
 
+#include <limits>
+
 namespace bondline::runner {
 
 TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, std::size_t rotor_count)
@@ -21,7 +23,10 @@ void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim:
   const EulerAngles euler = eulerFromQuaternion(truth.pose.orientation);
   const auto& setpoint = agent.lastCommand().setpoint;
   const Vector3& p = truth.pose.position;
-  const Vector3& r = setpoint.translation.position;
+  // Off-reference phases (on the ground, landing into it) get no reference, so
+  // plots and post-processing do not read a setpoint that nobody flies.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Vector3 r = agent.lastCommand().tracking ? setpoint.translation.position : Vector3(nan, nan, nan);
   const Vector3& v = truth.linear_velocity;
   std::fprintf(file_, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.3f", time_s,
                flight::toString(agent.phase()), p.x(), p.y(), p.z(), r.x(), r.y(), r.z(), euler.roll, euler.pitch,
