@@ -10,18 +10,7 @@ VehicleAgent::VehicleAgent(VehicleHardware& hardware, const VehicleSetup& setup,
              setup.start_yaw, setup.start_delay_s) {}
 
 void VehicleAgent::absorb(const SensorReadings& readings) {
-  if (readings.odometry) {
-    estimate_.pose = readings.odometry->pose;
-    estimate_.linear_velocity = readings.odometry->linear_velocity;
-    estimate_.angular_velocity = readings.odometry->angular_velocity;
-    estimate_.valid = true;
-  }
-  // The gyro is faster than odometry; the rate loop wants the freshest rate.
-  if (readings.imu) estimate_.angular_velocity = readings.imu->angular_velocity;
-  if (readings.joints) {
-    estimate_.joint_positions = readings.joints->position;
-    estimate_.joint_velocities = readings.joints->velocity;
-  }
+  control::absorbReadings(estimate_, readings);
   if (readings.battery) battery_ = *readings.battery;
 }
 

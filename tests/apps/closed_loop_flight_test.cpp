@@ -41,17 +41,7 @@ class ClosedLoop {
   void run(double seconds, Observer&& observe) {
     const int steps = static_cast<int>(std::lround(seconds / world_.stepSeconds()));
     for (int i = 0; i < steps; ++i) {
-      const SensorReadings readings = vehicle_.read();
-      if (readings.odometry) {
-        estimate_.pose = readings.odometry->pose;
-        estimate_.linear_velocity = readings.odometry->linear_velocity;
-        estimate_.valid = true;
-      }
-      if (readings.imu) estimate_.angular_velocity = readings.imu->angular_velocity;
-      if (readings.joints) {
-        estimate_.joint_positions = readings.joints->position;
-        estimate_.joint_velocities = readings.joints->velocity;
-      }
+      control::absorbReadings(estimate_, vehicle_.read());
       vehicle_.write(stack_.update(world_.timeSeconds(), estimate_));
       world_.step();
       observe(world_.timeSeconds(), vehicle_.truth());

@@ -4,6 +4,20 @@
 
 namespace bondline::control {
 
+void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings) {
+  if (readings.odometry) {
+    estimate.pose = readings.odometry->pose;
+    estimate.linear_velocity = readings.odometry->linear_velocity;
+    estimate.angular_velocity = readings.odometry->angular_velocity;
+    estimate.valid = true;
+  }
+  if (readings.imu) estimate.angular_velocity = readings.imu->angular_velocity;
+  if (readings.joints) {
+    estimate.joint_positions = readings.joints->position;
+    estimate.joint_velocities = readings.joints->velocity;
+  }
+}
+
 bool LoopSchedule::due(double time_s, double& dt) {
   // Half a microsecond of slack absorbs rounding when the physics step divides the period.
   if (last_run_ && time_s - *last_run_ < period_ - 5e-7) return false;

@@ -25,6 +25,10 @@ struct VehicleEstimate {
   bool valid = false;
 };
 
+// Folds new sensor samples into the estimate: odometry gives pose and
+// velocity, the faster gyro overrides the body rates, encoders the joints.
+void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings);
+
 struct FlightSetpoint {
   TranslationalSetpoint translation;
   double yaw = 0.0;
