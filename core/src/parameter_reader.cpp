@@ -244,7 +244,8 @@ Vector3 ParameterReader::vector3(std::string_view key, const NumberRule& rule,
   if (default_value) fallback = std::vector<double>{default_value->x(), default_value->y(), default_value->z()};
   const std::vector<double> values = numberList(key, rule, 3, fallback);
   if (values.size() != 3) {
-    if (values.size() > 3 || has(key)) fail(key, "expected exactly 3 numbers, got " + std::to_string(values.size()));
+    // Fewer than three: numberList has already said why (or the key is missing).
+    if (values.size() > 3) fail(key, "expected exactly 3 numbers, got " + std::to_string(values.size()));
     return default_value.value_or(Vector3::Zero());
   }
   return Vector3(values[0], values[1], values[2]);
