@@ -8,7 +8,9 @@
 #include <fstream>
 #include <iostream>
 
+#include "bondline/core/arm_kinematics.hpp"
 #include "bondline/core/schema_entry.hpp"
+#include "bondline/core/units.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "embedded_configs.hpp"
@@ -95,6 +97,36 @@ int configSchema() {
   return 0;
 }
 
+int armOptimal(double delta_deg, const std::string& scenario_argument, const std::string& vehicle_id) {
+  bondline::ArmParameters arm;
+  if (!scenario_argument.empty()) {
+    const bondline::ScenarioParameters scenario = loadScenarioArgument(scenario_argument);
+    const bondline::VehicleSetup* found = nullptr;
+    for (const auto& setup : scenario.vehicles) {
+      if (setup.vehicle.arm && (vehicle_id.empty() || setup.vehicle.id == vehicle_id)) {
+        found = &setup;
+        break;
+      }
+    }
+    if (!found) {
+      std::cerr << "error: --vehicle: no manipulator '" << vehicle_id << "' in " << scenario_argument << "\n";
+      return kExitBadInput;
+    }
+    arm = *found->vehicle.arm;
+  }
+  const bondline::ArmKinematics kinematics(arm);
+  const bondline::OptimalArmPose pose = kinematics.optimalPose(bondline::degreesToRadians(delta_deg));
+  const bondline::Vector2 tip = kinematics.endEffectorPosition(pose.joints);
+  std::printf("approach angle delta: %.3f deg (%.6f rad)\n", delta_deg, pose.approach_angle);
+  std::printf("q* = [%.6f, %.6f, %.6f] rad  ([%.2f, %.2f, %.2f] deg)\n", pose.joints.x(), pose.joints.y(),
+              pose.joints.z(), bondline::radiansToDegrees(pose.joints.x()),
+              bondline::radiansToDegrees(pose.joints.y()), bondline::radiansToDegrees(pose.joints.z()));
+  std::printf("dexterity %.4f  reach %.4f  limits %.4f  (normalised)  manifold %.4f\n", pose.measures.dexterity,
+              pose.measures.reach, pose.measures.limits, pose.measures.manifold);
+  std::printf("contact face in the arm base frame: x %.4f m forward, y %.4f m up\n", tip.x(), tip.y());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,10 +161,22 @@ int main(int argc, char** argv) {
   std::string show_name = kDefaultScenario;
   show->add_option("name", show_name, "Embedded scenario name");
 
+  auto* arm = app.add_subcommand("arm", "Arm kinematics tools");
+  arm->require_subcommand(1);
+  auto* optimal = arm->add_subcommand("optimal", "Optimal arm pose q* for an approach angle (dexterity x reach x limits)");
+  double delta_deg = 0.0;
+  std::string arm_scenario;
+  std::string arm_vehicle;
+  optimal->add_option("--delta-deg", delta_deg, "Approach angle in the body x-z plane, degrees (0 = forward)")
+      ->check(CLI::Range(-180.0, 180.0));
+  optimal->add_option("--scenario", arm_scenario, "Take the arm from this scenario (default: the reference arm)");
+  optimal->add_option("--vehicle", arm_vehicle, "Manipulator id within --scenario (default: the first)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
+    if (*optimal) return armOptimal(delta_deg, arm_scenario, arm_vehicle);
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);

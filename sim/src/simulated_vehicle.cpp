@@ -156,6 +156,7 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   addBox(tool, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
          Vector3(payload_offset, 0.0, 0.0) - centre_of_mass);
   sensor_point_on_tool = Vector3(-0.5 * arm.tool_length, 0.0, 0.0) - centre_of_mass;
+  contact_face_on_tool = Vector3(0.5 * arm.tool_length + arm.payload_thickness, 0.0, 0.0) - centre_of_mass;
   force_torque_joint = dJointCreateFixed(world, nullptr);
   dJointAttach(force_torque_joint, links[2], tool);
   dJointSetFixed(force_torque_joint);
@@ -276,6 +277,7 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
     const Vector3 force_world = toVector(force_torque_feedback.f2);
     const Vector3 torque_about_centre = toVector(force_torque_feedback.t2);
     const Vector3 centre_from_sensor = tool_orientation * (-sensor_point_on_tool);
+    truth.contact_face = Pose{toVector(dBodyGetPosition(tool)) + tool_orientation * contact_face_on_tool, tool_orientation};
     ForceTorqueSample& exact = truth.force_torque;
     exact.time_s = time_s;
     exact.force_world = force_world;

@@ -70,6 +70,7 @@ struct SimulatedVehicle::Impl {
   dJointID force_torque_joint = nullptr;
   dJointFeedback force_torque_feedback{};
   Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
+  Vector3 contact_face_on_tool = Vector3::Zero();  // payload face centre, tool body frame
   Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root, in the tool body frame (origin at its centre of mass)
 
   std::vector<std::unique_ptr<GeomTag>> tags;

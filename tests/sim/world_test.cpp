@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bondline/core/arm_kinematics.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 
 namespace bondline::sim {
@@ -42,6 +43,27 @@ TEST(WorldTest, GivenManipulatorAtRestWhenArmHeldThenForceTorqueReadsToolAndPayl
   const ForceTorqueSample& reading = vehicle.truth().force_torque;
   EXPECT_NEAR(reading.force_world.z(), expected, 0.01 * expected);
   EXPECT_NEAR(reading.force_world.head<2>().norm(), 0.0, 0.01 * expected);
+}
+
+TEST(WorldTest, GivenArmMovedWhenComparedWithKinematicsThenSimulatedContactFaceMatchesEquationTwo) {
+  World world(emptyWorld(), 1);
+  SimulatedVehicle& vehicle = world.addVehicle(manipulatorParameters(), Vector3(1.0, 2.0, 0.0), 0.7);
+  const Vector3 target(0.2, 0.6, -0.5);
+  for (int step = 0; step < 3000; ++step) {
+    ActuatorCommand command;
+    command.rotor_speeds.assign(4, 0.0);
+    command.joint_torques = 20.0 * (target - vehicle.truth().joint_positions) -
+                            Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    vehicle.write(command);
+    world.step();
+  }
+  const VehicleTruth& truth = vehicle.truth();
+  // A PD servo sags under gravity; what matters is that the arm left its home pose.
+  EXPECT_GT((truth.joint_positions - vehicle.parameters().arm->home_pose).norm(), 0.5);
+  const ArmKinematics kinematics(*vehicle.parameters().arm);
+  const Pose expected = kinematics.endEffectorInWorld(truth.pose, truth.joint_positions);
+  EXPECT_NEAR((truth.contact_face.position - expected.position).norm(), 0.0, 1e-3);
+  EXPECT_NEAR(truth.contact_face.orientation.angularDistance(expected.orientation), 0.0, 1e-3);
 }
 
 }  // namespace

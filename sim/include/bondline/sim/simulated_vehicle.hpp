@@ -14,6 +14,7 @@ struct VehicleTruth {
   Vector3 joint_positions = Vector3::Zero();   // rad (manipulator)
   Vector3 joint_velocities = Vector3::Zero();  // rad/s (manipulator)
   ForceTorqueSample force_torque;              // noise-free (manipulator)
+  Pose contact_face;                           // payload contact face centre, tool orientation (manipulator)
   BatterySample battery;
   double energy_used_j = 0.0;
   int collisions = 0;           // contact episodes with structure, another vehicle, or the ground off the feet
