@@ -7,6 +7,7 @@ add_library(bondline_agents
   src/control/control_allocator.cpp
   src/control/joint_servo_controller.cpp
   src/control/flight_control_stack.cpp
+  src/control/beta_split.cpp
   src/flight/straight_segment.cpp
   src/flight/route_follower.cpp
   src/vehicle_agent.cpp)

@@ -11,14 +11,14 @@ function(bondline_test name)
 endfunction()
 
 bondline_test(core_tests
-  SOURCES core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/scenario_parameters_test.cpp
+  SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/scenario_parameters_test.cpp
   LIBRARIES bondline_core)
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
   LIBRARIES bondline_sim)
 bondline_test(agents_tests
   SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
-          agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp
+          agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp agents/beta_split_test.cpp
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp
