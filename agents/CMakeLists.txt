@@ -7,9 +7,15 @@ add_library(bondline_agents
   src/control/control_allocator.cpp
   src/control/joint_servo_controller.cpp
   src/control/flight_control_stack.cpp
+  src/control/tustin_biquad.cpp
+  src/control/force_measurement_chain.cpp
+  src/control/impedance_filter.cpp
+  src/control/stiffness_adaptation.cpp
   src/control/beta_split.cpp
   src/flight/straight_segment.cpp
   src/flight/route_follower.cpp
+  src/contact/contact_controller.cpp
+  src/contact/contact_mission.cpp
   src/vehicle_agent.cpp)
 target_include_directories(bondline_agents PUBLIC include)
 target_link_libraries(bondline_agents PUBLIC bondline_core PRIVATE bondline_warnings)

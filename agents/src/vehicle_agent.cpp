@@ -4,19 +4,27 @@ namespace bondline {
 
 VehicleAgent::VehicleAgent(VehicleHardware& hardware, const VehicleSetup& setup, double gravity)
     : hardware_(hardware),
-      stack_(setup.vehicle, setup.controller, gravity),
-      route_(setup.route,
-             setup.start_position + Vector3(0.0, 0.0, setup.vehicle.airframe.landing_gear_height),
-             setup.start_yaw, setup.start_delay_s) {}
+      stack_(setup.vehicle, setup.controller, gravity) {
+  if (setup.contact && setup.vehicle.arm) {
+    contact_.emplace(setup);
+  } else {
+    route_.emplace(setup.route,
+                   setup.start_position + Vector3(0.0, 0.0, setup.vehicle.airframe.landing_gear_height),
+                   setup.start_yaw, setup.start_delay_s);
+  }
+}
 
 void VehicleAgent::absorb(const SensorReadings& readings) {
   control::absorbReadings(estimate_, readings);
   if (readings.battery) battery_ = *readings.battery;
+  if (readings.force_torque && contact_) contact_->absorbForce(*readings.force_torque, estimate_);
 }
 
 void VehicleAgent::update(double time_s) {
   absorb(hardware_.read());
-  last_command_ = route_.update(time_s, estimate_);
+  last_command_ = contact_ ? contact_->update(time_s, estimate_) : route_->update(time_s, estimate_);
+  if (last_command_.joints) stack_.setJointSetpoint(*last_command_.joints);
+  stack_.freezeVelocityIntegralAlong(last_command_.contact_normal);
   if (last_command_.armed && !stack_.armed()) {
     stack_.resetIntegrators();
     stack_.arm();

@@ -26,7 +26,7 @@ Vector2 ArmKinematics::endEffectorPosition(const Vector3& q) const {
 }
 
 Pose ArmKinematics::baseInBody() const {
-  return Pose{arm_.mount_position + Vector3(0.0, 0.0, arm_.base_offset),
+  return Pose{arm_.mount_position + Vector3(arm_.base_offset, 0.0, 0.0),
               Quaternion(Eigen::AngleAxisd(kPi / 2, Vector3::UnitX()))};
 }
 

@@ -31,6 +31,29 @@ RouteParameters readRoute(ParameterReader reader) {
   return route;
 }
 
+ContactTaskParameters readContact(ParameterReader reader) {
+  ContactTaskParameters d;
+  ContactTaskParameters c;
+  c.target = reader.vector3("target", NumberRule{"m", {}, {}, {}, {}, {}, "point on the surface, world"}, std::nullopt);
+  const Vector3 normal = reader.vector3("normal", NumberRule{"", {}, {}, -1e3, 1e3, {}, "outward surface normal (towards the vehicle)"}, std::nullopt);
+  if (normal.norm() < 1e-6) {
+    if (reader.has("normal")) reader.fail("normal", "must not be the zero vector");
+  } else {
+    c.normal = normal.normalized();
+  }
+  c.force_n = reader.number("force_n", between("N", d.force_n, 0.1, 50.0, "force pressed along the inward normal"));
+  c.hold_s = reader.number("hold_s", between("s", d.hold_s, 1.0, 3600.0, "time held after contact"));
+  c.beta = reader.number("beta", between("", d.beta, 0.0, 1.0, "share of corrections flown by the UAV"));
+  c.standoff_m = reader.number("standoff_m", between("m", d.standoff_m, 0.1, 3.0, "contact face to surface before approach"));
+  c.approach_speed = reader.number("approach_speed", between("m/s", d.approach_speed, 0.01, 0.5, "approach speed along the normal"));
+  c.contact_threshold_n = reader.number("contact_threshold_n", positive("N", d.contact_threshold_n, "normal force that counts as contact"));
+  c.force_ramp_s = reader.number("force_ramp_s", nonNegative("s", d.force_ramp_s, "ramp of the force reference after contact"));
+  c.settle_s = reader.number("settle_s", nonNegative("s", d.settle_s, "hover at the standoff before approach"));
+  c.retract_m = reader.number("retract_m", between("m", d.retract_m, 0.1, 3.0, "back-off after the hold"));
+  if (c.contact_threshold_n >= c.force_n) reader.fail("contact_threshold_n", "must be below force_n");
+  return c;
+}
+
 }  // namespace
 
 ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view source_name, SchemaRecorder* schema) {
@@ -46,6 +69,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       const double seed = header.number("seed", NumberRule{"", 1.0, {}, 0.0, 9007199254740991.0, {}, "seed of every random stream"});
       scenario.seed = static_cast<std::uint64_t>(seed);
       scenario.max_duration_s = header.number("max_duration_s", positive("s", scenario.max_duration_s, "simulation time limit"));
+      scenario.beta_sweep = header.numberList("beta_sweep", between("", 0.0, 0.0, 1.0, "one run per beta for every contact task"), 1, std::vector<double>{});
       scenario.telemetry_rate_hz = header.number("telemetry_rate_hz", between("Hz", scenario.telemetry_rate_hz, 1.0, 1000.0, "telemetry CSV rate"));
     }
     scenario.world = readWorld(root.section("world", false, "the static world"));
@@ -64,6 +88,15 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
         setup.start_delay_s = start.number("delay_s", nonNegative("s", 0.0, "wait before take-off"));
       }
       setup.route = readRoute(vehicle_reader.section("route", false, "flight plan"));
+      if (vehicle_reader.has("contact")) {
+        setup.contact = readContact(vehicle_reader.section("contact", false, "contact task (manipulator)"));
+        if (setup.vehicle.type != VehicleType::manipulator) {
+          errors.add("vehicles." + id + ".contact", "only a manipulator can make contact");
+        }
+        if (!setup.route.waypoints.empty()) {
+          errors.add("vehicles." + id + ".route.waypoints", "a contact task replaces the waypoints; remove them");
+        }
+      }
       for (const VehicleSetup& other : scenario.vehicles) {
         if ((other.start_position - setup.start_position).head<2>().norm() < 1.0) {
           errors.add("vehicles." + id + ".start.position", "less than 1 m from vehicle '" + other.vehicle.id + "'");
@@ -95,6 +128,7 @@ world: {bridge: [{name: element, center: [0, 0, 0], size: [1, 1, 1]}]}
 vehicles:
   manipulator: {type: manipulator, route: {waypoints: [{position: [0, 0, 1]}]}}
   sprayer: {type: sprayer, start: {position: [5, 0, 0]}}
+  presser: {type: manipulator, start: {position: [10, 0, 0]}, contact: {target: [12, 0, 2], normal: [-1, 0, 0]}}
 )";
   SchemaRecorder recorder;
   loadScenarioText(kProbe, "schema", &recorder);

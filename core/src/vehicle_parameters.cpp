@@ -82,7 +82,7 @@ ArmParameters readArm(ParameterReader reader) {
                                       NumberRule{"m", {}, {}, {}, {}, {}, "arm mount on the body (body frame)"},
                                       defaults.mount_position);
   arm.base_offset =
-      reader.number("base_offset", nonNegative("m", defaults.base_offset, "mount to joint 1 along body z"));
+      reader.number("base_offset", nonNegative("m", defaults.base_offset, "mount to joint 1 along body x (forward)"));
   arm.link1_length = reader.number("link1_length", positive("m", defaults.link1_length, "joint 1 to joint 2"));
   arm.link2_length = reader.number("link2_length", positive("m", defaults.link2_length, "joint 2 to joint 3"));
   arm.link3_length = reader.number("link3_length", positive("m", defaults.link3_length, "joint 3 to the flange"));
@@ -236,6 +236,35 @@ ControllerParameters readController(ParameterReader reader) {
     c.rates.attitude_loop_hz = r.number("attitude_loop_hz", between("Hz", d.rates.attitude_loop_hz, 10.0, 2000.0, "attitude loop"));
     c.rates.position_loop_hz = r.number("position_loop_hz", between("Hz", d.rates.position_loop_hz, 5.0, 1000.0, "position and velocity loops"));
     c.rates.joint_servo_hz = r.number("joint_servo_hz", between("Hz", d.rates.joint_servo_hz, 10.0, 2000.0, "joint servos"));
+  }
+  {
+    ParameterReader contact = reader.section("contact", false, "force measurement, impedance and adaptation");
+    const ContactParameters dc;
+    {
+      ParameterReader f = contact.section("force_filter", false, "F/T chain: median, lag, moving average");
+      c.contact.force_filter.median_window = f.integer("median_window", NumberRule{"samples", 21, {}, 1, 64, {}, "median filter length"});
+      c.contact.force_filter.lag_time_constant = f.number("lag_time_constant", nonNegative("s", dc.force_filter.lag_time_constant, "first-order lag"));
+      c.contact.force_filter.moving_average_window = f.integer("moving_average_window", NumberRule{"samples", 10, {}, 1, 64, {}, "moving average length"});
+    }
+    {
+      ParameterReader i = contact.section("impedance", false, "target impedance per world axis (eq. 10)");
+      c.contact.impedance.mass = i.vector3("mass", NumberRule{"N s^2/m", {}, 0.0, {}, {}, {}, "M per axis"}, dc.impedance.mass);
+      c.contact.impedance.damping = i.vector3("damping", NumberRule{"N s/m", {}, 0.0, {}, {}, {}, "B per axis"}, dc.impedance.damping);
+      c.contact.impedance.stiffness = i.vector3("stiffness", NumberRule{"N/m", {}, 0.0, {}, {}, {}, "K per axis"}, dc.impedance.stiffness);
+      c.contact.impedance.rate_hz = i.number("rate_hz", between("Hz", dc.impedance.rate_hz, 10.0, 1000.0, "impedance loop rate"));
+    }
+    {
+      ParameterReader a = contact.section("adaptation", false, "stiffness adaptation (eqs. 16-17)");
+      const AdaptationParameters& d = dc.adaptation;
+      c.contact.adaptation.gamma1 = a.number("gamma1", nonNegative("m/(N s^3)", d.gamma1, "adaptation gain"));
+      c.contact.adaptation.gamma2 = a.number("gamma2", nonNegative("m/(N s^2)", d.gamma2, "adaptation gain"));
+      c.contact.adaptation.weight_proportional = a.number("weight_proportional", nonNegative("", d.weight_proportional, "Wp"));
+      c.contact.adaptation.weight_derivative = a.number("weight_derivative", nonNegative("s", d.weight_derivative, "Wd"));
+      c.contact.adaptation.initial_kappa = a.number("initial_kappa", nonNegative("m/N", d.initial_kappa, "kappa at contact"));
+      c.contact.adaptation.min_reference_force = a.number("min_reference_force", positive("N", d.min_reference_force, "axes below this force reference do not adapt"));
+      c.contact.adaptation.max_environment_stiffness = a.number("max_environment_stiffness", nonNegative("N/m", d.max_environment_stiffness, "stiffest surface the gain scaling must handle; 0 = paper's law unscaled"));
+      c.contact.adaptation.scheduled_loop_gain = a.number("scheduled_loop_gain", NumberRule{"", d.scheduled_loop_gain, 0.0, {}, 1.0, {}, "per-sample loop gain the scaling aims for"});
+    }
   }
   return c;
 }

@@ -106,7 +106,7 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   joint_zero_offsets = arm.home_pose;
   const std::array<double, 3> lengths{arm.link1_length, arm.link2_length, arm.link3_length};
   const std::array<double, 3> masses{arm.link1_mass, arm.link2_mass, arm.link3_mass};
-  Vector3 joint_position = arm.mount_position + Vector3(0.0, 0.0, arm.base_offset);  // body frame
+  Vector3 joint_position = arm.mount_position + Vector3(arm.base_offset, 0.0, 0.0);  // body frame
   double cumulative_angle = 0.0;
   dBodyID parent = body;
   for (int i = 0; i < 3; ++i) {

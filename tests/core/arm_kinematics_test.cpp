@@ -25,7 +25,8 @@ TEST_F(ArmKinematicsTest, GivenZeroJointsThenArmIsStretchedForward) {
   EXPECT_NEAR(p.y(), 0.0, 1e-12);
   // In the body frame the arm sits on top, pointing forward; the tool axis is body x.
   const Pose tip = kinematics_.endEffectorInBody(Vector3::Zero());
-  EXPECT_NEAR(tip.position.z(), arm_.mount_position.z() + arm_.base_offset, 1e-12);
+  EXPECT_NEAR(tip.position.z(), arm_.mount_position.z(), 1e-12);
+  EXPECT_NEAR(tip.position.x(), arm_.base_offset + arm_.link1_length + arm_.link2_length + arm_.endEffectorReach(), 1e-12);
   EXPECT_TRUE((tip.orientation * Vector3::UnitX()).isApprox(Vector3::UnitX(), 1e-12));
   // A positive approach angle tilts the tool up.
   EXPECT_GT((kinematics_.endEffectorInBody(Vector3(0, 0, 0.5)).orientation * Vector3::UnitX()).z(), 0.0);
@@ -133,8 +134,8 @@ TEST_F(ArmKinematicsTest, FullChainComposesBodyPose) {
   const Pose tip = kinematics_.endEffectorInWorld(body, q);
   const Vector2 planar = kinematics_.endEffectorPosition(q);
   // Yawed 90 degrees: body forward is world +y.
-  EXPECT_NEAR(tip.position.y(), 2.0 + planar.x(), 1e-12);
-  EXPECT_NEAR(tip.position.z(), 3.0 + arm_.mount_position.z() + arm_.base_offset + planar.y(), 1e-12);
+  EXPECT_NEAR(tip.position.y(), 2.0 + arm_.base_offset + planar.x(), 1e-12);
+  EXPECT_NEAR(tip.position.z(), 3.0 + arm_.mount_position.z() + planar.y(), 1e-12);
   EXPECT_NEAR(tip.position.x(), 1.0, 1e-12);
 }
 

@@ -6,43 +6,69 @@
 namespace bondline::control {
 namespace {
 
+constexpr double kMinimumElbowBend = 0.3;  // rad: joint 2 never straightens (a singularity)
+
 ArmParameters withMargin(ArmParameters arm, double margin) {
   for (int i = 0; i < 3; ++i) {
     const double centre = 0.5 * (arm.joint_lower_limits[i] + arm.joint_upper_limits[i]);
     arm.joint_lower_limits[i] = std::min(centre, arm.joint_lower_limits[i] + margin);
     arm.joint_upper_limits[i] = std::max(centre, arm.joint_upper_limits[i] - margin);
   }
+  // Elbow up, as q* is: the arm keeps its dexterity and cannot flip branch.
+  arm.joint_lower_limits[1] =
+      std::min(arm.joint_upper_limits[1], std::max(arm.joint_lower_limits[1], kMinimumElbowBend));
   return arm;
+}
+
+// Heading (yaw) of a possibly tilted attitude: where its forward axis points.
+double headingOf(const Quaternion& attitude) {
+  const Vector3 forward = attitude * Vector3::UnitX();
+  return std::atan2(forward.y(), forward.x());
 }
 
 }  // namespace
 
 BetaSplit::BetaSplit(const ArmParameters& arm, double limit_margin) : kinematics_(withMargin(arm, limit_margin)) {}
 
-StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_position, double yaw,
-                                              const Vector3& planned_joints, const Vector3& displacement_world,
-                                              double beta) const {
-  if (!planned_uav_position.allFinite() || !std::isfinite(yaw) || !planned_joints.allFinite() ||
-      !displacement_world.allFinite() || !std::isfinite(beta)) {
+StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_position, const Quaternion& attitude,
+                                              const Vector3& planned_joints, double approach_angle,
+                                              const Vector3& displacement_world, double beta) const {
+  if (!planned_uav_position.allFinite() || !attitude.coeffs().allFinite() || attitude.norm() < 1e-6 ||
+      !planned_joints.allFinite() || !std::isfinite(approach_angle) || !displacement_world.allFinite() ||
+      !std::isfinite(beta)) {
     return {ControlStatus::non_finite_input, {}};
   }
   beta = std::clamp(beta, 0.0, 1.0);
-  const Quaternion heading(Eigen::AngleAxisd(yaw, Vector3::UnitZ()));
-  const Vector3 displacement_body = heading.conjugate() * displacement_world;
-  // L0: x = body forward, y = body up.
-  const Vector2 arm_share = (1.0 - beta) * Vector2(displacement_body.x(), displacement_body.z());
-  const Vector2 planned_tip = kinematics_.endEffectorPosition(planned_joints);
-  const ArmInverseKinematics solution = kinematics_.inverse(
-      planned_tip + arm_share, ArmKinematics::approachAngle(planned_joints), planned_joints);
-  const Vector2 arm_done = kinematics_.endEffectorPosition(solution.joints) - planned_tip;
+  const Quaternion orientation = attitude.normalized();
+  const Pose planned_body{planned_uav_position, orientation};
+  const Vector3 planned_tip = kinematics_.endEffectorInWorld(planned_body, planned_joints).position;
+  const Vector3 target = planned_tip + displacement_world;
+  const Pose uav_reference{planned_uav_position + beta * displacement_world, orientation};
+
+  // The target in the arm's base frame L0 of the vehicle at its reference.
+  const Vector3 in_body = orientation.conjugate() * (target - uav_reference.position);
+  const Vector3 in_base = kinematics_.baseInBody().inverse().transformPoint(in_body);
+  const Vector3 forward = orientation * Vector3::UnitX();
+  const double heading = headingOf(orientation);
+  const double elevation = std::atan2(forward.z(), forward.dot(Vector3(std::cos(heading), std::sin(heading), 0.0)));
+  const ArmInverseKinematics solution =
+      kinematics_.inverse(Vector2(in_base.x(), in_base.y()), approach_angle - elevation, planned_joints);
+
   // The UAV takes its share, the sideways part, and whatever the arm could not do.
-  const Vector2 uav_planar = Vector2(displacement_body.x(), displacement_body.z()) - arm_done;
-  const Vector3 uav_body(uav_planar.x(), displacement_body.y(), uav_planar.y());
   BetaSplitOutput output;
-  output.uav_position = planned_uav_position + heading * uav_body;
   output.joints = solution.joints;
+  output.uav_position =
+      uav_reference.position + (target - kinematics_.endEffectorInWorld(uav_reference, solution.joints).position);
   output.arm_limited = !solution.exact;
   return {ControlStatus::ok, output};
+}
+
+StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_position, double yaw,
+                                              const Vector3& planned_joints, const Vector3& displacement_world,
+                                              double beta) const {
+  if (!std::isfinite(yaw)) return {ControlStatus::non_finite_input, {}};
+  return update(planned_uav_position, Quaternion(Eigen::AngleAxisd(yaw, Vector3::UnitZ())), planned_joints,
+                ArmKinematics::approachAngle(planned_joints), displacement_world, beta);
 }
 
 }  // namespace bondline::control

@@ -50,6 +50,7 @@ StepResult<Vector3> VelocityController::update(const Vector3& velocity, const Ve
       limitHorizontalVertical(unsaturated, parameters_.max_horizontal_acceleration,
                               parameters_.max_vertical_acceleration, parameters_.max_vertical_acceleration);
   // Conditional integration: an axis pushing further into its limit does not wind up.
+  const Vector3 integral_before = integral_;
   for (int axis = 0; axis < 3; ++axis) {
     const bool saturated = std::abs(limited[axis] - unsaturated[axis]) > 1e-9;
     const bool winding = saturated && error[axis] * unsaturated[axis] > 0.0;
@@ -58,7 +59,15 @@ StepResult<Vector3> VelocityController::update(const Vector3& velocity, const Ve
                                    -parameters_.integral_limit, parameters_.integral_limit);
     }
   }
+  if (!frozen_direction_.isZero()) {
+    const Vector3 increment = integral_ - integral_before;
+    integral_ -= increment.dot(frozen_direction_) * frozen_direction_;
+  }
   return {ControlStatus::ok, limited};
+}
+
+void VelocityController::freezeIntegralAlong(const Vector3& direction) {
+  frozen_direction_ = direction.allFinite() && direction.norm() > 1e-9 ? Vector3(direction.normalized()) : Vector3::Zero();
 }
 
 void VelocityController::reset() {

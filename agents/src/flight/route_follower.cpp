@@ -63,6 +63,13 @@ void RouteFollower::advanceAfterSegment(double time_s) {
   }
 }
 
+void RouteFollower::startAirborne(double time_s, const Vector3& position, double yaw) {
+  target_ = position;
+  target_yaw_ = yaw;
+  hold_until_s_ = time_s;
+  phase_ = RoutePhase::hold;
+}
+
 RouteCommand RouteFollower::update(double time_s, const control::VehicleEstimate& estimate) {
   RouteCommand command;
   command.setpoint.translation.position = target_;

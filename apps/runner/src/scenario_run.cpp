@@ -69,9 +69,12 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
     agents.push_back(std::make_unique<VehicleAgent>(vehicle, setup, scenario.world.gravity));
     if (write_files) {
       const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
-      telemetry.push_back(std::make_unique<TelemetryWriter>(options.output_directory + "/" + name,
-                                                            setup.vehicle.arm.has_value(),
-                                                            setup.vehicle.airframe.rotors.size()));
+      const double tool_weight =
+          setup.vehicle.arm ? (setup.vehicle.arm->tool_mass + setup.vehicle.arm->payload_mass) * scenario.world.gravity
+                            : 0.0;
+      telemetry.push_back(std::make_unique<TelemetryWriter>(
+          options.output_directory + "/" + name, setup.vehicle.arm.has_value(),
+          setup.contact.has_value() && setup.vehicle.arm.has_value(), setup.vehicle.airframe.rotors.size(), tool_weight));
       report.files.push_back(name);
     }
   }
@@ -122,7 +125,7 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
         for (const auto& agent : agents) {
           if (written < 0 || written >= static_cast<int>(sizeof text)) break;
           written += std::snprintf(text + written, sizeof text - static_cast<std::size_t>(written), " | %s: %s",
-                                   agent->id().c_str(), flight::toString(agent->phase()));
+                                   agent->id().c_str(), agent->phaseName());
         }
         progress.show(text);
       }
@@ -138,7 +141,7 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
     VehicleReport vehicle;
     vehicle.id = agents[i]->id();
     vehicle.type = toString(scenario.vehicles[i].vehicle.type);
-    vehicle.final_phase = flight::toString(agents[i]->phase());
+    vehicle.final_phase = agents[i]->phaseName();
     vehicle.tracking_rms_m = statistics[i].rms();
     vehicle.max_tracking_error_m = statistics[i].max_error;
     vehicle.max_tilt_rad = statistics[i].max_tilt;

@@ -4,13 +4,19 @@
 
 namespace bondline::runner {
 
-TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, std::size_t rotor_count)
-    : file_(std::fopen(path.c_str(), "w")), has_arm_(has_arm) {
+TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, bool has_contact, std::size_t rotor_count,
+                                 double tool_weight_n)
+    : file_(std::fopen(path.c_str(), "w")), has_arm_(has_arm), has_contact_(has_contact), tool_weight_n_(tool_weight_n) {
   if (!file_) return;
   std::fputs("t,phase,x,y,z,ref_x,ref_y,ref_z,roll,pitch,yaw,ref_yaw,vx,vy,vz,speed,thrust_n", file_);
   for (std::size_t i = 0; i < rotor_count; ++i) std::fprintf(file_, ",rotor%zu", i);
   std::fputs(",battery_soc,remaining_flight_time_s,energy_j,collisions", file_);
   if (has_arm_) std::fputs(",q1,q2,q3,ft_fx,ft_fy,ft_fz,ft_world_fx,ft_world_fy,ft_world_fz", file_);
+  if (has_contact_) {
+    std::fputs(",f_ref_x,f_ref_y,f_ref_z,f_meas_x,f_meas_y,f_meas_z,f_true_x,f_true_y,f_true_z,kappa_x,kappa_y,kappa_z,"
+               "in_contact,tool_touching",
+               file_);
+  }
   std::fputs("\n", file_);
 }
 
@@ -29,7 +35,7 @@ void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim:
   const Vector3 r = agent.lastCommand().tracking ? setpoint.translation.position : Vector3(nan, nan, nan);
   const Vector3& v = truth.linear_velocity;
   std::fprintf(file_, "%.3f,%s,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.3f", time_s,
-               flight::toString(agent.phase()), p.x(), p.y(), p.z(), r.x(), r.y(), r.z(), euler.roll, euler.pitch,
+               agent.phaseName(), p.x(), p.y(), p.z(), r.x(), r.y(), r.z(), euler.roll, euler.pitch,
                euler.yaw, setpoint.yaw, v.x(), v.y(), v.z(), v.norm(), agent.controlStack().thrustAttitude().thrust);
   for (const double speed : truth.rotor_speeds) std::fprintf(file_, ",%.1f", speed);
   std::fprintf(file_, ",%.5f,%.1f,%.1f,%d", truth.battery.state_of_charge, truth.battery.remaining_flight_time_s,
@@ -41,7 +47,24 @@ void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim:
     std::fprintf(file_, ",%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", q.x(), q.y(), q.z(), f.x(), f.y(), f.z(),
                  fw.x(), fw.y(), fw.z());
   }
+  if (has_contact_) {
+    const contact::ContactMission& mission = *agent.contactMission();
+    const Vector3& reference = mission.forceReference();
+    const Vector3& measured = mission.measuredForce();
+    const Vector3 pressing = pressingForce(truth, tool_weight_n_);
+    const Vector3 kappa = mission.kappa();
+    std::fprintf(file_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g,%.4g,%.4g,%d,%d", reference.x(),
+                 reference.y(), reference.z(), measured.x(), measured.y(), measured.z(), pressing.x(), pressing.y(),
+                 pressing.z(), kappa.x(), kappa.y(), kappa.z(), mission.inContact() ? 1 : 0,
+                 truth.tool_in_contact ? 1 : 0);
+  }
   std::fputs("\n", file_);
+}
+
+Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n) {
+  // The arm's force on the tool, less what holds the tool up: what the tool
+  // presses on the surface with (tool accelerations neglected).
+  return truth.force_torque.force_world - Vector3(0.0, 0.0, tool_weight_n);
 }
 
 }  // namespace bondline::runner

@@ -10,7 +10,7 @@ namespace bondline::runner {
 
 class TelemetryWriter {
  public:
-  explicit TelemetryWriter(const std::string& path, bool has_arm, std::size_t rotor_count);
+  TelemetryWriter(const std::string& path, bool has_arm, bool has_contact, std::size_t rotor_count, double tool_weight_n);
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
@@ -20,6 +20,10 @@ class TelemetryWriter {
  private:
   std::FILE* file_ = nullptr;
   bool has_arm_;
+  bool has_contact_;
+  double tool_weight_n_;
 };
+
+Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n);
 
 }  // namespace bondline::runner

@@ -1,7 +1,11 @@
 #pragma once
 // The on-board agent of one vehicle: reads its hardware, keeps an estimate,
 // asks its route for a setpoint, runs the control stack and writes the result.
-// It knows its vehicle only through the hardware interface.
+// It knows its vehicle only through the hardware interface. Its task is a
+// route, or a contact task when the scenario gives one.
+#include <optional>
+
+#include "bondline/agents/contact/contact_mission.hpp"
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/flight/route_follower.hpp"
 #include "bondline/core/scenario_parameters.hpp"
@@ -17,8 +21,10 @@ class VehicleAgent {
 
   const control::VehicleEstimate& estimate() const { return estimate_; }
   const flight::RouteCommand& lastCommand() const { return last_command_; }
-  flight::RoutePhase phase() const { return route_.phase(); }
-  bool finished() const { return route_.finished(); }
+  const char* phaseName() const { return contact_ ? contact_->phaseName() : flight::toString(route_->phase()); }
+  bool finished() const { return contact_ ? contact_->finished() : route_->finished(); }
+  // The contact task, when the vehicle has one.
+  const contact::ContactMission* contactMission() const { return contact_ ? &*contact_ : nullptr; }
   const control::FlightControlStack& controlStack() const { return stack_; }
   const std::string& id() const { return hardware_.parameters().id; }
   const BatterySample& battery() const { return battery_; }
@@ -28,7 +34,8 @@ class VehicleAgent {
 
   VehicleHardware& hardware_;
   control::FlightControlStack stack_;
-  flight::RouteFollower route_;
+  std::optional<flight::RouteFollower> route_;       // a plain flight, or
+  std::optional<contact::ContactMission> contact_;  // a contact task
   control::VehicleEstimate estimate_;
   flight::RouteCommand last_command_;
   BatterySample battery_;

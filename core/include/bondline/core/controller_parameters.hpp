@@ -3,6 +3,7 @@
 // vehicle's mass and inertia (accelerations per unit error), so the same numbers
 // suit vehicles of different weight; the stack multiplies by its model of the
 // vehicle. Tuned for the bandwidths of the reference cascade.
+#include "bondline/core/contact_parameters.hpp"
 #include "bondline/core/frames.hpp"
 
 namespace bondline {
@@ -36,7 +37,7 @@ struct JointServoParameters {
   Vector3 proportional_gain{15.0, 10.0, 5.0};  // N m/rad
   Vector3 integral_gain{40.0, 30.0, 20.0};     // N m/(rad s)
   Vector3 derivative_gain{0.6, 0.4, 0.2};      // N m s/rad
-  double integral_limit = 1.0;                 // N m per joint
+  double integral_limit = 3.0;                 // N m per joint: up to the servo's torque
 };
 
 struct ControlRates {
@@ -51,6 +52,7 @@ struct ControllerParameters {
   AttitudeControlParameters attitude;
   JointServoParameters joint_servo;
   ControlRates rates;
+  ContactParameters contact;
 };
 
 }  // namespace bondline

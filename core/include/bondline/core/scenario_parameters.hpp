@@ -2,6 +2,7 @@
 // A scenario: the world, the vehicles in it, and what each one is asked to do.
 // Loaded once from YAML and validated as a whole; nothing starts on an error.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +34,24 @@ struct RouteParameters {
   bool land = true;
 };
 
+// A contact task for the manipulator (paper sections 4.2 and 7): fly to a
+// standoff in front of `target`, align the tool with the surface normal at the
+// optimal arm pose, approach until contact, hold `force_n` for `hold_s`, retract
+// and land. Replaces the route's waypoints; the route's speeds still apply.
+struct ContactTaskParameters {
+  Vector3 target = Vector3::Zero();   // m, world: the point on the surface
+  Vector3 normal = -Vector3::UnitX(); // outward surface normal (towards the vehicle), unit
+  double force_n = 5.0;               // N pressed along -normal
+  double hold_s = 120.0;              // s of force after contact
+  double beta = 0.5;                  // share of the correction flown by the UAV (eqs. 3-4)
+  double standoff_m = 0.5;            // m between the contact face and the surface before approach
+  double approach_speed = 0.1;        // m/s along the normal
+  double contact_threshold_n = 0.5;   // N along the normal that counts as contact
+  double force_ramp_s = 0.5;          // s to raise the force reference after contact
+  double settle_s = 3.0;              // s hovering at the standoff before approach
+  double retract_m = 0.6;             // m backed off along the normal after the hold
+};
+
 struct VehicleSetup {
   VehicleParameters vehicle;
   ControllerParameters controller;
@@ -40,6 +59,7 @@ struct VehicleSetup {
   double start_yaw = 0.0;                    // rad
   double start_delay_s = 0.0;                // s before take-off
   RouteParameters route;
+  std::optional<ContactTaskParameters> contact;
 };
 
 struct ScenarioParameters {
@@ -47,6 +67,7 @@ struct ScenarioParameters {
   std::uint64_t seed = 1;
   double max_duration_s = 600.0;     // s of simulation time before the run is declared failed
   double telemetry_rate_hz = 50.0;
+  std::vector<double> beta_sweep;    // when set: one run per beta for every contact task
   WorldParameters world;
   std::vector<VehicleSetup> vehicles;
 };

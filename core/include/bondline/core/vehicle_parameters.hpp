@@ -35,7 +35,10 @@ struct AirframeParameters {
 
 struct ArmParameters {
   Vector3 mount_position{0.0, 0.0, 0.2};   // m, body frame, top of the body
-  double base_offset = 0.1365;             // m, along body z from the mount to joint 1
+  // The arm's base bracket reaches forward from the mount to joint 1: with the
+  // reference tool, the contact face then clears the front rotor by ~16 cm
+  // (mounted straight up, it would clear it by 2 cm).
+  double base_offset = 0.1365;             // m, along body x from the mount to joint 1
   double link1_length = 0.0755;            // m
   double link2_length = 0.0725;            // m
   double link3_length = 0.045;             // m, joint 3 to the tool flange

@@ -54,6 +54,7 @@ class FlightControlStack {
   // Non-finite setpoints are rejected and the previous one is kept.
   ControlStatus setFlightSetpoint(const FlightSetpoint& setpoint);
   ControlStatus setJointSetpoint(const Vector3& joint_positions);
+  void freezeVelocityIntegralAlong(const Vector3& direction) { velocity_controller_.freezeIntegralAlong(direction); }
   void arm();
   void disarm();  // rotors stop; joint servos keep holding
   bool armed() const { return armed_; }

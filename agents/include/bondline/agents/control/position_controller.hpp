@@ -35,10 +35,15 @@ class VelocityController {
                              const Vector3& acceleration_feedforward, double dt);
   void reset();
   const Vector3& integral() const { return integral_; }
+  // In contact the surface holds the vehicle back along its normal: a position
+  // error there is the force, not a disturbance, and integrating it would push
+  // ever harder. Zero direction: integrate on every axis (the default).
+  void freezeIntegralAlong(const Vector3& direction);
 
  private:
   PositionControlParameters parameters_;
   Vector3 integral_ = Vector3::Zero();
+  Vector3 frozen_direction_ = Vector3::Zero();
   Vector3 previous_error_ = Vector3::Zero();
   Vector3 filtered_error_rate_ = Vector3::Zero();
   bool has_previous_ = false;

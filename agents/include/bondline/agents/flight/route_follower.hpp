@@ -19,6 +19,8 @@ struct RouteCommand {
   control::FlightSetpoint setpoint;
   bool armed = false;
   bool tracking = false;  // the setpoint is a flown reference (for tracking statistics)
+  std::optional<Vector3> joints;  // arm joint setpoint, when the task moves the arm
+  Vector3 contact_normal = Vector3::Zero();  // while pressing: the velocity integral holds along it
 };
 
 class RouteFollower {
@@ -26,6 +28,8 @@ class RouteFollower {
   RouteFollower(const RouteParameters& route, const Vector3& start_body_position, double start_yaw,
                 double start_delay_s);
   RouteCommand update(double time_s, const control::VehicleEstimate& estimate);
+  // Begins in the air at `position` (no take-off): holds there, then flies the waypoints.
+  void startAirborne(double time_s, const Vector3& position, double yaw);
   RoutePhase phase() const { return phase_; }
   bool finished() const { return phase_ == RoutePhase::finished || phase_ == RoutePhase::landed; }
   std::size_t waypointIndex() const { return waypoint_index_; }

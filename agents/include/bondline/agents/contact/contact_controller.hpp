@@ -1,0 +1,58 @@
+#pragma once
+// Force control of the end-effector in contact (paper section 4.2): the F/T
+// measurement chain, the adaptive impedance filter per world axis (eqs. 10-17),
+// and the beta split of the resulting end-effector correction between the UAV
+// and the arm (eqs. 3-4). Runs at the impedance rate; force samples are fed at
+// the sensor's rate.
+#include "bondline/agents/control/beta_split.hpp"
+#include "bondline/agents/control/force_measurement_chain.hpp"
+#include "bondline/agents/control/impedance_filter.hpp"
+#include "bondline/agents/control/stiffness_adaptation.hpp"
+#include "bondline/core/contact_parameters.hpp"
+#include "bondline/core/vehicle_hardware.hpp"
+
+namespace bondline::control {
+
+struct ContactControlOutput {
+  Vector3 uav_position = Vector3::Zero();     // world position setpoint of the body
+  Vector3 joints = Vector3::Zero();           // arm joint setpoint
+  Vector3 commanded_end_effector = Vector3::Zero();  // x_c, world
+  bool arm_limited = false;
+};
+
+class ContactController {
+ public:
+  ContactController(const ArmParameters& arm, const ContactParameters& parameters);
+
+  // Every F/T sample, at the sensor rate, with the tool's orientation in the
+  // world as the agent estimates it (attitude and arm kinematics): the sensor
+  // itself knows only its own frame.
+  void absorbForce(const ForceTorqueSample& sample, const Quaternion& tool_orientation);
+  // Removes the sensor's own reading (tool weight, offset) before contact.
+  void zeroForceSensor() { force_chain_.zero(); }
+  // Forget impedance and adaptation state (a new contact).
+  void resetForceControl();
+
+  // planned_end_effector is x_e of eq. (16): the trajectory's end-effector point;
+  // planned_uav_position and planned_joints put it there under hover. The
+  // estimated attitude corrects the arm's approach angle for the body's pitch:
+  // pressing needs the vehicle tilted, and the tool must stay on the normal.
+  StepResult<ContactControlOutput> update(const Vector3& planned_end_effector, const Vector3& force_reference,
+                                          double beta, const Vector3& planned_uav_position, double yaw,
+                                          const Vector3& planned_joints, const Quaternion& attitude, double dt);
+
+  const Vector3& measuredForce() const { return measured_force_world_; }
+  Vector3 kappa() const { return adaptation_.kappa(); }
+  const ContactParameters& parameters() const { return parameters_; }
+
+ private:
+  ContactParameters parameters_;
+  ForceMeasurementChain force_chain_;
+  ImpedanceFilter impedance_;
+  StiffnessAdaptation adaptation_;
+  BetaSplit split_;
+  Vector3 measured_force_world_ = Vector3::Zero();
+  double last_force_time_s_ = -1.0;
+};
+
+}  // namespace bondline::control

@@ -1,0 +1,54 @@
+#include "bondline/agents/contact/contact_controller.hpp"
+
+#include <cmath>
+
+namespace bondline::control {
+namespace {
+
+constexpr double kArmLimitMargin = 0.15;  // rad kept between any joint and its limit in contact
+
+}  // namespace
+
+ContactController::ContactController(const ArmParameters& arm, const ContactParameters& parameters)
+    : parameters_(parameters),
+      force_chain_(parameters.force_filter),
+      impedance_(parameters.impedance),
+      adaptation_(parameters.adaptation, parameters.impedance),
+      split_(arm, kArmLimitMargin) {}
+
+void ContactController::absorbForce(const ForceTorqueSample& sample, const Quaternion& tool_orientation) {
+  const double dt = last_force_time_s_ < 0.0 ? 0.0 : sample.time_s - last_force_time_s_;
+  last_force_time_s_ = sample.time_s;
+  if (dt <= 0.0) return;
+  const auto filtered = force_chain_.update(sample.force_tool, tool_orientation, dt);
+  if (filtered.ok()) measured_force_world_ = filtered.output.world;
+}
+
+void ContactController::resetForceControl() {
+  impedance_.reset();
+  adaptation_.reset();
+}
+
+StepResult<ContactControlOutput> ContactController::update(const Vector3& planned_end_effector,
+                                                           const Vector3& force_reference, double beta,
+                                                           const Vector3& planned_uav_position, double yaw,
+                                                           const Vector3& planned_joints, const Quaternion& attitude,
+                                                           double dt) {
+  const auto reference = adaptation_.update(planned_end_effector, force_reference, measured_force_world_, dt);
+  if (!reference.ok()) return {reference.status, {}};
+  const auto command =
+      impedance_.update(reference.output, force_reference, measured_force_world_, dt, adaptation_.gainScale());
+  if (!command.ok()) return {command.status, {}};
+  const auto split = split_.update(planned_uav_position, attitude, planned_joints,
+                                   ArmKinematics::approachAngle(planned_joints),
+                                   command.output - planned_end_effector, beta);
+  if (!split.ok()) return {split.status, {}};
+  ContactControlOutput output;
+  output.uav_position = split.output.uav_position;
+  output.joints = split.output.joints;
+  output.commanded_end_effector = command.output;
+  output.arm_limited = split.output.arm_limited;
+  return {ControlStatus::ok, output};
+}
+
+}  // namespace bondline::control

@@ -1,0 +1,55 @@
+#pragma once
+// Parameters of the contact loop: force measurement chain, impedance filter
+// (paper eq. 10) and stiffness adaptation (eqs. 16-17, Appendix A). Defaults
+// are the paper's simulation values (reference-parameters.md, "Adaptive
+// impedance control") unless a comment says otherwise.
+#include "bondline/core/frames.hpp"
+
+namespace bondline {
+
+// Median -> first-order lag -> moving average, run at the sensor rate (1 kHz).
+struct ForceFilterParameters {
+  int median_window = 21;          // samples; clamped to [1, ForceMeasurementChain::kMaxMedianWindow]
+  double lag_time_constant = 0.05;  // s; 0 passes the median output straight through
+  int moving_average_window = 10;  // samples; clamped to [1, ForceMeasurementChain::kMaxAverageWindow]
+};
+
+// Target impedance per world axis: e = M (x_c'' - x_r'') + B (x_c' - x_r') + K (x_c - x_r).
+// All entries must be positive.
+struct ImpedanceParameters {
+  Vector3 mass{25.0, 25.0, 25.0};         // N s^2/m
+  Vector3 damping{100.0, 100.0, 100.0};   // N s/m
+  Vector3 stiffness{100.0, 100.0, 100.0};  // N/m
+  double rate_hz = 100.0;                 // Hz: rate the impedance loop is scheduled at
+};
+
+// Adaptation of kappa ~ 1/k_e: K kappa' + B kappa'' + M kappa''' = M gamma1 sigma + M gamma2 sigma',
+// sigma = (Wp e + Wd e') / f_r, with M, B, K from ImpedanceParameters.
+struct AdaptationParameters {
+  double gamma1 = 0.04;               // m/(N s^3)
+  double gamma2 = 0.1;                // m/(N s^2)
+  double weight_proportional = 1.5;   // Wp, dimensionless
+  double weight_derivative = 0.8;     // Wd, s
+  double initial_kappa = 0.0;         // m/N
+  double min_reference_force = 0.05;  // N: below this |f_r| the axis does not adapt
+
+  // Not in the paper (added here, see StiffnessAdaptation): the loop gain
+  // e -> x grows with k_e, and at 100 Hz the paper's law loses stability
+  // above roughly 1.5e3 N/m. The adaptation therefore scales its gain with
+  // its own estimate of 1/k_e. This is the stiffest surface the scaled loop
+  // must stay stable on (default: WorldParameters' contact stiffness);
+  // 0 switches the scaling off and gives the paper's law unchanged.
+  double max_environment_stiffness = 1e5;  // N/m
+  // Per-sample loop gain k_e * scale * gamma2 * Wd * dt the scaling aims for.
+  // The unscaled loop goes unstable near 1.2 (ideal position tracking) and
+  // 0.75 (50 ms position lag); 0.25 keeps a factor of three on the latter.
+  double scheduled_loop_gain = 0.25;  // dimensionless
+};
+
+struct ContactParameters {
+  ForceFilterParameters force_filter;
+  ImpedanceParameters impedance;
+  AdaptationParameters adaptation;
+};
+
+}  // namespace bondline
