@@ -16,6 +16,30 @@ double VehicleParameters::totalMass() const {
   return mass;
 }
 
+Vector3 VehicleParameters::modelInertia() const {
+  Vector3 inertia = airframe.inertia_diagonal;
+  if (!arm) return inertia;
+  const auto addPoint = [&](double mass, const Vector3& position) {
+    inertia.x() += mass * (position.y() * position.y() + position.z() * position.z());
+    inertia.y() += mass * (position.x() * position.x() + position.z() * position.z());
+    inertia.z() += mass * (position.x() * position.x() + position.y() * position.y());
+  };
+  // The arm moves in the body x-z plane; angles turn body x towards body z.
+  const auto direction = [](double angle) { return Vector3(std::cos(angle), 0.0, std::sin(angle)); };
+  Vector3 joint = arm->mount_position + Vector3(arm->base_offset, 0.0, 0.0);
+  const double lengths[3] = {arm->link1_length, arm->link2_length, arm->link3_length};
+  const double masses[3] = {arm->link1_mass, arm->link2_mass, arm->link3_mass};
+  double angle = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    angle += arm->home_pose[i];
+    addPoint(masses[i], joint + 0.5 * lengths[i] * direction(angle));
+    joint += lengths[i] * direction(angle);
+  }
+  addPoint(arm->tool_mass, joint + 0.5 * arm->tool_length * direction(angle));
+  addPoint(arm->payload_mass, joint + (arm->tool_length + 0.5 * arm->payload_thickness) * direction(angle));
+  return inertia;
+}
+
 std::string toString(VehicleType type) { return type == VehicleType::manipulator ? "manipulator" : "sprayer"; }
 
 std::vector<RotorParameters> makeRotorLayout(const std::string& layout, int rotor_count, double arm_length) {

@@ -49,6 +49,8 @@ TEST_F(JointServoControllerTest, GivenLargeErrorWhenUpdatedThenTorqueClampedToSe
 }
 
 TEST_F(JointServoControllerTest, GivenPersistentErrorWhenUpdatedThenIntegralBoundedByLimit) {
+  // A torque limit above P + integral bound, so that the integral's own bound is what shows.
+  JointServoController servo_(parameters_, Vector3::Constant(2.0 * parameters_.integral_limit + 1.0));
   const Vector3 error(0.01, -0.01, 0.01);
   StepResult<Vector3> result;
   Vector3 previous = servo_.update(Vector3::Zero(), Vector3::Zero(), error, kDt).output;

@@ -11,7 +11,6 @@ namespace bondline::runner {
 namespace {
 
 constexpr const char* kShortFlight = R"(
-scenario: {name: short, seed: SEED, max_duration_s: 60}
 world: {wind: {steady: [0.5, 0, 0], gust_standard_deviation: 0.5}}
 vehicles:
   manipulator:
@@ -24,8 +23,9 @@ vehicles:
 )";
 
 ScenarioParameters shortFlight(int seed) {
-  std::string text = kShortFlight;
-  text.replace(text.find("SEED"), 4, std::to_string(seed));
+  // The header goes first so the seed can be spliced in without string surgery.
+  const std::string text =
+      "scenario: {name: short, seed: " + std::to_string(seed) + ", max_duration_s: 60}" + kShortFlight;
   return loadScenarioText(text, "short.yaml");
 }
 

@@ -31,7 +31,7 @@ void ContactController::resetForceControl() {
 
 StepResult<ContactControlOutput> ContactController::update(const Vector3& planned_end_effector,
                                                            const Vector3& force_reference, double beta,
-                                                           const Vector3& planned_uav_position, double yaw,
+                                                           const Vector3& planned_uav_position,
                                                            const Vector3& planned_joints, const Quaternion& attitude,
                                                            double dt) {
   const auto reference = adaptation_.update(planned_end_effector, force_reference, measured_force_world_, dt);

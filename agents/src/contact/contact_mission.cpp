@@ -87,7 +87,7 @@ flight::RouteCommand ContactMission::forceControlled(double time_s, const Vector
   double dt = 0.0;
   if (force_schedule_.due(time_s, dt)) {
     const auto output = controller_.update(planned_end_effector, force_reference_, task_.beta,
-                                           bodyFor(planned_end_effector), geometry_.yaw, geometry_.joints,
+                                           bodyFor(planned_end_effector), geometry_.joints,
                                            attitude_, dt);
     if (output.ok()) {
       // Force feed-forward (not in the paper): the vehicle's thrust provides the

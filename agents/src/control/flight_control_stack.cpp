@@ -35,7 +35,7 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
       thrust_attitude_mapping_(parameters.position, vehicle.totalMass(),
                                ControlAllocator(vehicle.airframe).maxThrust(), gravity),
       attitude_controller_(parameters.attitude),
-      rate_controller_(parameters.attitude, vehicle.airframe.inertia_diagonal),
+      rate_controller_(parameters.attitude, vehicle.modelInertia()),
       allocator_(vehicle.airframe),
       joint_servo_(parameters.joint_servo, vehicle.arm ? vehicle.arm->joint_max_torque : Vector3::Zero()),
       position_schedule_(parameters.rates.position_loop_hz),

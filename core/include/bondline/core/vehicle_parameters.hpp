@@ -104,6 +104,10 @@ struct VehicleParameters {
 
   // Everything the propulsion must lift.
   double totalMass() const;
+  // Principal inertia about the body origin with the arm at its home pose (its
+  // parts as point masses): on the reference vehicle the arm triples the yaw
+  // inertia, and a controller that ignores it overshoots.
+  Vector3 modelInertia() const;
 };
 
 std::string toString(VehicleType type);
