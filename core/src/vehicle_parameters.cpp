@@ -287,6 +287,9 @@ ControllerParameters readController(ParameterReader reader) {
       c.contact.adaptation.initial_kappa = a.number("initial_kappa", nonNegative("m/N", d.initial_kappa, "kappa at contact"));
       c.contact.adaptation.min_reference_force = a.number("min_reference_force", positive("N", d.min_reference_force, "axes below this force reference do not adapt"));
       c.contact.adaptation.max_environment_stiffness = a.number("max_environment_stiffness", nonNegative("N/m", d.max_environment_stiffness, "stiffest surface the gain scaling must handle; 0 = paper's law unscaled"));
+      ParameterReader ff = contact.section("feed_forward", false, "thrust feed-forward of the force reference with integral trim");
+      c.contact.feed_forward.integral_gain = ff.number("integral_gain", nonNegative("1/s", dc.feed_forward.integral_gain, "trim rate per newton of force error; 0 = plain feed-forward"));
+      c.contact.feed_forward.trim_limit = ff.number("trim_limit", between("", dc.feed_forward.trim_limit, 0.0, 2.0, "largest trim as a fraction of the force reference"));
       c.contact.adaptation.scheduled_loop_gain = a.number("scheduled_loop_gain", NumberRule{"", d.scheduled_loop_gain, 0.0, {}, 1.0, {}, "per-sample loop gain the scaling aims for"});
     }
   }

@@ -66,6 +66,21 @@ TEST_F(BetaSplitTest, GivenDisplacementBeyondTheArmThenTheUavTakesTheRestAndJoin
   EXPECT_NEAR((after - endEffector(planned_uav_, 0.0, planned_joints_) - displacement).norm(), 0.0, 1e-9);
 }
 
+TEST_F(BetaSplitTest, GivenTiltedVehicleThenTipStaysOnPlanAndToolKeepsItsApproachAngle) {
+  const Vector3 planned_tip = endEffector(planned_uav_, 0.3, planned_joints_);
+  for (const double pitch : {-0.3, -0.1, 0.1, 0.25, 0.35}) {
+    const Quaternion attitude = quaternionFromEuler(0.0, pitch, 0.3);
+    const auto result = split_.update(planned_uav_, attitude, planned_joints_, 0.0, Vector3::Zero(), 0.5);
+    ASSERT_TRUE(result.ok());
+    const Pose tip = kinematics_.endEffectorInWorld(Pose{result.output.uav_position, attitude}, result.output.joints);
+    EXPECT_NEAR((tip.position - planned_tip).norm(), 0.0, 1e-9) << "pitch " << pitch;
+    const Vector3 tool_axis = tip.orientation * Vector3::UnitX();
+    EXPECT_NEAR(tool_axis.z(), 0.0, 1e-9) << "the tool stays level at approach angle 0, pitch " << pitch;
+    // Nose down lowers the arm: the UAV climbs to keep the tip.
+    if (pitch > 0.0) EXPECT_GT(result.output.uav_position.z(), planned_uav_.z());
+  }
+}
+
 TEST_F(BetaSplitTest, NonFiniteInputIsRejected) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(split_.update(planned_uav_, 0.0, planned_joints_, Vector3(nan, 0, 0), 0.5).status,

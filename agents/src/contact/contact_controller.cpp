@@ -36,8 +36,15 @@ StepResult<ContactControlOutput> ContactController::update(const Vector3& planne
                                                            double dt) {
   const auto reference = adaptation_.update(planned_end_effector, force_reference, measured_force_world_, dt);
   if (!reference.ok()) return {reference.status, {}};
-  const auto command =
-      impedance_.update(reference.output, force_reference, measured_force_world_, dt, adaptation_.gainScale());
+  // The adaptation's gain scaling protects the loop along the pressing axis.
+  // Axes without a force reference keep the plain impedance of eq. (10): there
+  // the tool is held by friction and the loop sees the vehicle's compliance,
+  // and scaling them down would let the vehicle lean its weight on the surface.
+  Vector3 error_gain = Vector3::Ones();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (adaptation_.active(axis)) error_gain[axis] = adaptation_.gainScale()[axis];
+  }
+  const auto command = impedance_.update(reference.output, force_reference, measured_force_world_, dt, error_gain);
   if (!command.ok()) return {command.status, {}};
   const auto split = split_.update(planned_uav_position, attitude, planned_joints,
                                    ArmKinematics::approachAngle(planned_joints),

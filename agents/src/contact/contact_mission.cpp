@@ -93,15 +93,28 @@ flight::RouteCommand ContactMission::forceControlled(double time_s, const Vector
       // Force feed-forward (not in the paper): the vehicle's thrust provides the
       // reference force directly, so that neither the position loop's integrator
       // nor the arm's has to build it up slowly against a stiff surface.
+      const double reference = force_reference_.norm();
+      // The trim starts once the reference has stopped ramping: during the ramp
+      // the error is the ramp itself, and integrating it only overshoots.
+      const bool ramped = contact_time_s_ && time_s - *contact_time_s_ >= task_.force_ramp_s;
+      if (phase_ == ContactPhase::press && reference > 0.0 && ramped) {
+        const ForceFeedForwardParameters& gains = controller_.parameters().feed_forward;
+        const double error = reference - controller_.measuredForce().dot(geometry_.inward);
+        force_trim_ = std::clamp(force_trim_ + gains.integral_gain * error * dt, -gains.trim_limit * task_.force_n,
+                                 gains.trim_limit * task_.force_n);
+      } else {
+        force_trim_ = 0.0;
+      }
+      const Vector3 thrust_force = force_reference_ + (reference > 0.0 ? force_trim_ : 0.0) * geometry_.inward;
       last_force_command_.setpoint.translation = control::TranslationalSetpoint{
-          output.output.uav_position, Vector3::Zero(), force_reference_ / vehicle_mass_};
+          output.output.uav_position, Vector3::Zero(), thrust_force / vehicle_mass_};
       last_force_command_.setpoint.yaw = geometry_.yaw;
       last_force_command_.joints = output.output.joints;
     }
   }
   last_force_command_.armed = true;
   last_force_command_.tracking = tracking;
-  last_force_command_.contact_normal = phase_ == ContactPhase::press ? geometry_.inward : Vector3::Zero();
+  last_force_command_.in_contact = phase_ == ContactPhase::press;
   return last_force_command_;
 }
 

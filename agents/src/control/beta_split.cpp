@@ -40,19 +40,26 @@ StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_positio
   }
   beta = std::clamp(beta, 0.0, 1.0);
   const Quaternion orientation = attitude.normalized();
-  const Pose planned_body{planned_uav_position, orientation};
+  // The plan was made level (hover): that is where the tip is meant to be.
+  const Pose planned_body{planned_uav_position, Quaternion(Eigen::AngleAxisd(headingOf(orientation), Vector3::UnitZ()))};
   const Vector3 planned_tip = kinematics_.endEffectorInWorld(planned_body, planned_joints).position;
   const Vector3 target = planned_tip + displacement_world;
   const Pose uav_reference{planned_uav_position + beta * displacement_world, orientation};
 
-  // The target in the arm's base frame L0 of the vehicle at its reference.
-  const Vector3 in_body = orientation.conjugate() * (target - uav_reference.position);
-  const Vector3 in_base = kinematics_.baseInBody().inverse().transformPoint(in_body);
+  // The tilt is taken by joint 3 alone, turning the tool about the wrist: holding
+  // the tip still while turning would swing the small arm to its extremes. The
+  // tip's resulting displacement goes to the UAV with the rest below.
   const Vector3 forward = orientation * Vector3::UnitX();
   const double heading = headingOf(orientation);
   const double elevation = std::atan2(forward.z(), forward.dot(Vector3(std::cos(heading), std::sin(heading), 0.0)));
+  Vector3 tilted_joints = planned_joints;
+  tilted_joints.z() += approach_angle - elevation - ArmKinematics::approachAngle(planned_joints);
+  // The arm's share, in its base frame L0 (x forward, y up) of the real body.
+  const Vector3 share_body = orientation.conjugate() * ((1.0 - beta) * displacement_world);
+  const Vector3 share_base = kinematics_.baseInBody().orientation.conjugate() * share_body;
   const ArmInverseKinematics solution =
-      kinematics_.inverse(Vector2(in_base.x(), in_base.y()), approach_angle - elevation, planned_joints);
+      kinematics_.inverse(kinematics_.endEffectorPosition(tilted_joints) + Vector2(share_base.x(), share_base.y()),
+                          ArmKinematics::approachAngle(tilted_joints), tilted_joints);
 
   // The UAV takes its share, the sideways part, and whatever the arm could not do.
   BetaSplitOutput output;

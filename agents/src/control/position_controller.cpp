@@ -59,7 +59,9 @@ StepResult<Vector3> VelocityController::update(const Vector3& velocity, const Ve
                                    -parameters_.integral_limit, parameters_.integral_limit);
     }
   }
-  if (!frozen_direction_.isZero()) {
+  if (integral_frozen_) {
+    integral_ = integral_before;
+  } else if (!frozen_direction_.isZero()) {
     const Vector3 increment = integral_ - integral_before;
     integral_ -= increment.dot(frozen_direction_) * frozen_direction_;
   }

@@ -18,6 +18,11 @@ void writeOutline(std::ofstream& script, const BridgeElement& element, int first
          << " fc rgb '#999999' fs transparent solid 0.25 border lc rgb '#666666' behind\n";
 }
 
+// A reference column shown only where the reference is flown (tracking = 1).
+std::string reference(const std::string& axis) {
+  return "(column('tracking') > 0 ? column('ref_" + axis + "') : NaN)";
+}
+
 }  // namespace
 
 bool gnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
@@ -39,8 +44,8 @@ std::vector<std::string> writeFlightPlots(const std::string& directory, const Sc
         script << (i ? ", " : "") << file << " using '" << x_column << "':'" << y_column << "' with lines lw 2 title '"
                << vehicle_ids[i] << "'";
         if (with_reference) {
-          script << ", " << file << " using '" << x_column << "':'ref_" << y_column
-                 << "' with lines dt 2 title '" << vehicle_ids[i] << " reference'";
+          script << ", " << file << " using '" << x_column << "':" << reference(y_column)
+                 << " with lines dt 2 title '" << vehicle_ids[i] << " reference'";
         }
       }
       script << "\n";
@@ -57,14 +62,14 @@ std::vector<std::string> writeFlightPlots(const std::string& directory, const Sc
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) {
       const std::string file = "'telemetry_" + vehicle_ids[i] + ".csv'";
       script << (i ? ", " : "") << file << " using 't':'z' with lines lw 2 title '" << vehicle_ids[i] << "', " << file
-             << " using 't':'ref_z' with lines dt 2 title '" << vehicle_ids[i] << " reference'";
+             << " using 't':" << reference("z") << " with lines dt 2 title '" << vehicle_ids[i] << " reference'";
     }
     script << "\nset title 'tracking error'\nset ylabel 'distance to reference (m)'\nplot ";
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) {
       const std::string file = "'telemetry_" + vehicle_ids[i] + ".csv'";
       script << (i ? ", " : "") << file
-             << " using 't':(sqrt((column('x')-column('ref_x'))**2+(column('y')-column('ref_y'))**2+"
-                "(column('z')-column('ref_z'))**2)) with lines title '"
+             << " using 't':(column('tracking') > 0 ? sqrt((column('x')-column('ref_x'))**2+"
+                "(column('y')-column('ref_y'))**2+(column('z')-column('ref_z'))**2) : NaN) with lines title '"
              << vehicle_ids[i] << "'";
     }
     script << "\nunset multiplot\n";

@@ -46,10 +46,21 @@ struct AdaptationParameters {
   double scheduled_loop_gain = 0.25;  // dimensionless
 };
 
+// Not in the paper: while pressing, the vehicle's thrust is given the force
+// reference as a feed-forward, trimmed by an integral of the force error along
+// the contact normal. Against a rigid surface the airframe is the only force
+// source that is not position-controlled, and without the trim the adaptive
+// impedance loop alone takes tens of seconds to remove the last newton.
+struct ForceFeedForwardParameters {
+  double integral_gain = 1.0;   // 1/s: trim rate per newton of force error
+  double trim_limit = 1.0;      // fraction of the force reference the trim may add or remove
+};
+
 struct ContactParameters {
   ForceFilterParameters force_filter;
   ImpedanceParameters impedance;
   AdaptationParameters adaptation;
+  ForceFeedForwardParameters feed_forward;
 };
 
 }  // namespace bondline

@@ -70,6 +70,7 @@ class ContactMission {
   Vector3 force_reference_ = Vector3::Zero();
   flight::RouteCommand last_force_command_;
   Quaternion attitude_ = Quaternion::Identity();
+  double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
   std::string failure_;
 };
 

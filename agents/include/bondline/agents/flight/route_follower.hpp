@@ -20,7 +20,7 @@ struct RouteCommand {
   bool armed = false;
   bool tracking = false;  // the setpoint is a flown reference (for tracking statistics)
   std::optional<Vector3> joints;  // arm joint setpoint, when the task moves the arm
-  Vector3 contact_normal = Vector3::Zero();  // while pressing: the velocity integral holds along it
+  bool in_contact = false;  // while pressing: the position loop's integral holds
 };
 
 class RouteFollower {
