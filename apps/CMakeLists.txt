@@ -1,7 +1,8 @@
 add_library(bondline_runner
   runner/src/scenario_run.cpp
   runner/src/telemetry_writer.cpp
-  runner/src/plot_writer.cpp)
+  runner/src/plot_writer.cpp
+  runner/src/contact_statistics.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core

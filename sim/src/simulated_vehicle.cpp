@@ -200,6 +200,7 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
   touching_before.swap(touching_now);
   touching_now.clear();
   tool_touching_now = false;
+  tool_touching_element = -1;
   feet_touching_now = false;
 }
 
@@ -210,6 +211,7 @@ void SimulatedVehicle::Impl::noteContact(GeomRole own_role, int other_key, bool 
   }
   if ((own_role == GeomRole::tool || own_role == GeomRole::payload) && other_key < vehicleKey(0) && !other_is_ground) {
     tool_touching_now = true;
+    tool_touching_element = other_key;  // structure keys are element indices
     return;
   }
   if (std::find(touching_now.begin(), touching_now.end(), other_key) == touching_now.end()) {
@@ -236,6 +238,7 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
   }
   if (tool_touching_now && !truth.tool_in_contact) ++truth.tool_contacts;
   truth.tool_in_contact = tool_touching_now;
+  truth.tool_contact_element = tool_touching_element;
 
   const SensorParameters& sensors = parameters.sensors;
   if (imu_schedule.due(context.time_ns)) {

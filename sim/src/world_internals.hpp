@@ -93,6 +93,7 @@ struct SimulatedVehicle::Impl {
   std::vector<int> touching_now;
   std::vector<int> touching_before;
   bool tool_touching_now = false;
+  int tool_touching_element = -1;
   bool feet_touching_now = false;
   VehicleTruth truth;
 };

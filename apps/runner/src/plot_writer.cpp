@@ -34,7 +34,7 @@ std::vector<std::string> writeFlightPlots(const std::string& directory, const Sc
   {
     std::ofstream script(script_path);
     script << "# gnuplot script written by bondline run; re-run with: gnuplot trajectory.gp\n";
-    script << "set datafile separator ','\nset terminal pngcairo size 1500,1000 font ',10'\n";
+    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1500,1000 font ',10'\n";
     script << "set output 'trajectory.png'\nset multiplot layout 2,2 title '" << scenario.name
            << ": trajectories (grey: bridge elements)'\nset key outside bottom\n";
     const auto plotLines = [&](const std::string& x_column, const std::string& y_column, bool with_reference) {
@@ -78,6 +78,41 @@ std::vector<std::string> writeFlightPlots(const std::string& directory, const Sc
   if (gnuplotAvailable()) {
     const std::string command = "cd '" + directory + "' && gnuplot trajectory.gp > gnuplot.log 2>&1";
     if (std::system(command.c_str()) == 0) written.push_back("trajectory.png");
+  }
+  return written;
+}
+
+std::vector<std::string> writeForcePlot(const std::string& directory, const std::string& title,
+                                        const std::string& vehicle_id, std::optional<double> contact_time_s) {
+  std::vector<std::string> written;
+  const std::string script_name = "force_" + vehicle_id + ".gp";
+  const std::string image_name = "force_" + vehicle_id + ".png";
+  {
+    std::ofstream script(directory + "/" + script_name);
+    const std::string file = "'telemetry_" + vehicle_id + ".csv'";
+    script << "# gnuplot script written by bondline run; re-run with: gnuplot " << script_name << "\n";
+    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,1000 font ',10'\n";
+    script << "set output '" << image_name << "'\n";
+    script << "set multiplot layout 3,1 title '" << title << ": contact force of " << vehicle_id
+           << " (world frame; dashed: reference, thin: true pressing force, thick: filtered measurement)'\n";
+    if (contact_time_s) {
+      script << "set arrow from " << *contact_time_s << ", graph 0 to " << *contact_time_s
+             << ", graph 1 nohead dt 3 lc rgb '#aa0000'\n";
+      script << "set label 'contact' at " << *contact_time_s << ", graph 0.92 offset 0.5,0 tc rgb '#aa0000'\n";
+    }
+    script << "set xlabel 't (s)'\nset key top left\n";
+    for (const char* axis : {"x", "y", "z"}) {
+      script << "set ylabel 'f_" << axis << " (N)'\nplot " << file << " using 't':'f_true_" << axis
+             << "' with lines lw 1 lc rgb '#999999' title 'true', " << file << " using 't':'f_meas_" << axis
+             << "' with lines lw 2 lc rgb '#0060ad' title 'measured (filtered)', " << file << " using 't':'f_ref_" << axis
+             << "' with lines dt 2 lw 2 lc rgb '#dd181f' title 'reference'\n";
+    }
+    script << "unset multiplot\n";
+  }
+  written.push_back(script_name);
+  if (gnuplotAvailable()) {
+    const std::string command = "cd '" + directory + "' && gnuplot " + script_name + " >> gnuplot.log 2>&1";
+    if (std::system(command.c_str()) == 0) written.push_back(image_name);
   }
   return written;
 }

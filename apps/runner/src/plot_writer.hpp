@@ -1,5 +1,6 @@
 #pragma once
 // Plots of a run, drawn by gnuplot when it is installed (the CSV is always there).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,5 +12,10 @@ bool gnuplotAvailable();
 // Returns the names of the files written into `directory`.
 std::vector<std::string> writeFlightPlots(const std::string& directory, const ScenarioParameters& scenario,
                                           const std::vector<std::string>& vehicle_ids);
+
+// Force reference, the agent's filtered measurement and the true pressing force
+// per world axis, with the contact instant marked (paper Figures 10-11).
+std::vector<std::string> writeForcePlot(const std::string& directory, const std::string& title,
+                                        const std::string& vehicle_id, std::optional<double> contact_time_s);
 
 }  // namespace bondline::runner

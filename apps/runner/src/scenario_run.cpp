@@ -14,6 +14,7 @@
 #include "bondline/agents/vehicle_agent.hpp"
 #include "bondline/core/clock.hpp"
 #include "bondline/sim/world.hpp"
+#include "contact_statistics.hpp"
 #include "plot_writer.hpp"
 #include "telemetry_writer.hpp"
 
@@ -59,6 +60,7 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
   std::vector<std::unique_ptr<VehicleAgent>> agents;
   std::vector<std::unique_ptr<TelemetryWriter>> telemetry;
   std::vector<TrackingStatistics> statistics(scenario.vehicles.size());
+  std::vector<std::unique_ptr<ContactStatistics>> contact_statistics(scenario.vehicles.size());
   RunReport report;
   report.scenario = scenario.name;
 
@@ -67,6 +69,9 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
   for (const VehicleSetup& setup : scenario.vehicles) {
     sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
     agents.push_back(std::make_unique<VehicleAgent>(vehicle, setup, scenario.world.gravity));
+    if (agents.back()->contactMission()) {
+      contact_statistics[agents.size() - 1] = std::make_unique<ContactStatistics>(setup, scenario.world);
+    }
     if (write_files) {
       const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
       const double tool_weight =
@@ -94,6 +99,11 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
     for (auto& agent : agents) agent->update(time_s);
     world.step();
     const std::int64_t now_ns = world.clock().nowNanoseconds();
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      if (contact_statistics[i]) {
+        contact_statistics[i]->observe(world.timeSeconds(), world.vehicle(i).truth(), *agents[i]->contactMission());
+      }
+    }
 
     if (now_ns >= next_telemetry_ns) {
       next_telemetry_ns += telemetry_period_ns;
@@ -149,6 +159,14 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
     vehicle.remaining_flight_time_s = truth.battery.remaining_flight_time_s;
     vehicle.collisions = truth.collisions;
     vehicle.finished = agents[i]->finished();
+    if (contact_statistics[i]) {
+      vehicle.contact = contact_statistics[i]->finish(*agents[i]->contactMission());
+      if (!vehicle.contact->contact_made) problems.push_back(vehicle.id + ": " + vehicle.contact->failure);
+      if (vehicle.contact->contact_lost_count > 0) {
+        problems.push_back(vehicle.id + " lost contact " + std::to_string(vehicle.contact->contact_lost_count) +
+                           " time(s) during the hold");
+      }
+    }
     if (!vehicle.finished) problems.push_back(vehicle.id + " did not finish its route (" + vehicle.final_phase + ")");
     if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
     if (truth.battery.remaining_energy_j <= 0.0) problems.push_back(vehicle.id + " ran out of battery");
@@ -165,10 +183,47 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
       for (const std::string& plot : writeFlightPlots(options.output_directory, scenario, ids)) {
         report.files.push_back(plot);
       }
+      for (std::size_t i = 0; i < agents.size(); ++i) {
+        const auto& contact = report.vehicles[i].contact;
+        if (!contact) continue;
+        for (const std::string& plot :
+             writeForcePlot(options.output_directory, scenario.name, agents[i]->id(),
+                            contact->contact_made ? std::optional<double>(contact->contact_time_s) : std::nullopt)) {
+          report.files.push_back(plot);
+        }
+      }
     }
   }
   return report;
 }
+
+namespace {
+
+nlohmann::ordered_json contactJson(const ContactReport& contact) {
+  nlohmann::ordered_json json;
+  const auto finite = [](double value) { return std::isfinite(value) ? nlohmann::ordered_json(value) : nullptr; };
+  json["surface"] = contact.surface;
+  json["contact_made"] = contact.contact_made;
+  if (!contact.failure.empty()) json["failure"] = contact.failure;
+  json["force_ref_n"] = contact.force_ref_n;
+  json["force_mean_n"] = contact.force_mean_n;
+  json["force_mean_error_pct"] = contact.force_mean_error_pct;
+  json["force_std_n"] = contact.force_std_n;
+  json["force_min_n"] = contact.force_min_n;
+  json["force_max_n"] = contact.force_max_n;
+  json["settling_time_s"] = contact.settling_time_s;
+  json["overshoot_pct"] = contact.overshoot_pct;
+  json["contact_lost_count"] = contact.contact_lost_count;
+  json["contact_time_s"] = contact.contact_time_s;
+  json["hold_s"] = contact.hold_s;
+  json["orientation_dot"] = contact.orientation_dot;
+  json["contact_point_error_m"] = contact.contact_point_error_m;
+  json["stiffness_true_n_per_m"] = contact.stiffness_true_n_per_m;
+  json["stiffness_estimate_n_per_m"] = finite(contact.stiffness_estimate_n_per_m);
+  return json;
+}
+
+}  // namespace
 
 std::string toJson(const RunReport& report) {
   nlohmann::ordered_json json;
@@ -190,6 +245,10 @@ std::string toJson(const RunReport& report) {
     entry["remaining_flight_time_s"] = vehicle.remaining_flight_time_s;
     entry["collisions"] = vehicle.collisions;
     entry["final_phase"] = vehicle.final_phase;
+    if (vehicle.contact) {
+      entry["contact"] = contactJson(*vehicle.contact);
+      if (!json.contains("contact")) json["contact"] = entry["contact"];
+    }
     json["vehicles"].push_back(entry);
   }
   json["files"] = report.files;

@@ -20,6 +20,7 @@ struct VehicleTruth {
   int collisions = 0;           // contact episodes with structure, another vehicle, or the ground off the feet
   int tool_contacts = 0;        // contact episodes of the tool or payload with structure
   bool tool_in_contact = false;
+  int tool_contact_element = -1;  // bridge element the tool touches now, -1 if none
   bool feet_on_ground = false;
   std::vector<double> rotor_speeds;  // rad/s
 };

@@ -2,6 +2,7 @@
 // Runs a scenario in one process: the shared world, one agent per vehicle,
 // stepped together on simulation time; writes telemetry, plots and a report.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,29 @@ struct RunOptions {
   bool write_plots = true;         // when gnuplot is installed
 };
 
+// A contact task measured from the simulation's truth (see docs/ARCHITECTURE.md
+// for the exact definitions of the windows and bands).
+struct ContactReport {
+  std::string surface;
+  bool contact_made = false;
+  std::string failure;
+  double force_ref_n = 0.0;
+  double force_mean_n = 0.0;
+  double force_mean_error_pct = 0.0;
+  double force_std_n = 0.0;
+  double force_min_n = 0.0;
+  double force_max_n = 0.0;
+  double settling_time_s = 0.0;
+  double overshoot_pct = 0.0;
+  int contact_lost_count = 0;
+  double contact_time_s = 0.0;
+  double hold_s = 0.0;
+  double orientation_dot = 0.0;
+  double contact_point_error_m = 0.0;
+  double stiffness_true_n_per_m = 0.0;
+  double stiffness_estimate_n_per_m = 0.0;  // 1/kappa along the normal; infinite if kappa <= 0
+};
+
 struct VehicleReport {
   std::string id;
   std::string type;
@@ -27,6 +51,7 @@ struct VehicleReport {
   double remaining_flight_time_s = 0.0;
   int collisions = 0;
   bool finished = false;
+  std::optional<ContactReport> contact;
 };
 
 struct RunReport {

@@ -1,0 +1,128 @@
+#include "contact_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bondline::runner {
+namespace {
+
+constexpr int kAveragingSteps = 10;         // 10 ms at 1 kHz: the force statistics smooth this much
+constexpr double kSettlingBand = 0.05;      // settled when within 5 % of the reference for good
+constexpr double kStatisticsDelay = 3.0;    // s after contact before the hold statistics start
+constexpr double kLossDebounce = 0.02;      // s without touching that count as a lost contact
+// Settling and overshoot read the force averaged over 100 ms, as a force
+// controller's bandwidth sees it: the millisecond impact spike of a stiff tool
+// meeting concrete is not an overshoot of the force loop.
+constexpr std::size_t kResponseBuckets = 10;
+
+}  // namespace
+
+ContactStatistics::ContactStatistics(const VehicleSetup& setup, const WorldParameters& world)
+    : task_(*setup.contact),
+      world_(world),
+      tool_weight_n_((setup.vehicle.arm->tool_mass + setup.vehicle.arm->payload_mass) * world.gravity),
+      inward_(-setup.contact->normal.normalized()) {}
+
+void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const contact::ContactMission& mission) {
+  if (!hold_start_s_ && mission.contactTime()) hold_start_s_ = *mission.contactTime();
+  const bool pressing_phase = mission.phase() == contact::ContactPhase::press;
+  if (hold_start_s_ && !pressing_phase && !hold_end_s_) hold_end_s_ = time_s;
+  if (truth.tool_in_contact && !first_touch_s_) first_touch_s_ = time_s;
+  if (truth.tool_contact_element >= 0) touched_element_ = truth.tool_contact_element;
+  if (!first_touch_s_ || hold_end_s_) return;
+
+  // The arm's force on the tool less what holds the tool up is what it presses with.
+  const Vector3 pressing = truth.force_torque.force_world - Vector3(0.0, 0.0, tool_weight_n_);
+  window_sum_ += pressing.dot(inward_);
+  if (++window_count_ == kAveragingSteps) {
+    samples_.push_back(Sample{time_s, window_sum_ / kAveragingSteps});
+    window_sum_ = 0.0;
+    window_count_ = 0;
+  }
+  if (!hold_start_s_) return;
+  // Contact losses during the hold, debounced.
+  if (truth.tool_in_contact) {
+    touching_ = true;
+    counted_loss_ = false;
+  } else {
+    if (touching_) lost_since_s_ = time_s;
+    touching_ = false;
+    if (!counted_loss_ && time_s - lost_since_s_ >= kLossDebounce) {
+      ++contact_lost_count_;
+      counted_loss_ = true;
+    }
+  }
+  if (time_s >= *hold_start_s_ + kStatisticsDelay) {
+    min_orientation_dot_ = std::min(min_orientation_dot_, (truth.contact_face.orientation * Vector3::UnitX()).dot(inward_));
+    face_sum_ += truth.contact_face.position;
+    ++face_count_;
+  }
+}
+
+ContactReport ContactStatistics::finish(const contact::ContactMission& mission) const {
+  ContactReport report;
+  report.force_ref_n = task_.force_n;
+  report.contact_made = hold_start_s_.has_value();
+  if (!report.contact_made) {
+    report.failure = mission.failure().empty() ? "no contact" : mission.failure();
+    return report;
+  }
+  const double hold_end = hold_end_s_.value_or(samples_.empty() ? *hold_start_s_ : samples_.back().time_s);
+  report.contact_time_s = *hold_start_s_;
+  report.hold_s = hold_end - *hold_start_s_;
+  const double reference = task_.force_n;
+  // Settling: the last time the (100 ms) force was outside the band, from the first touch.
+  double last_outside = *first_touch_s_;
+  double peak = -std::numeric_limits<double>::infinity();
+  double sum = 0.0, sum_squares = 0.0;
+  double minimum = std::numeric_limits<double>::infinity();
+  double maximum = -minimum;
+  int count = 0;
+  std::vector<double> response(samples_.size());
+  double running = 0.0;
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    running += samples_[i].force_n;
+    if (i >= kResponseBuckets) running -= samples_[i - kResponseBuckets].force_n;
+    response[i] = running / static_cast<double>(kResponseBuckets);  // no force before the first touch
+  }
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    const Sample& sample = samples_[i];
+    if (sample.time_s <= hold_end && std::abs(response[i] - reference) > kSettlingBand * reference) {
+      last_outside = sample.time_s;
+    }
+    if (sample.time_s >= *hold_start_s_ + kStatisticsDelay && sample.time_s <= hold_end) {
+      sum += sample.force_n;
+      sum_squares += sample.force_n * sample.force_n;
+      minimum = std::min(minimum, sample.force_n);
+      maximum = std::max(maximum, sample.force_n);
+      ++count;
+    }
+  }
+  report.settling_time_s = last_outside - *first_touch_s_;
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    if (samples_[i].time_s <= last_outside + 1.0) peak = std::max(peak, response[i]);
+  }
+  report.overshoot_pct = std::max(0.0, (peak - reference) / reference * 100.0);
+  if (count > 0) {
+    const double mean = sum / count;
+    report.force_mean_n = mean;
+    report.force_mean_error_pct = std::abs(mean - reference) / reference * 100.0;
+    report.force_std_n = std::sqrt(std::max(0.0, sum_squares / count - mean * mean));
+    report.force_min_n = minimum;
+    report.force_max_n = maximum;
+  }
+  report.contact_lost_count = contact_lost_count_;
+  report.orientation_dot = face_count_ > 0 ? min_orientation_dot_ : 0.0;
+  if (face_count_ > 0) report.contact_point_error_m = (face_sum_ / face_count_ - task_.target).norm();
+  if (touched_element_ >= 0 && static_cast<std::size_t>(touched_element_) < world_.bridge.size()) {
+    report.stiffness_true_n_per_m = world_.bridge[static_cast<std::size_t>(touched_element_)].material.stiffness;
+    report.surface = world_.bridge[static_cast<std::size_t>(touched_element_)].name;
+  }
+  const double kappa = mission.kappa().dot(inward_);
+  report.stiffness_estimate_n_per_m = kappa > 0.0 ? 1.0 / kappa : std::numeric_limits<double>::infinity();
+  report.failure = mission.failure();
+  return report;
+}
+
+}  // namespace bondline::runner

@@ -1,0 +1,47 @@
+#pragma once
+// Measures a contact task from the simulation's truth, step by step: the force
+// the tool really presses with, how it settled, whether contact held, how the
+// tool sat on the surface. Independent of what the agent believes.
+#include <optional>
+#include <vector>
+
+#include "bondline/agents/contact/contact_mission.hpp"
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/runner/scenario_run.hpp"
+#include "bondline/sim/simulated_vehicle.hpp"
+
+namespace bondline::runner {
+
+class ContactStatistics {
+ public:
+  ContactStatistics(const VehicleSetup& setup, const WorldParameters& world);
+  void observe(double time_s, const sim::VehicleTruth& truth, const contact::ContactMission& mission);
+  ContactReport finish(const contact::ContactMission& mission) const;
+
+ private:
+  struct Sample {
+    double time_s;
+    double force_n;  // pressing force along the inward normal, averaged over 10 ms
+  };
+
+  ContactTaskParameters task_;
+  const WorldParameters& world_;
+  double tool_weight_n_;
+  Vector3 inward_;
+  std::vector<Sample> samples_;           // from the first touch to the retract
+  std::optional<double> first_touch_s_;
+  std::optional<double> hold_start_s_;    // contact detected by the agent
+  std::optional<double> hold_end_s_;      // retract began
+  double window_sum_ = 0.0;
+  int window_count_ = 0;
+  bool touching_ = true;
+  double lost_since_s_ = -1.0;
+  int contact_lost_count_ = 0;
+  bool counted_loss_ = false;
+  double min_orientation_dot_ = 1.0;
+  Vector3 face_sum_ = Vector3::Zero();
+  int face_count_ = 0;
+  int touched_element_ = -1;
+};
+
+}  // namespace bondline::runner
