@@ -2,7 +2,8 @@ add_library(bondline_runner
   runner/src/scenario_run.cpp
   runner/src/telemetry_writer.cpp
   runner/src/plot_writer.cpp
-  runner/src/contact_statistics.cpp)
+  runner/src/contact_statistics.cpp
+  runner/src/scenario_sweep.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core
@@ -10,7 +11,10 @@ target_link_libraries(bondline_runner
 
 add_library(bondline_embedded_configs STATIC)
 bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
-  FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml)
+  FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml
+        contact_wall=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_wall.yaml
+        contact_incline68=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_incline68.yaml
+        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml)
 
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp)

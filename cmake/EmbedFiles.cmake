@@ -10,11 +10,14 @@ function(bondline_embed_files target)
     list(GET pair 1 path)
     list(APPEND inputs ${path})
   endforeach()
+  # A ';' would split the argument on the command line: pass the list with '|'.
+  string(REPLACE ";" "|" files_argument "${EMBED_FILES}")
   add_custom_command(
     OUTPUT ${output}
     COMMAND ${CMAKE_COMMAND} -DOUTPUT=${output} -DNAMESPACE=${EMBED_NAMESPACE}
-            "-DFILES=${EMBED_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFilesScript.cmake
+            "-DFILES=${files_argument}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFilesScript.cmake
     DEPENDS ${inputs} ${PROJECT_SOURCE_DIR}/cmake/EmbedFilesScript.cmake
-    COMMENT "Embedding configuration files into ${target}")
+    COMMENT "Embedding configuration files into ${target}"
+    VERBATIM)
   target_sources(${target} PRIVATE ${output})
 endfunction()

@@ -13,6 +13,7 @@
 #include "bondline/core/units.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
+#include "bondline/runner/scenario_sweep.hpp"
 #include "embedded_configs.hpp"
 
 namespace {
@@ -49,6 +50,38 @@ std::string defaultRunDirectory(const std::string& scenario_name) {
   return "runs/" + scenario_name + "-" + stamp;
 }
 
+bool writeReport(const std::string& path, const std::string& json) {
+  if (path.empty()) return true;
+  std::ofstream report_file(path);
+  if (!report_file) {
+    std::cerr << "error: --report " << path << ": cannot write the file\n";
+    return false;
+  }
+  report_file << json << "\n";
+  return true;
+}
+
+int runSweep(const bondline::ScenarioParameters& scenario, const bondline::runner::RunOptions& options,
+             const std::string& report_path) {
+  const bondline::runner::SweepReport sweep = bondline::runner::runBetaSweep(scenario, options);
+  const std::string json = bondline::runner::toJson(sweep);
+  std::ofstream(options.output_directory + "/sweep.json") << json << "\n";
+  if (!writeReport(report_path, json)) return kExitBadInput;
+  std::printf("%s: %s, %zu runs sweeping %s\n", sweep.scenario.c_str(), sweep.outcome.c_str(), sweep.runs.size(),
+              sweep.parameter.c_str());
+  for (const auto& run : sweep.runs) {
+    for (const auto& vehicle : run.report.vehicles) {
+      if (!vehicle.contact) continue;
+      const auto& contact = *vehicle.contact;
+      std::printf("  %s = %.2f: %s, force error %.2f %%, std %.3f N, settling %.2f s, overshoot %.1f %%, lost %d\n",
+                  sweep.parameter.c_str(), run.value, run.report.outcome.c_str(), contact.force_mean_error_pct,
+                  contact.force_std_n, contact.settling_time_s, contact.overshoot_pct, contact.contact_lost_count);
+    }
+  }
+  std::printf("  run folder: %s\n", options.output_directory.c_str());
+  return sweep.outcome == "completed" ? kExitCompleted : kExitRunFailed;
+}
+
 int runCommand(const std::string& scenario_argument, const std::string& report_path, double real_time_factor,
                std::string output_directory, bool quiet, bool no_plots) {
   const bondline::ScenarioParameters scenario = loadScenarioArgument(scenario_argument);
@@ -58,17 +91,11 @@ int runCommand(const std::string& scenario_argument, const std::string& report_p
   options.output_directory = output_directory;
   options.show_progress = !quiet;
   options.write_plots = !no_plots;
+  if (bondline::runner::hasSweep(scenario)) return runSweep(scenario, options, report_path);
   const bondline::runner::RunReport report = bondline::runner::runScenario(scenario, options);
   const std::string json = bondline::runner::toJson(report);
   std::ofstream(output_directory + "/run.json") << json << "\n";
-  if (!report_path.empty()) {
-    std::ofstream report_file(report_path);
-    if (!report_file) {
-      std::cerr << "error: --report " << report_path << ": cannot write the file\n";
-      return kExitBadInput;
-    }
-    report_file << json << "\n";
-  }
+  if (!writeReport(report_path, json)) return kExitBadInput;
   std::printf("%s: %s after %.1f s simulated in %.2f s (%.0fx real time)\n", report.scenario.c_str(),
               report.outcome.c_str(), report.sim_time_s, report.wall_time_s, report.real_time_factor);
   if (!report.reason.empty()) std::printf("  reason: %s\n", report.reason.c_str());
@@ -76,6 +103,14 @@ int runCommand(const std::string& scenario_argument, const std::string& report_p
     std::printf("  %-12s %-11s tracking rms %.3f m, max tilt %.3f rad, energy %.0f J, collisions %d, %s\n",
                 vehicle.id.c_str(), vehicle.type.c_str(), vehicle.tracking_rms_m, vehicle.max_tilt_rad,
                 vehicle.energy_j, vehicle.collisions, vehicle.final_phase.c_str());
+    if (vehicle.contact && vehicle.contact->contact_made) {
+      const auto& contact = *vehicle.contact;
+      std::printf("  %-12s contact on %s: %.2f N held %.0f s, error %.2f %%, std %.3f N, settling %.2f s, "
+                  "overshoot %.1f %%, lost %d, orientation %.5f, placement %.4f m\n",
+                  "", contact.surface.c_str(), contact.force_ref_n, contact.hold_s, contact.force_mean_error_pct,
+                  contact.force_std_n, contact.settling_time_s, contact.overshoot_pct, contact.contact_lost_count,
+                  contact.orientation_dot, contact.contact_point_error_m);
+    }
   }
   std::printf("  run folder: %s\n", output_directory.c_str());
   return report.outcome == "completed" ? kExitCompleted : kExitRunFailed;

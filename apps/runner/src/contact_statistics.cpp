@@ -114,7 +114,13 @@ ContactReport ContactStatistics::finish(const contact::ContactMission& mission) 
   }
   report.contact_lost_count = contact_lost_count_;
   report.orientation_dot = face_count_ > 0 ? min_orientation_dot_ : 0.0;
-  if (face_count_ > 0) report.contact_point_error_m = (face_sum_ / face_count_ - task_.target).norm();
+  if (face_count_ > 0) {
+    // The contact point is where the face meets the undeformed surface: the
+    // face's pressed-in depth along the normal (force / stiffness) is not a
+    // placement error.
+    const Vector3 offset = face_sum_ / face_count_ - task_.target;
+    report.contact_point_error_m = (offset - offset.dot(inward_) * inward_).norm();
+  }
   if (touched_element_ >= 0 && static_cast<std::size_t>(touched_element_) < world_.bridge.size()) {
     report.stiffness_true_n_per_m = world_.bridge[static_cast<std::size_t>(touched_element_)].material.stiffness;
     report.surface = world_.bridge[static_cast<std::size_t>(touched_element_)].name;

@@ -117,4 +117,31 @@ std::vector<std::string> writeForcePlot(const std::string& directory, const std:
   return written;
 }
 
+std::vector<std::string> writeSweepForcePlot(const std::string& directory, const std::string& title,
+                                             const std::vector<std::string>& series) {
+  std::vector<std::string> written;
+  if (series.size() < 3) return written;
+  {
+    std::ofstream script(directory + "/sweep_force.gp");
+    script << "# gnuplot script written by bondline run; re-run with: gnuplot sweep_force.gp\n";
+    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,700 font ',10'\n";
+    script << "set output 'sweep_force.png'\nset title '" << title
+           << ": measured contact force after contact'\nset xlabel 't - t_contact (s)'\n"
+              "set ylabel '|f| (N)'\nset xrange [-1:15]\nset key bottom right\nplot ";
+    for (std::size_t i = 0; i + 2 < series.size(); i += 3) {
+      script << (i ? ", " : "") << "'" << series[i] << "' using (column('t') - " << series[i + 1]
+             << "):(sqrt(column('f_meas_x')**2 + column('f_meas_y')**2 + column('f_meas_z')**2)) with lines lw 2 title '"
+             << series[i + 2] << "'";
+    }
+    script << ", '" << series[0] << "' using (column('t') - " << series[1]
+           << "):(sqrt(column('f_ref_x')**2 + column('f_ref_y')**2 + column('f_ref_z')**2)) with lines dt 2 lc rgb '#000000' title 'reference'\n";
+  }
+  written.push_back("sweep_force.gp");
+  if (gnuplotAvailable()) {
+    const std::string command = "cd '" + directory + "' && gnuplot sweep_force.gp >> gnuplot.log 2>&1";
+    if (std::system(command.c_str()) == 0) written.push_back("sweep_force.png");
+  }
+  return written;
+}
+
 }  // namespace bondline::runner

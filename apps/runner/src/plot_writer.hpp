@@ -18,4 +18,10 @@ std::vector<std::string> writeFlightPlots(const std::string& directory, const Sc
 std::vector<std::string> writeForcePlot(const std::string& directory, const std::string& title,
                                         const std::string& vehicle_id, std::optional<double> contact_time_s);
 
+// One figure over several runs: the magnitude of the measured contact force
+// against time since contact. `series` is a flat list of (telemetry file
+// relative to directory, contact time, title) triples.
+std::vector<std::string> writeSweepForcePlot(const std::string& directory, const std::string& title,
+                                             const std::vector<std::string>& series);
+
 }  // namespace bondline::runner
