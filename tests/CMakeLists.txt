@@ -22,5 +22,5 @@ bondline_test(agents_tests
           agents/force_measurement_chain_test.cpp agents/impedance_filter_test.cpp agents/stiffness_adaptation_test.cpp
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
-  SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp
+  SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp
   LIBRARIES bondline_runner bondline_sim bondline_agents nlohmann_json::nlohmann_json)

@@ -9,6 +9,8 @@ namespace {
 constexpr double kApproachOvershoot = 0.15;   // m past the target before giving up
 constexpr double kApproachTimeMargin = 5.0;   // s beyond the nominal approach time
 constexpr double kRetractSpeedFactor = 2.0;   // retract this much faster than the approach
+constexpr double kSlowApproachDistance = 0.05;  // m before the expected surface
+constexpr double kSlowApproachFactor = 0.25;
 
 }  // namespace
 
@@ -148,7 +150,15 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
       }
       return forceControlled(time_s, standoff_end_effector_, true);
     case ContactPhase::approach: {
-      const double travel = std::min(task_.approach_speed * elapsed, task_.standoff_m + kApproachOvershoot);
+      // Full speed until the last few centimetres before the expected surface,
+      // then a quarter of it: the impact of a stiff tool scales with speed, and
+      // at small force references it would bounce the tool off.
+      const double fast_distance = std::max(0.0, task_.standoff_m - kSlowApproachDistance);
+      const double fast_time = fast_distance / task_.approach_speed;
+      const double travel = std::min(
+          elapsed < fast_time ? task_.approach_speed * elapsed
+                              : fast_distance + kSlowApproachFactor * task_.approach_speed * (elapsed - fast_time),
+          task_.standoff_m + kApproachOvershoot);
       const Vector3 planned = standoff_end_effector_ + travel * geometry_.inward;
       if (controller_.measuredForce().dot(geometry_.inward) > task_.contact_threshold_n) {
         contact_time_s_ = time_s;
@@ -159,7 +169,9 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
         enter(ContactPhase::press);
         return forceControlled(time_s, contact_point_, false);
       }
-      if (elapsed > (task_.standoff_m + kApproachOvershoot) / task_.approach_speed + kApproachTimeMargin) {
+      if (travel >= task_.standoff_m + kApproachOvershoot &&
+          elapsed > fast_time + (kSlowApproachDistance + kApproachOvershoot) / (kSlowApproachFactor * task_.approach_speed) +
+                        kApproachTimeMargin) {
         failure_ = "no contact within " + std::to_string(task_.standoff_m + kApproachOvershoot) + " m of approach";
         enter(ContactPhase::retract);
       }
