@@ -24,6 +24,16 @@ void ContactController::absorbForce(const ForceTorqueSample& sample, const Quate
   if (filtered.ok()) measured_force_world_ = filtered.output.world;
 }
 
+void ContactController::setContactNormal(const Vector3& inward) {
+  if (!inward.allFinite() || inward.norm() < 1e-9) return;
+  contact_frame_ = Quaternion::FromTwoVectors(Vector3::UnitX(), inward.normalized());
+}
+
+Vector3 ContactController::kappa() const {
+  // Along the contact frame's axes; in the world only the normal one means much.
+  return adaptation_.kappa();
+}
+
 void ContactController::resetForceControl() {
   impedance_.reset();
   adaptation_.reset();
@@ -34,7 +44,13 @@ StepResult<ContactControlOutput> ContactController::update(const Vector3& planne
                                                            const Vector3& planned_uav_position,
                                                            const Vector3& planned_joints, const Quaternion& attitude,
                                                            double dt) {
-  const auto reference = adaptation_.update(planned_end_effector, force_reference, measured_force_world_, dt);
+  // Impedance and adaptation run per axis of the contact frame (see the header):
+  // rotate in, filter, rotate the commanded point back out.
+  const Quaternion to_contact = contact_frame_.conjugate();
+  const Vector3 planned_contact = to_contact * planned_end_effector;
+  const Vector3 reference_contact = to_contact * force_reference;
+  const Vector3 measured_contact = to_contact * measured_force_world_;
+  const auto reference = adaptation_.update(planned_contact, reference_contact, measured_contact, dt);
   if (!reference.ok()) return {reference.status, {}};
   // The adaptation's gain scaling protects the loop along the pressing axis.
   // Axes without a force reference keep the plain impedance of eq. (10): there
@@ -44,16 +60,16 @@ StepResult<ContactControlOutput> ContactController::update(const Vector3& planne
   for (int axis = 0; axis < 3; ++axis) {
     if (adaptation_.active(axis)) error_gain[axis] = adaptation_.gainScale()[axis];
   }
-  const auto command = impedance_.update(reference.output, force_reference, measured_force_world_, dt, error_gain);
+  const auto command = impedance_.update(reference.output, reference_contact, measured_contact, dt, error_gain);
   if (!command.ok()) return {command.status, {}};
+  const Vector3 commanded = contact_frame_ * command.output;
   const auto split = split_.update(planned_uav_position, attitude, planned_joints,
-                                   ArmKinematics::approachAngle(planned_joints),
-                                   command.output - planned_end_effector, beta);
+                                   ArmKinematics::approachAngle(planned_joints), commanded - planned_end_effector, beta);
   if (!split.ok()) return {split.status, {}};
   ContactControlOutput output;
   output.uav_position = split.output.uav_position;
   output.joints = split.output.joints;
-  output.commanded_end_effector = command.output;
+  output.commanded_end_effector = commanded;
   output.arm_limited = split.output.arm_limited;
   return {ControlStatus::ok, output};
 }

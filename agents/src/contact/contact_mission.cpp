@@ -60,6 +60,7 @@ ContactMission::ContactMission(const VehicleSetup& setup)
           pad_position_, setup.start_yaw, setup.start_delay_s),
       force_schedule_(setup.controller.contact.impedance.rate_hz) {
   standoff_end_effector_ = task_.target + task_.standoff_m * task_.normal;
+  controller_.setContactNormal(geometry_.inward);
   const double cruise_altitude = bodyFor(standoff_end_effector_).z();
   inbound_route_ = setup.route;
   inbound_route_.land = true;

@@ -125,7 +125,7 @@ ContactReport ContactStatistics::finish(const contact::ContactMission& mission) 
     report.stiffness_true_n_per_m = world_.bridge[static_cast<std::size_t>(touched_element_)].material.stiffness;
     report.surface = world_.bridge[static_cast<std::size_t>(touched_element_)].name;
   }
-  const double kappa = mission.kappa().dot(inward_);
+  const double kappa = mission.kappa().x();  // the contact frame's x is the inward normal
   report.stiffness_estimate_n_per_m = kappa > 0.0 ? 1.0 / kappa : std::numeric_limits<double>::infinity();
   report.failure = mission.failure();
   return report;

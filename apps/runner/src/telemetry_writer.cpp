@@ -11,7 +11,7 @@ TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, bool has
   std::fputs(",battery_soc,remaining_flight_time_s,energy_j,collisions", file_);
   if (has_arm_) std::fputs(",q1,q2,q3,ft_fx,ft_fy,ft_fz,ft_world_fx,ft_world_fy,ft_world_fz", file_);
   if (has_contact_) {
-    std::fputs(",f_ref_x,f_ref_y,f_ref_z,f_meas_x,f_meas_y,f_meas_z,f_true_x,f_true_y,f_true_z,kappa_x,kappa_y,kappa_z,"
+    std::fputs(",f_ref_x,f_ref_y,f_ref_z,f_meas_x,f_meas_y,f_meas_z,f_true_x,f_true_y,f_true_z,kappa_normal,kappa_tangent1,kappa_tangent2,"
                "in_contact,tool_touching",
                file_);
   }

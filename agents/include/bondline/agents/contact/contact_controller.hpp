@@ -1,9 +1,15 @@
 #pragma once
 // Force control of the end-effector in contact (paper section 4.2): the F/T
-// measurement chain, the adaptive impedance filter per world axis (eqs. 10-17),
+// measurement chain, the adaptive impedance filter per axis (eqs. 10-17),
 // and the beta split of the resulting end-effector correction between the UAV
 // and the arm (eqs. 3-4). Runs at the impedance rate; force samples are fed at
 // the sensor's rate.
+//
+// The paper filters per world axis. We filter per axis of the contact frame
+// (x along the inward normal, y and z in the surface): on an inclined surface
+// world axes mix the pressing direction with the sliding ones, so each world
+// axis keeps adapting to a small error that friction, not stiffness, causes,
+// and the tool creeps along the surface. On a wall facing -x both are the same.
 #include "bondline/agents/control/beta_split.hpp"
 #include "bondline/agents/control/force_measurement_chain.hpp"
 #include "bondline/agents/control/impedance_filter.hpp"
@@ -30,6 +36,8 @@ class ContactController {
   void absorbForce(const ForceTorqueSample& sample, const Quaternion& tool_orientation);
   // Removes the sensor's own reading (tool weight, offset) before contact.
   void zeroForceSensor() { force_chain_.zero(); }
+  // The surface's inward normal (the direction the tool pushes); default +x.
+  void setContactNormal(const Vector3& inward);
   // Forget impedance and adaptation state (a new contact).
   void resetForceControl();
 
@@ -42,7 +50,8 @@ class ContactController {
                                           const Vector3& planned_joints, const Quaternion& attitude, double dt);
 
   const Vector3& measuredForce() const { return measured_force_world_; }
-  Vector3 kappa() const { return adaptation_.kappa(); }
+  // kappa per contact-frame axis: x is the normal (m/N).
+  Vector3 kappa() const;
   const ContactParameters& parameters() const { return parameters_; }
 
  private:
@@ -52,6 +61,7 @@ class ContactController {
   StiffnessAdaptation adaptation_;
   BetaSplit split_;
   Vector3 measured_force_world_ = Vector3::Zero();
+  Quaternion contact_frame_ = Quaternion::Identity();  // contact frame to world
   double last_force_time_s_ = -1.0;
 };
 
