@@ -2,6 +2,8 @@
 // control-stack step, and the real-time factor of the embedded fly scenario.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/vehicle_agent.hpp"
 #include "bondline/runner/scenario_run.hpp"
@@ -76,6 +78,36 @@ void BM_FlyScenarioRealTimeFactor(benchmark::State& state) {
   state.counters["sim_s_per_run"] = simulated / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_FlyScenarioRealTimeFactor)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// The contact goals of issue 3 across surface stiffness the controller does not
+// know: the embedded contact_wall scenario with a 30 s hold, one run per
+// stiffness; the figures come out as counters next to the run's cost.
+void BM_ContactWallUnknownStiffness(benchmark::State& state) {
+  bondline::ScenarioParameters scenario =
+      bondline::loadScenarioText(bondline::embedded::embeddedFile("contact_wall"), "embedded:contact_wall");
+  const double stiffness = std::pow(10.0, static_cast<double>(state.range(0)));
+  for (auto& element : scenario.world.bridge) element.material.stiffness = stiffness;
+  for (auto& setup : scenario.vehicles) {
+    if (setup.contact) setup.contact->hold_s = 30.0;
+  }
+  bondline::runner::RunReport report;
+  for (auto _ : state) report = bondline::runner::runScenario(scenario, {});
+  const auto& contact = report.vehicles.front().contact;
+  if (report.outcome != "completed" || !contact) {
+    state.SkipWithError(report.reason.c_str());
+    return;
+  }
+  state.counters["stiffness_n_per_m"] = stiffness;
+  state.counters["force_error_pct"] = contact->force_mean_error_pct;
+  state.counters["force_std_n"] = contact->force_std_n;
+  state.counters["settling_s"] = contact->settling_time_s;
+  state.counters["overshoot_pct"] = contact->overshoot_pct;
+  state.counters["contact_lost"] = contact->contact_lost_count;
+  state.counters["orientation_dot"] = contact->orientation_dot;
+  state.counters["placement_mm"] = 1000.0 * contact->contact_point_error_m;
+  state.counters["real_time_factor"] = report.real_time_factor;
+}
+BENCHMARK(BM_ContactWallUnknownStiffness)->DenseRange(2, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
