@@ -31,7 +31,8 @@ CommandResult runBondline(const std::string& arguments) {
 }
 
 TEST(CliTest, EverySubcommandExplainsItself) {
-  for (const std::string subcommand : {"", "run", "config", "config check", "config schema", "config show"}) {
+  for (const std::string subcommand :
+       {"", "run", "config", "config check", "config schema", "config show", "arm", "arm optimal"}) {
     const CommandResult result = runBondline(subcommand + " --help");
     EXPECT_EQ(result.exit_code, 0) << subcommand;
     EXPECT_THAT(result.output, HasSubstr("Usage")) << subcommand;
@@ -81,6 +82,16 @@ TEST(CliTest, GivenEmbeddedFlyScenarioWhenRunThenReportHasTheContractFields) {
   }
   EXPECT_TRUE(std::filesystem::exists(directory / "run" / "telemetry_sprayer.csv"));
   EXPECT_TRUE(std::filesystem::exists(directory / "run" / "run.json"));
+}
+
+TEST(CliTest, ArmOptimalPrintsTheOptimalPoseAndItsMeasures) {
+  const CommandResult result = runBondline("arm optimal --delta-deg 0");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("q* = [-0.1505"));
+  EXPECT_THAT(result.output, HasSubstr("dexterity"));
+  EXPECT_THAT(result.output, HasSubstr("reach"));
+  EXPECT_THAT(result.output, HasSubstr("limits"));
+  EXPECT_NE(runBondline("arm optimal --delta-deg 500").exit_code, 0);
 }
 
 TEST(CliTest, SchemaListsKeysWithUnits) {
