@@ -12,7 +12,7 @@ TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, bool has
   if (has_arm_) std::fputs(",q1,q2,q3,ft_fx,ft_fy,ft_fz,ft_world_fx,ft_world_fy,ft_world_fz", file_);
   if (has_contact_) {
     std::fputs(",f_ref_x,f_ref_y,f_ref_z,f_meas_x,f_meas_y,f_meas_z,f_true_x,f_true_y,f_true_z,kappa_normal,kappa_tangent1,kappa_tangent2,"
-               "in_contact,tool_touching",
+               "in_contact,tool_touching,face_x,face_y,face_z",
                file_);
   }
   std::fputs("\n", file_);
@@ -48,10 +48,11 @@ void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim:
     const Vector3& measured = mission.measuredForce();
     const Vector3 pressing = pressingForce(truth, tool_weight_n_);
     const Vector3 kappa = mission.kappa();
-    std::fprintf(file_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g,%.4g,%.4g,%d,%d", reference.x(),
+    std::fprintf(file_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g,%.4g,%.4g,%d,%d,%.5f,%.5f,%.5f", reference.x(),
                  reference.y(), reference.z(), measured.x(), measured.y(), measured.z(), pressing.x(), pressing.y(),
                  pressing.z(), kappa.x(), kappa.y(), kappa.z(), mission.inContact() ? 1 : 0,
-                 truth.tool_in_contact ? 1 : 0);
+                 truth.tool_in_contact ? 1 : 0, truth.contact_face.position.x(), truth.contact_face.position.y(),
+                 truth.contact_face.position.z());
   }
   std::fputs("\n", file_);
 }
