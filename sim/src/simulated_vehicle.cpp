@@ -25,6 +25,10 @@ std::int64_t periodNanoseconds(double rate_hz) { return secondsToNanoseconds(1.0
 constexpr double kLinkWidth = 0.025;  // m, square section of the arm links
 constexpr double kRodWidth = 0.012;   // m
 constexpr double kFootRadius = 0.015; // m
+constexpr double kRestSpeed = 0.005;         // m/s below which a disarmed, standing vehicle may sleep
+constexpr double kRestAngularSpeed = 0.01;   // rad/s, body and joints
+constexpr double kRestJointSpeed = 0.05;     // rad/s: servos chatter on encoder noise
+constexpr double kRestDelay = 0.5;           // s of stillness before it does
 
 }  // namespace
 
@@ -163,7 +167,32 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   dJointSetFeedback(force_torque_joint, &force_torque_feedback);
 }
 
+void SimulatedVehicle::Impl::sleep() {
+  dBodyDisable(body);
+  for (dBodyID link : links) {
+    if (link) dBodyDisable(link);
+  }
+  if (tool) dBodyDisable(tool);
+  resting = true;
+}
+
+void SimulatedVehicle::Impl::wake() {
+  dBodyEnable(body);
+  for (dBodyID link : links) {
+    if (link) dBodyEnable(link);
+  }
+  if (tool) dBodyEnable(tool);
+  resting = false;
+  still_time_s = 0.0;
+}
+
 void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
+  // ODE wakes a sleeping body itself when an awake one touches it.
+  if (resting && (command.armed || dBodyIsEnabled(body))) wake();
+  if (resting) {
+    battery.update(0.0, context.dt);
+    return;  // contact bookkeeping keeps the standing state
+  }
   const AirframeParameters& airframe = parameters.airframe;
   const Quaternion orientation = toQuaternion(dBodyGetQuaternion(body));
   const Vector3 air_velocity_body =
@@ -232,7 +261,14 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
   truth.linear_velocity = velocity;
   truth.angular_velocity = angular_velocity_body;
   truth.energy_used_j = battery.energyUsedJoules();
-  truth.feet_on_ground = feet_touching_now;
+  truth.feet_on_ground = resting || feet_touching_now;
+  if (!resting) {
+    const bool still = !command.armed && feet_touching_now && velocity.norm() < kRestSpeed &&
+                       angular_velocity_body.norm() < kRestAngularSpeed &&
+                       (!parameters.arm || truth.joint_velocities.norm() < kRestJointSpeed);
+    still_time_s = still ? still_time_s + context.dt : 0.0;
+    if (still_time_s >= kRestDelay) sleep();
+  }
   for (const int key : touching_now) {
     if (std::find(touching_before.begin(), touching_before.end(), key) == touching_before.end()) ++truth.collisions;
   }

@@ -154,10 +154,12 @@ struct World::Impl {
       // the ground's, so that a vehicle in open air costs almost nothing.
       const dGeomID vehicle_space = reinterpret_cast<dGeomID>(vehicle_spaces[i]);
       const Bounds& bounds = vehicle_bounds[i];
-      for (std::size_t k = 0; k < structures.size(); ++k) {
-        if (overlap(bounds, structure_bounds[k])) dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+      if (!vehicles[i]->impl().resting) {
+        for (std::size_t k = 0; k < structures.size(); ++k) {
+          if (overlap(bounds, structure_bounds[k])) dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+        }
+        if (bounds[4] < kGroundTestMargin) dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
       }
-      if (bounds[4] < kGroundTestMargin) dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
         if (overlap(bounds, vehicle_bounds[j])) {
           dSpaceCollide2(vehicle_space, reinterpret_cast<dGeomID>(vehicle_spaces[j]), this, &nearCallback);

@@ -54,6 +54,13 @@ struct SimulatedVehicle::Impl {
   void applyForces(const StepContext& context);
   void afterStep(const StepContext& context);
   void noteContact(GeomRole own_role, int other_key, bool other_is_ground);
+  // A disarmed vehicle standing still on its feet sleeps: its bodies are
+  // disabled in ODE and it is left out of collision tests until it is armed
+  // (or something hits it). Sensors keep reporting its resting state.
+  void sleep();
+  void wake();
+  bool resting = false;
+  double still_time_s = 0.0;
   GeomTag* tag(GeomRole role);
   dGeomID addBox(dBodyID body, GeomRole role, const Vector3& size, const Vector3& offset);
 

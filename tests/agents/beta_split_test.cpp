@@ -77,7 +77,9 @@ TEST_F(BetaSplitTest, GivenTiltedVehicleThenTipStaysOnPlanAndToolKeepsItsApproac
     const Vector3 tool_axis = tip.orientation * Vector3::UnitX();
     EXPECT_NEAR(tool_axis.z(), 0.0, 1e-9) << "the tool stays level at approach angle 0, pitch " << pitch;
     // Nose down lowers the arm: the UAV climbs to keep the tip.
-    if (pitch > 0.0) EXPECT_GT(result.output.uav_position.z(), planned_uav_.z());
+    if (pitch > 0.0) {
+      EXPECT_GT(result.output.uav_position.z(), planned_uav_.z());
+    }
   }
 }
 

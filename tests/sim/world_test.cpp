@@ -66,5 +66,39 @@ TEST(WorldTest, GivenArmMovedWhenComparedWithKinematicsThenSimulatedContactFaceM
   EXPECT_NEAR(truth.contact_face.orientation.angularDistance(expected.orientation), 0.0, 1e-3);
 }
 
+TEST(WorldTest, GivenDisarmedVehicleStandingStillThenItKeepsReportingAndTakesOffWhenArmed) {
+  World world(emptyWorld(), 1);
+  VehicleParameters parameters = manipulatorParameters();
+  SimulatedVehicle& vehicle = world.addVehicle(parameters, Vector3::Zero(), 0.0);
+  const Vector3 home = parameters.arm->home_pose;
+  const auto command = [&](bool armed, double rotor_speed) {
+    ActuatorCommand actuators;
+    actuators.armed = armed;
+    actuators.rotor_speeds.assign(4, rotor_speed);
+    actuators.joint_torques = 20.0 * (home - vehicle.truth().joint_positions) -
+                              Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    return actuators;
+  };
+  // Three seconds standing disarmed: long enough to be put to sleep.
+  for (int step = 0; step < 3000; ++step) {
+    vehicle.write(command(false, 0.0));
+    world.step();
+  }
+  const double standing_height = vehicle.truth().pose.position.z();
+  const SensorReadings readings = vehicle.read();
+  ASSERT_TRUE(readings.imu.has_value());
+  EXPECT_NEAR(readings.imu->specific_force.z(), world.parameters().gravity, 0.3);
+  EXPECT_TRUE(vehicle.truth().feet_on_ground);
+  // Armed with more than hover speed, it rises (open loop, so only briefly:
+  // without attitude control the arm's weight soon tips it).
+  for (int step = 0; step < 400; ++step) {
+    vehicle.write(command(true, 1000.0));
+    world.step();
+  }
+  EXPECT_GT(vehicle.truth().pose.position.z(), standing_height + 0.2);
+  EXPECT_FALSE(vehicle.truth().feet_on_ground);
+  EXPECT_EQ(vehicle.truth().collisions, 0);
+}
+
 }  // namespace
 }  // namespace bondline::sim
