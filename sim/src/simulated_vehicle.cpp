@@ -167,28 +167,22 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   dJointSetFeedback(force_torque_joint, &force_torque_feedback);
 }
 
-void SimulatedVehicle::Impl::sleep() {
-  dBodyDisable(body);
-  for (dBodyID link : links) {
-    if (link) dBodyDisable(link);
+void SimulatedVehicle::Impl::setAsleep(bool asleep) {
+  for (dBodyID part : {body, links[0], links[1], links[2], tool}) {
+    if (!part) continue;
+    if (asleep) {
+      dBodyDisable(part);
+    } else {
+      dBodyEnable(part);
+    }
   }
-  if (tool) dBodyDisable(tool);
-  resting = true;
-}
-
-void SimulatedVehicle::Impl::wake() {
-  dBodyEnable(body);
-  for (dBodyID link : links) {
-    if (link) dBodyEnable(link);
-  }
-  if (tool) dBodyEnable(tool);
-  resting = false;
+  resting = asleep;
   still_time_s = 0.0;
 }
 
 void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
   // ODE wakes a sleeping body itself when an awake one touches it.
-  if (resting && (command.armed || dBodyIsEnabled(body))) wake();
+  if (resting && (command.armed || dBodyIsEnabled(body))) setAsleep(false);
   if (resting) {
     battery.update(0.0, context.dt);
     return;  // contact bookkeeping keeps the standing state
@@ -267,7 +261,7 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
                        angular_velocity_body.norm() < kRestAngularSpeed &&
                        (!parameters.arm || truth.joint_velocities.norm() < kRestJointSpeed);
     still_time_s = still ? still_time_s + context.dt : 0.0;
-    if (still_time_s >= kRestDelay) sleep();
+    if (still_time_s >= kRestDelay) setAsleep(true);
   }
   for (const int key : touching_now) {
     if (std::find(touching_before.begin(), touching_before.end(), key) == touching_before.end()) ++truth.collisions;

@@ -57,8 +57,7 @@ struct SimulatedVehicle::Impl {
   // A disarmed vehicle standing still on its feet sleeps: its bodies are
   // disabled in ODE and it is left out of collision tests until it is armed
   // (or something hits it). Sensors keep reporting its resting state.
-  void sleep();
-  void wake();
+  void setAsleep(bool asleep);
   bool resting = false;
   double still_time_s = 0.0;
   GeomTag* tag(GeomRole role);
