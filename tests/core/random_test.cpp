@@ -44,6 +44,30 @@ TEST(RandomStreamTest, GivenManySamplesThenGaussianMomentsMatch) {
   EXPECT_NEAR(deviation, 2.0, 0.015);
 }
 
+TEST(RandomStreamTest, GivenManySamplesThenGaussianQuantilesAndTailsMatchTheNormalDistribution) {
+  RandomStream random(19, "quantiles");
+  const int count = 1000000;
+  int below_minus_one = 0, below_zero = 0, below_one = 0, beyond_three = 0, beyond_r = 0;
+  double fourth_moment = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const double x = random.gaussian(1.0);
+    below_minus_one += x < -1.0;
+    below_zero += x < 0.0;
+    below_one += x < 1.0;
+    beyond_three += std::abs(x) > 3.0;
+    beyond_r += std::abs(x) > 3.442619855899;  // drawn by the tail branch
+    fourth_moment += x * x * x * x;
+  }
+  // Normal CDF: 0.158655 at -1, 0.5 at 0, 0.841345 at 1; P(|x| > 3) = 0.0026998,
+  // P(|x| > r) = 0.000576; E[x^4] = 3. Tolerances are about five standard errors.
+  EXPECT_NEAR(below_minus_one / double(count), 0.158655, 0.0019);
+  EXPECT_NEAR(below_zero / double(count), 0.5, 0.0025);
+  EXPECT_NEAR(below_one / double(count), 0.841345, 0.0019);
+  EXPECT_NEAR(beyond_three / double(count), 0.0026998, 0.00026);
+  EXPECT_NEAR(beyond_r / double(count), 0.000576, 0.00012);
+  EXPECT_NEAR(fourth_moment / count, 3.0, 0.05);
+}
+
 TEST(RandomStreamTest, UniformStaysInRange) {
   RandomStream random(3, "uniform");
   for (int i = 0; i < 10000; ++i) {

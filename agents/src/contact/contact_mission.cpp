@@ -163,9 +163,12 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
       const Vector3 planned = standoff_end_effector_ + travel * geometry_.inward;
       if (controller_.measuredForce().dot(geometry_.inward) > task_.contact_threshold_n) {
         contact_time_s_ = time_s;
-        // x_e is where the tool really met the surface: the adaptation's gain
-        // scaling mistakes a planned point short of the surface for a soft one.
-        contact_point_ = kinematics_.endEffectorInWorld(estimate.pose, estimate.joint_positions).position;
+        // x_e must not lie short of the surface (the adaptation's gain scaling
+        // would take the gap for a soft surface), and stepping the reference back
+        // to the measured point pulls the tool off again: keep whichever of the
+        // planned and the measured contact points lies deeper along the normal.
+        const Vector3 measured = kinematics_.endEffectorInWorld(estimate.pose, estimate.joint_positions).position;
+        contact_point_ = (planned - measured).dot(geometry_.inward) > 0.0 ? planned : measured;
         controller_.resetForceControl();
         enter(ContactPhase::press);
         return forceControlled(time_s, contact_point_, false);

@@ -15,18 +15,18 @@ class RandomStream {
   RandomStream(std::uint64_t seed, std::string_view stream_name);
 
   double uniform(double low, double high);
-  // Marsaglia's polar method on the engine's raw output: unlike
-  // std::normal_distribution, the sequence is the same on every standard library.
+  // A ziggurat on the engine's raw output: unlike std::normal_distribution,
+  // the sequence is the same on every standard library.
   double gaussian(double standard_deviation);
   Vector3 gaussianVector(double standard_deviation);
   std::uint64_t nextRaw() { return engine_(); }
 
  private:
   double unitUniform();
+  double standardNormal();
 
+  static constexpr double kZigguratTail = 3.442619855899;  // r: where the ziggurat's base layer ends
   std::mt19937_64 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
 };
 
 std::uint64_t deriveSeed(std::uint64_t seed, std::string_view stream_name);
