@@ -49,7 +49,10 @@ void BM_ControlStackStep(benchmark::State& state) {
   bondline::control::FlightControlStack stack(setup.vehicle, setup.controller, scenario.world.gravity);
   stack.arm();
   bondline::control::FlightSetpoint setpoint;
-  setpoint.translation.position = bondline::Vector3(1.0, 0.0, 2.0);
+  // Holding hover on the setpoint: with a frozen estimate any error would wind
+  // the integrators up until the allocator saturates, and the benchmark would
+  // measure its saturation search instead of the nominal path.
+  setpoint.translation.position = bondline::Vector3(0.0, 0.0, 2.0);
   stack.setFlightSetpoint(setpoint);
   bondline::control::VehicleEstimate estimate;
   estimate.valid = true;
