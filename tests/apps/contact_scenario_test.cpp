@@ -53,6 +53,17 @@ TEST_P(WallStiffnessTest, GivenWallOfUnknownStiffnessThenTheSameControllerHoldsT
 
 INSTANTIATE_TEST_SUITE_P(Stiffnesses, WallStiffnessTest, ::testing::Values(1e2, 1e3, 1e4, 1e5));
 
+class NoiseSeedTest : public ::testing::TestWithParam<int> {};
+
+// Sensor noise and gusts differ with the seed; the contact must not depend on luck.
+TEST_P(NoiseSeedTest, GivenAnyNoiseRealisationThenTheWallContactHolds) {
+  ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
+  scenario.seed = static_cast<std::uint64_t>(GetParam());
+  expectSustainedContact(runScenario(scenario, RunOptions{}), 1e5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, NoiseSeedTest, ::testing::Values(101, 202, 303));
+
 TEST(ContactScenarioTest, GivenHalfNewtonAsInThePaperThenForceIsHeld) {
   ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
   scenario.vehicles[0].contact->force_n = 0.5;
