@@ -24,7 +24,7 @@ void VehicleAgent::update(double time_s) {
   absorb(hardware_.read());
   last_command_ = contact_ ? contact_->update(time_s, estimate_) : route_->update(time_s, estimate_);
   if (last_command_.joints) stack_.setJointSetpoint(*last_command_.joints);
-  stack_.freezeVelocityIntegral(last_command_.in_contact);
+  stack_.freezeVelocityIntegralAlong(last_command_.contact_normal);
   if (last_command_.armed && !stack_.armed()) {
     stack_.resetIntegrators();
     stack_.arm();

@@ -117,7 +117,7 @@ flight::RouteCommand ContactMission::forceControlled(double time_s, const Vector
   }
   last_force_command_.armed = true;
   last_force_command_.tracking = tracking;
-  last_force_command_.in_contact = phase_ == ContactPhase::press;
+  last_force_command_.contact_normal = phase_ == ContactPhase::press ? geometry_.inward : Vector3::Zero();
   return last_force_command_;
 }
 

@@ -59,9 +59,7 @@ StepResult<Vector3> VelocityController::update(const Vector3& velocity, const Ve
                                    -parameters_.integral_limit, parameters_.integral_limit);
     }
   }
-  if (integral_frozen_) {
-    integral_ = integral_before;
-  } else if (!frozen_direction_.isZero()) {
+  if (!frozen_direction_.isZero()) {
     const Vector3 increment = integral_ - integral_before;
     integral_ -= increment.dot(frozen_direction_) * frozen_direction_;
   }

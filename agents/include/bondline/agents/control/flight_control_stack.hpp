@@ -55,7 +55,6 @@ class FlightControlStack {
   ControlStatus setFlightSetpoint(const FlightSetpoint& setpoint);
   ControlStatus setJointSetpoint(const Vector3& joint_positions);
   void freezeVelocityIntegralAlong(const Vector3& direction) { velocity_controller_.freezeIntegralAlong(direction); }
-  void freezeVelocityIntegral(bool frozen) { velocity_controller_.freezeIntegral(frozen); }
   void arm();
   void disarm();  // rotors stop; joint servos keep holding
   bool armed() const { return armed_; }

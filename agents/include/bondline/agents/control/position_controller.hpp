@@ -39,15 +39,11 @@ class VelocityController {
   // error there is the force, not a disturbance, and integrating it would push
   // ever harder. Zero direction: integrate on every axis (the default).
   void freezeIntegralAlong(const Vector3& direction);
-  // Holds the integral on every axis: while the tool is pinned to a surface by
-  // friction, integrating a tangential position error would drag it until it slips.
-  void freezeIntegral(bool frozen) { integral_frozen_ = frozen; }
 
  private:
   PositionControlParameters parameters_;
   Vector3 integral_ = Vector3::Zero();
   Vector3 frozen_direction_ = Vector3::Zero();
-  bool integral_frozen_ = false;
   Vector3 previous_error_ = Vector3::Zero();
   Vector3 filtered_error_rate_ = Vector3::Zero();
   bool has_previous_ = false;

@@ -20,7 +20,9 @@ struct RouteCommand {
   bool armed = false;
   bool tracking = false;  // the setpoint is a flown reference (for tracking statistics)
   std::optional<Vector3> joints;  // arm joint setpoint, when the task moves the arm
-  bool in_contact = false;  // while pressing: the position loop's integral holds
+  // While pressing: the inward normal, along which the position loop's integral
+  // holds (there a position error is the force, not a disturbance). Zero otherwise.
+  Vector3 contact_normal = Vector3::Zero();
 };
 
 class RouteFollower {
