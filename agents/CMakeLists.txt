@@ -19,3 +19,17 @@ add_library(bondline_agents
   src/vehicle_agent.cpp)
 target_include_directories(bondline_agents PUBLIC include)
 target_link_libraries(bondline_agents PUBLIC bondline_core PRIVATE bondline_warnings)
+
+# Planning (issue 4): time parametrisation of waypoint paths. Its own target:
+# it depends on nothing but core, and the planner tools need nothing else.
+add_library(bondline_planning
+  src/planning/planning_status.cpp
+  src/planning/cubic_spline_path.cpp
+  src/planning/stage_lp.cpp
+  src/planning/in_stage_limits.cpp
+  src/planning/toppra.cpp
+  src/planning/step_interpolation.cpp
+  src/planning/trajectory_sampler.cpp
+  src/planning/dof_roles.cpp)
+target_include_directories(bondline_planning PUBLIC include)
+target_link_libraries(bondline_planning PUBLIC bondline_core PRIVATE bondline_warnings)

@@ -3,3 +3,7 @@ target_link_libraries(bondline_bench PRIVATE bondline_runner bondline_sim bondli
   benchmark::benchmark bondline_warnings)
 target_include_directories(bondline_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/bondline)
 set_target_properties(bondline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(bondline_planning_bench planning_bench.cpp)
+target_link_libraries(bondline_planning_bench PRIVATE bondline_planning benchmark::benchmark bondline_warnings)
+set_target_properties(bondline_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -24,3 +24,10 @@ bondline_test(agents_tests
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp
   LIBRARIES bondline_runner bondline_sim bondline_agents nlohmann_json::nlohmann_json)
+bondline_test(planning_tests
+  SOURCES planning/cubic_spline_path_test.cpp planning/stage_lp_test.cpp planning/toppra_test.cpp
+          planning/step_interpolation_test.cpp planning/trajectory_sampler_test.cpp planning/dof_roles_test.cpp
+          planning/plan_command_test.cpp
+  LIBRARIES bondline_planning nlohmann_json::nlohmann_json)
+# The CLI tests run the bondline executable.
+add_dependencies(planning_tests bondline)

@@ -15,6 +15,7 @@
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
 #include "embedded_configs.hpp"
+#include "plan_command.hpp"
 
 namespace {
 
@@ -207,11 +208,23 @@ int main(int argc, char** argv) {
   optimal->add_option("--scenario", arm_scenario, "Take the arm from this scenario (default: the reference arm)");
   optimal->add_option("--vehicle", arm_vehicle, "Manipulator id within --scenario (default: the first)");
 
+  auto* plan = app.add_subcommand("plan", "Time-optimal trajectory (TOPP-RA) through a waypoint CSV, sampled every --ts");
+  bondline::apps::PlanOptions plan_options;
+  plan->add_option("--waypoints", plan_options.waypoints_path, "CSV: header of DoF names, then >= 2 waypoint rows (required)");
+  plan->add_option("--limits", plan_options.limits_path,
+                   "CSV: the same header, then velocity limits and acceleration limits rows, all > 0 (required)");
+  plan->add_option("--ts", plan_options.sample_time, "Sample time, s (default 0.01)");
+  plan->add_option("--gridpoints", plan_options.gridpoints, "TOPP-RA gridpoints (default max(100, 2 x waypoints))");
+  plan->add_option("--step-dofs", plan_options.step_dofs, "DoFs moved as steps at the final waypoint, e.g. fx,beta")
+      ->delimiter(',');
+  plan->add_option("--out", plan_options.output_path, "Write the trajectory CSV: t, positions, <name>_d, <name>_dd");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
     if (*optimal) return armOptimal(delta_deg, arm_scenario, arm_vehicle);
+    if (*plan) return bondline::apps::runPlanCommand(plan_options);
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);
