@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/run_bondline.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -13,22 +15,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-CommandResult runBondline(const std::string& arguments) {
-  const std::string command = std::string(BONDLINE_BINARY) + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using bondline::testing::CommandResult;
+using bondline::testing::runBondline;
 
 TEST(CliTest, EverySubcommandExplainsItself) {
   for (const std::string subcommand :

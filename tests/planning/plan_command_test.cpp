@@ -1,6 +1,8 @@
 // `bondline plan` as a user runs it: the built executable on files written here.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "support/run_bondline.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -15,22 +17,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout, and stderr when asked
-};
-
-CommandResult runBondline(const std::string& arguments, bool with_stderr = true) {
-  const std::string command = std::string(BONDLINE_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using bondline::testing::CommandResult;
+using bondline::testing::runBondline;
 
 // The reference mission's DoFs (reference-parameters.md) plus force and beta.
 constexpr const char* kHeader = "x,y,z,roll,pitch,yaw,q1,q2,q3,fx,beta";
