@@ -25,6 +25,7 @@ std::int64_t periodNanoseconds(double rate_hz) { return secondsToNanoseconds(1.0
 constexpr double kLinkWidth = 0.025;  // m, square section of the arm links
 constexpr double kRodWidth = 0.012;   // m
 constexpr double kFootRadius = 0.015; // m
+constexpr double kReachMargin = 0.05;        // m added to a vehicle's reach for its bounding box
 constexpr double kRestSpeed = 0.005;         // m/s below which a disarmed, standing vehicle may sleep
 constexpr double kRestAngularSpeed = 0.01;   // rad/s, body and joints
 constexpr double kRestJointSpeed = 0.05;     // rad/s: servos chatter on encoder noise
@@ -105,8 +106,15 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     }
   }
 
+  const double rotor_reach = airframe.rotors.empty() ? 0.0 : airframe.rotors.front().position.norm() + airframe.rotor_radius;
+  reach_radius = std::max({0.5 * airframe.body_size.norm(), rotor_reach * std::sqrt(2.0),
+                           airframe.landing_gear_height + kFootRadius}) +
+                 kReachMargin;
   if (!parameters.arm) return;
   const ArmParameters& arm = *parameters.arm;
+  const double arm_reach = arm.mount_position.norm() + arm.base_offset + arm.link1_length + arm.link2_length +
+                           arm.endEffectorReach() + arm.payload_width;
+  reach_radius = std::max(reach_radius, arm_reach + kReachMargin);
   joint_zero_offsets = arm.home_pose;
   const std::array<double, 3> lengths{arm.link1_length, arm.link2_length, arm.link3_length};
   const std::array<double, 3> masses{arm.link1_mass, arm.link2_mass, arm.link3_mass};

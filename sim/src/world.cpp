@@ -145,9 +145,10 @@ struct World::Impl {
     for (auto& vehicle : vehicles) vehicle->impl().applyForces(context);
     vehicle_bounds.resize(vehicle_spaces.size());
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
-      dReal bounds[6];
-      dGeomGetAABB(reinterpret_cast<dGeomID>(vehicle_spaces[i]), bounds);
-      vehicle_bounds[i] = std::to_array(bounds);
+      const SimulatedVehicle::Impl& vehicle = vehicles[i]->impl();
+      const dReal* centre = dBodyGetPosition(vehicle.body);
+      const double r = vehicle.reach_radius;
+      vehicle_bounds[i] = {centre[0] - r, centre[0] + r, centre[1] - r, centre[1] + r, centre[2] - r, centre[2] + r};
     }
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
       // Our own broad phase: a vehicle's bounding box against each structure's and

@@ -60,6 +60,10 @@ struct SimulatedVehicle::Impl {
   void setAsleep(bool asleep);
   bool resting = false;
   double still_time_s = 0.0;
+  // No part of the vehicle reaches farther than this from the body origin, in
+  // any arm pose: a bounding box from it costs nothing, where ODE's own would
+  // recompute every geom's pose every step.
+  double reach_radius = 0.0;
   GeomTag* tag(GeomRole role);
   dGeomID addBox(dBodyID body, GeomRole role, const Vector3& size, const Vector3& offset);
 
