@@ -1,0 +1,86 @@
+#pragma once
+// The vocabulary between the orchestrator and the on-board agents: skill goals,
+// skill status, vehicle state and detections. Plain C++ values; bus/ maps them
+// to DDS types generated from IDL, behaviors/ and agents/ use them directly.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "bondline/core/frames.hpp"
+
+namespace bondline {
+
+enum class SkillKind : std::uint8_t {
+  none = 0,
+  take_off,
+  go_to,
+  hover,
+  spray,     // target, normal, duration_s
+  survey,    // target (search hint), normal: fly a pass and lock on a blob
+  approach,  // target, normal: plan, correct (model in the loop), fly to standoff
+  contact,   // target, normal, force_n: seek contact and settle at the force
+  hold,      // force_n, duration_s: the cure; progress reports the remaining time
+  detach,    // release the sensor, retreat along the normal
+  land,
+};
+
+const char* skillKindName(SkillKind kind);
+std::optional<SkillKind> skillKindFromName(const std::string& name);
+
+// A command to one vehicle. A new goal pre-empts the running one; a goal with
+// `cancel` set stops the running goal (the vehicle then hovers where it is).
+struct SkillGoal {
+  std::string vehicle_id;
+  std::uint64_t goal_id = 0;  // unique per orchestrator, increasing
+  SkillKind kind = SkillKind::none;
+  bool cancel = false;
+  Vector3 target = Vector3::Zero();    // m, world
+  Vector3 normal = -Vector3::UnitX();  // outward surface normal, unit
+  double yaw = 0.0;                    // rad (go_to)
+  double force_n = 0.0;                // N (contact, hold)
+  double duration_s = 0.0;             // s (spray, hold, hover)
+  double speed = 0.0;                  // m/s, 0 = the vehicle's default
+};
+
+enum class SkillState : std::uint8_t { accepted = 0, running, succeeded, failed, cancelled };
+
+const char* skillStateName(SkillState state);
+
+struct SkillStatus {
+  std::string vehicle_id;
+  std::uint64_t goal_id = 0;
+  SkillKind kind = SkillKind::none;
+  SkillState state = SkillState::accepted;
+  double progress = 0.0;     // 0..1
+  double remaining_s = 0.0;  // s of the timed part still to go (hold: the cure)
+  double agent_time_s = 0.0; // agent clock when this status was produced
+  std::string reason;        // set when failed or cancelled
+};
+
+struct VehicleStateMessage {
+  std::string vehicle_id;
+  double time_s = 0.0;  // agent clock
+  Pose pose;
+  Twist twist;
+  double state_of_charge = 1.0;
+  double remaining_flight_time_s = 0.0;
+  Vector3 joint_positions = Vector3::Zero();  // rad (manipulator; zero otherwise)
+  Vector3 filtered_force_world = Vector3::Zero();  // N
+  bool in_contact = false;
+  bool armed = false;
+  SkillKind active_skill = SkillKind::none;
+  std::uint64_t active_goal_id = 0;
+};
+
+// The manipulator's current estimate of a paint blob, in the world frame.
+struct DetectionMessage {
+  std::string vehicle_id;
+  double time_s = 0.0;
+  Vector3 position = Vector3::Zero();  // m, world
+  Vector3 normal = -Vector3::UnitX();  // unit, pointing away from the surface
+  double radius_m = 0.0;
+  int track_id = -1;
+  bool locked = false;  // the filter has converged enough to act on
+};
+
+}  // namespace bondline
