@@ -16,9 +16,10 @@ add_library(bondline_agents
   src/flight/route_follower.cpp
   src/contact/contact_controller.cpp
   src/contact/contact_mission.cpp
-  src/vehicle_agent.cpp)
+  src/vehicle_agent.cpp
+  src/planning/model_in_the_loop.cpp)
 target_include_directories(bondline_agents PUBLIC include)
-target_link_libraries(bondline_agents PUBLIC bondline_core PRIVATE bondline_warnings)
+target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning PRIVATE bondline_warnings)
 
 # Planning (issue 4): time parametrisation of waypoint paths. Its own target:
 # it depends on nothing but core, and the planner tools need nothing else.

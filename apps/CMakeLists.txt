@@ -19,5 +19,6 @@ bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp bondline/plan_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
+  bondline_agents bondline_sim
   nlohmann_json::nlohmann_json CLI11::CLI11 bondline_warnings)
 set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -218,13 +218,45 @@ int main(int argc, char** argv) {
   plan->add_option("--step-dofs", plan_options.step_dofs, "DoFs moved as steps at the final waypoint, e.g. fx,beta")
       ->delimiter(',');
   plan->add_option("--out", plan_options.output_path, "Write the trajectory CSV: t, positions, <name>_d, <name>_dd");
+  bool model_correct = false;
+  std::string model_scenario = "contact_wall";
+  std::string model_vehicle;
+  int model_passes = 1;
+  plan->add_flag("--model-correct", model_correct,
+                 "Fly the plan on a simulated copy of the manipulator, correct q1..q3 by eq. (21) and report both "
+                 "flights' end-effector errors; --out then holds the corrected plan (needs DoFs x,y,z,yaw,q1,q2,q3)");
+  plan->add_option("--model-scenario", model_scenario, "Scenario (file or embedded name) whose manipulator is copied")
+      ->capture_default_str();
+  plan->add_option("--model-vehicle", model_vehicle, "Manipulator id within --model-scenario (default: the first)");
+  plan->add_option("--model-passes", model_passes, "Rehearse-and-correct rounds (the paper: 1)")
+      ->check(CLI::Range(1, 5))
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
     if (*optimal) return armOptimal(delta_deg, arm_scenario, arm_vehicle);
-    if (*plan) return bondline::apps::runPlanCommand(plan_options);
+    if (*plan) {
+      if (model_correct) {
+        const bondline::ScenarioParameters scenario = loadScenarioArgument(model_scenario);
+        const bondline::VehicleSetup* found = nullptr;
+        for (const auto& setup : scenario.vehicles) {
+          if (setup.vehicle.arm && (model_vehicle.empty() || setup.vehicle.id == model_vehicle)) {
+            found = &setup;
+            break;
+          }
+        }
+        if (!found) {
+          std::cerr << "error: --model-vehicle: no manipulator '" << model_vehicle << "' in " << model_scenario << "\n";
+          return kExitBadInput;
+        }
+        plan_options.model_correction = bondline::apps::ModelCorrectionOptions{
+            found->vehicle, found->controller, scenario.world.gravity, scenario.world.step_s, scenario.seed,
+            model_passes};
+      }
+      return bondline::apps::runPlanCommand(plan_options);
+    }
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);

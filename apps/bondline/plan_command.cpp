@@ -11,8 +11,10 @@
 
 #include "bondline/agents/planning/cubic_spline_path.hpp"
 #include "bondline/agents/planning/dof_roles.hpp"
+#include "bondline/agents/planning/model_in_the_loop.hpp"
 #include "bondline/agents/planning/toppra.hpp"
 #include "bondline/agents/planning/trajectory_sampler.hpp"
+#include "bondline/sim/vehicle_copy.hpp"
 
 namespace bondline::apps {
 namespace {
@@ -238,6 +240,26 @@ bool writeTrajectory(const std::string& path, const std::vector<std::string>& na
   return static_cast<bool>(file);
 }
 
+nlohmann::ordered_json flightSummary(const RehearsalTrace& trace) {
+  double max_pitch = 0.0;
+  double max_roll = 0.0;
+  for (std::size_t k = 0; k < trace.pitch.size(); ++k) {
+    max_pitch = std::max(max_pitch, std::abs(trace.pitch[k]));
+    max_roll = std::max(max_roll, std::abs(trace.roll[k]));
+  }
+  nlohmann::ordered_json summary;
+  summary["end_effector_rms_position_m"] = trace.error.rms_position_m;
+  summary["end_effector_max_position_m"] = trace.error.max_position_m;
+  summary["end_effector_rms_orientation_rad"] = trace.error.rms_orientation_rad;
+  summary["end_effector_max_orientation_rad"] = trace.error.max_orientation_rad;
+  summary["max_abs_pitch_rad"] = max_pitch;
+  summary["max_abs_roll_rad"] = max_roll;
+  summary["max_joint_tracking_error_rad"] = trace.max_joint_tracking_error_rad;
+  summary["attitude_settled"] = trace.settled;
+  summary["settle_time_s"] = trace.settle_time_s;
+  return summary;
+}
+
 }  // namespace
 
 int runPlanCommand(const PlanOptions& options) {
@@ -267,7 +289,28 @@ int runPlanCommand(const PlanOptions& options) {
     std::cerr << "error: " << trajectory.message << "\n";
     return trajectory.status == PlanningStatus::invalid_input ? kExitBadInput : kExitNoPlan;
   }
-  if (!options.output_path.empty() && !writeTrajectory(options.output_path, input.names, trajectory.value)) {
+  std::optional<ModelCorrection> correction;
+  if (options.model_correction) {
+    const ModelCorrectionOptions& model = *options.model_correction;
+    const auto columns = manipulatorDofColumns(input.names);
+    if (!columns.ok()) {
+      std::cerr << "error: --model-correct: " << options.waypoints_path << ": " << columns.message << "\n";
+      return kExitBadInput;
+    }
+    const sim::SimulatedVehicleCopyFactory copies(model.step_s, model.gravity, model.seed);
+    RehearsalOptions rehearsal;
+    rehearsal.passes = model.passes;
+    const auto corrected =
+        ModelInTheLoopCorrector(model.vehicle, model.controller, model.gravity, copies, rehearsal)
+            .correct(trajectory.value, columns.value);
+    if (!corrected.ok()) {
+      std::cerr << "error: --model-correct: " << corrected.message << "\n";
+      return corrected.status == PlanningStatus::invalid_input ? kExitBadInput : kExitNoPlan;
+    }
+    correction = corrected.value;
+  }
+  const SampledTrajectory& written = correction ? correction->corrected : trajectory.value;
+  if (!options.output_path.empty() && !writeTrajectory(options.output_path, input.names, written)) {
     std::cerr << "error: --out " << options.output_path << ": cannot write the file\n";
     return kExitBadInput;
   }
@@ -288,6 +331,15 @@ int runPlanCommand(const PlanOptions& options) {
   report["step_dofs"] = namesWithRole(input, DofRole::step);
   report["output"] =
       options.output_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(options.output_path);
+  if (correction) {
+    nlohmann::ordered_json model;
+    model["vehicle"] = options.model_correction->vehicle.id;
+    model["passes"] = options.model_correction->passes;
+    model["closest_solutions"] = correction->closest_solutions;
+    model["initial_flight"] = flightSummary(correction->initial_flight);
+    model["corrected_flight"] = flightSummary(correction->corrected_flight);
+    report["model_correction"] = model;
+  }
   std::cout << report.dump(2) << "\n";
   return kExitPlanned;
 }

@@ -152,3 +152,41 @@ TEST_F(PlanCommandTest, GivenHelpThenItExplainsItself) {
 }
 
 }  // namespace
+
+namespace {
+
+// Section 5.3 from the command line: the reference mission's path rehearsed on
+// a copy of the embedded contact scenario's manipulator.
+TEST_F(PlanCommandTest, GivenModelCorrectThenBothFlightsAreReportedAndTheCorrectedOneIsBetter) {
+  const std::string out = (directory_ / "T.csv").string();
+  const CommandResult run = runBondline("plan --waypoints " + waypoints() + " --limits " + limits() +
+                                            " --step-dofs fx,beta --model-correct --out " + out,
+                                        false);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto report = nlohmann::json::parse(run.output);
+  ASSERT_TRUE(report.contains("model_correction")) << run.output;
+  const auto& model = report["model_correction"];
+  EXPECT_EQ(model["vehicle"], "manipulator");
+  EXPECT_TRUE(model["initial_flight"]["attitude_settled"].get<bool>());
+  EXPECT_LT(model["corrected_flight"]["end_effector_rms_orientation_rad"].get<double>(),
+            model["initial_flight"]["end_effector_rms_orientation_rad"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+TEST_F(PlanCommandTest, GivenModelCorrectWithoutJointDofsThenExit2NamesTheMissingDofs) {
+  const std::string header = "x,y,z,yaw";
+  const std::string w = write("W2.csv", header + "\n0,0,2,0\n1,0,2,0\n");
+  const std::string l = write("L2.csv", header + "\n0.5,0.5,0.35,0.5\n0.6,0.6,0.4,0.3\n");
+  const CommandResult run = runBondline("plan --waypoints " + w + " --limits " + l + " --model-correct");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("q1, q2, q3"));
+}
+
+TEST_F(PlanCommandTest, GivenModelCorrectWithAnUnknownVehicleThenExit2NamesTheFlag) {
+  const CommandResult run = runBondline("plan --waypoints " + waypoints() + " --limits " + limits() +
+                                        " --model-correct --model-vehicle nobody");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("--model-vehicle"));
+}
+
+}  // namespace

@@ -55,9 +55,10 @@ ControlStatus FlightControlStack::setFlightSetpoint(const FlightSetpoint& setpoi
   return ControlStatus::ok;
 }
 
-ControlStatus FlightControlStack::setJointSetpoint(const Vector3& joint_positions) {
-  if (!joint_positions.allFinite()) return ControlStatus::non_finite_input;
+ControlStatus FlightControlStack::setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities) {
+  if (!joint_positions.allFinite() || !joint_velocities.allFinite()) return ControlStatus::non_finite_input;
   joint_setpoint_ = joint_positions;
+  joint_velocity_setpoint_ = joint_velocities;
   return ControlStatus::ok;
 }
 
@@ -79,7 +80,8 @@ void FlightControlStack::resetIntegrators() {
 const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEstimate& estimate) {
   double dt = 0.0;
   if (has_arm_ && joint_schedule_.due(time_s, dt) && estimate.valid) {
-    const auto servo = joint_servo_.update(estimate.joint_positions, estimate.joint_velocities, joint_setpoint_, dt);
+    const auto servo = joint_servo_.update(estimate.joint_positions, estimate.joint_velocities, joint_setpoint_, dt,
+                                             joint_velocity_setpoint_);
     if (servo.ok()) command_.joint_torques = servo.output;
   }
   command_.armed = armed_;

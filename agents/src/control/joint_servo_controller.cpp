@@ -9,9 +9,11 @@ JointServoController::JointServoController(const JointServoParameters& parameter
     : parameters_(parameters), torque_limits_(torque_limits) {}
 
 StepResult<Vector3> JointServoController::update(const Vector3& position, const Vector3& velocity,
-                                                 const Vector3& position_setpoint, double dt) {
+                                                 const Vector3& position_setpoint, double dt,
+                                                 const Vector3& velocity_setpoint) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return {ControlStatus::non_positive_dt, Vector3::Zero()};
-  if (!position.allFinite() || !velocity.allFinite() || !position_setpoint.allFinite()) {
+  if (!position.allFinite() || !velocity.allFinite() || !position_setpoint.allFinite() ||
+      !velocity_setpoint.allFinite()) {
     return {ControlStatus::non_finite_input, Vector3::Zero()};
   }
   const Vector3 error = position_setpoint - position;
@@ -20,7 +22,7 @@ StepResult<Vector3> JointServoController::update(const Vector3& position, const 
     integral_[joint] = std::clamp(integral_[joint] + parameters_.integral_gain[joint] * error[joint] * dt,
                                   -parameters_.integral_limit, parameters_.integral_limit);
     torque[joint] = std::clamp(parameters_.proportional_gain[joint] * error[joint] + integral_[joint] -
-                                   parameters_.derivative_gain[joint] * velocity[joint],
+                                   parameters_.derivative_gain[joint] * (velocity[joint] - velocity_setpoint[joint]),
                                -torque_limits_[joint], torque_limits_[joint]);
   }
   return {ControlStatus::ok, torque};

@@ -53,7 +53,8 @@ class FlightControlStack {
 
   // Non-finite setpoints are rejected and the previous one is kept.
   ControlStatus setFlightSetpoint(const FlightSetpoint& setpoint);
-  ControlStatus setJointSetpoint(const Vector3& joint_positions);
+  // Velocities: the reference's joint rates when following a joint trajectory.
+  ControlStatus setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities = Vector3::Zero());
   void freezeVelocityIntegralAlong(const Vector3& direction) { velocity_controller_.freezeIntegralAlong(direction); }
   void arm();
   void disarm();  // rotors stop; joint servos keep holding
@@ -86,6 +87,7 @@ class FlightControlStack {
 
   FlightSetpoint setpoint_;
   Vector3 joint_setpoint_ = Vector3::Zero();
+  Vector3 joint_velocity_setpoint_ = Vector3::Zero();
   ThrustAttitudeSetpoint thrust_attitude_;
   Vector3 rate_setpoint_ = Vector3::Zero();
   Vector3 torque_setpoint_ = Vector3::Zero();

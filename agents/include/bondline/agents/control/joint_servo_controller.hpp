@@ -1,6 +1,7 @@
 #pragma once
 // Position servos of the three arm joints: PID to joint torque, derivative on
-// the measured joint rate, integral bounded, output limited to the servo torque.
+// the rate error (the measured joint rate against the reference's, zero when
+// holding a pose), integral bounded, output limited to the servo torque.
 #include "bondline/agents/control/control_status.hpp"
 #include "bondline/core/controller_parameters.hpp"
 
@@ -10,7 +11,7 @@ class JointServoController {
  public:
   JointServoController(const JointServoParameters& parameters, const Vector3& torque_limits);
   StepResult<Vector3> update(const Vector3& position, const Vector3& velocity, const Vector3& position_setpoint,
-                             double dt);
+                             double dt, const Vector3& velocity_setpoint = Vector3::Zero());
   void reset();
 
  private:
