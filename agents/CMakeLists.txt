@@ -15,6 +15,7 @@ add_library(bondline_agents
   src/flight/straight_segment.cpp
   src/flight/route_follower.cpp
   src/contact/contact_controller.cpp
+  src/contact/force_controlled_motion.cpp
   src/contact/contact_mission.cpp
   src/vehicle_agent.cpp
   src/planning/model_in_the_loop.cpp)

@@ -28,40 +28,24 @@ const char* toString(ContactPhase phase) {
   return "unknown";
 }
 
-ApproachGeometry approachGeometry(const ArmParameters& arm, const Vector3& normal, double fallback_yaw) {
-  ApproachGeometry geometry;
-  geometry.inward = -normal.normalized();
-  const double horizontal = geometry.inward.head<2>().norm();
-  // A ceiling seen from straight below has no preferred heading: keep the given one.
-  geometry.yaw = horizontal > 1e-3 ? std::atan2(geometry.inward.y(), geometry.inward.x()) : fallback_yaw;
-  geometry.approach_angle = std::atan2(geometry.inward.z(), horizontal);
-  const ArmKinematics kinematics(arm);
-  geometry.joints = kinematics.optimalPose(geometry.approach_angle).joints;
-  geometry.end_effector_in_body = kinematics.endEffectorInBody(geometry.joints).position;
-  return geometry;
-}
-
 ContactMission::ContactMission(const VehicleSetup& setup)
     : task_(*setup.contact),
-      kinematics_(*setup.vehicle.arm),
       pad_position_(setup.start_position + Vector3(0.0, 0.0, setup.vehicle.airframe.landing_gear_height)),
-      geometry_(approachGeometry(*setup.vehicle.arm, setup.contact->normal, setup.start_yaw)),
       home_pose_(setup.vehicle.arm->home_pose),
-      vehicle_mass_(setup.vehicle.totalMass()),
-      controller_(*setup.vehicle.arm, setup.controller.contact),
+      motion_(*setup.vehicle.arm, setup.controller.contact, setup.vehicle.totalMass()),
       outbound_(
           [&] {
+            motion_.setGeometry(approachGeometry(*setup.vehicle.arm, setup.contact->normal, setup.start_yaw));
             // The outbound route ends where the contact face is at the standoff.
             RouteParameters route = setup.route;
             route.land = false;
-            route.waypoints = {RouteWaypoint{bodyFor(task_.target + task_.standoff_m * task_.normal), geometry_.yaw, 0.0}};
+            route.waypoints = {RouteWaypoint{motion_.bodyFor(task_.target + task_.standoff_m * task_.normal),
+                                             motion_.geometry().yaw, 0.0}};
             return route;
           }(),
-          pad_position_, setup.start_yaw, setup.start_delay_s),
-      force_schedule_(setup.controller.contact.impedance.rate_hz) {
+          pad_position_, setup.start_yaw, setup.start_delay_s) {
   standoff_end_effector_ = task_.target + task_.standoff_m * task_.normal;
-  controller_.setContactNormal(geometry_.inward);
-  const double cruise_altitude = bodyFor(standoff_end_effector_).z();
+  const double cruise_altitude = motion_.bodyFor(standoff_end_effector_).z();
   inbound_route_ = setup.route;
   inbound_route_.land = true;
   inbound_route_.waypoints = {
@@ -70,12 +54,7 @@ ContactMission::ContactMission(const VehicleSetup& setup)
 }
 
 void ContactMission::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
-  const Quaternion tool = estimate.pose.orientation * kinematics_.endEffectorInBody(estimate.joint_positions).orientation;
-  controller_.absorbForce(sample, tool);
-}
-
-Vector3 ContactMission::bodyFor(const Vector3& end_effector) const {
-  return end_effector - Quaternion(Eigen::AngleAxisd(geometry_.yaw, Vector3::UnitZ())) * geometry_.end_effector_in_body;
+  motion_.absorbForce(sample, estimate);
 }
 
 const char* ContactMission::phaseName() const {
@@ -86,39 +65,10 @@ const char* ContactMission::phaseName() const {
 
 flight::RouteCommand ContactMission::forceControlled(double time_s, const Vector3& planned_end_effector,
                                                      bool tracking) {
-  planned_end_effector_ = planned_end_effector;
-  double dt = 0.0;
-  if (force_schedule_.due(time_s, dt)) {
-    const auto output = controller_.update(planned_end_effector, force_reference_, task_.beta,
-                                           bodyFor(planned_end_effector), geometry_.joints,
-                                           attitude_, dt);
-    if (output.ok()) {
-      // Force feed-forward (not in the paper): the vehicle's thrust provides the
-      // reference force directly, so that neither the position loop's integrator
-      // nor the arm's has to build it up slowly against a stiff surface.
-      const double reference = force_reference_.norm();
-      // The trim starts once the reference has stopped ramping: during the ramp
-      // the error is the ramp itself, and integrating it only overshoots.
-      const bool ramped = contact_time_s_ && time_s - *contact_time_s_ >= task_.force_ramp_s;
-      if (phase_ == ContactPhase::press && reference > 0.0 && ramped) {
-        const ForceFeedForwardParameters& gains = controller_.parameters().feed_forward;
-        const double error = reference - controller_.measuredForce().dot(geometry_.inward);
-        force_trim_ = std::clamp(force_trim_ + gains.integral_gain * error * dt, -gains.trim_limit * task_.force_n,
-                                 gains.trim_limit * task_.force_n);
-      } else {
-        force_trim_ = 0.0;
-      }
-      const Vector3 thrust_force = force_reference_ + (reference > 0.0 ? force_trim_ : 0.0) * geometry_.inward;
-      last_force_command_.setpoint.translation = control::TranslationalSetpoint{
-          output.output.uav_position, Vector3::Zero(), thrust_force / vehicle_mass_};
-      last_force_command_.setpoint.yaw = geometry_.yaw;
-      last_force_command_.joints = output.output.joints;
-    }
-  }
-  last_force_command_.armed = true;
-  last_force_command_.tracking = tracking;
-  last_force_command_.contact_normal = phase_ == ContactPhase::press ? geometry_.inward : Vector3::Zero();
-  return last_force_command_;
+  const bool pressing = phase_ == ContactPhase::press;
+  const bool ramped = contact_time_s_ && time_s - *contact_time_s_ >= task_.force_ramp_s;
+  return motion_.update(time_s, planned_end_effector, force_reference_, task_.beta, attitude_, pressing,
+                        pressing && ramped, tracking);
 }
 
 flight::RouteCommand ContactMission::update(double time_s, const control::VehicleEstimate& estimate) {
@@ -135,18 +85,18 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
       command.joints = outbound_.phase() == flight::RoutePhase::waiting ||
                                outbound_.phase() == flight::RoutePhase::takeoff
                            ? home_pose_
-                           : geometry_.joints;
+                           : motion_.geometry().joints;
       if (outbound_.finished()) {
         enter(ContactPhase::settle);
-        controller_.resetForceControl();
+        motion_.resetForceControl();
         force_reference_.setZero();
       }
       return command;
     }
     case ContactPhase::settle:
       if (elapsed >= task_.settle_s) {
-        controller_.zeroForceSensor();
-        controller_.resetForceControl();
+        motion_.zeroForceSensor();
+        motion_.resetForceControl();
         enter(ContactPhase::approach);
       }
       return forceControlled(time_s, standoff_end_effector_, true);
@@ -160,16 +110,18 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
           elapsed < fast_time ? task_.approach_speed * elapsed
                               : fast_distance + kSlowApproachFactor * task_.approach_speed * (elapsed - fast_time),
           task_.standoff_m + kApproachOvershoot);
-      const Vector3 planned = standoff_end_effector_ + travel * geometry_.inward;
-      if (controller_.measuredForce().dot(geometry_.inward) > task_.contact_threshold_n) {
+      const Vector3 inward = motion_.geometry().inward;
+      const Vector3 planned = standoff_end_effector_ + travel * inward;
+      if (motion_.measuredNormalForce() > task_.contact_threshold_n) {
         contact_time_s_ = time_s;
         // x_e must not lie short of the surface (the adaptation's gain scaling
         // would take the gap for a soft surface), and stepping the reference back
         // to the measured point pulls the tool off again: keep whichever of the
         // planned and the measured contact points lies deeper along the normal.
-        const Vector3 measured = kinematics_.endEffectorInWorld(estimate.pose, estimate.joint_positions).position;
-        contact_point_ = (planned - measured).dot(geometry_.inward) > 0.0 ? planned : measured;
-        controller_.resetForceControl();
+        const Vector3 measured =
+            motion_.kinematics().endEffectorInWorld(estimate.pose, estimate.joint_positions).position;
+        contact_point_ = (planned - measured).dot(inward) > 0.0 ? planned : measured;
+        motion_.resetForceControl();
         enter(ContactPhase::press);
         return forceControlled(time_s, contact_point_, false);
       }
@@ -183,23 +135,23 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
     }
     case ContactPhase::press: {
       const double ramp = task_.force_ramp_s > 0.0 ? std::min(1.0, elapsed / task_.force_ramp_s) : 1.0;
-      force_reference_ = ramp * task_.force_n * geometry_.inward;
+      force_reference_ = ramp * task_.force_n * motion_.geometry().inward;
       if (elapsed >= task_.hold_s) {
-        contact_point_ = planned_end_effector_;
+        contact_point_ = motion_.plannedEndEffector();
         enter(ContactPhase::retract);
       }
       return forceControlled(time_s, contact_point_, false);
     }
     case ContactPhase::retract: {
       const double release = task_.force_ramp_s > 0.0 ? std::max(0.0, 1.0 - elapsed / task_.force_ramp_s) : 0.0;
-      force_reference_ = release * task_.force_n * geometry_.inward;
+      force_reference_ = release * task_.force_n * motion_.geometry().inward;
       const double back = std::min(task_.retract_m, kRetractSpeedFactor * task_.approach_speed *
                                                         std::max(0.0, elapsed - task_.force_ramp_s));
-      const Vector3 start = contact_time_s_ ? contact_point_ : planned_end_effector_;
+      const Vector3 start = contact_time_s_ ? contact_point_ : motion_.plannedEndEffector();
       const Vector3 planned = start + back * task_.normal;
       if (back >= task_.retract_m && release <= 0.0) {
-        inbound_.emplace(inbound_route_, pad_position_, geometry_.yaw, 0.0);
-        inbound_->startAirborne(time_s, bodyFor(planned), geometry_.yaw);
+        inbound_.emplace(inbound_route_, pad_position_, motion_.geometry().yaw, 0.0);
+        inbound_->startAirborne(time_s, motion_.bodyFor(planned), motion_.geometry().yaw);
         enter(ContactPhase::inbound);
       }
       return forceControlled(time_s, planned, true);

@@ -1,0 +1,55 @@
+#pragma once
+// The end-effector moved to a planned point under adaptive impedance control,
+// at the impedance rate: the contact controller's UAV and arm setpoints, the
+// reference force as a thrust feed-forward, and an integral trim of the force
+// error once the reference has stopped ramping. Shared by the scripted contact
+// task and by the contact, hold and detach skills, which hand one instance on
+// so the filters and the adaptation survive from one skill to the next.
+#include <optional>
+
+#include "bondline/agents/contact/approach_geometry.hpp"
+#include "bondline/agents/contact/contact_controller.hpp"
+#include "bondline/agents/control/flight_control_stack.hpp"
+#include "bondline/agents/flight/route_follower.hpp"
+#include "bondline/core/arm_kinematics.hpp"
+
+namespace bondline::contact {
+
+class ForceControlledMotion {
+ public:
+  ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters, double vehicle_mass);
+
+  void setGeometry(const ApproachGeometry& geometry);
+  const ApproachGeometry& geometry() const { return geometry_; }
+  void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
+  void zeroForceSensor() { controller_.zeroForceSensor(); }
+  // A new contact: impedance and adaptation state forgotten, trim cleared.
+  void resetForceControl();
+
+  // `pressing`: the tool is on the surface (the position loop's integral then
+  // holds along the normal); `trim`: the force reference is steady, so the
+  // force error may be integrated into the thrust.
+  flight::RouteCommand update(double time_s, const Vector3& planned_end_effector, const Vector3& force_reference,
+                              double beta, const Quaternion& attitude, bool pressing, bool trim, bool tracking);
+
+  // The body position that puts the end-effector at `end_effector` under hover
+  // at the geometry's yaw and joints.
+  Vector3 bodyFor(const Vector3& end_effector) const;
+  const Vector3& measuredForce() const { return controller_.measuredForce(); }
+  double measuredNormalForce() const { return controller_.measuredForce().dot(geometry_.inward); }
+  Vector3 kappa() const { return controller_.kappa(); }
+  const Vector3& plannedEndEffector() const { return planned_end_effector_; }
+  const ArmKinematics& kinematics() const { return kinematics_; }
+
+ private:
+  ArmKinematics kinematics_;
+  control::ContactController controller_;
+  control::LoopSchedule schedule_;
+  double vehicle_mass_;
+  ApproachGeometry geometry_;
+  Vector3 planned_end_effector_ = Vector3::Zero();
+  flight::RouteCommand last_command_;
+  double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
+};
+
+}  // namespace bondline::contact

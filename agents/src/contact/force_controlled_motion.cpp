@@ -1,0 +1,81 @@
+#include "bondline/agents/contact/force_controlled_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bondline::contact {
+
+ApproachGeometry approachGeometry(const ArmParameters& arm, const Vector3& normal, double fallback_yaw) {
+  ApproachGeometry geometry;
+  geometry.inward = -normal.normalized();
+  const double horizontal = geometry.inward.head<2>().norm();
+  geometry.yaw = horizontal > 1e-3 ? std::atan2(geometry.inward.y(), geometry.inward.x()) : fallback_yaw;
+  geometry.approach_angle = std::atan2(geometry.inward.z(), horizontal);
+  const ArmKinematics kinematics(arm);
+  geometry.joints = kinematics.optimalPose(geometry.approach_angle).joints;
+  geometry.end_effector_in_body = kinematics.endEffectorInBody(geometry.joints).position;
+  return geometry;
+}
+
+ForceControlledMotion::ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters,
+                                             double vehicle_mass)
+    : kinematics_(arm), controller_(arm, parameters), schedule_(parameters.impedance.rate_hz),
+      vehicle_mass_(vehicle_mass) {}
+
+void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
+  geometry_ = geometry;
+  controller_.setContactNormal(geometry_.inward);
+}
+
+void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
+  const Quaternion tool = estimate.pose.orientation * kinematics_.endEffectorInBody(estimate.joint_positions).orientation;
+  controller_.absorbForce(sample, tool);
+}
+
+void ForceControlledMotion::resetForceControl() {
+  controller_.resetForceControl();
+  force_trim_ = 0.0;
+}
+
+Vector3 ForceControlledMotion::bodyFor(const Vector3& end_effector) const {
+  return end_effector - Quaternion(Eigen::AngleAxisd(geometry_.yaw, Vector3::UnitZ())) * geometry_.end_effector_in_body;
+}
+
+flight::RouteCommand ForceControlledMotion::update(double time_s, const Vector3& planned_end_effector,
+                                                   const Vector3& force_reference, double beta,
+                                                   const Quaternion& attitude, bool pressing, bool trim,
+                                                   bool tracking) {
+  planned_end_effector_ = planned_end_effector;
+  double dt = 0.0;
+  if (schedule_.due(time_s, dt)) {
+    const auto output = controller_.update(planned_end_effector, force_reference, beta, bodyFor(planned_end_effector),
+                                           geometry_.joints, attitude, dt);
+    if (output.ok()) {
+      // Force feed-forward (not in the paper): the vehicle's thrust provides the
+      // reference force directly, so that neither the position loop's integrator
+      // nor the arm's has to build it up slowly against a stiff surface. The
+      // trim starts once the reference has stopped ramping: during the ramp the
+      // error is the ramp itself, and integrating it only overshoots.
+      const double reference = force_reference.norm();
+      if (pressing && trim && reference > 0.0) {
+        const ForceFeedForwardParameters& gains = controller_.parameters().feed_forward;
+        const double error = reference - measuredNormalForce();
+        force_trim_ = std::clamp(force_trim_ + gains.integral_gain * error * dt, -gains.trim_limit * reference,
+                                 gains.trim_limit * reference);
+      } else {
+        force_trim_ = 0.0;
+      }
+      const Vector3 thrust_force = force_reference + (reference > 0.0 ? force_trim_ : 0.0) * geometry_.inward;
+      last_command_.setpoint.translation =
+          control::TranslationalSetpoint{output.output.uav_position, Vector3::Zero(), thrust_force / vehicle_mass_};
+      last_command_.setpoint.yaw = geometry_.yaw;
+      last_command_.joints = output.output.joints;
+    }
+  }
+  last_command_.armed = true;
+  last_command_.tracking = tracking;
+  last_command_.contact_normal = pressing ? geometry_.inward : Vector3::Zero();
+  return last_command_;
+}
+
+}  // namespace bondline::contact
