@@ -18,7 +18,12 @@ add_library(bondline_agents
   src/contact/force_controlled_motion.cpp
   src/contact/contact_mission.cpp
   src/vehicle_agent.cpp
-  src/planning/model_in_the_loop.cpp)
+  src/planning/model_in_the_loop.cpp
+  src/skills/flight_skills.cpp
+  src/skills/contact_skills.cpp
+  src/skills/approach_skill.cpp
+  src/skills/skill_executor.cpp
+  src/skills/skill_agent.cpp)
 target_include_directories(bondline_agents PUBLIC include)
 target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning PRIVATE bondline_warnings)
 

@@ -1,0 +1,80 @@
+#pragma once
+// The skills that touch the surface: contact (approach along the normal until
+// the tool meets it, then raise the force), hold (keep the force for the cure
+// time, on the agent's clock) and detach (lower the force, release the sensor,
+// back off). They share one ContactSession, which the executor owns, so the
+// force filters, the adaptation and the contact point carry over from one
+// skill to the next.
+#include <optional>
+
+#include "bondline/agents/contact/force_controlled_motion.hpp"
+#include "bondline/agents/skills/skill.hpp"
+#include "bondline/core/skill_parameters.hpp"
+
+namespace bondline::skills {
+
+struct ContactSession {
+  ContactSession(const ArmParameters& arm, const ContactParameters& contact, double vehicle_mass)
+      : motion(arm, contact, vehicle_mass) {}
+  contact::ForceControlledMotion motion;
+  bool established = false;           // the tool is on the surface
+  Vector3 contact_point = Vector3::Zero();  // x_e while pressing
+  double force_n = 0.0;               // the force reference's magnitude now
+  std::optional<double> contact_time_s;
+};
+
+class ContactSkill final : public Skill {
+ public:
+  ContactSkill(ContactSession& session, const Vector3& target, const Vector3& normal, double force_n,
+               const ContactSkillParameters& parameters);
+  SkillTick update(const SkillInputs& inputs) override;
+
+ private:
+  enum class Stage { settle, approach, press };
+  ContactSession& session_;
+  Vector3 target_;
+  Vector3 normal_;
+  double force_n_;
+  ContactSkillParameters parameters_;
+  Stage stage_ = Stage::settle;
+  std::optional<double> stage_start_s_;
+  Vector3 standoff_ = Vector3::Zero();
+  double within_since_s_ = -1.0;
+};
+
+class HoldSkill final : public Skill {
+ public:
+  HoldSkill(ContactSession& session, double force_n, double duration_s, const ContactSkillParameters& parameters);
+  SkillTick update(const SkillInputs& inputs) override;
+
+ private:
+  ContactSession& session_;
+  double force_n_;
+  double duration_s_;
+  ContactSkillParameters parameters_;
+  std::optional<double> start_s_;
+  double last_s_ = 0.0;
+  double below_since_s_ = -1.0;
+};
+
+class DetachSkill final : public Skill {
+ public:
+  // `release`: let go of the sensor (a cure completed); false backs off with it.
+  DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters);
+  SkillTick update(const SkillInputs& inputs) override;
+
+ private:
+  ContactSession& session_;
+  bool release_;
+  ContactSkillParameters parameters_;
+  std::optional<double> start_s_;
+  double start_force_n_ = 0.0;
+  Vector3 start_point_ = Vector3::Zero();
+};
+
+// The force-controlled command for this tick: x_e at `planned`, the force
+// reference along the session's inward normal.
+SkillTick forceControlledTick(ContactSession& session, const SkillInputs& inputs, const Vector3& planned,
+                              double force_n, double beta, bool pressing, bool trim, bool tracking);
+
+}  // namespace bondline::skills

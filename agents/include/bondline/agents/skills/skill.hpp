@@ -1,0 +1,67 @@
+#pragma once
+// A skill is one thing an agent can be asked to do (mission_messages.hpp):
+// take off, go to, hover, spray, survey, approach, contact, hold, detach, land.
+// It runs on the agent's clock: `update` gets the time and the estimate and
+// returns the setpoint for this tick. A skill that has succeeded keeps
+// returning its final command (hover where it ended, keep pressing) until the
+// executor replaces it, so the vehicle is never without a setpoint.
+#include <string>
+
+#include "bondline/agents/control/flight_control_stack.hpp"
+#include "bondline/agents/flight/route_follower.hpp"
+
+namespace bondline::skills {
+
+struct SkillInputs {
+  double time_s = 0.0;
+  const control::VehicleEstimate& estimate;
+};
+
+// What the agent writes this tick besides the flight setpoint.
+struct SkillTick {
+  flight::RouteCommand command;
+  bool spray_on = false;        // the sprayer's nozzle
+  bool camera_enabled = false;  // the RGB-D camera renders only when asked
+  bool release_payload = false; // the end-effector lets go of the sensor
+  Vector3 joint_rates = Vector3::Zero();  // rad/s reference rates when following a joint trajectory
+};
+
+enum class SkillPhase { running, succeeded, failed };
+
+class Skill {
+ public:
+  virtual ~Skill() = default;
+  virtual SkillTick update(const SkillInputs& inputs) = 0;
+
+  SkillPhase phase() const { return phase_; }
+  double progress() const { return progress_; }
+  double remainingSeconds() const { return remaining_s_; }
+  const std::string& reason() const { return reason_; }
+
+ protected:
+  void succeed() {
+    if (phase_ == SkillPhase::running) {
+      phase_ = SkillPhase::succeeded;
+      progress_ = 1.0;
+      remaining_s_ = 0.0;
+    }
+  }
+  void fail(std::string reason) {
+    if (phase_ == SkillPhase::running) {
+      phase_ = SkillPhase::failed;
+      reason_ = std::move(reason);
+    }
+  }
+  void report(double progress, double remaining_s = 0.0) {
+    progress_ = progress;
+    remaining_s_ = remaining_s;
+  }
+
+ private:
+  SkillPhase phase_ = SkillPhase::running;
+  double progress_ = 0.0;
+  double remaining_s_ = 0.0;
+  std::string reason_;
+};
+
+}  // namespace bondline::skills

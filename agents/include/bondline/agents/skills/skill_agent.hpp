@@ -1,0 +1,39 @@
+#pragma once
+// The on-board agent of one vehicle when an orchestrator drives it: reads its
+// hardware, keeps an estimate, runs the skill executor and the control stack,
+// writes the actuators. It knows its vehicle only through the hardware
+// interface; goals come in and statuses and state go out as the plain
+// messages of core/mission_messages.hpp (bus/ carries them).
+#include "bondline/agents/control/flight_control_stack.hpp"
+#include "bondline/agents/skills/skill_executor.hpp"
+#include "bondline/core/vehicle_hardware.hpp"
+
+namespace bondline::skills {
+
+class SkillAgent {
+ public:
+  SkillAgent(VehicleHardware& hardware, const ControllerParameters& controller, double gravity,
+             const SkillParameters& parameters, const VehicleSimulationFactory* copies);
+
+  void submit(const SkillGoal& goal, double time_s) { executor_.submit(goal, time_s, estimate_); }
+  // One control tick at the physics rate.
+  void update(double time_s);
+
+  std::vector<SkillStatus> takeStatusUpdates() { return executor_.takeStatusUpdates(); }
+  VehicleStateMessage state(double time_s) const;
+
+  const control::VehicleEstimate& estimate() const { return estimate_; }
+  const SkillTick& lastTick() const { return last_tick_; }
+  const SkillExecutor& executor() const { return executor_; }
+  const std::string& id() const { return hardware_.parameters().id; }
+
+ private:
+  VehicleHardware& hardware_;
+  control::FlightControlStack stack_;
+  SkillExecutor executor_;
+  control::VehicleEstimate estimate_;
+  BatterySample battery_;
+  SkillTick last_tick_;
+};
+
+}  // namespace bondline::skills

@@ -1,0 +1,70 @@
+#pragma once
+// Runs one vehicle's skills on the agent's clock. A goal is validated first: a
+// bad one is answered with a failed status and changes nothing. A valid goal
+// pre-empts the running one (reported cancelled). A cancel, or a skill that
+// fails, hands over to a safe behaviour: hover where the vehicle is, or, when
+// the tool is on a surface, lower the force and back off first. So the vehicle
+// always has a setpoint. Timed skills (hover, hold) count on this clock, so a
+// slow orchestrator cannot shorten or stretch a cure.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "bondline/agents/skills/contact_skills.hpp"
+#include "bondline/agents/skills/skill.hpp"
+#include "bondline/core/controller_parameters.hpp"
+#include "bondline/core/mission_messages.hpp"
+#include "bondline/core/skill_parameters.hpp"
+#include "bondline/core/vehicle_simulation.hpp"
+
+namespace bondline::skills {
+
+class SkillExecutor {
+ public:
+  // `copies` may be null (no model-in-the-loop correction). Both references must outlive the executor.
+  SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
+                const SkillParameters& parameters, const VehicleSimulationFactory* copies);
+
+  void submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate);
+  SkillTick update(double time_s, const control::VehicleEstimate& estimate);
+  void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
+
+  // Status changes since the last call, oldest first: accepted, running
+  // (at most `running_report_period_s` apart), then one final state.
+  std::vector<SkillStatus> takeStatusUpdates();
+
+  SkillKind activeKind() const { return active_ ? active_->kind : SkillKind::none; }
+  std::uint64_t activeGoalId() const { return active_ ? active_->goal_id : 0; }
+  bool inContact() const { return session_ && session_->established; }
+  Vector3 filteredForce() const { return session_ ? session_->motion.measuredForce() : Vector3::Zero(); }
+  const ContactSession* contactSession() const { return session_ ? &*session_ : nullptr; }
+
+  static constexpr double running_report_period_s = 0.5;
+
+ private:
+  struct ActiveGoal {
+    std::uint64_t goal_id = 0;
+    SkillKind kind = SkillKind::none;
+    bool final_reported = false;
+    double last_report_s = -1e9;
+  };
+  std::optional<std::string> validate(const SkillGoal& goal) const;
+  std::unique_ptr<Skill> makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate);
+  std::unique_ptr<Skill> safeBehaviour(const control::VehicleEstimate& estimate);
+  void startPending(const control::VehicleEstimate& estimate);
+  void emit(const ActiveGoal& goal, SkillState state, double time_s, std::string reason = {});
+  Vector3 holdJoints(const control::VehicleEstimate& estimate) const;
+
+  const VehicleParameters& vehicle_;
+  const ControllerParameters& controller_;
+  double gravity_;
+  SkillParameters parameters_;
+  const VehicleSimulationFactory* copies_;
+  std::optional<ContactSession> session_;
+  std::unique_ptr<Skill> skill_;
+  std::optional<ActiveGoal> active_;
+  std::optional<SkillGoal> pending_;  // accepted, waiting for a valid estimate
+  std::vector<SkillStatus> statuses_;
+};
+
+}  // namespace bondline::skills

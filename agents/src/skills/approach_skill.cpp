@@ -1,0 +1,126 @@
+#include "bondline/agents/skills/approach_skill.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bondline/agents/contact/approach_geometry.hpp"
+#include "bondline/agents/planning/cubic_spline_path.hpp"
+#include "bondline/agents/planning/dof_roles.hpp"
+#include "bondline/agents/planning/model_in_the_loop.hpp"
+#include "bondline/agents/planning/toppra.hpp"
+
+namespace bondline::skills {
+namespace {
+
+enum Column { kX, kY, kZ, kRoll, kPitch, kYaw, kQ1, kQ2, kQ3, kColumns };
+const std::vector<std::string> kNames{"x", "y", "z", "roll", "pitch", "yaw", "q1", "q2", "q3"};
+
+Vector3 columns3(const planning::TrajectoryMatrix& matrix, int row, int first) {
+  return Vector3(matrix(row, first), matrix(row, first + 1), matrix(row, first + 2));
+}
+
+}  // namespace
+
+ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
+                             const VehicleSimulationFactory* copies, const Vector3& target, const Vector3& normal,
+                             const SkillParameters& parameters)
+    : vehicle_(vehicle), controller_(controller), gravity_(gravity), copies_(copies), target_(target),
+      normal_(normal.normalized()), parameters_(parameters) {}
+
+bool ApproachSkill::plan(const SkillInputs& inputs) {
+  if (!vehicle_.arm) {
+    fail("the vehicle has no arm");
+    return false;
+  }
+  const double start_yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+  const contact::ApproachGeometry geometry = contact::approachGeometry(*vehicle_.arm, normal_, start_yaw);
+  const Vector3 standoff = target_ + parameters_.contact.standoff_m * normal_;
+  const Vector3 body_end =
+      standoff - Quaternion(Eigen::AngleAxisd(geometry.yaw, Vector3::UnitZ())) * geometry.end_effector_in_body;
+  const Vector3& start = inputs.estimate.pose.position;
+  const Vector3& joints = inputs.estimate.joint_positions;
+  const double end_yaw = start_yaw + wrapAngle(geometry.yaw - start_yaw);
+
+  Eigen::MatrixXd waypoints(3, kColumns);
+  const auto row = [&](int index, const Vector3& position, double yaw, const Vector3& q) {
+    waypoints.row(index) << position.x(), position.y(), position.z(), 0.0, 0.0, yaw, q.x(), q.y(), q.z();
+  };
+  row(0, start, start_yaw, joints);
+  row(1, 0.5 * (start + body_end), 0.5 * (start_yaw + end_yaw), geometry.joints);
+  row(2, body_end, end_yaw, geometry.joints);
+  const auto path = planning::CubicSplinePath::fromWaypoints(waypoints);
+  if (!path.ok()) {
+    fail("approach path: " + path.message);
+    return false;
+  }
+  const ApproachSkillParameters& limits = parameters_.approach;
+  planning::ToppraLimits given;
+  given.velocity.resize(kColumns);
+  given.acceleration.resize(kColumns);
+  given.velocity << limits.linear_speed, limits.linear_speed, limits.vertical_speed, 1.0, 1.0, limits.yaw_rate,
+      limits.joint_rate, limits.joint_rate, limits.joint_rate;
+  given.acceleration << limits.linear_acceleration, limits.linear_acceleration, limits.vertical_acceleration, 1.0, 1.0,
+      limits.yaw_acceleration, limits.joint_acceleration, limits.joint_acceleration, limits.joint_acceleration;
+  const auto solution = planning::solveToppra(path.value, planning::plannedLimits(given, planning::dofRoles(kNames, {})));
+  if (!solution.ok()) {
+    fail("approach time parametrisation: " + solution.message);
+    return false;
+  }
+  auto sampled = planning::sampleTrajectory(path.value, solution.value);
+  if (!sampled.ok()) {
+    fail("approach sampling: " + sampled.message);
+    return false;
+  }
+  trajectory_ = std::move(sampled.value);
+  if (copies_ && limits.model_correction) {
+    const planning::ModelInTheLoopCorrector corrector(vehicle_, controller_, gravity_, *copies_);
+    const auto columns = planning::manipulatorDofColumns(kNames);
+    const auto correction = corrector.correct(*trajectory_, columns.value);
+    if (!correction.ok()) {
+      fail("model-in-the-loop correction: " + correction.message);
+      return false;
+    }
+    trajectory_ = correction.value.corrected;
+    report_.corrected = true;
+    report_.initial_rms_orientation_rad = correction.value.initial_flight.error.rms_orientation_rad;
+    report_.corrected_rms_orientation_rad = correction.value.corrected_flight.error.rms_orientation_rad;
+    report_.initial_rms_position_m = correction.value.initial_flight.error.rms_position_m;
+    report_.corrected_rms_position_m = correction.value.corrected_flight.error.rms_position_m;
+  }
+  report_.duration_s = trajectory_->duration;
+  start_s_ = inputs.time_s;
+  return true;
+}
+
+SkillTick ApproachSkill::update(const SkillInputs& inputs) {
+  SkillTick tick;
+  if (!trajectory_ && phase() == SkillPhase::running && !plan(inputs)) {
+    tick.command.setpoint.translation.position = inputs.estimate.pose.position;
+    tick.command.setpoint.yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+    tick.command.armed = true;
+    return tick;
+  }
+  if (!trajectory_) return tick;
+  const planning::SampledTrajectory& trajectory = *trajectory_;
+  const double elapsed = inputs.time_s - start_s_;
+  const int samples = static_cast<int>(trajectory.time.size());
+  const double sample_time = samples > 1 ? trajectory.time[1] - trajectory.time[0] : 0.01;
+  const int row = std::clamp(static_cast<int>(std::floor(elapsed / sample_time + 1e-9)), 0, samples - 1);
+  const bool ended = elapsed >= trajectory.duration;
+  tick.command.armed = true;
+  tick.command.tracking = true;
+  tick.command.setpoint.translation.position = columns3(trajectory.position, row, kX);
+  if (!ended) {
+    tick.command.setpoint.translation.velocity = columns3(trajectory.velocity, row, kX);
+    tick.command.setpoint.translation.acceleration = columns3(trajectory.acceleration, row, kX);
+    tick.joint_rates = columns3(trajectory.velocity, row, kQ1);
+  }
+  tick.command.setpoint.yaw = trajectory.position(row, kYaw);
+  tick.command.joints = columns3(trajectory.position, row, kQ1);
+  const double total = trajectory.duration + parameters_.approach.settle_s;
+  report(std::min(1.0, elapsed / total), std::max(0.0, total - elapsed));
+  if (elapsed >= total) succeed();
+  return tick;
+}
+
+}  // namespace bondline::skills

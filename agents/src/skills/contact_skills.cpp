@@ -1,0 +1,167 @@
+#include "bondline/agents/skills/contact_skills.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bondline::skills {
+
+SkillTick forceControlledTick(ContactSession& session, const SkillInputs& inputs, const Vector3& planned,
+                              double force_n, double beta, bool pressing, bool trim, bool tracking) {
+  session.force_n = force_n;
+  SkillTick tick;
+  tick.command = session.motion.update(inputs.time_s, planned, force_n * session.motion.geometry().inward, beta,
+                                       inputs.estimate.pose.orientation, pressing, trim, tracking);
+  return tick;
+}
+
+ContactSkill::ContactSkill(ContactSession& session, const Vector3& target, const Vector3& normal, double force_n,
+                           const ContactSkillParameters& parameters)
+    : session_(session), target_(target), normal_(normal.normalized()), force_n_(force_n), parameters_(parameters) {}
+
+SkillTick ContactSkill::update(const SkillInputs& inputs) {
+  const double now = inputs.time_s;
+  if (!stage_start_s_) {
+    const double yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+    session_.motion.setGeometry(contact::approachGeometry(session_.motion.kinematics().parameters(), normal_, yaw));
+    session_.motion.resetForceControl();
+    session_.established = false;
+    session_.contact_time_s.reset();
+    standoff_ = target_ + parameters_.standoff_m * normal_;
+    stage_start_s_ = now;
+  }
+  const double elapsed = now - *stage_start_s_;
+  const Vector3 inward = session_.motion.geometry().inward;
+  const auto enter = [&](Stage next) {
+    stage_ = next;
+    stage_start_s_ = now;
+  };
+  switch (stage_) {
+    case Stage::settle:
+      report(0.1 * std::min(1.0, elapsed / parameters_.settle_s));
+      if (elapsed >= parameters_.settle_s) {
+        // Hovering still at the standoff, the sensor reads only the tool's
+        // weight and its own offset: that is the zero.
+        session_.motion.zeroForceSensor();
+        session_.motion.resetForceControl();
+        enter(Stage::approach);
+      }
+      return forceControlledTick(session_, inputs, standoff_, 0.0, parameters_.beta, false, false, true);
+    case Stage::approach: {
+      // Full speed until the last centimetres before the expected surface, then
+      // slower: the impact of a stiff tool scales with speed.
+      const double fast_distance = std::max(0.0, parameters_.standoff_m - parameters_.slow_distance_m);
+      const double fast_time = fast_distance / parameters_.approach_speed;
+      const double slow_speed = parameters_.slow_factor * parameters_.approach_speed;
+      const double limit = parameters_.standoff_m + parameters_.overshoot_m;
+      const double travel =
+          std::min(elapsed < fast_time ? parameters_.approach_speed * elapsed
+                                       : fast_distance + slow_speed * (elapsed - fast_time),
+                   limit);
+      report(0.1 + 0.6 * std::min(1.0, travel / parameters_.standoff_m));
+      const Vector3 planned = standoff_ + travel * inward;
+      if (session_.motion.measuredNormalForce() > parameters_.contact_threshold_n) {
+        // x_e must not lie short of the surface: keep whichever of the planned
+        // and the measured contact points lies deeper along the normal.
+        const Vector3 measured =
+            session_.motion.kinematics().endEffectorInWorld(inputs.estimate.pose, inputs.estimate.joint_positions).position;
+        session_.contact_point = (planned - measured).dot(inward) > 0.0 ? planned : measured;
+        session_.established = true;
+        session_.contact_time_s = now;
+        session_.motion.resetForceControl();
+        enter(Stage::press);
+        return forceControlledTick(session_, inputs, session_.contact_point, 0.0, parameters_.beta, true, false, false);
+      }
+      const double give_up = fast_time + (limit - fast_distance) / slow_speed + 5.0;
+      if (elapsed > give_up) {
+        fail("no contact within " + std::to_string(limit) + " m of the standoff");
+      }
+      return forceControlledTick(session_, inputs, planned, 0.0, parameters_.beta, false, false, true);
+    }
+    case Stage::press: {
+      const double ramp = parameters_.force_ramp_s > 0.0 ? std::min(1.0, elapsed / parameters_.force_ramp_s) : 1.0;
+      const bool ramped = ramp >= 1.0;
+      const double error = std::abs(session_.motion.measuredNormalForce() - force_n_);
+      if (ramped && error <= parameters_.force_tolerance * force_n_) {
+        if (within_since_s_ < 0.0) within_since_s_ = now;
+        if (now - within_since_s_ >= parameters_.force_settled_s) succeed();
+      } else if (phase() == SkillPhase::running) {
+        within_since_s_ = -1.0;
+      }
+      if (phase() == SkillPhase::running) report(0.7 + 0.3 * ramp * 0.9);
+      return forceControlledTick(session_, inputs, session_.contact_point, ramp * force_n_, parameters_.beta, true,
+                                 ramped, false);
+    }
+  }
+  return {};
+}
+
+HoldSkill::HoldSkill(ContactSession& session, double force_n, double duration_s,
+                     const ContactSkillParameters& parameters)
+    : session_(session), force_n_(force_n), duration_s_(duration_s), parameters_(parameters) {}
+
+SkillTick HoldSkill::update(const SkillInputs& inputs) {
+  const double now = inputs.time_s;
+  if (!session_.established) {
+    fail("no contact to hold: run the contact skill first");
+    return forceControlledTick(session_, inputs, session_.motion.plannedEndEffector(), 0.0, parameters_.beta, false,
+                               false, true);
+  }
+  if (!start_s_) {
+    start_s_ = now;
+    last_s_ = now;
+  }
+  const double elapsed = now - *start_s_;
+  const double dt = now - last_s_;
+  last_s_ = now;
+  // A new force reference moves there at the ramp rate, not as a step.
+  const double previous = session_.force_n;
+  const double ramp_rate = parameters_.force_ramp_s > 0.0 ? std::max(force_n_, previous) / parameters_.force_ramp_s
+                                                          : 1e9;
+  const double force = previous < force_n_ ? std::min(force_n_, previous + ramp_rate * dt)
+                                           : std::max(force_n_, previous - ramp_rate * dt);
+  if (phase() == SkillPhase::running) {
+    if (session_.motion.measuredNormalForce() < parameters_.contact_threshold_n) {
+      if (below_since_s_ < 0.0) below_since_s_ = now;
+      if (now - below_since_s_ >= parameters_.contact_lost_s) {
+        session_.established = false;
+        fail("contact lost: normal force below " + std::to_string(parameters_.contact_threshold_n) + " N for " +
+             std::to_string(parameters_.contact_lost_s) + " s");
+      }
+    } else {
+      below_since_s_ = -1.0;
+    }
+    report(duration_s_ > 0.0 ? std::min(1.0, elapsed / duration_s_) : 1.0, std::max(0.0, duration_s_ - elapsed));
+    if (elapsed >= duration_s_ && phase() == SkillPhase::running) succeed();
+  }
+  return forceControlledTick(session_, inputs, session_.contact_point, force, parameters_.beta, session_.established,
+                             std::abs(force - force_n_) < 1e-9, false);
+}
+
+DetachSkill::DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters)
+    : session_(session), release_(release), parameters_(parameters) {}
+
+SkillTick DetachSkill::update(const SkillInputs& inputs) {
+  const double now = inputs.time_s;
+  if (!start_s_) {
+    start_s_ = now;
+    start_force_n_ = session_.force_n;
+    start_point_ = session_.established ? session_.contact_point : session_.motion.plannedEndEffector();
+  }
+  const double elapsed = now - *start_s_;
+  const double ramp_s = parameters_.force_ramp_s;
+  const double release_fraction = ramp_s > 0.0 ? std::max(0.0, 1.0 - elapsed / ramp_s) : 0.0;
+  const double retract_speed = 2.0 * parameters_.approach_speed;
+  const double back = std::min(parameters_.retract_m, retract_speed * std::max(0.0, elapsed - ramp_s));
+  const Vector3 outward = -session_.motion.geometry().inward;
+  const bool released = release_ && release_fraction <= 0.0;
+  if (release_fraction <= 0.0) session_.established = false;
+  report(std::min(0.99, (elapsed / std::max(ramp_s + parameters_.retract_m / retract_speed, 1e-6))));
+  if (back >= parameters_.retract_m) succeed();
+  SkillTick tick = forceControlledTick(session_, inputs, start_point_ + back * outward,
+                                       release_fraction * start_force_n_, parameters_.beta,
+                                       release_fraction > 0.0, false, back > 0.0);
+  tick.release_payload = released;
+  return tick;
+}
+
+}  // namespace bondline::skills

@@ -1,0 +1,48 @@
+#include "bondline/agents/skills/skill_agent.hpp"
+
+namespace bondline::skills {
+
+SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& controller, double gravity,
+                       const SkillParameters& parameters, const VehicleSimulationFactory* copies)
+    : hardware_(hardware),
+      stack_(hardware.parameters(), controller, gravity),
+      executor_(hardware.parameters(), controller, gravity, parameters, copies) {}
+
+void SkillAgent::update(double time_s) {
+  const SensorReadings readings = hardware_.read();
+  control::absorbReadings(estimate_, readings);
+  if (readings.battery) battery_ = *readings.battery;
+  if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
+
+  last_tick_ = executor_.update(time_s, estimate_);
+  const flight::RouteCommand& command = last_tick_.command;
+  if (command.joints) stack_.setJointSetpoint(*command.joints, last_tick_.joint_rates);
+  stack_.freezeVelocityIntegralAlong(command.contact_normal);
+  if (command.armed && !stack_.armed()) {
+    stack_.resetIntegrators();
+    stack_.arm();
+  } else if (!command.armed && stack_.armed()) {
+    stack_.disarm();
+  }
+  stack_.setFlightSetpoint(command.setpoint);
+  hardware_.write(stack_.update(time_s, estimate_));
+}
+
+VehicleStateMessage SkillAgent::state(double time_s) const {
+  VehicleStateMessage message;
+  message.vehicle_id = id();
+  message.time_s = time_s;
+  message.pose = estimate_.pose;
+  message.twist = Twist{estimate_.linear_velocity, estimate_.angular_velocity};
+  message.state_of_charge = battery_.state_of_charge;
+  message.remaining_flight_time_s = battery_.remaining_flight_time_s;
+  message.joint_positions = estimate_.joint_positions;
+  message.filtered_force_world = executor_.filteredForce();
+  message.in_contact = executor_.inContact();
+  message.armed = stack_.armed();
+  message.active_skill = executor_.activeKind();
+  message.active_goal_id = executor_.activeGoalId();
+  return message;
+}
+
+}  // namespace bondline::skills

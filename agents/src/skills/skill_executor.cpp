@@ -1,0 +1,189 @@
+#include "bondline/agents/skills/skill_executor.hpp"
+
+#include <cmath>
+
+#include "bondline/agents/skills/approach_skill.hpp"
+#include "bondline/agents/skills/flight_skills.hpp"
+
+namespace bondline::skills {
+namespace {
+
+bool finite(const Vector3& vector) { return vector.allFinite(); }
+
+}  // namespace
+
+SkillExecutor::SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
+                             const SkillParameters& parameters, const VehicleSimulationFactory* copies)
+    : vehicle_(vehicle), controller_(controller), gravity_(gravity), parameters_(parameters), copies_(copies) {
+  if (vehicle.arm) session_.emplace(*vehicle.arm, controller.contact, vehicle.totalMass());
+}
+
+std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const {
+  if (goal.cancel) return std::nullopt;
+  if (!finite(goal.target)) return "target: must be finite";
+  if (!finite(goal.normal) || goal.normal.norm() < 1e-6) return "normal: must be a finite, non-zero vector";
+  if (!std::isfinite(goal.force_n) || !std::isfinite(goal.duration_s) || !std::isfinite(goal.speed) ||
+      !std::isfinite(goal.yaw)) {
+    return "force_n, duration_s, speed and yaw: must be finite";
+  }
+  if (goal.duration_s < 0.0) return "duration_s: must be >= 0, got " + std::to_string(goal.duration_s);
+  if (goal.speed < 0.0) return "speed: must be >= 0, got " + std::to_string(goal.speed);
+  const bool needs_arm = goal.kind == SkillKind::approach || goal.kind == SkillKind::contact ||
+                         goal.kind == SkillKind::hold || goal.kind == SkillKind::detach;
+  if (needs_arm && !vehicle_.arm) return std::string(skillKindName(goal.kind)) + ": the vehicle has no arm";
+  if ((goal.kind == SkillKind::contact || goal.kind == SkillKind::hold) && !(goal.force_n > 0.0)) {
+    return "force_n: must be > 0 for " + std::string(skillKindName(goal.kind)) + ", got " + std::to_string(goal.force_n);
+  }
+  if (goal.kind == SkillKind::hold && !session_->established) return "hold: the tool is not in contact";
+  switch (goal.kind) {
+    case SkillKind::take_off:
+    case SkillKind::go_to:
+    case SkillKind::hover:
+    case SkillKind::approach:
+    case SkillKind::contact:
+    case SkillKind::hold:
+    case SkillKind::detach:
+    case SkillKind::land:
+      return std::nullopt;
+    case SkillKind::spray:
+    case SkillKind::survey:
+      return std::string(skillKindName(goal.kind)) + ": not available on this agent yet";
+    case SkillKind::none:
+      break;
+  }
+  return "kind: unknown skill";
+}
+
+Vector3 SkillExecutor::holdJoints(const control::VehicleEstimate& estimate) const {
+  return vehicle_.arm ? estimate.joint_positions : Vector3::Zero();
+}
+
+std::unique_ptr<Skill> SkillExecutor::safeBehaviour(const control::VehicleEstimate& estimate) {
+  if (session_ && session_->established) return std::make_unique<DetachSkill>(*session_, false, parameters_.contact);
+  return std::make_unique<HoverSkill>(estimate.pose.position, eulerFromQuaternion(estimate.pose.orientation).yaw, 0.0,
+                                      holdJoints(estimate));
+}
+
+std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate) {
+  const FlightSkillParameters& flight = parameters_.flight;
+  const double speed = goal.speed > 0.0 ? goal.speed : flight.cruise_speed;
+  const Vector3 arm_pose = vehicle_.arm ? vehicle_.arm->home_pose : Vector3::Zero();
+  switch (goal.kind) {
+    case SkillKind::take_off: {
+      const double altitude = goal.target.z() > 0.0 ? goal.target.z() : estimate.pose.position.z() + flight.takeoff_altitude;
+      const Vector3 target(estimate.pose.position.x(), estimate.pose.position.y(), altitude);
+      const flight::SegmentLimits limits{goal.speed > 0.0 ? goal.speed : flight.vertical_speed,
+                                         std::min(flight.cruise_acceleration, 1.0), 0.6, 0.6};
+      return std::make_unique<SegmentSkill>(target, std::nullopt, limits, flight, arm_pose);
+    }
+    case SkillKind::go_to: {
+      const flight::SegmentLimits limits{speed, flight.cruise_acceleration, 0.6, 0.6};
+      return std::make_unique<SegmentSkill>(goal.target, goal.yaw, limits, flight,
+                                            vehicle_.arm && estimate.pose.position.z() > 0.5 ? holdJoints(estimate)
+                                                                                              : arm_pose);
+    }
+    case SkillKind::hover:
+      return std::make_unique<HoverSkill>(estimate.pose.position, eulerFromQuaternion(estimate.pose.orientation).yaw,
+                                          goal.duration_s, holdJoints(estimate));
+    case SkillKind::approach:
+      return std::make_unique<ApproachSkill>(vehicle_, controller_, gravity_, copies_, goal.target, goal.normal,
+                                             parameters_);
+    case SkillKind::contact:
+      return std::make_unique<ContactSkill>(*session_, goal.target, goal.normal, goal.force_n, parameters_.contact);
+    case SkillKind::hold:
+      return std::make_unique<HoldSkill>(*session_, goal.force_n, goal.duration_s, parameters_.contact);
+    case SkillKind::detach:
+      return std::make_unique<DetachSkill>(*session_, true, parameters_.contact);
+    case SkillKind::land:
+      return std::make_unique<LandSkill>(flight, arm_pose);
+    default:
+      return nullptr;
+  }
+}
+
+void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s, std::string reason) {
+  SkillStatus status;
+  status.vehicle_id = vehicle_.id;
+  status.goal_id = goal.goal_id;
+  status.kind = goal.kind;
+  status.state = state;
+  status.agent_time_s = time_s;
+  status.reason = std::move(reason);
+  if (skill_) {
+    status.progress = skill_->progress();
+    status.remaining_s = skill_->remainingSeconds();
+  }
+  if (state == SkillState::succeeded) status.progress = 1.0;
+  statuses_.push_back(std::move(status));
+}
+
+void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate) {
+  if (const auto problem = validate(goal)) {
+    emit(ActiveGoal{goal.goal_id, goal.kind, true, time_s}, SkillState::failed, time_s, "rejected: " + *problem);
+    return;
+  }
+  if (active_ && !active_->final_reported) {
+    emit(*active_, SkillState::cancelled, time_s,
+         goal.cancel ? "cancelled" : "pre-empted by goal " + std::to_string(goal.goal_id));
+  }
+  if (goal.cancel) {
+    active_.reset();
+    pending_.reset();
+    skill_ = safeBehaviour(estimate);
+    return;
+  }
+  active_ = ActiveGoal{goal.goal_id, goal.kind, false, time_s};
+  emit(*active_, SkillState::accepted, time_s);
+  // A skill starts from where the vehicle is: before the first odometry
+  // sample that is unknown, so the goal waits for it.
+  skill_.reset();
+  pending_ = goal;
+  if (estimate.valid) startPending(estimate);
+}
+
+void SkillExecutor::startPending(const control::VehicleEstimate& estimate) {
+  skill_ = makeSkill(*pending_, estimate);
+  pending_.reset();
+}
+
+void SkillExecutor::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
+  if (session_) session_->motion.absorbForce(sample, estimate);
+}
+
+SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& estimate) {
+  if (pending_ && estimate.valid) startPending(estimate);
+  if (!skill_) {
+    SkillTick idle;  // disarmed where it stands, the arm folded
+    if (vehicle_.arm) idle.command.joints = vehicle_.arm->home_pose;
+    return idle;
+  }
+  SkillTick tick = skill_->update(SkillInputs{time_s, estimate});
+  if (active_ && !active_->final_reported) {
+    switch (skill_->phase()) {
+      case SkillPhase::running:
+        if (time_s - active_->last_report_s >= running_report_period_s) {
+          emit(*active_, SkillState::running, time_s);
+          active_->last_report_s = time_s;
+        }
+        break;
+      case SkillPhase::succeeded:
+        emit(*active_, SkillState::succeeded, time_s);
+        active_->final_reported = true;
+        break;
+      case SkillPhase::failed:
+        emit(*active_, SkillState::failed, time_s, skill_->reason());
+        active_->final_reported = true;
+        skill_ = safeBehaviour(estimate);
+        break;
+    }
+  }
+  return tick;
+}
+
+std::vector<SkillStatus> SkillExecutor::takeStatusUpdates() {
+  std::vector<SkillStatus> updates;
+  updates.swap(statuses_);
+  return updates;
+}
+
+}  // namespace bondline::skills

@@ -1,0 +1,206 @@
+// The agents' skills in the shared ODE world: goals in, statuses out, the
+// manipulator taking off, approaching on a corrected plan, pressing, holding,
+// detaching and landing; pre-emption and bad goals.
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/sim/vehicle_copy.hpp"
+#include "bondline/sim/world.hpp"
+
+namespace bondline::skills {
+namespace {
+
+struct Rig {
+  ScenarioParameters scenario = loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/contact_wall.yaml");
+  const VehicleSetup& setup = manipulatorSetup();
+  sim::World world{scenario.world, scenario.seed};
+  sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
+  sim::SimulatedVehicleCopyFactory copies{scenario.world.step_s, scenario.world.gravity, scenario.seed};
+  SkillParameters parameters;
+  SkillAgent agent{vehicle, setup.controller, scenario.world.gravity, parameters, &copies};
+  std::uint64_t next_goal = 1;
+  std::vector<SkillStatus> statuses;
+
+  const VehicleSetup& manipulatorSetup() {
+    for (const VehicleSetup& candidate : scenario.vehicles) {
+      if (candidate.vehicle.arm) return candidate;
+    }
+    throw std::runtime_error("no manipulator");
+  }
+
+  void step() {
+    agent.update(world.timeSeconds());
+    const int before = vehicle.truth().collisions;
+    world.step();
+    if (std::getenv("SKILL_DEBUG") && vehicle.truth().collisions != before) {
+      std::printf("collision at %.3f s, skill %s, position %.3f %.3f %.3f\n", world.timeSeconds(),
+                  skillKindName(agent.executor().activeKind()), vehicle.truth().pose.position.x(),
+                  vehicle.truth().pose.position.y(), vehicle.truth().pose.position.z());
+    }
+    for (SkillStatus& status : agent.takeStatusUpdates()) statuses.push_back(std::move(status));
+  }
+
+  std::uint64_t submit(SkillGoal goal) {
+    goal.vehicle_id = setup.vehicle.id;
+    goal.goal_id = next_goal++;
+    agent.submit(goal, world.timeSeconds());
+    return goal.goal_id;
+  }
+
+  std::optional<SkillStatus> finalStatus(std::uint64_t goal_id) const {
+    for (const SkillStatus& status : statuses) {
+      if (status.goal_id == goal_id && status.state != SkillState::accepted && status.state != SkillState::running) {
+        return status;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // Steps until the goal ends or `limit_s` passes; returns its final state.
+  SkillStatus runGoal(SkillGoal goal, double limit_s, const std::function<void()>& each_step = {}) {
+    const std::uint64_t id = submit(goal);
+    const double end = world.timeSeconds() + limit_s;
+    while (world.timeSeconds() < end) {
+      step();
+      if (each_step) each_step();
+      if (auto status = finalStatus(id)) return *status;
+    }
+    SkillStatus timeout;
+    timeout.state = SkillState::failed;
+    timeout.reason = "test timeout";
+    return timeout;
+  }
+};
+
+SkillGoal goalOf(SkillKind kind) {
+  SkillGoal goal;
+  goal.kind = kind;
+  return goal;
+}
+
+TEST(SkillAgent, GivenTheManipulatorWhenTheMountingSkillsRunInOrderThenEachSucceedsAndTheForceIsHeld) {
+  Rig rig;
+  const Vector3 target(6.0, 0.0, 3.0);
+  const Vector3 normal(-1.0, 0.0, 0.0);
+  SkillGoal takeoff = goalOf(SkillKind::take_off);
+  takeoff.target = Vector3(0.0, 0.0, 2.5);
+  ASSERT_EQ(rig.runGoal(takeoff, 20.0).state, SkillState::succeeded);
+
+  SkillGoal approach = goalOf(SkillKind::approach);
+  approach.target = target;
+  approach.normal = normal;
+  const SkillStatus approached = rig.runGoal(approach, 60.0);
+  ASSERT_EQ(approached.state, SkillState::succeeded) << approached.reason;
+
+  SkillGoal contact = goalOf(SkillKind::contact);
+  contact.target = target;
+  contact.normal = normal;
+  contact.force_n = 5.0;
+  const SkillStatus contacted = rig.runGoal(contact, 30.0);
+  ASSERT_EQ(contacted.state, SkillState::succeeded) << contacted.reason;
+  EXPECT_TRUE(rig.vehicle.truth().tool_in_contact);
+
+  SkillGoal hold = goalOf(SkillKind::hold);
+  hold.force_n = 5.0;
+  hold.duration_s = 20.0;
+  double force_sum = 0.0;
+  double force_min = 1e9;
+  int samples = 0;
+  const double hold_start = rig.world.timeSeconds();
+  const SkillStatus held = rig.runGoal(hold, 40.0, [&] {
+    const double force = rig.vehicle.truth().force_torque.force_tool.x();
+    force_sum += force;
+    force_min = std::min(force_min, force);
+    ++samples;
+  });
+  ASSERT_EQ(held.state, SkillState::succeeded) << held.reason;
+  // The cure runs on the agent's clock: 20 s, not a tick less.
+  EXPECT_GE(rig.world.timeSeconds() - hold_start, 20.0);
+  EXPECT_LT(rig.world.timeSeconds() - hold_start, 20.1);
+  EXPECT_NEAR(force_sum / samples, 5.0, 0.25);
+  EXPECT_GT(force_min, 3.0);
+  // Running statuses of the hold counted the cure down.
+  double last_remaining = 1e9;
+  int running = 0;
+  for (const SkillStatus& status : rig.statuses) {
+    if (status.kind != SkillKind::hold || status.state != SkillState::running) continue;
+    EXPECT_LE(status.remaining_s, last_remaining);
+    last_remaining = status.remaining_s;
+    ++running;
+  }
+  EXPECT_GE(running, 30);
+
+  const SkillStatus detached = rig.runGoal(goalOf(SkillKind::detach), 20.0);
+  ASSERT_EQ(detached.state, SkillState::succeeded) << detached.reason;
+  EXPECT_FALSE(rig.vehicle.truth().tool_in_contact);
+  EXPECT_TRUE(rig.agent.lastTick().release_payload);
+
+  const SkillStatus landed = rig.runGoal(goalOf(SkillKind::land), 40.0);
+  ASSERT_EQ(landed.state, SkillState::succeeded) << landed.reason;
+  for (int i = 0; i < 500; ++i) rig.step();
+  EXPECT_FALSE(rig.agent.state(rig.world.timeSeconds()).armed);
+  EXPECT_EQ(rig.vehicle.truth().collisions, 0);
+}
+
+TEST(SkillAgent, GivenARunningGoToWhenANewGoalArrivesThenTheOldIsCancelledAndTheVehicleHoldsTheNewSetpoint) {
+  Rig rig;
+  SkillGoal takeoff = goalOf(SkillKind::take_off);
+  takeoff.target = Vector3(0.0, 0.0, 2.0);
+  ASSERT_EQ(rig.runGoal(takeoff, 20.0).state, SkillState::succeeded);
+  SkillGoal far = goalOf(SkillKind::go_to);
+  far.target = Vector3(-5.0, 0.0, 2.0);
+  const std::uint64_t far_id = rig.submit(far);
+  for (int i = 0; i < 1500; ++i) rig.step();
+  SkillGoal cancel;
+  cancel.cancel = true;
+  rig.submit(cancel);
+  const Vector3 where = rig.agent.estimate().pose.position;
+  for (int i = 0; i < 5000; ++i) rig.step();
+  const auto status = rig.finalStatus(far_id);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->state, SkillState::cancelled);
+  // Stopped near where the cancel found it, not at the go-to's target.
+  EXPECT_LT((rig.vehicle.truth().pose.position - where).norm(), 1.0);
+  EXPECT_GT((rig.vehicle.truth().pose.position - far.target).norm(), 2.0);
+}
+
+TEST(SkillAgent, GivenBadGoalsThenEachIsRejectedByNameAndTheRunningGoalContinues) {
+  Rig rig;
+  SkillGoal takeoff = goalOf(SkillKind::take_off);
+  takeoff.target = Vector3(0.0, 0.0, 2.0);
+  const std::uint64_t takeoff_id = rig.submit(takeoff);
+  for (int i = 0; i < 200; ++i) rig.step();
+
+  SkillGoal no_force = goalOf(SkillKind::contact);
+  no_force.force_n = 0.0;
+  SkillGoal hold_without_contact = goalOf(SkillKind::hold);
+  hold_without_contact.force_n = 5.0;
+  SkillGoal nan_target = goalOf(SkillKind::go_to);
+  nan_target.target.x() = std::nan("");
+  SkillGoal negative = goalOf(SkillKind::hover);
+  negative.duration_s = -1.0;
+  const std::pair<SkillGoal, std::string> cases[] = {{no_force, "force_n"},
+                                                     {hold_without_contact, "not in contact"},
+                                                     {nan_target, "target"},
+                                                     {negative, "duration_s"}};
+  for (const auto& [goal, expected] : cases) {
+    const std::uint64_t id = rig.submit(goal);
+    rig.step();
+    const auto status = rig.finalStatus(id);
+    ASSERT_TRUE(status) << expected;
+    EXPECT_EQ(status->state, SkillState::failed);
+    EXPECT_NE(status->reason.find(expected), std::string::npos) << status->reason;
+  }
+  EXPECT_EQ(rig.agent.executor().activeGoalId(), takeoff_id);
+  const auto done = rig.runGoal(goalOf(SkillKind::hover), 0.5);  // pre-empts the take-off cleanly
+  (void)done;
+  const auto takeoff_status = rig.finalStatus(takeoff_id);
+  ASSERT_TRUE(takeoff_status);
+  EXPECT_EQ(takeoff_status->state, SkillState::cancelled);
+}
+
+}  // namespace
+}  // namespace bondline::skills
