@@ -204,3 +204,84 @@ TEST(SkillAgent, GivenBadGoalsThenEachIsRejectedByNameAndTheRunningGoalContinues
 
 }  // namespace
 }  // namespace bondline::skills
+
+namespace bondline::skills {
+namespace {
+
+// Up to a settled 5 N contact on the pier wall.
+void pressOnTheWall(Rig& rig) {
+  SkillGoal takeoff = goalOf(SkillKind::take_off);
+  takeoff.target = Vector3(0.0, 0.0, 2.5);
+  ASSERT_EQ(rig.runGoal(takeoff, 20.0).state, SkillState::succeeded);
+  SkillGoal approach = goalOf(SkillKind::approach);
+  approach.target = Vector3(6.0, 0.0, 3.0);
+  approach.normal = Vector3(-1.0, 0.0, 0.0);
+  ASSERT_EQ(rig.runGoal(approach, 60.0).state, SkillState::succeeded);
+  SkillGoal contact = approach;
+  contact.kind = SkillKind::contact;
+  contact.force_n = 5.0;
+  ASSERT_EQ(rig.runGoal(contact, 30.0).state, SkillState::succeeded);
+}
+
+TEST(SkillAgent, GivenAHoldWhenCancelledThenTheToolBacksOffWithoutReleasingTheSensor) {
+  Rig rig;
+  pressOnTheWall(rig);
+  SkillGoal hold = goalOf(SkillKind::hold);
+  hold.force_n = 5.0;
+  hold.duration_s = 60.0;
+  const std::uint64_t hold_id = rig.submit(hold);
+  for (int i = 0; i < 3000; ++i) rig.step();
+  ASSERT_TRUE(rig.vehicle.truth().tool_in_contact);
+  SkillGoal cancel;
+  cancel.cancel = true;
+  rig.submit(cancel);
+  bool released = false;
+  for (int i = 0; i < 8000; ++i) {
+    rig.step();
+    released = released || rig.agent.lastTick().release_payload;
+  }
+  const auto status = rig.finalStatus(hold_id);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->state, SkillState::cancelled);
+  EXPECT_FALSE(rig.vehicle.truth().tool_in_contact);
+  EXPECT_FALSE(released);
+  EXPECT_FALSE(rig.agent.executor().inContact());
+  EXPECT_EQ(rig.vehicle.truth().collisions, 0);
+}
+
+// The hold on its own, fed force samples by hand: the surface goes away.
+TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWithContactLost) {
+  ArmParameters arm;
+  ContactParameters contact;
+  ContactSession session(arm, contact, 2.5);
+  session.motion.setGeometry(contact::approachGeometry(arm, Vector3(-1.0, 0.0, 0.0), 0.0));
+  session.established = true;
+  session.contact_point = Vector3(6.0, 0.0, 3.0);
+  session.force_n = 5.0;
+  ContactSkillParameters parameters;
+  HoldSkill hold(session, 5.0, 100.0, parameters);
+  control::VehicleEstimate estimate;
+  estimate.valid = true;
+  estimate.joint_positions = session.motion.geometry().joints;
+  double failed_at = -1.0;
+  for (int k = 0; k < 2000 && failed_at < 0.0; ++k) {
+    const double time = 0.001 * k;
+    ForceTorqueSample sample;
+    sample.time_s = time;
+    sample.force_tool = Vector3(time < 0.5 ? 5.0 : 0.0, 0.0, 0.0);  // pressing, then nothing
+    session.motion.absorbForce(sample, estimate);
+    hold.update(SkillInputs{time, estimate});
+    if (hold.phase() == SkillPhase::failed) failed_at = time;
+  }
+  ASSERT_GT(failed_at, 0.0);
+  EXPECT_NE(hold.reason().find("contact lost"), std::string::npos) << hold.reason();
+  // The filtered force falls below the threshold shortly after 0.5 s, then the
+  // debounce of contact_lost_s runs.
+  EXPECT_GT(failed_at, 0.5 + parameters.contact_lost_s);
+  EXPECT_LT(failed_at, 0.5 + parameters.contact_lost_s + 0.3);
+  EXPECT_FALSE(session.established);
+  EXPECT_GT(hold.remainingSeconds(), 98.0);
+}
+
+}  // namespace
+}  // namespace bondline::skills
