@@ -5,6 +5,7 @@
 
 #include "bondline/core/units.hpp"
 #include "parameter_loaders.hpp"
+#include "skill_parameters_loader.hpp"
 
 namespace bondline {
 namespace {
@@ -81,6 +82,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       VehicleSetup setup;
       setup.vehicle = readVehicle(vehicle_reader, id);
       setup.controller = readController(vehicle_reader.section("control", false, "on-board control stack"));
+      setup.skills = readSkills(vehicle_reader.section("skills", false, "how the agent carries out skills"));
       {
         ParameterReader start = vehicle_reader.section("start", false, "where the vehicle stands at t = 0");
         setup.start_position = start.vector3("position", NumberRule{"m", {}, {}, {}, {}, {}, "feet position, world"}, Vector3::Zero());

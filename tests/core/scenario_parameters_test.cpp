@@ -167,3 +167,32 @@ TEST(ScenarioParametersTest, SchemaListsDeclaredKeysWithUnits) {
 
 }  // namespace
 }  // namespace bondline
+
+namespace bondline {
+namespace {
+
+TEST(ScenarioParametersTest, GivenSkillParametersThenTheyLoadAndBadOnesAreNamed) {
+  const ScenarioParameters scenario = loadScenarioText(R"(
+scenario: {name: skills}
+vehicles:
+  manipulator: {type: manipulator, skills: {contact: {approach_speed: 0.05, beta: 0.3}, approach: {model_correction: false}}}
+)",
+                                                       "test.yaml");
+  const SkillParameters& skills = scenario.vehicles[0].skills;
+  EXPECT_DOUBLE_EQ(skills.contact.approach_speed, 0.05);
+  EXPECT_DOUBLE_EQ(skills.contact.beta, 0.3);
+  EXPECT_FALSE(skills.approach.model_correction);
+  EXPECT_DOUBLE_EQ(skills.flight.cruise_speed, 1.5);  // the default
+
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+vehicles:
+  manipulator: {type: manipulator, skills: {contact: {beta: 2, standoff_m: 0.2, slow_distance_m: 0.3}, flight: {speed: 1}}}
+)");
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.skills.contact.beta: must be"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.skills.contact.slow_distance_m: must be below contact.standoff_m"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.skills.flight.speed: unknown key"));
+}
+
+}  // namespace
+}  // namespace bondline

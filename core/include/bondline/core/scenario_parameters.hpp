@@ -11,6 +11,7 @@
 #include "bondline/core/controller_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/schema_entry.hpp"
+#include "bondline/core/skill_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
 
 namespace bondline {
@@ -55,6 +56,7 @@ struct ContactTaskParameters {
 struct VehicleSetup {
   VehicleParameters vehicle;
   ControllerParameters controller;
+  SkillParameters skills;                    // when an orchestrator drives the vehicle
   Vector3 start_position = Vector3::Zero();  // m, world; feet on the ground when z = 0
   double start_yaw = 0.0;                    // rad
   double start_delay_s = 0.0;                // s before take-off
