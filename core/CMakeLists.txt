@@ -8,7 +8,8 @@ add_library(bondline_core
   src/clock.cpp
   src/arm_kinematics.cpp
   src/mission_messages.cpp
-  src/skill_parameters.cpp)
+  src/skill_parameters.cpp
+  src/mission_setup.cpp)
 target_include_directories(bondline_core PUBLIC include)
 target_link_libraries(bondline_core
   PUBLIC Eigen3::Eigen

@@ -6,6 +6,7 @@
 #include "bondline/core/units.hpp"
 #include "parameter_loaders.hpp"
 #include "skill_parameters_loader.hpp"
+#include "mission_setup_loader.hpp"
 
 namespace bondline {
 namespace {
@@ -106,6 +107,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       }
       scenario.vehicles.push_back(std::move(setup));
     }
+    scenario.missions = readMissions(root, scenario.vehicles);
   }
   if (!errors.empty()) throw ConfigError(errors);
   return scenario;

@@ -9,6 +9,7 @@
 
 #include "bondline/core/config_error.hpp"
 #include "bondline/core/controller_parameters.hpp"
+#include "bondline/core/mission_setup.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/skill_parameters.hpp"
@@ -72,6 +73,7 @@ struct ScenarioParameters {
   std::vector<double> beta_sweep;    // when set: one run per beta for every contact task
   WorldParameters world;
   std::vector<VehicleSetup> vehicles;
+  std::vector<MissionSetup> missions;  // when set: an orchestrator runs them over the bus
 };
 
 // Parses and validates; throws ConfigError listing every problem.

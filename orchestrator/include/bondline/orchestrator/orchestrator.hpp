@@ -1,0 +1,78 @@
+#pragma once
+// The central orchestrator: a queue of sensor-mount missions, each run by its
+// own hierarchical state machine (behaviors/), over one link to the agents.
+// Missions start in the order they were submitted, as soon as both of their
+// vehicles are free; goal ids are unique and increasing across all of them.
+// Time is an argument: the mission clock of whoever calls update().
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/sensor_mount_mission.hpp"
+#include "bondline/orchestrator/fleet_registry.hpp"
+#include "bondline/orchestrator/vehicle_link.hpp"
+
+namespace bondline::orchestrator {
+
+struct MissionTransitionEvent {
+  std::string mission_id;
+  double time_s = 0.0;
+  std::string from;
+  std::string to;
+};
+
+class Orchestrator {
+ public:
+  Orchestrator(VehicleLink& link, behaviors::MissionPolicy policy, std::uint64_t first_goal_id = 1);
+  ~Orchestrator();
+  Orchestrator(const Orchestrator&) = delete;
+  Orchestrator& operator=(const Orchestrator&) = delete;
+
+  // Validates (every bad field named; nothing changes then) and queues.
+  std::vector<behaviors::FieldError> submit(const behaviors::MissionSpec& spec, double now_s);
+  // Polls the link, feeds the running missions, starts queued ones.
+  void update(double now_s);
+
+  behaviors::BehaviorStatus pause(const std::string& mission_id);
+  behaviors::BehaviorStatus resume(const std::string& mission_id);
+  behaviors::BehaviorStatus abort(const std::string& mission_id, std::string reason);
+
+  std::vector<std::string> missionIds() const;
+  bool queued(const std::string& mission_id) const;
+  std::optional<behaviors::MissionReport> report(const std::string& mission_id) const;
+  bool allFinished() const;
+  const FleetRegistry& fleet() const { return fleet_; }
+  std::uint64_t lastGoalId() const { return next_goal_id_ - 1; }
+  void setTransitionListener(std::function<void(const MissionTransitionEvent&)> listener) {
+    transition_listener_ = std::move(listener);
+  }
+
+ private:
+  class Dispatcher;
+  struct MissionSlot {
+    behaviors::MissionSpec spec;
+    std::unique_ptr<behaviors::SensorMountMission> mission;
+    bool started = false;
+    bool released = false;
+    std::string cancelled_reason;  // aborted while still queued
+    double submitted_s = 0.0;
+  };
+  MissionSlot* find(const std::string& mission_id);
+  const MissionSlot* find(const std::string& mission_id) const;
+  void startQueued(double now_s);
+
+  VehicleLink& link_;
+  behaviors::MissionPolicy policy_;
+  std::uint64_t next_goal_id_;
+  std::unique_ptr<Dispatcher> dispatcher_;
+  FleetRegistry fleet_;
+  std::vector<std::unique_ptr<MissionSlot>> missions_;
+  std::function<void(const MissionTransitionEvent&)> transition_listener_;
+  double now_s_ = 0.0;
+};
+
+}  // namespace bondline::orchestrator

@@ -1,0 +1,152 @@
+#include "bondline/orchestrator/orchestrator.hpp"
+
+#include <algorithm>
+
+namespace bondline::orchestrator {
+
+class Orchestrator::Dispatcher final : public behaviors::SkillDispatcher {
+ public:
+  Dispatcher(VehicleLink& link, std::uint64_t& next_goal_id) : link_(link), next_goal_id_(next_goal_id) {}
+  std::uint64_t nextGoalId() override { return next_goal_id_++; }
+  void send(const SkillGoal& goal) override { link_.send(goal); }
+
+ private:
+  VehicleLink& link_;
+  std::uint64_t& next_goal_id_;
+};
+
+Orchestrator::Orchestrator(VehicleLink& link, behaviors::MissionPolicy policy, std::uint64_t first_goal_id)
+    : link_(link), policy_(std::move(policy)), next_goal_id_(std::max<std::uint64_t>(1, first_goal_id)),
+      dispatcher_(std::make_unique<Dispatcher>(link_, next_goal_id_)) {}
+
+Orchestrator::~Orchestrator() = default;
+
+Orchestrator::MissionSlot* Orchestrator::find(const std::string& mission_id) {
+  for (auto& slot : missions_) {
+    if (slot->spec.id == mission_id) return slot.get();
+  }
+  return nullptr;
+}
+
+const Orchestrator::MissionSlot* Orchestrator::find(const std::string& mission_id) const {
+  for (const auto& slot : missions_) {
+    if (slot->spec.id == mission_id) return slot.get();
+  }
+  return nullptr;
+}
+
+std::vector<behaviors::FieldError> Orchestrator::submit(const behaviors::MissionSpec& spec, double now_s) {
+  std::vector<behaviors::FieldError> errors = behaviors::validateMissionSpec(spec);
+  if (find(spec.id)) errors.push_back({"id", "a mission '" + spec.id + "' exists already"});
+  if (!errors.empty()) return errors;
+  auto created = behaviors::SensorMountMission::create(spec, policy_, *dispatcher_);
+  if (!created) return {{"mission", created.message()}};
+  auto slot = std::make_unique<MissionSlot>();
+  slot->spec = spec;
+  slot->mission = std::move(created.value());
+  slot->submitted_s = now_s;
+  const std::string id = spec.id;
+  slot->mission->setTransitionListener([this, id](const behaviors::TransitionRecord& record) {
+    if (transition_listener_) transition_listener_({id, record.time_s, record.from, record.to});
+  });
+  missions_.push_back(std::move(slot));
+  startQueued(now_s);
+  return {};
+}
+
+void Orchestrator::startQueued(double now_s) {
+  for (auto& slot : missions_) {
+    if (slot->started || !slot->cancelled_reason.empty()) continue;
+    // In order: a later mission never overtakes an earlier one that shares a vehicle.
+    if (!fleet_.isFree(slot->spec.sprayer_id) || !fleet_.isFree(slot->spec.manipulator_id)) break;
+    fleet_.allocate(slot->spec.sprayer_id, slot->spec.id);
+    fleet_.allocate(slot->spec.manipulator_id, slot->spec.id);
+    slot->started = true;
+    slot->mission->start(now_s);
+  }
+}
+
+void Orchestrator::update(double now_s) {
+  now_s_ = now_s;
+  const LinkInbox inbox = link_.poll();
+  for (const VehicleStateMessage& state : inbox.states) fleet_.onState(state, now_s);
+  for (const std::string& id : inbox.alive_vehicles) fleet_.onAlive(id);
+  for (const std::string& id : inbox.lost_vehicles) fleet_.onLost(id);
+  for (auto& slot : missions_) {
+    if (!slot->started || slot->mission->finished()) continue;
+    behaviors::SensorMountMission& mission = *slot->mission;
+    mission.advance(now_s);
+    for (const std::string& id : inbox.lost_vehicles) mission.onVehicleLost(id);
+    for (const VehicleStateMessage& state : inbox.states) mission.onVehicleState(state);
+    for (const DetectionMessage& detection : inbox.detections) mission.onDetection(detection);
+    for (const SkillStatus& status : inbox.statuses) mission.onSkillStatus(status);
+  }
+  for (auto& slot : missions_) {
+    if (slot->started && !slot->released && slot->mission->finished()) {
+      fleet_.release(slot->spec.id);
+      slot->released = true;
+    }
+  }
+  startQueued(now_s);
+}
+
+behaviors::BehaviorStatus Orchestrator::pause(const std::string& mission_id) {
+  MissionSlot* slot = find(mission_id);
+  if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
+  if (!slot->started) return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' has not started");
+  return slot->mission->pause();
+}
+
+behaviors::BehaviorStatus Orchestrator::resume(const std::string& mission_id) {
+  MissionSlot* slot = find(mission_id);
+  if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
+  if (!slot->started) return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' has not started");
+  return slot->mission->resume();
+}
+
+behaviors::BehaviorStatus Orchestrator::abort(const std::string& mission_id, std::string reason) {
+  MissionSlot* slot = find(mission_id);
+  if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
+  if (!slot->started) {
+    if (!slot->cancelled_reason.empty()) return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' is aborted already");
+    slot->cancelled_reason = reason.empty() ? "aborted while queued" : std::move(reason);
+    return behaviors::BehaviorStatus::success();
+  }
+  return slot->mission->abort(std::move(reason));
+}
+
+std::vector<std::string> Orchestrator::missionIds() const {
+  std::vector<std::string> ids;
+  for (const auto& slot : missions_) ids.push_back(slot->spec.id);
+  return ids;
+}
+
+bool Orchestrator::queued(const std::string& mission_id) const {
+  const MissionSlot* slot = find(mission_id);
+  return slot && !slot->started && slot->cancelled_reason.empty();
+}
+
+std::optional<behaviors::MissionReport> Orchestrator::report(const std::string& mission_id) const {
+  const MissionSlot* slot = find(mission_id);
+  if (!slot) return std::nullopt;
+  if (slot->started) return slot->mission->report();
+  behaviors::MissionReport report;
+  report.id = slot->spec.id;
+  report.now_s = now_s_;
+  if (slot->cancelled_reason.empty()) {
+    report.state_path = "queued";
+  } else {
+    report.state_path = "aborted";
+    report.outcome = behaviors::MissionOutcome::aborted;
+    report.reason = slot->cancelled_reason;
+  }
+  return report;
+}
+
+bool Orchestrator::allFinished() const {
+  return std::all_of(missions_.begin(), missions_.end(), [](const auto& slot) {
+    return !slot->cancelled_reason.empty() || (slot->started && slot->mission->finished());
+  });
+}
+
+}  // namespace bondline::orchestrator
