@@ -39,6 +39,7 @@ include(cmake/EmbedFiles.cmake)
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(agents)
+add_subdirectory(bus)
 add_subdirectory(apps)
 
 if(BONDLINE_BUILD_TESTS)

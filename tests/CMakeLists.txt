@@ -32,3 +32,12 @@ bondline_test(planning_tests
   LIBRARIES bondline_planning nlohmann_json::nlohmann_json)
 # The CLI tests run the bondline executable.
 add_dependencies(planning_tests bondline)
+# Bus (issue 6): the peer is a second process the two-process tests start.
+add_executable(bus_peer bus/bus_peer.cpp)
+target_link_libraries(bus_peer PRIVATE bondline_bus bondline_core bondline_warnings)
+bondline_test(bus_tests
+  SOURCES bus/bus_configuration_test.cpp bus/bus_round_trip_test.cpp bus/vehicle_health_monitor_test.cpp
+          bus/bus_two_process_test.cpp
+  LIBRARIES bondline_bus)
+target_compile_definitions(bus_tests PRIVATE BONDLINE_BUS_PEER="$<TARGET_FILE:bus_peer>")
+add_dependencies(bus_tests bus_peer)
