@@ -7,3 +7,8 @@ set_target_properties(bondline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 add_executable(bondline_planning_bench planning_bench.cpp)
 target_link_libraries(bondline_planning_bench PRIVATE bondline_planning benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Bus (issue 6): runs a second copy of itself (--bus-peer) as the far process.
+add_executable(bondline_bus_bench bus_bench.cpp)
+target_link_libraries(bondline_bus_bench PRIVATE bondline_bus benchmark::benchmark bondline_warnings)
+set_target_properties(bondline_bus_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
