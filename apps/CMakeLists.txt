@@ -3,11 +3,12 @@ add_library(bondline_runner
   runner/src/telemetry_writer.cpp
   runner/src/plot_writer.cpp
   runner/src/contact_statistics.cpp
-  runner/src/scenario_sweep.cpp)
+  runner/src/scenario_sweep.cpp
+  runner/src/agent_bus_host.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core
-  PRIVATE bondline_sim bondline_agents nlohmann_json::nlohmann_json bondline_warnings)
+  PRIVATE bondline_sim bondline_agents bondline_bus nlohmann_json::nlohmann_json bondline_warnings)
 
 add_library(bondline_embedded_configs STATIC)
 bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
