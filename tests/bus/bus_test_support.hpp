@@ -9,12 +9,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "bondline/bus/domain_claim.hpp"
 
 extern char** environ;
 
@@ -25,21 +28,9 @@ namespace bondline::bus::testing {
 // takes an exclusive lock on one id of 100..229 (a file in /tmp) and keeps it
 // until it exits; the peers it starts are handed the id.
 inline std::uint32_t testDomainId() {
-  static const std::uint32_t id = [] {
-    constexpr std::uint32_t kFirst = 100;
-    constexpr std::uint32_t kCount = 130;
-    const auto start = static_cast<std::uint32_t>(getpid()) % kCount;
-    for (std::uint32_t offset = 0; offset < kCount; ++offset) {
-      const std::uint32_t candidate = kFirst + (start + offset) % kCount;
-      const std::string path = "/tmp/bondline-dds-domain-" + std::to_string(candidate) + ".lock";
-      const int descriptor = open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
-      if (descriptor < 0) continue;
-      if (flock(descriptor, LOCK_EX | LOCK_NB) == 0) return candidate;  // held until exit, on purpose
-      close(descriptor);
-    }
-    throw std::runtime_error("no free DDS test domain id in 100..229");
-  }();
-  return id;
+  static const std::optional<DomainClaim> claim = DomainClaim::claim(kPrivateDomainFirst, kPrivateDomainCount);
+  if (!claim) throw std::runtime_error("no free DDS test domain id in 100..229");
+  return claim->id();
 }
 
 using SteadyTime = std::chrono::steady_clock;
