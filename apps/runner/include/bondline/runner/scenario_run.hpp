@@ -54,6 +54,35 @@ struct VehicleReport {
   std::optional<ContactReport> contact;
 };
 
+struct PhaseSpan {
+  std::string name;
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+struct CureReport {
+  double force_mean_n = 0.0;
+  double force_std_n = 0.0;
+  double force_min_n = 0.0;
+  double force_max_n = 0.0;
+  int contact_lost_count = 0;
+  double cure_s = 0.0;  // simulation time spent in cure/hold
+};
+
+// One sensor-mount mission, as the orchestrator ended it and as the
+// simulation's truth measured it.
+struct MissionRunReport {
+  std::string id;
+  std::string outcome;  // "completed" | "aborted" | "failed"
+  std::string reason;
+  std::vector<PhaseSpan> phases;
+  double placement_error_m = 0.0;  // bonded sensor centre to the paint centroid
+  double orientation_dot = 0.0;    // sensor face normal . surface normal
+  std::string bond;                // "formed" | "failed"
+  std::string bond_reason;
+  CureReport cure;
+};
+
 struct RunReport {
   std::string scenario;
   std::string outcome;  // "completed" | "failed"
@@ -62,9 +91,12 @@ struct RunReport {
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
   std::vector<VehicleReport> vehicles;
+  std::vector<MissionRunReport> missions;  // scenarios with a missions section
   std::vector<std::string> files;  // what was written to the output directory
 };
 
+// Scenarios with missions run the orchestrator over the bus (mission_run.cpp);
+// the others fly their routes and contact tasks directly.
 RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& options);
 std::string toJson(const RunReport& report);
 
