@@ -40,6 +40,7 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(agents)
 add_subdirectory(bus)
+add_subdirectory(behaviors)
 add_subdirectory(apps)
 
 if(BONDLINE_BUILD_TESTS)

@@ -42,3 +42,6 @@ bondline_test(bus_tests
   LIBRARIES bondline_bus)
 target_compile_definitions(bus_tests PRIVATE BONDLINE_BUS_PEER="$<TARGET_FILE:bus_peer>")
 add_dependencies(bus_tests bus_peer)
+bondline_test(behaviors_tests
+  SOURCES behaviors/state_machine_test.cpp behaviors/state_machine_history_timer_test.cpp behaviors/state_machine_snapshot_test.cpp
+  LIBRARIES bondline_behaviors nlohmann_json::nlohmann_json)

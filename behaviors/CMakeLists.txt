@@ -1,0 +1,9 @@
+# Hierarchical state machines (issue 6): the engine and the sensor-mount
+# mission. Core and nlohmann_json only: no bus, no agents, no clock.
+add_library(bondline_behaviors
+  src/state_machine.cpp
+  src/state_machine_snapshot.cpp)
+target_include_directories(bondline_behaviors PUBLIC include)
+target_link_libraries(bondline_behaviors
+  PUBLIC bondline_core nlohmann_json::nlohmann_json
+  PRIVATE bondline_warnings)
