@@ -1,0 +1,109 @@
+#pragma once
+// What one sensor-mount mission is asked to do, and the policy figures the
+// mission machine plans and supervises with. Both are validated before a
+// mission exists; every problem is reported with the field it belongs to, so an
+// HTTP layer can answer 400 with the full list in one go.
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bondline/behaviors/behavior_result.hpp"
+#include "bondline/core/frames.hpp"
+
+namespace bondline::behaviors {
+
+struct FieldError {
+  std::string field;   // e.g. "force_n", "hints.detect_standoff_m"
+  std::string reason;  // e.g. "must be within [0.1, 50] N, got 80"
+  std::string text() const { return field + ": " + reason; }
+};
+
+std::string joinFieldErrors(const std::vector<FieldError>& errors);
+
+// Optional overrides of the policy's geometry for one site.
+struct MissionHints {
+  std::optional<double> spray_standoff_m;   // sprayer nozzle distance from the surface
+  std::optional<double> detect_standoff_m;  // manipulator camera distance while searching
+  std::optional<double> approach_speed_mps; // passed to the approach skill (0 = the vehicle's default)
+};
+
+struct MissionSpec {
+  std::string id;
+  Vector3 target = Vector3::Zero();    // m, world: where the sensor goes (and the resin)
+  Vector3 normal = -Vector3::UnitX();  // outward surface normal, unit
+  double force_n = 5.0;                // pressing force during contact and cure
+  double cure_s = 300.0;               // time the force must be held
+  double worklife_s = 600.0;           // resin open time: contact must begin within it
+  std::string sensor_type;
+  double spray_duration_s = 4.0;
+  std::string sprayer_id;
+  std::string manipulator_id;
+  MissionHints hints;
+};
+
+// Empty when the spec can run.
+std::vector<FieldError> validateMissionSpec(const MissionSpec& spec);
+
+// JSON form: {"id", "target": [x,y,z], "normal": [x,y,z], "force_n", "cure_s",
+// "worklife_s", "sensor", "spray_duration_s", "sprayer", "manipulator",
+// "hints": {"spray_standoff_m", "detect_standoff_m", "approach_speed_mps"}}.
+// Parsing rejects unknown fields, wrong types and missing required fields and
+// then validates, collecting every problem.
+nlohmann::json toJson(const MissionSpec& spec);
+std::vector<FieldError> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec);
+
+// Figures the machine plans and supervises with. The defaults suit the
+// reference bridge; a deployment tunes them once, not per mission.
+struct MissionPolicy {
+  // Preflight: a vehicle is healthy when its latest state is at most
+  // state_freshness_s old; each vehicle's remaining flight time must cover its
+  // estimated share of the mission times (1 + battery_margin).
+  double preflight_timeout_s = 10.0;
+  double state_freshness_s = 2.0;
+  double battery_margin = 0.25;
+  double cruise_speed_mps = 1.5;  // for estimates only
+  double take_off_estimate_s = 8.0;
+  double land_estimate_s = 10.0;
+  double search_estimate_s = 20.0;
+  double approach_estimate_s = 30.0;
+  double contact_estimate_s = 15.0;
+  double detach_estimate_s = 10.0;
+
+  // Geometry (hints override the standoffs).
+  double spray_standoff_m = 1.5;
+  double detect_standoff_m = 2.0;
+  double clear_distance_m = 3.0;   // the sprayer backs off this far along the normal when done
+  double return_altitude_m = 3.0;  // home hover: this far above the take-off spot
+
+  // Detection: a locked detection counts when it lies within max_blob_offset_m of
+  // the site target and its normal within max_blob_normal_error_rad of the site's;
+  // the lock holds after lock_detections of them agree within lock_tolerance_m.
+  double search_timeout_s = 60.0;
+  double lock_timeout_s = 15.0;
+  int lock_detections = 3;
+  double lock_tolerance_m = 0.03;
+  double max_blob_offset_m = 1.0;
+  double max_blob_normal_error_rad = 0.5;
+
+  // Deadlines of single skills.
+  double take_off_timeout_s = 30.0;
+  double transit_timeout_s = 120.0;
+  double spray_timeout_margin_s = 30.0;  // on top of the spray duration
+  double approach_timeout_s = 120.0;
+  double contact_timeout_s = 60.0;
+  double detach_timeout_s = 60.0;
+
+  // Cure supervision.
+  double cure_margin_s = 30.0;       // deadline = cure start + cure_s + margin + time out of contact
+  double contact_debounce_s = 0.5;   // in_contact false this long during the hold = contact lost
+  int max_recoveries = 3;
+  double max_out_of_contact_s = 30.0;  // in total over the cure
+};
+
+std::vector<FieldError> validateMissionPolicy(const MissionPolicy& policy);
+nlohmann::json toJson(const MissionPolicy& policy);
+// Fields not given keep their defaults; unknown fields are errors.
+std::vector<FieldError> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy);
+
+}  // namespace bondline::behaviors

@@ -1,0 +1,95 @@
+#pragma once
+// Everything the mission machine remembers besides its active state: per
+// vehicle the last state and the goal last sent, the detections being
+// collected, the cure's bookkeeping and the timeline. All of it goes into the
+// snapshot, so nothing here may point anywhere.
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bondline/behaviors/mission_report.hpp"
+#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/core/mission_messages.hpp"
+
+namespace bondline::behaviors::detail {
+
+struct GoalRecord {
+  SkillGoal goal;  // goal_id 0: nothing sent yet
+  std::optional<SkillState> state;  // none until the first status
+  double remaining_s = 0.0;
+  double sent_at_s = 0.0;
+  double last_status_at_s = 0.0;
+  std::string reason;
+
+  bool sent() const { return goal.goal_id != 0; }
+  bool live() const {
+    return sent() && (!state || *state == SkillState::accepted || *state == SkillState::running);
+  }
+};
+
+// The vehicle's duty, see VehicleDuty in mission_report.hpp.
+enum class DutyStage { in_mission, detaching, returning, landing, landed, idle, failed, lost };
+
+const char* dutyStageName(DutyStage stage);
+std::optional<DutyStage> dutyStageFromName(const std::string& name);
+
+struct VehicleContext {
+  std::string id;
+  bool has_state = false;
+  double state_received_at_s = 0.0;  // mission time
+  Vector3 position = Vector3::Zero();
+  bool armed = false;
+  bool in_contact = false;
+  std::optional<double> last_in_contact_at_s;  // mission time of the latest state with in_contact
+  double remaining_flight_time_s = 0.0;
+  std::optional<Vector3> home_hover;  // set from the first state
+  GoalRecord goal;
+  DutyStage duty = DutyStage::in_mission;
+
+  bool hasFlown() const { return armed || goal.sent(); }
+};
+
+struct LockSample {
+  Vector3 position = Vector3::Zero();
+  Vector3 normal = Vector3::Zero();
+};
+
+struct MissionContext {
+  VehicleContext sprayer;
+  VehicleContext manipulator;
+
+  // The step's goal: its id, and which of the step's goals it is (transit:
+  // 0 take_off, 1 go_to).
+  std::uint64_t step_goal_id = 0;
+  int step_stage = 0;
+  std::optional<double> spray_remaining_s;  // for a spray re-sent after a pause
+
+  std::vector<LockSample> lock_samples;
+
+  // Cure (the rest is in `cure`): when the hold status that set
+  // cure.remaining_s arrived, and when the current loss of contact began.
+  double cure_status_at_s = 0.0;
+  std::optional<double> contact_lost_at_s;
+
+  MissionOutcome outcome = MissionOutcome::in_progress;
+  std::string reason;
+  std::vector<PhaseRecord> phases;
+  std::vector<PauseRecord> pauses;
+  CureProgress cure;
+  MissionResults results;
+  std::vector<std::string> warnings;
+  int ignored_messages = 0;
+};
+
+nlohmann::json toJson(const MissionContext& context);
+// Shared with the report's JSON.
+nlohmann::json toJson(const PhaseRecord& phase);
+nlohmann::json toJson(const PauseRecord& pause);
+nlohmann::json toJson(const CureProgress& cure);
+nlohmann::json toJson(const MissionResults& results);
+// Into `context` only when every field is good.
+std::vector<FieldError> missionContextFromJson(const nlohmann::json& json, MissionContext& context);
+
+}  // namespace bondline::behaviors::detail

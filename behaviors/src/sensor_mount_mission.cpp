@@ -1,0 +1,155 @@
+#include "bondline/behaviors/sensor_mount_mission.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "json_fields.hpp"
+#include "mission_machine.hpp"
+
+namespace bondline::behaviors {
+namespace {
+
+constexpr const char* kMissionSnapshotFormat = "bondline.sensor_mount_mission/1";
+
+}  // namespace
+
+SensorMountMission::SensorMountMission(std::unique_ptr<detail::MissionMachine> machine)
+    : machine_(std::move(machine)) {}
+
+SensorMountMission::~SensorMountMission() = default;
+
+BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::create(MissionSpec spec, MissionPolicy policy,
+                                                                                SkillDispatcher& dispatcher) {
+  std::vector<FieldError> errors = validateMissionSpec(spec);
+  for (FieldError& error : validateMissionPolicy(policy)) {
+    error.field = "policy." + error.field;
+    errors.push_back(std::move(error));
+  }
+  if (!errors.empty()) return BehaviorResult<std::unique_ptr<SensorMountMission>>::failure(joinFieldErrors(errors));
+  auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
+  return BehaviorResult<std::unique_ptr<SensorMountMission>>::success(
+      std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine))));
+}
+
+BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(const nlohmann::json& snapshot,
+                                                                                 SkillDispatcher& dispatcher) {
+  using Result = BehaviorResult<std::unique_ptr<SensorMountMission>>;
+  if (!snapshot.is_object() || !snapshot.contains("format") || snapshot["format"] != kMissionSnapshotFormat) {
+    return Result::failure(std::string("mission snapshot: format must be \"") + kMissionSnapshotFormat + "\"");
+  }
+  MissionSpec spec;
+  std::vector<FieldError> errors;
+  if (snapshot.contains("spec")) {
+    for (FieldError& error : missionSpecFromJson(snapshot["spec"], spec)) {
+      error.field = "spec." + error.field;
+      errors.push_back(std::move(error));
+    }
+  } else {
+    errors.push_back({"spec", "is required"});
+  }
+  MissionPolicy policy;
+  if (snapshot.contains("policy")) {
+    for (FieldError& error : missionPolicyFromJson(snapshot["policy"], policy)) errors.push_back(std::move(error));
+  } else {
+    errors.push_back({"policy", "is required"});
+  }
+  if (!errors.empty()) return Result::failure("mission snapshot: " + joinFieldErrors(errors));
+  auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
+  const BehaviorStatus restored = machine->engine().restore(snapshot.value("machine", nlohmann::json()));
+  if (!restored.ok()) return Result::failure("mission snapshot: " + restored.message());
+  return Result::success(std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine))));
+}
+
+BehaviorStatus SensorMountMission::start(double now_s) { return machine_->engine().start(now_s); }
+
+BehaviorStatus SensorMountMission::advance(double now_s) { return machine_->engine().advance(now_s); }
+
+void SensorMountMission::onSkillStatus(const SkillStatus& status) { machine_->onSkillStatus(status); }
+
+void SensorMountMission::onVehicleState(const VehicleStateMessage& state) { machine_->onVehicleState(state); }
+
+void SensorMountMission::onDetection(const DetectionMessage& detection) { machine_->onDetection(detection); }
+
+void SensorMountMission::onVehicleLost(const std::string& vehicle_id) { machine_->onVehicleLost(vehicle_id); }
+
+BehaviorStatus SensorMountMission::pause() {
+  if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
+  if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
+  if (paused()) return BehaviorStatus::failure("mission is already paused");
+  machine_->engine().dispatch(behaviors::Event(detail::kPauseEvent));
+  return BehaviorStatus::success();
+}
+
+BehaviorStatus SensorMountMission::resume() {
+  if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
+  if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
+  if (!paused()) return BehaviorStatus::failure("mission is not paused");
+  machine_->engine().dispatch(behaviors::Event(detail::kResumeEvent));
+  return BehaviorStatus::success();
+}
+
+BehaviorStatus SensorMountMission::abort(std::string reason) {
+  if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
+  if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
+  if (reason.empty()) reason = "aborted by the operator";
+  machine_->engine().dispatch(behaviors::Event(detail::kAbortEvent, detail::AbortRequest{std::move(reason)}));
+  return BehaviorStatus::success();
+}
+
+const MissionSpec& SensorMountMission::spec() const { return machine_->spec(); }
+const MissionPolicy& SensorMountMission::policy() const { return machine_->policy(); }
+
+std::string SensorMountMission::statePath() const {
+  const StateMachine& engine = machine_->engine();
+  return engine.running() ? machine_->relativePath(engine.activeLeaf()) : std::string();
+}
+
+std::string SensorMountMission::enginePath() const { return machine_->engine().activePath(); }
+bool SensorMountMission::paused() const { return machine_->paused(); }
+bool SensorMountMission::finished() const { return machine_->finished(); }
+MissionOutcome SensorMountMission::outcome() const { return machine_->context().outcome; }
+std::string SensorMountMission::reason() const { return machine_->context().reason; }
+double SensorMountMission::now() const { return machine_->engine().now(); }
+
+MissionReport SensorMountMission::report() const {
+  const detail::MissionContext& context = machine_->context();
+  MissionReport report;
+  report.id = spec().id;
+  report.now_s = now();
+  report.state_path = statePath();
+  report.paused_in = machine_->pausedIn();
+  report.outcome = context.outcome;
+  report.reason = context.reason;
+  report.phases = context.phases;
+  report.pauses = context.pauses;
+  report.cure = context.cure;
+  report.results = context.results;
+  report.vehicles = {{context.sprayer.id, "sprayer", detail::dutyStageName(context.sprayer.duty)},
+                     {context.manipulator.id, "manipulator", detail::dutyStageName(context.manipulator.duty)}};
+  report.warnings = context.warnings;
+  report.ignored_messages = context.ignored_messages;
+  return report;
+}
+
+nlohmann::json SensorMountMission::snapshot() const {
+  return {{"format", kMissionSnapshotFormat},
+          {"spec", toJson(spec())},
+          {"policy", toJson(policy())},
+          {"machine", machine_->engine().snapshot()}};
+}
+
+void SensorMountMission::setTransitionListener(std::function<void(const TransitionRecord&)> listener) {
+  if (!listener) {
+    machine_->engine().setTransitionObserver({});
+    return;
+  }
+  detail::MissionMachine* machine = machine_.get();
+  machine_->engine().setTransitionObserver([machine, listener = std::move(listener)](const TransitionRecord& record) {
+    TransitionRecord relative = record;
+    for (std::string* path : {&relative.from, &relative.to}) {
+      if (const auto state = machine->engine().findState(*path)) *path = machine->relativePath(*state);
+    }
+    listener(relative);
+  });
+}
+
+}  // namespace bondline::behaviors
