@@ -45,5 +45,5 @@ add_dependencies(bus_tests bus_peer)
 bondline_test(behaviors_tests
   SOURCES behaviors/state_machine_test.cpp behaviors/state_machine_history_timer_test.cpp behaviors/state_machine_snapshot_test.cpp
           behaviors/mission_test_support.cpp behaviors/sensor_mount_mission_test.cpp
-          behaviors/mission_pause_abort_test.cpp
+          behaviors/mission_pause_abort_test.cpp behaviors/mission_cure_test.cpp behaviors/mission_spec_test.cpp
   LIBRARIES bondline_behaviors nlohmann_json::nlohmann_json)

@@ -5,7 +5,9 @@
 
 namespace bondline::behaviors::detail {
 
-nlohmann::json vectorToJson(const Vector3& vector) { return nlohmann::json::array({vector.x(), vector.y(), vector.z()}); }
+nlohmann::json vectorToJson(const Vector3& vector) {
+  return nlohmann::json::array({vector.x(), vector.y(), vector.z()});
+}
 
 nlohmann::json optionalToJson(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json();

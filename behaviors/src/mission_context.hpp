@@ -16,7 +16,7 @@
 namespace bondline::behaviors::detail {
 
 struct GoalRecord {
-  SkillGoal goal;  // goal_id 0: nothing sent yet
+  SkillGoal goal;                   // goal_id 0: nothing sent yet
   std::optional<SkillState> state;  // none until the first status
   double remaining_s = 0.0;
   double sent_at_s = 0.0;
@@ -24,9 +24,7 @@ struct GoalRecord {
   std::string reason;
 
   bool sent() const { return goal.goal_id != 0; }
-  bool live() const {
-    return sent() && (!state || *state == SkillState::accepted || *state == SkillState::running);
-  }
+  bool live() const { return sent() && (!state || *state == SkillState::accepted || *state == SkillState::running); }
 };
 
 // The vehicle's duty, see VehicleDuty in mission_report.hpp.

@@ -23,8 +23,8 @@ constexpr std::array<std::pair<DutyStage, const char*>, 8> kDutyNames{{
 }};
 
 std::optional<SkillState> skillStateFromName(const std::string& name) {
-  for (const SkillState state : {SkillState::accepted, SkillState::running, SkillState::succeeded,
-                                 SkillState::failed, SkillState::cancelled}) {
+  for (const SkillState state :
+       {SkillState::accepted, SkillState::running, SkillState::succeeded, SkillState::failed, SkillState::cancelled}) {
     if (name == skillStateName(state)) return state;
   }
   return std::nullopt;
@@ -39,9 +39,15 @@ std::optional<MissionOutcome> outcomeFromName(const std::string& name) {
 }
 
 json toJson(const SkillGoal& goal) {
-  return {{"vehicle_id", goal.vehicle_id}, {"goal_id", goal.goal_id},      {"kind", skillKindName(goal.kind)},
-          {"cancel", goal.cancel},         {"target", vectorToJson(goal.target)}, {"normal", vectorToJson(goal.normal)},
-          {"yaw", goal.yaw},               {"force_n", goal.force_n},      {"duration_s", goal.duration_s},
+  return {{"vehicle_id", goal.vehicle_id},
+          {"goal_id", goal.goal_id},
+          {"kind", skillKindName(goal.kind)},
+          {"cancel", goal.cancel},
+          {"target", vectorToJson(goal.target)},
+          {"normal", vectorToJson(goal.normal)},
+          {"yaw", goal.yaw},
+          {"force_n", goal.force_n},
+          {"duration_s", goal.duration_s},
           {"speed", goal.speed}};
 }
 

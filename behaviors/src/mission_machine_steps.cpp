@@ -151,16 +151,27 @@ void MissionMachine::issueStepGoal(StateId step) {
 void MissionMachine::startStepDeadline(StateId step, const SkillGoal& goal) {
   std::optional<double> timeout;
   switch (goal.kind) {
-    case SkillKind::take_off: timeout = policy_.take_off_timeout_s; break;
-    case SkillKind::go_to: timeout = policy_.transit_timeout_s; break;
-    case SkillKind::spray: timeout = goal.duration_s + policy_.spray_timeout_margin_s; break;
-    case SkillKind::approach: timeout = policy_.approach_timeout_s; break;
-    case SkillKind::detach: timeout = policy_.detach_timeout_s; break;
+    case SkillKind::take_off:
+      timeout = policy_.take_off_timeout_s;
+      break;
+    case SkillKind::go_to:
+      timeout = policy_.transit_timeout_s;
+      break;
+    case SkillKind::spray:
+      timeout = goal.duration_s + policy_.spray_timeout_margin_s;
+      break;
+    case SkillKind::approach:
+      timeout = policy_.approach_timeout_s;
+      break;
+    case SkillKind::detach:
+      timeout = policy_.detach_timeout_s;
+      break;
     // Recovering contact is bounded by the out-of-contact budget instead.
     case SkillKind::contact:
       if (step == contact_) timeout = policy_.contact_timeout_s;
       break;
-    default: break;  // survey: the search timeout; hold: the cure deadline
+    default:
+      break;  // survey: the search timeout; hold: the cure deadline
   }
   if (timeout) {
     engine_.startTimer(kStepDeadline, engine_.now() + *timeout, step);
@@ -207,8 +218,7 @@ std::string MissionMachine::stepFailureReason(const Event& event) const {
 PreflightVerdict MissionMachine::preflightVerdict() const {
   PreflightVerdict verdict;
   for (const VehicleContext* vehicle : {&context_.sprayer, &context_.manipulator}) {
-    const bool fresh =
-        vehicle->has_state && engine_.now() - vehicle->state_received_at_s <= policy_.state_freshness_s;
+    const bool fresh = vehicle->has_state && engine_.now() - vehicle->state_received_at_s <= policy_.state_freshness_s;
     if (!fresh) return verdict;  // pending
   }
   const auto fly = [this](const Vector3& from, const Vector3& to) {
@@ -224,15 +234,16 @@ PreflightVerdict MissionMachine::preflightVerdict() const {
   const double sprayer_need = sprayer_until_clear + fly(clearPoint(), sprayer_home) + policy_.land_estimate_s;
   const double manipulator_until_contact =
       (manipulator.armed ? 0.0 : policy_.take_off_estimate_s) +
-      fly(manipulator.armed ? manipulator.position : manipulator_home, detectStandoff()) +
-      policy_.search_estimate_s + policy_.approach_estimate_s + policy_.contact_estimate_s;
+      fly(manipulator.armed ? manipulator.position : manipulator_home, detectStandoff()) + policy_.search_estimate_s +
+      policy_.approach_estimate_s + policy_.contact_estimate_s;
   // A manipulator already flying burns its battery while the sprayer works.
   const double manipulator_need = (manipulator.armed ? sprayer_until_clear : 0.0) + manipulator_until_contact +
                                   spec_.cure_s + policy_.detach_estimate_s + fly(detectStandoff(), manipulator_home) +
                                   policy_.land_estimate_s;
   const double worklife_need = spec_.spray_duration_s + fly(sprayStandoff(), clearPoint()) + manipulator_until_contact;
   const double factor = 1.0 + policy_.battery_margin;
-  const std::string margin = " + " + std::to_string(static_cast<int>(std::lround(policy_.battery_margin * 100))) + " %)";
+  const std::string margin =
+      " + " + std::to_string(static_cast<int>(std::lround(policy_.battery_margin * 100))) + " %)";
   verdict.kind = PreflightVerdict::Kind::fail;
   for (const auto& [vehicle, need, role] :
        {std::tuple{&sprayer, sprayer_need, "sprayer"}, std::tuple{&manipulator, manipulator_need, "manipulator"}}) {
@@ -300,8 +311,8 @@ void MissionMachine::markCureComplete() {
 }
 
 void MissionMachine::restartCureDeadline() {
-  const double deadline =
-      context_.cure.start_s.value_or(engine_.now()) + spec_.cure_s + policy_.cure_margin_s + context_.cure.out_of_contact_s;
+  const double deadline = context_.cure.start_s.value_or(engine_.now()) + spec_.cure_s + policy_.cure_margin_s +
+                          context_.cure.out_of_contact_s;
   context_.cure.deadline_s = deadline;
   engine_.startTimer(kCureDeadline, deadline, engine_.root());
 }

@@ -23,18 +23,18 @@ MissionMachine::MissionMachine(MissionSpec spec, MissionPolicy policy, SkillDisp
   context_.cure.cure_s = spec_.cure_s;
   context_.cure.remaining_s = spec_.cure_s;
   buildTable();
-  engine_.setContextCodec(ContextCodec{
-      [this] { return toJson(context_); },
-      [this](const nlohmann::json& json) {
-        MissionContext loaded;
-        const std::vector<FieldError> errors = missionContextFromJson(json, loaded);
-        if (!errors.empty()) return BehaviorStatus::failure(joinFieldErrors(errors));
-        if (loaded.sprayer.id != spec_.sprayer_id || loaded.manipulator.id != spec_.manipulator_id) {
-          return BehaviorStatus::failure("vehicle ids differ from the spec's");
-        }
-        context_ = std::move(loaded);
-        return BehaviorStatus::success();
-      }});
+  engine_.setContextCodec(ContextCodec{[this] { return toJson(context_); },
+                                       [this](const nlohmann::json& json) {
+                                         MissionContext loaded;
+                                         const std::vector<FieldError> errors = missionContextFromJson(json, loaded);
+                                         if (!errors.empty()) return BehaviorStatus::failure(joinFieldErrors(errors));
+                                         if (loaded.sprayer.id != spec_.sprayer_id ||
+                                             loaded.manipulator.id != spec_.manipulator_id) {
+                                           return BehaviorStatus::failure("vehicle ids differ from the spec's");
+                                         }
+                                         context_ = std::move(loaded);
+                                         return BehaviorStatus::success();
+                                       }});
 }
 
 void MissionMachine::failWith(StateId source, const char* event, Guard guard,
@@ -80,7 +80,8 @@ void MissionMachine::buildTable() {
       enterStep(phase, cause);
     });
   }
-  for (const StateId step : {spray_transit_, spraying_, spray_clear_, detect_transit_, search_, lock_, hold_, recover_}) {
+  for (const StateId step :
+       {spray_transit_, spraying_, spray_clear_, detect_transit_, search_, lock_, hold_, recover_}) {
     m.onEntry(step, [this, step](const Event& cause) { enterStep(step, cause); });
   }
   m.onEntry(preflight_, [this](const Event& cause) {
@@ -110,8 +111,8 @@ void MissionMachine::buildTable() {
     failWith(working, kVehicleLostEvent, {},
              [](const Event& e) { return "vehicle " + *e.payloadAs<std::string>() + " lost"; });
     failWith(working, kWorklifeExpired, {}, [this](const Event&) {
-      return "worklife expired: no contact within " + seconds(spec_.worklife_s) + " of the spray starting at t = " +
-             seconds(context_.results.spray_start_s.value_or(0.0));
+      return "worklife expired: no contact within " + seconds(spec_.worklife_s) +
+             " of the spray starting at t = " + seconds(context_.results.spray_start_s.value_or(0.0));
     });
     failWith(working, kCureDeadline, {}, [this](const Event&) {
       return "cure: the hold did not complete by its deadline t = " + seconds(context_.cure.deadline_s.value_or(0.0)) +
@@ -147,17 +148,15 @@ void MissionMachine::buildTable() {
   failWith(preflight_, kPreflightTimeout, {}, [this](const Event&) {
     std::string missing;
     for (const VehicleContext* vehicle : {&context_.sprayer, &context_.manipulator}) {
-      const bool fresh = vehicle->has_state &&
-                         engine_.now() - vehicle->state_received_at_s <= policy_.state_freshness_s;
+      const bool fresh =
+          vehicle->has_state && engine_.now() - vehicle->state_received_at_s <= policy_.state_freshness_s;
       if (!fresh) missing += (missing.empty() ? "" : ", ") + vehicle->id;
     }
     return "preflight: no fresh state from " + missing + " within " + seconds(policy_.preflight_timeout_s);
   });
 
   const auto succeeded = [this](const Event& e) { return stepStatusIs(e, SkillState::succeeded); };
-  const auto take_off_done = [this, succeeded](const Event& e) {
-    return succeeded(e) && context_.step_stage == 0;
-  };
+  const auto take_off_done = [this, succeeded](const Event& e) { return succeeded(e) && context_.step_stage == 0; };
   // Spray.
   m.addInternalTransition(spray_transit_, kSkillStatusEvent, take_off_done,
                           [this](const Event&) { advanceTransitStage(spray_transit_); });
@@ -206,9 +205,7 @@ void MissionMachine::buildTable() {
 void MissionMachine::addStepFailures() {
   failWith(
       active_, kSkillStatusEvent,
-      [this](const Event& e) {
-        return stepStatusIs(e, SkillState::failed) || stepStatusIs(e, SkillState::cancelled);
-      },
+      [this](const Event& e) { return stepStatusIs(e, SkillState::failed) || stepStatusIs(e, SkillState::cancelled); },
       [this](const Event& e) { return stepFailureReason(e); });
   failWith(active_, kStepDeadline, {}, [this](const Event& e) {
     const SkillGoal& goal = vehicleFor(roleOf(engine_.historyRecord(active_).value_or(preflight_))).goal.goal;
@@ -236,8 +233,10 @@ void MissionMachine::addCureTransitions() {
       hold_, kVehicleStateEvent,
       [this](const Event& e) { return e.payloadAs<VehicleStateMessage>()->vehicle_id == spec_.manipulator_id; },
       [this](const Event&) { updateContactDebounce(); });
-  failWith(hold_, kContactDebounce, [this](const Event&) { return tooManyRecoveries(); }, too_many);
-  m.addTransition(hold_, kContactDebounce, TransitionTarget::to(recover_), {}, [this](const Event&) { beginRecovery(); });
+  failWith(
+      hold_, kContactDebounce, [this](const Event&) { return tooManyRecoveries(); }, too_many);
+  m.addTransition(hold_, kContactDebounce, TransitionTarget::to(recover_), {},
+                  [this](const Event&) { beginRecovery(); });
   m.addTransition(recover_, kSkillStatusEvent, TransitionTarget::to(hold_), succeeded,
                   [this](const Event&) { endRecovery(); });
   failWith(recover_, kRecoverDeadline, {}, [this](const Event&) {

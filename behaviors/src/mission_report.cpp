@@ -8,10 +8,14 @@ namespace bondline::behaviors {
 
 const char* missionOutcomeName(MissionOutcome outcome) {
   switch (outcome) {
-    case MissionOutcome::in_progress: return "in_progress";
-    case MissionOutcome::completed: return "completed";
-    case MissionOutcome::aborted: return "aborted";
-    case MissionOutcome::failed: return "failed";
+    case MissionOutcome::in_progress:
+      return "in_progress";
+    case MissionOutcome::completed:
+      return "completed";
+    case MissionOutcome::aborted:
+      return "aborted";
+    case MissionOutcome::failed:
+      return "failed";
   }
   return "unknown";
 }

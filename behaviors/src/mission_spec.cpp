@@ -19,8 +19,8 @@ std::string number(double value) {
 void checkRange(std::vector<FieldError>& errors, const std::string& field, double value, double low, double high,
                 const char* unit) {
   if (!std::isfinite(value) || value < low || value > high) {
-    errors.push_back({field, "must be within [" + number(low) + ", " + number(high) + "] " + unit + ", got " +
-                                 number(value)});
+    errors.push_back(
+        {field, "must be within [" + number(low) + ", " + number(high) + "] " + unit + ", got " + number(value)});
   }
 }
 
@@ -35,8 +35,8 @@ void checkNonNegative(std::vector<FieldError>& errors, const std::string& field,
 bool isIdentifier(const std::string& text) {
   if (text.empty() || text.size() > 64) return false;
   for (const char c : text) {
-    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                         c == '-' || c == '.';
+    const bool allowed =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     if (!allowed) return false;
   }
   return true;
@@ -134,34 +134,34 @@ std::vector<FieldError> validateMissionPolicy(const MissionPolicy& policy) {
   std::vector<FieldError> errors;
   using Named = std::pair<const char*, double>;
   const Named positive[] = {{"preflight_timeout_s", policy.preflight_timeout_s},
-                                     {"state_freshness_s", policy.state_freshness_s},
-                                     {"cruise_speed_mps", policy.cruise_speed_mps},
-                                     {"spray_standoff_m", policy.spray_standoff_m},
-                                     {"detect_standoff_m", policy.detect_standoff_m},
-                                     {"search_timeout_s", policy.search_timeout_s},
-                                     {"lock_timeout_s", policy.lock_timeout_s},
-                                     {"lock_tolerance_m", policy.lock_tolerance_m},
-                                     {"max_blob_offset_m", policy.max_blob_offset_m},
-                                     {"max_blob_normal_error_rad", policy.max_blob_normal_error_rad},
-                                     {"take_off_timeout_s", policy.take_off_timeout_s},
-                                     {"transit_timeout_s", policy.transit_timeout_s},
-                                     {"approach_timeout_s", policy.approach_timeout_s},
-                                     {"contact_timeout_s", policy.contact_timeout_s},
-                                     {"detach_timeout_s", policy.detach_timeout_s},
-                                     {"contact_debounce_s", policy.contact_debounce_s},
-                                     {"max_out_of_contact_s", policy.max_out_of_contact_s}};
+                            {"state_freshness_s", policy.state_freshness_s},
+                            {"cruise_speed_mps", policy.cruise_speed_mps},
+                            {"spray_standoff_m", policy.spray_standoff_m},
+                            {"detect_standoff_m", policy.detect_standoff_m},
+                            {"search_timeout_s", policy.search_timeout_s},
+                            {"lock_timeout_s", policy.lock_timeout_s},
+                            {"lock_tolerance_m", policy.lock_tolerance_m},
+                            {"max_blob_offset_m", policy.max_blob_offset_m},
+                            {"max_blob_normal_error_rad", policy.max_blob_normal_error_rad},
+                            {"take_off_timeout_s", policy.take_off_timeout_s},
+                            {"transit_timeout_s", policy.transit_timeout_s},
+                            {"approach_timeout_s", policy.approach_timeout_s},
+                            {"contact_timeout_s", policy.contact_timeout_s},
+                            {"detach_timeout_s", policy.detach_timeout_s},
+                            {"contact_debounce_s", policy.contact_debounce_s},
+                            {"max_out_of_contact_s", policy.max_out_of_contact_s}};
   for (const auto& [field, value] : positive) checkPositive(errors, field, value);
   const Named non_negative[] = {{"battery_margin", policy.battery_margin},
-                                     {"take_off_estimate_s", policy.take_off_estimate_s},
-                                     {"land_estimate_s", policy.land_estimate_s},
-                                     {"search_estimate_s", policy.search_estimate_s},
-                                     {"approach_estimate_s", policy.approach_estimate_s},
-                                     {"contact_estimate_s", policy.contact_estimate_s},
-                                     {"detach_estimate_s", policy.detach_estimate_s},
-                                     {"clear_distance_m", policy.clear_distance_m},
-                                     {"return_altitude_m", policy.return_altitude_m},
-                                     {"spray_timeout_margin_s", policy.spray_timeout_margin_s},
-                                     {"cure_margin_s", policy.cure_margin_s}};
+                                {"take_off_estimate_s", policy.take_off_estimate_s},
+                                {"land_estimate_s", policy.land_estimate_s},
+                                {"search_estimate_s", policy.search_estimate_s},
+                                {"approach_estimate_s", policy.approach_estimate_s},
+                                {"contact_estimate_s", policy.contact_estimate_s},
+                                {"detach_estimate_s", policy.detach_estimate_s},
+                                {"clear_distance_m", policy.clear_distance_m},
+                                {"return_altitude_m", policy.return_altitude_m},
+                                {"spray_timeout_margin_s", policy.spray_timeout_margin_s},
+                                {"cure_margin_s", policy.cure_margin_s}};
   for (const auto& [field, value] : non_negative) checkNonNegative(errors, field, value);
   if (policy.max_blob_normal_error_rad > std::numbers::pi) {
     errors.push_back({"max_blob_normal_error_rad", "must be <= pi"});

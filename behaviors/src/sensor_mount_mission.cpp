@@ -18,7 +18,7 @@ SensorMountMission::SensorMountMission(std::unique_ptr<detail::MissionMachine> m
 SensorMountMission::~SensorMountMission() = default;
 
 BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::create(MissionSpec spec, MissionPolicy policy,
-                                                                                SkillDispatcher& dispatcher) {
+                                                                               SkillDispatcher& dispatcher) {
   std::vector<FieldError> errors = validateMissionSpec(spec);
   for (FieldError& error : validateMissionPolicy(policy)) {
     error.field = "policy." + error.field;
@@ -31,7 +31,7 @@ BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::create(M
 }
 
 BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(const nlohmann::json& snapshot,
-                                                                                 SkillDispatcher& dispatcher) {
+                                                                                SkillDispatcher& dispatcher) {
   using Result = BehaviorResult<std::unique_ptr<SensorMountMission>>;
   if (!snapshot.is_object() || !snapshot.contains("format") || snapshot["format"] != kMissionSnapshotFormat) {
     return Result::failure(std::string("mission snapshot: format must be \"") + kMissionSnapshotFormat + "\"");

@@ -12,9 +12,7 @@ namespace {
 
 constexpr const char* kSnapshotFormat = "bondline.state_machine/1";
 
-bool isFiniteNumber(const nlohmann::json& value) {
-  return value.is_number() && std::isfinite(value.get<double>());
-}
+bool isFiniteNumber(const nlohmann::json& value) { return value.is_number() && std::isfinite(value.get<double>()); }
 
 }  // namespace
 
@@ -31,12 +29,9 @@ nlohmann::json StateMachine::snapshot() const {
                       {"owner", pathOf(timer.owner)},
                       {"sequence", timer.sequence}});
   }
-  nlohmann::json result = {{"format", kSnapshotFormat},
-                           {"now_s", now_},
-                           {"active", activePath()},
-                           {"history", std::move(history)},
-                           {"timers", std::move(timers)},
-                           {"next_timer_sequence", next_timer_sequence_}};
+  nlohmann::json result = {{"format", kSnapshotFormat},   {"now_s", now_},
+                           {"active", activePath()},      {"history", std::move(history)},
+                           {"timers", std::move(timers)}, {"next_timer_sequence", next_timer_sequence_}};
   result["context"] = codec_.save ? codec_.save() : nlohmann::json();
   return result;
 }

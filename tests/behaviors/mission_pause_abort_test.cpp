@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "bondline/behaviors/sensor_mount_mission.hpp"
 #include "mission_test_support.hpp"
 
@@ -27,6 +29,7 @@ struct AbortCase {
   std::string step;
   Strings sent_at_abort;  // goals sent by the abort itself
   std::string manipulator_duty_after;
+  friend void PrintTo(const AbortCase& c, std::ostream* os) { *os << c.step; }
 };
 
 class MissionAbortTest : public ::testing::TestWithParam<AbortCase> {};
@@ -60,24 +63,24 @@ TEST_P(MissionAbortTest, GivenAnAbortInThisStepThenTheVehiclesAreMadeSafeAndTheO
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::aborted);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryStep, MissionAbortTest,
-    ::testing::Values(AbortCase{"preflight", {}, "idle"}, AbortCase{"spray/transit", {"sprayer go_to"}, "idle"},
-                      AbortCase{"spray/spraying", {"sprayer go_to"}, "idle"},
-                      AbortCase{"spray/clear", {"sprayer go_to"}, "idle"},
-                      AbortCase{"detect/transit", {"manipulator go_to"}, "landed"},
-                      AbortCase{"detect/search", {"manipulator go_to"}, "landed"},
-                      AbortCase{"detect/lock", {"manipulator go_to"}, "landed"},
-                      AbortCase{"approach", {"manipulator go_to"}, "landed"},
-                      AbortCase{"contact", {"manipulator go_to"}, "landed"},
-                      AbortCase{"cure/hold", {"manipulator detach"}, "landed"},
-                      AbortCase{"cure/recover", {"manipulator detach"}, "landed"},
-                      AbortCase{"detach", {}, "landed"}),
-    [](const ::testing::TestParamInfo<AbortCase>& info) {
-      std::string name = info.param.step;
-      for (char& c : name) c = c == '/' ? '_' : c;
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(EveryStep, MissionAbortTest,
+                         ::testing::Values(AbortCase{"preflight", {}, "idle"},
+                                           AbortCase{"spray/transit", {"sprayer go_to"}, "idle"},
+                                           AbortCase{"spray/spraying", {"sprayer go_to"}, "idle"},
+                                           AbortCase{"spray/clear", {"sprayer go_to"}, "idle"},
+                                           AbortCase{"detect/transit", {"manipulator go_to"}, "landed"},
+                                           AbortCase{"detect/search", {"manipulator go_to"}, "landed"},
+                                           AbortCase{"detect/lock", {"manipulator go_to"}, "landed"},
+                                           AbortCase{"approach", {"manipulator go_to"}, "landed"},
+                                           AbortCase{"contact", {"manipulator go_to"}, "landed"},
+                                           AbortCase{"cure/hold", {"manipulator detach"}, "landed"},
+                                           AbortCase{"cure/recover", {"manipulator detach"}, "landed"},
+                                           AbortCase{"detach", {}, "landed"}),
+                         [](const ::testing::TestParamInfo<AbortCase>& info) {
+                           std::string name = info.param.step;
+                           for (char& c : name) c = c == '/' ? '_' : c;
+                           return name;
+                         });
 
 TEST(MissionAbortTest, GivenTheSensorTouchesTheSurfaceDuringContactThenAnAbortDetachesFirst) {
   MissionHarness harness;
@@ -112,6 +115,7 @@ struct PauseCase {
   Strings sent_at_pause;
   Strings sent_at_resume;
   std::string state_after_resume;  // empty: the step itself
+  friend void PrintTo(const PauseCase& c, std::ostream* os) { *os << c.step; }
 };
 
 class MissionPauseTest : public ::testing::TestWithParam<PauseCase> {};
@@ -155,27 +159,28 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
       << "a pause does not split a phase";
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryStep, MissionPauseTest,
-    ::testing::Values(
-        // Preflight re-checks on resume, finds fresh states and moves on at once.
-        PauseCase{"preflight", 0.0, {}, {"sprayer take_off"}, "spray/transit"},
-        // The cancelled take-off left the vehicle armed: transit goes on with go_to.
-        PauseCase{"spray/transit", 0.0, {"sprayer cancel take_off"}, {"sprayer go_to"}, {}},
-        PauseCase{"spray/spraying", 1.0, {"sprayer cancel spray"}, {"sprayer spray"}, {}},
-        PauseCase{"spray/clear", 1.0, {"sprayer cancel go_to"}, {"sprayer go_to"}, {}},
-        PauseCase{"detect/transit", 0.0, {"manipulator cancel take_off"}, {"manipulator go_to"}, {}},
-        PauseCase{"detect/search", 1.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
-        PauseCase{"detect/lock", 0.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
-        PauseCase{"approach", 2.0, {"manipulator cancel approach"}, {"manipulator approach"}, {}},
-        // Contact and cure keep the force: nothing is sent either way.
-        PauseCase{"contact", 1.0, {}, {}, {}}, PauseCase{"cure/hold", 5.0, {}, {}, {}}, PauseCase{"cure/recover", 0.0, {}, {}, {}},
-        PauseCase{"detach", 1.0, {"manipulator cancel detach"}, {"manipulator detach"}, {}}),
-    [](const ::testing::TestParamInfo<PauseCase>& info) {
-      std::string name = info.param.step;
-      for (char& c : name) c = c == '/' ? '_' : c;
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(EveryStep, MissionPauseTest,
+                         ::testing::Values(
+                             // Preflight re-checks on resume, finds fresh states and moves on at once.
+                             PauseCase{"preflight", 0.0, {}, {"sprayer take_off"}, "spray/transit"},
+                             // The cancelled take-off left the vehicle armed: transit goes on with go_to.
+                             PauseCase{"spray/transit", 0.0, {"sprayer cancel take_off"}, {"sprayer go_to"}, {}},
+                             PauseCase{"spray/spraying", 1.0, {"sprayer cancel spray"}, {"sprayer spray"}, {}},
+                             PauseCase{"spray/clear", 1.0, {"sprayer cancel go_to"}, {"sprayer go_to"}, {}},
+                             PauseCase{
+                                 "detect/transit", 0.0, {"manipulator cancel take_off"}, {"manipulator go_to"}, {}},
+                             PauseCase{"detect/search", 1.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
+                             PauseCase{"detect/lock", 0.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
+                             PauseCase{"approach", 2.0, {"manipulator cancel approach"}, {"manipulator approach"}, {}},
+                             // Contact and cure keep the force: nothing is sent either way.
+                             PauseCase{"contact", 1.0, {}, {}, {}}, PauseCase{"cure/hold", 5.0, {}, {}, {}},
+                             PauseCase{"cure/recover", 0.0, {}, {}, {}},
+                             PauseCase{"detach", 1.0, {"manipulator cancel detach"}, {"manipulator detach"}, {}}),
+                         [](const ::testing::TestParamInfo<PauseCase>& info) {
+                           std::string name = info.param.step;
+                           for (char& c : name) c = c == '/' ? '_' : c;
+                           return name;
+                         });
 
 TEST(MissionPauseTest, GivenAPausedSprayThenResumeSpraysOnlyTheTimeThatWasLeft) {
   MissionHarness harness;
@@ -238,6 +243,17 @@ TEST(MissionPauseTest, GivenALongPauseBeforeContactThenTheWorklifeStillExpires) 
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
   EXPECT_EQ(harness.mission->reason().rfind("worklife expired", 0), 0U) << harness.mission->reason();
   EXPECT_NEAR(harness.now, *harness.mission->report().results.worklife_deadline_s, 1e-9);
+}
+
+TEST(MissionPauseTest, GivenAVehicleLostWhilePausedThenTheMissionFails) {
+  MissionHarness harness;
+  driveTo(harness, "approach", 1.0);
+  ASSERT_TRUE(harness.mission->pause().ok());
+  harness.mission->onVehicleLost("manipulator");
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_EQ(harness.mission->reason(), "vehicle manipulator lost");
+  EXPECT_FALSE(harness.mission->paused());
+  EXPECT_EQ(harness.mission->resume().message(), "mission already failed");
 }
 
 }  // namespace

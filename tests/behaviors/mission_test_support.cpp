@@ -132,13 +132,18 @@ void ScriptedFleet::execute(SensorMountMission& mission, FakeVehicle& vehicle, d
   }
   switch (goal.kind) {
     case SkillKind::take_off:
-    case SkillKind::go_to: vehicle.position = goal.target; break;
-    case SkillKind::approach: vehicle.position = goal.target + goal.normal * 0.3; break;
+    case SkillKind::go_to:
+      vehicle.position = goal.target;
+      break;
+    case SkillKind::approach:
+      vehicle.position = goal.target + goal.normal * 0.3;
+      break;
     case SkillKind::land:
       vehicle.position.z() = 0.0;
       vehicle.armed = false;
       break;
-    default: break;
+    default:
+      break;
   }
   const auto failure = failures.find(goal.kind);
   if (failure != failures.end()) {

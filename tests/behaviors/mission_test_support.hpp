@@ -54,12 +54,12 @@ class ScriptedFleet {
   // Executes new goals, then sends both states and every live goal's status.
   void step(SensorMountMission& mission, RecordingDispatcher& dispatcher, double now);
 
-  std::map<SkillKind, double> durations;       // spray and hold use the goal's duration
-  std::map<SkillKind, std::string> failures;   // the skill fails at its end with this reason
-  std::set<SkillKind> stuck;                   // the skill runs forever
+  std::map<SkillKind, double> durations;      // spray and hold use the goal's duration
+  std::map<SkillKind, std::string> failures;  // the skill fails at its end with this reason
+  std::set<SkillKind> stuck;                  // the skill runs forever
   bool detections = true;
-  double detection_delay_s = 3.0;              // after a survey starts
-  double survey_pass_s = 20.0;                 // a pass ends (succeeded) after this long
+  double detection_delay_s = 3.0;  // after a survey starts
+  double survey_pass_s = 20.0;     // a pass ends (succeeded) after this long
   Vector3 blob_position;
   Vector3 blob_normal;
   // Mission-time windows [from, to) in which the sensor is off the surface.

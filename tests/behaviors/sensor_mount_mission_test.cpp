@@ -26,9 +26,9 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
   ASSERT_TRUE(harness.runToEnd(400.0));
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
   EXPECT_EQ(harness.mission->statePath(), "completed");
-  EXPECT_EQ(harness.visited, (Strings{"spray/transit", "spray/spraying", "spray/clear", "detect/transit",
-                                      "detect/search", "detect/lock", "approach", "contact", "cure/hold", "detach",
-                                      "completed"}));
+  EXPECT_EQ(harness.visited,
+            (Strings{"spray/transit", "spray/spraying", "spray/clear", "detect/transit", "detect/search", "detect/lock",
+                     "approach", "contact", "cure/hold", "detach", "completed"}));
   ASSERT_TRUE(harness.runUntilVehiclesHome());
   // The sprayer is sent home as soon as it has cleared the site, while the
   // manipulator starts; the manipulator goes home once it has let go.
@@ -46,9 +46,9 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
   EXPECT_NEAR(goals[1].yaw, 0.0, 1e-12);                          // facing +x, the wall
   EXPECT_EQ(goals[2].duration_s, spec.spray_duration_s);
   EXPECT_TRUE(goals[2].target.isApprox(spec.target));
-  EXPECT_TRUE(goals[3].target.isApprox(Vector3(1.5, 0.0, 3.0)));  // cleared 3 m further back
+  EXPECT_TRUE(goals[3].target.isApprox(Vector3(1.5, 0.0, 3.0)));   // cleared 3 m further back
   EXPECT_TRUE(goals[4].target.isApprox(Vector3(0.0, -2.0, 3.0)));  // home hover above its take-off spot
-  EXPECT_TRUE(goals[6].target.isApprox(Vector3(4.0, 0.0, 3.0)));  // detect standoff 2 m off the wall
+  EXPECT_TRUE(goals[6].target.isApprox(Vector3(4.0, 0.0, 3.0)));   // detect standoff 2 m off the wall
   const SkillGoal* hold = lastGoalOf(harness, "manipulator", SkillKind::hold);
   ASSERT_NE(hold, nullptr);
   EXPECT_EQ(hold->duration_s, spec.cure_s);

@@ -28,20 +28,24 @@ struct RichMachine {
     m.addTransition(table.a, "pause", TransitionTarget::to(table.c));
     m.addTransition(table.b, "pause", TransitionTarget::to(table.c));
     m.addTransition(table.c, "resume", TransitionTarget::historyOf(table.a));
-    m.addTransition(table.b, "jump", TransitionTarget::to(table.a12), [this](const Event&) { return counter % 2 == 0; });
+    m.addTransition(table.b, "jump", TransitionTarget::to(table.a12),
+                    [this](const Event&) { return counter % 2 == 0; });
     m.addInternalTransition(m.root(), "tick", {}, [this](const Event& event) { counter += *event.payloadAs<int>(); });
     m.onEntry(table.a12, [this](const Event& cause) {
       table.log.push_back("enter a12 by " + cause.name);
       table.machine.startTimer("a12_timeout", table.machine.now() + 3.0 + counter % 5, table.a12);
     });
     m.addTransition(table.a12, "a12_timeout", TransitionTarget::to(table.b1));
-    m.onEntry(table.b, [this](const Event&) { table.machine.startTimer("b_timer", table.machine.now() + 4.0, table.b); });
+    m.onEntry(table.b,
+              [this](const Event&) { table.machine.startTimer("b_timer", table.machine.now() + 4.0, table.b); });
     m.addTransition(table.b, "b_timer", TransitionTarget::to(table.c));
     m.onEntry(table.c, [this](const Event&) {
       table.machine.startTimer("c_timer", table.machine.now() + 2.0, table.machine.root());
     });
     m.addInternalTransition(m.root(), "c_timer", {}, [this](const Event&) { counter += 100; });
-    m.setContextCodec(ContextCodec{[this] { return nlohmann::json{{"counter", counter}}; },
+    m.setContextCodec(ContextCodec{[this] {
+                                     return nlohmann::json{{"counter", counter}};
+                                   },
                                    [this](const nlohmann::json& context) {
                                      if (!context.is_object() || !context.contains("counter") ||
                                          !context["counter"].is_number_integer()) {
@@ -64,8 +68,8 @@ std::vector<Step> randomSteps(RandomStream& random, int count) {
   std::vector<Step> steps;
   for (int i = 0; i < count; ++i) {
     const auto pick = static_cast<int>(random.uniform(0.0, 7.0));
-    steps.push_back(Step{random.uniform(0.0, 2.5), names[std::min(pick, 6)],
-                         static_cast<int>(random.uniform(-3.0, 4.0))});
+    steps.push_back(
+        Step{random.uniform(0.0, 2.5), names[std::min(pick, 6)], static_cast<int>(random.uniform(-3.0, 4.0))});
   }
   return steps;
 }
@@ -114,7 +118,7 @@ TEST(StateMachineSnapshotTest, GivenAMidRunSnapshotThenAFreshMachineRestoredFrom
 TEST(StateMachineSnapshotTest, GivenASnapshotThenItNamesTheLeafTheHistoryAndTheTimersWithDeadlines) {
   RichMachine rich;
   ASSERT_TRUE(rich.table.machine.start(1.0).ok());
-  rich.table.machine.dispatch(Event("next"));  // a12, timer at 1 + 3
+  rich.table.machine.dispatch(Event("next"));   // a12, timer at 1 + 3
   rich.table.machine.dispatch(Event("pause"));  // c, history a12, c_timer at 1 + 2
   const nlohmann::json snapshot = rich.table.machine.snapshot();
   EXPECT_EQ(snapshot["active"], "top/c");
@@ -161,23 +165,20 @@ TEST_P(StateMachineRestoreErrorTest, GivenABrokenSnapshotThenRestoreFailsNamingT
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, StateMachineRestoreErrorTest,
-    ::testing::Values(std::pair{"/format=\"other/1\"", "format"}, std::pair{"/format=3", "format"},
-                      std::pair{"/now_s=\"soon\"", "now_s"}, std::pair{"/active=\"top/zzz\"", "unknown state top/zzz"},
-                      std::pair{"/active=\"top/a/a1\"", "not a leaf"}, std::pair{"/active=<remove>", "active"},
-                      std::pair{"/history/0/state=\"top/b\"", "has no history"},
-                      std::pair{"/history/0/recorded=\"top/a/a9\"", "unknown state top/a/a9"},
-                      std::pair{"/history/0/recorded=\"top/b/b1\"", "not a leaf inside it"},
-                      std::pair{"/history/0/recorded=\"top/a/a1\"", "not a leaf inside it"},
-                      std::pair{"/history=7", "history"},
-                      std::pair{"/timers/0/owner=\"top/b\"", "not active"},
-                      std::pair{"/timers/0/owner=\"top/q\"", "unknown owner"},
-                      std::pair{"/timers/0/deadline_s=\"x\"", "deadline_s"},
-                      std::pair{"/timers/0/sequence=-1", "sequence"},
-                      std::pair{"/timers/-={\"name\":\"c_timer\",\"deadline_s\":1.0,\"owner\":\"top\",\"sequence\":0}",
-                                "unique"},
-                      std::pair{"/next_timer_sequence=0", "next_timer_sequence"},
-                      std::pair{"/context/counter=\"five\"", "context: counter must be an integer"},
-                      std::pair{"/context=null", "context is missing"}));
+    ::testing::Values(
+        std::pair{"/format=\"other/1\"", "format"}, std::pair{"/format=3", "format"},
+        std::pair{"/now_s=\"soon\"", "now_s"}, std::pair{"/active=\"top/zzz\"", "unknown state top/zzz"},
+        std::pair{"/active=\"top/a/a1\"", "not a leaf"}, std::pair{"/active=<remove>", "active"},
+        std::pair{"/history/0/state=\"top/b\"", "has no history"},
+        std::pair{"/history/0/recorded=\"top/a/a9\"", "unknown state top/a/a9"},
+        std::pair{"/history/0/recorded=\"top/b/b1\"", "not a leaf inside it"},
+        std::pair{"/history/0/recorded=\"top/a/a1\"", "not a leaf inside it"}, std::pair{"/history=7", "history"},
+        std::pair{"/timers/0/owner=\"top/b\"", "not active"}, std::pair{"/timers/0/owner=\"top/q\"", "unknown owner"},
+        std::pair{"/timers/0/deadline_s=\"x\"", "deadline_s"}, std::pair{"/timers/0/sequence=-1", "sequence"},
+        std::pair{"/timers/-={\"name\":\"c_timer\",\"deadline_s\":1.0,\"owner\":\"top\",\"sequence\":0}", "unique"},
+        std::pair{"/next_timer_sequence=0", "next_timer_sequence"},
+        std::pair{"/context/counter=\"five\"", "context: counter must be an integer"},
+        std::pair{"/context=null", "context is missing"}));
 
 TEST(StateMachineSnapshotTest, GivenAStartedMachineThenRestoreIsRefused) {
   RichMachine rich;

@@ -23,9 +23,9 @@ std::string joinFieldErrors(const std::vector<FieldError>& errors);
 
 // Optional overrides of the policy's geometry for one site.
 struct MissionHints {
-  std::optional<double> spray_standoff_m;   // sprayer nozzle distance from the surface
-  std::optional<double> detect_standoff_m;  // manipulator camera distance while searching
-  std::optional<double> approach_speed_mps; // passed to the approach skill (0 = the vehicle's default)
+  std::optional<double> spray_standoff_m;    // sprayer nozzle distance from the surface
+  std::optional<double> detect_standoff_m;   // manipulator camera distance while searching
+  std::optional<double> approach_speed_mps;  // passed to the approach skill (0 = the vehicle's default)
 };
 
 struct MissionSpec {
@@ -95,8 +95,8 @@ struct MissionPolicy {
   double detach_timeout_s = 60.0;
 
   // Cure supervision.
-  double cure_margin_s = 30.0;       // deadline = cure start + cure_s + margin + time out of contact
-  double contact_debounce_s = 0.5;   // in_contact false this long during the hold = contact lost
+  double cure_margin_s = 30.0;      // deadline = cure start + cure_s + margin + time out of contact
+  double contact_debounce_s = 0.5;  // in_contact false this long during the hold = contact lost
   int max_recoveries = 3;
   double max_out_of_contact_s = 30.0;  // in total over the cure
 };

@@ -1,0 +1,247 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "bondline/behaviors/sensor_mount_mission.hpp"
+#include "mission_test_support.hpp"
+
+namespace bondline::behaviors {
+namespace {
+
+using testing::MissionHarness;
+using Strings = std::vector<std::string>;
+
+std::vector<SkillGoal> goalsOfKind(const MissionHarness& harness, SkillKind kind) {
+  std::vector<SkillGoal> found;
+  for (const SkillGoal& goal : harness.dispatcher.goals) {
+    if (goal.kind == kind && !goal.cancel) found.push_back(goal);
+  }
+  return found;
+}
+
+// The first step time at or after `time` (steps are k * 0.1 s).
+double firstStepAtOrAfter(double time) {
+  return std::ceil(time / MissionHarness::kStep - 1e-9) * MissionHarness::kStep;
+}
+
+TEST(MissionCureTest, GivenContactLostDuringTheCureThenItRecoversAndHoldsExactlyTheTimeStillOwed) {
+  MissionHarness harness;
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const double hold_started_on_agent = harness.now + MissionHarness::kStep;  // the agent starts it next step
+  const double gap_start = harness.now + 10.05;
+  harness.fleet.contact_gaps = {{gap_start, gap_start + 1.0}};
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
+  const Strings tail(harness.visited.end() - 5, harness.visited.end());
+  EXPECT_EQ(tail, (Strings{"cure/hold", "cure/recover", "cure/hold", "detach", "completed"}));
+
+  const std::vector<SkillGoal> holds = goalsOfKind(harness, SkillKind::hold);
+  ASSERT_EQ(holds.size(), 2U);
+  EXPECT_EQ(holds[0].duration_s, 30.0);
+  // The agent pressed from its start until the first step inside the gap; the
+  // rest is owed, although its hold kept counting until it reported the loss.
+  const double pressed = firstStepAtOrAfter(gap_start) - hold_started_on_agent;
+  EXPECT_NEAR(holds[1].duration_s, 30.0 - pressed, 1e-9);
+  EXPECT_EQ(holds[1].force_n, 5.0);
+  // The re-seek is a contact at the same blob and force.
+  const std::vector<SkillGoal> contacts = goalsOfKind(harness, SkillKind::contact);
+  ASSERT_EQ(contacts.size(), 2U);
+  EXPECT_TRUE(contacts[1].target.isApprox(contacts[0].target));
+  EXPECT_EQ(contacts[1].force_n, 5.0);
+
+  const CureProgress cure = harness.mission->report().cure;
+  EXPECT_EQ(cure.contact_lost_count, 1);
+  EXPECT_GT(cure.out_of_contact_s, 1.0);
+  EXPECT_LT(cure.out_of_contact_s, 6.0);
+  EXPECT_NEAR(*cure.deadline_s, *cure.start_s + 30.0 + 30.0 + cure.out_of_contact_s, 1e-9);
+  EXPECT_EQ(cure.remaining_s, 0.0);
+}
+
+TEST(MissionCureTest, GivenTheAgentKeepsHoldingThroughALossThenTheDebounceOnStatesStartsTheRecovery) {
+  MissionHarness harness;
+  harness.fleet.hold_fails_on_contact_loss = false;
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const double gap_start = harness.now + 8.05;
+  harness.fleet.contact_gaps = {{gap_start, gap_start + 1.5}};
+  ASSERT_TRUE(harness.runUntilState("cure/recover"));
+  // First state without contact one step into the gap, then the 0.5 s debounce.
+  EXPECT_NEAR(harness.now, firstStepAtOrAfter(gap_start) + MissionHarness::kStep + 0.5, 1e-9);
+  EXPECT_EQ(harness.dispatcher.goals.back().kind, SkillKind::contact);
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
+  EXPECT_EQ(harness.mission->report().cure.contact_lost_count, 1);
+}
+
+TEST(MissionCureTest, GivenABlipShorterThanTheDebounceThenTheCureGoesOnUntouched) {
+  MissionHarness harness;
+  harness.fleet.hold_fails_on_contact_loss = false;
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  harness.fleet.contact_gaps = {{harness.now + 8.05, harness.now + 8.25}};
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
+  EXPECT_EQ(harness.mission->report().cure.contact_lost_count, 0);
+  EXPECT_EQ(goalsOfKind(harness, SkillKind::hold).size(), 1U);
+}
+
+TEST(MissionCureTest, GivenMoreLossesThanRecoveriesAllowedThenTheMissionFailsCountingThem) {
+  MissionSpec spec = testing::testSpec();
+  spec.cure_s = 60.0;
+  MissionPolicy policy = testing::testPolicy();
+  policy.max_recoveries = 2;
+  MissionHarness harness(spec, policy);
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const double t = harness.now;
+  harness.fleet.contact_gaps = {{t + 5.05, t + 6.05}, {t + 15.05, t + 16.05}, {t + 25.05, t + 26.05}};
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_EQ(harness.mission->reason(), "cure: contact lost 3 times, more than the 2 recoveries allowed");
+  EXPECT_EQ(harness.mission->report().cure.contact_lost_count, 2);
+  EXPECT_EQ(harness.dispatcher.goals.back().kind, SkillKind::detach) << "failed in contact: detach first";
+}
+
+TEST(MissionCureTest, GivenContactCannotBeRegainedThenTheOutOfContactBudgetFailsTheMission) {
+  MissionHarness harness;
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const double gap_start = harness.now + 5.05;
+  harness.fleet.contact_gaps = {{gap_start, gap_start + 500.0}};
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_EQ(harness.mission->reason(), "cure: out of contact for more than 30 s in total");
+  // 30 s after the first state that showed the loss.
+  EXPECT_NEAR(harness.now, firstStepAtOrAfter(gap_start) + MissionHarness::kStep + 30.0, 1e-9);
+}
+
+TEST(MissionCureTest, GivenAHoldThatNeverReportsSuccessThenTheCureDeadlineFailsTheMission) {
+  MissionHarness harness;
+  harness.fleet.stuck.insert(SkillKind::hold);
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const double cure_start = harness.now;
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_EQ(harness.mission->reason().rfind("cure: the hold did not complete by its deadline", 0), 0U);
+  EXPECT_NEAR(harness.now, cure_start + 30.0 + 30.0, 1e-9);
+}
+
+TEST(MissionCureTest, GivenAHoldFailingForAnotherReasonThenTheMissionFailsWithoutRecovering) {
+  MissionHarness harness;
+  harness.fleet.failures[SkillKind::hold] = "arm servo overheated";
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->reason(), "cure/hold: hold on manipulator failed: arm servo overheated");
+  EXPECT_EQ(harness.mission->report().cure.contact_lost_count, 0);
+}
+
+TEST(MissionCureTest, GivenContactBeginsWhilePausedThenItCountsForTheWorklife) {
+  MissionHarness harness;
+  ASSERT_TRUE(harness.runUntilState("contact"));
+  ASSERT_TRUE(harness.mission->pause().ok());
+  harness.runUntil([&] { return harness.mission->report().results.contact_start_s.has_value(); }, 10.0);
+  EXPECT_TRUE(harness.mission->paused());
+  ASSERT_TRUE(harness.mission->report().results.contact_start_s.has_value());
+  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
+}
+
+// A snapshot taken in this step, restored into a fresh mission: from then on
+// both see the same messages and must send the same goals and end the same.
+class MissionSnapshotTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MissionSnapshotTest, GivenASnapshotInThisStepThenTheRestoredMissionBehavesIdentically) {
+  // Runs are deterministic: a probe tells when the hold begins.
+  MissionHarness probe;
+  ASSERT_TRUE(probe.runUntilState("cure/hold"));
+  const double hold_entered = probe.now;
+  // A contact loss scripted for both, after the snapshot in the cure cases.
+  MissionHarness harness;
+  harness.fleet.contact_gaps = {{hold_entered + 12.05, hold_entered + 13.05}};
+  const std::string step = GetParam();
+  if (step == "paused") {
+    ASSERT_TRUE(harness.runUntilState("cure/hold"));
+    harness.runUntil([] { return false; }, 4.0);
+    ASSERT_TRUE(harness.mission->pause().ok());
+    harness.runUntil([] { return false; }, 2.0);
+  } else {
+    ASSERT_TRUE(harness.runUntilState(step));
+    harness.runUntil([] { return false; }, step == "cure/hold" ? 6.0 : 0.5);
+    ASSERT_EQ(harness.mission->statePath(), step);
+  }
+  auto restored = MissionHarness::restoredFrom(harness);
+  EXPECT_EQ(restored->mission->statePath(), harness.mission->statePath());
+  EXPECT_EQ(restored->mission->snapshot(), harness.mission->snapshot());
+  EXPECT_EQ(toJson(restored->mission->report()), toJson(harness.mission->report()));
+  if (step == "paused") {
+    ASSERT_TRUE(harness.mission->resume().ok());
+    ASSERT_TRUE(restored->mission->resume().ok());
+  }
+  const std::size_t split = harness.dispatcher.goals.size();
+  for (int i = 0; i < 3000 && !(harness.mission->finished() && restored->mission->finished()); ++i) {
+    harness.step();
+    restored->step();
+    ASSERT_EQ(restored->mission->statePath(), harness.mission->statePath()) << "t = " << harness.now;
+  }
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
+  EXPECT_GT(harness.dispatcher.goals.size(), split) << "the run after the split did something";
+  ASSERT_EQ(restored->dispatcher.goals.size(), harness.dispatcher.goals.size());
+  for (std::size_t i = split; i < harness.dispatcher.goals.size(); ++i) {
+    const SkillGoal& a = harness.dispatcher.goals[i];
+    const SkillGoal& b = restored->dispatcher.goals[i];
+    EXPECT_EQ(testing::describe(a), testing::describe(b));
+    EXPECT_EQ(a.goal_id, b.goal_id);
+    EXPECT_EQ(a.duration_s, b.duration_s);
+    EXPECT_EQ(a.target, b.target);
+  }
+  EXPECT_EQ(toJson(restored->mission->report()), toJson(harness.mission->report()));
+  EXPECT_EQ(restored->mission->snapshot(), harness.mission->snapshot());
+  EXPECT_EQ(restored->visited, harness.visited);
+}
+
+INSTANTIATE_TEST_SUITE_P(Steps, MissionSnapshotTest,
+                         ::testing::Values("spray/spraying", "detect/lock", "approach", "cure/hold", "cure/recover",
+                                           "paused"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name) c = c == '/' ? '_' : c;
+                           return name;
+                         });
+
+TEST(MissionSnapshotTest, GivenABrokenSnapshotThenRestoreRefusesItSayingWhy) {
+  MissionHarness harness;
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const nlohmann::json good = harness.mission->snapshot();
+  testing::RecordingDispatcher dispatcher;
+  const auto refuse = [&](nlohmann::json snapshot, const std::string& expected) {
+    const auto restored = SensorMountMission::restore(snapshot, dispatcher);
+    ASSERT_FALSE(restored.ok());
+    EXPECT_NE(restored.message().find(expected), std::string::npos) << restored.message();
+  };
+  nlohmann::json broken = good;
+  broken["format"] = "something else";
+  refuse(broken, "format");
+  broken = good;
+  broken["spec"]["force_n"] = 500.0;
+  refuse(broken, "spec.force_n: must be within");
+  broken = good;
+  broken["policy"]["lock_detections"] = "three";
+  refuse(broken, "policy.lock_detections: must be an integer");
+  broken = good;
+  broken["machine"]["active"] = "mission/active/cure/glue";
+  refuse(broken, "unknown state mission/active/cure/glue");
+  broken = good;
+  broken["machine"]["context"]["manipulator"]["duty"] = "napping";
+  refuse(broken, "context.manipulator.duty: unknown duty stage napping");
+  broken = good;
+  broken["machine"]["context"]["cure"]["remaining_s"] = "soon";
+  refuse(broken, "context.cure.remaining_s: must be a finite number");
+  broken = good;
+  broken["machine"]["context"]["surprise"] = 1;
+  refuse(broken, "context.surprise: unknown field");
+  broken = good;
+  broken["machine"]["context"]["sprayer"]["id"] = "other";
+  refuse(broken, "vehicle ids differ");
+  EXPECT_TRUE(dispatcher.goals.empty());
+  EXPECT_TRUE(SensorMountMission::restore(good, dispatcher).ok());
+}
+
+}  // namespace
+}  // namespace bondline::behaviors
