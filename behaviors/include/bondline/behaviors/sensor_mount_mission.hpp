@@ -70,12 +70,12 @@
 // Every skill but survey and hold has a deadline (policy *_timeout_s); a skill
 // that fails or is cancelled by its agent fails the mission with the agent's
 // reason. A lost vehicle (health) fails it with "vehicle <id> lost", unless it
-// had already been released and landed.
+// had already been released (its part done; then it is only a warning).
 //
 // Pause: in the motion steps (everything but contact, cure/hold and
 // cure/recover) the working vehicle gets a cancel (it hovers where it is), and
 // resume sends the step's goal again under a new id (a spray with the time it
-// had left). In contact and cure nothing is sent: the force is kept because
+// had left; a transit whose vehicle now reports armed goes on with go_to). In contact and cure nothing is sent: the force is kept because
 // cutting it would spoil the bond; only advancing is held. Statuses that come in
 // meanwhile are kept, and resume acts on them (a finished hold then goes on to
 // detach; a lost contact to recover). The worklife and cure deadlines keep
@@ -83,14 +83,16 @@
 // resume. Abort, vehicle loss and those deadlines work while paused.
 //
 // Abort (and failure) makes the vehicles safe, skipping lost ones: a
-// manipulator in contact, cure or detach gets detach (a running detach is kept);
-// any vehicle that has flown gets go_to(home hover), then land. A new goal
-// pre-empts the running one, so a sprayer stops spraying at once.
+// manipulator touching the surface (contact begun, cure, detach) gets detach (a
+// running detach is kept); any vehicle that has flown then gets go_to(home
+// hover) and land. A new goal pre-empts the running one, so a sprayer stops
+// spraying at once.
 //
 // Messages: statuses count only with the goal id last sent to that vehicle
 // (older ids are stale and ignored); states, detections and statuses from other
-// vehicles and non-finite values are ignored. Feed messages after advance(now)
-// to the mission time they arrived at. Nothing here reads a clock.
+// vehicles, non-finite values and anything before start() are ignored (and
+// counted). Feed messages after advance(now) to the mission time they arrived
+// at. Nothing here reads a clock.
 #include <functional>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
