@@ -130,6 +130,21 @@ MissionReport SensorMountMission::report() const {
   return report;
 }
 
+bool SensorMountMission::holdsVehicle(const std::string& vehicle_id) const {
+  const detail::MissionContext& context = machine_->context();
+  for (const detail::VehicleContext* vehicle : {&context.sprayer, &context.manipulator}) {
+    if (vehicle->id != vehicle_id) continue;
+    switch (vehicle->duty) {
+      case detail::DutyStage::in_mission:
+      case detail::DutyStage::detaching:
+      case detail::DutyStage::returning:
+      case detail::DutyStage::landing: return true;
+      default: return false;
+    }
+  }
+  return false;
+}
+
 nlohmann::json SensorMountMission::snapshot() const {
   return {{"format", kMissionSnapshotFormat},
           {"spec", toJson(spec())},

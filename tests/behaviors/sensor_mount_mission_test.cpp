@@ -39,6 +39,8 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
                      "manipulator go_to", "manipulator land"}));
   EXPECT_EQ(harness.duty("sprayer"), "landed");
   EXPECT_EQ(harness.duty("manipulator"), "landed");
+  EXPECT_FALSE(harness.mission->holdsVehicle("sprayer"));
+  EXPECT_FALSE(harness.mission->holdsVehicle("manipulator"));
 
   const auto& goals = harness.dispatcher.goals;
   const MissionSpec& spec = harness.mission->spec();
@@ -89,6 +91,21 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
   // that completed the lock, when the approach had already replaced it.
   EXPECT_EQ(report.ignored_messages, 1);
   EXPECT_TRUE(harness.mission->report().reason.empty());
+}
+
+TEST(SensorMountMissionTest, GivenTheMissionRunsThenItHoldsEachVehicleUntilThatVehicleHasLanded) {
+  MissionHarness harness;
+  EXPECT_TRUE(harness.mission->holdsVehicle("sprayer"));
+  EXPECT_TRUE(harness.mission->holdsVehicle("manipulator"));
+  EXPECT_FALSE(harness.mission->holdsVehicle("someone_else"));
+  // The sprayer is free for another site while the manipulator cures.
+  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  EXPECT_FALSE(harness.mission->holdsVehicle("sprayer"));
+  EXPECT_TRUE(harness.mission->holdsVehicle("manipulator"));
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_TRUE(harness.mission->holdsVehicle("manipulator")) << "finished, but still flying home";
+  ASSERT_TRUE(harness.runUntilVehiclesHome());
+  EXPECT_FALSE(harness.mission->holdsVehicle("manipulator"));
 }
 
 TEST(SensorMountMissionTest, GivenNoBlobIsEverSeenThenTheSearchTimesOutAndTheMissionFailsSayingSo) {

@@ -153,6 +153,11 @@ class SensorMountMission {
   std::string reason() const;
   double now() const;
   MissionReport report() const;
+  // True while the mission still commands this vehicle: working for it, or
+  // detaching, returning and landing after its part (which needs its statuses
+  // fed even after finished()). False once it has landed, never flew, had a
+  // return skill fail, or was lost; and for vehicles not in this mission.
+  bool holdsVehicle(const std::string& vehicle_id) const;
   nlohmann::json snapshot() const;
   // Every state change, with mission-relative paths, e.g. for a journal.
   void setTransitionListener(std::function<void(const TransitionRecord&)> listener);
