@@ -41,6 +41,7 @@ add_subdirectory(sim)
 add_subdirectory(agents)
 add_subdirectory(bus)
 add_subdirectory(behaviors)
+add_subdirectory(orchestrator)
 add_subdirectory(apps)
 
 if(BONDLINE_BUILD_TESTS)

@@ -73,7 +73,8 @@ void Orchestrator::update(double now_s) {
   for (const std::string& id : inbox.alive_vehicles) fleet_.onAlive(id);
   for (const std::string& id : inbox.lost_vehicles) fleet_.onLost(id);
   for (auto& slot : missions_) {
-    if (!slot->started || slot->mission->finished()) continue;
+    // A finished mission still flies its vehicles home: it is fed until it lets go of both.
+    if (!slot->started || slot->released) continue;
     behaviors::SensorMountMission& mission = *slot->mission;
     mission.advance(now_s);
     for (const std::string& id : inbox.lost_vehicles) mission.onVehicleLost(id);
@@ -82,7 +83,17 @@ void Orchestrator::update(double now_s) {
     for (const SkillStatus& status : inbox.statuses) mission.onSkillStatus(status);
   }
   for (auto& slot : missions_) {
-    if (slot->started && !slot->released && slot->mission->finished()) {
+    if (!slot->started || slot->released) continue;
+    // Each vehicle is free as soon as the mission lets go of it: the sprayer
+    // while the manipulator is still curing.
+    for (const std::string& vehicle : {slot->spec.sprayer_id, slot->spec.manipulator_id}) {
+      const FleetEntry* entry = fleet_.find(vehicle);
+      if (entry && entry->allocated_to == slot->spec.id && !slot->mission->holdsVehicle(vehicle)) {
+        fleet_.allocate(vehicle, "");
+      }
+    }
+    if (slot->mission->finished() && !slot->mission->holdsVehicle(slot->spec.sprayer_id) &&
+        !slot->mission->holdsVehicle(slot->spec.manipulator_id)) {
       fleet_.release(slot->spec.id);
       slot->released = true;
     }
@@ -145,7 +156,7 @@ std::optional<behaviors::MissionReport> Orchestrator::report(const std::string& 
 
 bool Orchestrator::allFinished() const {
   return std::all_of(missions_.begin(), missions_.end(), [](const auto& slot) {
-    return !slot->cancelled_reason.empty() || (slot->started && slot->mission->finished());
+    return !slot->cancelled_reason.empty() || (slot->started && slot->released);
   });
 }
 

@@ -44,6 +44,7 @@ class Orchestrator {
   std::vector<std::string> missionIds() const;
   bool queued(const std::string& mission_id) const;
   std::optional<behaviors::MissionReport> report(const std::string& mission_id) const;
+  // Every mission ended and its vehicles flown home (or lost).
   bool allFinished() const;
   const FleetRegistry& fleet() const { return fleet_; }
   std::uint64_t lastGoalId() const { return next_goal_id_ - 1; }
