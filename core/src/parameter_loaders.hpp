@@ -10,6 +10,7 @@ namespace bondline::loaders {
 VehicleParameters readVehicle(ParameterReader& reader, const std::string& id);
 ControllerParameters readController(ParameterReader reader);
 WorldParameters readWorld(ParameterReader reader);
+CameraParameters readCamera(ParameterReader reader);
 SurfaceMaterial readMaterial(ParameterReader& reader, const SurfaceMaterial& defaults);
 // Orientation from `rpy_deg: [roll, pitch, yaw]` in degrees.
 Quaternion readOrientation(ParameterReader& reader, std::string_view key, std::string_view description);

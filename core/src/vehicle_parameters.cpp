@@ -152,6 +152,33 @@ SprayerPayloadParameters readSprayer(ParameterReader reader) {
   sprayer.resin_mass = reader.number("resin_mass", nonNegative("kg", defaults.resin_mass, "resin when full"));
   sprayer.nozzle_position = reader.vector3(
       "nozzle_position", NumberRule{"m", {}, {}, {}, {}, {}, "nozzle in the body frame"}, defaults.nozzle_position);
+  const Vector3 direction = reader.vector3(
+      "nozzle_direction", NumberRule{"", {}, {}, -1e3, 1e3, {}, "spray axis in the body frame (normalised)"},
+      defaults.nozzle_direction);
+  if (direction.norm() < 1e-6) {
+    reader.fail("nozzle_direction", "must not be the zero vector");
+  } else {
+    sprayer.nozzle_direction = direction.normalized();
+  }
+  sprayer.cone_half_angle = reader.number(
+      "cone_half_angle", NumberRule{"rad", defaults.cone_half_angle, 0.0, {}, 0.8, {}, "half-angle of the spray cone"});
+  sprayer.flow_rate = reader.number("flow_rate", positive("kg/s", defaults.flow_rate, "resin flow while spraying"));
+  sprayer.droplet_rate = reader.number(
+      "droplet_rate", NumberRule{"1/s", defaults.droplet_rate, {}, 100.0, 1e6, {}, "droplets simulated per second"});
+  sprayer.droplet_speed = reader.number(
+      "droplet_speed", between("m/s", defaults.droplet_speed, 1.0, 200.0, "exit speed relative to the nozzle"));
+  sprayer.max_range =
+      reader.number("max_range", between("m", defaults.max_range, 0.05, 20.0, "flight path after which resin is lost"));
+  sprayer.paint_color_srgb = reader.vector3(
+      "paint_color", NumberRule{"sRGB 0..255", {}, {}, 0.0, 255.0, {}, "resin colour as the camera sees it"},
+      defaults.paint_color_srgb);
+  sprayer.resin_density =
+      reader.number("resin_density", between("kg/m^3", defaults.resin_density, 100.0, 5000.0, "mass to film thickness"));
+  sprayer.hiding_thickness = reader.number(
+      "hiding_thickness", NumberRule{"m", defaults.hiding_thickness, 0.0, {}, 0.01, {},
+                                     "film hiding 63 % of the surface: coverage = 1 - exp(-t / this)"});
+  sprayer.paint_cell_size = reader.number(
+      "paint_cell_size", between("m", defaults.paint_cell_size, 0.0005, 0.05, "side of a paint map cell"));
   return sprayer;
 }
 
@@ -211,6 +238,10 @@ VehicleParameters readVehicle(ParameterReader& reader, const std::string& id) {
     vehicle.sprayer = readSprayer(reader.section("sprayer", false, "resin canister and nozzle (sprayer)"));
   } else if (reader.has("sprayer")) {
     reader.fail("sprayer", "only a sprayer carries a canister");
+  }
+  // Every manipulator carries the camera; a sprayer only when its file gives one.
+  if (vehicle.type == VehicleType::manipulator || reader.has("camera")) {
+    vehicle.camera = readCamera(reader.section("camera", false, "RGB-D camera (manipulator; optional on a sprayer)"));
   }
   vehicle.battery = readBattery(reader.section("battery", false, "flight battery"));
   vehicle.sensors = readSensors(reader.section("sensors", false, "sensor rates and noise"));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bondline/core/frames.hpp"
+#include "bondline/core/rgbd_image.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 
 namespace bondline {
@@ -51,6 +52,13 @@ struct BatterySample {
   double remaining_flight_time_s = 0.0;
 };
 
+// The canister's state as the sprayer's payload controller reports it.
+struct SprayerSample {
+  double time_s = 0.0;
+  double resin_mass_kg = 0.0;  // left in the canister
+  bool spraying = false;       // resin is leaving the nozzle now
+};
+
 // Each field is set when that sensor produced a new sample since the last read.
 struct SensorReadings {
   std::optional<ImuSample> imu;
@@ -58,12 +66,19 @@ struct SensorReadings {
   std::optional<JointStateSample> joints;
   std::optional<ForceTorqueSample> force_torque;
   std::optional<BatterySample> battery;
+  std::optional<SprayerSample> sprayer;
+  // Colour and depth come as separate frames with their own stamps (the depth
+  // exposure is offset from the colour one), aligned pixel for pixel.
+  std::optional<ColorImage> color_image;
+  std::optional<DepthImage> depth_image;
 };
 
 struct ActuatorCommand {
   bool armed = false;
   std::vector<double> rotor_speeds;       // rad/s, one per rotor
   Vector3 joint_torques = Vector3::Zero();  // N m, arm joints 1..3
+  bool spray_on = false;        // open the nozzle (sprayer)
+  bool camera_enabled = false;  // stream RGB-D frames (rendering costs time: on only while needed)
 };
 
 class VehicleHardware {

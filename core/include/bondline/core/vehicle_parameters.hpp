@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bondline/core/camera_parameters.hpp"
 #include "bondline/core/frames.hpp"
 
 namespace bondline {
@@ -67,6 +68,18 @@ struct SprayerPayloadParameters {
   double canister_mass = 0.35;       // kg, empty
   double resin_mass = 0.25;          // kg, full canister
   Vector3 nozzle_position{0.25, 0.0, 0.05};  // m, body frame
+  Vector3 nozzle_direction{1.0, 0.0, 0.0};   // body frame, unit after loading: forward
+  double cone_half_angle = 0.05;     // rad: droplets leave within this angle of the nozzle axis
+  double flow_rate = 0.004;          // kg/s of resin while spraying
+  double droplet_rate = 20000.0;     // droplets simulated per second (each carries flow / rate)
+  double droplet_speed = 12.0;       // m/s at the nozzle exit, relative to the nozzle
+  double max_range = 2.0;            // m of flight path after which a droplet is lost
+  Vector3 paint_color_srgb{255.0, 103.0, 0.0};  // sRGB 0..255: safety orange
+  double resin_density = 1150.0;     // kg/m^3: deposited mass to film thickness
+  // Film thickness at which the paint hides 63 % of the surface below
+  // (coverage = 1 - exp(-thickness / this)).
+  double hiding_thickness = 5e-5;    // m
+  double paint_cell_size = 0.002;    // m, side of a paint map cell
 };
 
 struct BatteryParameters {
@@ -99,6 +112,7 @@ struct VehicleParameters {
   AirframeParameters airframe;
   std::optional<ArmParameters> arm;                  // manipulator only
   std::optional<SprayerPayloadParameters> sprayer;   // sprayer only
+  std::optional<CameraParameters> camera;            // manipulator by default; a sprayer with a camera: section
   BatteryParameters battery;
   SensorParameters sensors;
 
