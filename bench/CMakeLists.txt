@@ -7,3 +7,7 @@ set_target_properties(bondline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 add_executable(bondline_planning_bench planning_bench.cpp)
 target_link_libraries(bondline_planning_bench PRIVATE bondline_planning benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(bondline_sensing_bench sensing_bench.cpp)
+target_link_libraries(bondline_sensing_bench PRIVATE bondline_sim benchmark::benchmark bondline_warnings)
+set_target_properties(bondline_sensing_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

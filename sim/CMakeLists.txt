@@ -4,6 +4,11 @@ add_library(bondline_sim
   src/wind_field.cpp
   src/battery_model.cpp
   src/simulated_vehicle.cpp
-  src/world.cpp)
+  src/world.cpp
+  src/scene_raycaster.cpp
+  src/paint_map.cpp
+  src/spray_nozzle.cpp
+  src/rgbd_renderer.cpp
+  src/vehicle_payloads.cpp)
 target_include_directories(bondline_sim PUBLIC include PRIVATE src)
 target_link_libraries(bondline_sim PUBLIC bondline_core PRIVATE PkgConfig::ODE bondline_warnings)

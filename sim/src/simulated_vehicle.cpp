@@ -83,6 +83,7 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   dMass mass;
   dMassSetParameters(&mass, airframe.mass, 0, 0, 0, airframe.inertia_diagonal.x(), airframe.inertia_diagonal.y(),
                      airframe.inertia_diagonal.z(), 0, 0, 0);
+  airframe_mass = mass;
   if (parameters.sprayer) {
     dMass canister;
     dMassSetBoxTotal(&canister, parameters.sprayer->canister_mass + parameters.sprayer->resin_mass, 0.1, 0.1, 0.2);
@@ -358,6 +359,8 @@ void SimulatedVehicle::write(const ActuatorCommand& command) {
     stored.rotor_speeds[i] = i < command.rotor_speeds.size() ? command.rotor_speeds[i] : 0.0;
   }
   stored.joint_torques = command.joint_torques;
+  stored.spray_on = command.spray_on;
+  stored.camera_enabled = command.camera_enabled;
 }
 
 const VehicleTruth& SimulatedVehicle::truth() const { return impl_->truth; }

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <mutex>
+#include <stdexcept>
 
 #include "bondline/sim/contact_model.hpp"
 #include "bondline/sim/wind_field.hpp"
@@ -40,7 +41,11 @@ class OdeProbe final : public ProbeBody {
 
 struct World::Impl {
   Impl(const WorldParameters& world_parameters, std::uint64_t random_seed)
-      : parameters(world_parameters), seed(random_seed), wind(world_parameters.wind, random_seed) {
+      : parameters(world_parameters),
+        seed(random_seed),
+        wind(world_parameters.wind, random_seed),
+        scene(world_parameters.bridge),
+        paint(std::make_unique<PaintMap>(scene, PaintParameters::fromSprayer(SprayerPayloadParameters{}))) {
     initialiseOdeOnce();
     world = dWorldCreate();
     dWorldSetGravity(world, 0.0, 0.0, -parameters.gravity);
@@ -180,11 +185,31 @@ struct World::Impl {
     dJointGroupEmpty(contact_group);
     clock.advance(step_ns);
     for (auto& vehicle : vehicles) vehicle->impl().afterStep(context);
+    for (auto& vehicle : vehicles) vehicle->impl().stepPayloads(context, scene, *paint);
+  }
+
+  // One resin per world: the first sprayer sets the paint map's resin, and
+  // another sprayer must carry the same.
+  void adoptResin(const SprayerPayloadParameters& sprayer) {
+    const PaintParameters resin = PaintParameters::fromSprayer(sprayer);
+    if (!resin_adopted) {
+      paint = std::make_unique<PaintMap>(scene, resin);
+      resin_adopted = true;
+      return;
+    }
+    const PaintParameters& current = paint->parameters();
+    if (current.cell_size != resin.cell_size || current.color_linear != resin.color_linear ||
+        current.resin_density != resin.resin_density || current.hiding_thickness != resin.hiding_thickness) {
+      throw std::invalid_argument("World: every sprayer in one world must carry the same resin and paint cell size");
+    }
   }
 
   WorldParameters parameters;
   std::uint64_t seed;
   WindField wind;
+  SceneRaycaster scene;
+  std::unique_ptr<PaintMap> paint;
+  bool resin_adopted = false;
   dWorldID world = nullptr;
   dSpaceID static_space = nullptr;
   dGeomID ground = nullptr;
@@ -206,12 +231,14 @@ World::World(const WorldParameters& parameters, std::uint64_t seed) : impl_(std:
 World::~World() = default;
 
 SimulatedVehicle& World::addVehicle(const VehicleParameters& vehicle, const Vector3& feet_position, double yaw) {
+  if (vehicle.sprayer) impl_->adoptResin(*vehicle.sprayer);  // may throw: before anything is built
   const int index = static_cast<int>(impl_->vehicles.size());
   auto implementation =
       std::make_unique<SimulatedVehicle::Impl>(vehicle, index, impl_->world, nullptr, impl_->parameters.gravity, impl_->seed);
   implementation->build(feet_position, yaw);
   impl_->vehicle_spaces.push_back(implementation->space);
   implementation->afterStep(StepContext{impl_->parameters.step_s, clock_.nowNanoseconds(), Vector3::Zero()});
+  implementation->attachPayloads(impl_->parameters, impl_->seed);
   implementation->pending = SensorReadings{};
   impl_->vehicles.push_back(std::make_unique<SimulatedVehicle>(std::move(implementation)));
   return *impl_->vehicles.back();
@@ -237,6 +264,8 @@ void World::step() { impl_->step(clock_); }
 double World::stepSeconds() const { return impl_->parameters.step_s; }
 Vector3 World::windVelocity() const { return impl_->wind.velocity(); }
 const WorldParameters& World::parameters() const { return impl_->parameters; }
+const PaintMap& World::paint() const { return *impl_->paint; }
+const SceneRaycaster& World::scene() const { return impl_->scene; }
 std::size_t World::vehicleCount() const { return impl_->vehicles.size(); }
 SimulatedVehicle& World::vehicle(std::size_t index) { return *impl_->vehicles.at(index); }
 

@@ -5,11 +5,16 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bondline/core/random.hpp"
 #include "bondline/sim/battery_model.hpp"
 #include "bondline/sim/motor_model.hpp"
+#include "bondline/sim/paint_map.hpp"
+#include "bondline/sim/rgbd_renderer.hpp"
+#include "bondline/sim/scene_raycaster.hpp"
+#include "bondline/sim/spray_nozzle.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
 
 namespace bondline::sim {
@@ -51,6 +56,13 @@ struct SimulatedVehicle::Impl {
   ~Impl();
 
   void build(const Vector3& feet_position, double yaw);
+  // The nozzle and the camera, built once the world they act on is known
+  // (vehicle_payloads.cpp).
+  void attachPayloads(const WorldParameters& world_parameters, std::uint64_t seed);
+  // After the physics step and afterStep: spray into the paint map, render
+  // camera frames that are due.
+  void stepPayloads(const StepContext& context, const SceneRaycaster& scene, PaintMap& paint);
+  void updateCarriedMass();
   void applyForces(const StepContext& context);
   void afterStep(const StepContext& context);
   void noteContact(GeomRole own_role, int other_key, bool other_is_ground);
@@ -99,6 +111,15 @@ struct SimulatedVehicle::Impl {
   SensorSchedule battery_schedule;
   SensorReadings pending;
   Vector3 previous_velocity = Vector3::Zero();
+
+  dMass airframe_mass{};  // the body without canister and resin
+  std::optional<SprayNozzle> nozzle;
+  SensorSchedule sprayer_schedule;
+  std::unique_ptr<RgbdRenderer> camera;
+  Pose camera_in_body;
+  SensorSchedule color_schedule;
+  SensorSchedule depth_schedule;
+  bool frame_in_progress = false;  // the leading stream of this frame exposed
 
   std::vector<int> touching_now;
   std::vector<int> touching_before;

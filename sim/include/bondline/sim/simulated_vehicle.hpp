@@ -23,6 +23,9 @@ struct VehicleTruth {
   int tool_contact_element = -1;  // bridge element the tool touches now, -1 if none
   bool feet_on_ground = false;
   std::vector<double> rotor_speeds;  // rad/s
+  Pose camera_in_world;              // optical frame (a vehicle with a camera)
+  double resin_mass_kg = 0.0;        // left in the canister (sprayer)
+  bool spraying = false;             // resin left the nozzle in the last step (sprayer)
 };
 
 class World;

@@ -7,6 +7,8 @@
 
 #include "bondline/core/clock.hpp"
 #include "bondline/core/world_parameters.hpp"
+#include "bondline/sim/paint_map.hpp"
+#include "bondline/sim/scene_raycaster.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
 
 namespace bondline::sim {
@@ -28,7 +30,9 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // Places the vehicle with its feet at `feet_position`, heading `yaw`.
+  // Places the vehicle with its feet at `feet_position`, heading `yaw`. The
+  // first sprayer sets the world's resin (paint colour, density, cell size);
+  // a later sprayer with a different one throws std::invalid_argument.
   SimulatedVehicle& addVehicle(const VehicleParameters& vehicle, const Vector3& feet_position, double yaw);
   ProbeBody& addProbe(const Vector3& center, const Vector3& size, double mass, bool gravity);
 
@@ -38,6 +42,10 @@ class World {
   double stepSeconds() const;
   Vector3 windVelocity() const;
   const WorldParameters& parameters() const;
+  // Resin sprayed so far, on the bridge's faces. A sprayer with spray_on adds
+  // to it every step; cameras render it.
+  const PaintMap& paint() const;
+  const SceneRaycaster& scene() const;
   std::size_t vehicleCount() const;
   SimulatedVehicle& vehicle(std::size_t index);
 
