@@ -12,3 +12,6 @@ set_target_properties(bondline_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTOR
 add_executable(bondline_bus_bench bus_bench.cpp)
 target_link_libraries(bondline_bus_bench PRIVATE bondline_bus benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_bus_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_executable(bondline_sensing_bench sensing_bench.cpp)
+target_link_libraries(bondline_sensing_bench PRIVATE bondline_sim benchmark::benchmark bondline_warnings)
+set_target_properties(bondline_sensing_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
