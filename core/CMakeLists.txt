@@ -7,7 +7,8 @@ add_library(bondline_core
   src/scenario_parameters.cpp
   src/clock.cpp
   src/arm_kinematics.cpp
-  src/mission_messages.cpp)
+  src/mission_messages.cpp
+  src/perception_parameters.cpp)
 target_include_directories(bondline_core PUBLIC include)
 target_link_libraries(bondline_core
   PUBLIC Eigen3::Eigen
