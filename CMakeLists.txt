@@ -30,6 +30,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+# Perception (issue 5). PCL's visualisation would pull in VTK and Qt: keep them out.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
+find_package(PCL 1.13 REQUIRED COMPONENTS common sample_consensus segmentation)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d imgcodecs)
 
 add_library(bondline_warnings INTERFACE)
 target_compile_options(bondline_warnings INTERFACE -Wall -Wextra -Wpedantic)

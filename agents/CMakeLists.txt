@@ -33,3 +33,20 @@ add_library(bondline_planning
   src/planning/dof_roles.cpp)
 target_include_directories(bondline_planning PUBLIC include)
 target_link_libraries(bondline_planning PUBLIC bondline_core PRIVATE bondline_warnings)
+
+# Perception (issue 5): the blob detection framework of the paper's Figure 6.
+# OpenCV and PCL stay private: no public header includes them.
+add_library(bondline_perception
+  src/perception/perception_status.cpp
+  src/perception/blob_detector.cpp
+  src/perception/blob_3d.cpp
+  src/perception/pose_tracker.cpp
+  src/perception/world_transform.cpp
+  src/perception/blob_kalman_filter.cpp
+  src/perception/blob_world_estimator.cpp
+  src/perception/blob_pipeline.cpp)
+target_include_directories(bondline_perception PUBLIC include)
+target_link_libraries(bondline_perception
+  PUBLIC bondline_core
+  PRIVATE opencv_core opencv_imgproc opencv_features2d pcl_common pcl_sample_consensus pcl_segmentation
+          bondline_warnings)

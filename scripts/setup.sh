@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libode-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  libopencv-dev libpcl-dev
 )
 
 missing=()
