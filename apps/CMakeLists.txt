@@ -17,7 +17,9 @@ bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
         beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml)
 
 # CLI11 is included here only: it costs seconds per translation unit.
-add_executable(bondline bondline/main.cpp bondline/plan_command.cpp)
+add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
   nlohmann_json::nlohmann_json CLI11::CLI11 bondline_warnings)
+# detect_command.cpp reads PNG files: OpenCV's image codecs, there only.
+target_link_libraries(bondline PRIVATE bondline_perception opencv_core opencv_imgproc opencv_imgcodecs)
 set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -14,6 +14,7 @@
 #include "bondline/core/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
+#include "detect_command.hpp"
 #include "embedded_configs.hpp"
 #include "plan_command.hpp"
 
@@ -219,12 +220,26 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   plan->add_option("--out", plan_options.output_path, "Write the trajectory CSV: t, positions, <name>_d, <name>_dd");
 
+  auto* detect = app.add_subcommand("detect", "Find paint blobs in one RGB-D frame (colour PNG + 16-bit depth PNG); JSON on stdout");
+  bondline::apps::DetectOptions detect_options;
+  detect->add_option("--color", detect_options.color_path, "8-bit colour PNG (required)");
+  detect->add_option("--depth", detect_options.depth_path, "16-bit single-channel depth PNG, same size, aligned (required)");
+  detect->add_option("--fx", detect_options.fx, "Focal length x, px (required)");
+  detect->add_option("--fy", detect_options.fy, "Focal length y, px (required)");
+  detect->add_option("--cx", detect_options.cx, "Principal point x, px (required)");
+  detect->add_option("--cy", detect_options.cy, "Principal point y, px (required)");
+  detect->add_option("--depth-scale", detect_options.depth_scale, "Metres per depth unit (default 0.001: millimetres)");
+  detect->add_option("--hsv-lo", detect_options.hsv_low, "Lower HSV bound h,s,v (default 5,150,50)");
+  detect->add_option("--hsv-hi", detect_options.hsv_high, "Upper HSV bound h,s,v (default 22,255,255)");
+  detect->footer(bondline::apps::kDetectHelpFooter);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
     if (*optimal) return armOptimal(delta_deg, arm_scenario, arm_vehicle);
     if (*plan) return bondline::apps::runPlanCommand(plan_options);
+    if (*detect) return bondline::apps::runDetectCommand(detect_options);
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);
