@@ -32,3 +32,12 @@ bondline_test(planning_tests
   LIBRARIES bondline_planning nlohmann_json::nlohmann_json)
 # The CLI tests run the bondline executable.
 add_dependencies(planning_tests bondline)
+bondline_test(perception_tests
+  SOURCES support/synthetic_rgbd_frame.cpp perception/approximate_time_synchronizer_test.cpp
+          perception/blob_detector_test.cpp perception/blob_3d_test.cpp perception/pose_tracker_test.cpp
+          perception/blob_kalman_filter_test.cpp perception/world_transform_test.cpp
+          perception/blob_world_estimator_test.cpp perception/blob_pipeline_test.cpp
+          perception/perception_parameters_test.cpp perception/detect_command_test.cpp
+  LIBRARIES bondline_perception nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+# The CLI tests run the bondline executable.
+add_dependencies(perception_tests bondline)

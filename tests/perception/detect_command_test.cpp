@@ -1,0 +1,199 @@
+// `bondline detect` as a user runs it: the built executable on PNG files
+// written here from a synthetic frame of known truth.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "perception/perception_test_support.hpp"
+#include "support/run_bondline.hpp"
+
+namespace bondline {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::CommandResult;
+using testing::runBondline;
+
+constexpr const char* kIntrinsics = " --fx 615 --fy 615 --cx 320 --cy 240";
+
+class DetectCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::filesystem::remove_all(directory_);
+    std::filesystem::create_directories(directory_);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory_); }
+
+  std::string path(const std::string& name) const { return (directory_ / name).string(); }
+
+  // PNG colour is stored as BGR; depth in millimetres, 16-bit.
+  void writeFrame(const RgbdFrame& frame, const std::string& color_name, const std::string& depth_name) const {
+    const cv::Mat rgb(frame.color.height, frame.color.width, CV_8UC3, const_cast<std::uint8_t*>(frame.color.rgb.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    ASSERT_TRUE(cv::imwrite(path(color_name), bgr));
+    const cv::Mat metres(frame.depth.height, frame.depth.width, CV_32FC1, const_cast<float*>(frame.depth.depth_m.data()));
+    cv::Mat millimetres;
+    metres.convertTo(millimetres, CV_16U, 1000.0);
+    ASSERT_TRUE(cv::imwrite(path(depth_name), millimetres));
+  }
+
+  CommandResult detect(const std::string& color, const std::string& depth, const std::string& extra = "",
+                       bool with_stderr = true) const {
+    return runBondline("detect --color " + path(color) + " --depth " + path(depth) + kIntrinsics + extra, with_stderr);
+  }
+
+  std::filesystem::path directory_ =
+      std::filesystem::temp_directory_path() /
+      ("bondline_detect_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+};
+
+TEST_F(DetectCommandTest, GivenASyntheticFrameThenTheJsonMatchesTheTruth) {
+  testing::SyntheticScene scene;
+  scene.discs.front().center_m = Vector3(0.15, 0.05, 1.6);
+  scene.plane_normal = testing::tiltedNormal(degreesToRadians(20.0), degreesToRadians(-25.0));
+  writeFrame(testing::renderSyntheticFrame(scene), "C.png", "D.png");
+  const CommandResult run = detect("C.png", "D.png", "", false);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json json = nlohmann::json::parse(run.output);
+  ASSERT_TRUE(json.contains("time_ms"));
+  EXPECT_GT(json["time_ms"].get<double>(), 0.0);
+  ASSERT_EQ(json["blobs"].size(), 1u);
+  const nlohmann::json& blob = json["blobs"][0];
+  for (const char* key : {"u", "v", "radius_px", "position_m", "normal", "points", "inlier_ratio"}) {
+    EXPECT_TRUE(blob.contains(key)) << key;
+  }
+  const Vector3 truth = testing::discCenterOnPlane(scene, 0);
+  const Vector3 position(blob["position_m"][0], blob["position_m"][1], blob["position_m"][2]);
+  const Vector3 normal(blob["normal"][0], blob["normal"][1], blob["normal"][2]);
+  EXPECT_LT((position - truth).norm(), 0.01);
+  EXPECT_NEAR(normal.norm(), 1.0, 1e-9);
+  EXPECT_LT(testing::angleDegrees(normal, scene.plane_normal), 1.0);
+  EXPECT_NEAR(blob["u"].get<double>(), 615.0 * truth.x() / truth.z() + 320.0, 2.0);
+  EXPECT_NEAR(blob["v"].get<double>(), 615.0 * truth.y() / truth.z() + 240.0, 2.0);
+  EXPECT_GT(blob["points"].get<int>(), 1000);
+  EXPECT_GT(blob["inlier_ratio"].get<double>(), 0.9);
+}
+
+TEST_F(DetectCommandTest, GivenTwoBlobsThenTheLargerComesFirst) {
+  testing::SyntheticScene scene;
+  scene.discs.push_back(testing::SyntheticDisc{Vector3(-0.45, 0.0, 1.5), 0.18});
+  writeFrame(testing::renderSyntheticFrame(scene), "C.png", "D.png");
+  const CommandResult run = detect("C.png", "D.png", "", false);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json json = nlohmann::json::parse(run.output);
+  ASSERT_EQ(json["blobs"].size(), 2u);
+  EXPECT_GT(json["blobs"][0]["radius_px"].get<double>(), json["blobs"][1]["radius_px"].get<double>());
+  EXPECT_LT(json["blobs"][0]["position_m"][0].get<double>(), -0.3);
+}
+
+TEST_F(DetectCommandTest, GivenNoPaintThenAnEmptyListAndStatusZero) {
+  testing::SyntheticScene scene;
+  scene.discs.front().radius_m = 0.0;
+  writeFrame(testing::renderSyntheticFrame(scene), "C.png", "D.png");
+  const CommandResult run = detect("C.png", "D.png", "", false);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(nlohmann::json::parse(run.output)["blobs"].empty());
+}
+
+TEST_F(DetectCommandTest, GivenOtherHsvThresholdsThenTheOrangeBlobIsNotFound) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  const CommandResult run = detect("C.png", "D.png", " --hsv-lo 100,150,50 --hsv-hi 120,255,255", false);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(nlohmann::json::parse(run.output)["blobs"].empty());
+}
+
+TEST_F(DetectCommandTest, GivenAMissingFileThenStatusTwoNamesIt) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  const CommandResult run = detect("C.png", "missing.png");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("--depth"));
+  EXPECT_THAT(run.output, HasSubstr("missing.png: no such file"));
+}
+
+TEST_F(DetectCommandTest, GivenAFileThatIsNotAnImageThenStatusTwo) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  std::ofstream(path("garbage.png")) << "this is not a PNG";
+  const CommandResult run = detect("garbage.png", "D.png");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("garbage.png: cannot read the file as an image"));
+}
+
+TEST_F(DetectCommandTest, GivenImagesOfDifferentSizesThenStatusTwoGivesBothSizes) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  ASSERT_TRUE(cv::imwrite(path("small.png"), cv::Mat(240, 320, CV_16UC1, cv::Scalar(1500))));
+  const CommandResult run = detect("C.png", "small.png");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("is 320x240 but --color"));
+  EXPECT_THAT(run.output, HasSubstr("is 640x480"));
+}
+
+TEST_F(DetectCommandTest, GivenWrongChannelCountsThenStatusTwo) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  ASSERT_TRUE(cv::imwrite(path("grey.png"), cv::Mat(480, 640, CV_8UC1, cv::Scalar(128))));
+  const CommandResult grey = detect("grey.png", "D.png");
+  EXPECT_EQ(grey.exit_code, 2);
+  EXPECT_THAT(grey.output, HasSubstr("--color"));
+  EXPECT_THAT(grey.output, HasSubstr("1 channel(s); expected 3"));
+  ASSERT_TRUE(cv::imwrite(path("depth3.png"), cv::Mat(480, 640, CV_16UC3, cv::Scalar(1500, 1500, 1500))));
+  const CommandResult depth = detect("C.png", "depth3.png");
+  EXPECT_EQ(depth.exit_code, 2);
+  EXPECT_THAT(depth.output, HasSubstr("depth3.png: 3 channels; expected 1"));
+}
+
+TEST_F(DetectCommandTest, GivenWrongBitDepthsThenStatusTwo) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  ASSERT_TRUE(cv::imwrite(path("depth8.png"), cv::Mat(480, 640, CV_8UC1, cv::Scalar(150))));
+  const CommandResult depth = detect("C.png", "depth8.png");
+  EXPECT_EQ(depth.exit_code, 2);
+  EXPECT_THAT(depth.output, HasSubstr("depth8.png: 8-bit depth; expected 16-bit"));
+  ASSERT_TRUE(cv::imwrite(path("color16.png"), cv::Mat(480, 640, CV_16UC3, cv::Scalar(30000, 20000, 1000))));
+  const CommandResult color = detect("color16.png", "D.png");
+  EXPECT_EQ(color.exit_code, 2);
+  EXPECT_THAT(color.output, HasSubstr("color16.png: 16-bit colour; expected 8-bit"));
+}
+
+TEST_F(DetectCommandTest, GivenBadFlagValuesThenStatusTwoNamesTheFlag) {
+  writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
+  const struct {
+    const char* arguments;
+    const char* message;
+  } cases[] = {
+      {" --hsv-lo 5,150", "--hsv-lo: expected h,s,v (three numbers), got '5,150'"},
+      {" --hsv-lo a,b,c", "--hsv-lo: expected h,s,v"},
+      {" --hsv-lo 200,150,50", "--hsv-lo: hue must be in 0-180"},
+      {" --hsv-hi 22,300,255", "--hsv-hi: saturation and value must be in 0-255"},
+      {" --hsv-lo 5,200,50 --hsv-hi 22,100,255", "--hsv-lo: saturation and value must not exceed --hsv-hi's"},
+      {" --depth-scale 0", "--depth-scale: must be > 0, got 0"},
+  };
+  for (const auto& bad : cases) {
+    const CommandResult run = detect("C.png", "D.png", bad.arguments);
+    EXPECT_EQ(run.exit_code, 2) << bad.arguments;
+    EXPECT_THAT(run.output, HasSubstr(bad.message)) << bad.arguments;
+  }
+  const CommandResult fx = runBondline("detect --color " + path("C.png") + " --depth " + path("D.png") +
+                                       " --fx abc --fy 615 --cx 320 --cy 240");
+  EXPECT_EQ(fx.exit_code, 2);
+  EXPECT_THAT(fx.output, HasSubstr("--fx: 'abc' is not a finite number"));
+  const CommandResult no_cy = runBondline("detect --color " + path("C.png") + " --depth " + path("D.png") +
+                                          " --fx 615 --fy 615 --cx 320");
+  EXPECT_EQ(no_cy.exit_code, 2);
+  EXPECT_THAT(no_cy.output, HasSubstr("--cy: required"));
+}
+
+TEST_F(DetectCommandTest, GivenHelpThenTheOutputContractIsExplained) {
+  const CommandResult run = runBondline("detect --help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_THAT(run.output, HasSubstr("--hsv-lo"));
+  EXPECT_THAT(run.output, HasSubstr("\"position_m\": [x, y, z]"));
+  EXPECT_THAT(run.output, HasSubstr("toward the camera"));
+}
+
+}  // namespace
+}  // namespace bondline
