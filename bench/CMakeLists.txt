@@ -7,3 +7,8 @@ set_target_properties(bondline_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 add_executable(bondline_planning_bench planning_bench.cpp)
 target_link_libraries(bondline_planning_bench PRIVATE bondline_planning benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(bondline_perception_bench perception_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/synthetic_rgbd_frame.cpp)
+target_include_directories(bondline_perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bondline_perception_bench PRIVATE bondline_perception benchmark::benchmark bondline_warnings)
+set_target_properties(bondline_perception_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
