@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   cyclonedds-dev cyclonedds-tools
+  libopencv-dev libpcl-dev
 )
 
 missing=()
