@@ -4,3 +4,14 @@ add_library(bondline_orchestrator
   src/bus_vehicle_link.cpp)
 target_include_directories(bondline_orchestrator PUBLIC include)
 target_link_libraries(bondline_orchestrator PUBLIC bondline_core bondline_behaviors PRIVATE bondline_bus bondline_warnings)
+
+# The service's durable journal (issue 7): SQLite, WAL, synchronous=FULL.
+find_package(SQLite3 REQUIRED)
+add_library(bondline_journal
+  src/journal_file.cpp
+  src/journal.cpp
+  src/journaling_vehicle_link.cpp
+  src/journal_reconciliation.cpp)
+target_include_directories(bondline_journal PUBLIC include)
+target_link_libraries(bondline_journal PUBLIC bondline_core bondline_behaviors nlohmann_json::nlohmann_json
+  PRIVATE SQLite::SQLite3 bondline_warnings)

@@ -10,6 +10,7 @@ packages=(
   gnuplot-nox
   cyclonedds-dev cyclonedds-tools
   libopencv-dev libpcl-dev
+  libboost-dev libsqlite3-dev
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #include "bondline/orchestrator/orchestrator.hpp"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 namespace bondline::orchestrator {
 
@@ -152,6 +153,12 @@ std::optional<behaviors::MissionReport> Orchestrator::report(const std::string& 
     report.reason = slot->cancelled_reason;
   }
   return report;
+}
+
+std::optional<nlohmann::json> Orchestrator::snapshot(const std::string& mission_id) const {
+  const MissionSlot* slot = find(mission_id);
+  if (!slot || !slot->started) return std::nullopt;
+  return slot->mission->snapshot();
 }
 
 bool Orchestrator::allFinished() const {

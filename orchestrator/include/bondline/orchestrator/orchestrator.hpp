@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ class Orchestrator {
   std::vector<std::string> missionIds() const;
   bool queued(const std::string& mission_id) const;
   std::optional<behaviors::MissionReport> report(const std::string& mission_id) const;
+  // The mission machine's snapshot (SensorMountMission::snapshot()) for the
+  // journal; nullopt for an unknown id or a mission still queued.
+  std::optional<nlohmann::json> snapshot(const std::string& mission_id) const;
   // Every mission ended and its vehicles flown home (or lost).
   bool allFinished() const;
   const FleetRegistry& fleet() const { return fleet_; }

@@ -1,0 +1,54 @@
+#include "bondline/orchestrator/journal_reconciliation.hpp"
+
+namespace bondline::orchestrator {
+
+behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
+    Journal& journal, const std::function<bool(const JournalMission&)>& agents_confirm, double now_s,
+    const std::string& reason) {
+  using Result = behaviors::BehaviorResult<ReconciliationOutcome>;
+  ReconciliationOutcome outcome;
+  JournalWrite write;
+  for (const JournalMission& mission : journal.missions()) {
+    if (mission.outcome != "in_progress") continue;
+    if (!mission.started) {
+      outcome.requeue.push_back(mission.id);
+      continue;
+    }
+    if (agents_confirm && agents_confirm(mission)) {
+      outcome.reattach.push_back(mission.id);
+      continue;
+    }
+    nlohmann::json view = mission.view.is_object() ? mission.view : nlohmann::json::object();
+    view["state"] = "interrupted";
+    view["outcome"] = "interrupted";
+    view["reason"] = reason;
+    write.updates.push_back({mission.id, "interrupted", "interrupted", reason, true, view, nullptr, now_s});
+    write.events.push_back({0, mission.id, "mission.interrupted", now_s,
+                            {{"mission_id", mission.id}, {"from", mission.state}, {"reason", reason}}});
+    outcome.interrupted.push_back(mission.id);
+  }
+  if (const auto committed = journal.commit(write); !committed) return Result::failure(committed.message());
+  return Result::success(std::move(outcome));
+}
+
+bool agentsStillRunJournaledGoals(const JournalMission& mission,
+                                  const std::map<std::string, JournalGoal>& last_goals,
+                                  const std::map<std::string, VehicleStateMessage>& latest_states) {
+  if (!mission.view.is_object() || !mission.view.contains("vehicles") || !mission.view["vehicles"].is_array()) {
+    return false;
+  }
+  int working = 0;
+  for (const nlohmann::json& vehicle : mission.view["vehicles"]) {
+    const std::string stage = vehicle.value("stage", "");
+    if (stage != "in_mission" && stage != "detaching") continue;
+    const std::string id = vehicle.value("vehicle_id", "");
+    const auto goal = last_goals.find(id);
+    const auto state = latest_states.find(id);
+    if (goal == last_goals.end() || state == latest_states.end()) return false;
+    if (goal->second.cancel || state->second.active_goal_id != goal->second.goal_id) return false;
+    ++working;
+  }
+  return working > 0;
+}
+
+}  // namespace bondline::orchestrator
