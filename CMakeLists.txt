@@ -46,6 +46,7 @@ add_subdirectory(agents)
 add_subdirectory(bus)
 add_subdirectory(behaviors)
 add_subdirectory(orchestrator)
+add_subdirectory(api)
 add_subdirectory(apps)
 
 if(BONDLINE_BUILD_TESTS)

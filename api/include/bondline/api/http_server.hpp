@@ -1,0 +1,78 @@
+#pragma once
+// The HTTP/1.1 server of the mission API (Boost.Beast inside http_server.cpp
+// only). It reads requests within limits and timeouts, hands them to the
+// Router, writes the answers, and keeps Server-Sent Event streams going.
+//
+// Limits: headers over max_header_bytes -> 431, a body over max_body_bytes ->
+// 413 (both then close the connection); a request must arrive within
+// read_timeout once its first byte has, a kept-alive connection is closed
+// after idle_timeout without one, and a reader that does not take its answer
+// within write_timeout is dropped. Over max_connections a new connection is
+// answered 503 and closed. Each connection's work runs on its own strand, so
+// one client's input never blocks another's.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "bondline/api/mission_service.hpp"
+#include "bondline/behaviors/behavior_result.hpp"
+
+namespace bondline::api {
+
+struct ServerOptions {
+  std::string address = "127.0.0.1";  // loopback unless told otherwise
+  std::uint16_t port = 8080;          // 0: any free port (see HttpServer::port())
+  int threads = 2;
+  std::size_t max_connections = 256;
+  std::size_t max_body_bytes = 64 * 1024;
+  std::size_t max_header_bytes = 8 * 1024;
+  std::chrono::milliseconds read_timeout{10'000};
+  std::chrono::milliseconds idle_timeout{30'000};
+  std::chrono::milliseconds write_timeout{10'000};
+  std::string bearer_token;  // empty: no auth
+  // Event streams: how often they look for new events, and how often an idle
+  // stream sends a comment so that proxies and clients see it alive.
+  std::chrono::milliseconds event_poll_interval{50};
+  std::chrono::milliseconds heartbeat_interval{15'000};
+};
+
+class HttpServer {
+ public:
+  // Binds and starts serving on its own threads. Fails (with the reason) when
+  // the address cannot be bound or the options make no sense.
+  static behaviors::BehaviorResult<std::unique_ptr<HttpServer>> start(MissionService& service,
+                                                                      const ServerOptions& options);
+  ~HttpServer();  // stop()
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  std::uint16_t port() const;
+  std::size_t openConnections() const;
+  // Closes the listener and every connection; joins the threads. Idempotent;
+  // call it from the thread that owns the server. port() is 0 afterwards.
+  void stop();
+
+  struct Implementation;
+
+ private:
+  explicit HttpServer(std::unique_ptr<Implementation> implementation);
+  std::unique_ptr<Implementation> implementation_;
+};
+
+// `bondline serve`'s HTTP part: serves until SIGINT or SIGTERM (or until
+// `keep_running` returns false, checked every 100 ms), then stops. Calls
+// `on_listening` with the bound port once it accepts connections. Returns 0
+// after a clean stop, 2 when it could not start (the reason on stderr).
+int runService(MissionService& service, const ServerOptions& options,
+               const std::function<void(std::uint16_t port)>& on_listening = {},
+               const std::function<bool()>& keep_running = {});
+
+// "127.0.0.1:8080", "0.0.0.0:80", "[::1]:8080", ":8080" (= 127.0.0.1), "8080".
+behaviors::BehaviorStatus parseListenAddress(const std::string& text, ServerOptions& options);
+
+// The OpenAPI document (docs/openapi.json) built into the library.
+std::string openApiDocument();
+
+}  // namespace bondline::api

@@ -1,0 +1,67 @@
+#pragma once
+// The HTTP API's routes over plain request and response values: method and path
+// matching, auth, content type, JSON parsing, validation, and the mapping of
+// service replies to status codes. The Beast server (http_server.hpp) only
+// moves bytes; everything a client can get wrong is decided here, which is
+// also where it is unit-tested.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bondline/api/mission_service.hpp"
+
+namespace bondline::api {
+
+struct HttpRequest {
+  std::string method;  // "GET", "POST", ...
+  std::string target;  // path and query, e.g. "/v1/missions?state=queued"
+  std::string content_type;
+  std::string authorization;
+  std::optional<std::string> last_event_id;
+  std::string body;
+};
+
+// An event stream the server keeps open: SSE from `after_id`, of one mission
+// or (mission_id empty) of all.
+struct EventStreamRequest {
+  std::string mission_id;
+  std::uint64_t after_id = 0;
+};
+
+struct HttpResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+  std::optional<EventStreamRequest> stream;  // set: answer with an SSE stream instead of `body`
+};
+
+struct RouterOptions {
+  // When set, POST endpoints need "Authorization: Bearer <token>".
+  std::string bearer_token;
+  // The OpenAPI document served at GET /v1/openapi.json.
+  std::string openapi_document;
+};
+
+class Router {
+ public:
+  Router(MissionService& service, RouterOptions options);
+  // Never throws: a failure inside the service is a 500 with a JSON body.
+  HttpResponse handle(const HttpRequest& request) const;
+
+ private:
+  MissionService& service_;
+  RouterOptions options_;
+};
+
+// {"error": code, "message": message, "fields": [{"field", "reason"}]} with the
+// status; used for the errors the server answers itself (413, 431, ...).
+HttpResponse errorResponse(int status, const std::string& code, const std::string& message,
+                           const std::vector<behaviors::FieldError>& fields = {});
+
+// "text/event-stream" framing of one event: id, event type, JSON data.
+std::string serverSentEvent(const MissionEvent& event);
+
+}  // namespace bondline::api

@@ -1,0 +1,422 @@
+// The only translation unit of the server that includes Boost.Beast (it costs
+// about 30 s and 1 GiB to compile): sockets, parsing within limits, timeouts,
+// and the event streams. What to answer is the Router's business.
+#include "bondline/api/http_server.hpp"
+
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+
+#include <array>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "bondline/api/router.hpp"
+#include "embedded_documents.hpp"
+
+namespace bondline::api {
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+using tcp = asio::ip::tcp;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kEventsPerWrite = 64;
+constexpr std::size_t kLingerBytes = 256 * 1024;
+constexpr std::chrono::milliseconds kLingerTime{1000};
+
+// What a connection over the cap gets before it is closed.
+std::string busyResponse() {
+  const std::string body = R"({"error":"unavailable","message":"too many connections, try again later"})";
+  return "HTTP/1.1 503 Service Unavailable\r\nServer: bondline\r\nContent-Type: application/json\r\n"
+         "Connection: close\r\nRetry-After: 1\r\nContent-Length: " +
+         std::to_string(body.size()) + "\r\n\r\n" + body;
+}
+
+}  // namespace
+
+struct HttpServer::Implementation {
+  Implementation(MissionService& service, const ServerOptions& server_options)
+      : service(service),
+        options(server_options),
+        router(service, RouterOptions{server_options.bearer_token, openApiDocument()}),
+        busy_response(busyResponse()),
+        acceptor(context),
+        retry_timer(context) {}
+
+  void accept();
+
+  MissionService& service;
+  ServerOptions options;
+  Router router;
+  std::string busy_response;
+  std::atomic<std::size_t> connections{0};
+  asio::io_context context;  // after `connections`: its handlers (sessions) die first
+  tcp::acceptor acceptor;
+  asio::steady_timer retry_timer;
+  std::vector<std::thread> threads;
+};
+
+namespace {
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(HttpServer::Implementation& server, tcp::socket socket)
+      : server_(server), stream_(std::move(socket)), timer_(stream_.get_executor()) {
+    ++server_.connections;
+  }
+  ~Session() { --server_.connections; }
+
+  void start() { awaitRequest(); }
+
+ private:
+  const ServerOptions& options() const { return server_.options; }
+
+  // Idle until the first byte of a request, then the whole request within read_timeout.
+  void awaitRequest() {
+    if (buffer_.size() > 0) return readHeader();
+    stream_.expires_after(options().idle_timeout);
+    stream_.async_read_some(buffer_.prepare(4096),
+                            [self = shared_from_this()](beast::error_code error, std::size_t bytes) {
+                              if (error) return self->close();
+                              self->buffer_.commit(bytes);
+                              self->readHeader();
+                            });
+  }
+
+  void readHeader() {
+    parser_.emplace();
+    parser_->header_limit(static_cast<std::uint32_t>(options().max_header_bytes));
+    parser_->body_limit(options().max_body_bytes);
+    deadline_ = Clock::now() + options().read_timeout;
+    stream_.expires_at(deadline_);
+    http::async_read_header(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code error, std::size_t) {
+      self->onHeader(error);
+    });
+  }
+
+  void onHeader(beast::error_code error) {
+    if (error) return onReadError(error);
+    const auto& header = parser_->get();
+    if (beast::iequals(header[http::field::expect], "100-continue") && !parser_->is_done()) {
+      stream_.expires_after(options().write_timeout);
+      static const char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
+      asio::async_write(stream_, asio::buffer(kContinue, sizeof kContinue - 1),
+                        [self = shared_from_this()](beast::error_code write_error, std::size_t) {
+                          if (write_error) return self->close();
+                          self->readBody();
+                        });
+      return;
+    }
+    if (parser_->is_done()) return handle();
+    readBody();
+  }
+
+  void readBody() {
+    stream_.expires_at(deadline_);
+    http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code error, std::size_t) {
+      if (error) return self->onReadError(error);
+      self->handle();
+    });
+  }
+
+  void onReadError(beast::error_code error) {
+    if (error == http::error::header_limit) {
+      return answerAndClose(errorResponse(431, "request_header_fields_too_large",
+                                          "the request headers exceed " + std::to_string(options().max_header_bytes) +
+                                              " bytes"));
+    }
+    if (error == http::error::body_limit) {
+      return answerAndClose(errorResponse(413, "payload_too_large",
+                                          "the body exceeds " + std::to_string(options().max_body_bytes) + " bytes"));
+    }
+    if (error.category() == beast::error_code(http::error::end_of_stream).category() && error != http::error::end_of_stream &&
+        error != http::error::partial_message) {
+      return answerAndClose(errorResponse(400, "bad_request", "malformed HTTP request: " + error.message()));
+    }
+    close();  // the peer went away, timed out, or the socket failed: nobody to answer
+  }
+
+  void handle() {
+    http::request<http::string_body> message = parser_->release();
+    HttpRequest request;
+    request.method = std::string(message.method_string());
+    request.target = std::string(message.target());
+    request.content_type = std::string(message[http::field::content_type]);
+    request.authorization = std::string(message[http::field::authorization]);
+    if (const auto found = message.find("Last-Event-ID"); found != message.end()) {
+      request.last_event_id = std::string(found->value());
+    }
+    request.body = std::move(message.body());
+    HttpResponse response = server_.router.handle(request);
+    if (response.stream) return startStream(*response.stream);
+    write(response, message.keep_alive());
+  }
+
+  http::response<http::string_body> toBeast(const HttpResponse& response, bool keep_alive) const {
+    http::response<http::string_body> message{static_cast<http::status>(response.status), 11};
+    message.set(http::field::server, "bondline");
+    message.set(http::field::content_type, response.content_type);
+    message.set(http::field::cache_control, "no-store");
+    for (const auto& [name, value] : response.headers) message.set(name, value);
+    message.body() = response.body;
+    message.keep_alive(keep_alive);
+    message.prepare_payload();
+    return message;
+  }
+
+  void write(const HttpResponse& response, bool keep_alive) {
+    auto message = std::make_shared<http::response<http::string_body>>(toBeast(response, keep_alive));
+    stream_.expires_after(options().write_timeout);
+    http::async_write(stream_, *message,
+                      [self = shared_from_this(), message, keep_alive](beast::error_code error, std::size_t) {
+                        if (error) return self->close();
+                        if (!keep_alive) return self->close();
+                        self->awaitRequest();
+                      });
+  }
+
+  // After a refused request the client may still be sending: answer, stop
+  // sending, and read what comes (briefly) so the answer is not lost to a reset.
+  void answerAndClose(const HttpResponse& response) {
+    auto message = std::make_shared<http::response<http::string_body>>(toBeast(response, false));
+    stream_.expires_after(options().write_timeout);
+    http::async_write(stream_, *message, [self = shared_from_this(), message](beast::error_code error, std::size_t) {
+      if (error) return self->close();
+      beast::error_code ignored;
+      self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+      self->stream_.expires_after(kLingerTime);
+      self->linger(0);
+    });
+  }
+
+  void linger(std::size_t drained) {
+    if (drained > kLingerBytes) return close();
+    stream_.async_read_some(asio::buffer(discard_), [self = shared_from_this(), drained](beast::error_code error,
+                                                                                          std::size_t bytes) {
+      if (error) return self->close();
+      self->linger(drained + bytes);
+    });
+  }
+
+  // --- Server-Sent Events ---
+  void startStream(const EventStreamRequest& request) {
+    stream_request_ = request;
+    after_id_ = request.after_id;
+    text_ =
+        "HTTP/1.1 200 OK\r\nServer: bondline\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
+        "Connection: close\r\nX-Accel-Buffering: no\r\n\r\nretry: 1000\n\n";
+    // The client sends nothing more; a completed read means it has gone.
+    stream_.socket().async_read_some(asio::buffer(discard_), [self = shared_from_this()](beast::error_code, std::size_t) {
+      self->close();
+    });
+    writeStream();
+  }
+
+  void writeStream() {
+    stream_.expires_after(options().write_timeout);
+    asio::async_write(stream_, asio::buffer(text_), [self = shared_from_this()](beast::error_code error, std::size_t) {
+      if (error || self->closed_) return self->close();
+      self->last_write_ = Clock::now();
+      self->pump();
+    });
+  }
+
+  void pump() {
+    if (closed_) return;
+    stream_.expires_never();
+    const EventPage page = server_.service.events(stream_request_.mission_id, after_id_, kEventsPerWrite);
+    if (!page.events.empty()) {
+      text_.clear();
+      for (const MissionEvent& event : page.events) text_ += serverSentEvent(event);
+      after_id_ = page.events.back().id;
+      return writeStream();
+    }
+    if (!page.found || page.complete) return finishStream();
+    if (Clock::now() - last_write_ >= options().heartbeat_interval) {
+      text_ = ": keep-alive\n\n";
+      return writeStream();
+    }
+    timer_.expires_after(options().event_poll_interval);
+    timer_.async_wait([self = shared_from_this()](beast::error_code error) {
+      if (error) return;
+      self->pump();
+    });
+  }
+
+  void finishStream() {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    close();
+  }
+
+  void close() {
+    if (closed_) return;
+    closed_ = true;
+    timer_.cancel();
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    stream_.close();
+  }
+
+  HttpServer::Implementation& server_;
+  beast::tcp_stream stream_;
+  asio::steady_timer timer_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  Clock::time_point deadline_;
+  std::array<char, 4096> discard_{};
+  EventStreamRequest stream_request_;
+  std::uint64_t after_id_ = 0;
+  std::string text_;
+  Clock::time_point last_write_ = Clock::now();
+  bool closed_ = false;
+};
+
+}  // namespace
+
+void HttpServer::Implementation::accept() {
+  acceptor.async_accept(asio::make_strand(context), [this](beast::error_code error, tcp::socket socket) {
+    if (error == asio::error::operation_aborted || !acceptor.is_open()) return;
+    if (error) {
+      // Out of descriptors or similar: try again shortly rather than spin.
+      retry_timer.expires_after(std::chrono::milliseconds(50));
+      retry_timer.async_wait([this](beast::error_code wait_error) {
+        if (!wait_error) accept();
+      });
+      return;
+    }
+    if (connections.load() >= options.max_connections) {
+      beast::error_code ignored;
+      socket.non_blocking(true, ignored);
+      socket.write_some(asio::buffer(busy_response), ignored);
+      socket.shutdown(tcp::socket::shutdown_both, ignored);
+      socket.close(ignored);
+    } else {
+      std::make_shared<Session>(*this, std::move(socket))->start();
+    }
+    accept();
+  });
+}
+
+HttpServer::HttpServer(std::unique_ptr<Implementation> implementation) : implementation_(std::move(implementation)) {}
+
+HttpServer::~HttpServer() { stop(); }
+
+behaviors::BehaviorResult<std::unique_ptr<HttpServer>> HttpServer::start(MissionService& service,
+                                                                         const ServerOptions& options) {
+  using Result = behaviors::BehaviorResult<std::unique_ptr<HttpServer>>;
+  if (options.threads < 1 || options.threads > 64) return Result::failure("threads: must be within [1, 64]");
+  if (options.max_connections < 1) return Result::failure("max_connections: must be >= 1");
+  if (options.max_body_bytes < 1 || options.max_header_bytes < 256) {
+    return Result::failure("max_body_bytes must be >= 1 and max_header_bytes >= 256");
+  }
+  using std::chrono::milliseconds;
+  for (const milliseconds timeout : {options.read_timeout, options.idle_timeout, options.write_timeout,
+                                     options.event_poll_interval, options.heartbeat_interval}) {
+    if (timeout <= milliseconds(0)) return Result::failure("timeouts and intervals must be > 0");
+  }
+  beast::error_code error;
+  const asio::ip::address address = asio::ip::make_address(options.address, error);
+  if (error) return Result::failure("listen address '" + options.address + "': " + error.message());
+  auto implementation = std::make_unique<Implementation>(service, options);
+  tcp::acceptor& acceptor = implementation->acceptor;
+  const tcp::endpoint endpoint(address, options.port);
+  acceptor.open(endpoint.protocol(), error);
+  if (!error) acceptor.set_option(asio::socket_base::reuse_address(true), error);
+  if (!error) acceptor.bind(endpoint, error);
+  if (!error) acceptor.listen(asio::socket_base::max_listen_connections, error);
+  if (error) {
+    return Result::failure("cannot listen on " + options.address + ":" + std::to_string(options.port) + ": " +
+                           error.message());
+  }
+  implementation->accept();
+  for (int i = 0; i < options.threads; ++i) {
+    implementation->threads.emplace_back([context = &implementation->context] {
+      for (;;) {
+        try {
+          context->run();
+          return;
+        } catch (const std::exception& failure) {
+          // A handler must never take the server down; log and keep serving.
+          std::cerr << "bondline api: a connection failed: " << failure.what() << "\n";
+        }
+      }
+    });
+  }
+  return Result::success(std::unique_ptr<HttpServer>(new HttpServer(std::move(implementation))));
+}
+
+std::uint16_t HttpServer::port() const {
+  if (!implementation_) return 0;
+  beast::error_code error;
+  const tcp::endpoint endpoint = implementation_->acceptor.local_endpoint(error);
+  return error ? 0 : endpoint.port();
+}
+
+std::size_t HttpServer::openConnections() const {
+  return implementation_ ? implementation_->connections.load() : 0;
+}
+
+void HttpServer::stop() {
+  if (!implementation_) return;
+  implementation_->context.stop();
+  for (std::thread& thread : implementation_->threads) thread.join();
+  // Destroying the context destroys every session with its socket.
+  implementation_.reset();
+}
+
+int runService(MissionService& service, const ServerOptions& options,
+               const std::function<void(std::uint16_t port)>& on_listening, const std::function<bool()>& keep_running) {
+  auto started = HttpServer::start(service, options);
+  if (!started) {
+    std::cerr << "error: " << started.message() << "\n";
+    return 2;
+  }
+  std::unique_ptr<HttpServer> server = std::move(started.value());
+  if (on_listening) on_listening(server->port());
+  asio::io_context signal_context;
+  asio::signal_set signals(signal_context, SIGINT, SIGTERM);
+  bool signalled = false;
+  signals.async_wait([&](const beast::error_code& error, int) {
+    if (!error) signalled = true;
+  });
+  while (!signalled && (!keep_running || keep_running())) {
+    signal_context.run_for(std::chrono::milliseconds(100));
+  }
+  signals.cancel();
+  server->stop();
+  return 0;
+}
+
+behaviors::BehaviorStatus parseListenAddress(const std::string& text, ServerOptions& options) {
+  using behaviors::BehaviorStatus;
+  std::string host = "127.0.0.1";
+  std::string port_text = text;
+  if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
+    host = text.substr(0, colon);
+    port_text = text.substr(colon + 1);
+    if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+    if (host.empty()) host = "127.0.0.1";
+  }
+  if (port_text.empty() || port_text.size() > 5 ||
+      port_text.find_first_not_of("0123456789") != std::string::npos || std::stoul(port_text) > 65535) {
+    return BehaviorStatus::failure("--listen '" + text + "': the port must be a number within [0, 65535]");
+  }
+  beast::error_code error;
+  asio::ip::make_address(host, error);
+  if (error) return BehaviorStatus::failure("--listen '" + text + "': '" + host + "' is not an IP address");
+  options.address = host;
+  options.port = static_cast<std::uint16_t>(std::stoul(port_text));
+  return BehaviorStatus::success();
+}
+
+std::string openApiDocument() { return std::string(embedded::embeddedFile("openapi")); }
+
+}  // namespace bondline::api
