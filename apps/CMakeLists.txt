@@ -25,3 +25,6 @@ target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_em
 # detect_command.cpp reads PNG files: OpenCV's image codecs, there only.
 target_link_libraries(bondline PRIVATE bondline_perception opencv_core opencv_imgproc opencv_imgcodecs)
 set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The mission API's HTTP client (issue 7).
+target_sources(bondline PRIVATE bondline/mission_command.cpp)
+target_link_libraries(bondline PRIVATE bondline_api)

@@ -16,6 +16,7 @@
 #include "bondline/runner/scenario_sweep.hpp"
 #include "detect_command.hpp"
 #include "embedded_configs.hpp"
+#include "mission_command.hpp"
 #include "plan_command.hpp"
 
 namespace {
@@ -246,6 +247,8 @@ int main(int argc, char** argv) {
   detect->add_option("--hsv-hi", detect_options.hsv_high, "Upper HSV bound h,s,v (default 22,255,255)");
   detect->footer(bondline::apps::kDetectHelpFooter);
 
+  const bondline::apps::MissionCommands mission_commands(app);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
@@ -272,6 +275,7 @@ int main(int argc, char** argv) {
       return bondline::apps::runPlanCommand(plan_options);
     }
     if (*detect) return bondline::apps::runDetectCommand(detect_options);
+    if (mission_commands.selected()) return mission_commands.run();
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);
