@@ -1,0 +1,116 @@
+// The POST /v1/missions body on its own: sites, defaults, the normalised form,
+// the battery check, the command bodies, and the router's answers without sockets.
+#include <gmock/gmock.h>
+
+#include "bondline/api/mission_request.hpp"
+#include "bondline/api/router.hpp"
+#include "support/fake_mission_service.hpp"
+
+namespace bondline::api {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+SiteCatalog sites() { return SiteCatalog({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), ""}}); }
+
+json body() {
+  return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 300.0}, {"worklife_s", 600.0}, {"sensor", "strain"}};
+}
+
+TEST(MissionRequest, NamedSiteAndDefaultsMakeTheSpec) {
+  const ParsedMissionRequest parsed = parseMissionRequest(body(), sites(), MissionDefaults{}, "m-7");
+  ASSERT_TRUE(parsed.errors.empty()) << behaviors::joinFieldErrors(parsed.errors);
+  EXPECT_EQ(parsed.spec.id, "m-7");
+  EXPECT_EQ(parsed.spec.target, Vector3(6.0, 0.0, 3.0));
+  EXPECT_EQ(parsed.spec.normal, -Vector3::UnitX());
+  EXPECT_EQ(parsed.spec.sprayer_id, "sprayer");
+  EXPECT_EQ(parsed.spec.manipulator_id, "manipulator");
+  EXPECT_EQ(parsed.spec.spray_duration_s, 4.0);
+  EXPECT_EQ(parsed.normalized["site"]["name"], "pier-wall");
+  EXPECT_EQ(parsed.normalized["hints"], json::object());
+}
+
+TEST(MissionRequest, CoordinatesIdHintsAndVehiclesAreTakenAsGiven) {
+  json given = body();
+  given["site"] = {{"point", {1.0, 2.0, 3.0}}, {"normal", {0.0, 0.0, -1.0}}};
+  given["id"] = "deck-3";
+  given["sprayer"] = "s2";
+  given["manipulator"] = "m2";
+  given["hints"] = {{"approach_speed_mps", 0.2}};
+  const ParsedMissionRequest parsed = parseMissionRequest(given, sites(), MissionDefaults{}, "m-1");
+  ASSERT_TRUE(parsed.errors.empty()) << behaviors::joinFieldErrors(parsed.errors);
+  EXPECT_EQ(parsed.spec.id, "deck-3");
+  EXPECT_EQ(parsed.spec.normal, Vector3(0.0, 0.0, -1.0));
+  EXPECT_EQ(parsed.spec.hints.approach_speed_mps, 0.2);
+  EXPECT_TRUE(parsed.normalized["site"]["name"].is_null());
+  EXPECT_EQ(parsed.normalized["sprayer"], "s2");
+}
+
+TEST(MissionRequest, VehiclesAreRequiredWhenTheServiceHasNoDefault) {
+  const ParsedMissionRequest parsed = parseMissionRequest(body(), sites(), MissionDefaults{"", "", 4.0}, "m-1");
+  ASSERT_EQ(parsed.errors.size(), 2u);
+  EXPECT_EQ(parsed.errors[0].text(), "sprayer: is required");
+  EXPECT_EQ(parsed.errors[1].text(), "manipulator: is required");
+}
+
+TEST(MissionRequest, CureMustFitTheRemainingFlightTime) {
+  behaviors::MissionSpec spec;
+  spec.cure_s = 300.0;
+  spec.manipulator_id = "manipulator";
+  const behaviors::MissionPolicy policy;
+  // (30 + 15 + 300 + 10 + 10) * 1.25 = 456.25 s
+  EXPECT_FALSE(checkCureFitsFlightTime(spec, 456.25, policy));
+  const auto refused = checkCureFitsFlightTime(spec, 456.0, policy);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->field, "cure_s");
+  EXPECT_THAT(refused->reason, HasSubstr("needs about 456 s"));
+}
+
+TEST(MissionRequest, CommandBodies) {
+  std::string reason;
+  EXPECT_TRUE(parseAbortCommand(nullptr, reason).empty());
+  EXPECT_EQ(reason, kDefaultAbortReason);
+  EXPECT_TRUE(parseAbortCommand({{"reason", "rain"}}, reason).empty());
+  EXPECT_EQ(reason, "rain");
+  EXPECT_EQ(parseAbortCommand({{"why", "rain"}}, reason).at(0).text(), "why: unknown field");
+  EXPECT_EQ(parseAbortCommand("rain", reason).at(0).field, "body");
+  EXPECT_TRUE(parseEmptyCommand(json::object()).empty());
+  EXPECT_EQ(parseEmptyCommand({{"at", 3}}).at(0).text(), "at: unknown field");
+}
+
+TEST(MissionRequest, SiteCatalogIsChecked) {
+  const SiteCatalog bad({{"a", Vector3(0, 0, 0), Vector3(0, 0, 2), ""}, {"a", Vector3(0, 0, 0), Vector3::UnitZ(), ""}});
+  const auto errors = bad.validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].field, "sites[0].normal");
+  EXPECT_EQ(errors[1].field, "sites[1].name");
+}
+
+TEST(Router, DecodesPathsAndNamesTheCreatedMission) {
+  testing::FakeMissionService service;
+  const Router router(service, RouterOptions{});
+  HttpRequest post{"POST", "/v1/missions", "application/json", "", std::nullopt, body().dump()};
+  post.body = json{{"site", "pier-wall"}, {"force_n", 5}, {"cure_s", 30}, {"worklife_s", 600}, {"sensor", "x"},
+                   {"id", "a.b-c"}}.dump();
+  const HttpResponse created = router.handle(post);
+  ASSERT_EQ(created.status, 201) << created.body;
+  ASSERT_EQ(created.headers.size(), 1u);
+  EXPECT_EQ(created.headers[0], (std::pair<std::string, std::string>{"Location", "/v1/missions/a.b-c"}));
+  EXPECT_EQ(router.handle({"GET", "/v1/missions/a%2Eb-c", "", "", std::nullopt, ""}).status, 200);
+  EXPECT_EQ(router.handle({"GET", "/v1/missions/a%2", "", "", std::nullopt, ""}).status, 404);
+  const HttpResponse stream = router.handle({"GET", "/v1/missions/a.b-c/events", "", "", std::string(" 2 "), ""});
+  ASSERT_TRUE(stream.stream);
+  EXPECT_EQ(stream.stream->after_id, 2u);
+  EXPECT_EQ(stream.content_type, "text/event-stream");
+}
+
+TEST(Router, ServerSentEventFraming) {
+  const MissionEvent event{12, "m-1", "mission.state", 3.5, {{"to", "cure/hold"}}};
+  EXPECT_EQ(serverSentEvent(event),
+            "id: 12\nevent: mission.state\ndata: {\"data\":{\"to\":\"cure/hold\"},\"id\":12,\"mission_id\":\"m-1\","
+            "\"time_s\":3.5,\"type\":\"mission.state\"}\n\n");
+}
+
+}  // namespace
+}  // namespace bondline::api

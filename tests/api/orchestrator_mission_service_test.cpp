@@ -1,0 +1,308 @@
+// OrchestratorMissionService over a real Orchestrator, a real journal and two
+// scripted agents behind the VehicleLink: missions run, pause, resume, abort
+// and queue; everything is journaled and comes back after a restart.
+#include <gmock/gmock.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+#include "api_test_support.hpp"
+#include "bondline/api/orchestrator_mission_service.hpp"
+#include "bondline/orchestrator/journal_reconciliation.hpp"
+#include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "scripted_vehicle_link.hpp"
+
+namespace bondline::testing {
+namespace {
+
+using ::testing::Contains;
+using ::testing::HasSubstr;
+using api::ServiceStatus;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const Vector3 kTarget(6.0, 0.0, 3.0);
+
+json request(double cure_s = 20.0) {
+  return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", cure_s}, {"worklife_s", 300.0}, {"sensor", "strain"}};
+}
+
+// Journal, scripted agents, journaling link, orchestrator and service, stepped every 0.1 s.
+struct Harness {
+  explicit Harness(const std::string& journal_path, bool reconcile = false)
+      : scripted(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX()) {
+    auto opened = orchestrator::Journal::open(journal_path);
+    if (!opened) throw std::runtime_error(opened.message());
+    journal = std::move(opened.value());
+    if (reconcile) {
+      auto reconciled = orchestrator::reconcileInFlightMissions(*journal, {}, 0.0);
+      if (!reconciled) throw std::runtime_error(reconciled.message());
+      interrupted = reconciled.value().interrupted;
+    }
+    link = std::make_unique<orchestrator::JournalingVehicleLink>(scripted, *journal);
+    orchestrator = std::make_unique<orchestrator::Orchestrator>(*link, behaviors::MissionPolicy{},
+                                                                journal->lastGoalId() + 1);
+    api::OrchestratorServiceOptions options;
+    options.sites = api::SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}});
+    auto created = api::OrchestratorMissionService::create(*orchestrator, *journal, options);
+    if (!created) throw std::runtime_error(created.message());
+    service = std::move(created.value());
+  }
+
+  void step() {
+    now += 0.1;
+    scripted.setTime(now);
+    link->setTime(now);
+    service->step(now);
+  }
+  bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
+    const double end = now + max_s;
+    while (now < end) {
+      step();
+      if (done()) return true;
+    }
+    return false;
+  }
+  json view(const std::string& id) { return service->get(id).body; }
+  std::string state(const std::string& id) { return view(id).value("state", ""); }
+  bool reaches(const std::string& id, const std::string& path, double max_s = 600.0) {
+    return runUntil([&] { return state(id) == path; }, max_s);
+  }
+  std::vector<api::MissionEvent> events(const std::string& mission_id = {}) {
+    return service->events(mission_id, 0, SIZE_MAX).events;
+  }
+
+  ScriptedVehicleLink scripted;
+  std::unique_ptr<orchestrator::Journal> journal;
+  std::unique_ptr<orchestrator::JournalingVehicleLink> link;
+  std::unique_ptr<orchestrator::Orchestrator> orchestrator;
+  std::unique_ptr<api::OrchestratorMissionService> service;
+  std::vector<std::string> interrupted;
+  double now = 0.0;
+};
+
+class OrchestratorServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() /
+                 ("bondline-service-" + std::to_string(::getpid()) + "-" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+  std::string journalPath() const { return (directory_ / "journal.db").string(); }
+  fs::path directory_;
+};
+
+std::vector<std::string> statesEntered(const std::vector<api::MissionEvent>& events) {
+  std::vector<std::string> states;
+  for (const auto& event : events) {
+    if (event.type == "mission.state") states.push_back(event.data["to"]);
+  }
+  return states;
+}
+
+TEST_F(OrchestratorServiceTest, SubmittedMissionRunsToTheEndWithEveryEventJournaled) {
+  Harness harness(journalPath());
+  harness.step();  // the fleet reports in
+  const api::ServiceReply created = harness.service->submit(request());
+  ASSERT_EQ(created.status, ServiceStatus::created) << created.message << behaviors::joinFieldErrors(created.errors);
+  EXPECT_EQ(created.body["id"], "m-1");
+  EXPECT_EQ(created.body["state"], "preflight");
+  ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
+  EXPECT_LE(harness.view("m-1")["progress"]["cure_remaining_s"].get<double>(), 20.0);
+  ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-1")["outcome"] == "completed"; }));
+
+  const std::vector<api::MissionEvent> events = harness.events("m-1");
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().type, "mission.submitted");
+  const std::vector<std::string> states = statesEntered(events);
+  for (const char* path : {"preflight", "spray/transit", "spray/spraying", "detect/search", "approach", "contact",
+                           "cure/hold", "detach", "completed"}) {
+    EXPECT_THAT(states, Contains(path));
+  }
+  std::vector<std::string> types;
+  for (const auto& event : events) types.push_back(event.type);
+  EXPECT_THAT(types, Contains("mission.progress"));
+  EXPECT_EQ(types.back(), "mission.finished");
+  for (std::size_t i = 1; i < events.size(); ++i) EXPECT_GT(events[i].id, events[i - 1].id);
+  // The journal holds the same events under the same ids, and the final state with a snapshot.
+  const std::vector<orchestrator::JournalEvent> stored = harness.journal->events(0, SIZE_MAX);
+  const std::vector<api::MissionEvent> all = harness.events();
+  ASSERT_EQ(stored.size(), all.size());
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    EXPECT_EQ(stored[i].id, all[i].id);
+    EXPECT_EQ(stored[i].type, all[i].type);
+  }
+  const auto mission = harness.journal->mission("m-1");
+  ASSERT_TRUE(mission);
+  EXPECT_EQ(mission->outcome, "completed");
+  EXPECT_EQ(mission->snapshot["format"], "bondline.sensor_mount_mission/1");
+  EXPECT_EQ(mission->request["site"]["name"], "pier-wall");
+  EXPECT_TRUE(harness.service->events("m-1", events.back().id, 10).complete);
+  EXPECT_EQ(harness.journal->lastGoalId(), harness.scripted.received.back().goal_id);
+}
+
+TEST_F(OrchestratorServiceTest, PauseInTheCureHoldsAndResumeReturnsToTheExactStep) {
+  Harness harness(journalPath());
+  harness.step();
+  ASSERT_EQ(harness.service->submit(request(30.0)).status, ServiceStatus::created);
+  ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
+  EXPECT_EQ(harness.service->resume("m-1").status, ServiceStatus::conflict);  // running, not paused
+  const api::ServiceReply paused = harness.service->pause("m-1");
+  ASSERT_EQ(paused.status, ServiceStatus::ok) << paused.message;
+  EXPECT_EQ(paused.body["state"], "paused");
+  EXPECT_EQ(paused.body["paused_in"], "cure/hold");
+  EXPECT_EQ(harness.service->pause("m-1").status, ServiceStatus::conflict);
+  for (int i = 0; i < 20; ++i) harness.step();
+  EXPECT_EQ(harness.state("m-1"), "paused");
+  const api::ServiceReply resumed = harness.service->resume("m-1");
+  ASSERT_EQ(resumed.status, ServiceStatus::ok) << resumed.message;
+  EXPECT_EQ(resumed.body["state"], "cure/hold");
+  ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-1")["outcome"] == "completed"; }));
+  std::vector<std::string> commands;
+  for (const auto& event : harness.events("m-1")) {
+    if (event.type == "mission.command") commands.push_back(event.data["command"]);
+  }
+  EXPECT_EQ(commands, (std::vector<std::string>{"pause", "resume"}));
+  EXPECT_EQ(harness.view("m-1")["pauses"].size(), 1u);
+}
+
+TEST_F(OrchestratorServiceTest, AbortDuringTheApproachEndsTheMissionAndBringsTheVehiclesDown) {
+  Harness harness(journalPath());
+  harness.step();
+  ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
+  ASSERT_TRUE(harness.reaches("m-1", "approach"));
+  const api::ServiceReply aborted = harness.service->abort("m-1", "gusts over 8 m/s");
+  ASSERT_EQ(aborted.status, ServiceStatus::ok) << aborted.message;
+  EXPECT_EQ(aborted.body["outcome"], "aborted");
+  EXPECT_EQ(aborted.body["reason"], "gusts over 8 m/s");
+  const api::ServiceReply again = harness.service->abort("m-1", "twice");
+  EXPECT_EQ(again.status, ServiceStatus::conflict);
+  ASSERT_TRUE(harness.runUntil([&] {
+    const json vehicles = harness.view("m-1")["vehicles"];
+    return std::all_of(vehicles.begin(), vehicles.end(), [](const json& v) { return v["stage"] == "landed"; });
+  }));
+  EXPECT_EQ(harness.journal->mission("m-1")->outcome, "aborted");
+  EXPECT_EQ(harness.events("m-1").back().type, "mission.finished");
+}
+
+TEST_F(OrchestratorServiceTest, SecondMissionQueuesAndStartsWhenTheTeamIsFree) {
+  Harness harness(journalPath());
+  harness.step();
+  ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
+  const api::ServiceReply second = harness.service->submit(request());
+  ASSERT_EQ(second.status, ServiceStatus::created);
+  EXPECT_EQ(second.body["state"], "queued");
+  EXPECT_EQ(harness.service->pause("m-2").status, ServiceStatus::conflict);
+  ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
+  EXPECT_EQ(harness.state("m-2"), "queued");
+  EXPECT_EQ(harness.service->list("queued").body["missions"].size(), 1u);
+  ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-2")["outcome"] == "completed"; }, 1200.0));
+  EXPECT_EQ(harness.view("m-1")["outcome"], "completed");
+  const double first_ended = harness.view("m-1")["phases"].back()["end_s"];
+  const double second_began = harness.view("m-2")["phases"].front()["start_s"];
+  EXPECT_GT(second_began, harness.view("m-1")["phases"].front()["start_s"].get<double>());
+  EXPECT_LT(second_began, first_ended + 60.0);
+  EXPECT_EQ(harness.service->list("completed").body["missions"].size(), 2u);
+}
+
+TEST_F(OrchestratorServiceTest, RefusedRequestsLeaveTheJournalUntouched) {
+  Harness harness(journalPath());
+  harness.step();
+  json unknown_vehicle = request();
+  unknown_vehicle["sprayer"] = "sprayer-9";
+  for (const json& body : {json{{"site", "pier-wall"}}, request(1500.0), unknown_vehicle,
+                           json{{"site", "nowhere"}, {"force_n", 90}, {"cure_s", 20}, {"worklife_s", 300}, {"sensor", "x"}}}) {
+    const api::ServiceReply refused = harness.service->submit(body);
+    EXPECT_EQ(refused.status, ServiceStatus::invalid) << body.dump();
+    EXPECT_FALSE(refused.errors.empty());
+  }
+  EXPECT_THAT(behaviors::joinFieldErrors(harness.service->submit(request(1500.0)).errors), HasSubstr("cure_s"));
+  EXPECT_THAT(behaviors::joinFieldErrors(harness.service->submit(unknown_vehicle).errors),
+              HasSubstr("no vehicle 'sprayer-9'"));
+  EXPECT_TRUE(harness.journal->missions().empty());
+  EXPECT_EQ(harness.journal->lastEventId(), 0u);
+  EXPECT_EQ(harness.service->list("").body["missions"].size(), 0u);
+}
+
+TEST_F(OrchestratorServiceTest, RestartShowsEverythingAgainAndMarksTheMissionInFlightInterrupted) {
+  std::uint64_t last_event = 0;
+  std::uint64_t last_goal = 0;
+  {
+    Harness harness(journalPath());
+    harness.step();
+    ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
+    ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-1")["outcome"] == "completed"; }));
+    ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
+    ASSERT_TRUE(harness.reaches("m-2", "cure/hold"));
+    last_event = harness.events().back().id;
+    last_goal = harness.journal->lastGoalId();
+  }  // gone without a word, as after SIGKILL: nothing is flushed on the way out
+  Harness restarted(journalPath(), true);
+  EXPECT_EQ(restarted.interrupted, std::vector<std::string>{"m-2"});
+  EXPECT_EQ(restarted.view("m-1")["outcome"], "completed");
+  EXPECT_EQ(restarted.view("m-1")["request"]["site"]["name"], "pier-wall");
+  const json interrupted = restarted.view("m-2");
+  EXPECT_EQ(interrupted["state"], "interrupted");
+  EXPECT_THAT(interrupted["reason"].get<std::string>(), HasSubstr("restarted"));
+  EXPECT_EQ(restarted.service->pause("m-2").status, ServiceStatus::conflict);
+  const std::vector<api::MissionEvent> events = restarted.events();
+  ASSERT_EQ(events.size(), last_event + 1);  // every event, then the interruption
+  EXPECT_EQ(events.back().type, "mission.interrupted");
+  EXPECT_TRUE(restarted.service->events("m-2", 0, SIZE_MAX).complete);
+  // New work continues the ids and the mission names.
+  restarted.step();
+  const api::ServiceReply third = restarted.service->submit(request());
+  ASSERT_EQ(third.status, ServiceStatus::created);
+  EXPECT_EQ(third.body["id"], "m-3");
+  EXPECT_GT(restarted.events().back().id, last_event + 1);
+  ASSERT_TRUE(restarted.runUntil([&] { return !restarted.scripted.received.empty(); }, 30.0));
+  EXPECT_GT(restarted.scripted.received.front().goal_id, last_goal);
+}
+
+TEST_F(OrchestratorServiceTest, HttpClientsFollowAMissionWhileTheLoopRunsOnItsOwnThread) {
+  Harness harness(journalPath());
+  harness.step();
+  auto started = api::HttpServer::start(*harness.service, testServerOptions());
+  ASSERT_TRUE(started) << started.message();
+  std::atomic<bool> running{true};
+  std::thread loop([&] {
+    while (running) {
+      harness.step();
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  api::ClientOptions options;
+  options.port = started.value()->port();
+  const api::HttpClient client(options);
+  const api::ClientResponse created = client.request("POST", "/v1/missions", request().dump());
+  ASSERT_EQ(created.status, 201) << created.body;
+  std::vector<std::string> states;
+  const api::StreamOutcome outcome = client.streamEvents(
+      "/v1/missions/m-1/events", std::nullopt,
+      [&](const api::ServerSentEvent& event) {
+        if (event.type == "mission.state") states.push_back(json::parse(event.data)["data"]["to"]);
+        if (event.type == "mission.state" && states.back() == "cure/hold" &&
+            std::count(states.begin(), states.end(), "paused") == 0) {
+          EXPECT_EQ(client.request("POST", "/v1/missions/m-1/pause").status, 200);
+          EXPECT_EQ(client.request("POST", "/v1/missions/m-1/resume").status, 200);
+        }
+        return true;
+      },
+      std::chrono::milliseconds(5000));
+  running = false;
+  loop.join();
+  EXPECT_TRUE(outcome.ended_by_server) << outcome.error;
+  ASSERT_FALSE(states.empty());
+  EXPECT_EQ(states.back(), "completed");
+  EXPECT_THAT(states, Contains("paused"));
+  EXPECT_EQ(json::parse(client.request("GET", "/v1/missions/m-1").body)["outcome"], "completed");
+  started.value()->stop();
+}
+
+}  // namespace
+}  // namespace bondline::testing

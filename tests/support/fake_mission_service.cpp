@@ -1,0 +1,275 @@
+#include "fake_mission_service.hpp"
+
+#include <algorithm>
+
+#include "bondline/api/mission_view.hpp"
+
+namespace bondline::testing {
+
+using api::ServiceReply;
+using api::ServiceStatus;
+using behaviors::MissionOutcome;
+using nlohmann::json;
+
+FakeMissionService::FakeMissionService()
+    : sites_({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), "pier wall, 3 m up"},
+              {"girder-underside", Vector3(2.0, 0.0, 7.6), Vector3(0.0, -0.3746, -0.9272), "68 degree face"}}) {
+  for (const auto& [id, flight_time] : {std::pair{"sprayer", 1500.0}, {"manipulator", 1500.0}}) {
+    orchestrator::FleetEntry entry;
+    entry.vehicle_id = id;
+    entry.health = orchestrator::VehicleHealth::alive;
+    entry.last_heard_s = 0.0;
+    VehicleStateMessage state;
+    state.vehicle_id = id;
+    state.remaining_flight_time_s = flight_time;
+    state.state_of_charge = 0.95;
+    entry.state = state;
+    fleet_.push_back(entry);
+  }
+}
+
+FakeMissionService::Mission* FakeMissionService::find(const std::string& id) {
+  for (Mission& mission : missions_) {
+    if (mission.report.id == id) return &mission;
+  }
+  return nullptr;
+}
+
+json FakeMissionService::view(const Mission& mission) const {
+  behaviors::MissionReport report = mission.report;
+  report.now_s = now_s_;
+  return api::missionView({mission.request, report, mission.submitted_s, nullptr});
+}
+
+void FakeMissionService::emit(const std::string& mission_id, const std::string& type, json data) {
+  const std::uint64_t id = events_.empty() ? 1 : events_.back().id + 1;
+  events_.push_back({id, mission_id, type, now_s_, std::move(data)});
+}
+
+void FakeMissionService::transition(Mission& mission, const std::string& to) {
+  const std::string from = mission.report.state_path;
+  mission.report.state_path = to;
+  const std::string phase = to.substr(0, to.find('/'));
+  auto& phases = mission.report.phases;
+  const bool new_phase = to != "paused" && to != "queued" && mission.report.outcome == MissionOutcome::in_progress &&
+                         (phases.empty() || phases.back().name != phase);
+  if (new_phase) {
+    if (!phases.empty() && !phases.back().end_s) phases.back().end_s = now_s_;
+    phases.push_back({phase, now_s_, std::nullopt});
+  }
+  emit(mission.report.id, "mission.state", {{"from", from}, {"to", to}});
+}
+
+void FakeMissionService::startNextQueued() {
+  const bool busy = std::any_of(missions_.begin(), missions_.end(), [](const Mission& mission) {
+    return mission.report.outcome == MissionOutcome::in_progress && mission.report.state_path != "queued";
+  });
+  if (busy) return;
+  for (Mission& mission : missions_) {
+    if (mission.report.state_path == "queued" && mission.report.outcome == MissionOutcome::in_progress) {
+      transition(mission, "preflight");
+      return;
+    }
+  }
+}
+
+ServiceReply FakeMissionService::submit(const json& request) {
+  std::lock_guard lock(mutex_);
+  const std::string generated = "m-" + std::to_string(missions_.size() + 1);
+  api::ParsedMissionRequest parsed = api::parseMissionRequest(request, sites_, defaults_, generated);
+  if (parsed.errors.empty()) {
+    if (auto error = api::checkCureFitsFlightTime(parsed.spec, fleet_[1].state->remaining_flight_time_s, policy_)) {
+      parsed.errors.push_back(*error);
+    }
+  }
+  if (!parsed.errors.empty()) {
+    return ServiceReply::failure(ServiceStatus::invalid, "the mission request has invalid fields", parsed.errors);
+  }
+  if (find(parsed.spec.id)) {
+    return ServiceReply::failure(ServiceStatus::conflict, "a mission '" + parsed.spec.id + "' exists already");
+  }
+  Mission mission;
+  mission.request = parsed.normalized;
+  mission.submitted_s = now_s_;
+  mission.report.id = parsed.spec.id;
+  mission.report.state_path = "queued";
+  mission.report.cure.cure_s = parsed.spec.cure_s;
+  mission.report.cure.remaining_s = parsed.spec.cure_s;
+  mission.report.vehicles = {{parsed.spec.sprayer_id, "sprayer", "in_mission"},
+                             {parsed.spec.manipulator_id, "manipulator", "in_mission"}};
+  missions_.push_back(std::move(mission));
+  ++mutations_;
+  emit(parsed.spec.id, "mission.submitted", {{"request", parsed.normalized}});
+  startNextQueued();
+  return ServiceReply::success(view(missions_.back()), ServiceStatus::created);
+}
+
+ServiceReply FakeMissionService::list(const std::string& state_filter) {
+  std::lock_guard lock(mutex_);
+  json missions = json::array();
+  for (const Mission& mission : missions_) {
+    const json shown = view(mission);
+    if (api::matchesStateFilter(shown, state_filter)) missions.push_back(api::missionSummary(shown));
+  }
+  return ServiceReply::success({{"missions", std::move(missions)}});
+}
+
+ServiceReply FakeMissionService::get(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  const Mission* mission = find(mission_id);
+  if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+  return ServiceReply::success(view(*mission));
+}
+
+ServiceReply FakeMissionService::pause(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  Mission* mission = find(mission_id);
+  if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+  behaviors::MissionReport& report = mission->report;
+  if (report.outcome != MissionOutcome::in_progress) {
+    return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: the mission has ended");
+  }
+  if (report.state_path == "queued") return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: still queued");
+  if (report.state_path == "paused") return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: paused already");
+  report.paused_in = report.state_path;
+  report.pauses.push_back({report.state_path, now_s_, std::nullopt});
+  emit(mission_id, "mission.command", {{"command", "pause"}});
+  transition(*mission, "paused");
+  ++mutations_;
+  return ServiceReply::success(view(*mission));
+}
+
+ServiceReply FakeMissionService::resume(const std::string& mission_id) {
+  std::lock_guard lock(mutex_);
+  Mission* mission = find(mission_id);
+  if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+  behaviors::MissionReport& report = mission->report;
+  if (report.state_path != "paused") {
+    return ServiceReply::failure(ServiceStatus::conflict, "cannot resume: the mission is " + report.state_path +
+                                                              ", not paused");
+  }
+  const std::string back = report.paused_in;
+  report.paused_in.clear();
+  if (!report.pauses.empty()) report.pauses.back().end_s = now_s_;
+  emit(mission_id, "mission.command", {{"command", "resume"}});
+  transition(*mission, back);
+  ++mutations_;
+  return ServiceReply::success(view(*mission));
+}
+
+ServiceReply FakeMissionService::abort(const std::string& mission_id, const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  Mission* mission = find(mission_id);
+  if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+  if (mission->report.outcome != MissionOutcome::in_progress) {
+    return ServiceReply::failure(ServiceStatus::conflict,
+                                 std::string("cannot abort: the mission has ended (") +
+                                     behaviors::missionOutcomeName(mission->report.outcome) + ")");
+  }
+  emit(mission_id, "mission.command", {{"command", "abort"}, {"reason", reason}});
+  transition(*mission, "aborted");
+  mission->report.outcome = MissionOutcome::aborted;
+  mission->report.reason = reason;
+  emit(mission_id, "mission.finished", {{"outcome", "aborted"}, {"reason", reason}});
+  ++mutations_;
+  startNextQueued();
+  return ServiceReply::success(view(*mission));
+}
+
+api::EventPage FakeMissionService::events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) {
+  std::lock_guard lock(mutex_);
+  api::EventPage page;
+  const Mission* mission = nullptr;
+  if (!mission_id.empty()) {
+    mission = find(mission_id);
+    if (!mission) {
+      page.found = false;
+      return page;
+    }
+  }
+  auto next = std::upper_bound(events_.begin(), events_.end(), after_id,
+                               [](std::uint64_t id, const api::MissionEvent& event) { return id < event.id; });
+  for (; next != events_.end() && page.events.size() < limit; ++next) {
+    if (mission_id.empty() || next->mission_id == mission_id) page.events.push_back(*next);
+  }
+  if (mission && mission->report.outcome != MissionOutcome::in_progress) {
+    page.complete = std::none_of(next, events_.end(),
+                                 [&](const api::MissionEvent& event) { return event.mission_id == mission_id; });
+  }
+  return page;
+}
+
+ServiceReply FakeMissionService::fleet() {
+  std::lock_guard lock(mutex_);
+  json vehicles = json::array();
+  for (const auto& entry : fleet_) vehicles.push_back(api::vehicleView(entry));
+  return ServiceReply::success({{"vehicles", std::move(vehicles)}});
+}
+
+ServiceReply FakeMissionService::vehicle(const std::string& vehicle_id) {
+  std::lock_guard lock(mutex_);
+  for (const auto& entry : fleet_) {
+    if (entry.vehicle_id == vehicle_id) return ServiceReply::success(api::vehicleView(entry));
+  }
+  return ServiceReply::failure(ServiceStatus::not_found, "no vehicle '" + vehicle_id + "'");
+}
+
+ServiceReply FakeMissionService::health() {
+  std::lock_guard lock(mutex_);
+  return ServiceReply::success({{"status", "ok"}, {"time_s", now_s_}, {"missions", missions_.size()}});
+}
+
+void FakeMissionService::moveTo(const std::string& mission_id, const std::string& state_path) {
+  std::lock_guard lock(mutex_);
+  if (Mission* mission = find(mission_id)) transition(*mission, state_path);
+}
+
+void FakeMissionService::setCureRemaining(const std::string& mission_id, double remaining_s) {
+  std::lock_guard lock(mutex_);
+  Mission* mission = find(mission_id);
+  if (!mission) return;
+  mission->report.cure.start_s = mission->report.cure.start_s.value_or(now_s_);
+  mission->report.cure.remaining_s = remaining_s;
+  emit(mission_id, "mission.progress",
+       {{"state", mission->report.state_path}, {"cure_s", mission->report.cure.cure_s}, {"cure_remaining_s", remaining_s}});
+}
+
+void FakeMissionService::finish(const std::string& mission_id, MissionOutcome outcome, const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  Mission* mission = find(mission_id);
+  if (!mission) return;
+  transition(*mission, behaviors::missionOutcomeName(outcome));
+  if (!mission->report.phases.empty()) mission->report.phases.back().end_s = now_s_;
+  mission->report.outcome = outcome;
+  mission->report.reason = reason;
+  for (auto& vehicle : mission->report.vehicles) vehicle.stage = "landed";
+  emit(mission_id, "mission.finished", {{"outcome", behaviors::missionOutcomeName(outcome)}, {"reason", reason}});
+  startNextQueued();
+}
+
+void FakeMissionService::emitServiceEvents(int count) {
+  std::lock_guard lock(mutex_);
+  for (int i = 0; i < count; ++i) emit("", "service.tick", {{"n", i}});
+}
+
+void FakeMissionService::setTime(double now_s) {
+  std::lock_guard lock(mutex_);
+  now_s_ = now_s;
+}
+
+int FakeMissionService::mutations() const {
+  std::lock_guard lock(mutex_);
+  return mutations_;
+}
+
+std::size_t FakeMissionService::missionCount() const {
+  std::lock_guard lock(mutex_);
+  return missions_.size();
+}
+
+std::uint64_t FakeMissionService::lastEventId() const {
+  std::lock_guard lock(mutex_);
+  return events_.empty() ? 0 : events_.back().id;
+}
+
+}  // namespace bondline::testing
