@@ -156,23 +156,23 @@ class Session : public std::enable_shared_from_this<Session> {
     request.body = std::move(message.body());
     HttpResponse response = server_.router.handle(request);
     if (response.stream) return startStream(*response.stream);
-    write(response, message.keep_alive());
+    write(std::move(response), message.keep_alive());
   }
 
-  http::response<http::string_body> toBeast(const HttpResponse& response, bool keep_alive) const {
+  http::response<http::string_body> toBeast(HttpResponse response, bool keep_alive) const {
     http::response<http::string_body> message{static_cast<http::status>(response.status), 11};
     message.set(http::field::server, "bondline");
     message.set(http::field::content_type, response.content_type);
     message.set(http::field::cache_control, "no-store");
     for (const auto& [name, value] : response.headers) message.set(name, value);
-    message.body() = response.body;
+    message.body() = std::move(response.body);
     message.keep_alive(keep_alive);
     message.prepare_payload();
     return message;
   }
 
-  void write(const HttpResponse& response, bool keep_alive) {
-    auto message = std::make_shared<http::response<http::string_body>>(toBeast(response, keep_alive));
+  void write(HttpResponse response, bool keep_alive) {
+    auto message = std::make_shared<http::response<http::string_body>>(toBeast(std::move(response), keep_alive));
     stream_.expires_after(options().write_timeout);
     http::async_write(stream_, *message,
                       [self = shared_from_this(), message, keep_alive](beast::error_code error, std::size_t) {

@@ -84,6 +84,7 @@ std::string OrchestratorMissionService::nextMissionId() const {
 }
 
 bool OrchestratorMissionService::flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched) {
+  ++version_;
   orchestrator::JournalWrite write;
   std::set<std::string> ids(touched.begin(), touched.end());
   // Command events come first: they caused the transitions.
@@ -142,6 +143,7 @@ bool OrchestratorMissionService::flush(std::vector<JournalEvent> events, const s
 void OrchestratorMissionService::step(double now_s) {
   std::lock_guard lock(mutex_);
   now_s_ = now_s;
+  ++version_;
   orchestrator_.update(now_s);
   std::vector<JournalEvent> progress;
   std::vector<std::string> touched;
@@ -240,6 +242,7 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
     return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + journal_error_);
   }
   events_.push_back({committed.value()[0], spec.id, "mission.submitted", now_s_, write.events[0].data});
+  ++version_;
   Tracked& tracked = missions_[spec.id];
   tracked.request = parsed.normalized;
   tracked.submitted_s = now_s_;
@@ -290,7 +293,13 @@ ServiceReply OrchestratorMissionService::get(const std::string& mission_id) {
   std::lock_guard lock(mutex_);
   const auto found = missions_.find(mission_id);
   if (found == missions_.end()) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
-  return ServiceReply::success(found->second.live ? liveView(mission_id, found->second) : found->second.view);
+  Tracked& tracked = found->second;
+  if (tracked.cached_version != version_) {
+    tracked.cached_text = (tracked.live ? liveView(mission_id, tracked) : tracked.view)
+                              .dump(-1, ' ', false, json::error_handler_t::replace);
+    tracked.cached_version = version_;
+  }
+  return ServiceReply::serialized(tracked.cached_text);
 }
 
 ServiceReply OrchestratorMissionService::command(const std::string& mission_id, const std::string& name,

@@ -142,9 +142,14 @@ HttpResponse jsonResponse(int status, const json& body) {
   return response;
 }
 
-HttpResponse fromReply(const ServiceReply& reply) {
+HttpResponse fromReply(ServiceReply reply) {
   switch (reply.status) {
-    case ServiceStatus::ok: return jsonResponse(200, reply.body);
+    case ServiceStatus::ok: {
+      if (reply.body_text.empty()) return jsonResponse(200, reply.body);
+      HttpResponse response;
+      response.body = std::move(reply.body_text);
+      return response;
+    }
     case ServiceStatus::created: {
       HttpResponse response = jsonResponse(201, reply.body);
       if (reply.body.is_object() && reply.body.contains("id") && reply.body["id"].is_string()) {

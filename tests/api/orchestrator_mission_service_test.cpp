@@ -65,7 +65,7 @@ struct Harness {
     }
     return false;
   }
-  json view(const std::string& id) { return service->get(id).body; }
+  json view(const std::string& id) { return service->get(id).bodyJson(); }
   std::string state(const std::string& id) { return view(id).value("state", ""); }
   bool reaches(const std::string& id, const std::string& path, double max_s = 600.0) {
     return runUntil([&] { return state(id) == path; }, max_s);

@@ -29,10 +29,8 @@ FakeMissionService::FakeMissionService()
 }
 
 FakeMissionService::Mission* FakeMissionService::find(const std::string& id) {
-  for (Mission& mission : missions_) {
-    if (mission.report.id == id) return &mission;
-  }
-  return nullptr;
+  const auto found = index_.find(id);
+  return found == index_.end() ? nullptr : &missions_[found->second];
 }
 
 json FakeMissionService::view(const Mission& mission) const {
@@ -42,6 +40,8 @@ json FakeMissionService::view(const Mission& mission) const {
 }
 
 void FakeMissionService::emit(const std::string& mission_id, const std::string& type, json data) {
+  // Every change of a mission comes with an event: the cached view is stale.
+  if (Mission* mission = find(mission_id)) mission->cached_view.clear();
   const std::uint64_t id = events_.empty() ? 1 : events_.back().id + 1;
   events_.push_back({id, mission_id, type, now_s_, std::move(data)});
 }
@@ -60,17 +60,22 @@ void FakeMissionService::transition(Mission& mission, const std::string& to) {
   emit(mission.report.id, "mission.state", {{"from", from}, {"to", to}});
 }
 
+// Missions start in submission order, one at a time (the benchmark submits
+// hundreds of thousands: no scans of the whole list).
 void FakeMissionService::startNextQueued() {
-  const bool busy = std::any_of(missions_.begin(), missions_.end(), [](const Mission& mission) {
-    return mission.report.outcome == MissionOutcome::in_progress && mission.report.state_path != "queued";
-  });
-  if (busy) return;
-  for (Mission& mission : missions_) {
+  if (active_ != SIZE_MAX) {
+    const behaviors::MissionReport& report = missions_[active_].report;
+    if (report.outcome == MissionOutcome::in_progress && report.state_path != "queued") return;
+  }
+  for (; queue_cursor_ < missions_.size(); ++queue_cursor_) {
+    Mission& mission = missions_[queue_cursor_];
     if (mission.report.state_path == "queued" && mission.report.outcome == MissionOutcome::in_progress) {
+      active_ = queue_cursor_++;
       transition(mission, "preflight");
       return;
     }
   }
+  active_ = SIZE_MAX;
 }
 
 ServiceReply FakeMissionService::submit(const json& request) {
@@ -97,6 +102,7 @@ ServiceReply FakeMissionService::submit(const json& request) {
   mission.report.cure.remaining_s = parsed.spec.cure_s;
   mission.report.vehicles = {{parsed.spec.sprayer_id, "sprayer", "in_mission"},
                              {parsed.spec.manipulator_id, "manipulator", "in_mission"}};
+  index_[parsed.spec.id] = missions_.size();
   missions_.push_back(std::move(mission));
   ++mutations_;
   emit(parsed.spec.id, "mission.submitted", {{"request", parsed.normalized}});
@@ -116,9 +122,10 @@ ServiceReply FakeMissionService::list(const std::string& state_filter) {
 
 ServiceReply FakeMissionService::get(const std::string& mission_id) {
   std::lock_guard lock(mutex_);
-  const Mission* mission = find(mission_id);
+  Mission* mission = find(mission_id);
   if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
-  return ServiceReply::success(view(*mission));
+  if (mission->cached_view.empty()) mission->cached_view = view(*mission).dump();
+  return ServiceReply::serialized(mission->cached_view);
 }
 
 ServiceReply FakeMissionService::pause(const std::string& mission_id) {
@@ -255,6 +262,7 @@ void FakeMissionService::emitServiceEvents(int count) {
 void FakeMissionService::setTime(double now_s) {
   std::lock_guard lock(mutex_);
   now_s_ = now_s;
+  for (Mission& mission : missions_) mission.cached_view.clear();
 }
 
 int FakeMissionService::mutations() const {

@@ -4,6 +4,8 @@
 // legal-transition rules of the mission machine in miniature (pause only while
 // running, resume only while paused, abort until the end, one mission at a
 // time with the rest queued), and hooks to move missions along by hand.
+#include <deque>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -48,6 +50,7 @@ class FakeMissionService final : public api::MissionService {
     nlohmann::json request;
     behaviors::MissionReport report;
     double submitted_s = 0.0;
+    std::string cached_view;  // serialised view, empty when stale
   };
   Mission* find(const std::string& id);
   nlohmann::json view(const Mission& mission) const;
@@ -59,8 +62,11 @@ class FakeMissionService final : public api::MissionService {
   api::SiteCatalog sites_;
   api::MissionDefaults defaults_;
   behaviors::MissionPolicy policy_;
-  std::vector<Mission> missions_;
-  std::vector<api::MissionEvent> events_;
+  std::deque<Mission> missions_;  // a deque: growth never moves the missions
+  std::map<std::string, std::size_t> index_;  // id -> position in missions_
+  std::size_t active_ = SIZE_MAX;             // the mission holding the team
+  std::size_t queue_cursor_ = 0;              // no queued mission before this one
+  std::deque<api::MissionEvent> events_;
   std::vector<orchestrator::FleetEntry> fleet_;
   double now_s_ = 0.0;
   int mutations_ = 0;

@@ -31,11 +31,22 @@ struct ServiceReply {
   nlohmann::json body = nlohmann::json::object();
   std::vector<behaviors::FieldError> errors;
   std::string message;
+  // When set, the body already serialised (an implementation's cache of a
+  // view); `body` is then not used.
+  std::string body_text;
 
   static ServiceReply success(nlohmann::json body, ServiceStatus status = ServiceStatus::ok) {
     ServiceReply reply;
     reply.status = status;
     reply.body = std::move(body);
+    return reply;
+  }
+  // The body whichever way it is held.
+  nlohmann::json bodyJson() const { return body_text.empty() ? body : nlohmann::json::parse(body_text); }
+
+  static ServiceReply serialized(std::string text) {
+    ServiceReply reply;
+    reply.body_text = std::move(text);
     return reply;
   }
   static ServiceReply failure(ServiceStatus status, std::string message,

@@ -21,6 +21,7 @@
 // Missions the journal knows but the orchestrator does not run (e.g. finished
 // or `interrupted` before a restart) are shown as the journal last saw them.
 // The service takes the orchestrator's transition listener for itself.
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -82,6 +83,9 @@ class OrchestratorMissionService final : public MissionService {
     double last_progress_s = -1e300;
     double last_progress_remaining = -1.0;
     nlohmann::json result;
+    // GET's answer, serialised once per state of the service (version_).
+    std::string cached_text;
+    std::uint64_t cached_version = UINT64_MAX;
   };
 
   OrchestratorMissionService(orchestrator::Orchestrator& orchestrator, orchestrator::Journal& journal,
@@ -102,8 +106,10 @@ class OrchestratorMissionService final : public MissionService {
   std::vector<std::string> order_;  // submission order
   std::map<std::string, Tracked> missions_;
   std::vector<orchestrator::MissionTransitionEvent> pending_transitions_;
-  std::vector<MissionEvent> events_;  // every event, in id order
+  std::deque<MissionEvent> events_;  // every event, in id order
   std::string journal_error_;
+  // Bumped by every step and every change: views cached under an older one are stale.
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace bondline::api
