@@ -19,3 +19,8 @@ add_executable(bondline_perception_bench perception_bench.cpp ${PROJECT_SOURCE_D
 target_include_directories(bondline_perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bondline_perception_bench PRIVATE bondline_perception benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_perception_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The mission API under wrk (issue 7): a server on 127.0.0.1, fake or journaled backend.
+add_executable(bondline_api_bench_server api_bench_server.cpp ${PROJECT_SOURCE_DIR}/tests/support/fake_mission_service.cpp)
+target_include_directories(bondline_api_bench_server PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bondline_api_bench_server PRIVATE bondline_api bondline_warnings)
+set_target_properties(bondline_api_bench_server PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
