@@ -55,6 +55,33 @@ std::vector<behaviors::FieldError> Orchestrator::submit(const behaviors::Mission
   return {};
 }
 
+behaviors::BehaviorStatus Orchestrator::adopt(const nlohmann::json& snapshot, double submitted_s) {
+  auto restored = behaviors::SensorMountMission::restore(snapshot, *dispatcher_);
+  if (!restored) return behaviors::BehaviorStatus::failure("the snapshot does not restore: " + restored.message());
+  auto slot = std::make_unique<MissionSlot>();
+  slot->spec = restored.value()->spec();
+  slot->mission = std::move(restored.value());
+  slot->started = true;
+  slot->submitted_s = submitted_s;
+  const std::string id = slot->spec.id;
+  if (find(id)) return behaviors::BehaviorStatus::failure("a mission '" + id + "' exists already");
+  const std::vector<std::string> held = {slot->spec.sprayer_id, slot->spec.manipulator_id};
+  for (const std::string& vehicle : held) {
+    if (slot->mission->holdsVehicle(vehicle) && !fleet_.isFree(vehicle)) {
+      return behaviors::BehaviorStatus::failure("vehicle '" + vehicle + "' is allocated to mission '" +
+                                                fleet_.find(vehicle)->allocated_to + "'");
+    }
+  }
+  for (const std::string& vehicle : held) {
+    if (slot->mission->holdsVehicle(vehicle)) fleet_.allocate(vehicle, id);
+  }
+  slot->mission->setTransitionListener([this, id](const behaviors::TransitionRecord& record) {
+    if (transition_listener_) transition_listener_({id, record.time_s, record.from, record.to});
+  });
+  missions_.push_back(std::move(slot));
+  return behaviors::BehaviorStatus::success();
+}
+
 void Orchestrator::startQueued(double now_s) {
   for (auto& slot : missions_) {
     if (slot->started || !slot->cancelled_reason.empty()) continue;

@@ -2,6 +2,9 @@
 // slow and idle connections time out, the connection cap answers 503,
 // garbage is answered or dropped, and concurrent clients all get served.
 #include <gmock/gmock.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -106,6 +109,31 @@ TEST(ApiLimits, PipelinedRequestsAndExpectContinueAreServed) {
   const std::string final_answer = readUntilClosed(socket, milliseconds(2000));
   ::close(socket);
   EXPECT_EQ(statusOf(final_answer), 201) << final_answer;
+}
+
+TEST(ApiLimits, StreamReaderThatStopsReadingIsDroppedAtTheWriteTimeout) {
+  // GIVEN an event stream whose client never reads, with a small receive window
+  ServedFake fake;
+  const int stalled = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const int small = 4096;
+  ::setsockopt(stalled, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(fake.port);
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(stalled, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  ASSERT_TRUE(sendAll(stalled, "GET /v1/events HTTP/1.1\r\nHost: x\r\n\r\n"));
+  // WHEN far more events arrive than the socket buffers hold
+  for (int i = 0; i < 40; ++i) fake.service.emitServiceEvents(2000);
+  // THEN other clients are served at once, and the stalled stream is let go
+  // about a write timeout (1 s) after its buffers filled
+  const Clock::time_point start = Clock::now();
+  for (int i = 0; i < 20; ++i) ASSERT_EQ(fake.get("/v1/health").status, 200);
+  EXPECT_LT(millisecondsSince(start), 1000.0);
+  const auto deadline = Clock::now() + milliseconds(5000);
+  while (fake.server->openConnections() > 0 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(20));
+  EXPECT_EQ(fake.server->openConnections(), 0u);
+  ::close(stalled);
 }
 
 TEST(ApiLimits, ConnectionsOverTheCapAre503AndTheCapFreesUp) {

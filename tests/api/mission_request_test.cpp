@@ -105,6 +105,22 @@ TEST(Router, DecodesPathsAndNamesTheCreatedMission) {
   EXPECT_EQ(stream.content_type, "text/event-stream");
 }
 
+// A service that fails inside every call: the router must still answer.
+class ThrowingService final : public testing::FakeMissionService {
+ public:
+  ServiceReply get(const std::string&) override { throw std::runtime_error("disk on fire"); }
+};
+
+TEST(Router, FailureInsideTheServiceIsA500WithAJsonBody) {
+  ThrowingService service;
+  const Router router(service, RouterOptions{});
+  const HttpResponse answer = router.handle({"GET", "/v1/missions/m-1", "", "", std::nullopt, ""});
+  EXPECT_EQ(answer.status, 500);
+  const json body = json::parse(answer.body);
+  EXPECT_EQ(body["error"], "internal");
+  EXPECT_THAT(body["message"].get<std::string>(), HasSubstr("disk on fire"));
+}
+
 TEST(Router, ServerSentEventFraming) {
   const MissionEvent event{12, "m-1", "mission.state", 3.5, {{"to", "cure/hold"}}};
   EXPECT_EQ(serverSentEvent(event),

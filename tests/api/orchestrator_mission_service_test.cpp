@@ -29,21 +29,44 @@ json request(double cure_s = 20.0) {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", cure_s}, {"worklife_s", 300.0}, {"sensor", "strain"}};
 }
 
-// Journal, scripted agents, journaling link, orchestrator and service, stepped every 0.1 s.
+// Journal, scripted agents, journaling link, orchestrator and service, stepped
+// every 0.1 s. A restart passes the agents that kept running and the time.
 struct Harness {
-  explicit Harness(const std::string& journal_path, bool reconcile = false)
-      : scripted(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX()) {
+  explicit Harness(const std::string& journal_path, bool reconcile = false, ScriptedVehicleLink* running_agents = nullptr,
+                   double start_s = 0.0)
+      : own_agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX()),
+        scripted(running_agents ? *running_agents : own_agents),
+        now(start_s) {
     auto opened = orchestrator::Journal::open(journal_path);
     if (!opened) throw std::runtime_error(opened.message());
     journal = std::move(opened.value());
-    if (reconcile) {
-      auto reconciled = orchestrator::reconcileInFlightMissions(*journal, {}, 0.0);
-      if (!reconciled) throw std::runtime_error(reconciled.message());
-      interrupted = reconciled.value().interrupted;
-    }
     link = std::make_unique<orchestrator::JournalingVehicleLink>(scripted, *journal);
     orchestrator = std::make_unique<orchestrator::Orchestrator>(*link, behaviors::MissionPolicy{},
                                                                 journal->lastGoalId() + 1);
+    if (reconcile) {
+      // Hear from the fleet first, then keep what the agents still run.
+      scripted.setTime(now);
+      orchestrator->update(now);
+      std::map<std::string, VehicleStateMessage> states;
+      for (const auto& entry : orchestrator->fleet().entries()) {
+        if (entry.state) states[entry.vehicle_id] = *entry.state;
+      }
+      const auto goals = journal->lastGoalPerVehicle();
+      auto reconciled = orchestrator::reconcileInFlightMissions(
+          *journal,
+          [&](const orchestrator::JournalMission& mission) {
+            return orchestrator::agentsStillRunJournaledGoals(mission, goals, states);
+          },
+          now);
+      if (!reconciled) throw std::runtime_error(reconciled.message());
+      interrupted = reconciled.value().interrupted;
+      reattached = reconciled.value().reattach;
+      for (const std::string& id : reattached) {
+        const auto stored = journal->mission(id);
+        const behaviors::BehaviorStatus adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
+        if (!adopted) throw std::runtime_error(adopted.message());
+      }
+    }
     api::OrchestratorServiceOptions options;
     options.sites = api::SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}});
     auto created = api::OrchestratorMissionService::create(*orchestrator, *journal, options);
@@ -74,12 +97,14 @@ struct Harness {
     return service->events(mission_id, 0, SIZE_MAX).events;
   }
 
-  ScriptedVehicleLink scripted;
+  ScriptedVehicleLink own_agents;
+  ScriptedVehicleLink& scripted;
   std::unique_ptr<orchestrator::Journal> journal;
   std::unique_ptr<orchestrator::JournalingVehicleLink> link;
   std::unique_ptr<orchestrator::Orchestrator> orchestrator;
   std::unique_ptr<api::OrchestratorMissionService> service;
   std::vector<std::string> interrupted;
+  std::vector<std::string> reattached;
   double now = 0.0;
 };
 
@@ -262,6 +287,33 @@ TEST_F(OrchestratorServiceTest, RestartShowsEverythingAgainAndMarksTheMissionInF
   EXPECT_GT(restarted.events().back().id, last_event + 1);
   ASSERT_TRUE(restarted.runUntil([&] { return !restarted.scripted.received.empty(); }, 30.0));
   EXPECT_GT(restarted.scripted.received.front().goal_id, last_goal);
+}
+
+TEST_F(OrchestratorServiceTest, RestartReattachesAMissionWhoseAgentsStillRunItsGoals) {
+  // GIVEN a service killed mid-cure while its agents keep holding the force
+  ScriptedVehicleLink agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX());
+  double killed_at = 0.0;
+  std::uint64_t last_event = 0;
+  {
+    Harness harness(journalPath(), false, &agents);
+    harness.step();
+    ASSERT_EQ(harness.service->submit(request(30.0)).status, ServiceStatus::created);
+    ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
+    for (int i = 0; i < 80; ++i) harness.step();  // 8 s into the cure: a progress snapshot or two later
+    killed_at = harness.now;
+    last_event = harness.events().back().id;
+  }
+  // WHEN it restarts on the journal with the same agents and mission time
+  Harness restarted(journalPath(), true, &agents, killed_at);
+  // THEN the mission is taken over where the snapshot left it and completes
+  EXPECT_EQ(restarted.reattached, std::vector<std::string>{"m-1"});
+  EXPECT_TRUE(restarted.interrupted.empty());
+  EXPECT_EQ(restarted.state("m-1"), "cure/hold");
+  ASSERT_TRUE(restarted.runUntil([&] { return restarted.view("m-1")["outcome"] == "completed"; }));
+  const std::vector<api::MissionEvent> events = restarted.events("m-1");
+  EXPECT_GT(events.back().id, last_event);
+  EXPECT_EQ(events.back().type, "mission.finished");
+  EXPECT_EQ(restarted.journal->mission("m-1")->outcome, "completed");
 }
 
 TEST_F(OrchestratorServiceTest, HttpClientsFollowAMissionWhileTheLoopRunsOnItsOwnThread) {

@@ -17,7 +17,7 @@
 
 namespace bondline::testing {
 
-class FakeMissionService final : public api::MissionService {
+class FakeMissionService : public api::MissionService {
  public:
   FakeMissionService();
 

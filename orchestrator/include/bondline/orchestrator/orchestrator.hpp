@@ -35,6 +35,13 @@ class Orchestrator {
 
   // Validates (every bad field named; nothing changes then) and queues.
   std::vector<behaviors::FieldError> submit(const behaviors::MissionSpec& spec, double now_s);
+  // Takes over a mission from its journaled snapshot after a restart
+  // (SensorMountMission::restore; the goal ids given to this orchestrator must
+  // lie above the snapshot's), started, with its vehicles allocated to it
+  // again. Refused when the snapshot does not restore, the id exists, or a
+  // vehicle it holds is allocated to another mission. Mission time must go on
+  // from the snapshot's (update() with an earlier time is refused by the machine).
+  behaviors::BehaviorStatus adopt(const nlohmann::json& snapshot, double submitted_s);
   // Polls the link, feeds the running missions, starts queued ones.
   void update(double now_s);
 
