@@ -67,8 +67,13 @@ void OrchestratorMissionService::load() {
     missions_[stored.id] = std::move(tracked);
   }
   for (const JournalEvent& stored : journal_.events(0, SIZE_MAX)) {
-    events_.push_back({stored.id, stored.mission_id, stored.type, stored.time_s, stored.data});
+    publish({stored.id, stored.mission_id, stored.type, stored.time_s, stored.data});
   }
+}
+
+void OrchestratorMissionService::publish(MissionEvent event) {
+  if (!event.mission_id.empty()) events_by_mission_[event.mission_id].push_back(events_.size());
+  events_.push_back(std::move(event));
 }
 
 json OrchestratorMissionService::liveView(const std::string& id, Tracked& tracked) const {
@@ -129,7 +134,7 @@ bool OrchestratorMissionService::flush(std::vector<JournalEvent> events, const s
   }
   for (std::size_t i = 0; i < write.events.size(); ++i) {
     const JournalEvent& event = write.events[i];
-    events_.push_back({committed.value()[i], event.mission_id, event.type, event.time_s, event.data});
+    publish({committed.value()[i], event.mission_id, event.type, event.time_s, event.data});
   }
   for (const auto& update : write.updates) {
     Tracked& tracked = missions_[update.id];
@@ -241,7 +246,7 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
     journal_error_ = committed.message();
     return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  events_.push_back({committed.value()[0], spec.id, "mission.submitted", now_s_, write.events[0].data});
+  publish({committed.value()[0], spec.id, "mission.submitted", now_s_, write.events[0].data});
   ++version_;
   Tracked& tracked = missions_[spec.id];
   tracked.request = parsed.normalized;
@@ -262,7 +267,7 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
     failure.updates.push_back({spec.id, "failed", "failed", reason, false, view, nullptr, now_s_});
     failure.events.push_back({0, spec.id, "mission.finished", now_s_, {{"outcome", "failed"}, {"reason", reason}}});
     if (const auto done = journal_.commit(failure)) {
-      events_.push_back({done.value()[0], spec.id, "mission.finished", now_s_, failure.events[0].data});
+      publish({done.value()[0], spec.id, "mission.finished", now_s_, failure.events[0].data});
     }
     return ServiceReply::failure(ServiceStatus::invalid, reason, refused);
   }
@@ -361,16 +366,20 @@ EventPage OrchestratorMissionService::events(const std::string& mission_id, std:
     }
     tracked = &found->second;
   }
-  auto next = std::upper_bound(events_.begin(), events_.end(), after_id,
-                               [](std::uint64_t id, const MissionEvent& event) { return id < event.id; });
-  for (; next != events_.end() && page.events.size() < limit; ++next) {
-    if (mission_id.empty() || next->mission_id == mission_id) page.events.push_back(*next);
+  if (mission_id.empty()) {
+    auto next = std::upper_bound(events_.begin(), events_.end(), after_id,
+                                 [](std::uint64_t id, const MissionEvent& event) { return id < event.id; });
+    for (; next != events_.end() && page.events.size() < limit; ++next) page.events.push_back(*next);
+    return page;
   }
-  if (tracked && tracked->outcome != "in_progress") {
-    page.complete = std::none_of(next, events_.end(), [&](const MissionEvent& event) {
-      return event.mission_id == mission_id;
-    });
-  }
+  // One mission's events through its own index: an idle stream costs a lookup, not a scan.
+  static const std::vector<std::size_t> kNone;
+  const auto indexed = events_by_mission_.find(mission_id);
+  const std::vector<std::size_t>& positions = indexed == events_by_mission_.end() ? kNone : indexed->second;
+  auto next = std::upper_bound(positions.begin(), positions.end(), after_id,
+                               [&](std::uint64_t id, std::size_t position) { return id < events_[position].id; });
+  for (; next != positions.end() && page.events.size() < limit; ++next) page.events.push_back(events_[*next]);
+  page.complete = tracked->outcome != "in_progress" && next == positions.end();
   return page;
 }
 

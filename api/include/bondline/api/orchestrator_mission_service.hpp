@@ -20,7 +20,10 @@
 //
 // Missions the journal knows but the orchestrator does not run (e.g. finished
 // or `interrupted` before a restart) are shown as the journal last saw them.
-// The service takes the orchestrator's transition listener for itself.
+// The service takes the orchestrator's transition listener for itself, and
+// once it exists nothing else may call the orchestrator (step() replaces
+// update(); the commands go through the service), or the journal and the
+// lock are bypassed.
 #include <deque>
 #include <map>
 #include <memory>
@@ -106,7 +109,10 @@ class OrchestratorMissionService final : public MissionService {
   std::vector<std::string> order_;  // submission order
   std::map<std::string, Tracked> missions_;
   std::vector<orchestrator::MissionTransitionEvent> pending_transitions_;
+  void publish(MissionEvent event);  // after it is journaled
+
   std::deque<MissionEvent> events_;  // every event, in id order
+  std::map<std::string, std::vector<std::size_t>> events_by_mission_;  // positions in events_
   std::string journal_error_;
   // Bumped by every step and every change: views cached under an older one are stale.
   std::uint64_t version_ = 0;
