@@ -10,6 +10,8 @@ add_library(bondline_sim
   src/paint_map.cpp
   src/spray_nozzle.cpp
   src/rgbd_renderer.cpp
-  src/vehicle_payloads.cpp)
+  src/vehicle_payloads.cpp
+  src/bond_monitor.cpp
+  src/vehicle_bond.cpp)
 target_include_directories(bondline_sim PUBLIC include PRIVATE src)
 target_link_libraries(bondline_sim PUBLIC bondline_core PRIVATE PkgConfig::ODE bondline_warnings)

@@ -18,7 +18,7 @@ bondline_test(core_tests
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
-          sim/sensing_world_test.cpp
+          sim/sensing_world_test.cpp sim/bond_monitor_test.cpp
   LIBRARIES bondline_sim)
 bondline_test(agents_tests
   SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp

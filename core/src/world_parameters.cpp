@@ -68,6 +68,18 @@ WorldParameters readWorld(ParameterReader reader) {
     world.wind.gust_standard_deviation = wind.number("gust_standard_deviation", nonNegative("m/s", 0.0, "gust strength per axis"));
     world.wind.gust_time_constant = wind.number("gust_time_constant", positive("s", 2.0, "gust correlation time"));
   }
+  {
+    ParameterReader bond = reader.section("bond", false, "when the resin bonds the sensor to the surface");
+    const BondParameters d;
+    BondParameters& b = world.bond;
+    b.required_overlap = bond.number("required_overlap", between("", d.required_overlap, 0.0, 1.0, "fraction of the contact face over paint"));
+    b.worklife_s = bond.number("worklife_s", positive("s", d.worklife_s, "resin open time: contact must start within it"));
+    b.cure_s = bond.number("cure_s", positive("s", d.cure_s, "time under force the bond needs"));
+    b.force_min_n = bond.number("force_min_n", nonNegative("N", d.force_min_n, "lowest force that cures"));
+    b.force_max_n = bond.number("force_max_n", positive("N", d.force_max_n, "highest force that cures"));
+    b.max_interruption_s = bond.number("max_interruption_s", nonNegative("s", d.max_interruption_s, "total time out of contact or window forgiven"));
+    if (b.force_max_n <= b.force_min_n) bond.fail("force_max_n", "must be above force_min_n");
+  }
   return world;
 }
 

@@ -166,8 +166,9 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   setPose(tool, body_position + heading * (rod_centre + armPlaneRotation(cumulative_angle) * centre_of_mass),
           tool_rotation);
   addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), -centre_of_mass);
-  addBox(tool, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
-         Vector3(payload_offset, 0.0, 0.0) - centre_of_mass);
+  payload_centre_on_tool = Vector3(payload_offset, 0.0, 0.0) - centre_of_mass;
+  payload_geom = addBox(tool, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
+                        payload_centre_on_tool);
   sensor_point_on_tool = Vector3(-0.5 * arm.tool_length, 0.0, 0.0) - centre_of_mass;
   contact_face_on_tool = Vector3(0.5 * arm.tool_length + arm.payload_thickness, 0.0, 0.0) - centre_of_mass;
   force_torque_joint = dJointCreateFixed(world, nullptr);
@@ -361,6 +362,7 @@ void SimulatedVehicle::write(const ActuatorCommand& command) {
   stored.joint_torques = command.joint_torques;
   stored.spray_on = command.spray_on;
   stored.camera_enabled = command.camera_enabled;
+  stored.release_payload = command.release_payload;
 }
 
 const VehicleTruth& SimulatedVehicle::truth() const { return impl_->truth; }

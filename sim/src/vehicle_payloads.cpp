@@ -13,6 +13,7 @@ constexpr double kSprayerSampleRate = 50.0;  // Hz: the payload controller's rep
 }  // namespace
 
 void SimulatedVehicle::Impl::attachPayloads(const WorldParameters& world_parameters, std::uint64_t seed) {
+  bond_parameters = world_parameters.bond;
   if (parameters.sprayer) {
     nozzle.emplace(*parameters.sprayer, world_parameters.gravity, seed, "vehicle/" + parameters.id + "/spray");
     sprayer_schedule.period_ns = secondsToNanoseconds(1.0 / kSprayerSampleRate);

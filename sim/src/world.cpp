@@ -185,7 +185,20 @@ struct World::Impl {
     dJointGroupEmpty(contact_group);
     clock.advance(step_ns);
     for (auto& vehicle : vehicles) vehicle->impl().afterStep(context);
-    for (auto& vehicle : vehicles) vehicle->impl().stepPayloads(context, scene, *paint);
+    for (auto& vehicle : vehicles) {
+      SimulatedVehicle::Impl& impl = vehicle->impl();
+      impl.stepPayloads(context, scene, *paint);
+      impl.stepBond(context, scene, *paint);
+      if (impl.pending_release) {
+        placeReleasedSensor(impl.parameters.id, *impl.pending_release);
+        impl.pending_release.reset();
+      }
+    }
+    for (ReleasedSensor& sensor : released_sensors) {
+      const dReal* p = dBodyGetPosition(sensor.body);
+      const dReal* q = dBodyGetQuaternion(sensor.body);
+      sensor.truth.pose = Pose{Vector3(p[0], p[1], p[2]), Quaternion(q[0], q[1], q[2], q[3])};
+    }
   }
 
   // One resin per world: the first sprayer sets the paint map's resin, and
@@ -203,6 +216,37 @@ struct World::Impl {
       throw std::invalid_argument("World: every sprayer in one world must carry the same resin and paint cell size");
     }
   }
+
+  // A released sensor: fixed to the surface when the bond formed, otherwise a
+  // free box that falls and lands like a probe.
+  struct ReleasedSensor {
+    dBodyID body = nullptr;
+    ReleasedSensorTruth truth;
+  };
+  void placeReleasedSensor(const std::string& vehicle_id, const SimulatedVehicle::Impl::SensorRelease& release) {
+    dBodyID body = dBodyCreate(world);
+    dMass box_mass;
+    dMassSetBoxTotal(&box_mass, release.mass, release.size.x(), release.size.y(), release.size.z());
+    dBodySetMass(body, &box_mass);
+    dBodySetPosition(body, release.pose.position.x(), release.pose.position.y(), release.pose.position.z());
+    const dQuaternion q{release.pose.orientation.w(), release.pose.orientation.x(), release.pose.orientation.y(),
+                        release.pose.orientation.z()};
+    dBodySetQuaternion(body, q);
+    if (release.bonded) {
+      dJointID bond = dJointCreateFixed(world, nullptr);
+      dJointAttach(bond, body, nullptr);
+      dJointSetFixed(bond);
+    } else {
+      dBodySetLinearVel(body, release.linear_velocity.x(), release.linear_velocity.y(), release.linear_velocity.z());
+      dGeomID geom = dCreateBox(probe_space, release.size.x(), release.size.y(), release.size.z());
+      dGeomSetBody(geom, body);
+      probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1}));
+      dGeomSetData(geom, probe_tags.back().get());
+      has_probes = true;
+    }
+    released_sensors.push_back(ReleasedSensor{body, ReleasedSensorTruth{vehicle_id, release.pose, release.bonded}});
+  }
+  std::vector<ReleasedSensor> released_sensors;
 
   WorldParameters parameters;
   std::uint64_t seed;
@@ -266,6 +310,11 @@ Vector3 World::windVelocity() const { return impl_->wind.velocity(); }
 const WorldParameters& World::parameters() const { return impl_->parameters; }
 const PaintMap& World::paint() const { return *impl_->paint; }
 const SceneRaycaster& World::scene() const { return impl_->scene; }
+std::vector<ReleasedSensorTruth> World::releasedSensors() const {
+  std::vector<ReleasedSensorTruth> sensors;
+  for (const auto& sensor : impl_->released_sensors) sensors.push_back(sensor.truth);
+  return sensors;
+}
 std::size_t World::vehicleCount() const { return impl_->vehicles.size(); }
 SimulatedVehicle& World::vehicle(std::size_t index) { return *impl_->vehicles.at(index); }
 

@@ -63,6 +63,17 @@ struct SimulatedVehicle::Impl {
   // camera frames that are due.
   void stepPayloads(const StepContext& context, const SceneRaycaster& scene, PaintMap& paint);
   void updateCarriedMass();
+  // While the sensor is carried: watch the bond; on release, hand the world
+  // what it needs to place the sensor (vehicle_bond.cpp).
+  void stepBond(const StepContext& context, const SceneRaycaster& scene, const PaintMap& paint);
+  struct SensorRelease {
+    Pose pose;                 // the payload box, world
+    Vector3 size = Vector3::Zero();
+    double mass = 0.0;
+    Vector3 linear_velocity = Vector3::Zero();
+    bool bonded = false;
+  };
+  std::optional<SensorRelease> pending_release;
   void applyForces(const StepContext& context);
   void afterStep(const StepContext& context);
   void noteContact(GeomRole own_role, int other_key, bool other_is_ground);
@@ -90,6 +101,10 @@ struct SimulatedVehicle::Impl {
   dBodyID tool = nullptr;
   std::array<dJointID, 3> hinges{};
   dJointID force_torque_joint = nullptr;
+  dGeomID payload_geom = nullptr;
+  Vector3 payload_centre_on_tool = Vector3::Zero();  // payload box centre, tool body frame
+  std::optional<BondMonitor> bond_monitor;
+  BondParameters bond_parameters;  // the world's resin
   dJointFeedback force_torque_feedback{};
   Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
   Vector3 contact_face_on_tool = Vector3::Zero();  // payload face centre, tool body frame

@@ -137,11 +137,18 @@ TEST(SkillAgent, GivenTheManipulatorWhenTheMountingSkillsRunInOrderThenEachSucce
   ASSERT_EQ(detached.state, SkillState::succeeded) << detached.reason;
   EXPECT_FALSE(rig.vehicle.truth().tool_in_contact);
   EXPECT_TRUE(rig.agent.lastTick().release_payload);
+  // Nothing was sprayed: the sensor falls, and the bond says why.
+  EXPECT_TRUE(rig.vehicle.truth().payload_released);
+  EXPECT_EQ(rig.vehicle.truth().bond.state, sim::BondState::failed);
+  EXPECT_NE(rig.vehicle.truth().bond.reason.find("over paint"), std::string::npos) << rig.vehicle.truth().bond.reason;
+  ASSERT_EQ(rig.world.releasedSensors().size(), 1u);
+  EXPECT_FALSE(rig.world.releasedSensors()[0].bonded);
 
   const SkillStatus landed = rig.runGoal(goalOf(SkillKind::land), 40.0);
   ASSERT_EQ(landed.state, SkillState::succeeded) << landed.reason;
   for (int i = 0; i < 500; ++i) rig.step();
   EXPECT_FALSE(rig.agent.state(rig.world.timeSeconds()).armed);
+  EXPECT_LT(rig.world.releasedSensors()[0].pose.position.z(), 0.1);  // it fell to the ground
   EXPECT_EQ(rig.vehicle.truth().collisions, 0);
 }
 

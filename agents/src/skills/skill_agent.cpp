@@ -25,7 +25,13 @@ void SkillAgent::update(double time_s) {
     stack_.disarm();
   }
   stack_.setFlightSetpoint(command.setpoint);
-  hardware_.write(stack_.update(time_s, estimate_));
+  ActuatorCommand actuators = stack_.update(time_s, estimate_);
+  actuators.spray_on = last_tick_.spray_on;
+  actuators.camera_enabled = last_tick_.camera_enabled;
+  // Once let go, the sensor stays released.
+  payload_released_ = payload_released_ || last_tick_.release_payload;
+  actuators.release_payload = payload_released_;
+  hardware_.write(actuators);
 }
 
 VehicleStateMessage SkillAgent::state(double time_s) const {

@@ -30,12 +30,27 @@ struct WindParameters {
   double gust_time_constant = 2.0;       // s, correlation time of the gusts
 };
 
+// When sprayed resin and the hardener-coated sensor make a bond (the
+// two-component adhesive): the sensor's contact face must overlap the paint,
+// contact must start within the resin's worklife after it was sprayed, and the
+// force must stay inside a window for the cure time; short interruptions are
+// forgiven up to a total. Properties of the resin, read by the simulation only.
+struct BondParameters {
+  double required_overlap = 0.5;     // fraction of the contact face over paint
+  double worklife_s = 600.0;         // s from the first deposit under the face to contact
+  double cure_s = 300.0;             // s of force inside the window
+  double force_min_n = 1.0;          // N along the face normal
+  double force_max_n = 25.0;         // N
+  double max_interruption_s = 10.0;  // s in total out of contact or out of the window
+};
+
 struct WorldParameters {
   double step_s = 0.001;
   double gravity = 9.80665;  // m/s^2
   SurfaceMaterial ground{2e5, 2e3, 1.0, Vector3(0.35, 0.45, 0.30)};
   std::vector<BridgeElement> bridge;
   WindParameters wind;
+  BondParameters bond;
 };
 
 // The reference bridge: a pier wall facing -x, the deck above, and a girder

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "bondline/core/vehicle_hardware.hpp"
+#include "bondline/sim/bond_monitor.hpp"
 
 namespace bondline::sim {
 
@@ -23,6 +24,9 @@ struct VehicleTruth {
   int tool_contact_element = -1;  // bridge element the tool touches now, -1 if none
   bool feet_on_ground = false;
   std::vector<double> rotor_speeds;  // rad/s
+  // The sensor's bond (manipulator): watched while carried, decided at release.
+  BondRecord bond;
+  bool payload_released = false;
   Pose camera_in_world;              // optical frame (a vehicle with a camera)
   double resin_mass_kg = 0.0;        // left in the canister (sprayer)
   bool spraying = false;             // resin left the nozzle in the last step (sprayer)

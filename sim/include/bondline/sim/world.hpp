@@ -3,6 +3,7 @@
 // Stepped at a fixed period; simulation time is its clock.
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bondline/core/clock.hpp"
@@ -21,6 +22,13 @@ class ProbeBody {
   virtual void applyForce(const Vector3& force_world) = 0;  // for the next step only
   virtual Vector3 position() const = 0;
   virtual Vector3 velocity() const = 0;
+};
+
+// A sensor the manipulator let go of: where it is now, and whether it is bonded.
+struct ReleasedSensorTruth {
+  std::string vehicle_id;
+  Pose pose;            // payload box centre and orientation (x: the tool axis at release)
+  bool bonded = false;
 };
 
 class World {
@@ -46,6 +54,7 @@ class World {
   // to it every step; cameras render it.
   const PaintMap& paint() const;
   const SceneRaycaster& scene() const;
+  std::vector<ReleasedSensorTruth> releasedSensors() const;
   std::size_t vehicleCount() const;
   SimulatedVehicle& vehicle(std::size_t index);
 

@@ -34,6 +34,7 @@ class SkillAgent {
   control::VehicleEstimate estimate_;
   BatterySample battery_;
   SkillTick last_tick_;
+  bool payload_released_ = false;
 };
 
 }  // namespace bondline::skills

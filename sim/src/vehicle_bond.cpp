@@ -1,0 +1,64 @@
+// The sensor's bond to the bridge (BondMonitor) while the manipulator carries
+// it, and its release.
+#include <cmath>
+
+#include "world_internals.hpp"
+
+namespace bondline::sim {
+namespace {
+
+constexpr double kFaceProbeBack = 0.03;   // m behind the contact face the probe ray starts (outside the wall)
+constexpr double kFaceProbeReach = 0.01;  // m past the face: how far the face may sit from the surface
+
+}  // namespace
+
+void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRaycaster& scene, const PaintMap& paint) {
+  if (!parameters.arm || truth.payload_released) return;
+  const ArmParameters& arm = *parameters.arm;
+  if (!bond_monitor) bond_monitor.emplace(bond_parameters);
+  // Which bridge face the contact face lies on, and where on it.
+  BondInputs inputs;
+  inputs.time_s = static_cast<double>(context.time_ns) * 1e-9;
+  const Vector3 axis = truth.contact_face.orientation * Vector3::UnitX();
+  if (truth.tool_in_contact) {
+    const auto hit = scene.cast(truth.contact_face.position - kFaceProbeBack * axis, axis, kFaceProbeBack + kFaceProbeReach);
+    if (hit && !hit->isGround()) {
+      const SceneFace& face = scene.face(hit->face);
+      const Vector3 tool_z = truth.contact_face.orientation * Vector3::UnitZ();
+      const double angle = std::atan2(tool_z.dot(face.v_axis), tool_z.dot(face.u_axis));
+      const PatchOverlap overlap = paint.patchOverlap(hit->face, hit->face_point, angle, arm.payload_width);
+      inputs.in_contact = true;
+      inputs.face = hit->face;
+      inputs.painted_fraction = overlap.painted_fraction;
+      inputs.paint_first_deposit_s = overlap.first_deposit_s;
+      inputs.normal_force_n = truth.force_torque.force_tool.x();
+    }
+  }
+  bond_monitor->update(inputs, context.dt);
+  if (command.release_payload) {
+    truth.bond = bond_monitor->release(inputs.time_s);
+    truth.payload_released = true;
+    const Quaternion tool_orientation = truth.contact_face.orientation;
+    const Vector3 tool_position = truth.contact_face.position - tool_orientation * contact_face_on_tool;
+    SensorRelease release;
+    release.pose = Pose{tool_position + tool_orientation * payload_centre_on_tool, tool_orientation};
+    release.size = Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width);
+    release.mass = arm.payload_mass;
+    const dReal* velocity = dBodyGetLinearVel(tool);
+    release.linear_velocity = Vector3(velocity[0], velocity[1], velocity[2]);
+    release.bonded = truth.bond.state == BondState::formed;
+    pending_release = release;
+    // The tool goes on without it: no payload geom, the rod's own mass (its
+    // centre of mass is kept where it was: ODE wants the body origin there,
+    // and the 2-4 cm shift is below what the servos notice).
+    dGeomDisable(payload_geom);
+    dMass tool_mass;
+    dBodyGetMass(tool, &tool_mass);
+    dMassAdjust(&tool_mass, arm.tool_mass);
+    dBodySetMass(tool, &tool_mass);
+  } else {
+    truth.bond = bond_monitor->record();
+  }
+}
+
+}  // namespace bondline::sim
