@@ -14,8 +14,10 @@ namespace bondline::skills {
 namespace {
 
 struct Rig {
-  ScenarioParameters scenario = loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/contact_wall.yaml");
-  const VehicleSetup& setup = manipulatorSetup();
+  explicit Rig(VehicleType type = VehicleType::manipulator) : type_(type) {}
+  VehicleType type_;
+  ScenarioParameters scenario = loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/fly.yaml");
+  const VehicleSetup& setup = setupOf(type_);
   sim::World world{scenario.world, scenario.seed};
   sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
   sim::SimulatedVehicleCopyFactory copies{scenario.world.step_s, scenario.world.gravity, scenario.seed};
@@ -24,11 +26,11 @@ struct Rig {
   std::uint64_t next_goal = 1;
   std::vector<SkillStatus> statuses;
 
-  const VehicleSetup& manipulatorSetup() {
+  const VehicleSetup& setupOf(VehicleType type) {
     for (const VehicleSetup& candidate : scenario.vehicles) {
-      if (candidate.vehicle.arm) return candidate;
+      if (candidate.vehicle.type == type) return candidate;
     }
-    throw std::runtime_error("no manipulator");
+    throw std::runtime_error("fly.yaml lacks a vehicle of the type asked for");
   }
 
   void step() {
@@ -288,6 +290,39 @@ TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWit
   EXPECT_LT(failed_at, 0.5 + parameters.contact_lost_s + 0.3);
   EXPECT_FALSE(session.established);
   EXPECT_GT(hold.remainingSeconds(), 98.0);
+}
+
+}  // namespace
+}  // namespace bondline::skills
+
+namespace bondline::skills {
+namespace {
+
+TEST(SkillAgent, GivenTheSprayerWhenItSpraysFromTheStandoffThenTheBlobLandsOnTheTarget) {
+  Rig rig(VehicleType::sprayer);
+  const Vector3 target(6.0, 1.0, 3.0);
+  const Vector3 normal(-1.0, 0.0, 0.0);
+  SkillGoal takeoff = goalOf(SkillKind::take_off);
+  takeoff.target = Vector3(0.0, 0.0, 3.0);
+  ASSERT_EQ(rig.runGoal(takeoff, 20.0).state, SkillState::succeeded);
+  SkillGoal transit = goalOf(SkillKind::go_to);
+  transit.target = target + 1.5 * normal;
+  ASSERT_EQ(rig.runGoal(transit, 40.0).state, SkillState::succeeded);
+  SkillGoal spray = goalOf(SkillKind::spray);
+  spray.target = target;
+  spray.normal = normal;
+  spray.duration_s = 3.0;
+  bool sprayed = false;
+  const SkillStatus done = rig.runGoal(spray, 30.0, [&] { sprayed = sprayed || rig.vehicle.truth().spraying; });
+  ASSERT_EQ(done.state, SkillState::succeeded) << done.reason;
+  EXPECT_TRUE(sprayed);
+  const auto centroid = rig.world.paint().centroid();
+  ASSERT_TRUE(centroid);
+  // Aimed with the droplets' fall and the hover attitude corrected: the blob
+  // is centred on the target (uncorrected, the 0.03 rad hover pitch put it 3.7 cm high).
+  EXPECT_LT((*centroid - target).norm(), 0.015) << centroid->transpose();
+  EXPECT_FALSE(rig.vehicle.truth().spraying);
+  EXPECT_EQ(rig.vehicle.truth().collisions, 0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "bondline/agents/skills/approach_skill.hpp"
 #include "bondline/agents/skills/flight_skills.hpp"
+#include "bondline/agents/skills/spray_skill.hpp"
 
 namespace bondline::skills {
 namespace {
@@ -46,8 +47,11 @@ std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const 
     case SkillKind::land:
       return std::nullopt;
     case SkillKind::spray:
+      if (!vehicle_.sprayer) return "spray: the vehicle has no nozzle";
+      if (!(goal.duration_s > 0.0)) return "duration_s: must be > 0 for spray, got " + std::to_string(goal.duration_s);
+      return std::nullopt;
     case SkillKind::survey:
-      return std::string(skillKindName(goal.kind)) + ": not available on this agent yet";
+      return "survey: not available on this agent yet";
     case SkillKind::none:
       break;
   }
@@ -96,6 +100,8 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
       return std::make_unique<DetachSkill>(*session_, true, parameters_.contact);
     case SkillKind::land:
       return std::make_unique<LandSkill>(flight, arm_pose);
+    case SkillKind::spray:
+      return std::make_unique<SpraySkill>(*vehicle_.sprayer, gravity_, goal.target, goal.normal, goal.duration_s, flight);
     default:
       return nullptr;
   }
