@@ -24,7 +24,8 @@ add_library(bondline_agents
   src/skills/approach_skill.cpp
   src/skills/skill_executor.cpp
   src/skills/skill_agent.cpp
-  src/skills/spray_skill.cpp)
+  src/skills/spray_skill.cpp
+  src/skills/survey_skill.cpp)
 target_include_directories(bondline_agents PUBLIC include)
 target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning PRIVATE bondline_warnings)
 

@@ -4,18 +4,21 @@ add_library(bondline_runner
   runner/src/plot_writer.cpp
   runner/src/contact_statistics.cpp
   runner/src/scenario_sweep.cpp
-  runner/src/agent_bus_host.cpp)
+  runner/src/agent_bus_host.cpp
+  runner/src/mission_telemetry.cpp
+  runner/src/mission_run.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core
-  PRIVATE bondline_sim bondline_agents bondline_bus nlohmann_json::nlohmann_json bondline_warnings)
+  PRIVATE bondline_sim bondline_agents bondline_bus bondline_orchestrator bondline_behaviors nlohmann_json::nlohmann_json bondline_warnings)
 
 add_library(bondline_embedded_configs STATIC)
 bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
   FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml
         contact_wall=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_wall.yaml
         contact_incline68=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_incline68.yaml
-        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml)
+        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml
+        bridge_mission=${PROJECT_SOURCE_DIR}/configs/scenarios/bridge_mission.yaml)
 
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp)

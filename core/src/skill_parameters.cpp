@@ -54,11 +54,24 @@ ApproachSkillParameters readApproachSkills(ParameterReader reader) {
   return p;
 }
 
+SurveySkillParameters readSurveySkills(ParameterReader reader) {
+  const SurveySkillParameters d;
+  SurveySkillParameters p;
+  p.half_width_m = reader.number("half_width_m", between("m", d.half_width_m, 0.0, 5.0, "pass width each side of the hint"));
+  p.speed = reader.number("speed", between("m/s", d.speed, 0.02, 2.0, "speed along the pass"));
+  p.acceleration = reader.number("acceleration", between("m/s^2", d.acceleration, 0.05, 3.0, "acceleration along the pass"));
+  p.min_standoff_m = reader.number("min_standoff_m", between("m", d.min_standoff_m, 0.3, 10.0, "closest camera distance to the surface"));
+  p.max_standoff_m = reader.number("max_standoff_m", between("m", d.max_standoff_m, 0.3, 10.0, "farthest camera distance to the surface"));
+  if (p.max_standoff_m < p.min_standoff_m) reader.fail("max_standoff_m", "must be >= min_standoff_m");
+  return p;
+}
+
 }  // namespace
 
 SkillParameters readSkills(ParameterReader reader) {
   SkillParameters skills;
   skills.flight = readFlightSkills(reader.section("flight", false, "take-off, go-to, hover and landing"));
+  skills.survey = readSurveySkills(reader.section("survey", false, "the camera pass that searches for the resin"));
   skills.contact = readContactSkills(reader.section("contact", false, "contact, hold and detach"));
   skills.approach = readApproachSkills(reader.section("approach", false, "the planned approach to the standoff"));
   if (skills.contact.slow_distance_m >= skills.contact.standoff_m) {

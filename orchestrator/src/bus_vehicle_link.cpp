@@ -32,6 +32,8 @@ void BusVehicleLink::send(const SkillGoal& goal) {
   }
 }
 
+int BusVehicleLink::matchedAgents() const { return implementation_->goals.matchedReaderCount(); }
+
 LinkInbox BusVehicleLink::poll() {
   LinkInbox inbox;
   inbox.statuses = implementation_->statuses.takeAll();

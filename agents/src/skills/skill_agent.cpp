@@ -11,7 +11,10 @@ SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& co
 void SkillAgent::update(double time_s) {
   const SensorReadings readings = hardware_.read();
   control::absorbReadings(estimate_, readings);
-  if (readings.battery) battery_ = *readings.battery;
+  if (readings.battery) {
+    battery_ = *readings.battery;
+    battery_received_ = true;
+  }
   if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
 
   last_tick_ = executor_.update(time_s, estimate_);

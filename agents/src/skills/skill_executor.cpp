@@ -5,6 +5,7 @@
 #include "bondline/agents/skills/approach_skill.hpp"
 #include "bondline/agents/skills/flight_skills.hpp"
 #include "bondline/agents/skills/spray_skill.hpp"
+#include "bondline/agents/skills/survey_skill.hpp"
 
 namespace bondline::skills {
 namespace {
@@ -51,7 +52,8 @@ std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const 
       if (!(goal.duration_s > 0.0)) return "duration_s: must be > 0 for spray, got " + std::to_string(goal.duration_s);
       return std::nullopt;
     case SkillKind::survey:
-      return "survey: not available on this agent yet";
+      if (!vehicle_.camera) return "survey: the vehicle has no camera";
+      return std::nullopt;
     case SkillKind::none:
       break;
   }
@@ -100,6 +102,9 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
       return std::make_unique<DetachSkill>(*session_, true, parameters_.contact);
     case SkillKind::land:
       return std::make_unique<LandSkill>(flight, arm_pose);
+    case SkillKind::survey:
+      return std::make_unique<SurveySkill>(goal.target, goal.normal, parameters_.survey,
+                                           vehicle_.arm ? vehicle_.arm->home_pose : Vector3::Zero());
     case SkillKind::spray:
       return std::make_unique<SpraySkill>(*vehicle_.sprayer, gravity_, goal.target, goal.normal, goal.duration_s, flight);
     default:

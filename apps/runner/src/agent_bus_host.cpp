@@ -43,10 +43,15 @@ void AgentBusHost::exchange(double time_s) {
     agent_.submit(goal, time_s);
   }
   for (const SkillStatus& status : agent_.takeStatusUpdates()) report(implementation_->statuses.publish(status), "status");
-  if (!last_state_s_ || time_s - *last_state_s_ >= state_period_s_ - 1e-9) {
+  if (agent_.ready() && (!last_state_s_ || time_s - *last_state_s_ >= state_period_s_ - 1e-9)) {
     report(implementation_->states.publish(agent_.state(time_s)), "state");
     last_state_s_ = time_s;
   }
+}
+
+bool AgentBusHost::connected() const {
+  return implementation_->goals.matchedWriterCount() > 0 && implementation_->statuses.matchedReaderCount() > 0 &&
+         implementation_->states.matchedReaderCount() > 0 && implementation_->detections.matchedReaderCount() > 0;
 }
 
 void AgentBusHost::publishDetection(const DetectionMessage& detection) {

@@ -24,6 +24,9 @@ class AgentBusHost {
   void exchange(double time_s);
   void publishDetection(const DetectionMessage& detection);
   int goalsReceived() const { return goals_received_; }
+  // Discovery is asynchronous: true once an orchestrator's goal writer and its
+  // status and state readers are matched.
+  bool connected() const;
 
  private:
   struct Implementation;

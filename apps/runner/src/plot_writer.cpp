@@ -144,4 +144,28 @@ std::vector<std::string> writeSweepForcePlot(const std::string& directory, const
   return written;
 }
 
+std::vector<std::string> writeCurePlot(const std::string& directory, const std::string& mission_id,
+                                       const std::string& vehicle_id, double cure_start_s, double force_n) {
+  std::vector<std::string> written;
+  const std::string script_name = "cure_" + mission_id + ".gp";
+  const std::string image_name = "cure_" + mission_id + ".png";
+  {
+    std::ofstream script(directory + "/" + script_name);
+    script << "# gnuplot script written by bondline run; re-run with: gnuplot " << script_name << "\n";
+    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,700 font ',10'\n";
+    script << "set output '" << image_name << "'\nset title '" << mission_id << ": pressing force during the cure ("
+           << vehicle_id << ")'\nset xlabel 't since the cure began (s)'\nset ylabel 'force (N)'\nset key outside bottom\n";
+    script << "set xrange [-5:*]\nplot 'telemetry_" << vehicle_id << ".csv' using (column('t')-" << cure_start_s
+           << "):'force_n' with lines title 'true pressing force', '' using (column('t')-" << cure_start_s
+           << "):'filtered_force_n' with lines title 'agent filtered |f|', " << force_n
+           << " with lines dt 2 lw 2 title 'reference'\n";
+  }
+  written.push_back(script_name);
+  if (gnuplotAvailable()) {
+    const std::string command = "cd '" + directory + "' && gnuplot " + script_name + " > gnuplot.log 2>&1";
+    if (std::system(command.c_str()) == 0) written.push_back(image_name);
+  }
+  return written;
+}
+
 }  // namespace bondline::runner

@@ -24,4 +24,9 @@ std::vector<std::string> writeForcePlot(const std::string& directory, const std:
 std::vector<std::string> writeSweepForcePlot(const std::string& directory, const std::string& title,
                                              const std::vector<std::string>& series);
 
+// The pressing force through the cure of one mission (truth and the agent's
+// filtered measurement) against the reference.
+std::vector<std::string> writeCurePlot(const std::string& directory, const std::string& mission_id,
+                                       const std::string& vehicle_id, double cure_start_s, double force_n);
+
 }  // namespace bondline::runner

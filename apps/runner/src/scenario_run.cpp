@@ -15,6 +15,7 @@
 #include "bondline/core/clock.hpp"
 #include "bondline/sim/world.hpp"
 #include "contact_statistics.hpp"
+#include "mission_run.hpp"
 #include "plot_writer.hpp"
 #include "telemetry_writer.hpp"
 
@@ -55,6 +56,7 @@ class ProgressLine {
 }  // namespace
 
 RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& options) {
+  if (!scenario.missions.empty()) return runMissionScenario(scenario, options);
   const SteadyClock wall_clock;
   sim::World world(scenario.world, scenario.seed);
   std::vector<std::unique_ptr<VehicleAgent>> agents;
@@ -250,6 +252,27 @@ std::string toJson(const RunReport& report) {
       if (!json.contains("contact")) json["contact"] = entry["contact"];
     }
     json["vehicles"].push_back(entry);
+  }
+  if (!report.missions.empty()) {
+    json["missions"] = nlohmann::ordered_json::array();
+    for (const MissionRunReport& mission : report.missions) {
+      nlohmann::ordered_json entry;
+      entry["id"] = mission.id;
+      entry["outcome"] = mission.outcome;
+      entry["reason"] = mission.reason;
+      entry["phases"] = nlohmann::ordered_json::array();
+      for (const PhaseSpan& phase : mission.phases) {
+        entry["phases"].push_back({{"name", phase.name}, {"start_s", phase.start_s}, {"end_s", phase.end_s}});
+      }
+      entry["placement_error_m"] = mission.placement_error_m;
+      entry["orientation_dot"] = mission.orientation_dot;
+      entry["bond"] = mission.bond;
+      if (!mission.bond_reason.empty()) entry["bond_reason"] = mission.bond_reason;
+      entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
+                       {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
+                       {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s}};
+      json["missions"].push_back(entry);
+    }
   }
   json["files"] = report.files;
   return json.dump(2);

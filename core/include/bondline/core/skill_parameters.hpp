@@ -43,8 +43,17 @@ struct ApproachSkillParameters {
   double settle_s = 1.0;              // s holding the standoff after the trajectory ends
 };
 
+struct SurveySkillParameters {
+  double half_width_m = 0.4;          // m each side of the hint along the surface
+  double speed = 0.25;                // m/s along the pass
+  double acceleration = 0.3;          // m/s^2
+  double min_standoff_m = 1.0;        // m: the pass keeps the camera at least this far off
+  double max_standoff_m = 2.5;        // m ... and at most this far
+};
+
 struct SkillParameters {
   FlightSkillParameters flight;
+  SurveySkillParameters survey;
   ContactSkillParameters contact;
   ApproachSkillParameters approach;
 };

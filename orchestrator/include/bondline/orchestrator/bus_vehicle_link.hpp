@@ -24,6 +24,8 @@ class BusVehicleLink final : public VehicleLink {
   LinkInbox poll() override;
   // Goals that failed validation or the DDS write (never silently dropped).
   int rejectedGoals() const { return rejected_goals_; }
+  // Agents whose goal readers are matched (discovery is asynchronous).
+  int matchedAgents() const;
 
  private:
   struct Implementation;

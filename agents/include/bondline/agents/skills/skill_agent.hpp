@@ -21,6 +21,9 @@ class SkillAgent {
 
   std::vector<SkillStatus> takeStatusUpdates() { return executor_.takeStatusUpdates(); }
   VehicleStateMessage state(double time_s) const;
+  // The estimate and the battery have both been heard from: a state before
+  // that would report an empty battery at the origin.
+  bool ready() const { return estimate_.valid && battery_received_; }
 
   const control::VehicleEstimate& estimate() const { return estimate_; }
   const SkillTick& lastTick() const { return last_tick_; }
@@ -35,6 +38,7 @@ class SkillAgent {
   BatterySample battery_;
   SkillTick last_tick_;
   bool payload_released_ = false;
+  bool battery_received_ = false;
 };
 
 }  // namespace bondline::skills

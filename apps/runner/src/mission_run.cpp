@@ -1,0 +1,292 @@
+#include "mission_run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "agent_bus_host.hpp"
+#include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/bus/bus_participant.hpp"
+#include "bondline/bus/domain_claim.hpp"
+#include "bondline/core/clock.hpp"
+#include "bondline/orchestrator/bus_vehicle_link.hpp"
+#include "bondline/orchestrator/orchestrator.hpp"
+#include "bondline/sim/vehicle_copy.hpp"
+#include "bondline/sim/world.hpp"
+#include "mission_telemetry.hpp"
+#include "plot_writer.hpp"
+
+namespace bondline::runner {
+namespace {
+
+constexpr double kExchangePeriod = 0.01;      // s of simulation time between bus exchanges
+constexpr double kStateRateHz = 20.0;         // vehicle state on the bus
+constexpr double kDiscoveryTimeout = 10.0;    // s of wall time for DDS discovery
+constexpr double kSettleAfterEnd = 2.0;       // s of simulation time after everything ended
+
+struct CureAccumulator {
+  double sum = 0.0;
+  double squares = 0.0;
+  double minimum = 1e300;
+  double maximum = -1e300;
+  std::size_t samples = 0;
+  double seconds = 0.0;
+  void add(double force, double dt) {
+    sum += force;
+    squares += force * force;
+    minimum = std::min(minimum, force);
+    maximum = std::max(maximum, force);
+    ++samples;
+    seconds += dt;
+  }
+};
+
+behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors::FieldError>& errors) {
+  behaviors::MissionSpec spec;
+  errors = behaviors::missionSpecFromJson(nlohmann::json::parse(missionSpecJson(mission)), spec);
+  return spec;
+}
+
+std::size_t vehicleIndex(const ScenarioParameters& scenario, const std::string& id) {
+  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+    if (scenario.vehicles[i].vehicle.id == id) return i;
+  }
+  return scenario.vehicles.size();
+}
+
+}  // namespace
+
+std::string missionSpecJson(const MissionSetup& mission) {
+  nlohmann::json json;
+  json["id"] = mission.id;
+  json["target"] = {mission.target.x(), mission.target.y(), mission.target.z()};
+  json["normal"] = {mission.normal.x(), mission.normal.y(), mission.normal.z()};
+  json["force_n"] = mission.force_n;
+  json["cure_s"] = mission.cure_s;
+  json["worklife_s"] = mission.worklife_s;
+  json["sensor"] = mission.sensor;
+  json["spray_duration_s"] = mission.spray_duration_s;
+  json["sprayer"] = mission.sprayer;
+  json["manipulator"] = mission.manipulator;
+  nlohmann::json hints = nlohmann::json::object();
+  if (mission.spray_standoff_m) hints["spray_standoff_m"] = *mission.spray_standoff_m;
+  if (mission.detect_standoff_m) hints["detect_standoff_m"] = *mission.detect_standoff_m;
+  if (mission.approach_speed_mps) hints["approach_speed_mps"] = *mission.approach_speed_mps;
+  if (!hints.empty()) json["hints"] = hints;
+  return json.dump();
+}
+
+RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOptions& options) {
+  const SteadyClock wall_clock;
+  RunReport report;
+  report.scenario = scenario.name;
+
+  // Every mission is checked before anything starts.
+  std::vector<behaviors::MissionSpec> specs;
+  std::vector<std::string> problems;
+  for (const MissionSetup& mission : scenario.missions) {
+    std::vector<behaviors::FieldError> errors;
+    specs.push_back(toSpec(mission, errors));
+    for (const auto& error : errors) problems.push_back("missions." + mission.id + "." + error.text());
+  }
+  if (!problems.empty()) {
+    report.outcome = "failed";
+    for (std::size_t i = 0; i < problems.size(); ++i) report.reason += (i ? "; " : "") + problems[i];
+    return report;
+  }
+
+  sim::World world(scenario.world, scenario.seed);
+  const sim::SimulatedVehicleCopyFactory copies(scenario.world.step_s, scenario.world.gravity, scenario.seed);
+  std::vector<std::unique_ptr<skills::SkillAgent>> agents;
+  for (const VehicleSetup& setup : scenario.vehicles) {
+    sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
+    agents.push_back(std::make_unique<skills::SkillAgent>(vehicle, setup.controller, scenario.world.gravity,
+                                                          setup.skills, &copies));
+  }
+
+  // The bus: a private loopback domain of this run, one participant per agent
+  // and one for the orchestrator.
+  std::optional<bus::DomainClaim> claim = bus::DomainClaim::claim(bus::kPrivateDomainFirst, bus::kPrivateDomainCount);
+  if (!claim) throw std::runtime_error("no free DDS domain id for this run (all of 100..229 are taken)");
+  const bus::BusDomain domain(claim->id());
+  std::vector<std::unique_ptr<AgentBusHost>> hosts;
+  for (auto& agent : agents) hosts.push_back(std::make_unique<AgentBusHost>(domain, *agent, kStateRateHz));
+  const bus::BusParticipant orchestrator_participant(domain, bus::ParticipantOptions{"bondline-orchestrator"});
+  orchestrator::BusVehicleLink link(orchestrator_participant);
+  orchestrator::Orchestrator orchestrator(link, behaviors::MissionPolicy{});
+  // Discovery takes wall time; the simulation waits for it rather than let
+  // the first states and goals go nowhere.
+  while (wall_clock.nowSeconds() < kDiscoveryTimeout) {
+    const bool agents_connected = std::all_of(hosts.begin(), hosts.end(), [](const auto& host) { return host->connected(); });
+    if (agents_connected && link.matchedAgents() >= static_cast<int>(hosts.size())) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+
+  const bool write_files = !options.output_directory.empty();
+  if (write_files) std::filesystem::create_directories(options.output_directory);
+  std::vector<std::unique_ptr<MissionTelemetry>> telemetry;
+  if (write_files) {
+    for (const VehicleSetup& setup : scenario.vehicles) {
+      const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
+      telemetry.push_back(std::make_unique<MissionTelemetry>(options.output_directory + "/" + name));
+      report.files.push_back(name);
+    }
+  }
+
+  std::vector<CureAccumulator> cures(specs.size());
+  std::vector<bool> submitted(specs.size(), false);
+  const std::int64_t limit_ns = secondsToNanoseconds(scenario.max_duration_s);
+  const std::int64_t exchange_steps =
+      std::max<std::int64_t>(1, std::llround(kExchangePeriod / scenario.world.step_s));
+  std::int64_t step_count = 0;
+  double next_progress_wall = 0.0;
+  std::optional<double> ended_at;
+  const bool progress = options.show_progress && isatty(STDERR_FILENO);
+
+  while (world.clock().nowNanoseconds() < limit_ns) {
+    const double time_s = world.timeSeconds();
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      if (submitted[i] || time_s < scenario.missions[i].submit_at_s) continue;
+      submitted[i] = true;
+      for (const auto& error : orchestrator.submit(specs[i], time_s)) {
+        problems.push_back("missions." + specs[i].id + "." + error.text());
+      }
+    }
+    for (auto& agent : agents) agent->update(time_s);
+    world.step();
+    if (++step_count % exchange_steps != 0) continue;
+
+    const double now = world.timeSeconds();
+    for (auto& host : hosts) host->exchange(now);
+    link.setTime(now);
+    orchestrator.update(now);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const auto mission = orchestrator.report(specs[i].id);
+      if (!mission || mission->state_path != "cure/hold") continue;
+      const std::size_t manipulator = vehicleIndex(scenario, specs[i].manipulator_id);
+      if (manipulator < agents.size()) {
+        cures[i].add(world.vehicle(manipulator).truth().force_torque.force_tool.x(), kExchangePeriod);
+      }
+    }
+    for (std::size_t v = 0; v < telemetry.size(); ++v) {
+      telemetry[v]->write(now, *agents[v], world.vehicle(v).truth());
+    }
+    if (options.real_time_factor > 0.0) {
+      const double ahead = now / options.real_time_factor - wall_clock.nowSeconds();
+      if (ahead > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+    }
+    if (progress && wall_clock.nowSeconds() >= next_progress_wall) {
+      next_progress_wall = wall_clock.nowSeconds() + 0.25;
+      std::string text = "[" + scenario.name + "] t = " + std::to_string(static_cast<int>(now)) + " s, " +
+                         std::to_string(static_cast<int>(now / std::max(wall_clock.nowSeconds(), 1e-9))) + "x";
+      for (const auto& spec : specs) {
+        const auto mission = orchestrator.report(spec.id);
+        if (!mission) continue;
+        text += " | " + spec.id + ": " + mission->state_path;
+        if (mission->state_path.rfind("cure", 0) == 0) {
+          text += " " + std::to_string(static_cast<int>(mission->cure.remaining_s)) + " s left";
+        }
+      }
+      std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    }
+    const bool all_submitted = std::all_of(submitted.begin(), submitted.end(), [](bool s) { return s; });
+    if (all_submitted && orchestrator.allFinished()) {
+      if (!ended_at) ended_at = now;
+      if (now - *ended_at >= kSettleAfterEnd) break;
+    }
+  }
+  if (progress) std::fprintf(stderr, "\n");
+
+  report.sim_time_s = world.timeSeconds();
+  report.wall_time_s = wall_clock.nowSeconds();
+  report.real_time_factor = report.sim_time_s / std::max(report.wall_time_s, 1e-9);
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const sim::VehicleTruth& truth = world.vehicle(i).truth();
+    VehicleReport vehicle;
+    vehicle.id = agents[i]->id();
+    vehicle.type = toString(scenario.vehicles[i].vehicle.type);
+    vehicle.final_phase = skillKindName(agents[i]->executor().activeKind());
+    vehicle.energy_j = truth.energy_used_j;
+    vehicle.remaining_flight_time_s = truth.battery.remaining_flight_time_s;
+    vehicle.collisions = truth.collisions;
+    vehicle.finished = !agents[i]->state(report.sim_time_s).armed;
+    if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
+    report.vehicles.push_back(vehicle);
+  }
+  const auto paint_centroid = world.paint().centroid();
+  const auto released = world.releasedSensors();
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    MissionRunReport entry;
+    entry.id = specs[i].id;
+    const auto mission = orchestrator.report(specs[i].id);
+    if (mission) {
+      entry.outcome = behaviors::missionOutcomeName(mission->outcome);
+      entry.reason = mission->reason;
+      for (const auto& phase : mission->phases) {
+        entry.phases.push_back(PhaseSpan{phase.name, phase.start_s, phase.end_s.value_or(report.sim_time_s)});
+      }
+      entry.cure.contact_lost_count = mission->cure.contact_lost_count;
+    } else {
+      entry.outcome = "failed";
+      entry.reason = "never submitted";
+    }
+    const CureAccumulator& cure = cures[i];
+    if (cure.samples > 0) {
+      const double mean = cure.sum / static_cast<double>(cure.samples);
+      entry.cure.force_mean_n = mean;
+      entry.cure.force_std_n = std::sqrt(std::max(0.0, cure.squares / static_cast<double>(cure.samples) - mean * mean));
+      entry.cure.force_min_n = cure.minimum;
+      entry.cure.force_max_n = cure.maximum;
+    }
+    entry.cure.cure_s = cure.seconds;
+    const std::size_t manipulator = vehicleIndex(scenario, specs[i].manipulator_id);
+    entry.bond = "failed";
+    if (manipulator < agents.size()) {
+      const sim::VehicleTruth& truth = world.vehicle(manipulator).truth();
+      entry.bond = truth.bond.state == sim::BondState::formed ? "formed" : "failed";
+      entry.bond_reason = truth.payload_released ? truth.bond.reason : "the sensor was never released";
+      for (const auto& sensor : released) {
+        if (sensor.vehicle_id != specs[i].manipulator_id) continue;
+        const Vector3 axis = sensor.pose.orientation * Vector3::UnitX();
+        const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
+        const Vector3 face_centre = sensor.pose.position + half_thickness * axis;
+        entry.orientation_dot = -axis.dot(specs[i].normal.normalized());
+        if (paint_centroid) entry.placement_error_m = (face_centre - *paint_centroid).norm();
+      }
+    }
+    if (entry.outcome != "completed") problems.push_back(entry.id + " " + entry.outcome + ": " + entry.reason);
+    if (entry.bond != "formed") problems.push_back(entry.id + ": bond " + entry.bond + " (" + entry.bond_reason + ")");
+    report.missions.push_back(entry);
+  }
+  report.outcome = problems.empty() ? "completed" : "failed";
+  for (std::size_t i = 0; i < problems.size(); ++i) report.reason += (i ? "; " : "") + problems[i];
+
+  if (write_files) {
+    telemetry.clear();  // flush before plotting
+    if (options.write_plots) {
+      std::vector<std::string> ids;
+      for (const auto& agent : agents) ids.push_back(agent->id());
+      for (const std::string& plot : writeFlightPlots(options.output_directory, scenario, ids)) report.files.push_back(plot);
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        const auto mission = orchestrator.report(specs[i].id);
+        if (!mission || !mission->cure.start_s) continue;
+        for (const std::string& plot : writeCurePlot(options.output_directory, specs[i].id, specs[i].manipulator_id,
+                                                     *mission->cure.start_s, specs[i].force_n)) {
+          report.files.push_back(plot);
+        }
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace bondline::runner
