@@ -51,7 +51,8 @@ add_library(bondline_perception
   src/perception/world_transform.cpp
   src/perception/blob_kalman_filter.cpp
   src/perception/blob_world_estimator.cpp
-  src/perception/blob_pipeline.cpp)
+  src/perception/blob_pipeline.cpp
+  src/perception/blob_perception.cpp)
 target_include_directories(bondline_perception PUBLIC include)
 target_link_libraries(bondline_perception
   PUBLIC bondline_core

@@ -56,6 +56,7 @@ bondline_test(perception_tests
           perception/blob_kalman_filter_test.cpp perception/world_transform_test.cpp
           perception/blob_world_estimator_test.cpp perception/blob_pipeline_test.cpp
           perception/perception_parameters_test.cpp perception/detect_command_test.cpp
-  LIBRARIES bondline_perception nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+          support/painted_bridge_scene.cpp perception/blob_perception_test.cpp
+  LIBRARIES bondline_perception bondline_sim nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 # The CLI tests run the bondline executable.
 add_dependencies(perception_tests bondline)

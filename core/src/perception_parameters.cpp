@@ -92,6 +92,27 @@ SynchronizerParameters readSynchronizer(ParameterReader reader) {
   return p;
 }
 
+BlobLockParameters readLock(ParameterReader reader) {
+  const BlobLockParameters d;
+  BlobLockParameters p;
+  p.min_consecutive_detections = reader.integer(
+      "min_consecutive_detections",
+      between("frames", d.min_consecutive_detections, 1, 100000, "frames in a row measuring the blob before a lock"));
+  p.max_position_std_m = reader.number(
+      "max_position_std_m", positive("m", d.max_position_std_m, "largest filter position std that counts as locked"));
+  return p;
+}
+
+FramePoseParameters readFramePose(ParameterReader reader) {
+  const FramePoseParameters d;
+  FramePoseParameters p;
+  p.history_s = reader.number("history_s", between("s", d.history_s, 0.01, 60.0, "odometry kept to find a frame's pose"));
+  p.max_extrapolation_s = reader.number(
+      "max_extrapolation_s",
+      between("s", d.max_extrapolation_s, 0.0, 1.0, "a frame this far outside the odometry still gets a pose"));
+  return p;
+}
+
 }  // namespace
 
 PerceptionParameters readPerceptionParameters(ParameterReader& reader) {
@@ -101,6 +122,8 @@ PerceptionParameters readPerceptionParameters(ParameterReader& reader) {
   p.tracker = readTracker(reader.section("tracker", false, "pose tracker"));
   p.kalman = readKalman(reader.section("kalman", false, "world-frame constant-velocity Kalman filter"));
   p.synchronizer = readSynchronizer(reader.section("synchronizer", false, "colour-depth approximate-time pairing"));
+  p.lock = readLock(reader.section("lock", false, "when the world estimate counts as locked"));
+  p.frame_pose = readFramePose(reader.section("frame_pose", false, "the vehicle's pose at a frame's exposure"));
   return p;
 }
 

@@ -88,16 +88,39 @@ struct SynchronizerParameters {
   double min_frame_period_s = 0.0;
 };
 
+// When the on-board perception (BlobPerception) calls its world estimate
+// converged enough to act on: this many frames in a row measured the tracked
+// blob and the filter's position standard deviation is at most the bound. With
+// the default Kalman noise the deviation settles near 4 mm after ~10 frames at
+// 30 Hz; a dropout of a few frames raises it above 6 mm and the lock is lost
+// until the blob is measured again.
+struct BlobLockParameters {
+  int min_consecutive_detections = 10;
+  double max_position_std_m = 0.006;
+};
+
+// Frames are stamped at exposure; the vehicle's pose at that instant is
+// interpolated in the odometry received over the last `history_s`. A frame
+// further than `max_extrapolation_s` outside that history has no pose and is
+// skipped (counted): a pose from another instant would move the blob by the
+// vehicle's motion in between.
+struct FramePoseParameters {
+  double history_s = 1.0;
+  double max_extrapolation_s = 0.02;
+};
+
 struct PerceptionParameters {
   BlobDetectorParameters detector;
   BlobPlaneParameters plane;
   PoseTrackerParameters tracker;
   BlobKalmanParameters kalman;
   SynchronizerParameters synchronizer;
+  BlobLockParameters lock;
+  FramePoseParameters frame_pose;
 };
 
 // Reads a `perception` mapping with the sections detector, plane, tracker,
-// kalman and synchronizer (all optional). Problems go to the reader's error list.
+// kalman, synchronizer, lock and frame_pose (all optional). Problems go to the reader's error list.
 PerceptionParameters readPerceptionParameters(ParameterReader& reader);
 
 // Parses YAML text holding such a mapping at the top level; throws
