@@ -1,6 +1,8 @@
 #include "bondline/sim/world.hpp"
 
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 

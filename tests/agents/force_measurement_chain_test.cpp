@@ -117,6 +117,21 @@ TEST_F(ForceMeasurementChainTest, GivenConstantSensorOffsetWhenZeroedThenItIsRem
   EXPECT_NEAR((chain_.offset() - (offset + contact)).norm(), 0.0, 1e-9);
 }
 
+TEST_F(ForceMeasurementChainTest, GivenAVibratingSensorWhenZeroedThenTheOutputStaysFilteredNotRaw) {
+  // The airframe shakes the tool at 80 Hz by +-1 N around a 0.4 N offset.
+  const auto raw = [](int i) { return Vector3(0.4 + std::sin(2.0 * 3.141592653589793 * 80.0 * kDt * i), 0.0, 0.0); };
+  int i = 0;
+  for (; i < 1000; ++i) chain_.update(raw(i), kLevel, kDt);
+  const double filtered_before = std::abs(chain_.latest().tool.x() - 0.4);
+  ASSERT_TRUE(chain_.zero());
+  EXPECT_NEAR(chain_.latest().tool.norm(), 0.0, 1e-12);
+  // Right after the zero the output stays as small as the filtered ripple was.
+  double largest = 0.0;
+  for (int k = 0; k < 50; ++k, ++i) largest = std::max(largest, std::abs(chain_.update(raw(i), kLevel, kDt).output.tool.x()));
+  EXPECT_LT(largest, filtered_before + 0.05);
+  EXPECT_LT(largest, 0.2);  // a restarted chain passes the first raw sample: up to 1 N
+}
+
 TEST_F(ForceMeasurementChainTest, GivenNoSampleYetWhenZeroedThenRefusedAndOffsetUnchanged) {
   EXPECT_FALSE(chain_.zero());
   EXPECT_EQ(chain_.offset(), Vector3::Zero());

@@ -70,14 +70,24 @@ StepResult<FilteredForce> ForceMeasurementChain::update(const Vector3& force_too
   average_window_.push(lag_state_);
 
   latest_.tool = average();
-  latest_.world = tool_orientation.normalized() * latest_.tool;
+  last_orientation_ = tool_orientation.normalized();
+  latest_.world = last_orientation_ * latest_.tool;
   return {ControlStatus::ok, latest_};
 }
 
 bool ForceMeasurementChain::zero() {
   if (!has_sample_) return false;
-  offset_ += latest_.tool;
-  reset();
+  // The filter stages keep their history, shifted by the new offset: the
+  // output continues from zero, filtered. Restarting them instead passes the
+  // next raw samples straight through, and a sensor that vibrates with the
+  // airframe then reads a fraction of a newton at once (a false contact).
+  const Vector3 shift = latest_.tool;
+  offset_ += shift;
+  for (int i = 0; i < median_window_.count; ++i) median_window_.samples[static_cast<std::size_t>(i)] -= shift;
+  for (int i = 0; i < average_window_.count; ++i) average_window_.samples[static_cast<std::size_t>(i)] -= shift;
+  lag_state_ -= shift;
+  latest_.tool = average();
+  latest_.world = last_orientation_ * latest_.tool;
   return true;
 }
 

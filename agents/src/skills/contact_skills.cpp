@@ -153,7 +153,10 @@ SkillTick DetachSkill::update(const SkillInputs& inputs) {
   const double retract_speed = 2.0 * parameters_.approach_speed;
   const double back = std::min(parameters_.retract_m, retract_speed * std::max(0.0, elapsed - ramp_s));
   const Vector3 outward = -session_.motion.geometry().inward;
-  const bool released = release_ && release_fraction <= 0.0;
+  // The grip lets go first, while the sensor is still pressed onto the
+  // surface: lowering the force first lets the impedance back the tool off,
+  // and the sensor would be released centimetres short of the wall.
+  const bool released = release_;
   if (release_fraction <= 0.0) session_.established = false;
   report(std::min(0.99, (elapsed / std::max(ramp_s + parameters_.retract_m / retract_speed, 1e-6))));
   if (back >= parameters_.retract_m) succeed();

@@ -3,10 +3,28 @@
 namespace bondline::skills {
 
 SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& controller, double gravity,
-                       const SkillParameters& parameters, const VehicleSimulationFactory* copies)
+                       const SkillParameters& parameters, const VehicleSimulationFactory* copies,
+                       const PerceptionParameters& perception)
     : hardware_(hardware),
       stack_(hardware.parameters(), controller, gravity),
-      executor_(hardware.parameters(), controller, gravity, parameters, copies) {}
+      executor_(hardware.parameters(), controller, gravity, parameters, copies) {
+  if (hardware.parameters().camera) {
+    perception_ = std::make_unique<perception::BlobPerception>(perception, *hardware.parameters().camera,
+                                                               hardware.parameters().id);
+  }
+}
+
+void SkillAgent::submit(const SkillGoal& goal, double time_s) {
+  // A new search starts from nothing: no stale track, no old estimate.
+  if (perception_ && goal.kind == SkillKind::survey && !goal.cancel) perception_->reset();
+  executor_.submit(goal, time_s, estimate_);
+}
+
+std::vector<DetectionMessage> SkillAgent::takeDetections() {
+  std::vector<DetectionMessage> detections;
+  detections.swap(detections_);
+  return detections;
+}
 
 void SkillAgent::update(double time_s) {
   const SensorReadings readings = hardware_.read();
@@ -16,6 +34,10 @@ void SkillAgent::update(double time_s) {
     battery_received_ = true;
   }
   if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
+  if (perception_ && (readings.odometry || readings.color_image || readings.depth_image)) {
+    perception_->absorb(readings, estimate_);
+    if (auto detection = perception_->takeDetection(time_s)) detections_.push_back(std::move(*detection));
+  }
 
   last_tick_ = executor_.update(time_s, estimate_);
   const flight::RouteCommand& command = last_tick_.command;

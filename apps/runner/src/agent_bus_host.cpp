@@ -43,6 +43,7 @@ void AgentBusHost::exchange(double time_s) {
     agent_.submit(goal, time_s);
   }
   for (const SkillStatus& status : agent_.takeStatusUpdates()) report(implementation_->statuses.publish(status), "status");
+  for (const DetectionMessage& detection : agent_.takeDetections()) publishDetection(detection);
   if (agent_.ready() && (!last_state_s_ || time_s - *last_state_s_ >= state_period_s_ - 1e-9)) {
     report(implementation_->states.publish(agent_.state(time_s)), "state");
     last_state_s_ = time_s;

@@ -32,9 +32,9 @@ class ForceMeasurementChain {
   StepResult<FilteredForce> update(const Vector3& force_tool, const Quaternion& tool_orientation, double dt);
 
   // Takes the current filtered tool-frame reading as sensor offset (added to
-  // any earlier one) and restarts the filter stages, so the next output is
-  // the offset-free reading with no decaying step. False, and no change,
-  // before the first sample.
+  // any earlier one) and shifts the filter stages' history by it, so the
+  // output continues from zero, still filtered: no decaying step, and no raw
+  // sample passed through. False, and no change, before the first sample.
   bool zero();
   const Vector3& offset() const { return offset_; }  // N, tool frame
 
@@ -65,6 +65,7 @@ class ForceMeasurementChain {
   Vector3 lag_state_ = Vector3::Zero();
   bool has_sample_ = false;
   Vector3 offset_ = Vector3::Zero();
+  Quaternion last_orientation_ = Quaternion::Identity();
   FilteredForce latest_;
 };
 

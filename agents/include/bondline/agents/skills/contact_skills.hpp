@@ -59,7 +59,8 @@ class HoldSkill final : public Skill {
 
 class DetachSkill final : public Skill {
  public:
-  // `release`: let go of the sensor (a cure completed); false backs off with it.
+  // `release`: let go of the sensor at once (a cure completed), then lower the
+  // force and back off; false backs off with it.
   DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters);
   SkillTick update(const SkillInputs& inputs) override;
 
