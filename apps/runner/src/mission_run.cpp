@@ -235,10 +235,13 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
         entry.phases.push_back(PhaseSpan{phase.name, phase.start_s, phase.end_s.value_or(report.sim_time_s)});
       }
       entry.cure.contact_lost_count = mission->cure.contact_lost_count;
+      entry.blob_estimate_m = mission->results.blob_position;
+      entry.blob_normal = mission->results.blob_normal;
     } else {
       entry.outcome = "failed";
       entry.reason = "never submitted";
     }
+    entry.paint_centroid_m = paint_centroid;
     const CureAccumulator& cure = cures[i];
     if (cure.samples > 0) {
       const double mean = cure.sum / static_cast<double>(cure.samples);
@@ -260,6 +263,7 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
         const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
         const Vector3 face_centre = sensor.pose.position + half_thickness * axis;
         entry.orientation_dot = -axis.dot(specs[i].normal.normalized());
+        entry.sensor_position_m = face_centre;
         if (paint_centroid) entry.placement_error_m = (face_centre - *paint_centroid).norm();
       }
     }

@@ -268,6 +268,13 @@ std::string toJson(const RunReport& report) {
       entry["orientation_dot"] = mission.orientation_dot;
       entry["bond"] = mission.bond;
       if (!mission.bond_reason.empty()) entry["bond_reason"] = mission.bond_reason;
+      const auto point = [](const std::optional<Vector3>& p) {
+        return p ? nlohmann::ordered_json{p->x(), p->y(), p->z()} : nlohmann::ordered_json(nullptr);
+      };
+      entry["paint_centroid_m"] = point(mission.paint_centroid_m);
+      entry["blob_estimate_m"] = point(mission.blob_estimate_m);
+      entry["blob_normal"] = point(mission.blob_normal);
+      entry["sensor_position_m"] = point(mission.sensor_position_m);
       entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                        {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
                        {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s}};

@@ -80,6 +80,10 @@ struct MissionRunReport {
   double orientation_dot = 0.0;    // sensor face normal . surface normal
   std::string bond;                // "formed" | "failed"
   std::string bond_reason;
+  std::optional<Vector3> paint_centroid_m;   // truth: the resin's mass-weighted centroid
+  std::optional<Vector3> blob_estimate_m;    // what the mission acted on (the locked detection)
+  std::optional<Vector3> blob_normal;        // and its surface normal
+  std::optional<Vector3> sensor_position_m;  // truth: the released sensor's contact face centre
   CureReport cure;
 };
 
