@@ -27,7 +27,7 @@ bondline_test(agents_tests
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp
-          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp
+          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp apps/mission_run_test.cpp
   LIBRARIES bondline_runner bondline_sim bondline_agents nlohmann_json::nlohmann_json)
 bondline_test(planning_tests
   SOURCES planning/cubic_spline_path_test.cpp planning/stage_lp_test.cpp planning/toppra_test.cpp

@@ -1,0 +1,62 @@
+// The whole sensor-mount mission in one process: world, both skill agents and
+// the orchestrator over Cyclone DDS on a private loopback domain. The cure is
+// shortened to 20 s for CI; `bondline run bridge_mission` runs the full 300 s.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/runner/scenario_run.hpp"
+
+namespace bondline::runner {
+namespace {
+
+ScenarioParameters shortCure(const std::string& file) {
+  ScenarioParameters scenario = loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/" + file);
+  scenario.world.bond.cure_s = 20.0;
+  for (MissionSetup& mission : scenario.missions) mission.cure_s = 20.0;
+  scenario.max_duration_s = 300.0;
+  return scenario;
+}
+
+TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
+  const RunReport report = runScenario(shortCure("bridge_mission.yaml"), RunOptions{});
+  ASSERT_EQ(report.outcome, "completed") << report.reason;
+  ASSERT_EQ(report.missions.size(), 1u);
+  const MissionRunReport& mission = report.missions[0];
+  EXPECT_EQ(mission.outcome, "completed") << mission.reason;
+  EXPECT_EQ(mission.bond, "formed") << mission.bond_reason;
+  // Issue 6's goals.
+  EXPECT_LT(mission.placement_error_m, 0.02);
+  EXPECT_GE(mission.orientation_dot, 0.9995);
+  EXPECT_NEAR(mission.cure.force_mean_n, 5.0, 0.25);
+  EXPECT_EQ(mission.cure.contact_lost_count, 0);
+  EXPECT_GE(mission.cure.cure_s, 20.0);
+  // The phases in the mission machine's order, each after the one before.
+  const std::vector<std::string> expected{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"};
+  ASSERT_EQ(mission.phases.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(mission.phases[i].name, expected[i]);
+    if (i > 0) EXPECT_GE(mission.phases[i].start_s, mission.phases[i - 1].start_s);
+  }
+  // The detection the mission acted on is where the resin really is.
+  ASSERT_TRUE(mission.paint_centroid_m && mission.blob_estimate_m);
+  EXPECT_LT((*mission.paint_centroid_m - *mission.blob_estimate_m).norm(), 0.01);
+  for (const VehicleReport& vehicle : report.vehicles) {
+    EXPECT_EQ(vehicle.collisions, 0) << vehicle.id;
+    EXPECT_TRUE(vehicle.finished) << vehicle.id << " is still armed";
+  }
+}
+
+TEST(MissionRun, GivenAMissionWithAnOutOfRangeForceThenNothingStartsAndTheFieldIsNamed) {
+  ScenarioParameters scenario = shortCure("bridge_mission.yaml");
+  scenario.missions[0].force_n = 80.0;
+  const RunReport report = runScenario(scenario, RunOptions{});
+  EXPECT_EQ(report.outcome, "failed");
+  EXPECT_NE(report.reason.find("missions.pier_wall.force_n"), std::string::npos) << report.reason;
+  EXPECT_EQ(report.sim_time_s, 0.0);
+}
+
+}  // namespace
+}  // namespace bondline::runner
