@@ -23,7 +23,7 @@ namespace {
 constexpr int kExitCompleted = 0;
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
-constexpr const char* kDefaultScenario = "fly";
+constexpr const char* kDefaultScenario = "bridge_mission";
 
 std::string embeddedNames() {
   std::string names;
@@ -101,7 +101,22 @@ int runCommand(const std::string& scenario_argument, const std::string& report_p
   std::printf("%s: %s after %.1f s simulated in %.2f s (%.0fx real time)\n", report.scenario.c_str(),
               report.outcome.c_str(), report.sim_time_s, report.wall_time_s, report.real_time_factor);
   if (!report.reason.empty()) std::printf("  reason: %s\n", report.reason.c_str());
+  for (const auto& mission : report.missions) {
+    std::printf("  mission %s: %s, bond %s, placement %.4f m, orientation %.5f, cure %.2f N (std %.3f, %.2f..%.2f) for "
+                "%.0f s, contact lost %d\n",
+                mission.id.c_str(), mission.outcome.c_str(), mission.bond.c_str(), mission.placement_error_m,
+                mission.orientation_dot, mission.cure.force_mean_n, mission.cure.force_std_n, mission.cure.force_min_n,
+                mission.cure.force_max_n, mission.cure.cure_s, mission.cure.contact_lost_count);
+    std::printf("   ");
+    for (const auto& phase : mission.phases) std::printf(" %s %.1f-%.1f s", phase.name.c_str(), phase.start_s, phase.end_s);
+    std::printf("\n");
+  }
   for (const auto& vehicle : report.vehicles) {
+    if (!report.missions.empty()) {
+      std::printf("  %-12s %-11s energy %.0f J, %.0f s of flight left, collisions %d\n", vehicle.id.c_str(),
+                  vehicle.type.c_str(), vehicle.energy_j, vehicle.remaining_flight_time_s, vehicle.collisions);
+      continue;
+    }
     std::printf("  %-12s %-11s tracking rms %.3f m, max tilt %.3f rad, energy %.0f J, collisions %d, %s\n",
                 vehicle.id.c_str(), vehicle.type.c_str(), vehicle.tracking_rms_m, vehicle.max_tilt_rad,
                 vehicle.energy_j, vehicle.collisions, vehicle.final_phase.c_str());
