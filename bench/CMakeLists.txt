@@ -19,3 +19,9 @@ add_executable(bondline_perception_bench perception_bench.cpp ${PROJECT_SOURCE_D
 target_include_directories(bondline_perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bondline_perception_bench PRIVATE bondline_perception benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_perception_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The whole mission (issue 6): world, agents, perception, orchestrator over DDS.
+add_executable(bondline_mission_bench mission_bench.cpp)
+target_link_libraries(bondline_mission_bench PRIVATE bondline_runner bondline_core benchmark::benchmark bondline_warnings)
+target_compile_definitions(bondline_mission_bench PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bondline_mission_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
