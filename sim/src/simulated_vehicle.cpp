@@ -119,6 +119,19 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   joint_zero_offsets = arm.home_pose;
   const std::array<double, 3> lengths{arm.link1_length, arm.link2_length, arm.link3_length};
   const std::array<double, 3> masses{arm.link1_mass, arm.link2_mass, arm.link3_mass};
+  // The rod and the payload at its tip, in link 3's frame (origin at link 3's
+  // centre, x along the link): one rigid part carried on the sensor at the rod root.
+  const Vector3 rod_root(0.5 * arm.link3_length, 0.0, 0.0);
+  const Vector3 rod_centre = rod_root + Vector3(0.5 * arm.tool_length, 0.0, 0.0);
+  const Vector3 payload_centre = rod_root + Vector3(arm.tool_length + 0.5 * arm.payload_thickness, 0.0, 0.0);
+  dMass tool_part;
+  dMassSetBoxTotal(&tool_part, arm.tool_mass, arm.tool_length, kRodWidth, kRodWidth);
+  dMassTranslate(&tool_part, rod_centre.x(), rod_centre.y(), rod_centre.z());
+  dMass payload_mass;
+  dMassSetBoxTotal(&payload_mass, arm.payload_mass, arm.payload_thickness, arm.payload_width, arm.payload_width);
+  dMassTranslate(&payload_mass, payload_centre.x(), payload_centre.y(), payload_centre.z());
+  dMassAdd(&tool_part, &payload_mass);
+
   Vector3 joint_position = arm.mount_position + Vector3(arm.base_offset, 0.0, 0.0);  // body frame
   double cumulative_angle = 0.0;
   dBodyID parent = body;
@@ -130,10 +143,33 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     dMass link_mass;
     dMassSetBoxTotal(&link_mass, masses[i], lengths[i], kLinkWidth, kLinkWidth);
     link_mass.I[5] += arm.joint_armature[i];  // about the link's y axis, the hinge axis
+    // Link 3 carries the rod and payload as part of its body: a fixed joint
+    // would add six constraint rows to the arm's island (21 instead of 15) and
+    // a sixth body, for a joint that ODE holds rigid anyway.
+    if (i == 2) dMassAdd(&link_mass, &tool_part);
+    // ODE wants the body origin at the centre of mass; geoms are placed relative to it.
+    const Vector3 centre_of_mass(link_mass.c[0], link_mass.c[1], link_mass.c[2]);
+    dMassTranslate(&link_mass, -centre_of_mass.x(), -centre_of_mass.y(), -centre_of_mass.z());
     dBodySetMass(links[i], &link_mass);
-    setPose(links[i], body_position + heading * (joint_position + 0.5 * lengths[i] * direction),
-            heading * link_rotation);
-    addBox(links[i], GeomRole::arm_link, Vector3(lengths[i], kLinkWidth, kLinkWidth), Vector3::Zero());
+    const Vector3 link_centre = joint_position + 0.5 * lengths[i] * direction;  // body frame
+    setPose(links[i], body_position + heading * (link_centre + link_rotation * centre_of_mass), heading * link_rotation);
+    addBox(links[i], GeomRole::arm_link, Vector3(lengths[i], kLinkWidth, kLinkWidth), -centre_of_mass);
+    if (i == 2) {
+      tool = links[i];
+      addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), rod_centre - centre_of_mass);
+      addBox(tool, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
+             payload_centre - centre_of_mass);
+      sensor_point_on_tool = rod_root - centre_of_mass;
+      contact_face_on_tool =
+          rod_root + Vector3(arm.tool_length + arm.payload_thickness, 0.0, 0.0) - centre_of_mass;
+      tool_part_mass = tool_part.mass;
+      const Vector3 part_centre(tool_part.c[0], tool_part.c[1], tool_part.c[2]);
+      tool_part_centre = part_centre - centre_of_mass;
+      dMassTranslate(&tool_part, -part_centre.x(), -part_centre.y(), -part_centre.z());
+      for (int row = 0; row < 3; ++row) {
+        for (int column = 0; column < 3; ++column) tool_part_inertia(row, column) = tool_part.I[4 * row + column];
+      }
+    }
 
     hinges[i] = dJointCreateHinge(world, nullptr);
     dJointAttach(hinges[i], links[i], parent);  // body 1 is the child: positive angle turns it about the axis
@@ -146,38 +182,10 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     joint_position += lengths[i] * direction;
     parent = links[i];
   }
-  const Quaternion tool_rotation = heading * armPlaneRotation(cumulative_angle);
-  const Vector3 tool_direction = armPlaneRotation(cumulative_angle) * Vector3::UnitX();
-  // The rod and the sensor payload at its tip are one rigid body while carried:
-  // one body fewer in the arm's island halves the cost of each step's LCP.
-  tool = dBodyCreate(world);
-  dMass tool_mass;
-  dMassSetBoxTotal(&tool_mass, arm.tool_mass, arm.tool_length, kRodWidth, kRodWidth);
-  dMass payload_mass;
-  dMassSetBoxTotal(&payload_mass, arm.payload_mass, arm.payload_thickness, arm.payload_width, arm.payload_width);
-  const double payload_offset = 0.5 * arm.tool_length + 0.5 * arm.payload_thickness;  // from the rod's centre
-  dMassTranslate(&payload_mass, payload_offset, 0.0, 0.0);
-  dMassAdd(&tool_mass, &payload_mass);
-  // ODE wants the body origin at the centre of mass; geoms are placed relative to it.
-  const Vector3 centre_of_mass(tool_mass.c[0], tool_mass.c[1], tool_mass.c[2]);
-  dMassTranslate(&tool_mass, -centre_of_mass.x(), -centre_of_mass.y(), -centre_of_mass.z());
-  dBodySetMass(tool, &tool_mass);
-  const Vector3 rod_centre = joint_position + 0.5 * arm.tool_length * tool_direction;  // body frame
-  setPose(tool, body_position + heading * (rod_centre + armPlaneRotation(cumulative_angle) * centre_of_mass),
-          tool_rotation);
-  addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), -centre_of_mass);
-  addBox(tool, GeomRole::payload, Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width),
-         Vector3(payload_offset, 0.0, 0.0) - centre_of_mass);
-  sensor_point_on_tool = Vector3(-0.5 * arm.tool_length, 0.0, 0.0) - centre_of_mass;
-  contact_face_on_tool = Vector3(0.5 * arm.tool_length + arm.payload_thickness, 0.0, 0.0) - centre_of_mass;
-  force_torque_joint = dJointCreateFixed(world, nullptr);
-  dJointAttach(force_torque_joint, links[2], tool);
-  dJointSetFixed(force_torque_joint);
-  dJointSetFeedback(force_torque_joint, &force_torque_feedback);
 }
 
 void SimulatedVehicle::Impl::setAsleep(bool asleep) {
-  for (dBodyID part : {body, links[0], links[1], links[2], tool}) {
+  for (dBodyID part : {body, links[0], links[1], links[2]}) {  // links[2] is the tool
     if (!part) continue;
     if (asleep) {
       dBodyDisable(part);
@@ -190,6 +198,12 @@ void SimulatedVehicle::Impl::setAsleep(bool asleep) {
 }
 
 void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
+  if (tool) {
+    tool_velocity_before = toVector(dBodyGetLinearVel(tool));
+    tool_angular_velocity_before = toVector(dBodyGetAngularVel(tool));
+    tool_orientation_before = toQuaternion(dBodyGetQuaternion(tool));
+    tool_contact_wrenches.clear();
+  }
   // ODE wakes a sleeping body itself when an awake one touches it.
   if (resting && (command.armed || dBodyIsEnabled(body))) setAsleep(false);
   if (resting) {
@@ -234,6 +248,45 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
   tool_touching_now = false;
   tool_touching_element = -1;
   feet_touching_now = false;
+}
+
+void SimulatedVehicle::Impl::noteToolContactJoint(const dJointFeedback* feedback, bool tool_is_first_body) {
+  tool_contact_wrenches.push_back(ToolWrenchSource{feedback, tool_is_first_body});
+}
+
+// Newton-Euler on the rod and payload, a part of the tool body: the wrench the
+// rest of the body (link 3, through the sensor) applies to them is their mass
+// times their acceleration over the step, less gravity, less the contact
+// wrenches on their geoms. The step's accelerations are those ODE's own
+// velocity update used (v' = v + h M^-1 (f + J^T lambda)), and the centripetal
+// and gyroscopic terms use the velocity and orientation the step began with,
+// as ODE's linearisation does; summed over all parts of the body these
+// equations are the body's own, so this is what a fixed joint between link 3
+// and the rod would have read, without its six constraint rows.
+void SimulatedVehicle::Impl::measureToolWrench(double dt, ForceTorqueSample& exact) const {
+  const Vector3 acceleration = (toVector(dBodyGetLinearVel(tool)) - tool_velocity_before) / dt;
+  const Vector3 angular_acceleration = (toVector(dBodyGetAngularVel(tool)) - tool_angular_velocity_before) / dt;
+  const Vector3& angular_velocity = tool_angular_velocity_before;
+  const Matrix3 rotation = tool_orientation_before.normalized().toRotationMatrix();
+  const Vector3 part_centre = rotation * tool_part_centre;  // from the body's centre of mass, world axes
+  const Vector3 part_acceleration =
+      acceleration + angular_acceleration.cross(part_centre) + angular_velocity.cross(angular_velocity.cross(part_centre));
+  const Matrix3 part_inertia = rotation * tool_part_inertia * rotation.transpose();
+  Vector3 contact_force = Vector3::Zero();
+  Vector3 contact_torque = Vector3::Zero();  // about the part's centre of mass
+  for (const ToolWrenchSource& source : tool_contact_wrenches) {
+    const Vector3 force = toVector(source.tool_is_first_body ? source.feedback->f1 : source.feedback->f2);
+    const Vector3 torque_about_body = toVector(source.tool_is_first_body ? source.feedback->t1 : source.feedback->t2);
+    contact_force += force;
+    contact_torque += torque_about_body - part_centre.cross(force);
+  }
+  const Vector3 force = tool_part_mass * (part_acceleration + Vector3(0.0, 0.0, gravity)) - contact_force;
+  const Vector3 torque_about_part = part_inertia * angular_acceleration +
+                                    angular_velocity.cross(part_inertia * angular_velocity) - contact_torque;
+  // Moved from the part's centre of mass to the sensor origin.
+  const Vector3 centre_from_sensor = rotation * (tool_part_centre - sensor_point_on_tool);
+  exact.force_world = force;
+  exact.torque_world = torque_about_part + centre_from_sensor.cross(force);
 }
 
 void SimulatedVehicle::Impl::noteContact(GeomRole own_role, int other_key, bool other_is_ground) {
@@ -314,16 +367,11 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
       joints.velocity = truth.joint_velocities + encoder_random.gaussianVector(sensors.encoder_noise * 10.0);
       pending.joints = joints;
     }
-    // The joint's force on the rod, moved from the rod's centre to the sensor origin.
     const Quaternion tool_orientation = toQuaternion(dBodyGetQuaternion(tool)).normalized();
-    const Vector3 force_world = toVector(force_torque_feedback.f2);
-    const Vector3 torque_about_centre = toVector(force_torque_feedback.t2);
-    const Vector3 centre_from_sensor = tool_orientation * (-sensor_point_on_tool);
     truth.contact_face = Pose{toVector(dBodyGetPosition(tool)) + tool_orientation * contact_face_on_tool, tool_orientation};
     ForceTorqueSample& exact = truth.force_torque;
     exact.time_s = time_s;
-    exact.force_world = force_world;
-    exact.torque_world = torque_about_centre + centre_from_sensor.cross(force_world);
+    measureToolWrench(context.dt, exact);
     exact.force_tool = tool_orientation.conjugate() * exact.force_world;
     exact.torque_tool = tool_orientation.conjugate() * exact.torque_world;
     if (force_torque_schedule.due(context.time_ns)) {

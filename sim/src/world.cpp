@@ -119,10 +119,33 @@ struct World::Impl {
       contact.surface.soft_erp = soft.erp;
       contact.surface.soft_cfm = soft.cfm;
       dJointID joint = dJointCreateContact(world, contact_group, &contact);
-      dJointAttach(joint, dGeomGetBody(contact.geom.g1), dGeomGetBody(contact.geom.g2));
+      dBodyID first_body = dGeomGetBody(contact.geom.g1);
+      dJointAttach(joint, first_body, dGeomGetBody(contact.geom.g2));
+      // The F/T sensor is computed from the tool's motion less the contact
+      // forces on the rod and payload (SimulatedVehicle::Impl::measureToolWrench):
+      // those contact joints report their forces.
+      const bool a_is_tool = isToolPart(tag_a), b_is_tool = isToolPart(tag_b);
+      if (a_is_tool || b_is_tool) {
+        dJointFeedback* feedback = nextContactFeedback();
+        dJointSetFeedback(joint, feedback);
+        if (a_is_tool) toolOf(tag_a).noteToolContactJoint(feedback, first_body == dGeomGetBody(a));
+        if (b_is_tool) toolOf(tag_b).noteToolContactJoint(feedback, first_body == dGeomGetBody(b));
+      }
     }
     noteContact(tag_a, tag_b);
     noteContact(tag_b, tag_a);
+  }
+
+  static bool isToolPart(const GeomTag& tag) {
+    return tag.vehicle >= 0 && (tag.role == GeomRole::tool || tag.role == GeomRole::payload);
+  }
+  SimulatedVehicle::Impl& toolOf(const GeomTag& tag) { return vehicles[static_cast<std::size_t>(tag.vehicle)]->impl(); }
+
+  // Feedback records for this step's contact joints on tools; the pool only
+  // grows, so the addresses stay valid through the step.
+  dJointFeedback* nextContactFeedback() {
+    if (contact_feedback_used == contact_feedback.size()) contact_feedback.push_back(std::make_unique<dJointFeedback>());
+    return contact_feedback[contact_feedback_used++].get();
   }
 
   void noteContact(const GeomTag& own, const GeomTag& other) {
@@ -147,6 +170,7 @@ struct World::Impl {
     const double dt = parameters.step_s;
     wind.update(dt);
     StepContext context{dt, clock.nowNanoseconds() + step_ns, wind.velocity()};
+    contact_feedback_used = 0;
     for (auto& vehicle : vehicles) vehicle->impl().applyForces(context);
     vehicle_bounds.resize(vehicle_spaces.size());
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
@@ -218,6 +242,8 @@ struct World::Impl {
   std::vector<Bounds> vehicle_bounds;
   dSpaceID probe_space = nullptr;
   dJointGroupID contact_group = nullptr;
+  std::vector<std::unique_ptr<dJointFeedback>> contact_feedback;
+  std::size_t contact_feedback_used = 0;
   std::int64_t step_ns = 1000000;
   std::vector<GeomTag> static_tags;
   std::vector<dSpaceID> vehicle_spaces;

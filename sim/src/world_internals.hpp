@@ -87,13 +87,34 @@ struct SimulatedVehicle::Impl {
 
   dBodyID body = nullptr;
   std::array<dBodyID, 3> links{};
+  // Link 3, the rod and the payload are one rigid body while carried (the F/T
+  // sensor is rigid): `tool` is that body, the same as links[2]. Its origin is
+  // the three parts' centre of mass, its axes link 3's.
   dBodyID tool = nullptr;
   std::array<dJointID, 3> hinges{};
-  dJointID force_torque_joint = nullptr;
-  dJointFeedback force_torque_feedback{};
   Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
   Vector3 contact_face_on_tool = Vector3::Zero();  // payload face centre, tool body frame
-  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root, in the tool body frame (origin at its centre of mass)
+  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root (the F/T origin), tool body frame
+
+  // The F/T sensor reads the wrench link 3 applies to the rod and payload. With
+  // the three merged there is no joint to read it from, so it comes from
+  // Newton-Euler on the rod and payload: their mass times the body's
+  // acceleration over the step, less gravity and less what else acts on them
+  // (contact joints on the rod and payload geoms, read from joint feedback).
+  struct ToolWrenchSource {
+    const dJointFeedback* feedback = nullptr;
+    bool tool_is_first_body = true;  // which half of the feedback acts on the tool
+  };
+  void noteToolContactJoint(const dJointFeedback* feedback, bool tool_is_first_body);
+  void measureToolWrench(double dt, ForceTorqueSample& exact) const;
+  double tool_part_mass = 0.0;                          // rod and payload, kg
+  Matrix3 tool_part_inertia = Matrix3::Zero();          // about their centre of mass, tool body axes
+  Vector3 tool_part_centre = Vector3::Zero();           // their centre of mass, tool body frame
+  std::vector<ToolWrenchSource> tool_contact_wrenches;  // this step's contact joints on the rod and payload
+  // The tool body's state when the step began (captured in applyForces).
+  Vector3 tool_velocity_before = Vector3::Zero();
+  Vector3 tool_angular_velocity_before = Vector3::Zero();
+  Quaternion tool_orientation_before = Quaternion::Identity();
 
   std::vector<std::unique_ptr<GeomTag>> tags;
   std::vector<MotorModel> motors;
