@@ -61,17 +61,36 @@ SimulatedVehicle::Impl::Impl(const VehicleParameters& vehicle, int vehicle_index
 
 SimulatedVehicle::Impl::~Impl() = default;  // ODE objects go with the world
 
-GeomTag* SimulatedVehicle::Impl::tag(GeomRole role) {
-  tags.push_back(std::make_unique<GeomTag>(GeomTag{role, index, -1}));
+GeomTag* SimulatedVehicle::Impl::tag(GeomRole role, dBodyID owner) {
+  tags.push_back(std::make_unique<GeomTag>(GeomTag{role, index, -1, owner}));
   return tags.back().get();
 }
 
 dGeomID SimulatedVehicle::Impl::addBox(dBodyID owner, GeomRole role, const Vector3& size, const Vector3& offset) {
   dGeomID geom = dCreateBox(space, size.x(), size.y(), size.z());
-  dGeomSetBody(geom, owner);
-  if (!offset.isZero()) dGeomSetOffsetPosition(geom, offset.x(), offset.y(), offset.z());
-  dGeomSetData(geom, tag(role));
+  mounted_geoms.push_back(MountedGeom{geom, owner, offset});
+  dGeomSetData(geom, tag(role, owner));
   return geom;
+}
+
+dGeomID SimulatedVehicle::Impl::addSphere(dBodyID owner, GeomRole role, double radius, const Vector3& offset) {
+  dGeomID geom = dCreateSphere(space, radius);
+  mounted_geoms.push_back(MountedGeom{geom, owner, offset});
+  dGeomSetData(geom, tag(role, owner));
+  return geom;
+}
+
+void SimulatedVehicle::Impl::placeGeoms() const {
+  for (const MountedGeom& mounted : mounted_geoms) {
+    const dReal* p = dBodyGetPosition(mounted.body);
+    const dReal* R = dBodyGetRotation(mounted.body);  // 3x4, row major
+    const Vector3& o = mounted.offset;
+    // As ODE computes an attached geom's pose (dxGeom::computePosr): R * offset + p.
+    dGeomSetPosition(mounted.geom, (R[0] * o.x() + R[1] * o.y() + R[2] * o.z()) + p[0],
+                     (R[4] * o.x() + R[5] * o.y() + R[6] * o.z()) + p[1],
+                     (R[8] * o.x() + R[9] * o.y() + R[10] * o.z()) + p[2]);
+    dGeomSetRotation(mounted.geom, R);
+  }
 }
 
 void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
@@ -100,10 +119,8 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
   const double foot_offset = 0.5 * std::min(airframe.body_size.x(), airframe.body_size.y());
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
-      dGeomID foot = dCreateSphere(space, kFootRadius);
-      dGeomSetBody(foot, body);
-      dGeomSetOffsetPosition(foot, sx * foot_offset, sy * foot_offset, -airframe.landing_gear_height + kFootRadius);
-      dGeomSetData(foot, tag(GeomRole::foot));
+      addSphere(body, GeomRole::foot, kFootRadius,
+                Vector3(sx * foot_offset, sy * foot_offset, -airframe.landing_gear_height + kFootRadius));
     }
   }
 

@@ -119,8 +119,8 @@ struct World::Impl {
       contact.surface.soft_erp = soft.erp;
       contact.surface.soft_cfm = soft.cfm;
       dJointID joint = dJointCreateContact(world, contact_group, &contact);
-      dBodyID first_body = dGeomGetBody(contact.geom.g1);
-      dJointAttach(joint, first_body, dGeomGetBody(contact.geom.g2));
+      const dBodyID first_body = bodyOf(contact.geom.g1);
+      dJointAttach(joint, first_body, bodyOf(contact.geom.g2));
       // The F/T sensor is computed from the tool's motion less the contact
       // forces on the rod and payload (SimulatedVehicle::Impl::measureToolWrench):
       // those contact joints report their forces.
@@ -128,13 +128,15 @@ struct World::Impl {
       if (a_is_tool || b_is_tool) {
         dJointFeedback* feedback = nextContactFeedback();
         dJointSetFeedback(joint, feedback);
-        if (a_is_tool) toolOf(tag_a).noteToolContactJoint(feedback, first_body == dGeomGetBody(a));
-        if (b_is_tool) toolOf(tag_b).noteToolContactJoint(feedback, first_body == dGeomGetBody(b));
+        if (a_is_tool) toolOf(tag_a).noteToolContactJoint(feedback, first_body == tag_a.body);
+        if (b_is_tool) toolOf(tag_b).noteToolContactJoint(feedback, first_body == tag_b.body);
       }
     }
     noteContact(tag_a, tag_b);
     noteContact(tag_b, tag_a);
   }
+
+  static dBodyID bodyOf(dGeomID geom) { return static_cast<const GeomTag*>(dGeomGetData(geom))->body; }
 
   static bool isToolPart(const GeomTag& tag) {
     return tag.vehicle >= 0 && (tag.role == GeomRole::tool || tag.role == GeomRole::payload);
@@ -179,6 +181,13 @@ struct World::Impl {
       const double r = vehicle.reach_radius;
       vehicle_bounds[i] = {centre[0] - r, centre[0] + r, centre[1] - r, centre[1] + r, centre[2] - r, centre[2] + r};
     }
+    // A vehicle's geoms are placed from its bodies only when it is tested.
+    geoms_placed.assign(vehicle_spaces.size(), false);
+    const auto place = [this](std::size_t i) {
+      if (geoms_placed[i]) return;
+      vehicles[i]->impl().placeGeoms();
+      geoms_placed[i] = true;
+    };
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
       // Our own broad phase: a vehicle's bounding box against each structure's and
       // the ground's, so that a vehicle in open air costs almost nothing.
@@ -186,16 +195,25 @@ struct World::Impl {
       const Bounds& bounds = vehicle_bounds[i];
       if (!vehicles[i]->impl().resting) {
         for (std::size_t k = 0; k < structures.size(); ++k) {
-          if (overlap(bounds, structure_bounds[k])) dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+          if (overlap(bounds, structure_bounds[k])) {
+            place(i);
+            dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+          }
         }
-        if (bounds[4] < kGroundTestMargin) dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
+        if (bounds[4] < kGroundTestMargin) {
+          place(i);
+          dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
+        }
       }
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
         if (overlap(bounds, vehicle_bounds[j])) {
+          place(i);
+          place(j);
           dSpaceCollide2(vehicle_space, reinterpret_cast<dGeomID>(vehicle_spaces[j]), this, &nearCallback);
         }
       }
       if (has_probes) {
+        place(i);
         dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(probe_space), this,
                        &nearCallback);
       }
@@ -240,6 +258,7 @@ struct World::Impl {
   std::vector<dGeomID> structures;
   std::vector<Bounds> structure_bounds;
   std::vector<Bounds> vehicle_bounds;
+  std::vector<bool> geoms_placed;  // this step, per vehicle
   dSpaceID probe_space = nullptr;
   dJointGroupID contact_group = nullptr;
   std::vector<std::unique_ptr<dJointFeedback>> contact_feedback;
@@ -279,7 +298,7 @@ ProbeBody& World::addProbe(const Vector3& center, const Vector3& size, double ma
   dBodySetGravityMode(body, gravity ? 1 : 0);
   dGeomID geom = dCreateBox(impl_->probe_space, size.x(), size.y(), size.z());
   dGeomSetBody(geom, body);
-  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1}));
+  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
   dGeomSetData(geom, impl_->probe_tags.back().get());
   impl_->has_probes = true;
   impl_->probes.push_back(std::make_unique<OdeProbe>(body));

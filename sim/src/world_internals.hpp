@@ -26,6 +26,10 @@ struct GeomTag {
   GeomRole role = GeomRole::structure;
   int vehicle = -1;   // owning vehicle index, -1 for static geometry
   int element = -1;   // bridge element index for structures
+  // The body the geom moves with (null for static geometry). Vehicle geoms are
+  // not attached to their body in ODE (see SimulatedVehicle::Impl::placeGeoms),
+  // so dGeomGetBody does not give it: this does.
+  dBodyID body = nullptr;
 };
 
 struct StepContext {
@@ -76,8 +80,21 @@ struct SimulatedVehicle::Impl {
   // any arm pose: a bounding box from it costs nothing, where ODE's own would
   // recompute every geom's pose every step.
   double reach_radius = 0.0;
-  GeomTag* tag(GeomRole role);
+  GeomTag* tag(GeomRole role, dBodyID owner);
   dGeomID addBox(dBodyID body, GeomRole role, const Vector3& size, const Vector3& offset);
+  dGeomID addSphere(dBodyID body, GeomRole role, double radius, const Vector3& offset);
+  // The vehicle's geoms are not attached to its bodies: ODE would then mark
+  // every geom moved after every step (23 geoms, 2.6 k instructions a step),
+  // though collisions are tested only when a vehicle is near something. The
+  // world places them from their bodies' poses just before it tests them,
+  // with ODE's own arithmetic for an attached geom's pose.
+  struct MountedGeom {
+    dGeomID geom = nullptr;
+    dBodyID body = nullptr;
+    Vector3 offset = Vector3::Zero();  // body frame; the geoms' axes are their body's
+  };
+  std::vector<MountedGeom> mounted_geoms;
+  void placeGeoms() const;
 
   VehicleParameters parameters;
   int index;
