@@ -233,7 +233,11 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
       orientation.conjugate() * (toVector(dBodyGetLinearVel(body)) - context.wind);
   const Vector3 air_velocity_in_rotor_plane(air_velocity_body.x(), air_velocity_body.y(), 0.0);
   double shaft_power = 0.0;
-  double yaw_torque = 0.0;
+  // The rotors' forces and moments summed in the body frame (about the centre of
+  // mass, the body origin) and handed to ODE once: the same wrench as one
+  // dBodyAddRelForceAtRelPos per rotor, at a third of the cost.
+  Vector3 force_sum = -airframe.linear_drag.cwiseProduct(air_velocity_body);
+  Vector3 torque_sum = Vector3::Zero();
   for (std::size_t i = 0; i < motors.size(); ++i) {
     const double speed = motors[i].update(command.armed ? command.rotor_speeds[i] : 0.0, context.dt);
     truth.rotor_speeds[i] = speed;
@@ -241,14 +245,13 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
     const RotorParameters& rotor = airframe.rotors[i];
     const Vector3 force =
         Vector3(0.0, 0.0, thrust) - airframe.rotor_drag_coefficient * speed * air_velocity_in_rotor_plane;
-    dBodyAddRelForceAtRelPos(body, force.x(), force.y(), force.z(), rotor.position.x(), rotor.position.y(),
-                             rotor.position.z());
-    yaw_torque -= rotor.spin_direction * airframe.moment_constant * thrust;
+    force_sum += force;
+    torque_sum += rotor.position.cross(force);
+    torque_sum.z() -= rotor.spin_direction * airframe.moment_constant * thrust;
     shaft_power += airframe.moment_constant * thrust * speed;
   }
-  dBodyAddRelTorque(body, 0.0, 0.0, yaw_torque);
-  const Vector3 drag = -airframe.linear_drag.cwiseProduct(air_velocity_body);
-  dBodyAddRelForce(body, drag.x(), drag.y(), drag.z());
+  dBodyAddRelForce(body, force_sum.x(), force_sum.y(), force_sum.z());
+  dBodyAddRelTorque(body, torque_sum.x(), torque_sum.y(), torque_sum.z());
   battery.update(shaft_power, context.dt);
 
   if (parameters.arm) {
@@ -256,7 +259,9 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
       const double limit = parameters.arm->joint_max_torque[i];
       double torque = command.joint_torques[i];
       torque = std::isfinite(torque) ? std::clamp(torque, -limit, limit) : 0.0;
-      torque -= parameters.arm->joint_viscous_friction[i] * dJointGetHingeAngleRate(hinges[i]);
+      // The joint rate afterStep read at the end of the last step: nothing has
+      // moved since.
+      torque -= parameters.arm->joint_viscous_friction[i] * truth.joint_velocities[i];
       dJointAddHingeTorque(hinges[i], torque);
     }
   }

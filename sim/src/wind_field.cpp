@@ -10,9 +10,12 @@ WindField::WindField(const WindParameters& parameters, std::uint64_t seed)
 void WindField::update(double dt) {
   const double sigma = parameters_.gust_standard_deviation;
   if (sigma <= 0.0) return;
-  const double decay = std::exp(-dt / parameters_.gust_time_constant);
-  const double drive = sigma * std::sqrt(1.0 - decay * decay);
-  gust_ = decay * gust_ + random_.gaussianVector(drive);
+  if (dt != cached_dt_) {
+    cached_dt_ = dt;
+    decay_ = std::exp(-dt / parameters_.gust_time_constant);
+    drive_ = sigma * std::sqrt(1.0 - decay_ * decay_);
+  }
+  gust_ = decay_ * gust_ + random_.gaussianVector(drive_);
 }
 
 }  // namespace bondline::sim

@@ -1,5 +1,8 @@
 #include "telemetry_writer.hpp"
 
+#include <array>
+#include <charconv>
+
 namespace bondline::runner {
 
 TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, bool has_contact, std::size_t rotor_count,
@@ -22,39 +25,90 @@ TelemetryWriter::~TelemetryWriter() {
   if (file_) std::fclose(file_);
 }
 
+namespace {
+
+// One CSV line built with std::to_chars, which the standard defines to give
+// exactly what printf gives for the same precision and style ("%.5f", "%.4g"),
+// at a fraction of glibc printf's cost (printf was ~7 % of a fly run).
+class CsvLine {
+ public:
+  void fixed(double value, int precision) {
+    separate();
+    end_ = std::to_chars(end_, limit(), value, std::chars_format::fixed, precision).ptr;
+  }
+  void general(double value, int precision) {
+    separate();
+    end_ = std::to_chars(end_, limit(), value, std::chars_format::general, precision).ptr;
+  }
+  void integer(int value) {
+    separate();
+    end_ = std::to_chars(end_, limit(), value).ptr;
+  }
+  void text(const char* value) {
+    separate();
+    for (; *value != '\0' && end_ < limit(); ++value) *end_++ = *value;
+  }
+  void fixed(const Vector3& value, int precision) {
+    for (int i = 0; i < 3; ++i) fixed(value[i], precision);
+  }
+  void writeTo(std::FILE* file) {
+    *end_++ = '\n';
+    std::fwrite(buffer_.data(), 1, static_cast<std::size_t>(end_ - buffer_.data()), file);
+  }
+
+ private:
+  void separate() {
+    if (end_ != buffer_.data()) *end_++ = ',';
+  }
+  // A field is at most ~330 characters (a huge fixed-point double); a line
+  // never comes near this, and to_chars stops at the limit rather than overrun.
+  char* limit() { return buffer_.data() + buffer_.size() - 1; }
+  std::array<char, 8192> buffer_{};
+  char* end_ = buffer_.data();
+};
+
+}  // namespace
+
 void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim::VehicleTruth& truth) {
   if (!file_) return;
   const EulerAngles euler = eulerFromQuaternion(truth.pose.orientation);
   const auto& setpoint = agent.lastCommand().setpoint;
-  const Vector3& p = truth.pose.position;
-  const Vector3& r = setpoint.translation.position;
   const Vector3& v = truth.linear_velocity;
-  std::fprintf(file_, "%.3f,%s,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.3f", time_s,
-               agent.phaseName(), agent.lastCommand().tracking ? 1 : 0, p.x(), p.y(), p.z(), r.x(), r.y(), r.z(), euler.roll, euler.pitch,
-               euler.yaw, setpoint.yaw, v.x(), v.y(), v.z(), v.norm(), agent.controlStack().thrustAttitude().thrust);
-  for (const double speed : truth.rotor_speeds) std::fprintf(file_, ",%.1f", speed);
-  std::fprintf(file_, ",%.5f,%.1f,%.1f,%d", truth.battery.state_of_charge, truth.battery.remaining_flight_time_s,
-               truth.energy_used_j, truth.collisions);
+  CsvLine line;
+  line.fixed(time_s, 3);
+  line.text(agent.phaseName());
+  line.integer(agent.lastCommand().tracking ? 1 : 0);
+  line.fixed(truth.pose.position, 5);
+  line.fixed(setpoint.translation.position, 5);
+  line.fixed(euler.roll, 5);
+  line.fixed(euler.pitch, 5);
+  line.fixed(euler.yaw, 5);
+  line.fixed(setpoint.yaw, 5);
+  line.fixed(v, 4);
+  line.fixed(v.norm(), 4);
+  line.fixed(agent.controlStack().thrustAttitude().thrust, 3);
+  for (const double speed : truth.rotor_speeds) line.fixed(speed, 1);
+  line.fixed(truth.battery.state_of_charge, 5);
+  line.fixed(truth.battery.remaining_flight_time_s, 1);
+  line.fixed(truth.energy_used_j, 1);
+  line.integer(truth.collisions);
   if (has_arm_) {
-    const Vector3& q = truth.joint_positions;
-    const Vector3& f = truth.force_torque.force_tool;
-    const Vector3& fw = truth.force_torque.force_world;
-    std::fprintf(file_, ",%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", q.x(), q.y(), q.z(), f.x(), f.y(), f.z(),
-                 fw.x(), fw.y(), fw.z());
+    line.fixed(truth.joint_positions, 5);
+    line.fixed(truth.force_torque.force_tool, 4);
+    line.fixed(truth.force_torque.force_world, 4);
   }
   if (has_contact_) {
     const contact::ContactMission& mission = *agent.contactMission();
-    const Vector3& reference = mission.forceReference();
-    const Vector3& measured = mission.measuredForce();
-    const Vector3 pressing = pressingForce(truth, tool_weight_n_);
+    line.fixed(mission.forceReference(), 4);
+    line.fixed(mission.measuredForce(), 4);
+    line.fixed(pressingForce(truth, tool_weight_n_), 4);
     const Vector3 kappa = mission.kappa();
-    std::fprintf(file_, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g,%.4g,%.4g,%d,%d,%.5f,%.5f,%.5f", reference.x(),
-                 reference.y(), reference.z(), measured.x(), measured.y(), measured.z(), pressing.x(), pressing.y(),
-                 pressing.z(), kappa.x(), kappa.y(), kappa.z(), mission.inContact() ? 1 : 0,
-                 truth.tool_in_contact ? 1 : 0, truth.contact_face.position.x(), truth.contact_face.position.y(),
-                 truth.contact_face.position.z());
+    for (int i = 0; i < 3; ++i) line.general(kappa[i], 4);
+    line.integer(mission.inContact() ? 1 : 0);
+    line.integer(truth.tool_in_contact ? 1 : 0);
+    line.fixed(truth.contact_face.position, 5);
   }
-  std::fputs("\n", file_);
+  line.writeTo(file_);
 }
 
 Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n) {

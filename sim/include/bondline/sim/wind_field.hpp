@@ -16,6 +16,10 @@ class WindField {
   WindParameters parameters_;
   RandomStream random_;
   Vector3 gust_ = Vector3::Zero();
+  // The step's decay and drive depend on dt only: kept for the last dt.
+  double cached_dt_ = -1.0;
+  double decay_ = 0.0;
+  double drive_ = 0.0;
 };
 
 }  // namespace bondline::sim
