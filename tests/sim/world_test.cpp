@@ -45,6 +45,40 @@ TEST(WorldTest, GivenManipulatorAtRestWhenArmHeldThenForceTorqueReadsToolAndPayl
   EXPECT_NEAR(reading.force_world.head<2>().norm(), 0.0, 0.01 * expected);
 }
 
+TEST(WorldTest, GivenProbePushedOnThePayloadFaceThenForceTorqueReadsThePushPlusTheToolWeight) {
+  // The F/T sensor must see what acts on the rod and payload through contact,
+  // not only their weight: a free box pressed on the contact face with a known
+  // force, once everything is still, is held by the arm through the sensor.
+  World world(emptyWorld(), 1);
+  SimulatedVehicle& vehicle = world.addVehicle(manipulatorParameters(), Vector3::Zero(), 0.0);
+  const Vector3 home = vehicle.parameters().arm->home_pose;
+  const auto holdArm = [&] {
+    ActuatorCommand command;
+    command.armed = true;  // armed on the ground with the rotors still: it never sleeps
+    command.rotor_speeds.assign(4, 0.0);
+    command.joint_torques = 20.0 * (home - vehicle.truth().joint_positions) -
+                            Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    vehicle.write(command);
+    world.step();
+  };
+  for (int step = 0; step < 1500; ++step) holdArm();
+  const Pose face = vehicle.truth().contact_face;
+  const Vector3 normal = face.orientation * Vector3::UnitX();  // out of the face
+  constexpr double kProbeSide = 0.03;
+  ProbeBody& probe =
+      world.addProbe(face.position + (0.5 * kProbeSide + 0.001) * normal, Vector3::Constant(kProbeSide), 0.05, false);
+  constexpr double kPush = 2.0;  // N, onto the face
+  for (int step = 0; step < 3000; ++step) {
+    probe.applyForce(-kPush * normal);
+    holdArm();
+  }
+  ASSERT_LT(probe.velocity().norm(), 1e-4);
+  const ArmParameters& arm = *vehicle.parameters().arm;
+  const double tool_weight = (arm.tool_mass + arm.payload_mass) * world.parameters().gravity;
+  const Vector3 expected = kPush * normal + Vector3(0.0, 0.0, tool_weight);
+  EXPECT_NEAR((vehicle.truth().force_torque.force_world - expected).norm(), 0.0, 0.01 * kPush);
+}
+
 TEST(WorldTest, GivenArmMovedWhenComparedWithKinematicsThenSimulatedContactFaceMatchesEquationTwo) {
   World world(emptyWorld(), 1);
   SimulatedVehicle& vehicle = world.addVehicle(manipulatorParameters(), Vector3(1.0, 2.0, 0.0), 0.7);
