@@ -219,7 +219,7 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
     tool_velocity_before = toVector(dBodyGetLinearVel(tool));
     tool_angular_velocity_before = toVector(dBodyGetAngularVel(tool));
     tool_orientation_before = toQuaternion(dBodyGetQuaternion(tool));
-    tool_contact_wrenches.clear();
+    tool_wrench_sources.clear();
   }
   // ODE wakes a sleeping body itself when an awake one touches it.
   if (resting && (command.armed || dBodyIsEnabled(body))) setAsleep(false);
@@ -273,7 +273,7 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
 }
 
 void SimulatedVehicle::Impl::noteToolContactJoint(const dJointFeedback* feedback, bool tool_is_first_body) {
-  tool_contact_wrenches.push_back(ToolWrenchSource{feedback, tool_is_first_body});
+  tool_wrench_sources.push_back(ToolWrenchSource{feedback, tool_is_first_body});
 }
 
 // Newton-Euler on the rod and payload, a part of the tool body: the wrench the
@@ -296,7 +296,7 @@ void SimulatedVehicle::Impl::measureToolWrench(double dt, ForceTorqueSample& exa
   const Matrix3 part_inertia = rotation * tool_part_inertia * rotation.transpose();
   Vector3 contact_force = Vector3::Zero();
   Vector3 contact_torque = Vector3::Zero();  // about the part's centre of mass
-  for (const ToolWrenchSource& source : tool_contact_wrenches) {
+  for (const ToolWrenchSource& source : tool_wrench_sources) {
     const Vector3 force = toVector(source.tool_is_first_body ? source.feedback->f1 : source.feedback->f2);
     const Vector3 torque_about_body = toVector(source.tool_is_first_body ? source.feedback->t1 : source.feedback->t2);
     contact_force += force;

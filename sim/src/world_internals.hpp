@@ -127,7 +127,12 @@ struct SimulatedVehicle::Impl {
   double tool_part_mass = 0.0;                          // rod and payload, kg
   Matrix3 tool_part_inertia = Matrix3::Zero();          // about their centre of mass, tool body axes
   Vector3 tool_part_centre = Vector3::Zero();           // their centre of mass, tool body frame
-  std::vector<ToolWrenchSource> tool_contact_wrenches;  // this step's contact joints on the rod and payload
+  // Every joint acting on the rod and payload this step, apart from the body's
+  // own hinge: the world adds the contact joints on their geoms; anything else
+  // attached to the tool body on the payload's behalf (a bond to a bridge face)
+  // must give its joint a dJointFeedback and be added here after applyForces
+  // clears the list, or the F/T will not see its force.
+  std::vector<ToolWrenchSource> tool_wrench_sources;
   // The tool body's state when the step began (captured in applyForces).
   Vector3 tool_velocity_before = Vector3::Zero();
   Vector3 tool_angular_velocity_before = Vector3::Zero();
