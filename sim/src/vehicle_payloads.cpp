@@ -20,8 +20,11 @@ void SimulatedVehicle::Impl::attachPayloads(const WorldParameters& world_paramet
   }
   if (parameters.camera) {
     const CameraParameters& parameters_of_camera = *parameters.camera;
-    camera = std::make_unique<RgbdRenderer>(world_parameters, parameters_of_camera,
-                                            deriveSeed(seed, "vehicle/" + parameters.id + "/camera"));
+    // The renderer (its noise tables and 640 x 480 buffers: ~6 ms of a fly run
+    // with first-touch page faults) is built when the camera first takes a
+    // frame: a pure function of these and the seed, so nothing else changes.
+    camera_world = &world_parameters;
+    camera_seed = deriveSeed(seed, "vehicle/" + parameters.id + "/camera");
     camera_in_body = parameters_of_camera.opticalInBody();
     // Both streams run on the same frame grid; whichever exposes later is offset.
     const std::int64_t period = secondsToNanoseconds(1.0 / parameters_of_camera.rate_hz);
@@ -56,7 +59,7 @@ void SimulatedVehicle::Impl::stepPayloads(const StepContext& context, const Scen
       pending.sprayer = SprayerSample{time_s, nozzle->resinMass(), nozzle->spraying()};
     }
   }
-  if (camera) {
+  if (parameters.camera) {
     truth.camera_in_world = truth.pose.compose(camera_in_body);
     // The schedules advance while the camera is off, so frames stay on the
     // rate's grid whenever it is switched on. The stream that exposes first
@@ -65,6 +68,9 @@ void SimulatedVehicle::Impl::stepPayloads(const StepContext& context, const Scen
     const bool color_leads = parameters.camera->depth_time_offset_s >= 0.0;
     const auto expose = [&](bool leading) {
       if (leading) frame_in_progress = command.camera_enabled;
+      if (frame_in_progress && !camera) {
+        camera = std::make_unique<RgbdRenderer>(*camera_world, *parameters.camera, camera_seed);
+      }
       return frame_in_progress;
     };
     if (color_schedule.due(context.time_ns) && expose(color_leads)) {

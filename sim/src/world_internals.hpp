@@ -158,7 +158,9 @@ struct SimulatedVehicle::Impl {
   dMass airframe_mass{};  // the body without canister and resin
   std::optional<SprayNozzle> nozzle;
   SensorSchedule sprayer_schedule;
-  std::unique_ptr<RgbdRenderer> camera;
+  std::unique_ptr<RgbdRenderer> camera;             // built at the first frame taken
+  const WorldParameters* camera_world = nullptr;    // the world's own, which outlives its vehicles
+  std::uint64_t camera_seed = 0;
   Pose camera_in_body;
   SensorSchedule color_schedule;
   SensorSchedule depth_schedule;
