@@ -48,14 +48,18 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
     release.linear_velocity = Vector3(velocity[0], velocity[1], velocity[2]);
     release.bonded = truth.bond.state == BondState::formed;
     pending_release = release;
-    // The tool goes on without it: no payload geom, the rod's own mass (its
-    // centre of mass is kept where it was: ODE wants the body origin there,
-    // and the 2-4 cm shift is below what the servos notice).
+    // The tool goes on without it: no payload geom, the payload's mass taken
+    // off link 3's body (its centre of mass is kept where it was: ODE wants
+    // the body origin there, and the 1-2 cm shift is below what the servos
+    // notice), and the F/T's carried part is the rod alone.
     dGeomDisable(payload_geom);
-    dMass tool_mass;
-    dBodyGetMass(tool, &tool_mass);
-    dMassAdjust(&tool_mass, arm.tool_mass);
-    dBodySetMass(tool, &tool_mass);
+    dMass body_mass;
+    dBodyGetMass(tool, &body_mass);
+    dMassAdjust(&body_mass, body_mass.mass - arm.payload_mass);
+    dBodySetMass(tool, &body_mass);
+    tool_part_mass = arm.tool_mass;
+    tool_part_centre = sensor_point_on_tool + Vector3(0.5 * arm.tool_length, 0.0, 0.0);
+    tool_part_inertia *= arm.tool_mass / (arm.tool_mass + arm.payload_mass);
   } else {
     truth.bond = bond_monitor->record();
   }

@@ -56,6 +56,7 @@ struct World::Impl {
     dWorldSetAutoDisableFlag(world, 0);
     static_space = dSimpleSpaceCreate(nullptr);
     probe_space = dSimpleSpaceCreate(nullptr);
+    debris_space = dSimpleSpaceCreate(nullptr);
     contact_group = dJointGroupCreate(0);
     step_ns = secondsToNanoseconds(parameters.step_s);
 
@@ -86,6 +87,7 @@ struct World::Impl {
     vehicles.clear();
     dJointGroupDestroy(contact_group);
     dSpaceDestroy(probe_space);
+    dSpaceDestroy(debris_space);
     for (dSpaceID space : vehicle_spaces) dSpaceDestroy(space);
     dSpaceDestroy(static_space);
     dGeomDestroy(ground);
@@ -121,10 +123,35 @@ struct World::Impl {
       contact.surface.soft_erp = soft.erp;
       contact.surface.soft_cfm = soft.cfm;
       dJointID joint = dJointCreateContact(world, contact_group, &contact);
-      dJointAttach(joint, dGeomGetBody(contact.geom.g1), dGeomGetBody(contact.geom.g2));
+      const dBodyID first_body = bodyOf(contact.geom.g1);
+      dJointAttach(joint, first_body, bodyOf(contact.geom.g2));
+      // The F/T sensor is computed from the tool's motion less the contact
+      // forces on the rod and payload (SimulatedVehicle::Impl::measureToolWrench):
+      // those contact joints report their forces.
+      const bool a_is_tool = isToolPart(tag_a), b_is_tool = isToolPart(tag_b);
+      if (a_is_tool || b_is_tool) {
+        dJointFeedback* feedback = nextContactFeedback();
+        dJointSetFeedback(joint, feedback);
+        if (a_is_tool) toolOf(tag_a).noteToolContactJoint(feedback, first_body == tag_a.body);
+        if (b_is_tool) toolOf(tag_b).noteToolContactJoint(feedback, first_body == tag_b.body);
+      }
     }
     noteContact(tag_a, tag_b);
     noteContact(tag_b, tag_a);
+  }
+
+  static dBodyID bodyOf(dGeomID geom) { return static_cast<const GeomTag*>(dGeomGetData(geom))->body; }
+
+  static bool isToolPart(const GeomTag& tag) {
+    return tag.vehicle >= 0 && (tag.role == GeomRole::tool || tag.role == GeomRole::payload);
+  }
+  SimulatedVehicle::Impl& toolOf(const GeomTag& tag) { return vehicles[static_cast<std::size_t>(tag.vehicle)]->impl(); }
+
+  // Feedback records for this step's contact joints on tools; the pool only
+  // grows, so the addresses stay valid through the step.
+  dJointFeedback* nextContactFeedback() {
+    if (contact_feedback_used == contact_feedback.size()) contact_feedback.push_back(std::make_unique<dJointFeedback>());
+    return contact_feedback[contact_feedback_used++].get();
   }
 
   void noteContact(const GeomTag& own, const GeomTag& other) {
@@ -149,6 +176,7 @@ struct World::Impl {
     const double dt = parameters.step_s;
     wind.update(dt);
     StepContext context{dt, clock.nowNanoseconds() + step_ns, wind.velocity()};
+    contact_feedback_used = 0;
     for (auto& vehicle : vehicles) vehicle->impl().applyForces(context);
     vehicle_bounds.resize(vehicle_spaces.size());
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
@@ -157,6 +185,13 @@ struct World::Impl {
       const double r = vehicle.reach_radius;
       vehicle_bounds[i] = {centre[0] - r, centre[0] + r, centre[1] - r, centre[1] + r, centre[2] - r, centre[2] + r};
     }
+    // A vehicle's geoms are placed from its bodies only when it is tested.
+    geoms_placed.assign(vehicle_spaces.size(), false);
+    const auto place = [this](std::size_t i) {
+      if (geoms_placed[i]) return;
+      vehicles[i]->impl().placeGeoms();
+      geoms_placed[i] = true;
+    };
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
       // Our own broad phase: a vehicle's bounding box against each structure's and
       // the ground's, so that a vehicle in open air costs almost nothing.
@@ -164,16 +199,25 @@ struct World::Impl {
       const Bounds& bounds = vehicle_bounds[i];
       if (!vehicles[i]->impl().resting) {
         for (std::size_t k = 0; k < structures.size(); ++k) {
-          if (overlap(bounds, structure_bounds[k])) dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+          if (overlap(bounds, structure_bounds[k])) {
+            place(i);
+            dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+          }
         }
-        if (bounds[4] < kGroundTestMargin) dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
+        if (bounds[4] < kGroundTestMargin) {
+          place(i);
+          dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
+        }
       }
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
         if (overlap(bounds, vehicle_bounds[j])) {
+          place(i);
+          place(j);
           dSpaceCollide2(vehicle_space, reinterpret_cast<dGeomID>(vehicle_spaces[j]), this, &nearCallback);
         }
       }
       if (has_probes) {
+        place(i);
         dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(probe_space), this,
                        &nearCallback);
       }
@@ -182,6 +226,11 @@ struct World::Impl {
       dSpaceCollide2(reinterpret_cast<dGeomID>(probe_space), reinterpret_cast<dGeomID>(static_space), this,
                      &nearCallback);
       dSpaceCollide2(reinterpret_cast<dGeomID>(probe_space), ground, this, &nearCallback);
+    }
+    if (has_debris) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(debris_space), reinterpret_cast<dGeomID>(static_space), this,
+                     &nearCallback);
+      dSpaceCollide2(reinterpret_cast<dGeomID>(debris_space), ground, this, &nearCallback);
     }
     dWorldStep(world, dt);
     dJointGroupEmpty(contact_group);
@@ -240,11 +289,13 @@ struct World::Impl {
       dJointSetFixed(bond);
     } else {
       dBodySetLinearVel(body, release.linear_velocity.x(), release.linear_velocity.y(), release.linear_velocity.z());
-      dGeomID geom = dCreateBox(probe_space, release.size.x(), release.size.y(), release.size.z());
+      // It falls onto the structure and the ground, but not onto the vehicle
+      // that just let go of it: it starts touching the rod's tip.
+      dGeomID geom = dCreateBox(debris_space, release.size.x(), release.size.y(), release.size.z());
       dGeomSetBody(geom, body);
-      probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1}));
+      probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
       dGeomSetData(geom, probe_tags.back().get());
-      has_probes = true;
+      has_debris = true;
     }
     released_sensors.push_back(ReleasedSensor{body, ReleasedSensorTruth{vehicle_id, release.pose, release.bonded}});
   }
@@ -262,8 +313,13 @@ struct World::Impl {
   std::vector<dGeomID> structures;
   std::vector<Bounds> structure_bounds;
   std::vector<Bounds> vehicle_bounds;
+  std::vector<bool> geoms_placed;  // this step, per vehicle
   dSpaceID probe_space = nullptr;
+  dSpaceID debris_space = nullptr;  // released sensors: against structure and ground only
+  bool has_debris = false;
   dJointGroupID contact_group = nullptr;
+  std::vector<std::unique_ptr<dJointFeedback>> contact_feedback;
+  std::size_t contact_feedback_used = 0;
   std::int64_t step_ns = 1000000;
   std::vector<GeomTag> static_tags;
   std::vector<dSpaceID> vehicle_spaces;
@@ -299,7 +355,7 @@ ProbeBody& World::addProbe(const Vector3& center, const Vector3& size, double ma
   dBodySetGravityMode(body, gravity ? 1 : 0);
   dGeomID geom = dCreateBox(impl_->probe_space, size.x(), size.y(), size.z());
   dGeomSetBody(geom, body);
-  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1}));
+  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
   dGeomSetData(geom, impl_->probe_tags.back().get());
   impl_->has_probes = true;
   impl_->probes.push_back(std::make_unique<OdeProbe>(body));

@@ -26,6 +26,10 @@ struct GeomTag {
   GeomRole role = GeomRole::structure;
   int vehicle = -1;   // owning vehicle index, -1 for static geometry
   int element = -1;   // bridge element index for structures
+  // The body the geom moves with (null for static geometry). Vehicle geoms are
+  // not attached to their body in ODE (see SimulatedVehicle::Impl::placeGeoms),
+  // so dGeomGetBody does not give it: this does.
+  dBodyID body = nullptr;
 };
 
 struct StepContext {
@@ -87,8 +91,21 @@ struct SimulatedVehicle::Impl {
   // any arm pose: a bounding box from it costs nothing, where ODE's own would
   // recompute every geom's pose every step.
   double reach_radius = 0.0;
-  GeomTag* tag(GeomRole role);
+  GeomTag* tag(GeomRole role, dBodyID owner);
   dGeomID addBox(dBodyID body, GeomRole role, const Vector3& size, const Vector3& offset);
+  dGeomID addSphere(dBodyID body, GeomRole role, double radius, const Vector3& offset);
+  // The vehicle's geoms are not attached to its bodies: ODE would then mark
+  // every geom moved after every step (23 geoms, 2.6 k instructions a step),
+  // though collisions are tested only when a vehicle is near something. The
+  // world places them from their bodies' poses just before it tests them,
+  // with ODE's own arithmetic for an attached geom's pose.
+  struct MountedGeom {
+    dGeomID geom = nullptr;
+    dBodyID body = nullptr;
+    Vector3 offset = Vector3::Zero();  // body frame; the geoms' axes are their body's
+  };
+  std::vector<MountedGeom> mounted_geoms;
+  void placeGeoms() const;
 
   VehicleParameters parameters;
   int index;
@@ -98,17 +115,43 @@ struct SimulatedVehicle::Impl {
 
   dBodyID body = nullptr;
   std::array<dBodyID, 3> links{};
+  // Link 3, the rod and the payload are one rigid body while carried (the F/T
+  // sensor is rigid): `tool` is that body, the same as links[2]. Its origin is
+  // the three parts' centre of mass, its axes link 3's.
   dBodyID tool = nullptr;
   std::array<dJointID, 3> hinges{};
-  dJointID force_torque_joint = nullptr;
   dGeomID payload_geom = nullptr;
   Vector3 payload_centre_on_tool = Vector3::Zero();  // payload box centre, tool body frame
   std::optional<BondMonitor> bond_monitor;
   BondParameters bond_parameters;  // the world's resin
-  dJointFeedback force_torque_feedback{};
   Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
   Vector3 contact_face_on_tool = Vector3::Zero();  // payload face centre, tool body frame
-  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root, in the tool body frame (origin at its centre of mass)
+  Vector3 sensor_point_on_tool = Vector3::Zero();  // rod root (the F/T origin), tool body frame
+
+  // The F/T sensor reads the wrench link 3 applies to the rod and payload. With
+  // the three merged there is no joint to read it from, so it comes from
+  // Newton-Euler on the rod and payload: their mass times the body's
+  // acceleration over the step, less gravity and less what else acts on them
+  // (contact joints on the rod and payload geoms, read from joint feedback).
+  struct ToolWrenchSource {
+    const dJointFeedback* feedback = nullptr;
+    bool tool_is_first_body = true;  // which half of the feedback acts on the tool
+  };
+  void noteToolContactJoint(const dJointFeedback* feedback, bool tool_is_first_body);
+  void measureToolWrench(double dt, ForceTorqueSample& exact) const;
+  double tool_part_mass = 0.0;                          // rod and payload, kg
+  Matrix3 tool_part_inertia = Matrix3::Zero();          // about their centre of mass, tool body axes
+  Vector3 tool_part_centre = Vector3::Zero();           // their centre of mass, tool body frame
+  // Every joint acting on the rod and payload this step, apart from the body's
+  // own hinge: the world adds the contact joints on their geoms; anything else
+  // attached to the tool body on the payload's behalf (a bond to a bridge face)
+  // must give its joint a dJointFeedback and be added here after applyForces
+  // clears the list, or the F/T will not see its force.
+  std::vector<ToolWrenchSource> tool_wrench_sources;
+  // The tool body's state when the step began (captured in applyForces).
+  Vector3 tool_velocity_before = Vector3::Zero();
+  Vector3 tool_angular_velocity_before = Vector3::Zero();
+  Quaternion tool_orientation_before = Quaternion::Identity();
 
   std::vector<std::unique_ptr<GeomTag>> tags;
   std::vector<MotorModel> motors;
@@ -130,7 +173,9 @@ struct SimulatedVehicle::Impl {
   dMass airframe_mass{};  // the body without canister and resin
   std::optional<SprayNozzle> nozzle;
   SensorSchedule sprayer_schedule;
-  std::unique_ptr<RgbdRenderer> camera;
+  std::unique_ptr<RgbdRenderer> camera;             // built at the first frame taken
+  const WorldParameters* camera_world = nullptr;    // the world's own, which outlives its vehicles
+  std::uint64_t camera_seed = 0;
   Pose camera_in_body;
   SensorSchedule color_schedule;
   SensorSchedule depth_schedule;
