@@ -34,6 +34,8 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common sample_consensus segmentation)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d imgcodecs)
+# PNG files (apps/image_io): libpng itself; OpenCV's imgcodecs pulls GDAL, poppler and HDF5.
+find_package(PNG REQUIRED)
 
 add_library(bondline_warnings INTERFACE)
 target_compile_options(bondline_warnings INTERFACE -Wall -Wextra -Wpedantic)

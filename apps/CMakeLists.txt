@@ -10,6 +10,11 @@ target_link_libraries(bondline_runner
   PUBLIC bondline_core
   PRIVATE bondline_sim bondline_agents bondline_bus nlohmann_json::nlohmann_json bondline_warnings)
 
+# PNG read/write on libpng (detect, the runner's saved frame, the tests).
+add_library(bondline_image_io image_io/src/png_file.cpp)
+target_include_directories(bondline_image_io PUBLIC image_io/include)
+target_link_libraries(bondline_image_io PUBLIC bondline_core PRIVATE PNG::PNG bondline_warnings)
+
 add_library(bondline_embedded_configs STATIC)
 bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
   FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml
@@ -22,6 +27,7 @@ add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/det
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
   bondline_agents bondline_sim
   nlohmann_json::nlohmann_json CLI11::CLI11 bondline_warnings)
-# detect_command.cpp reads PNG files: OpenCV's image codecs, there only.
-target_link_libraries(bondline PRIVATE bondline_perception opencv_core opencv_imgproc opencv_imgcodecs)
+# detect_command.cpp reads PNG files with bondline_image_io (libpng): OpenCV's
+# image codecs would bring ~140 shared libraries and a 0.3 s start.
+target_link_libraries(bondline PRIVATE bondline_perception bondline_image_io)
 set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

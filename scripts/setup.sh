@@ -10,6 +10,7 @@ packages=(
   gnuplot-nox
   cyclonedds-dev cyclonedds-tools
   libopencv-dev libpcl-dev
+  libpng-dev
 )
 
 missing=()

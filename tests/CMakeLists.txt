@@ -57,6 +57,10 @@ bondline_test(perception_tests
           perception/blob_world_estimator_test.cpp perception/blob_pipeline_test.cpp
           perception/perception_parameters_test.cpp perception/detect_command_test.cpp
           support/painted_bridge_scene.cpp perception/blob_perception_test.cpp
-  LIBRARIES bondline_perception bondline_sim nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+  LIBRARIES bondline_perception bondline_sim bondline_image_io nlohmann_json::nlohmann_json)
 # The CLI tests run the bondline executable.
 add_dependencies(perception_tests bondline)
+# PNG files (apps/image_io).
+bondline_test(image_io_tests
+  SOURCES image_io/png_file_test.cpp
+  LIBRARIES bondline_image_io)

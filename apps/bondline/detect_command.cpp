@@ -4,15 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <algorithm>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <vector>
 
 #include "bondline/agents/perception/blob_pipeline.hpp"
 #include "bondline/core/perception_parameters.hpp"
+#include "bondline/image_io/png_file.hpp"
 
 namespace bondline::apps {
 
@@ -77,58 +76,20 @@ HsvColor parseHsv(const std::string& flag, const std::string& text) {
   return HsvColor{values[0], values[1], values[2]};
 }
 
-std::string sizeText(const cv::Mat& image) { return std::to_string(image.cols) + "x" + std::to_string(image.rows); }
-
-std::string depthName(int depth) {
-  switch (depth) {
-    case CV_8U: case CV_8S: return "8-bit";
-    case CV_16U: case CV_16S: return "16-bit";
-    case CV_32S: case CV_32F: return "32-bit";
-    default: return "64-bit";
-  }
+std::string sizeText(const image_io::PngImage& image) {
+  return std::to_string(image.width) + "x" + std::to_string(image.height);
 }
 
-cv::Mat readImage(const std::string& flag, const std::string& path) {
+image_io::PngImage readImage(const std::string& flag, const std::string& path) {
   if (path.empty()) throw InputError{flag + ": required"};
   if (!std::filesystem::exists(path)) throw InputError{flag + " " + path + ": no such file"};
-  // IMREAD_UNCHANGED: keep the file's bit depth and channels, so that they can be checked.
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw InputError{flag + " " + path + ": cannot read the file as an image"};
-  return image;
-}
-
-ColorImage toColorImage(const std::string& path, const cv::Mat& image) {
-  if (image.depth() != CV_8U) {
-    throw InputError{"--color " + path + ": " + depthName(image.depth()) + " colour; expected 8-bit"};
+  image_io::ImageIoResult<image_io::PngImage> image = image_io::readPng(path);
+  if (!image.ok()) {
+    // The library's message is "<path>: <problem>".
+    const std::string problem = image.message.substr(std::min(image.message.size(), path.size() + 2));
+    throw InputError{flag + " " + path + ": cannot read the file as an image (" + problem + ")"};
   }
-  if (image.channels() != 3 && image.channels() != 4) {
-    throw InputError{"--color " + path + ": " + std::to_string(image.channels()) +
-                     " channel(s); expected 3 (colour) or 4 (colour with alpha)"};
-  }
-  ColorImage color;
-  color.width = image.cols;
-  color.height = image.rows;
-  color.rgb.resize(static_cast<std::size_t>(image.cols) * image.rows * 3);
-  cv::Mat rgb(image.rows, image.cols, CV_8UC3, color.rgb.data());
-  // PNG decodes as BGR(A).
-  cv::cvtColor(image, rgb, image.channels() == 4 ? cv::COLOR_BGRA2RGB : cv::COLOR_BGR2RGB);
-  return color;
-}
-
-DepthImage toDepthImage(const std::string& path, const cv::Mat& image, double depth_scale) {
-  if (image.channels() != 1) {
-    throw InputError{"--depth " + path + ": " + std::to_string(image.channels()) + " channels; expected 1"};
-  }
-  if (image.depth() != CV_16U) {
-    throw InputError{"--depth " + path + ": " + depthName(image.depth()) + " depth; expected 16-bit unsigned"};
-  }
-  DepthImage depth;
-  depth.width = image.cols;
-  depth.height = image.rows;
-  depth.depth_m.resize(static_cast<std::size_t>(image.cols) * image.rows);
-  cv::Mat metres(image.rows, image.cols, CV_32FC1, depth.depth_m.data());
-  image.convertTo(metres, CV_32F, depth_scale);  // 0 stays 0: no data
-  return depth;
+  return std::move(image.value);
 }
 
 nlohmann::ordered_json blobJson(const perception::Blob3d& blob) {
@@ -159,19 +120,21 @@ int detect(const DetectOptions& options) {
     throw InputError{"--hsv-lo: saturation and value must not exceed --hsv-hi's"};
   }
 
-  const cv::Mat color_file = readImage("--color", options.color_path);
-  const cv::Mat depth_file = readImage("--depth", options.depth_path);
-  if (color_file.size() != depth_file.size()) {
+  const image_io::PngImage color_file = readImage("--color", options.color_path);
+  const image_io::PngImage depth_file = readImage("--depth", options.depth_path);
+  if (color_file.width != depth_file.width || color_file.height != depth_file.height) {
     throw InputError{"--depth " + options.depth_path + " is " + sizeText(depth_file) + " but --color " +
                      options.color_path + " is " + sizeText(color_file) + ": they must be aligned pixel for pixel"};
   }
-  const ColorImage color = toColorImage(options.color_path, color_file);
-  const DepthImage depth = toDepthImage(options.depth_path, depth_file, depth_scale);
-  intrinsics.width = color.width;
-  intrinsics.height = color.height;
+  image_io::ImageIoResult<ColorImage> color = image_io::toColorImage(options.color_path, color_file);
+  if (!color.ok()) throw InputError{"--color " + color.message};
+  image_io::ImageIoResult<DepthImage> depth = image_io::toDepthImage(options.depth_path, depth_file, depth_scale);
+  if (!depth.ok()) throw InputError{"--depth " + depth.message};
+  intrinsics.width = color.value.width;
+  intrinsics.height = color.value.height;
 
   perception::BlobPipeline pipeline(parameters);
-  const auto result = pipeline.process(color, depth, intrinsics);
+  const auto result = pipeline.process(color.value, depth.value, intrinsics);
   if (!result.ok()) throw InputError{result.message};
   nlohmann::ordered_json output;
   output["blobs"] = nlohmann::ordered_json::array();
@@ -188,9 +151,6 @@ int runDetectCommand(const DetectOptions& options) {
     return detect(options);
   } catch (const InputError& error) {
     std::cerr << "error: " << error.message << "\n";
-    return kExitBadInput;
-  } catch (const cv::Exception& error) {
-    std::cerr << "error: " << error.what() << "\n";
     return kExitBadInput;
   }
 }

@@ -6,11 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "bondline/image_io/png_file.hpp"
 #include "perception/perception_test_support.hpp"
+#include "support/painted_bridge_scene.hpp"
 #include "support/run_bondline.hpp"
 
 namespace bondline {
@@ -32,16 +31,28 @@ class DetectCommandTest : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (directory_ / name).string(); }
 
-  // PNG colour is stored as BGR; depth in millimetres, 16-bit.
+  // 8-bit RGB colour; depth in millimetres, 16-bit.
   void writeFrame(const RgbdFrame& frame, const std::string& color_name, const std::string& depth_name) const {
-    const cv::Mat rgb(frame.color.height, frame.color.width, CV_8UC3, const_cast<std::uint8_t*>(frame.color.rgb.data()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    ASSERT_TRUE(cv::imwrite(path(color_name), bgr));
-    const cv::Mat metres(frame.depth.height, frame.depth.width, CV_32FC1, const_cast<float*>(frame.depth.depth_m.data()));
-    cv::Mat millimetres;
-    metres.convertTo(millimetres, CV_16U, 1000.0);
-    ASSERT_TRUE(cv::imwrite(path(depth_name), millimetres));
+    const auto color = image_io::writeColorPng(path(color_name), frame.color);
+    ASSERT_TRUE(color.ok()) << color.message;
+    const auto depth = image_io::writeDepthPng(path(depth_name), frame.depth, 0.001);
+    ASSERT_TRUE(depth.ok()) << depth.message;
+  }
+
+  // A uniform image of any channel count and bit depth (the bad-input cases).
+  void writeUniform(const std::string& name, int width, int height, int channels, int bit_depth, int value) const {
+    image_io::PngImage image;
+    image.width = width;
+    image.height = height;
+    image.channels = channels;
+    image.bit_depth = bit_depth;
+    if (bit_depth == 8) {
+      image.samples8.assign(image.sampleCount(), static_cast<std::uint8_t>(value));
+    } else {
+      image.samples16.assign(image.sampleCount(), static_cast<std::uint16_t>(value));
+    }
+    const auto written = image_io::writePng(path(name), image);
+    ASSERT_TRUE(written.ok()) << written.message;
   }
 
   CommandResult detect(const std::string& color, const std::string& depth, const std::string& extra = "",
@@ -78,6 +89,35 @@ TEST_F(DetectCommandTest, GivenASyntheticFrameThenTheJsonMatchesTheTruth) {
   EXPECT_NEAR(blob["u"].get<double>(), 615.0 * truth.x() / truth.z() + 320.0, 2.0);
   EXPECT_NEAR(blob["v"].get<double>(), 615.0 * truth.y() / truth.z() + 240.0, 2.0);
   EXPECT_GT(blob["points"].get<int>(), 1000);
+  EXPECT_GT(blob["inlier_ratio"].get<double>(), 0.9);
+}
+
+TEST_F(DetectCommandTest, GivenAFrameOfTheSimulatedCameraThenTheJsonMatchesTheRenderersTruth) {
+  // The reference bridge, a 12.5 cm disc of resin on the pier wall, seen from
+  // 1.3 m at 10 deg of yaw with the camera's depth noise; depth saved in mm.
+  testing::PaintedBridgeScene scene(11);
+  scene.paintDiscOnPierWall(0.0, 3.0, 0.0625);
+  const Pose body = testing::PaintedBridgeScene::bodyPose(Vector3(4.55, 0.2, 3.1), degreesToRadians(-10.0));
+  RgbdFrame frame;
+  frame.intrinsics = scene.camera().intrinsics;
+  scene.render(body, body, 0.0, frame.color, frame.depth);
+  writeFrame(frame, "C.png", "D.png");
+  const CommandResult run = detect("C.png", "D.png", "", false);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json json = nlohmann::json::parse(run.output);
+  ASSERT_EQ(json["blobs"].size(), 1u);
+  const nlohmann::json& blob = json["blobs"][0];
+  const Pose camera = scene.cameraInWorld(body);
+  const Vector3 truth = camera.inverse().transformPoint(scene.paintCentroid());
+  const Vector3 truth_normal = camera.orientation.conjugate() * -Vector3::UnitX();
+  const Vector3 position(blob["position_m"][0], blob["position_m"][1], blob["position_m"][2]);
+  const Vector3 normal(blob["normal"][0], blob["normal"][1], blob["normal"][2]);
+  EXPECT_LT((position - truth).norm(), 0.01);
+  EXPECT_LT(testing::angleDegrees(normal, truth_normal), 1.0);
+  const CameraIntrinsics& k = scene.camera().intrinsics;
+  EXPECT_NEAR(blob["u"].get<double>(), k.fx * truth.x() / truth.z() + k.cx, 2.0);
+  EXPECT_NEAR(blob["v"].get<double>(), k.fy * truth.y() / truth.z() + k.cy, 2.0);
+  EXPECT_NEAR(blob["radius_px"].get<double>(), k.fx * 0.0625 / truth.z(), 0.1 * k.fx * 0.0625 / truth.z());
   EXPECT_GT(blob["inlier_ratio"].get<double>(), 0.9);
 }
 
@@ -127,7 +167,7 @@ TEST_F(DetectCommandTest, GivenAFileThatIsNotAnImageThenStatusTwo) {
 
 TEST_F(DetectCommandTest, GivenImagesOfDifferentSizesThenStatusTwoGivesBothSizes) {
   writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
-  ASSERT_TRUE(cv::imwrite(path("small.png"), cv::Mat(240, 320, CV_16UC1, cv::Scalar(1500))));
+  writeUniform("small.png", 320, 240, 1, 16, 1500);
   const CommandResult run = detect("C.png", "small.png");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.output, HasSubstr("is 320x240 but --color"));
@@ -136,12 +176,12 @@ TEST_F(DetectCommandTest, GivenImagesOfDifferentSizesThenStatusTwoGivesBothSizes
 
 TEST_F(DetectCommandTest, GivenWrongChannelCountsThenStatusTwo) {
   writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
-  ASSERT_TRUE(cv::imwrite(path("grey.png"), cv::Mat(480, 640, CV_8UC1, cv::Scalar(128))));
+  writeUniform("grey.png", 640, 480, 1, 8, 128);
   const CommandResult grey = detect("grey.png", "D.png");
   EXPECT_EQ(grey.exit_code, 2);
   EXPECT_THAT(grey.output, HasSubstr("--color"));
   EXPECT_THAT(grey.output, HasSubstr("1 channel(s); expected 3"));
-  ASSERT_TRUE(cv::imwrite(path("depth3.png"), cv::Mat(480, 640, CV_16UC3, cv::Scalar(1500, 1500, 1500))));
+  writeUniform("depth3.png", 640, 480, 3, 16, 1500);
   const CommandResult depth = detect("C.png", "depth3.png");
   EXPECT_EQ(depth.exit_code, 2);
   EXPECT_THAT(depth.output, HasSubstr("depth3.png: 3 channels; expected 1"));
@@ -149,11 +189,11 @@ TEST_F(DetectCommandTest, GivenWrongChannelCountsThenStatusTwo) {
 
 TEST_F(DetectCommandTest, GivenWrongBitDepthsThenStatusTwo) {
   writeFrame(testing::renderSyntheticFrame(testing::SyntheticScene{}), "C.png", "D.png");
-  ASSERT_TRUE(cv::imwrite(path("depth8.png"), cv::Mat(480, 640, CV_8UC1, cv::Scalar(150))));
+  writeUniform("depth8.png", 640, 480, 1, 8, 150);
   const CommandResult depth = detect("C.png", "depth8.png");
   EXPECT_EQ(depth.exit_code, 2);
   EXPECT_THAT(depth.output, HasSubstr("depth8.png: 8-bit depth; expected 16-bit"));
-  ASSERT_TRUE(cv::imwrite(path("color16.png"), cv::Mat(480, 640, CV_16UC3, cv::Scalar(30000, 20000, 1000))));
+  writeUniform("color16.png", 640, 480, 3, 16, 30000);
   const CommandResult color = detect("color16.png", "D.png");
   EXPECT_EQ(color.exit_code, 2);
   EXPECT_THAT(color.output, HasSubstr("color16.png: 16-bit colour; expected 8-bit"));
