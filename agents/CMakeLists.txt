@@ -25,7 +25,7 @@ add_library(bondline_agents
   src/skills/skill_executor.cpp
   src/skills/skill_agent.cpp)
 target_include_directories(bondline_agents PUBLIC include)
-target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning PRIVATE bondline_warnings)
+target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning bondline_perception PRIVATE bondline_warnings)
 
 # Planning (issue 4): time parametrisation of waypoint paths. Its own target:
 # it depends on nothing but core, and the planner tools need nothing else.

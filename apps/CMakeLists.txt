@@ -3,12 +3,13 @@ add_library(bondline_runner
   runner/src/telemetry_writer.cpp
   runner/src/plot_writer.cpp
   runner/src/contact_statistics.cpp
+  runner/src/detection_statistics.cpp
   runner/src/scenario_sweep.cpp
   runner/src/agent_bus_host.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core
-  PRIVATE bondline_sim bondline_agents bondline_bus nlohmann_json::nlohmann_json bondline_warnings)
+  PRIVATE bondline_sim bondline_agents bondline_bus bondline_image_io nlohmann_json::nlohmann_json bondline_warnings)
 
 # PNG read/write on libpng (detect, the runner's saved frame, the tests).
 add_library(bondline_image_io image_io/src/png_file.cpp)
@@ -20,7 +21,8 @@ bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
   FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml
         contact_wall=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_wall.yaml
         contact_incline68=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_incline68.yaml
-        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml)
+        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml
+        spray_detect=${PROJECT_SOURCE_DIR}/configs/scenarios/spray_detect.yaml)
 
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp)

@@ -19,3 +19,10 @@ add_executable(bondline_perception_bench perception_bench.cpp ${PROJECT_SOURCE_D
 target_include_directories(bondline_perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bondline_perception_bench PRIVATE bondline_perception benchmark::benchmark bondline_warnings)
 set_target_properties(bondline_perception_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The simulated camera and the on-board perception in one run (issue 5).
+add_executable(bondline_rendered_perception_bench rendered_perception_bench.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/painted_bridge_scene.cpp)
+target_include_directories(bondline_rendered_perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bondline_rendered_perception_bench PRIVATE bondline_perception bondline_sim benchmark::benchmark
+  bondline_warnings)
+set_target_properties(bondline_rendered_perception_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

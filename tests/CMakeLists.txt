@@ -24,11 +24,12 @@ bondline_test(agents_tests
   SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
           agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp agents/beta_split_test.cpp
           agents/force_measurement_chain_test.cpp agents/impedance_filter_test.cpp agents/stiffness_adaptation_test.cpp
+          agents/route_follower_test.cpp
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp
-          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp
-  LIBRARIES bondline_runner bondline_sim bondline_agents nlohmann_json::nlohmann_json)
+          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp apps/spray_detect_scenario_test.cpp
+  LIBRARIES bondline_runner bondline_sim bondline_agents bondline_image_io nlohmann_json::nlohmann_json)
 bondline_test(planning_tests
   SOURCES planning/cubic_spline_path_test.cpp planning/stage_lp_test.cpp planning/toppra_test.cpp
           planning/step_interpolation_test.cpp planning/trajectory_sampler_test.cpp planning/dof_roles_test.cpp

@@ -12,12 +12,17 @@ VehicleAgent::VehicleAgent(VehicleHardware& hardware, const VehicleSetup& setup,
                    setup.start_position + Vector3(0.0, 0.0, setup.vehicle.airframe.landing_gear_height),
                    setup.start_yaw, setup.start_delay_s);
   }
+  if (setup.perception && setup.vehicle.camera) {
+    perception_.emplace(*setup.perception, *setup.vehicle.camera, setup.vehicle.id);
+  }
 }
 
 void VehicleAgent::absorb(const SensorReadings& readings) {
   control::absorbReadings(estimate_, readings);
   if (readings.battery) battery_ = *readings.battery;
   if (readings.force_torque && contact_) contact_->absorbForce(*readings.force_torque, estimate_);
+  perception_reports_.clear();
+  if (perception_) perception_reports_ = perception_->absorb(readings, estimate_);
 }
 
 void VehicleAgent::update(double time_s) {
@@ -32,7 +37,10 @@ void VehicleAgent::update(double time_s) {
     stack_.disarm();
   }
   stack_.setFlightSetpoint(last_command_.setpoint);
-  hardware_.write(stack_.update(time_s, estimate_));
+  ActuatorCommand actuators = stack_.update(time_s, estimate_);
+  actuators.spray_on = last_command_.spray_on;
+  actuators.camera_enabled = last_command_.camera_on;
+  hardware_.write(actuators);
 }
 
 }  // namespace bondline

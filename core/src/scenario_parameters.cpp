@@ -1,5 +1,6 @@
 #include "bondline/core/scenario_parameters.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -13,7 +14,7 @@ namespace {
 
 using namespace loaders;
 
-RouteParameters readRoute(ParameterReader reader) {
+RouteParameters readRoute(ParameterReader reader, const VehicleParameters& vehicle) {
   RouteParameters d;
   RouteParameters route;
   route.takeoff_altitude = reader.number("takeoff_altitude", between("m", d.takeoff_altitude, 0.3, 100.0, "climb to this height above the start"));
@@ -27,7 +28,18 @@ RouteParameters readRoute(ParameterReader reader) {
     waypoint.position = waypoint_reader.vector3("position", NumberRule{"m", {}, {}, {}, {}, {}, "world position"}, std::nullopt);
     waypoint.yaw = degreesToRadians(waypoint_reader.number("yaw_deg", between("deg", 0.0, -360.0, 360.0, "heading at the waypoint")));
     waypoint.hold_s = waypoint_reader.number("hold_s", nonNegative("s", 0.0, "hover time at the waypoint"));
+    waypoint.speed = waypoint_reader.number(
+        "speed", NumberRule{"m/s", 0.0, {}, 0.0, 10.0, {}, "speed on the segment to the waypoint; 0 = cruise_speed"});
+    if (waypoint.speed > 0.0 && waypoint.speed < 0.05) waypoint_reader.fail("speed", "must be 0 or at least 0.05 m/s");
+    waypoint.spray_on = waypoint_reader.boolean("spray_on", false, "sprayer: spray while holding at the waypoint (hold_s)");
+    waypoint.camera_on = waypoint_reader.boolean(
+        "camera_on", false, "stream the RGB-D camera on the segment to the waypoint and while holding there");
     if (waypoint.position.z() < 0.3) waypoint_reader.fail("position", "must be at least 0.3 m above the ground");
+    if (waypoint.spray_on && !vehicle.sprayer) waypoint_reader.fail("spray_on", "only a sprayer can spray");
+    if (waypoint.spray_on && !(waypoint.hold_s > 0.0)) {
+      waypoint_reader.fail("spray_on", "sprays for hold_s: give the waypoint a hold_s > 0");
+    }
+    if (waypoint.camera_on && !vehicle.camera) waypoint_reader.fail("camera_on", "the vehicle has no camera");
     route.waypoints.push_back(waypoint);
   }
   return route;
@@ -90,7 +102,17 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
         setup.start_yaw = degreesToRadians(start.number("yaw_deg", between("deg", 0.0, -360.0, 360.0, "initial heading")));
         setup.start_delay_s = start.number("delay_s", nonNegative("s", 0.0, "wait before take-off"));
       }
-      setup.route = readRoute(vehicle_reader.section("route", false, "flight plan"));
+      setup.route = readRoute(vehicle_reader.section("route", false, "flight plan"), setup.vehicle);
+      if (vehicle_reader.has("perception")) {
+        ParameterReader perception = vehicle_reader.section("perception", false, "blob perception in the agent");
+        setup.perception = readPerceptionParameters(perception);
+        if (!setup.vehicle.camera) errors.add("vehicles." + id + ".perception", "the vehicle has no camera");
+        const bool streams = std::any_of(setup.route.waypoints.begin(), setup.route.waypoints.end(),
+                                         [](const RouteWaypoint& waypoint) { return waypoint.camera_on; });
+        if (!streams) {
+          errors.add("vehicles." + id + ".perception", "no route waypoint has camera_on: the camera would never stream");
+        }
+      }
       if (vehicle_reader.has("contact")) {
         setup.contact = readContact(vehicle_reader.section("contact", false, "contact task (manipulator)"));
         if (setup.vehicle.type != VehicleType::manipulator) {
@@ -130,8 +152,8 @@ std::vector<SchemaEntry> scenarioSchema() {
   static constexpr std::string_view kProbe = R"(scenario: {name: schema}
 world: {bridge: [{name: element, center: [0, 0, 0], size: [1, 1, 1]}]}
 vehicles:
-  manipulator: {type: manipulator, route: {waypoints: [{position: [0, 0, 1]}]}}
-  sprayer: {type: sprayer, start: {position: [5, 0, 0]}}
+  manipulator: {type: manipulator, perception: {}, route: {waypoints: [{position: [0, 0, 1], camera_on: true}]}}
+  sprayer: {type: sprayer, start: {position: [5, 0, 0]}, route: {waypoints: [{position: [5, 0, 1], hold_s: 1, spray_on: true}]}}
   presser: {type: manipulator, start: {position: [10, 0, 0]}, contact: {target: [12, 0, 2], normal: [-1, 0, 0]}}
 )";
   SchemaRecorder recorder;

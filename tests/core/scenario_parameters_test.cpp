@@ -194,5 +194,54 @@ vehicles:
   EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.skills.flight.speed: unknown key"));
 }
 
+TEST(ScenarioParametersTest, GivenSprayAndCameraWaypointsAndPerceptionThenTheyAreRead) {
+  const ScenarioParameters scenario = loadScenarioText(R"(
+scenario: {name: spray}
+vehicles:
+  sprayer:
+    type: sprayer
+    route: {waypoints: [{position: [4, 0, 3], hold_s: 2, spray_on: true}, {position: [3, 0, 3], speed: 0.4}]}
+  manipulator:
+    type: manipulator
+    start: {position: [0, -3, 0]}
+    route: {waypoints: [{position: [4, -1, 3]}, {position: [4, 1, 3], camera_on: true, speed: 0.25}]}
+    perception: {lock: {min_consecutive_detections: 4}}
+)", "test.yaml");
+  const VehicleSetup& sprayer = scenario.vehicles[0];
+  ASSERT_EQ(sprayer.route.waypoints.size(), 2u);
+  EXPECT_TRUE(sprayer.route.waypoints[0].spray_on);
+  EXPECT_FALSE(sprayer.route.waypoints[0].camera_on);
+  EXPECT_DOUBLE_EQ(sprayer.route.waypoints[0].speed, 0.0) << "0: the route's cruise speed";
+  EXPECT_DOUBLE_EQ(sprayer.route.waypoints[1].speed, 0.4);
+  EXPECT_FALSE(sprayer.perception.has_value());
+  const VehicleSetup& manipulator = scenario.vehicles[1];
+  EXPECT_TRUE(manipulator.route.waypoints[1].camera_on);
+  ASSERT_TRUE(manipulator.perception.has_value());
+  EXPECT_EQ(manipulator.perception->lock.min_consecutive_detections, 4);
+  EXPECT_DOUBLE_EQ(manipulator.perception->kalman.rate_hz, 50.0) << "the rest keeps its defaults";
+}
+
+TEST(ScenarioParametersTest, GivenSprayOrCameraWhereTheVehicleCannotThenEachIsAnError) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+vehicles:
+  manipulator:
+    type: manipulator
+    route: {waypoints: [{position: [4, 0, 3], hold_s: 2, spray_on: true}, {position: [4, 1, 3], speed: 0.01}]}
+    perception: {}
+  sprayer:
+    type: sprayer
+    start: {position: [3, 3, 0]}
+    route: {waypoints: [{position: [4, 3, 3], spray_on: true}, {position: [4, 2, 3], camera_on: true}]}
+    perception: {}
+)");
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.route.waypoints[0].spray_on: only a sprayer can spray"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.route.waypoints[1].speed: must be 0 or at least 0.05 m/s"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.perception: no route waypoint has camera_on"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.sprayer.route.waypoints[0].spray_on: sprays for hold_s"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.sprayer.route.waypoints[1].camera_on: the vehicle has no camera"));
+  EXPECT_THAT(errors, HasSubstr("vehicles.sprayer.perception: the vehicle has no camera"));
+}
+
 }  // namespace
 }  // namespace bondline

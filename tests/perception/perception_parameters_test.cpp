@@ -74,6 +74,28 @@ kalman: {rate_hz: 0}
   EXPECT_THAT(errors, HasSubstr("kalman.rate_hz"));
 }
 
+TEST(PerceptionParametersTest, GivenLockAndFramePoseSectionsThenTheyAreReadAndChecked) {
+  const PerceptionParameters defaults = loadPerceptionParametersText("{}", "perception.yaml");
+  EXPECT_EQ(defaults.lock.min_consecutive_detections, 10);
+  EXPECT_DOUBLE_EQ(defaults.lock.max_position_std_m, 0.006);
+  EXPECT_DOUBLE_EQ(defaults.frame_pose.history_s, 1.0);
+  EXPECT_DOUBLE_EQ(defaults.frame_pose.max_extrapolation_s, 0.02);
+  const PerceptionParameters parameters = loadPerceptionParametersText(
+      "lock: {min_consecutive_detections: 5, max_position_std_m: 0.01}\n"
+      "frame_pose: {history_s: 2, max_extrapolation_s: 0.05}",
+      "perception.yaml");
+  EXPECT_EQ(parameters.lock.min_consecutive_detections, 5);
+  EXPECT_DOUBLE_EQ(parameters.lock.max_position_std_m, 0.01);
+  EXPECT_DOUBLE_EQ(parameters.frame_pose.history_s, 2.0);
+  EXPECT_DOUBLE_EQ(parameters.frame_pose.max_extrapolation_s, 0.05);
+  const std::string errors = errorsOf(
+      "lock: {min_consecutive_detections: 0, max_position_std_m: 0}\nframe_pose: {history_s: 0, max_extrapolation: 1}");
+  EXPECT_THAT(errors, HasSubstr("lock.min_consecutive_detections: must be >= 1"));
+  EXPECT_THAT(errors, HasSubstr("lock.max_position_std_m: must be > 0"));
+  EXPECT_THAT(errors, HasSubstr("frame_pose.history_s"));
+  EXPECT_THAT(errors, HasSubstr("frame_pose.max_extrapolation: unknown key"));
+}
+
 TEST(PerceptionParametersTest, GivenSaturationBoundsInTheWrongOrderThenItIsAnError) {
   EXPECT_THAT(errorsOf("detector: {hsv_low: [5, 200, 50], hsv_high: [22, 150, 255]}"),
               HasSubstr("detector.hsv_low: saturation above hsv_high's"));

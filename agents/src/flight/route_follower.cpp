@@ -50,9 +50,13 @@ void RouteFollower::advanceAfterSegment(double time_s) {
   if (waypoint_index_ < route_.waypoints.size()) {
     const RouteWaypoint& waypoint = route_.waypoints[waypoint_index_];
     phase_ = RoutePhase::cruise;
-    startSegment(time_s, waypoint.position, waypoint.yaw, cruise_limits_);
+    active_waypoint_ = waypoint_index_;
+    SegmentLimits limits = cruise_limits_;
+    if (waypoint.speed > 0.0) limits.speed = waypoint.speed;
+    startSegment(time_s, waypoint.position, waypoint.yaw, limits);
     return;
   }
+  active_waypoint_.reset();
   if (route_.land) {
     phase_ = RoutePhase::landing;
     landing_reference_z_ = target_.z();
@@ -143,6 +147,12 @@ RouteCommand RouteFollower::update(double time_s, const control::VehicleEstimate
   }
   command.armed = true;
   command.tracking = phase_ != RoutePhase::takeoff;
+  if (active_waypoint_ && (phase_ == RoutePhase::cruise || phase_ == RoutePhase::hold)) {
+    const RouteWaypoint& waypoint = route_.waypoints[*active_waypoint_];
+    command.camera_on = waypoint.camera_on;
+    // Sprays for hold_s from arrival, not through the settling that may follow.
+    command.spray_on = waypoint.spray_on && phase_ == RoutePhase::hold && time_s < hold_until_s_;
+  }
   return command;
 }
 

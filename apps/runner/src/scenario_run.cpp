@@ -15,6 +15,7 @@
 #include "bondline/core/clock.hpp"
 #include "bondline/sim/world.hpp"
 #include "contact_statistics.hpp"
+#include "detection_statistics.hpp"
 #include "plot_writer.hpp"
 #include "telemetry_writer.hpp"
 
@@ -61,6 +62,7 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
   std::vector<std::unique_ptr<TelemetryWriter>> telemetry;
   std::vector<TrackingStatistics> statistics(scenario.vehicles.size());
   std::vector<std::unique_ptr<ContactStatistics>> contact_statistics(scenario.vehicles.size());
+  std::vector<std::unique_ptr<DetectionStatistics>> detection_statistics(scenario.vehicles.size());
   RunReport report;
   report.scenario = scenario.name;
 
@@ -71,6 +73,9 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
     agents.push_back(std::make_unique<VehicleAgent>(vehicle, setup, scenario.world.gravity));
     if (agents.back()->contactMission()) {
       contact_statistics[agents.size() - 1] = std::make_unique<ContactStatistics>(setup, scenario.world);
+    }
+    if (agents.back()->perception()) {
+      detection_statistics[agents.size() - 1] = std::make_unique<DetectionStatistics>(setup.vehicle.id);
     }
     if (write_files) {
       const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
@@ -96,7 +101,12 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
 
   while (world.clock().nowNanoseconds() < limit_ns) {
     const double time_s = world.timeSeconds();
-    for (auto& agent : agents) agent->update(time_s);
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      agents[i]->update(time_s);
+      if (detection_statistics[i]) {
+        detection_statistics[i]->observe(agents[i]->perceptionReports(), *agents[i]->perception(), world.paint());
+      }
+    }
     world.step();
     const std::int64_t now_ns = world.clock().nowNanoseconds();
     for (std::size_t i = 0; i < agents.size(); ++i) {
@@ -167,6 +177,10 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
                            " time(s) during the hold");
       }
     }
+    if (detection_statistics[i] && !report.detection) {
+      report.detection = detection_statistics[i]->finish(world.paint());
+      if (!report.detection->locked) problems.push_back(vehicle.id + ": the blob estimate never locked");
+    }
     if (!vehicle.finished) problems.push_back(vehicle.id + " did not finish its route (" + vehicle.final_phase + ")");
     if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
     if (truth.battery.remaining_energy_j <= 0.0) problems.push_back(vehicle.id + " ran out of battery");
@@ -177,6 +191,13 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
 
   if (write_files) {
     telemetry.clear();  // flush before plotting
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      if (!detection_statistics[i]) continue;
+      for (const std::string& file :
+           detection_statistics[i]->writeFiles(options.output_directory, scenario.name, options.write_plots)) {
+        report.files.push_back(file);
+      }
+    }
     if (options.write_plots) {
       std::vector<std::string> ids;
       for (const auto& agent : agents) ids.push_back(agent->id());
@@ -223,6 +244,24 @@ nlohmann::ordered_json contactJson(const ContactReport& contact) {
   return json;
 }
 
+nlohmann::ordered_json detectionJson(const DetectionReport& detection) {
+  const auto optionalNumber = [](const std::optional<double>& value) {
+    return value && std::isfinite(*value) ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+  };
+  const auto optionalPoint = [](const std::optional<Vector3>& point) {
+    return point ? nlohmann::ordered_json{point->x(), point->y(), point->z()} : nlohmann::ordered_json(nullptr);
+  };
+  nlohmann::ordered_json json;
+  json["frames"] = detection.frames;
+  json["detected_frames"] = detection.detected_frames;
+  json["rmse_m"] = optionalNumber(detection.rmse_m);
+  json["normal_error_deg"] = optionalNumber(detection.normal_error_deg);
+  json["blob_center_truth_m"] = optionalPoint(detection.truth_m);
+  json["blob_center_estimate_m"] = optionalPoint(detection.estimate_m);
+  json["time_per_frame_ms"] = detection.time_per_frame_ms;
+  return json;
+}
+
 }  // namespace
 
 std::string toJson(const RunReport& report) {
@@ -251,6 +290,7 @@ std::string toJson(const RunReport& report) {
     }
     json["vehicles"].push_back(entry);
   }
+  if (report.detection) json["detection"] = detectionJson(*report.detection);
   json["files"] = report.files;
   return json.dump(2);
 }

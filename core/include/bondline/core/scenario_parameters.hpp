@@ -10,6 +10,7 @@
 #include "bondline/core/config_error.hpp"
 #include "bondline/core/controller_parameters.hpp"
 #include "bondline/core/mission_setup.hpp"
+#include "bondline/core/perception_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/skill_parameters.hpp"
@@ -23,6 +24,9 @@ struct RouteWaypoint {
   Vector3 position = Vector3::Zero();  // m, world
   double yaw = 0.0;                    // rad
   double hold_s = 0.0;                 // s to hover once there
+  double speed = 0.0;                  // m/s on the segment to it; 0 = the route's cruise speed
+  bool spray_on = false;               // sprayer: the nozzle is open while holding here (hold_s)
+  bool camera_on = false;              // the camera streams on the segment to it and while holding here
 };
 
 // A flight plan: take off, visit the waypoints on straight segments, land.
@@ -63,6 +67,9 @@ struct VehicleSetup {
   double start_delay_s = 0.0;                // s before take-off
   RouteParameters route;
   std::optional<ContactTaskParameters> contact;
+  // Blob perception (paper section 6) in the agent, on the frames of the
+  // route's camera_on waypoints. Needs a camera.
+  std::optional<PerceptionParameters> perception;
 };
 
 struct ScenarioParameters {

@@ -23,6 +23,8 @@ struct RouteCommand {
   // While pressing: the inward normal, along which the position loop's integral
   // holds (there a position error is the force, not a disturbance). Zero otherwise.
   Vector3 contact_normal = Vector3::Zero();
+  bool spray_on = false;   // open the nozzle (a spray_on waypoint's hold)
+  bool camera_on = false;  // stream the camera (a camera_on waypoint's segment and hold)
 };
 
 class RouteFollower {
@@ -35,6 +37,8 @@ class RouteFollower {
   RoutePhase phase() const { return phase_; }
   bool finished() const { return phase_ == RoutePhase::finished || phase_ == RoutePhase::landed; }
   std::size_t waypointIndex() const { return waypoint_index_; }
+  // The waypoint being flown to or held at; none during take-off and landing.
+  std::optional<std::size_t> activeWaypoint() const { return active_waypoint_; }
 
  private:
   void startSegment(double time_s, const Vector3& target, double target_yaw, const SegmentLimits& limits);
@@ -51,6 +55,7 @@ class RouteFollower {
   double segment_start_s_ = 0.0;
   double hold_until_s_ = 0.0;
   std::size_t waypoint_index_ = 0;
+  std::optional<std::size_t> active_waypoint_;
   Vector3 target_ = Vector3::Zero();
   double target_yaw_ = 0.0;
   double landing_reference_z_ = 0.0;

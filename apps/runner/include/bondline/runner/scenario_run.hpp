@@ -54,6 +54,22 @@ struct VehicleReport {
   std::optional<ContactReport> contact;
 };
 
+// The blob perception of one vehicle against the paint's truth (see
+// docs/ARCHITECTURE.md, "The detection report", for the exact definitions).
+struct DetectionReport {
+  std::string vehicle_id;
+  int frames = 0;            // colour-depth pairs processed
+  int detected_frames = 0;   // pairs that measured the tracked blob
+  bool locked = false;       // the estimate locked at least once
+  double lock_time_s = 0.0;  // colour stamp of the first locked frame
+  int locked_frames = 0;     // frames the errors are taken over
+  std::optional<double> rmse_m;            // none if it never locked
+  std::optional<double> normal_error_deg;
+  std::optional<Vector3> truth_m;          // the paint's mass-weighted centroid at the end
+  std::optional<Vector3> estimate_m;       // the last valid filtered estimate
+  double time_per_frame_ms = 0.0;          // mean wall time of a pair through the perception
+};
+
 struct PhaseSpan {
   std::string name;
   double start_s = 0.0;
@@ -92,6 +108,7 @@ struct RunReport {
   double real_time_factor = 0.0;
   std::vector<VehicleReport> vehicles;
   std::vector<MissionRunReport> missions;  // scenarios with a missions section
+  std::optional<DetectionReport> detection;  // the first vehicle running blob perception
   std::vector<std::string> files;  // what was written to the output directory
 };
 
