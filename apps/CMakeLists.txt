@@ -38,3 +38,6 @@ target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_em
 # image codecs would bring ~140 shared libraries and a 0.3 s start.
 target_link_libraries(bondline PRIVATE bondline_perception bondline_image_io)
 set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The mission API's HTTP client (issue 7).
+target_sources(bondline PRIVATE bondline/mission_command.cpp)
+target_link_libraries(bondline PRIVATE bondline_api)

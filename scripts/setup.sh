@@ -11,6 +11,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libopencv-dev libpcl-dev
   libpng-dev
+  libboost-dev libsqlite3-dev
 )
 
 missing=()
