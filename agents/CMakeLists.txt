@@ -23,9 +23,11 @@ add_library(bondline_agents
   src/skills/contact_skills.cpp
   src/skills/approach_skill.cpp
   src/skills/skill_executor.cpp
-  src/skills/skill_agent.cpp)
+  src/skills/skill_agent.cpp
+  src/skills/spray_skill.cpp
+  src/skills/survey_skill.cpp)
 target_include_directories(bondline_agents PUBLIC include)
-target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning PRIVATE bondline_warnings)
+target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning bondline_perception PRIVATE bondline_warnings)
 
 # Planning (issue 4): time parametrisation of waypoint paths. Its own target:
 # it depends on nothing but core, and the planner tools need nothing else.
@@ -51,7 +53,8 @@ add_library(bondline_perception
   src/perception/world_transform.cpp
   src/perception/blob_kalman_filter.cpp
   src/perception/blob_world_estimator.cpp
-  src/perception/blob_pipeline.cpp)
+  src/perception/blob_pipeline.cpp
+  src/perception/blob_perception.cpp)
 target_include_directories(bondline_perception PUBLIC include)
 target_link_libraries(bondline_perception
   PUBLIC bondline_core

@@ -3,27 +3,40 @@ add_library(bondline_runner
   runner/src/telemetry_writer.cpp
   runner/src/plot_writer.cpp
   runner/src/contact_statistics.cpp
+  runner/src/detection_statistics.cpp
   runner/src/scenario_sweep.cpp
-  runner/src/agent_bus_host.cpp)
+  runner/src/agent_bus_host.cpp
+  runner/src/mission_telemetry.cpp
+  runner/src/mission_run.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core
-  PRIVATE bondline_sim bondline_agents bondline_bus nlohmann_json::nlohmann_json bondline_warnings)
+  PRIVATE bondline_sim bondline_agents bondline_bus bondline_orchestrator bondline_behaviors bondline_image_io
+  nlohmann_json::nlohmann_json bondline_warnings)
+
+# PNG read/write on libpng (detect, the runner's saved frame, the tests).
+add_library(bondline_image_io image_io/src/png_file.cpp)
+target_include_directories(bondline_image_io PUBLIC image_io/include)
+target_link_libraries(bondline_image_io PUBLIC bondline_core PRIVATE PNG::PNG bondline_warnings)
 
 add_library(bondline_embedded_configs STATIC)
 bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
   FILES fly=${PROJECT_SOURCE_DIR}/configs/scenarios/fly.yaml
         contact_wall=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_wall.yaml
         contact_incline68=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_incline68.yaml
-        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml)
+        beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml
+        bridge_mission=${PROJECT_SOURCE_DIR}/configs/scenarios/bridge_mission.yaml
+        bridge_mission_incline=${PROJECT_SOURCE_DIR}/configs/scenarios/bridge_mission_incline.yaml
+        spray_detect=${PROJECT_SOURCE_DIR}/configs/scenarios/spray_detect.yaml)
 
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
   bondline_agents bondline_sim
   nlohmann_json::nlohmann_json CLI11::CLI11 bondline_warnings)
-# detect_command.cpp reads PNG files: OpenCV's image codecs, there only.
-target_link_libraries(bondline PRIVATE bondline_perception opencv_core opencv_imgproc opencv_imgcodecs)
+# detect_command.cpp reads PNG files with bondline_image_io (libpng): OpenCV's
+# image codecs would bring ~140 shared libraries and a 0.3 s start.
+target_link_libraries(bondline PRIVATE bondline_perception bondline_image_io)
 set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # The mission API's HTTP client (issue 7).
 target_sources(bondline PRIVATE bondline/mission_command.cpp)

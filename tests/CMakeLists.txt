@@ -18,17 +18,18 @@ bondline_test(core_tests
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
-          sim/sensing_world_test.cpp
+          sim/sensing_world_test.cpp sim/bond_monitor_test.cpp
   LIBRARIES bondline_sim)
 bondline_test(agents_tests
   SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
           agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp agents/beta_split_test.cpp
           agents/force_measurement_chain_test.cpp agents/impedance_filter_test.cpp agents/stiffness_adaptation_test.cpp
+          agents/route_follower_test.cpp
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp
-          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp
-  LIBRARIES bondline_runner bondline_sim bondline_agents nlohmann_json::nlohmann_json)
+          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp apps/mission_run_test.cpp apps/spray_detect_scenario_test.cpp
+  LIBRARIES bondline_runner bondline_sim bondline_agents bondline_image_io nlohmann_json::nlohmann_json)
 bondline_test(planning_tests
   SOURCES planning/cubic_spline_path_test.cpp planning/stage_lp_test.cpp planning/toppra_test.cpp
           planning/step_interpolation_test.cpp planning/trajectory_sampler_test.cpp planning/dof_roles_test.cpp
@@ -56,9 +57,14 @@ bondline_test(perception_tests
           perception/blob_kalman_filter_test.cpp perception/world_transform_test.cpp
           perception/blob_world_estimator_test.cpp perception/blob_pipeline_test.cpp
           perception/perception_parameters_test.cpp perception/detect_command_test.cpp
-  LIBRARIES bondline_perception nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+          support/painted_bridge_scene.cpp perception/blob_perception_test.cpp
+  LIBRARIES bondline_perception bondline_sim bondline_image_io nlohmann_json::nlohmann_json)
 # The CLI tests run the bondline executable.
 add_dependencies(perception_tests bondline)
+# PNG files (apps/image_io).
+bondline_test(image_io_tests
+  SOURCES image_io/png_file_test.cpp
+  LIBRARIES bondline_image_io)
 # The service (issue 7): HTTP API on real loopback sockets against the in-memory
 # fake, the journal, the service over a real orchestrator, the mission CLI.
 find_package(SQLite3 REQUIRED)

@@ -1,6 +1,8 @@
 #include "bondline/sim/world.hpp"
 
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 
@@ -54,6 +56,7 @@ struct World::Impl {
     dWorldSetAutoDisableFlag(world, 0);
     static_space = dSimpleSpaceCreate(nullptr);
     probe_space = dSimpleSpaceCreate(nullptr);
+    debris_space = dSimpleSpaceCreate(nullptr);
     contact_group = dJointGroupCreate(0);
     step_ns = secondsToNanoseconds(parameters.step_s);
 
@@ -84,6 +87,7 @@ struct World::Impl {
     vehicles.clear();
     dJointGroupDestroy(contact_group);
     dSpaceDestroy(probe_space);
+    dSpaceDestroy(debris_space);
     for (dSpaceID space : vehicle_spaces) dSpaceDestroy(space);
     dSpaceDestroy(static_space);
     dGeomDestroy(ground);
@@ -119,10 +123,35 @@ struct World::Impl {
       contact.surface.soft_erp = soft.erp;
       contact.surface.soft_cfm = soft.cfm;
       dJointID joint = dJointCreateContact(world, contact_group, &contact);
-      dJointAttach(joint, dGeomGetBody(contact.geom.g1), dGeomGetBody(contact.geom.g2));
+      const dBodyID first_body = bodyOf(contact.geom.g1);
+      dJointAttach(joint, first_body, bodyOf(contact.geom.g2));
+      // The F/T sensor is computed from the tool's motion less the contact
+      // forces on the rod and payload (SimulatedVehicle::Impl::measureToolWrench):
+      // those contact joints report their forces.
+      const bool a_is_tool = isToolPart(tag_a), b_is_tool = isToolPart(tag_b);
+      if (a_is_tool || b_is_tool) {
+        dJointFeedback* feedback = nextContactFeedback();
+        dJointSetFeedback(joint, feedback);
+        if (a_is_tool) toolOf(tag_a).noteToolContactJoint(feedback, first_body == tag_a.body);
+        if (b_is_tool) toolOf(tag_b).noteToolContactJoint(feedback, first_body == tag_b.body);
+      }
     }
     noteContact(tag_a, tag_b);
     noteContact(tag_b, tag_a);
+  }
+
+  static dBodyID bodyOf(dGeomID geom) { return static_cast<const GeomTag*>(dGeomGetData(geom))->body; }
+
+  static bool isToolPart(const GeomTag& tag) {
+    return tag.vehicle >= 0 && (tag.role == GeomRole::tool || tag.role == GeomRole::payload);
+  }
+  SimulatedVehicle::Impl& toolOf(const GeomTag& tag) { return vehicles[static_cast<std::size_t>(tag.vehicle)]->impl(); }
+
+  // Feedback records for this step's contact joints on tools; the pool only
+  // grows, so the addresses stay valid through the step.
+  dJointFeedback* nextContactFeedback() {
+    if (contact_feedback_used == contact_feedback.size()) contact_feedback.push_back(std::make_unique<dJointFeedback>());
+    return contact_feedback[contact_feedback_used++].get();
   }
 
   void noteContact(const GeomTag& own, const GeomTag& other) {
@@ -147,6 +176,7 @@ struct World::Impl {
     const double dt = parameters.step_s;
     wind.update(dt);
     StepContext context{dt, clock.nowNanoseconds() + step_ns, wind.velocity()};
+    contact_feedback_used = 0;
     for (auto& vehicle : vehicles) vehicle->impl().applyForces(context);
     vehicle_bounds.resize(vehicle_spaces.size());
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
@@ -155,6 +185,13 @@ struct World::Impl {
       const double r = vehicle.reach_radius;
       vehicle_bounds[i] = {centre[0] - r, centre[0] + r, centre[1] - r, centre[1] + r, centre[2] - r, centre[2] + r};
     }
+    // A vehicle's geoms are placed from its bodies only when it is tested.
+    geoms_placed.assign(vehicle_spaces.size(), false);
+    const auto place = [this](std::size_t i) {
+      if (geoms_placed[i]) return;
+      vehicles[i]->impl().placeGeoms();
+      geoms_placed[i] = true;
+    };
     for (std::size_t i = 0; i < vehicle_spaces.size(); ++i) {
       // Our own broad phase: a vehicle's bounding box against each structure's and
       // the ground's, so that a vehicle in open air costs almost nothing.
@@ -162,16 +199,25 @@ struct World::Impl {
       const Bounds& bounds = vehicle_bounds[i];
       if (!vehicles[i]->impl().resting) {
         for (std::size_t k = 0; k < structures.size(); ++k) {
-          if (overlap(bounds, structure_bounds[k])) dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+          if (overlap(bounds, structure_bounds[k])) {
+            place(i);
+            dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
+          }
         }
-        if (bounds[4] < kGroundTestMargin) dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
+        if (bounds[4] < kGroundTestMargin) {
+          place(i);
+          dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
+        }
       }
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
         if (overlap(bounds, vehicle_bounds[j])) {
+          place(i);
+          place(j);
           dSpaceCollide2(vehicle_space, reinterpret_cast<dGeomID>(vehicle_spaces[j]), this, &nearCallback);
         }
       }
       if (has_probes) {
+        place(i);
         dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[i]), reinterpret_cast<dGeomID>(probe_space), this,
                        &nearCallback);
       }
@@ -181,11 +227,29 @@ struct World::Impl {
                      &nearCallback);
       dSpaceCollide2(reinterpret_cast<dGeomID>(probe_space), ground, this, &nearCallback);
     }
+    if (has_debris) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(debris_space), reinterpret_cast<dGeomID>(static_space), this,
+                     &nearCallback);
+      dSpaceCollide2(reinterpret_cast<dGeomID>(debris_space), ground, this, &nearCallback);
+    }
     dWorldStep(world, dt);
     dJointGroupEmpty(contact_group);
     clock.advance(step_ns);
     for (auto& vehicle : vehicles) vehicle->impl().afterStep(context);
-    for (auto& vehicle : vehicles) vehicle->impl().stepPayloads(context, scene, *paint);
+    for (auto& vehicle : vehicles) {
+      SimulatedVehicle::Impl& impl = vehicle->impl();
+      impl.stepPayloads(context, scene, *paint);
+      impl.stepBond(context, scene, *paint);
+      if (impl.pending_release) {
+        placeReleasedSensor(impl.parameters.id, *impl.pending_release);
+        impl.pending_release.reset();
+      }
+    }
+    for (ReleasedSensor& sensor : released_sensors) {
+      const dReal* p = dBodyGetPosition(sensor.body);
+      const dReal* q = dBodyGetQuaternion(sensor.body);
+      sensor.truth.pose = Pose{Vector3(p[0], p[1], p[2]), Quaternion(q[0], q[1], q[2], q[3])};
+    }
   }
 
   // One resin per world: the first sprayer sets the paint map's resin, and
@@ -204,6 +268,39 @@ struct World::Impl {
     }
   }
 
+  // A released sensor: fixed to the surface when the bond formed, otherwise a
+  // free box that falls and lands like a probe.
+  struct ReleasedSensor {
+    dBodyID body = nullptr;
+    ReleasedSensorTruth truth;
+  };
+  void placeReleasedSensor(const std::string& vehicle_id, const SimulatedVehicle::Impl::SensorRelease& release) {
+    dBodyID body = dBodyCreate(world);
+    dMass box_mass;
+    dMassSetBoxTotal(&box_mass, release.mass, release.size.x(), release.size.y(), release.size.z());
+    dBodySetMass(body, &box_mass);
+    dBodySetPosition(body, release.pose.position.x(), release.pose.position.y(), release.pose.position.z());
+    const dQuaternion q{release.pose.orientation.w(), release.pose.orientation.x(), release.pose.orientation.y(),
+                        release.pose.orientation.z()};
+    dBodySetQuaternion(body, q);
+    if (release.bonded) {
+      dJointID bond = dJointCreateFixed(world, nullptr);
+      dJointAttach(bond, body, nullptr);
+      dJointSetFixed(bond);
+    } else {
+      dBodySetLinearVel(body, release.linear_velocity.x(), release.linear_velocity.y(), release.linear_velocity.z());
+      // It falls onto the structure and the ground, but not onto the vehicle
+      // that just let go of it: it starts touching the rod's tip.
+      dGeomID geom = dCreateBox(debris_space, release.size.x(), release.size.y(), release.size.z());
+      dGeomSetBody(geom, body);
+      probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
+      dGeomSetData(geom, probe_tags.back().get());
+      has_debris = true;
+    }
+    released_sensors.push_back(ReleasedSensor{body, ReleasedSensorTruth{vehicle_id, release.pose, release.bonded}});
+  }
+  std::vector<ReleasedSensor> released_sensors;
+
   WorldParameters parameters;
   std::uint64_t seed;
   WindField wind;
@@ -216,8 +313,13 @@ struct World::Impl {
   std::vector<dGeomID> structures;
   std::vector<Bounds> structure_bounds;
   std::vector<Bounds> vehicle_bounds;
+  std::vector<bool> geoms_placed;  // this step, per vehicle
   dSpaceID probe_space = nullptr;
+  dSpaceID debris_space = nullptr;  // released sensors: against structure and ground only
+  bool has_debris = false;
   dJointGroupID contact_group = nullptr;
+  std::vector<std::unique_ptr<dJointFeedback>> contact_feedback;
+  std::size_t contact_feedback_used = 0;
   std::int64_t step_ns = 1000000;
   std::vector<GeomTag> static_tags;
   std::vector<dSpaceID> vehicle_spaces;
@@ -253,7 +355,7 @@ ProbeBody& World::addProbe(const Vector3& center, const Vector3& size, double ma
   dBodySetGravityMode(body, gravity ? 1 : 0);
   dGeomID geom = dCreateBox(impl_->probe_space, size.x(), size.y(), size.z());
   dGeomSetBody(geom, body);
-  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1}));
+  impl_->probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
   dGeomSetData(geom, impl_->probe_tags.back().get());
   impl_->has_probes = true;
   impl_->probes.push_back(std::make_unique<OdeProbe>(body));
@@ -266,6 +368,11 @@ Vector3 World::windVelocity() const { return impl_->wind.velocity(); }
 const WorldParameters& World::parameters() const { return impl_->parameters; }
 const PaintMap& World::paint() const { return *impl_->paint; }
 const SceneRaycaster& World::scene() const { return impl_->scene; }
+std::vector<ReleasedSensorTruth> World::releasedSensors() const {
+  std::vector<ReleasedSensorTruth> sensors;
+  for (const auto& sensor : impl_->released_sensors) sensors.push_back(sensor.truth);
+  return sensors;
+}
 std::size_t World::vehicleCount() const { return impl_->vehicles.size(); }
 SimulatedVehicle& World::vehicle(std::size_t index) { return *impl_->vehicles.at(index); }
 

@@ -3,16 +3,41 @@
 namespace bondline::skills {
 
 SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& controller, double gravity,
-                       const SkillParameters& parameters, const VehicleSimulationFactory* copies)
+                       const SkillParameters& parameters, const VehicleSimulationFactory* copies,
+                       const PerceptionParameters& perception)
     : hardware_(hardware),
       stack_(hardware.parameters(), controller, gravity),
-      executor_(hardware.parameters(), controller, gravity, parameters, copies) {}
+      executor_(hardware.parameters(), controller, gravity, parameters, copies) {
+  if (hardware.parameters().camera) {
+    perception_ = std::make_unique<perception::BlobPerception>(perception, *hardware.parameters().camera,
+                                                               hardware.parameters().id);
+  }
+}
+
+void SkillAgent::submit(const SkillGoal& goal, double time_s) {
+  // A new search starts from nothing: no stale track, no old estimate.
+  if (perception_ && goal.kind == SkillKind::survey && !goal.cancel) perception_->reset();
+  executor_.submit(goal, time_s, estimate_);
+}
+
+std::vector<DetectionMessage> SkillAgent::takeDetections() {
+  std::vector<DetectionMessage> detections;
+  detections.swap(detections_);
+  return detections;
+}
 
 void SkillAgent::update(double time_s) {
   const SensorReadings readings = hardware_.read();
   control::absorbReadings(estimate_, readings);
-  if (readings.battery) battery_ = *readings.battery;
+  if (readings.battery) {
+    battery_ = *readings.battery;
+    battery_received_ = true;
+  }
   if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
+  if (perception_ && (readings.odometry || readings.color_image || readings.depth_image)) {
+    perception_->absorb(readings, estimate_);
+    if (auto detection = perception_->takeDetection(time_s)) detections_.push_back(std::move(*detection));
+  }
 
   last_tick_ = executor_.update(time_s, estimate_);
   const flight::RouteCommand& command = last_tick_.command;
@@ -25,7 +50,13 @@ void SkillAgent::update(double time_s) {
     stack_.disarm();
   }
   stack_.setFlightSetpoint(command.setpoint);
-  hardware_.write(stack_.update(time_s, estimate_));
+  ActuatorCommand actuators = stack_.update(time_s, estimate_);
+  actuators.spray_on = last_tick_.spray_on;
+  actuators.camera_enabled = last_tick_.camera_enabled;
+  // Once let go, the sensor stays released.
+  payload_released_ = payload_released_ || last_tick_.release_payload;
+  actuators.release_payload = payload_released_;
+  hardware_.write(actuators);
 }
 
 VehicleStateMessage SkillAgent::state(double time_s) const {
