@@ -7,7 +7,8 @@ add_library(bondline_runner
   runner/src/scenario_sweep.cpp
   runner/src/agent_bus_host.cpp
   runner/src/mission_telemetry.cpp
-  runner/src/mission_run.cpp)
+  runner/src/mission_run.cpp
+  runner/src/simulated_fleet.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core

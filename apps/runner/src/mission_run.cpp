@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "agent_bus_host.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/behaviors/mission_spec.hpp"
 #include "bondline/bus/bus_participant.hpp"
@@ -20,7 +19,7 @@
 #include "bondline/core/clock.hpp"
 #include "bondline/orchestrator/bus_vehicle_link.hpp"
 #include "bondline/orchestrator/orchestrator.hpp"
-#include "bondline/sim/vehicle_copy.hpp"
+#include "bondline/runner/simulated_fleet.hpp"
 #include "bondline/sim/world.hpp"
 #include "mission_telemetry.hpp"
 #include "plot_writer.hpp"
@@ -54,13 +53,6 @@ behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors
   behaviors::MissionSpec spec;
   errors = behaviors::missionSpecFromJson(nlohmann::json::parse(missionSpecJson(mission)), spec);
   return spec;
-}
-
-std::size_t vehicleIndex(const ScenarioParameters& scenario, const std::string& id) {
-  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
-    if (scenario.vehicles[i].vehicle.id == id) return i;
-  }
-  return scenario.vehicles.size();
 }
 
 }  // namespace
@@ -104,30 +96,20 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
     return report;
   }
 
-  sim::World world(scenario.world, scenario.seed);
-  const sim::SimulatedVehicleCopyFactory copies(scenario.world.step_s, scenario.world.gravity, scenario.seed);
-  std::vector<std::unique_ptr<skills::SkillAgent>> agents;
-  for (const VehicleSetup& setup : scenario.vehicles) {
-    sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
-    agents.push_back(std::make_unique<skills::SkillAgent>(vehicle, setup.controller, scenario.world.gravity,
-                                                          setup.skills, &copies));
-  }
-
   // The bus: a private loopback domain of this run, one participant per agent
   // and one for the orchestrator.
   std::optional<bus::DomainClaim> claim = bus::DomainClaim::claim(bus::kPrivateDomainFirst, bus::kPrivateDomainCount);
   if (!claim) throw std::runtime_error("no free DDS domain id for this run (all of 100..229 are taken)");
   const bus::BusDomain domain(claim->id());
-  std::vector<std::unique_ptr<AgentBusHost>> hosts;
-  for (auto& agent : agents) hosts.push_back(std::make_unique<AgentBusHost>(domain, *agent, kStateRateHz));
+  SimulatedFleet fleet(scenario, domain, SimulatedFleetOptions{kExchangePeriod, kStateRateHz});
+  sim::World& world = fleet.world();
   const bus::BusParticipant orchestrator_participant(domain, bus::ParticipantOptions{"bondline-orchestrator"});
   orchestrator::BusVehicleLink link(orchestrator_participant);
   orchestrator::Orchestrator orchestrator(link, behaviors::MissionPolicy{});
   // Discovery takes wall time; the simulation waits for it rather than let
   // the first states and goals go nowhere.
   while (wall_clock.nowSeconds() < kDiscoveryTimeout) {
-    const bool agents_connected = std::all_of(hosts.begin(), hosts.end(), [](const auto& host) { return host->connected(); });
-    if (agents_connected && link.matchedAgents() >= static_cast<int>(hosts.size())) break;
+    if (fleet.agentsConnected() && link.matchedAgents() >= static_cast<int>(fleet.agentCount())) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 
@@ -145,9 +127,6 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
   std::vector<CureAccumulator> cures(specs.size());
   std::vector<bool> submitted(specs.size(), false);
   const std::int64_t limit_ns = secondsToNanoseconds(scenario.max_duration_s);
-  const std::int64_t exchange_steps =
-      std::max<std::int64_t>(1, std::llround(kExchangePeriod / scenario.world.step_s));
-  std::int64_t step_count = 0;
   double next_progress_wall = 0.0;
   std::optional<double> ended_at;
   const bool progress = options.show_progress && isatty(STDERR_FILENO);
@@ -161,24 +140,21 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
         problems.push_back("missions." + specs[i].id + "." + error.text());
       }
     }
-    for (auto& agent : agents) agent->update(time_s);
-    world.step();
-    if (++step_count % exchange_steps != 0) continue;
+    if (!fleet.step()) continue;
 
     const double now = world.timeSeconds();
-    for (auto& host : hosts) host->exchange(now);
     link.setTime(now);
     orchestrator.update(now);
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const auto mission = orchestrator.report(specs[i].id);
       if (!mission || mission->state_path != "cure/hold") continue;
-      const std::size_t manipulator = vehicleIndex(scenario, specs[i].manipulator_id);
-      if (manipulator < agents.size()) {
+      const std::size_t manipulator = fleet.indexOf(specs[i].manipulator_id);
+      if (manipulator < fleet.agentCount()) {
         cures[i].add(world.vehicle(manipulator).truth().force_torque.force_tool.x(), kExchangePeriod);
       }
     }
     for (std::size_t v = 0; v < telemetry.size(); ++v) {
-      telemetry[v]->write(now, *agents[v], world.vehicle(v).truth());
+      telemetry[v]->write(now, fleet.agent(v), world.vehicle(v).truth());
     }
     if (options.real_time_factor > 0.0) {
       const double ahead = now / options.real_time_factor - wall_clock.nowSeconds();
@@ -209,16 +185,17 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
   report.sim_time_s = world.timeSeconds();
   report.wall_time_s = wall_clock.nowSeconds();
   report.real_time_factor = report.sim_time_s / std::max(report.wall_time_s, 1e-9);
-  for (std::size_t i = 0; i < agents.size(); ++i) {
+  for (std::size_t i = 0; i < fleet.agentCount(); ++i) {
     const sim::VehicleTruth& truth = world.vehicle(i).truth();
+    const skills::SkillAgent& agent = fleet.agent(i);
     VehicleReport vehicle;
-    vehicle.id = agents[i]->id();
+    vehicle.id = agent.id();
     vehicle.type = toString(scenario.vehicles[i].vehicle.type);
-    vehicle.final_phase = skillKindName(agents[i]->executor().activeKind());
+    vehicle.final_phase = skillKindName(agent.executor().activeKind());
     vehicle.energy_j = truth.energy_used_j;
     vehicle.remaining_flight_time_s = truth.battery.remaining_flight_time_s;
     vehicle.collisions = truth.collisions;
-    vehicle.finished = !agents[i]->state(report.sim_time_s).armed;
+    vehicle.finished = !agent.state(report.sim_time_s).armed;
     if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
     report.vehicles.push_back(vehicle);
   }
@@ -251,9 +228,9 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
       entry.cure.force_max_n = cure.maximum;
     }
     entry.cure.cure_s = cure.seconds;
-    const std::size_t manipulator = vehicleIndex(scenario, specs[i].manipulator_id);
+    const std::size_t manipulator = fleet.indexOf(specs[i].manipulator_id);
     entry.bond = "failed";
-    if (manipulator < agents.size()) {
+    if (manipulator < fleet.agentCount()) {
       const sim::VehicleTruth& truth = world.vehicle(manipulator).truth();
       entry.bond = truth.bond.state == sim::BondState::formed ? "formed" : "failed";
       entry.bond_reason = truth.payload_released ? truth.bond.reason : "the sensor was never released";
@@ -278,7 +255,7 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
     telemetry.clear();  // flush before plotting
     if (options.write_plots) {
       std::vector<std::string> ids;
-      for (const auto& agent : agents) ids.push_back(agent->id());
+      for (std::size_t v = 0; v < fleet.agentCount(); ++v) ids.push_back(fleet.agent(v).id());
       for (const std::string& plot : writeFlightPlots(options.output_directory, scenario, ids)) report.files.push_back(plot);
       for (std::size_t i = 0; i < specs.size(); ++i) {
         const auto mission = orchestrator.report(specs[i].id);
