@@ -74,3 +74,4 @@ bondline_test(api_tests
           api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(api_tests bondline)
+target_sources(agents_tests PRIVATE agents/contact_controller_test.cpp)

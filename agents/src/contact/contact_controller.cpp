@@ -24,6 +24,10 @@ void ContactController::absorbForce(const ForceTorqueSample& sample, const Quate
   if (filtered.ok()) measured_force_world_ = filtered.output.world;
 }
 
+void ContactController::zeroForceSensor() {
+  if (force_chain_.zero()) measured_force_world_ = force_chain_.latest().world;
+}
+
 void ContactController::setContactNormal(const Vector3& inward) {
   if (!inward.allFinite() || inward.norm() < 1e-9) return;
   contact_frame_ = Quaternion::FromTwoVectors(Vector3::UnitX(), inward.normalized());

@@ -56,6 +56,17 @@ behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors
   return spec;
 }
 
+// Each mission as the orchestrator takes it; the problems found are appended.
+std::vector<behaviors::MissionSpec> missionSpecs(const ScenarioParameters& scenario, std::vector<std::string>& problems) {
+  std::vector<behaviors::MissionSpec> specs;
+  for (const MissionSetup& mission : scenario.missions) {
+    std::vector<behaviors::FieldError> errors;
+    specs.push_back(toSpec(mission, errors));
+    for (const auto& error : errors) problems.push_back("missions." + mission.id + "." + error.text());
+  }
+  return specs;
+}
+
 std::size_t vehicleIndex(const ScenarioParameters& scenario, const std::string& id) {
   for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
     if (scenario.vehicles[i].vehicle.id == id) return i;
@@ -85,19 +96,20 @@ std::string missionSpecJson(const MissionSetup& mission) {
   return json.dump();
 }
 
+std::vector<std::string> missionProblems(const ScenarioParameters& scenario) {
+  std::vector<std::string> problems;
+  missionSpecs(scenario, problems);
+  return problems;
+}
+
 RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOptions& options) {
   const SteadyClock wall_clock;
   RunReport report;
   report.scenario = scenario.name;
 
   // Every mission is checked before anything starts.
-  std::vector<behaviors::MissionSpec> specs;
   std::vector<std::string> problems;
-  for (const MissionSetup& mission : scenario.missions) {
-    std::vector<behaviors::FieldError> errors;
-    specs.push_back(toSpec(mission, errors));
-    for (const auto& error : errors) problems.push_back("missions." + mission.id + "." + error.text());
-  }
+  const std::vector<behaviors::MissionSpec> specs = missionSpecs(scenario, problems);
   if (!problems.empty()) {
     report.outcome = "failed";
     for (std::size_t i = 0; i < problems.size(); ++i) report.reason += (i ? "; " : "") + problems[i];
@@ -173,8 +185,16 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
       const auto mission = orchestrator.report(specs[i].id);
       if (!mission || mission->state_path != "cure/hold") continue;
       const std::size_t manipulator = vehicleIndex(scenario, specs[i].manipulator_id);
-      if (manipulator < agents.size()) {
-        cures[i].add(world.vehicle(manipulator).truth().force_torque.force_tool.x(), kExchangePeriod);
+      if (manipulator < agents.size() && scenario.vehicles[manipulator].vehicle.arm) {
+        // What the sensor presses on the surface with: the arm's force on the
+        // tool less what holds the tool up, along the inward normal. The raw
+        // reading along the tool axis adds the weight's share, most of it on a
+        // surface seen from below (0.8 N of the 5 N on the 68 degree girder).
+        const ArmParameters& arm = *scenario.vehicles[manipulator].vehicle.arm;
+        const double tool_weight_n = (arm.tool_mass + arm.payload_mass) * scenario.world.gravity;
+        const Vector3 pressing = world.vehicle(manipulator).truth().force_torque.force_world -
+                                 Vector3(0.0, 0.0, tool_weight_n);
+        cures[i].add(-pressing.dot(specs[i].normal.normalized()), kExchangePeriod);
       }
     }
     for (std::size_t v = 0; v < telemetry.size(); ++v) {

@@ -34,8 +34,11 @@ class ContactController {
   // world as the agent estimates it (attitude and arm kinematics): the sensor
   // itself knows only its own frame.
   void absorbForce(const ForceTorqueSample& sample, const Quaternion& tool_orientation);
-  // Removes the sensor's own reading (tool weight, offset) before contact.
-  void zeroForceSensor() { force_chain_.zero(); }
+  // Removes the sensor's own reading (tool weight, offset) before contact. The
+  // measured force reads zero at once, not only from the next F/T sample on: a
+  // contact check in between would otherwise see the tool's weight (on a surface
+  // seen from below, most of it lies along the normal) and take it for contact.
+  void zeroForceSensor();
   // The surface's inward normal (the direction the tool pushes); default +x.
   void setContactNormal(const Vector3& inward);
   // Forget impedance and adaptation state (a new contact).
