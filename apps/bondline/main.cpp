@@ -85,9 +85,21 @@ int runSweep(const bondline::ScenarioParameters& scenario, const bondline::runne
   return sweep.outcome == "completed" ? kExitCompleted : kExitRunFailed;
 }
 
+// The missions section's ranges are the mission spec's (behaviors), not the
+// scenario schema's: checked here, as the orchestrator would check them, so a
+// bad mission is rejected like any other bad key, before anything starts.
+bool missionsValid(const bondline::ScenarioParameters& scenario) {
+  const std::vector<std::string> problems = bondline::runner::missionProblems(scenario);
+  if (problems.empty()) return true;
+  std::cerr << "error: the configuration is not valid; nothing was started:\n";
+  for (const std::string& problem : problems) std::cerr << problem << "\n";
+  return false;
+}
+
 int runCommand(const std::string& scenario_argument, const std::string& report_path, double real_time_factor,
                std::string output_directory, bool quiet, bool no_plots) {
   const bondline::ScenarioParameters scenario = loadScenarioArgument(scenario_argument);
+  if (!missionsValid(scenario)) return kExitBadInput;
   if (output_directory.empty()) output_directory = defaultRunDirectory(scenario.name);
   bondline::runner::RunOptions options;
   options.real_time_factor = real_time_factor;
@@ -136,6 +148,7 @@ int runCommand(const std::string& scenario_argument, const std::string& report_p
 
 int configCheck(const std::string& path) {
   const bondline::ScenarioParameters scenario = loadScenarioArgument(path);
+  if (!missionsValid(scenario)) return kExitBadInput;
   std::printf("%s: valid scenario '%s' with %zu vehicle(s) and %zu bridge element(s)\n", path.c_str(),
               scenario.name.c_str(), scenario.vehicles.size(), scenario.world.bridge.size());
   return 0;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <sys/wait.h>
 
 namespace {
@@ -40,6 +41,38 @@ TEST(CliTest, GivenInvalidScenarioThenExitTwoNamingTheKeyAndNothingRuns) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.output, HasSubstr("nothing was started"));
   EXPECT_FALSE(std::filesystem::exists(directory / "run"));
+}
+
+TEST(CliTest, GivenAMissionOutOfRangeThenConfigCheckAndRunExitTwoNamingTheMissionField) {
+  const auto directory = std::filesystem::temp_directory_path() / "bondline_cli_bad_mission";
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  std::ifstream original(BONDLINE_SOURCE_DIR "/configs/scenarios/bridge_mission.yaml");
+  std::stringstream text;
+  text << original.rdbuf();
+  std::string yaml = text.str();
+  const std::string force = "force_n: 5.0";
+  const std::size_t at = yaml.find(force);
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, force.size(), "force_n: 80.0");  // the mission spec allows 0.1..50 N
+  const std::string path = (directory / "bad_mission.yaml").string();
+  std::ofstream(path) << yaml;
+
+  const CommandResult check = runBondline("config check " + path);
+  EXPECT_EQ(check.exit_code, 2) << check.output;
+  EXPECT_THAT(check.output, HasSubstr("missions.pier_wall.force_n: must be within [0.1, 50] N, got 80"));
+  const CommandResult run = runBondline("run " + path + " --quiet --out " + (directory / "run").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("nothing was started"));
+  EXPECT_FALSE(std::filesystem::exists(directory / "run"));
+}
+
+TEST(CliTest, GivenTheMissionScenariosThenConfigCheckAcceptsThem) {
+  for (const std::string name : {"bridge_mission.yaml", "bridge_mission_incline.yaml"}) {
+    const CommandResult check = runBondline("config check " BONDLINE_SOURCE_DIR "/configs/scenarios/" + name);
+    EXPECT_EQ(check.exit_code, 0) << name << ": " << check.output;
+    EXPECT_THAT(check.output, HasSubstr("valid scenario")) << name;
+  }
 }
 
 TEST(CliTest, GivenBadFlagsThenClearErrors) {
