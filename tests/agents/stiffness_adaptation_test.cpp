@@ -22,6 +22,7 @@ struct LoopOutcome {
   double settling_time = kDuration;  // last time |e| exceeded 1 % of f_r
   double worst_late_error = 0.0;     // max |e| after kAllowedSettling
   double kappa = 0.0;
+  double stiffness_estimate = 0.0;
   double gain_scale = 0.0;
   bool all_ok = true;
 };
@@ -30,17 +31,18 @@ struct LoopOutcome {
 // stiffness k_e, tool following x_c exactly or through a first-order lag,
 // force read one sample before the command. The controller sees only f.
 LoopOutcome pressAgainstSurface(double surface_stiffness, double lag, const AdaptationParameters& adaptation,
-                                double dt = kDt) {
+                                double dt = kDt, double environment_position = 0.0) {
   const ImpedanceParameters impedance;
   StiffnessAdaptation adapter(adaptation, impedance);
   ImpedanceFilter filter(impedance);
   const Vector3 force_reference(kForceReference, 0.0, 0.0);
   LoopOutcome outcome;
   double position = 0.0;
+  const Vector3 environment(environment_position, 0.0, 0.0);
   for (int n = 0; n * dt < kDuration; ++n) {
     const double time = n * dt;
     const Vector3 force(surface_stiffness * std::max(0.0, position), 0.0, 0.0);
-    const StepResult<Vector3> reference = adapter.update(Vector3::Zero(), force_reference, force, dt);
+    const StepResult<Vector3> reference = adapter.update(environment, force_reference, force, dt);
     const StepResult<Vector3> command =
         filter.update(reference.output, force_reference, force, dt, adapter.gainScale());
     outcome.all_ok = outcome.all_ok && reference.ok() && command.ok();
@@ -51,6 +53,7 @@ LoopOutcome pressAgainstSurface(double surface_stiffness, double lag, const Adap
     if (time >= kAllowedSettling) outcome.worst_late_error = std::max(outcome.worst_late_error, error);
   }
   outcome.kappa = adapter.kappa().x();
+  outcome.stiffness_estimate = adapter.stiffnessEstimate().x();
   outcome.gain_scale = adapter.gainScale().x();
   return outcome;
 }
@@ -66,6 +69,9 @@ TEST_P(AdaptiveContactLoopTest, GivenUnknownStiffnessWhenPressingFiveNewtonsThen
   EXPECT_LT(outcome.settling_time, kAllowedSettling);
   EXPECT_LT(outcome.worst_late_error, 0.01 * kForceReference);
   EXPECT_NEAR(outcome.kappa * surface_stiffness, 1.0, 0.02);
+  // The reported figure: finite, and k_e within 2 % when x_e is the undeformed surface.
+  ASSERT_TRUE(std::isfinite(outcome.stiffness_estimate));
+  EXPECT_NEAR(outcome.stiffness_estimate / surface_stiffness, 1.0, 0.02);
   // Soft surfaces run the paper's law unscaled; stiff ones at g / (k_e gamma2 Wd dt).
   const double fast_gain = adaptation.gamma2 * adaptation.weight_derivative;
   const double expected_scale =
@@ -75,6 +81,27 @@ TEST_P(AdaptiveContactLoopTest, GivenUnknownStiffnessWhenPressingFiveNewtonsThen
 
 INSTANTIATE_TEST_SUITE_P(FourDecadesOfStiffness, AdaptiveContactLoopTest,
                          ::testing::Combine(::testing::Values(1e2, 1e3, 1e4, 1e5), ::testing::Values(0.0, 0.05)));
+
+// What 1/kappa means when x_e is not the undeformed surface: kappa settles at
+// the compliance that puts the force right, (x_surface - x_e) / f_r + 1/k_e.
+// A millimetre of x_e error is 2e-4 m/N at 5 N, twenty times 1/k_e of a
+// 1e5 N/m surface: 1/kappa is k_e only while f_r / k_e dominates the error.
+class OffsetSurfaceTest : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(OffsetSurfaceTest, GivenEnvironmentPositionShortOfSurfaceThenKappaIsComplianceThatPutsForceRight) {
+  const auto [surface_stiffness, shortfall] = GetParam();  // x_e lies `shortfall` metres before the surface
+  const LoopOutcome outcome = pressAgainstSurface(surface_stiffness, 0.0, AdaptationParameters{}, kDt, -shortfall);
+  ASSERT_TRUE(outcome.all_ok);
+  EXPECT_LT(outcome.worst_late_error, 0.01 * kForceReference);
+  const double expected = 1.0 / surface_stiffness + shortfall / kForceReference;
+  EXPECT_NEAR(outcome.kappa / expected, 1.0, 0.02);
+  ASSERT_TRUE(std::isfinite(outcome.stiffness_estimate));
+  EXPECT_NEAR(outcome.stiffness_estimate * expected, 1.0, 0.02);
+  EXPECT_LT(outcome.stiffness_estimate, surface_stiffness);  // a shortfall always reads softer
+}
+
+INSTANTIATE_TEST_SUITE_P(SoftAndMedium, OffsetSurfaceTest,
+                         ::testing::Combine(::testing::Values(1e2, 1e3), ::testing::Values(1e-3, 5e-3)));
 
 // Why the scaling exists: the paper's law as printed (scaling off) at 100 Hz
 // settles on 1e3 N/m but not on 1e4 N/m, where the sampled loop is unstable and

@@ -1,6 +1,8 @@
 // The contact scenarios in the ODE world, end to end (shortened holds).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "bondline/runner/scenario_run.hpp"
 
 namespace bondline::runner {
@@ -63,6 +65,53 @@ TEST_P(NoiseSeedTest, GivenAnyNoiseRealisationThenTheWallContactHolds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, NoiseSeedTest, ::testing::Values(101, 202, 303));
+
+// Eqs. (3)-(4): beta = 0 gives the impedance correction to the arm, beta = 1 to
+// the UAV. With beta = 1 the arm's joints 1-2 stay at q* (joint 3 only squares
+// the tool to the vehicle's tilt) while with beta = 0 they carry the
+// correction. The force is the thrust feed-forward's either way, so both hold it.
+TEST(ContactScenarioTest, GivenBetaZeroOrOneWhenPressingThenTheArmOrTheUavTakesTheCorrection) {
+  const auto run = [](double beta) {
+    ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
+    for (BridgeElement& element : scenario.world.bridge) element.material.stiffness = 1e2;
+    scenario.vehicles[0].contact->beta = beta;
+    return runScenario(scenario, RunOptions{});
+  };
+  const RunReport arm_report = run(0.0);
+  const RunReport uav_report = run(1.0);
+  expectSustainedContact(arm_report, 1e2);
+  expectSustainedContact(uav_report, 1e2);
+  const ContactReport& arm = contactOf(arm_report);
+  const ContactReport& uav = contactOf(uav_report);
+  // Measured: 0.0007 rad with beta = 1 and 0.025 rad with beta = 0 (a few mm of
+  // tip: the correction x_c - x_e is small, the thrust carries the force).
+  EXPECT_LT(uav.arm_joint_travel_rad, 0.005) << "beta = 1 leaves the arm at q*";
+  EXPECT_GT(arm.arm_joint_travel_rad, 0.015) << "beta = 0 moves the arm";
+  EXPECT_GT(arm.arm_joint_travel_rad, 10.0 * uav.arm_joint_travel_rad);
+  // On this soft wall the tool travels f / k_e = 5 cm, far more than the errors
+  // of the estimate (touch point ~1 mm, the vehicle's force-balance residual
+  // ~1.6e-3 m/N, measured on rigid walls), so 1/compliance is within a factor
+  // of two of k_e. On stiff walls it is not (see ARCHITECTURE.md).
+  for (const ContactReport* contact : {&arm, &uav}) {
+    ASSERT_TRUE(std::isfinite(contact->stiffness_estimate_n_per_m));
+    EXPECT_GT(contact->stiffness_estimate_n_per_m, 0.5e2);
+    EXPECT_LT(contact->stiffness_estimate_n_per_m, 2e2);
+  }
+}
+
+TEST(ContactScenarioTest, GivenHoldThenKappaIsReportedFromTheHoldNotFromTheRetract) {
+  const RunReport report = runScenario(shortened("contact_wall.yaml", 10.0), RunOptions{});
+  ASSERT_EQ(report.outcome, "completed") << report.reason;
+  const ContactReport& contact = contactOf(report);
+  ASSERT_TRUE(std::isfinite(contact.kappa_m_per_n));
+  EXPECT_NE(contact.kappa_m_per_n, 0.0) << "kappa adapted during the hold";
+  ASSERT_TRUE(std::isfinite(contact.compliance_m_per_n));
+  if (contact.compliance_m_per_n > 0.0) {
+    EXPECT_DOUBLE_EQ(contact.stiffness_estimate_n_per_m, 1.0 / contact.compliance_m_per_n);
+  } else {
+    EXPECT_TRUE(std::isinf(contact.stiffness_estimate_n_per_m));
+  }
+}
 
 TEST(ContactScenarioTest, GivenHalfNewtonAsInThePaperThenForceIsHeld) {
   ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);

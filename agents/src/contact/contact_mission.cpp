@@ -32,7 +32,7 @@ ContactMission::ContactMission(const VehicleSetup& setup)
     : task_(*setup.contact),
       pad_position_(setup.start_position + Vector3(0.0, 0.0, setup.vehicle.airframe.landing_gear_height)),
       home_pose_(setup.vehicle.arm->home_pose),
-      motion_(*setup.vehicle.arm, setup.controller.contact, setup.vehicle.totalMass()),
+      motion_(*setup.vehicle.arm, setup.controller.contact, setup.vehicle.totalMass(), setup.controller.position),
       outbound_(
           [&] {
             motion_.setGeometry(approachGeometry(*setup.vehicle.arm, setup.contact->normal, setup.start_yaw));
@@ -55,6 +55,15 @@ ContactMission::ContactMission(const VehicleSetup& setup)
 
 void ContactMission::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
   motion_.absorbForce(sample, estimate);
+}
+
+std::optional<double> ContactMission::contactCompliance() const {
+  if (!contact_time_s_ || phase_ != ContactPhase::press) return std::nullopt;
+  const Vector3& inward = motion_.geometry().inward;
+  const double reference = force_reference_.dot(inward);
+  if (!(reference > touch_force_n_)) return std::nullopt;
+  const double travel = (contact_point_ - touch_point_).dot(inward) + motion_.equivalentNormalKappa() * reference;
+  return travel / (reference - touch_force_n_);
 }
 
 const char* ContactMission::phaseName() const {
@@ -121,6 +130,8 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
         const Vector3 measured =
             motion_.kinematics().endEffectorInWorld(estimate.pose, estimate.joint_positions).position;
         contact_point_ = (planned - measured).dot(inward) > 0.0 ? planned : measured;
+        touch_point_ = measured;
+        touch_force_n_ = motion_.measuredNormalForce();
         motion_.resetForceControl();
         enter(ContactPhase::press);
         return forceControlled(time_s, contact_point_, false);

@@ -41,6 +41,14 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
     window_count_ = 0;
   }
   if (!hold_start_s_) return;
+  if (!body_at_contact_) {
+    body_at_contact_ = truth.pose.position;
+    joints_at_contact_ = truth.joint_positions;
+  }
+  // kappa as the hold leaves it: the retract ramps the reference down (sigma
+  // divides by it) and walks x_e off the surface, which says nothing about it.
+  hold_kappa_ = mission.kappa().x();  // the contact frame's x is the inward normal
+  if (const auto compliance = mission.contactCompliance()) hold_compliance_ = *compliance;
   // Contact losses during the hold, debounced.
   if (truth.tool_in_contact) {
     touching_ = true;
@@ -56,6 +64,9 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
   if (time_s >= *hold_start_s_ + kStatisticsDelay) {
     min_orientation_dot_ = std::min(min_orientation_dot_, (truth.contact_face.orientation * Vector3::UnitX()).dot(inward_));
     face_sum_ += truth.contact_face.position;
+    body_travel_sum_ += (truth.pose.position - *body_at_contact_).dot(inward_);
+    // Joints 1-2 only: joint 3 turns the tool back against the vehicle's tilt whatever beta is.
+    joint_travel_sum_ += (truth.joint_positions - joints_at_contact_).head<2>().norm();
     ++face_count_;
   }
 }
@@ -120,13 +131,17 @@ ContactReport ContactStatistics::finish(const contact::ContactMission& mission) 
     // placement error.
     const Vector3 offset = face_sum_ / face_count_ - task_.target;
     report.contact_point_error_m = (offset - offset.dot(inward_) * inward_).norm();
+    report.uav_normal_travel_m = body_travel_sum_ / face_count_;
+    report.arm_joint_travel_rad = joint_travel_sum_ / face_count_;
   }
   if (touched_element_ >= 0 && static_cast<std::size_t>(touched_element_) < world_.bridge.size()) {
     report.stiffness_true_n_per_m = world_.bridge[static_cast<std::size_t>(touched_element_)].material.stiffness;
     report.surface = world_.bridge[static_cast<std::size_t>(touched_element_)].name;
   }
-  const double kappa = mission.kappa().x();  // the contact frame's x is the inward normal
-  report.stiffness_estimate_n_per_m = kappa > 0.0 ? 1.0 / kappa : std::numeric_limits<double>::infinity();
+  report.kappa_m_per_n = hold_kappa_;
+  report.compliance_m_per_n = hold_compliance_;
+  report.stiffness_estimate_n_per_m =
+      hold_compliance_ > 0.0 ? 1.0 / hold_compliance_ : std::numeric_limits<double>::infinity();
   report.failure = mission.failure();
   return report;
 }

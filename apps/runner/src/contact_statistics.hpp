@@ -42,6 +42,12 @@ class ContactStatistics {
   Vector3 face_sum_ = Vector3::Zero();
   int face_count_ = 0;
   int touched_element_ = -1;
+  double hold_kappa_ = 0.0;       // m/N along the normal, last value while pressing
+  double hold_compliance_ = 0.0;  // m/N, ContactMission::contactCompliance then
+  std::optional<Vector3> body_at_contact_;
+  Vector3 joints_at_contact_ = Vector3::Zero();
+  double body_travel_sum_ = 0.0;
+  double joint_travel_sum_ = 0.0;
 };
 
 }  // namespace bondline::runner

@@ -243,6 +243,10 @@ nlohmann::ordered_json contactJson(const ContactReport& contact) {
   json["contact_point_error_m"] = contact.contact_point_error_m;
   json["stiffness_true_n_per_m"] = contact.stiffness_true_n_per_m;
   json["stiffness_estimate_n_per_m"] = finite(contact.stiffness_estimate_n_per_m);
+  json["compliance_m_per_n"] = contact.compliance_m_per_n;
+  json["kappa_m_per_n"] = contact.kappa_m_per_n;
+  json["uav_normal_travel_m"] = contact.uav_normal_travel_m;
+  json["arm_joint_travel_rad"] = contact.arm_joint_travel_rad;
   return json;
 }
 

@@ -64,6 +64,25 @@ std::string toJson(const SweepReport& report) {
   json["scenario"] = report.scenario;
   json["outcome"] = report.outcome;
   json["sweep"] = report.parameter;
+  // One line per value with the figures the study compares (the full reports follow).
+  json["summary"] = nlohmann::ordered_json::array();
+  for (const SweepRun& run : report.runs) {
+    for (const VehicleReport& vehicle : run.report.vehicles) {
+      if (!vehicle.contact || !vehicle.contact->contact_made) continue;
+      const ContactReport& contact = *vehicle.contact;
+      nlohmann::ordered_json line;
+      line[report.parameter] = run.value;
+      line["settling_time_s"] = contact.settling_time_s;
+      line["overshoot_pct"] = contact.overshoot_pct;
+      line["force_std_n"] = contact.force_std_n;
+      line["force_mean_error_pct"] = contact.force_mean_error_pct;
+      line["contact_lost_count"] = contact.contact_lost_count;
+      line["uav_normal_travel_m"] = contact.uav_normal_travel_m;
+      line["arm_joint_travel_rad"] = contact.arm_joint_travel_rad;
+      json["summary"].push_back(line);
+      break;
+    }
+  }
   json["runs"] = nlohmann::ordered_json::array();
   for (const SweepRun& run : report.runs) {
     nlohmann::ordered_json entry;

@@ -33,6 +33,15 @@ class ContactMission {
   const Vector3& forceReference() const { return force_reference_; }
   const Vector3& measuredForce() const { return motion_.measuredForce(); }
   Vector3 kappa() const { return motion_.kappa(); }
+  // The surface's compliance along the normal as the force loop has found it
+  // (m/N): the secant from the measured touch (estimated tool point, filtered
+  // force at contact detection) to x_r = x_e + kappa_eq f_r, kappa_eq the
+  // kappa that puts the force right without the thrust trim
+  // (ForceControlledMotion::equivalentNormalKappa): (x_r - x_touch) . n /
+  // (f_r - f_touch). x_e itself lies a position-loop lag (~1.5 cm) beyond the
+  // touch (see update), which kappa alone absorbs. Empty before contact or
+  // while f_r <= f_touch.
+  std::optional<double> contactCompliance() const;
   const ApproachGeometry& geometry() const { return motion_.geometry(); }
   const std::string& failure() const { return failure_; }
 
@@ -51,6 +60,8 @@ class ContactMission {
   std::optional<double> contact_time_s_;
   Vector3 standoff_end_effector_ = Vector3::Zero();
   Vector3 contact_point_ = Vector3::Zero();
+  Vector3 touch_point_ = Vector3::Zero();  // estimated tool point at contact detection
+  double touch_force_n_ = 0.0;             // filtered normal force then
   Vector3 force_reference_ = Vector3::Zero();
   Quaternion attitude_ = Quaternion::Identity();
   std::string failure_;

@@ -37,7 +37,14 @@ struct ContactReport {
   double orientation_dot = 0.0;
   double contact_point_error_m = 0.0;
   double stiffness_true_n_per_m = 0.0;
-  double stiffness_estimate_n_per_m = 0.0;  // 1/kappa along the normal; infinite if kappa <= 0
+  // 1 / compliance_m_per_n at the end of the hold; infinite if that is <= 0.
+  double stiffness_estimate_n_per_m = 0.0;
+  double compliance_m_per_n = 0.0;          // ContactMission::contactCompliance: kappa referred to the touch
+  double kappa_m_per_n = 0.0;               // kappa along the normal itself, relative to x_e
+  // Where the correction went (truth, hold window, relative to contact detection):
+  // the body's mean travel along the inward normal, and the arm's mean joint motion.
+  double uav_normal_travel_m = 0.0;
+  double arm_joint_travel_rad = 0.0;        // mean |(q1, q2) - at contact|: joint 3 only squares the tool to the tilt
 };
 
 struct VehicleReport {
