@@ -20,16 +20,16 @@ ScenarioParameters shortCure(const std::string& file) {
   return scenario;
 }
 
-TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
-  const RunReport report = runScenario(shortCure("bridge_mission.yaml"), RunOptions{});
+// Issue 6's goals for a one-mission scenario with a shortened cure.
+void expectSensorBondedOnTheBlob(const RunReport& report) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   ASSERT_EQ(report.missions.size(), 1u);
   const MissionRunReport& mission = report.missions[0];
   EXPECT_EQ(mission.outcome, "completed") << mission.reason;
   EXPECT_EQ(mission.bond, "formed") << mission.bond_reason;
-  // Issue 6's goals.
   EXPECT_LT(mission.placement_error_m, 0.02);
   EXPECT_GE(mission.orientation_dot, 0.9995);
+  // The force the sensor is pressed on with, not the sensor's reading with the tool's weight in it.
   EXPECT_NEAR(mission.cure.force_mean_n, 5.0, 0.25);
   EXPECT_EQ(mission.cure.contact_lost_count, 0);
   EXPECT_GE(mission.cure.cure_s, 20.0);
@@ -51,32 +51,15 @@ TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
   }
 }
 
+TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
+  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission.yaml"), RunOptions{}));
+}
+
 // The 68 degree girder underside: the tool's weight lies mostly along the
 // normal, so a contact check that still saw it after the sensor was zeroed
 // pressed into free air and met the girder 12 cm up the slope.
 TEST(MissionRun, GivenTheGirderUndersideMissionThenTheSensorIsBondedOnTheBlob) {
-  const RunReport report = runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{});
-  ASSERT_EQ(report.outcome, "completed") << report.reason;
-  ASSERT_EQ(report.missions.size(), 1u);
-  const MissionRunReport& mission = report.missions[0];
-  EXPECT_EQ(mission.outcome, "completed") << mission.reason;
-  EXPECT_EQ(mission.bond, "formed") << mission.bond_reason;
-  // Issue 6's goals.
-  EXPECT_LT(mission.placement_error_m, 0.02);
-  EXPECT_GE(mission.orientation_dot, 0.9995);
-  // The force the sensor is pressed on with, not the sensor's reading with the tool's weight in it.
-  EXPECT_NEAR(mission.cure.force_mean_n, 5.0, 0.25);
-  EXPECT_EQ(mission.cure.contact_lost_count, 0);
-  EXPECT_GE(mission.cure.cure_s, 20.0);
-  const std::vector<std::string> expected{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"};
-  ASSERT_EQ(mission.phases.size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(mission.phases[i].name, expected[i]);
-  ASSERT_TRUE(mission.paint_centroid_m && mission.blob_estimate_m);
-  EXPECT_LT((*mission.paint_centroid_m - *mission.blob_estimate_m).norm(), 0.01);
-  for (const VehicleReport& vehicle : report.vehicles) {
-    EXPECT_EQ(vehicle.collisions, 0) << vehicle.id;
-    EXPECT_TRUE(vehicle.finished) << vehicle.id << " is still armed";
-  }
+  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{}));
 }
 
 TEST(MissionRun, GivenAMissionWithAnOutOfRangeForceThenNothingStartsAndTheFieldIsNamed) {
