@@ -8,7 +8,8 @@ add_library(bondline_runner
   runner/src/agent_bus_host.cpp
   runner/src/mission_telemetry.cpp
   runner/src/mission_run.cpp
-  runner/src/simulated_fleet.cpp)
+  runner/src/simulated_fleet.cpp
+  runner/src/mission_measurement.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core
@@ -30,6 +31,8 @@ bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
         bridge_mission_incline=${PROJECT_SOURCE_DIR}/configs/scenarios/bridge_mission_incline.yaml
         spray_detect=${PROJECT_SOURCE_DIR}/configs/scenarios/spray_detect.yaml)
 
+add_subdirectory(service)
+
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
@@ -42,3 +45,6 @@ set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 # The mission API's HTTP client (issue 7).
 target_sources(bondline PRIVATE bondline/mission_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_api)
+# `bondline serve` (issue 7).
+target_sources(bondline PRIVATE bondline/serve_command.cpp)
+target_link_libraries(bondline PRIVATE bondline_service)

@@ -74,3 +74,15 @@ bondline_test(api_tests
           api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(api_tests bondline)
+# `bondline serve` (issue 7): its pieces and the embedded session in-process.
+bondline_test(service_tests
+  SOURCES service/mission_clock_test.cpp service/mission_clock_link_test.cpp service/fleet_gate_test.cpp
+          service/serve_session_test.cpp service/external_agents_test.cpp service/serve_cli_test.cpp
+          support/fake_mission_service.cpp
+  LIBRARIES bondline_service bondline_api bondline_orchestrator bondline_bus nlohmann_json::nlohmann_json)
+# The other process of the external-agents tests (a stand-in for `bondline sim`).
+add_executable(fleet_peer service/fleet_peer.cpp)
+target_link_libraries(fleet_peer PRIVATE bondline_runner bondline_bus bondline_core bondline_warnings)
+target_compile_definitions(fleet_peer PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(service_tests PRIVATE BONDLINE_FLEET_PEER="$<TARGET_FILE:fleet_peer>")
+add_dependencies(service_tests fleet_peer bondline)

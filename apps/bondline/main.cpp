@@ -18,6 +18,7 @@
 #include "embedded_configs.hpp"
 #include "mission_command.hpp"
 #include "plan_command.hpp"
+#include "serve_command.hpp"
 
 namespace {
 
@@ -263,6 +264,7 @@ int main(int argc, char** argv) {
   detect->footer(bondline::apps::kDetectHelpFooter);
 
   const bondline::apps::MissionCommands mission_commands(app);
+  const bondline::apps::ServeCommand serve_command(app, loadScenarioArgument);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -291,6 +293,7 @@ int main(int argc, char** argv) {
     }
     if (*detect) return bondline::apps::runDetectCommand(detect_options);
     if (mission_commands.selected()) return mission_commands.run();
+    if (serve_command.selected()) return serve_command.run();
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);

@@ -31,6 +31,19 @@ vehicles:
     type: sprayer
     start: {position: [0.0, 2.0, 0.0], yaw_deg: 0}
 
+# Named places a mission request may give instead of coordinates
+# (`bondline serve`: "site": "pier-wall"). Each point lies on a bridge
+# element's face; its normal points out of it.
+sites:
+  - name: pier-wall
+    point: [6.0, 0.0, 3.0]
+    normal: [-1.0, 0.0, 0.0]
+    description: the pier wall's face, 3 m up, mid-width (the target of the mission below)
+  - name: pier-wall-north
+    point: [6.0, 1.0, 3.0]
+    normal: [-1.0, 0.0, 0.0]
+    description: the pier wall's face, 3 m up, 1 m north of pier-wall
+
 missions:
   pier_wall:
     target: [6.0, 0.0, 3.0]   # on the pier wall's face

@@ -34,6 +34,14 @@ vehicles:
     sprayer:
       nozzle_direction: [0.374607, 0.0, 0.927184]   # along the face's inward normal when facing it
 
+# Named places a mission request may give instead of coordinates
+# (`bondline serve --scenario bridge_mission_incline`: "site": "girder-68").
+sites:
+  - name: girder-68
+    point: [0.8876, 2.5, 7.3218]
+    normal: [-0.374607, 0.0, -0.927184]
+    description: the centre of the girder's lower face, its normal 68 degrees below the horizontal (the target of the mission below)
+
 missions:
   girder_underside:
     target: [0.8876, 2.5, 7.3218]

@@ -1,5 +1,5 @@
 #pragma once
-// Private to core: the `missions` section of a scenario.
+// Private to core: the `missions` and `sites` sections of a scenario.
 #include <vector>
 
 #include "bondline/core/mission_setup.hpp"
@@ -9,5 +9,7 @@
 namespace bondline::loaders {
 
 std::vector<MissionSetup> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles);
+// The `sites` list, checked against the bridge elements of the world.
+std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<BridgeElement>& bridge);
 
 }  // namespace bondline::loaders

@@ -130,6 +130,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       scenario.vehicles.push_back(std::move(setup));
     }
     scenario.missions = readMissions(root, scenario.vehicles);
+    scenario.sites = readSites(root, scenario.world.bridge);
   }
   if (!errors.empty()) throw ConfigError(errors);
   return scenario;
@@ -155,6 +156,7 @@ vehicles:
   manipulator: {type: manipulator, perception: {}, route: {waypoints: [{position: [0, 0, 1], camera_on: true}]}}
   sprayer: {type: sprayer, start: {position: [5, 0, 0]}, route: {waypoints: [{position: [5, 0, 1], hold_s: 1, spray_on: true}]}}
   presser: {type: manipulator, start: {position: [10, 0, 0]}, contact: {target: [12, 0, 2], normal: [-1, 0, 0]}}
+sites: [{name: face, point: [-0.5, 0, 0], normal: [-1, 0, 0]}]
 )";
   SchemaRecorder recorder;
   loadScenarioText(kProbe, "schema", &recorder);

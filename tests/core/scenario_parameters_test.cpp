@@ -243,5 +243,55 @@ vehicles:
   EXPECT_THAT(errors, HasSubstr("vehicles.sprayer.perception: the vehicle has no camera"));
 }
 
+TEST(ScenarioParametersTest, GivenSitesOnTheStructureThenTheyLoadWithUnitNormals) {
+  const ScenarioParameters scenario = loadScenarioText(R"(
+scenario: {name: sites}
+vehicles:
+  manipulator: {type: manipulator}
+sites:
+  - {name: pier-wall, point: [6.0, 0.0, 3.0], normal: [-1, 0, 0], description: the pier's face}
+  - {name: girder-68, point: [0.8876, 2.5, 7.3218], normal: [-0.374607, 0.0, -0.927184]}
+)", "test.yaml");
+  ASSERT_EQ(scenario.sites.size(), 2u);
+  EXPECT_EQ(scenario.sites[0].name, "pier-wall");
+  EXPECT_EQ(scenario.sites[0].description, "the pier's face");
+  EXPECT_TRUE(scenario.sites[0].point.isApprox(Vector3(6.0, 0.0, 3.0)));
+  EXPECT_EQ(scenario.sites[1].description, "");
+  EXPECT_NEAR(scenario.sites[1].normal.norm(), 1.0, 1e-12) << "normalised at load";
+}
+
+TEST(ScenarioParametersTest, GivenBadSitesThenEachProblemNamesItsKeyPath) {
+  const std::string errors = errorsOf(R"(
+scenario: {name: bad}
+vehicles:
+  manipulator: {type: manipulator}
+sites:
+  - {name: wall, point: [6.0, 0.0, 3.0], normal: [-1, 0, 0]}
+  - {name: wall, point: [6.0, 1.0, 3.0], normal: [-1, 0, 0]}
+  - {name: air, point: [3.0, 0.0, 3.0], normal: [-1, 0, 0]}
+  - {name: inward, point: [6.0, 0.0, 2.0], normal: [1, 0, 0]}
+  - {name: long, point: [6.0, 0.0, 1.0], normal: [-0.5, 0, 0]}
+  - {point: [6.0, 0.0, 1.5], normal: [-1, 0, 0], colour: red}
+)");
+  EXPECT_THAT(errors, HasSubstr("sites[1].name: duplicate site name 'wall'"));
+  EXPECT_THAT(errors, HasSubstr("sites[2].point: not on a bridge element's surface: 3.000 m from the nearest, 'pier_wall'"));
+  EXPECT_THAT(errors, HasSubstr("sites[3].normal: points into bridge element 'pier_wall'"));
+  EXPECT_THAT(errors, HasSubstr("sites[4].normal: must be a unit vector, its length is 0.5"));
+  EXPECT_THAT(errors, HasSubstr("sites[5].name:"));
+  EXPECT_THAT(errors, HasSubstr("sites[5].colour: unknown key"));
+  EXPECT_THAT(errors, ::testing::Not(HasSubstr("sites[0]")));
+}
+
+TEST(ScenarioParametersTest, GivenTheBridgeMissionScenariosThenTheirSitesAreTheMissionTargets) {
+  for (const char* name : {"bridge_mission", "bridge_mission_incline"}) {
+    const ScenarioParameters scenario =
+        loadScenarioFile(std::string(BONDLINE_SOURCE_DIR "/configs/scenarios/") + name + ".yaml");
+    ASSERT_FALSE(scenario.sites.empty()) << name;
+    ASSERT_EQ(scenario.missions.size(), 1u) << name;
+    EXPECT_TRUE(scenario.sites[0].point.isApprox(scenario.missions[0].target, 1e-9)) << name;
+    EXPECT_TRUE(scenario.sites[0].normal.isApprox(scenario.missions[0].normal.normalized(), 1e-6)) << name;
+  }
+}
+
 }  // namespace
 }  // namespace bondline

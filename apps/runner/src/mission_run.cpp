@@ -19,6 +19,7 @@
 #include "bondline/core/clock.hpp"
 #include "bondline/orchestrator/bus_vehicle_link.hpp"
 #include "bondline/orchestrator/orchestrator.hpp"
+#include "bondline/runner/mission_measurement.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 #include "bondline/sim/world.hpp"
 #include "mission_telemetry.hpp"
@@ -31,23 +32,6 @@ constexpr double kExchangePeriod = 0.01;      // s of simulation time between bu
 constexpr double kStateRateHz = 20.0;         // vehicle state on the bus
 constexpr double kDiscoveryTimeout = 10.0;    // s of wall time for DDS discovery
 constexpr double kSettleAfterEnd = 2.0;       // s of simulation time after everything ended
-
-struct CureAccumulator {
-  double sum = 0.0;
-  double squares = 0.0;
-  double minimum = 1e300;
-  double maximum = -1e300;
-  std::size_t samples = 0;
-  double seconds = 0.0;
-  void add(double force, double dt) {
-    sum += force;
-    squares += force * force;
-    minimum = std::min(minimum, force);
-    maximum = std::max(maximum, force);
-    ++samples;
-    seconds += dt;
-  }
-};
 
 behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors::FieldError>& errors) {
   behaviors::MissionSpec spec;
@@ -124,7 +108,7 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
     }
   }
 
-  std::vector<CureAccumulator> cures(specs.size());
+  std::vector<CureForceStatistics> cures(specs.size());
   std::vector<bool> submitted(specs.size(), false);
   const std::int64_t limit_ns = secondsToNanoseconds(scenario.max_duration_s);
   double next_progress_wall = 0.0;
@@ -148,10 +132,7 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const auto mission = orchestrator.report(specs[i].id);
       if (!mission || mission->state_path != "cure/hold") continue;
-      const std::size_t manipulator = fleet.indexOf(specs[i].manipulator_id);
-      if (manipulator < fleet.agentCount()) {
-        cures[i].add(world.vehicle(manipulator).truth().force_torque.force_tool.x(), kExchangePeriod);
-      }
+      cures[i].sample(fleet, fleet.indexOf(specs[i].manipulator_id), kExchangePeriod);
     }
     for (std::size_t v = 0; v < telemetry.size(); ++v) {
       telemetry[v]->write(now, fleet.agent(v), world.vehicle(v).truth());
@@ -199,8 +180,6 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
     if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
     report.vehicles.push_back(vehicle);
   }
-  const auto paint_centroid = world.paint().centroid();
-  const auto released = world.releasedSensors();
   for (std::size_t i = 0; i < specs.size(); ++i) {
     MissionRunReport entry;
     entry.id = specs[i].id;
@@ -218,32 +197,8 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
       entry.outcome = "failed";
       entry.reason = "never submitted";
     }
-    entry.paint_centroid_m = paint_centroid;
-    const CureAccumulator& cure = cures[i];
-    if (cure.samples > 0) {
-      const double mean = cure.sum / static_cast<double>(cure.samples);
-      entry.cure.force_mean_n = mean;
-      entry.cure.force_std_n = std::sqrt(std::max(0.0, cure.squares / static_cast<double>(cure.samples) - mean * mean));
-      entry.cure.force_min_n = cure.minimum;
-      entry.cure.force_max_n = cure.maximum;
-    }
-    entry.cure.cure_s = cure.seconds;
-    const std::size_t manipulator = fleet.indexOf(specs[i].manipulator_id);
-    entry.bond = "failed";
-    if (manipulator < fleet.agentCount()) {
-      const sim::VehicleTruth& truth = world.vehicle(manipulator).truth();
-      entry.bond = truth.bond.state == sim::BondState::formed ? "formed" : "failed";
-      entry.bond_reason = truth.payload_released ? truth.bond.reason : "the sensor was never released";
-      for (const auto& sensor : released) {
-        if (sensor.vehicle_id != specs[i].manipulator_id) continue;
-        const Vector3 axis = sensor.pose.orientation * Vector3::UnitX();
-        const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
-        const Vector3 face_centre = sensor.pose.position + half_thickness * axis;
-        entry.orientation_dot = -axis.dot(specs[i].normal.normalized());
-        entry.sensor_position_m = face_centre;
-        if (paint_centroid) entry.placement_error_m = (face_centre - *paint_centroid).norm();
-      }
-    }
+    cures[i].writeTo(entry.cure);
+    measureMissionTruth(fleet, scenario, specs[i].manipulator_id, specs[i].normal, entry);
     if (entry.outcome != "completed") problems.push_back(entry.id + " " + entry.outcome + ": " + entry.reason);
     if (entry.bond != "formed") problems.push_back(entry.id + ": bond " + entry.bond + " (" + entry.bond_reason + ")");
     report.missions.push_back(entry);

@@ -13,6 +13,7 @@
 
 #include "bondline/agents/vehicle_agent.hpp"
 #include "bondline/core/clock.hpp"
+#include "bondline/runner/mission_measurement.hpp"
 #include "bondline/sim/world.hpp"
 #include "contact_statistics.hpp"
 #include "mission_run.hpp"
@@ -294,31 +295,7 @@ std::string toJson(const RunReport& report) {
   }
   if (!report.missions.empty()) {
     json["missions"] = nlohmann::ordered_json::array();
-    for (const MissionRunReport& mission : report.missions) {
-      nlohmann::ordered_json entry;
-      entry["id"] = mission.id;
-      entry["outcome"] = mission.outcome;
-      entry["reason"] = mission.reason;
-      entry["phases"] = nlohmann::ordered_json::array();
-      for (const PhaseSpan& phase : mission.phases) {
-        entry["phases"].push_back({{"name", phase.name}, {"start_s", phase.start_s}, {"end_s", phase.end_s}});
-      }
-      entry["placement_error_m"] = mission.placement_error_m;
-      entry["orientation_dot"] = mission.orientation_dot;
-      entry["bond"] = mission.bond;
-      if (!mission.bond_reason.empty()) entry["bond_reason"] = mission.bond_reason;
-      const auto point = [](const std::optional<Vector3>& p) {
-        return p ? nlohmann::ordered_json{p->x(), p->y(), p->z()} : nlohmann::ordered_json(nullptr);
-      };
-      entry["paint_centroid_m"] = point(mission.paint_centroid_m);
-      entry["blob_estimate_m"] = point(mission.blob_estimate_m);
-      entry["blob_normal"] = point(mission.blob_normal);
-      entry["sensor_position_m"] = point(mission.sensor_position_m);
-      entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
-                       {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
-                       {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s}};
-      json["missions"].push_back(entry);
-    }
+    for (const MissionRunReport& mission : report.missions) json["missions"].push_back(missionReportJson(mission));
   }
   if (report.detection) json["detection"] = detectionJson(*report.detection);
   json["files"] = report.files;

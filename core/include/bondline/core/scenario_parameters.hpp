@@ -13,6 +13,7 @@
 #include "bondline/core/perception_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/schema_entry.hpp"
+#include "bondline/core/site_setup.hpp"
 #include "bondline/core/skill_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
 
@@ -81,6 +82,7 @@ struct ScenarioParameters {
   WorldParameters world;
   std::vector<VehicleSetup> vehicles;
   std::vector<MissionSetup> missions;  // when set: an orchestrator runs them over the bus
+  std::vector<SiteSetup> sites;        // named places a mission request may give instead of coordinates
 };
 
 // Parses and validates; throws ConfigError listing every problem.

@@ -1,0 +1,50 @@
+#pragma once
+// What the simulation's truth says about a sensor-mount mission: the force
+// held during the cure, and once the mission has ended where the sensor went
+// and whether it bonded. `bondline run` (its report) and `bondline serve`
+// (the mission's "result") measure through these, so both give the same
+// numbers for the same flight (definitions in docs/ARCHITECTURE.md, "The
+// mission report").
+#include <cstddef>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/runner/scenario_run.hpp"
+
+namespace bondline::runner {
+
+class SimulatedFleet;
+
+// The manipulator's tool force along its axis, sampled while the mission is in
+// cure/hold (once per exchange period).
+class CureForceStatistics {
+ public:
+  // Adds the force of the fleet's vehicle `manipulator_index` held for `dt_s`.
+  void sample(SimulatedFleet& fleet, std::size_t manipulator_index, double dt_s);
+  void add(double force_n, double dt_s);
+  // Mean, standard deviation, extremes and the time sampled, into `cure`
+  // (contact_lost_count is the mission's own and left as it is).
+  void writeTo(CureReport& cure) const;
+  std::size_t samples() const { return samples_; }
+
+ private:
+  double sum_ = 0.0;
+  double squares_ = 0.0;
+  double minimum_ = 1e300;
+  double maximum_ = -1e300;
+  std::size_t samples_ = 0;
+  double seconds_ = 0.0;
+};
+
+// Fills the truth fields of `entry` (bond, bond_reason, paint_centroid_m,
+// sensor_position_m, orientation_dot, placement_error_m) from the world now,
+// for the mission whose manipulator is `manipulator_id` and whose surface
+// normal is `normal`. The paint centroid is of all the resin in the world.
+void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario,
+                         const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry);
+
+// The report's JSON form of one mission (as in `bondline run --report`).
+nlohmann::ordered_json missionReportJson(const MissionRunReport& mission);
+
+}  // namespace bondline::runner

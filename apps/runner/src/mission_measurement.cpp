@@ -1,0 +1,89 @@
+#include "bondline/runner/mission_measurement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "bondline/runner/simulated_fleet.hpp"
+#include "bondline/sim/world.hpp"
+
+namespace bondline::runner {
+
+void CureForceStatistics::sample(SimulatedFleet& fleet, std::size_t manipulator_index, double dt_s) {
+  if (manipulator_index >= fleet.agentCount()) return;
+  add(fleet.world().vehicle(manipulator_index).truth().force_torque.force_tool.x(), dt_s);
+}
+
+void CureForceStatistics::add(double force_n, double dt_s) {
+  sum_ += force_n;
+  squares_ += force_n * force_n;
+  minimum_ = std::min(minimum_, force_n);
+  maximum_ = std::max(maximum_, force_n);
+  ++samples_;
+  seconds_ += dt_s;
+}
+
+void CureForceStatistics::writeTo(CureReport& cure) const {
+  if (samples_ > 0) {
+    const double mean = sum_ / static_cast<double>(samples_);
+    cure.force_mean_n = mean;
+    cure.force_std_n = std::sqrt(std::max(0.0, squares_ / static_cast<double>(samples_) - mean * mean));
+    cure.force_min_n = minimum_;
+    cure.force_max_n = maximum_;
+  }
+  cure.cure_s = seconds_;
+}
+
+void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario, const std::string& manipulator_id,
+                         const Vector3& normal, MissionRunReport& entry) {
+  sim::World& world = fleet.world();
+  const auto paint_centroid = world.paint().centroid();
+  entry.paint_centroid_m = paint_centroid;
+  entry.bond = "failed";
+  const std::size_t manipulator = fleet.indexOf(manipulator_id);
+  if (manipulator >= fleet.agentCount()) {
+    entry.bond_reason = "no vehicle '" + manipulator_id + "' in the world";
+    return;
+  }
+  const sim::VehicleTruth& truth = world.vehicle(manipulator).truth();
+  entry.bond = truth.bond.state == sim::BondState::formed ? "formed" : "failed";
+  entry.bond_reason = truth.payload_released ? truth.bond.reason : "the sensor was never released";
+  // The latest sensor this manipulator let go of.
+  for (const sim::ReleasedSensorTruth& sensor : world.releasedSensors()) {
+    if (sensor.vehicle_id != manipulator_id) continue;
+    const Vector3 axis = sensor.pose.orientation * Vector3::UnitX();
+    const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
+    const Vector3 face_centre = sensor.pose.position + half_thickness * axis;
+    entry.orientation_dot = -axis.dot(normal.normalized());
+    entry.sensor_position_m = face_centre;
+    if (paint_centroid) entry.placement_error_m = (face_centre - *paint_centroid).norm();
+  }
+}
+
+nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
+  nlohmann::ordered_json entry;
+  entry["id"] = mission.id;
+  entry["outcome"] = mission.outcome;
+  entry["reason"] = mission.reason;
+  entry["phases"] = nlohmann::ordered_json::array();
+  for (const PhaseSpan& phase : mission.phases) {
+    entry["phases"].push_back({{"name", phase.name}, {"start_s", phase.start_s}, {"end_s", phase.end_s}});
+  }
+  entry["placement_error_m"] = mission.placement_error_m;
+  entry["orientation_dot"] = mission.orientation_dot;
+  entry["bond"] = mission.bond;
+  if (!mission.bond_reason.empty()) entry["bond_reason"] = mission.bond_reason;
+  const auto point = [](const std::optional<Vector3>& p) {
+    return p ? nlohmann::ordered_json{p->x(), p->y(), p->z()} : nlohmann::ordered_json(nullptr);
+  };
+  entry["paint_centroid_m"] = point(mission.paint_centroid_m);
+  entry["blob_estimate_m"] = point(mission.blob_estimate_m);
+  entry["blob_normal"] = point(mission.blob_normal);
+  entry["sensor_position_m"] = point(mission.sensor_position_m);
+  entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
+                   {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
+                   {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s}};
+  return entry;
+}
+
+}  // namespace bondline::runner

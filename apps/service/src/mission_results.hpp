@@ -1,0 +1,58 @@
+#pragma once
+// The embedded service's measurements of its missions, from the simulation's
+// truth, with the same definitions as the `bondline run` report
+// (runner/mission_measurement.hpp): the tool force over the cure, and once a
+// mission has finished and the world has settled, the bond, the sensor's
+// placement and orientation. Follows the service's own event stream (no second
+// view of the orchestrator) and posts each result with setMissionResult.
+// Runs on the simulation thread, between fleet steps.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "bondline/api/orchestrator_mission_service.hpp"
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/runner/mission_measurement.hpp"
+
+namespace bondline::runner {
+class SimulatedFleet;
+}
+
+namespace bondline::service {
+
+class MissionResults {
+ public:
+  // How long the world is left to settle after a mission finished before its
+  // truth is measured (as `bondline run` waits before its report).
+  static constexpr double kSettleAfterFinish = 2.0;  // s of mission time
+
+  // Events up to `after_event_id` (the journal's, from before this run) are not followed.
+  MissionResults(api::OrchestratorMissionService& service, runner::SimulatedFleet& fleet,
+                 const ScenarioParameters& scenario, std::uint64_t after_event_id);
+
+  // After each exchange: follow the new events, sample the cures, post the
+  // results that are due. `dt_s` is the exchange period.
+  void update(double now_s, double dt_s);
+  std::size_t posted() const { return posted_; }
+
+ private:
+  struct Followed {
+    std::string manipulator_id;
+    Vector3 normal = -Vector3::UnitX();
+    bool curing = false;
+    runner::CureForceStatistics cure;
+    std::optional<double> finished_s;
+  };
+  Followed& follow(const std::string& mission_id);
+  void post(const std::string& mission_id, Followed& followed);
+
+  api::OrchestratorMissionService& service_;
+  runner::SimulatedFleet& fleet_;
+  const ScenarioParameters& scenario_;
+  std::uint64_t last_event_id_;
+  std::map<std::string, Followed> missions_;
+  std::size_t posted_ = 0;
+};
+
+}  // namespace bondline::service

@@ -1,0 +1,381 @@
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "bondline/api/orchestrator_mission_service.hpp"
+#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/bus/bus_error.hpp"
+#include "bondline/bus/bus_participant.hpp"
+#include "bondline/bus/domain_claim.hpp"
+#include "bondline/core/clock.hpp"
+#include "bondline/orchestrator/bus_vehicle_link.hpp"
+#include "bondline/orchestrator/journal.hpp"
+#include "bondline/orchestrator/journal_reconciliation.hpp"
+#include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "bondline/orchestrator/orchestrator.hpp"
+#include "bondline/runner/simulated_fleet.hpp"
+#include "bondline/service/fleet_gate.hpp"
+#include "bondline/service/mission_clock.hpp"
+#include "bondline/service/serve.hpp"
+#include "bondline/service/mission_clock_link.hpp"
+#include "mission_results.hpp"
+
+namespace bondline::service {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kExchangePeriod = 0.01;   // s of simulation time between bus exchanges (as `bondline run`)
+constexpr double kStateRateHz = 20.0;      // vehicle state on the bus
+constexpr double kExternalPollPeriod = 0.01;  // s of wall time between steps without a world
+constexpr double kProgressPeriod = 0.25;   // s of wall time between status lines
+constexpr double kMaxPacingLag = 1.0;      // s of wall time behind the real-time factor before the pace is reset
+
+const char* kEmbeddedRestartReason =
+    "the service restarted with a new simulated world: the mission's vehicles were reset";
+const char* kExternalRestartReason = "the service restarted and no agent confirmed the mission's goals";
+
+// The latest mission time the journal holds (its last event, its missions' last updates).
+double lastJournaledTime(const orchestrator::Journal& journal) {
+  double latest = 0.0;
+  for (const orchestrator::JournalMission& mission : journal.missions()) {
+    latest = std::max({latest, mission.submitted_s, mission.updated_s});
+  }
+  if (const std::uint64_t last = journal.lastEventId(); last > 0) {
+    for (const orchestrator::JournalEvent& event : journal.events(last - 1, 1)) latest = std::max(latest, event.time_s);
+  }
+  return latest;
+}
+
+ServeSession::Start failed(int exit_code, std::string error) {
+  ServeSession::Start start;
+  start.error = std::move(error);
+  start.exit_code = exit_code;
+  return start;
+}
+
+}  // namespace
+
+api::SiteCatalog siteCatalog(const ScenarioParameters& scenario) {
+  std::vector<api::NamedSite> sites;
+  for (const SiteSetup& site : scenario.sites) sites.push_back({site.name, site.point, site.normal, site.description});
+  return api::SiteCatalog(std::move(sites));
+}
+
+struct ServeSession::Implementation {
+  explicit Implementation(const ServeOptions& given) : options(given), clock(0.0) {}
+
+  ServeOptions options;
+  std::vector<std::string> expected_vehicles;
+  StartupSummary summary;
+  std::unique_ptr<orchestrator::Journal> journal;
+  std::optional<bus::DomainClaim> claim;
+  std::unique_ptr<bus::BusDomain> domain;
+  std::unique_ptr<runner::SimulatedFleet> fleet;  // embedded only
+  std::unique_ptr<bus::BusParticipant> participant;
+  std::unique_ptr<orchestrator::BusVehicleLink> bus_link;
+  std::unique_ptr<orchestrator::JournalingVehicleLink> journaling_link;
+  std::unique_ptr<MissionClockLink> clock_link;
+  std::unique_ptr<orchestrator::Orchestrator> orchestrator;
+  std::unique_ptr<api::OrchestratorMissionService> service;
+  std::unique_ptr<FleetGate> gate;
+  std::unique_ptr<MissionResults> results;
+  MissionClock clock;
+
+  std::thread loop;
+  std::atomic<bool> stop_requested{false};
+  std::atomic<bool> loop_failed{false};
+  std::atomic<double> mission_time_s{0.0};
+  mutable std::mutex failure_mutex;
+  std::string failure;
+
+  std::optional<bus::BusConfiguration> configuration;
+  void connectBus(const std::function<bool()>& cancelled);
+  void waitForExternalAgents(const std::function<bool()>& cancelled);
+  behaviors::BehaviorStatus reconcile();
+  void runEmbedded();
+  void runExternal();
+  void stepService(double now_s);
+  void showProgress(const SteadyClock& wall, double& next_progress_wall);
+  void fail(const std::string& reason) {
+    {
+      std::lock_guard lock(failure_mutex);
+      failure = reason;
+    }
+    loop_failed.store(true);
+  }
+};
+
+void ServeSession::Implementation::stepService(double now_s) {
+  clock_link->setMissionTime(now_s);
+  service->step(now_s);
+  mission_time_s.store(now_s);
+  if (gate->isOpen()) return;
+  const auto matched = static_cast<std::size_t>(std::max(0, bus_link->matchedAgents()));
+  if (gate->update(expected_vehicles, service->fleet().bodyJson(), matched)) {
+    const bool progress_line = options.show_progress && isatty(STDERR_FILENO);
+    std::fprintf(stderr, "%sbondline serve: the fleet is connected (%zu vehicles) at t = %.1f s\n",
+                 progress_line ? "\r\033[K" : "", expected_vehicles.size(), now_s);
+  }
+}
+
+void ServeSession::Implementation::showProgress(const SteadyClock& wall, double& next_progress_wall) {
+  if (!options.show_progress || !isatty(STDERR_FILENO) || wall.nowSeconds() < next_progress_wall) return;
+  next_progress_wall = wall.nowSeconds() + kProgressPeriod;
+  const double now = mission_time_s.load();
+  std::string text = "[serve] t = " + std::to_string(static_cast<int>(now)) + " s";
+  if (!gate->isOpen()) text += " | " + gate->waitingFor();
+  const json missions = service->list("running").bodyJson().value("missions", json::array());
+  for (const json& mission : missions) {
+    text += " | " + mission.value("id", "") + ": " + mission.value("state", "");
+    if (mission.value("state", "").rfind("cure", 0) == 0) {
+      text += " " + std::to_string(static_cast<int>(mission.value("cure_remaining_s", 0.0))) + " s left";
+    }
+  }
+  const json queued = service->list("queued").bodyJson().value("missions", json::array());
+  if (!queued.empty()) text += " | " + std::to_string(queued.size()) + " queued";
+  std::fprintf(stderr, "\r\033[K%s", text.c_str());
+}
+
+void ServeSession::Implementation::runEmbedded() {
+  const SteadyClock wall;
+  double next_progress_wall = 0.0;
+  double pace_sim_start = fleet->timeSeconds();
+  double pace_wall_start = 0.0;
+  while (!stop_requested.load()) {
+    if (!fleet->step()) continue;
+    const double now = clock.onAgentTime(fleet->timeSeconds());
+    stepService(now);
+    results->update(now, fleet->exchangePeriodSeconds());
+    if (options.real_time_factor > 0.0) {
+      const double due_wall = pace_wall_start + (fleet->timeSeconds() - pace_sim_start) / options.real_time_factor;
+      const double ahead = due_wall - wall.nowSeconds();
+      if (ahead > 0.0) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      } else if (ahead < -kMaxPacingLag) {
+        // Too slow for the asked pace: go on from here rather than race to catch up.
+        pace_sim_start = fleet->timeSeconds();
+        pace_wall_start = wall.nowSeconds();
+      }
+    }
+    showProgress(wall, next_progress_wall);
+  }
+}
+
+void ServeSession::Implementation::runExternal() {
+  const SteadyClock wall;
+  double next_progress_wall = 0.0;
+  while (!stop_requested.load()) {
+    stepService(clock.now());
+    if (const auto agent = clock_link->latestAgentTime()) clock.onAgentTime(*agent);
+    showProgress(wall, next_progress_wall);
+    std::this_thread::sleep_for(std::chrono::duration<double>(kExternalPollPeriod));
+  }
+}
+
+void ServeSession::Implementation::connectBus(const std::function<bool()>& cancelled) {
+  std::uint32_t domain_id = 0;
+  if (options.domain_id) {
+    domain_id = *options.domain_id;
+  } else {
+    claim = bus::DomainClaim::claim(bus::kPrivateDomainFirst, bus::kPrivateDomainCount);
+    if (!claim) throw std::runtime_error("no free private DDS domain id (all of 100..229 are taken); give --domain");
+    domain_id = claim->id();
+  }
+  summary.domain_id = domain_id;
+  domain = std::make_unique<bus::BusDomain>(domain_id, *configuration);
+  if (!options.external_agents) {
+    fleet = std::make_unique<runner::SimulatedFleet>(options.scenario, *domain,
+                                                     runner::SimulatedFleetOptions{kExchangePeriod, kStateRateHz});
+  }
+  participant = std::make_unique<bus::BusParticipant>(*domain, bus::ParticipantOptions{"bondline-serve"});
+  bus_link = std::make_unique<orchestrator::BusVehicleLink>(*participant);
+  journaling_link = std::make_unique<orchestrator::JournalingVehicleLink>(*bus_link, *journal);
+  clock_link = std::make_unique<MissionClockLink>(*journaling_link, [this](double now_s) {
+    bus_link->setTime(now_s);
+    journaling_link->setTime(now_s);
+  });
+  clock_link->setMissionTime(clock.now());
+  orchestrator = std::make_unique<orchestrator::Orchestrator>(*clock_link, behaviors::MissionPolicy{},
+                                                              journal->lastGoalId() + 1);
+  if (fleet) {
+    // Discovery takes wall time; the world waits for it rather than let the
+    // first states and goals go nowhere.
+    const SteadyClock wall;
+    while (!(fleet->agentsConnected() && bus_link->matchedAgents() >= static_cast<int>(fleet->agentCount()))) {
+      if (wall.nowSeconds() > options.discovery_timeout_s) {
+        throw std::runtime_error("the embedded agents did not connect over DDS within " +
+                                 std::to_string(static_cast<int>(options.discovery_timeout_s)) + " s");
+      }
+      if (cancelled && cancelled()) throw std::runtime_error("stopped while waiting for DDS discovery");
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+}
+
+// External agents that kept running while the service was down: hear from
+// them before deciding which in-flight missions they still carry.
+void ServeSession::Implementation::waitForExternalAgents(const std::function<bool()>& cancelled) {
+  std::set<std::string> needed;
+  for (const orchestrator::JournalMission& mission : journal->missions()) {
+    if (mission.outcome != "in_progress" || !mission.started || !mission.view.is_object()) continue;
+    for (const json& vehicle : mission.view.value("vehicles", json::array())) needed.insert(vehicle.value("vehicle_id", ""));
+  }
+  if (needed.empty()) return;
+  const SteadyClock wall;
+  while (wall.nowSeconds() < options.reattach_wait_s && !(cancelled && cancelled())) {
+    clock_link->setMissionTime(clock.now());
+    orchestrator->update(clock.now());
+    if (const auto agent = clock_link->latestAgentTime()) clock.onAgentTime(*agent);
+    const bool heard = std::all_of(needed.begin(), needed.end(), [&](const std::string& id) {
+      const orchestrator::FleetEntry* entry = orchestrator->fleet().find(id);
+      return entry && entry->state;
+    });
+    if (heard) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  summary.warnings.push_back("no state within " + std::to_string(static_cast<int>(options.reattach_wait_s)) +
+                             " s from the vehicles of the in-flight missions");
+}
+
+behaviors::BehaviorStatus ServeSession::Implementation::reconcile() {
+  std::map<std::string, VehicleStateMessage> states;
+  for (const orchestrator::FleetEntry& entry : orchestrator->fleet().entries()) {
+    if (entry.state) states[entry.vehicle_id] = *entry.state;
+  }
+  const auto goals = journal->lastGoalPerVehicle();
+  const bool world_is_new = !options.external_agents;
+  auto reconciled = orchestrator::reconcileInFlightMissions(
+      *journal,
+      [&](const orchestrator::JournalMission& mission) {
+        return !world_is_new && orchestrator::agentsStillRunJournaledGoals(mission, goals, states);
+      },
+      clock.now(), world_is_new ? kEmbeddedRestartReason : kExternalRestartReason);
+  if (!reconciled) return behaviors::BehaviorStatus::failure("the journal could not be reconciled: " + reconciled.message());
+  summary.interrupted = reconciled.value().interrupted;
+  for (const std::string& id : reconciled.value().reattach) {
+    const auto stored = journal->mission(id);
+    const behaviors::BehaviorStatus adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
+    if (adopted) {
+      summary.reattached.push_back(id);
+    } else {
+      summary.warnings.push_back("mission " + id + " could not be re-attached: " + adopted.message());
+    }
+  }
+  for (const std::string& id : reconciled.value().requeue) {
+    const auto stored = journal->mission(id);
+    behaviors::MissionSpec spec;
+    std::vector<behaviors::FieldError> errors = behaviors::missionSpecFromJson(stored->spec, spec);
+    if (errors.empty()) errors = orchestrator->submit(spec, clock.now());
+    if (errors.empty()) {
+      summary.requeued.push_back(id);
+    } else {
+      summary.warnings.push_back("mission " + id + " could not be queued again: " + behaviors::joinFieldErrors(errors));
+    }
+  }
+  return behaviors::BehaviorStatus::success();
+}
+
+ServeSession::Start ServeSession::start(const ServeOptions& options, const std::function<bool()>& cancelled) {
+  if (options.external_agents && !options.domain_id) {
+    return failed(2, "--domain: required with --external-agents (the domain `bondline sim --domain N` runs on)");
+  }
+  if (!std::isfinite(options.real_time_factor) || options.real_time_factor < 0.0) {
+    return failed(2, "--rtf: must be a finite number >= 0");
+  }
+  if (options.domain_id && *options.domain_id > bus::kMaxDomainId) {
+    return failed(2, "--domain: must be within [0, " + std::to_string(bus::kMaxDomainId) + "]");
+  }
+  auto implementation = std::make_unique<Implementation>(options);
+  Implementation& self = *implementation;
+  for (const VehicleSetup& setup : options.scenario.vehicles) self.expected_vehicles.push_back(setup.vehicle.id);
+  self.summary.vehicles = self.expected_vehicles.size();
+
+  // The DDS file is read before the journal is touched: bad input starts nothing.
+  try {
+    self.configuration = options.dds_config_path.empty() ? bus::BusConfiguration::loopback()
+                                                         : bus::BusConfiguration::fromFile(options.dds_config_path);
+    if (options.domain_id) {
+      if (const auto problem = self.configuration->problemFor(*options.domain_id)) {
+        return failed(2, "--dds-config " + options.dds_config_path + ": " + *problem);
+      }
+    }
+  } catch (const bus::BusError& error) {
+    return failed(2, "--dds-config " + options.dds_config_path + ": " + error.what());
+  }
+  auto opened = orchestrator::Journal::open(options.journal_path);
+  if (!opened) return failed(2, "--journal " + options.journal_path + ": " + opened.message());
+  self.journal = std::move(opened.value());
+  self.summary.journaled_missions = self.journal->missions().size();
+  self.summary.last_event_id = self.journal->lastEventId();
+  self.clock = MissionClock(lastJournaledTime(*self.journal));
+
+  try {
+    self.connectBus(cancelled);
+  } catch (const bus::BusError& error) {
+    return failed(2, std::string(options.dds_config_path.empty() ? "--domain" : "--dds-config") + ": " + error.what());
+  } catch (const std::exception& error) {
+    return failed(1, error.what());
+  }
+  if (options.external_agents) self.waitForExternalAgents(cancelled);
+  if (const behaviors::BehaviorStatus reconciled = self.reconcile(); !reconciled) return failed(1, reconciled.message());
+  self.summary.mission_time_s = self.clock.now();
+  self.mission_time_s.store(self.clock.now());
+
+  api::OrchestratorServiceOptions service_options;
+  service_options.sites = siteCatalog(options.scenario);
+  auto created = api::OrchestratorMissionService::create(*self.orchestrator, *self.journal, service_options);
+  if (!created) return failed(2, "--scenario: " + created.message());
+  self.service = std::move(created.value());
+  self.gate = std::make_unique<FleetGate>(*self.service);
+  if (self.fleet) {
+    self.results = std::make_unique<MissionResults>(*self.service, *self.fleet, self.options.scenario,
+                                                    self.journal->lastEventId());
+  }
+  self.loop = std::thread([&self] {
+    try {
+      if (self.fleet) {
+        self.runEmbedded();
+      } else {
+        self.runExternal();
+      }
+    } catch (const std::exception& error) {
+      self.fail(std::string("the run loop stopped: ") + error.what());
+    }
+  });
+  Start start;
+  start.session.reset(new ServeSession(std::move(implementation)));
+  return start;
+}
+
+ServeSession::ServeSession(std::unique_ptr<Implementation> implementation)
+    : implementation_(std::move(implementation)) {}
+
+ServeSession::~ServeSession() { stop(); }
+
+void ServeSession::stop() {
+  if (!implementation_) return;
+  implementation_->stop_requested.store(true);
+  if (!implementation_->loop.joinable()) return;
+  implementation_->loop.join();
+  if (implementation_->options.show_progress && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+}
+
+api::MissionService& ServeSession::service() { return *implementation_->gate; }
+bool ServeSession::fleetConnected() const { return implementation_->gate->isOpen(); }
+bool ServeSession::running() const { return !implementation_->loop_failed.load(); }
+std::string ServeSession::failure() const {
+  std::lock_guard lock(implementation_->failure_mutex);
+  return implementation_->failure;
+}
+double ServeSession::missionTime() const { return implementation_->mission_time_s.load(); }
+const StartupSummary& ServeSession::startup() const { return implementation_->summary; }
+
+}  // namespace bondline::service

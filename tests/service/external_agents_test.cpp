@@ -1,0 +1,155 @@
+// `bondline serve --external-agents` in this process over a fleet in another
+// (tests/service/fleet_peer.cpp, the world and agents as `bondline sim` runs
+// them) on a claimed DDS domain: missions run on the peer's clock; a killed
+// peer's vehicles are lost and the mission fails with that reason within 3 s;
+// a service restarted while the peer runs re-attaches the mission.
+#include <gmock/gmock.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <thread>
+
+#include "bondline/bus/domain_claim.hpp"
+#include "bondline/core/clock.hpp"
+#include "bondline/service/serve.hpp"
+
+extern char** environ;
+
+namespace bondline::testing {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr double kWallTimeout = 240.0;
+
+class FleetPeer {
+ public:
+  FleetPeer(std::uint32_t domain_id, double rtf) {
+    std::vector<std::string> storage{BONDLINE_FLEET_PEER, std::to_string(domain_id), std::to_string(rtf), "600"};
+    std::vector<char*> argv;
+    for (std::string& argument : storage) argv.push_back(argument.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, BONDLINE_FLEET_PEER, nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~FleetPeer() { killHard(); }
+  FleetPeer(const FleetPeer&) = delete;
+  FleetPeer& operator=(const FleetPeer&) = delete;
+  bool started() const { return pid_ > 0; }
+  void killHard() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+bool waitFor(const std::function<bool()>& done, double timeout_s = kWallTimeout) {
+  const SteadyClock wall;
+  while (wall.nowSeconds() < timeout_s) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+json request(const std::string& id) {
+  return {{"id", id}, {"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 5.0}, {"worklife_s", 600.0},
+          {"sensor", "accelerometer"}};
+}
+
+class ExternalAgentsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    claim_ = bus::DomainClaim::claim(bus::kPrivateDomainFirst, bus::kPrivateDomainCount);
+    ASSERT_TRUE(claim_.has_value());
+    directory_ = fs::temp_directory_path() /
+                 ("bondline-external-" + std::to_string(::getpid()) + "-" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  service::ServeOptions options() const {
+    service::ServeOptions options;
+    options.scenario = loadScenarioFile(BONDLINE_SOURCE_DIR "/configs/scenarios/bridge_mission.yaml");
+    options.external_agents = true;
+    options.domain_id = claim_->id();
+    options.journal_path = (directory_ / "journal.sqlite").string();
+    return options;
+  }
+  static std::unique_ptr<service::ServeSession> start(const service::ServeOptions& options) {
+    service::ServeSession::Start started = service::ServeSession::start(options);
+    if (!started.session) ADD_FAILURE() << started.error;
+    return std::move(started.session);
+  }
+  static json view(service::ServeSession& session, const std::string& id) {
+    return session.service().get(id).bodyJson();
+  }
+
+  std::optional<bus::DomainClaim> claim_;
+  fs::path directory_;
+};
+
+TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostAndTheMissionFailsWithin3Seconds) {
+  FleetPeer peer(claim_->id(), 2.0);
+  ASSERT_TRUE(peer.started());
+  auto session = start(options());
+  ASSERT_TRUE(session);
+  ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }, 30.0)) << "the peer's fleet never reported";
+  ASSERT_EQ(session->service().submit(request("pier-1")).status, api::ServiceStatus::created);
+  ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["state"].get<std::string>().rfind("spray/", 0) == 0; }))
+      << view(*session, "pier-1").dump();
+  const double time_at_kill = session->missionTime();
+  EXPECT_GT(time_at_kill, 0.0) << "mission time is the peer's clock";
+
+  peer.killHard();
+  const SteadyClock wall;
+  ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["outcome"] == "failed"; }, 10.0))
+      << view(*session, "pier-1").dump();
+  EXPECT_LT(wall.nowSeconds(), 3.0) << "the loss is noticed within 3 s";
+  EXPECT_THAT(view(*session, "pier-1")["reason"].get<std::string>(), HasSubstr("lost"));
+  const json fleet = session->service().fleet().bodyJson();
+  for (const json& vehicle : fleet["vehicles"]) EXPECT_EQ(vehicle["health"], "lost") << vehicle.dump();
+  EXPECT_LT(session->missionTime() - time_at_kill, 0.5) << "no agent clock, no mission time passing";
+  EXPECT_TRUE(session->running()) << session->failure();
+}
+
+TEST_F(ExternalAgentsTest, GivenTheServiceRestartsWhileThePeerRunsThenTheMissionIsReattachedAndCompletes) {
+  FleetPeer peer(claim_->id(), 2.0);
+  ASSERT_TRUE(peer.started());
+  double stopped_at = 0.0;
+  {
+    auto session = start(options());
+    ASSERT_TRUE(session);
+    ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }, 30.0));
+    ASSERT_EQ(session->service().submit(request("pier-1")).status, api::ServiceStatus::created);
+    ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["state"] == "cure/hold"; }))
+        << view(*session, "pier-1").dump();
+    stopped_at = session->missionTime();
+  }
+  auto session = start(options());
+  ASSERT_TRUE(session);
+  EXPECT_THAT(session->startup().reattached, ElementsAre("pier-1")) << session->startup().warnings.size();
+  EXPECT_GE(session->startup().mission_time_s, stopped_at);
+  ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["outcome"] != "in_progress"; }))
+      << view(*session, "pier-1").dump();
+  EXPECT_EQ(view(*session, "pier-1")["outcome"], "completed") << view(*session, "pier-1").dump();
+  const std::vector<api::MissionEvent> events = session->service().events("pier-1", 0, SIZE_MAX).events;
+  for (std::size_t i = 1; i < events.size(); ++i) EXPECT_GE(events[i].time_s, events[i - 1].time_s);
+}
+
+}  // namespace
+}  // namespace bondline::testing

@@ -1,0 +1,71 @@
+// The start-up gate: health and submissions wait for the fleet, reads do not.
+#include "bondline/service/fleet_gate.hpp"
+
+#include <gmock/gmock.h>
+
+#include "support/fake_mission_service.hpp"
+
+namespace bondline::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+json fleetWith(const std::vector<std::pair<std::string, std::string>>& vehicles) {
+  json list = json::array();
+  for (const auto& [id, health] : vehicles) {
+    list.push_back({{"vehicle_id", id}, {"health", health}, {"state", {{"time_s", 1.0}}}});
+  }
+  return {{"vehicles", list}};
+}
+
+json request() {
+  return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 20.0}, {"worklife_s", 300.0}, {"sensor", "strain"}};
+}
+
+TEST(FleetGateTest, GivenTheFleetHasNotReportedThenHealthAndSubmitAre503AndNothingChanges) {
+  FakeMissionService inner;
+  service::FleetGate gate(inner);
+  EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, fleetWith({{"sprayer", "alive"}}), 2));
+  const api::ServiceReply health = gate.health();
+  EXPECT_EQ(health.status, api::ServiceStatus::unavailable);
+  EXPECT_THAT(health.message, HasSubstr("manipulator (not heard from)"));
+  const api::ServiceReply submitted = gate.submit(request());
+  EXPECT_EQ(submitted.status, api::ServiceStatus::unavailable);
+  EXPECT_THAT(submitted.message, HasSubstr("the fleet is not connected yet"));
+  EXPECT_EQ(inner.mutations(), 0);
+  EXPECT_EQ(gate.list("").status, api::ServiceStatus::ok) << "reads pass while starting";
+}
+
+TEST(FleetGateTest, GivenALostOrSilentVehicleThenTheGateStaysClosedAndSaysWhy) {
+  FakeMissionService inner;
+  service::FleetGate gate(inner);
+  json fleet = fleetWith({{"sprayer", "lost"}, {"manipulator", "alive"}});
+  fleet["vehicles"][1]["state"] = nullptr;
+  EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, fleet, 2));
+  EXPECT_THAT(gate.waitingFor(), HasSubstr("sprayer (lost)"));
+  EXPECT_THAT(gate.waitingFor(), HasSubstr("manipulator (no state yet)"));
+}
+
+TEST(FleetGateTest, GivenEveryVehicleAliveThenTheGateOpensForGood) {
+  FakeMissionService inner;
+  service::FleetGate gate(inner);
+  const json all_alive = fleetWith({{"sprayer", "alive"}, {"manipulator", "alive"}});
+  EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, all_alive, 1));
+  EXPECT_THAT(gate.waitingFor(), HasSubstr("1 of 2 goal readers matched"));
+  EXPECT_TRUE(gate.update({"sprayer", "manipulator"}, all_alive, 2));
+  EXPECT_TRUE(gate.isOpen());
+  EXPECT_EQ(gate.health().status, api::ServiceStatus::ok);
+  EXPECT_EQ(gate.submit(request()).status, api::ServiceStatus::created);
+  EXPECT_TRUE(gate.update({"sprayer", "manipulator"}, fleetWith({}), 0)) << "a later loss is the fleet's health, not the gate's";
+}
+
+TEST(FleetGateTest, GivenNoExpectedVehicleThenTheGateNeverOpensByItself) {
+  FakeMissionService inner;
+  service::FleetGate gate(inner);
+  EXPECT_FALSE(gate.update({}, fleetWith({{"sprayer", "alive"}}), 0));
+  EXPECT_THAT(gate.waitingFor(), HasSubstr("names no vehicle"));
+}
+
+}  // namespace
+}  // namespace bondline::testing

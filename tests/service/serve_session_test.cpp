@@ -1,0 +1,196 @@
+// `bondline serve`'s session with the embedded world, in this process: the real
+// world, agents, DDS on a private loopback domain, orchestrator, journal and
+// mission service, stepped as fast as possible. A mission runs to the end and
+// gets the measured result of `bondline run`; a restart on the same journal
+// interrupts the started mission, queues the waiting one again and continues
+// mission time, so that event times never go back.
+#include "bondline/service/serve.hpp"
+
+#include <gmock/gmock.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <thread>
+
+#include "bondline/core/clock.hpp"
+
+namespace bondline::testing {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr double kWallTimeout = 240.0;  // s: generous for a loaded 2-core machine
+
+ScenarioParameters shortCureScenario() {
+  ScenarioParameters scenario = loadScenarioFile(BONDLINE_SOURCE_DIR "/configs/scenarios/bridge_mission.yaml");
+  scenario.world.bond.cure_s = 5.0;  // the resin's cure, so that a 5 s mission cure bonds
+  return scenario;
+}
+
+// Started and past the preflight, i.e. flying its goals.
+bool flying(const json& view) {
+  const std::string state = view.value("state", "");
+  return state != "queued" && state != "preflight" && view.value("outcome", "") == "in_progress";
+}
+
+json request(const std::string& id, const std::string& site = "pier-wall") {
+  return {{"id", id},       {"site", site},        {"force_n", 5.0},
+          {"cure_s", 5.0},  {"worklife_s", 600.0}, {"sensor", "accelerometer"}};
+}
+
+class ServeSessionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() /
+                 ("bondline-serve-" + std::to_string(::getpid()) + "-" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  service::ServeOptions options() const {
+    service::ServeOptions options;
+    options.scenario = shortCureScenario();
+    options.real_time_factor = 0.0;
+    options.journal_path = (directory_ / "journal.sqlite").string();
+    return options;
+  }
+  static std::unique_ptr<service::ServeSession> start(const service::ServeOptions& options) {
+    service::ServeSession::Start started = service::ServeSession::start(options);
+    if (!started.session) ADD_FAILURE() << started.error;
+    return std::move(started.session);
+  }
+  static bool waitFor(const std::function<bool()>& done, double timeout_s = kWallTimeout) {
+    const SteadyClock wall;
+    while (wall.nowSeconds() < timeout_s) {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  static json view(service::ServeSession& session, const std::string& id) {
+    return session.service().get(id).bodyJson();
+  }
+  static std::vector<api::MissionEvent> events(service::ServeSession& session) {
+    return session.service().events("", 0, SIZE_MAX).events;
+  }
+
+  fs::path directory_;
+};
+
+TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMeasuredResult) {
+  auto session = start(options());
+  ASSERT_TRUE(session);
+  EXPECT_EQ(session->service().health().status, api::ServiceStatus::unavailable) << "not before the fleet reports";
+  ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
+  EXPECT_EQ(session->service().health().status, api::ServiceStatus::ok);
+
+  const api::ServiceReply created = session->service().submit(request("pier-1"));
+  ASSERT_EQ(created.status, api::ServiceStatus::created) << created.message << behaviors::joinFieldErrors(created.errors);
+  EXPECT_EQ(created.body["request"]["site"]["name"], "pier-wall");
+  ASSERT_TRUE(waitFor([&] { return !view(*session, "pier-1")["result"].is_null(); })) << view(*session, "pier-1").dump();
+  ASSERT_TRUE(session->running()) << session->failure();
+
+  const json mission = view(*session, "pier-1");
+  EXPECT_EQ(mission["outcome"], "completed") << mission["reason"];
+  const json& result = mission["result"];
+  EXPECT_EQ(result["bond"], "formed") << result.dump();
+  EXPECT_LT(result["placement_error_m"].get<double>(), 0.05) << result.dump();
+  EXPECT_GT(result["orientation_dot"].get<double>(), 0.99) << result.dump();
+  EXPECT_NEAR(result["cure"]["force_mean_n"].get<double>(), 5.0, 1.0) << result.dump();
+  EXPECT_NEAR(result["cure"]["cure_s"].get<double>(), 5.0, 0.5) << result.dump();
+  for (const char* key : {"paint_centroid_m", "sensor_position_m", "blob_estimate_m", "blob_normal"}) {
+    EXPECT_TRUE(result[key].is_array()) << key << ": " << result.dump();
+  }
+  const std::vector<api::MissionEvent> all = events(*session);
+  ASSERT_FALSE(all.empty());
+  EXPECT_EQ(all.back().type, "mission.result");
+}
+
+TEST_F(ServeSessionTest, GivenARestartOnTheSameJournalThenTheStartedMissionIsInterruptedAndTimeGoesOn) {
+  std::vector<api::MissionEvent> before;
+  {
+    auto session = start(options());
+    ASSERT_TRUE(session);
+    ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
+    ASSERT_EQ(session->service().submit(request("first")).status, api::ServiceStatus::created);
+    ASSERT_EQ(session->service().submit(request("second", "pier-wall-north")).status, api::ServiceStatus::created);
+    ASSERT_TRUE(waitFor([&] { return flying(view(*session, "first")); }))
+        << view(*session, "first").dump();
+    EXPECT_EQ(view(*session, "second")["state"], "queued");
+    session->stop();
+    before = events(*session);
+    EXPECT_GE(session->missionTime(), before.back().time_s);
+  }
+  ASSERT_FALSE(before.empty());
+  EXPECT_GT(before.back().time_s, 0.0);
+
+  auto session = start(options());
+  ASSERT_TRUE(session);
+  const service::StartupSummary& startup = session->startup();
+  EXPECT_THAT(startup.interrupted, ElementsAre("first"));
+  EXPECT_THAT(startup.requeued, ElementsAre("second"));
+  EXPECT_GE(startup.mission_time_s, before.back().time_s) << "mission time continues from the journal";
+  const json first = view(*session, "first");
+  EXPECT_EQ(first["state"], "interrupted");
+  EXPECT_EQ(first["outcome"], "interrupted");
+  EXPECT_THAT(first["reason"].get<std::string>(), HasSubstr("new simulated world"));
+
+  ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
+  ASSERT_TRUE(waitFor([&] { return flying(view(*session, "second")); }))
+      << view(*session, "second").dump();
+  ASSERT_TRUE(session->running()) << session->failure();
+
+  // One stream across both runs: ids strictly increasing, times never going back.
+  const std::vector<api::MissionEvent> after = events(*session);
+  ASSERT_GT(after.size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) EXPECT_EQ(after[i].id, before[i].id) << "kept across the restart";
+  for (std::size_t i = 1; i < after.size(); ++i) {
+    EXPECT_GT(after[i].id, after[i - 1].id);
+    EXPECT_GE(after[i].time_s, after[i - 1].time_s) << after[i].type << " of " << after[i].mission_id;
+  }
+  // The requeued mission's timeline lies after the first run's.
+  const json second = view(*session, "second");
+  ASSERT_FALSE(second["phases"].empty()) << second.dump();
+  EXPECT_GE(second["phases"][0]["start_s"].get<double>(), before.back().time_s) << second["phases"].dump();
+  EXPECT_GT(second["now_s"].get<double>(), before.back().time_s);
+}
+
+TEST_F(ServeSessionTest, GivenAForeignJournalFileThenNothingStartsAndTheFlagIsNamed) {
+  service::ServeOptions given = options();
+  {
+    std::ofstream(given.journal_path) << "not a journal";
+  }
+  const service::ServeSession::Start started = service::ServeSession::start(given);
+  EXPECT_FALSE(started.session);
+  EXPECT_EQ(started.exit_code, 2);
+  EXPECT_THAT(started.error, HasSubstr("--journal " + given.journal_path));
+}
+
+TEST_F(ServeSessionTest, GivenExternalAgentsWithoutADomainThenNothingStarts) {
+  service::ServeOptions given = options();
+  given.external_agents = true;
+  const service::ServeSession::Start started = service::ServeSession::start(given);
+  EXPECT_FALSE(started.session);
+  EXPECT_EQ(started.exit_code, 2);
+  EXPECT_THAT(started.error, HasSubstr("--domain: required with --external-agents"));
+  EXPECT_FALSE(fs::exists(given.journal_path)) << "nothing was created";
+}
+
+TEST(ServeSiteCatalogTest, GivenTheScenarioSitesThenTheCatalogResolvesThem) {
+  const api::SiteCatalog catalog = service::siteCatalog(shortCureScenario());
+  ASSERT_NE(catalog.find("pier-wall"), nullptr);
+  EXPECT_TRUE(catalog.find("pier-wall")->point.isApprox(Vector3(6.0, 0.0, 3.0)));
+  EXPECT_TRUE(catalog.validate().empty());
+  EXPECT_EQ(catalog.find("nowhere"), nullptr);
+}
+
+}  // namespace
+}  // namespace bondline::testing
