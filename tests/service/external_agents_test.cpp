@@ -104,7 +104,7 @@ class ExternalAgentsTest : public ::testing::Test {
 };
 
 TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostAndTheMissionFailsWithin3Seconds) {
-  FleetPeer peer(claim_->id(), 2.0);
+  FleetPeer peer(claim_->id(), 4.0);
   ASSERT_TRUE(peer.started());
   auto session = start(options());
   ASSERT_TRUE(session);
@@ -128,7 +128,7 @@ TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostA
 }
 
 TEST_F(ExternalAgentsTest, GivenTheServiceRestartsWhileThePeerRunsThenTheMissionIsReattachedAndCompletes) {
-  FleetPeer peer(claim_->id(), 2.0);
+  FleetPeer peer(claim_->id(), 4.0);
   ASSERT_TRUE(peer.started());
   double stopped_at = 0.0;
   {
