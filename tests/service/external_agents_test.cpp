@@ -128,7 +128,7 @@ TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostA
 }
 
 TEST_F(ExternalAgentsTest, GivenTheServiceRestartsWhileThePeerRunsThenTheMissionIsReattachedAndCompletes) {
-  FleetPeer peer(claim_->id(), 4.0);
+  FleetPeer peer(claim_->id(), 8.0);
   ASSERT_TRUE(peer.started());
   double stopped_at = 0.0;
   {

@@ -114,6 +114,32 @@ TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMea
   EXPECT_EQ(all.back().type, "mission.result");
 }
 
+TEST_F(ServeSessionTest, GivenTwoMissionsThenTheSecondQueuesAndIsMeasuredOnItsOwnResinAndSensor) {
+  auto session = start(options());
+  ASSERT_TRUE(session);
+  ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
+  ASSERT_EQ(session->service().submit(request("first")).status, api::ServiceStatus::created);
+  ASSERT_EQ(session->service().submit(request("second", "pier-wall-north")).status, api::ServiceStatus::created);
+  EXPECT_EQ(view(*session, "second")["state"], "queued");
+  ASSERT_TRUE(waitFor([&] { return !view(*session, "second")["result"].is_null(); })) << view(*session, "second").dump();
+
+  const json first = view(*session, "first");
+  const json second = view(*session, "second");
+  EXPECT_EQ(first["outcome"], "completed");
+  EXPECT_EQ(first["result"]["bond"], "formed");
+  EXPECT_GE(second["phases"][0]["start_s"].get<double>(), first["phases"].back()["start_s"].get<double>())
+      << "started after the first let go of the vehicles";
+  // The second mission's resin is its own: its centroid is at pier-wall-north (y = 1), not between the two.
+  const json& result = second["result"];
+  ASSERT_TRUE(result["paint_centroid_m"].is_array()) << result.dump();
+  EXPECT_NEAR(result["paint_centroid_m"][1].get<double>(), 1.0, 0.05) << result.dump();
+  // The manipulator carries one sensor, and the first mission bonded it.
+  EXPECT_EQ(result["bond"], "failed");
+  EXPECT_THAT(result["bond_reason"].get<std::string>(), HasSubstr("earlier mission"));
+  EXPECT_TRUE(result["sensor_position_m"].is_null());
+  EXPECT_TRUE(result["placement_error_m"].is_null());
+}
+
 TEST_F(ServeSessionTest, GivenARestartOnTheSameJournalThenTheStartedMissionIsInterruptedAndTimeGoesOn) {
   std::vector<api::MissionEvent> before;
   {

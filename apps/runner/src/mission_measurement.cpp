@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bondline/runner/simulated_fleet.hpp"
+#include "bondline/sim/paint_map.hpp"
+#include "bondline/sim/scene_raycaster.hpp"
 #include "bondline/sim/world.hpp"
 
 namespace bondline::runner {
@@ -34,10 +36,46 @@ void CureForceStatistics::writeTo(CureReport& cure) const {
   cure.cure_s = seconds_;
 }
 
-void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario, const std::string& manipulator_id,
-                         const Vector3& normal, MissionRunReport& entry) {
+namespace {
+
+std::size_t sensorsReleasedBy(const sim::World& world, const std::string& vehicle_id) {
+  std::size_t count = 0;
+  for (const sim::ReleasedSensorTruth& sensor : world.releasedSensors()) count += sensor.vehicle_id == vehicle_id;
+  return count;
+}
+
+// Mass-weighted centre of the cells whose resin first arrived at or after `since_s`.
+std::optional<Vector3> paintCentroidSince(const sim::PaintMap& paint, double since_s) {
+  Vector3 moment = Vector3::Zero();
+  double mass = 0.0;
+  for (std::size_t face = 0; face < paint.faces().size(); ++face) {
+    if (!paint.hasPaint(static_cast<int>(face))) continue;
+    const sim::SceneFace& geometry = paint.faces()[face];
+    paint.forEachCell(static_cast<int>(face), [&](const sim::FacePoint& centre, const sim::PaintCell& cell) {
+      if (cell.mass_kg <= 0.0F || cell.first_deposit_s < since_s) return;
+      moment += static_cast<double>(cell.mass_kg) * geometry.pointAt(centre);
+      mass += static_cast<double>(cell.mass_kg);
+    });
+  }
+  if (!(mass > 0.0)) return std::nullopt;
+  return Vector3(moment / mass);
+}
+
+}  // namespace
+
+MissionTruthWindow missionTruthWindowFromNow(SimulatedFleet& fleet, const std::string& manipulator_id) {
+  MissionTruthWindow window;
   sim::World& world = fleet.world();
-  const auto paint_centroid = world.paint().centroid();
+  window.sensors_released_before = sensorsReleasedBy(world, manipulator_id);
+  if (world.paint().revision() > 0) window.paint_since_s = world.timeSeconds();
+  return window;
+}
+
+void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario, const std::string& manipulator_id,
+                         const Vector3& normal, MissionRunReport& entry, const MissionTruthWindow& window) {
+  sim::World& world = fleet.world();
+  const auto paint_centroid =
+      window.paint_since_s ? paintCentroidSince(world.paint(), *window.paint_since_s) : world.paint().centroid();
   entry.paint_centroid_m = paint_centroid;
   entry.bond = "failed";
   const std::size_t manipulator = fleet.indexOf(manipulator_id);
@@ -45,9 +83,16 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
     entry.bond_reason = "no vehicle '" + manipulator_id + "' in the world";
     return;
   }
+  if (sensorsReleasedBy(world, manipulator_id) <= window.sensors_released_before) {
+    entry.bond_reason = window.sensors_released_before > 0
+                            ? "no sensor released in this mission: the manipulator released the one it carries in an "
+                              "earlier mission (the simulation does not reload it)"
+                            : "the sensor was never released";
+    return;
+  }
   const sim::VehicleTruth& truth = world.vehicle(manipulator).truth();
   entry.bond = truth.bond.state == sim::BondState::formed ? "formed" : "failed";
-  entry.bond_reason = truth.payload_released ? truth.bond.reason : "the sensor was never released";
+  entry.bond_reason = truth.bond.reason;
   // The latest sensor this manipulator let go of.
   for (const sim::ReleasedSensorTruth& sensor : world.releasedSensors()) {
     if (sensor.vehicle_id != manipulator_id) continue;

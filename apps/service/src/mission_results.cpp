@@ -35,7 +35,11 @@ void MissionResults::update(double now_s, double dt_s) {
       if (event.mission_id.empty()) continue;
       if (event.type == "mission.state") {
         Followed& followed = follow(event.mission_id);
-        followed.curing = event.data.value("to", "") == "cure/hold";
+        const std::string to = event.data.value("to", "");
+        followed.curing = to == "cure/hold";
+        if (!followed.window && to != "queued") {
+          followed.window = runner::missionTruthWindowFromNow(fleet_, followed.manipulator_id);
+        }
       } else if (event.type == "mission.finished") {
         Followed& followed = follow(event.mission_id);
         followed.curing = false;
@@ -71,10 +75,16 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
   };
   entry.blob_estimate_m = vector(results.value("blob_position", json()));
   entry.blob_normal = vector(results.value("blob_normal", json()));
-  runner::measureMissionTruth(fleet_, scenario_, followed.manipulator_id, followed.normal, entry);
+  runner::measureMissionTruth(fleet_, scenario_, followed.manipulator_id, followed.normal, entry,
+                              followed.window.value_or(runner::MissionTruthWindow{}));
   // The view has the outcome, reason and phases already; the result is what was measured.
   json result = json::parse(runner::missionReportJson(entry).dump());
   for (const char* key : {"id", "outcome", "reason", "phases"}) result.erase(key);
+  if (!entry.sensor_position_m) {
+    // No sensor of this mission to measure: no placement, no orientation.
+    result["placement_error_m"] = nullptr;
+    result["orientation_dot"] = nullptr;
+  }
   const api::ServiceReply reply = service_.setMissionResult(mission_id, result);
   if (reply.status != api::ServiceStatus::ok) {
     std::fprintf(stderr, "bondline serve: the result of %s was not recorded: %s\n", mission_id.c_str(),

@@ -42,6 +42,8 @@ class MissionResults {
     Vector3 normal = -Vector3::UnitX();
     bool curing = false;
     runner::CureForceStatistics cure;
+    // Taken when the mission leaves the queue: what of the world is its own.
+    std::optional<runner::MissionTruthWindow> window;
     std::optional<double> finished_s;
   };
   Followed& follow(const std::string& mission_id);

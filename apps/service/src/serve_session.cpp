@@ -131,6 +131,9 @@ void ServeSession::Implementation::showProgress(const SteadyClock& wall, double&
   next_progress_wall = wall.nowSeconds() + kProgressPeriod;
   const double now = mission_time_s.load();
   std::string text = "[serve] t = " + std::to_string(static_cast<int>(now)) + " s";
+  if (const double elapsed = wall.nowSeconds(); elapsed > 1.0) {
+    text += ", " + std::to_string(static_cast<int>((now - summary.mission_time_s) / elapsed)) + "x";
+  }
   if (!gate->isOpen()) text += " | " + gate->waitingFor();
   const json missions = service->list("running").bodyJson().value("missions", json::array());
   for (const json& mission : missions) {

@@ -7,6 +7,7 @@
 // mission report").
 #include <cstddef>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 
 #include "bondline/core/scenario_parameters.hpp"
@@ -37,12 +38,28 @@ class CureForceStatistics {
   double seconds_ = 0.0;
 };
 
+// What of the world belongs to one mission when several run one after the
+// other in the same world (`bondline serve`): the sensors its manipulator had
+// released before it started, and the resin deposited before it started.
+struct MissionTruthWindow {
+  std::size_t sensors_released_before = 0;
+  // Only resin first deposited at or after this simulation time counts; none:
+  // all the resin (the world's own centroid, as `bondline run` reports it).
+  std::optional<double> paint_since_s;
+};
+
+// The window of a mission that starts now.
+MissionTruthWindow missionTruthWindowFromNow(SimulatedFleet& fleet, const std::string& manipulator_id);
+
 // Fills the truth fields of `entry` (bond, bond_reason, paint_centroid_m,
 // sensor_position_m, orientation_dot, placement_error_m) from the world now,
 // for the mission whose manipulator is `manipulator_id` and whose surface
-// normal is `normal`. The paint centroid is of all the resin in the world.
+// normal is `normal`. A manipulator carries one sensor: a mission that
+// released none (its sensor went in an earlier mission) has a failed bond and
+// no sensor position.
 void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario,
-                         const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry);
+                         const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry,
+                         const MissionTruthWindow& window = {});
 
 // The report's JSON form of one mission (as in `bondline run --report`).
 nlohmann::ordered_json missionReportJson(const MissionRunReport& mission);
