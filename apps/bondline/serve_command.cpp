@@ -61,23 +61,30 @@ ServeCommand::ServeCommand(CLI::App& app, ScenarioLoader load_scenario) : state_
   s.command = app.add_subcommand(
       "serve", "The mission service: orchestrator, journal and HTTP API over an embedded or external fleet");
   s.command->add_option("--listen", s.listen,
-                        "Address and port to listen on (default 127.0.0.1:8080; port 0 picks a free one)");
+                        "Address and port to listen on (default 127.0.0.1:8080; port 0 picks a free one)")
+      ->type_name("ADDRESS:PORT");
   s.command->add_option("--scenario", s.scenario,
                         "Scenario YAML file or embedded name: its world and agents (embedded), its vehicles and "
-                        "named sites (default bridge_mission; its missions section is not submitted)");
+                        "named sites (default bridge_mission; its missions section is not submitted)")
+      ->type_name("FILE|NAME");
   s.command->add_option("--rtf", s.rtf,
-                        "Embedded world: real-time factor, 1 = wall time (default), 0 = as fast as possible");
+                        "Embedded world: real-time factor, 1 = wall time (default), 0 = as fast as possible")
+      ->type_name("X");
   s.command->add_option("--journal", s.journal,
                         "SQLite journal of missions and events, created when absent; a restart on it continues "
-                        "(default ./" + std::string(service::kDefaultJournalPath) + ")");
+                        "(default ./" + std::string(service::kDefaultJournalPath) + ")")
+      ->type_name("PATH");
   s.command->add_option("--token", s.token,
-                        "Bearer token required by the mutating endpoints (default $BONDLINE_TOKEN; empty: none)");
+                        "Bearer token required by the mutating endpoints (default $BONDLINE_TOKEN; empty: none)")
+      ->type_name("T");
   s.command->add_flag("--external-agents", s.external_agents,
                       "No world here: drive the agents of `bondline sim` found over DDS on --domain");
   s.command->add_option("--domain", s.domain,
-                        "DDS domain id 0..232 (required with --external-agents; embedded: a private free id)");
+                        "DDS domain id 0..232 (required with --external-agents; embedded: a private free id)")
+      ->type_name("N");
   s.command->add_option("--dds-config", s.dds_config,
-                        "Cyclone DDS configuration file for several machines (default: loopback only, see docs/DDS.md)");
+                        "Cyclone DDS configuration file for several machines (default: loopback only, see docs/DDS.md)")
+      ->type_name("FILE");
   s.command->add_flag("--quiet", s.quiet, "No progress line on stderr");
   s.command->footer(
       "Once it accepts connections it prints `bondline serve: listening on ADDRESS:PORT` on stdout;\n"
