@@ -110,8 +110,12 @@ TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostA
   ASSERT_TRUE(session);
   ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }, 30.0)) << "the peer's fleet never reported";
   ASSERT_EQ(session->service().submit(request("pier-1")).status, api::ServiceStatus::created);
-  ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["state"].get<std::string>().rfind("spray/", 0) == 0; }))
-      << view(*session, "pier-1").dump();
+  // Some seconds into the flight (a mission can reach spray/transit at once, at the peer's first state).
+  ASSERT_TRUE(waitFor([&] {
+    const json mission = view(*session, "pier-1");
+    return mission["state"] != "preflight" && mission["phases"].size() >= 2 &&
+           session->missionTime() > mission["phases"][1]["start_s"].get<double>() + 1.0;
+  })) << view(*session, "pier-1").dump();
   const double time_at_kill = session->missionTime();
   EXPECT_GT(time_at_kill, 0.0) << "mission time is the peer's clock";
 
@@ -119,7 +123,9 @@ TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostA
   const SteadyClock wall;
   ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["outcome"] == "failed"; }, 10.0))
       << view(*session, "pier-1").dump();
-  EXPECT_LT(wall.nowSeconds(), 3.0) << "the loss is noticed within 3 s";
+  const double detected_s = wall.nowSeconds();
+  RecordProperty("kill_to_failed_ms", static_cast<int>(detected_s * 1000.0));
+  EXPECT_LT(detected_s, 3.0) << "the loss is noticed within 3 s";
   EXPECT_THAT(view(*session, "pier-1")["reason"].get<std::string>(), HasSubstr("lost"));
   const json fleet = session->service().fleet().bodyJson();
   for (const json& vehicle : fleet["vehicles"]) EXPECT_EQ(vehicle["health"], "lost") << vehicle.dump();

@@ -115,8 +115,8 @@ struct ServeSession::Implementation {
 
 void ServeSession::Implementation::stepService(double now_s) {
   clock_link->setMissionTime(now_s);
-  service->step(now_s);
   mission_time_s.store(now_s);
+  service->step(now_s);
   if (gate->isOpen()) return;
   const auto matched = static_cast<std::size_t>(std::max(0, bus_link->matchedAgents()));
   if (gate->update(expected_vehicles, service->fleet().bodyJson(), matched)) {
