@@ -1,0 +1,69 @@
+#pragma once
+// What the simulation's truth says about a sensor-mount mission: the force
+// held during the cure, and once the mission has ended where the sensor went
+// and whether it bonded. `bondline run` (its report) and `bondline serve`
+// (the mission's "result") measure through these, so both give the same
+// numbers for the same flight (definitions in docs/ARCHITECTURE.md, "The
+// mission report").
+#include <cstddef>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+
+#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/runner/scenario_run.hpp"
+
+namespace bondline::runner {
+
+class SimulatedFleet;
+
+// The force the manipulator's sensor presses on the surface with (tool weight
+// removed, along the inward normal), sampled while the mission is in cure/hold
+// (once per exchange period).
+class CureForceStatistics {
+ public:
+  // Adds the force of the fleet's vehicle `manipulator_index` on the surface
+  // with outward `surface_normal`, held for `dt_s`.
+  void sample(SimulatedFleet& fleet, std::size_t manipulator_index, const Vector3& surface_normal, double dt_s);
+  void add(double force_n, double dt_s);
+  // Mean, standard deviation, extremes and the time sampled, into `cure`
+  // (contact_lost_count is the mission's own and left as it is).
+  void writeTo(CureReport& cure) const;
+  std::size_t samples() const { return samples_; }
+
+ private:
+  double sum_ = 0.0;
+  double squares_ = 0.0;
+  double minimum_ = 1e300;
+  double maximum_ = -1e300;
+  std::size_t samples_ = 0;
+  double seconds_ = 0.0;
+};
+
+// What of the world belongs to one mission when several run one after the
+// other in the same world (`bondline serve`): the sensors its manipulator had
+// released before it started, and the resin deposited before it started.
+struct MissionTruthWindow {
+  std::size_t sensors_released_before = 0;
+  // Only resin first deposited at or after this simulation time counts; none:
+  // all the resin (the world's own centroid, as `bondline run` reports it).
+  std::optional<double> paint_since_s;
+};
+
+// The window of a mission that starts now.
+MissionTruthWindow missionTruthWindowFromNow(SimulatedFleet& fleet, const std::string& manipulator_id);
+
+// Fills the truth fields of `entry` (bond, bond_reason, paint_centroid_m,
+// sensor_position_m, orientation_dot, placement_error_m) from the world now,
+// for the mission whose manipulator is `manipulator_id` and whose surface
+// normal is `normal`. A manipulator carries one sensor: a mission that
+// released none (its sensor went in an earlier mission) has a failed bond and
+// no sensor position.
+void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario,
+                         const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry,
+                         const MissionTruthWindow& window = {});
+
+// The report's JSON form of one mission (as in `bondline run --report`).
+nlohmann::ordered_json missionReportJson(const MissionRunReport& mission);
+
+}  // namespace bondline::runner
