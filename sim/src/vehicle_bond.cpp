@@ -1,6 +1,7 @@
 // The sensor's bond to the bridge (BondMonitor) while the manipulator carries
 // it, and its release.
 #include <cmath>
+#include <numbers>
 
 #include "world_internals.hpp"
 
@@ -9,6 +10,14 @@ namespace {
 
 constexpr double kFaceProbeBack = 0.03;   // m behind the contact face the probe ray starts (outside the wall)
 constexpr double kFaceProbeReach = 0.01;  // m past the face: how far the face may sit from the surface
+// The overlap is sampled on a grid of half a paint cell (1 mm); a patch whose
+// every point lies within this distance of where it was when last sampled
+// gets that sample again. 20 um is 1/50 of the sampling pitch, so the reused
+// value differs from a fresh one by far less than the sampling's own error
+// (a few per cent of the fraction). While the sensor is pressed on the wall it
+// moves by micrometres, so the 300 s cure samples the paint a handful of times
+// instead of 300 000.
+constexpr double kOverlapReuseDistance = 2e-5;  // m
 
 }  // namespace
 
@@ -26,7 +35,18 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
       const SceneFace& face = scene.face(hit->face);
       const Vector3 tool_z = truth.contact_face.orientation * Vector3::UnitZ();
       const double angle = std::atan2(tool_z.dot(face.v_axis), tool_z.dot(face.u_axis));
-      const PatchOverlap overlap = paint.patchOverlap(hit->face, hit->face_point, angle, arm.payload_width);
+      // Any point of the square patch lies within side / sqrt(2) of its centre.
+      const auto moved_within_reuse = [&](const OverlapSample& last) {
+        const double displacement = (hit->face_point - last.centre).norm() +
+                                    std::abs(std::remainder(angle - last.angle, 2.0 * std::numbers::pi)) * arm.payload_width / std::numbers::sqrt2;
+        return displacement <= kOverlapReuseDistance;
+      };
+      if (!last_overlap || last_overlap->face != hit->face || last_overlap->paint_revision != paint.revision() ||
+          !moved_within_reuse(*last_overlap)) {
+        last_overlap = OverlapSample{hit->face, paint.revision(), hit->face_point, angle,
+                                     paint.patchOverlap(hit->face, hit->face_point, angle, arm.payload_width)};
+      }
+      const PatchOverlap& overlap = last_overlap->overlap;
       inputs.in_contact = true;
       inputs.face = hit->face;
       inputs.painted_fraction = overlap.painted_fraction;

@@ -123,6 +123,18 @@ struct SimulatedVehicle::Impl {
   dGeomID payload_geom = nullptr;
   Vector3 payload_centre_on_tool = Vector3::Zero();  // payload box centre, tool body frame
   std::optional<BondMonitor> bond_monitor;
+  // The contact face's overlap with the paint, last computed (vehicle_bond.cpp):
+  // reused while the paint is unchanged and the face has moved less than
+  // kOverlapReuseDistance, since a full sampling costs ~1 600 paint-cell
+  // look-ups, more than the rest of a step.
+  struct OverlapSample {
+    int face = -1;
+    std::uint64_t paint_revision = 0;
+    FacePoint centre = FacePoint::Zero();
+    double angle = 0.0;
+    PatchOverlap overlap;
+  };
+  std::optional<OverlapSample> last_overlap;
   BondParameters bond_parameters;  // the world's resin
   Vector3 joint_zero_offsets = Vector3::Zero();  // configuration the hinges were built in
   Vector3 contact_face_on_tool = Vector3::Zero();  // payload face centre, tool body frame
