@@ -31,9 +31,21 @@ std::int64_t PaintMap::floorDivide(std::int64_t value, std::int64_t divisor) {
   return quotient;
 }
 
+namespace {
+
+// std::floor and the conversion in one: without SSE 4.1 in the baseline ISA,
+// std::floor is a call through the PLT, a third of a cell look-up. The same
+// integer for every finite value in range.
+std::int64_t floorToInteger(double value) {
+  const auto truncated = static_cast<std::int64_t>(value);
+  return truncated - (value < static_cast<double>(truncated) ? 1 : 0);
+}
+
+}  // namespace
+
 const PaintCell* PaintMap::FaceReader::cell(const FacePoint& point) const {
-  const std::int64_t i = static_cast<std::int64_t>(std::floor(point.x() * inverse_cell_size_));
-  const std::int64_t j = static_cast<std::int64_t>(std::floor(point.y() * inverse_cell_size_));
+  const std::int64_t i = floorToInteger(point.x() * inverse_cell_size_);
+  const std::int64_t j = floorToInteger(point.y() * inverse_cell_size_);
   const std::int64_t tile_u = floorDivide(i, kTileCells);
   const std::int64_t tile_v = floorDivide(j, kTileCells);
   const std::int64_t key = tileKey(tile_u, tile_v);

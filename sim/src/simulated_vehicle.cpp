@@ -68,29 +68,36 @@ GeomTag* SimulatedVehicle::Impl::tag(GeomRole role, dBodyID owner) {
 
 dGeomID SimulatedVehicle::Impl::addBox(dBodyID owner, GeomRole role, const Vector3& size, const Vector3& offset) {
   dGeomID geom = dCreateBox(space, size.x(), size.y(), size.z());
-  mounted_geoms.push_back(MountedGeom{geom, owner, offset});
+  mounted_geoms.push_back(MountedGeom{geom, owner, offset, 0.5 * size.norm()});
   dGeomSetData(geom, tag(role, owner));
   return geom;
 }
 
 dGeomID SimulatedVehicle::Impl::addSphere(dBodyID owner, GeomRole role, double radius, const Vector3& offset) {
   dGeomID geom = dCreateSphere(space, radius);
-  mounted_geoms.push_back(MountedGeom{geom, owner, offset});
+  mounted_geoms.push_back(MountedGeom{geom, owner, offset, radius});
   dGeomSetData(geom, tag(role, owner));
   return geom;
 }
 
+Vector3 SimulatedVehicle::Impl::geomCentre(const MountedGeom& mounted) const {
+  const dReal* p = dBodyGetPosition(mounted.body);
+  const dReal* R = dBodyGetRotation(mounted.body);  // 3x4, row major
+  const Vector3& o = mounted.offset;
+  // As ODE computes an attached geom's pose (dxGeom::computePosr): R * offset + p.
+  return Vector3((R[0] * o.x() + R[1] * o.y() + R[2] * o.z()) + p[0], (R[4] * o.x() + R[5] * o.y() + R[6] * o.z()) + p[1],
+                 (R[8] * o.x() + R[9] * o.y() + R[10] * o.z()) + p[2]);
+}
+
+Vector3 SimulatedVehicle::Impl::placeGeom(const MountedGeom& mounted) const {
+  const Vector3 centre = geomCentre(mounted);
+  dGeomSetPosition(mounted.geom, centre.x(), centre.y(), centre.z());
+  dGeomSetRotation(mounted.geom, dBodyGetRotation(mounted.body));
+  return centre;
+}
+
 void SimulatedVehicle::Impl::placeGeoms() const {
-  for (const MountedGeom& mounted : mounted_geoms) {
-    const dReal* p = dBodyGetPosition(mounted.body);
-    const dReal* R = dBodyGetRotation(mounted.body);  // 3x4, row major
-    const Vector3& o = mounted.offset;
-    // As ODE computes an attached geom's pose (dxGeom::computePosr): R * offset + p.
-    dGeomSetPosition(mounted.geom, (R[0] * o.x() + R[1] * o.y() + R[2] * o.z()) + p[0],
-                     (R[4] * o.x() + R[5] * o.y() + R[6] * o.z()) + p[1],
-                     (R[8] * o.x() + R[9] * o.y() + R[10] * o.z()) + p[2]);
-    dGeomSetRotation(mounted.geom, R);
-  }
+  for (const MountedGeom& mounted : mounted_geoms) placeGeom(mounted);
 }
 
 void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {

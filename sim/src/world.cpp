@@ -20,6 +20,7 @@ void initialiseOdeOnce() {
 
 constexpr int kMaxContactsPerPair = 8;
 constexpr double kGroundTestMargin = 0.05;  // m
+constexpr double kGroundTestSlack = 1e-6;   // m: a geom whose lowest point is higher cannot touch the ground
 const SurfaceMaterial kVehicleMaterial{1e5, 1e3, 0.5, Vector3(0.1, 0.1, 0.1)};
 
 class OdeProbe final : public ProbeBody {
@@ -163,6 +164,36 @@ struct World::Impl {
                                                                        other.role == GeomRole::ground);
   }
 
+  // A vehicle's geoms against one static geom (a structure with its bounding
+  // box, or the ground plane z = 0 without one), as dSpaceCollide2 would test
+  // them (enabled geoms whose bounding boxes overlap, vehicle geom first), but
+  // each geom is placed only when a sphere about it from its body's pose can
+  // reach the static one: in contact with a wall, two or three of the 23 geoms.
+  void collideWithStatic(std::size_t vehicle_index, dGeomID static_geom, const Bounds* static_bounds) {
+    const SimulatedVehicle::Impl& vehicle = vehicles[vehicle_index]->impl();
+    if (geoms_placed[vehicle_index]) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(vehicle_spaces[vehicle_index]), static_geom, this, &nearCallback);
+      return;
+    }
+    for (const SimulatedVehicle::Impl::MountedGeom& mounted : vehicle.mounted_geoms) {
+      if (!dGeomIsEnabled(mounted.geom)) continue;
+      const Vector3 centre = vehicle.geomCentre(mounted);
+      const double r = mounted.bounding_radius;
+      if (static_bounds) {
+        const Bounds sphere{centre.x() - r, centre.x() + r, centre.y() - r, centre.y() + r, centre.z() - r, centre.z() + r};
+        if (!overlap(sphere, *static_bounds)) continue;
+        vehicle.placeGeom(mounted);
+        dReal geom_bounds[6];
+        dGeomGetAABB(mounted.geom, geom_bounds);
+        if (!overlap(std::to_array(geom_bounds), *static_bounds)) continue;
+      } else {
+        if (centre.z() - r > kGroundTestSlack) continue;
+        vehicle.placeGeom(mounted);
+      }
+      collidePair(mounted.geom, static_geom);
+    }
+  }
+
   static void nearCallback(void* data, dGeomID a, dGeomID b) {
     // Between a geom and a whole space, ODE hands over the space: descend into it.
     if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
@@ -199,15 +230,9 @@ struct World::Impl {
       const Bounds& bounds = vehicle_bounds[i];
       if (!vehicles[i]->impl().resting) {
         for (std::size_t k = 0; k < structures.size(); ++k) {
-          if (overlap(bounds, structure_bounds[k])) {
-            place(i);
-            dSpaceCollide2(vehicle_space, structures[k], this, &nearCallback);
-          }
+          if (overlap(bounds, structure_bounds[k])) collideWithStatic(i, structures[k], &structure_bounds[k]);
         }
-        if (bounds[4] < kGroundTestMargin) {
-          place(i);
-          dSpaceCollide2(vehicle_space, ground, this, &nearCallback);
-        }
+        if (bounds[4] < kGroundTestMargin) collideWithStatic(i, ground, nullptr);
       }
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
         if (overlap(bounds, vehicle_bounds[j])) {

@@ -103,9 +103,14 @@ struct SimulatedVehicle::Impl {
     dGeomID geom = nullptr;
     dBodyID body = nullptr;
     Vector3 offset = Vector3::Zero();  // body frame; the geoms' axes are their body's
+    double bounding_radius = 0.0;      // a sphere about the geom's centre that holds it
   };
   std::vector<MountedGeom> mounted_geoms;
   void placeGeoms() const;
+  // One geom placed from its body; returns its centre (world).
+  Vector3 placeGeom(const MountedGeom& mounted) const;
+  // The centre of a geom from its body's pose, without placing it.
+  Vector3 geomCentre(const MountedGeom& mounted) const;
 
   VehicleParameters parameters;
   int index;

@@ -23,19 +23,35 @@ ForceMeasurementChain::ForceMeasurementChain(const ForceFilterParameters& parame
   average_window_.length = std::clamp(parameters.moving_average_window, 1, kMaxAverageWindow);
 }
 
+void ForceMeasurementChain::pushMedianSample(const Vector3& sample) {
+  SampleWindow<kMaxMedianWindow>& window = median_window_;
+  const bool full = window.count == window.length;
+  const Vector3 outgoing = window.samples[static_cast<std::size_t>(window.next)];
+  for (int axis = 0; axis < 3; ++axis) {
+    std::array<double, kMaxMedianWindow>& sorted = sorted_[static_cast<std::size_t>(axis)];
+    const auto begin = sorted.begin();
+    auto end = begin + window.count;
+    if (full) {
+      // The same double went into both copies: it is found exactly.
+      const auto gone = std::lower_bound(begin, end, outgoing[axis]);
+      std::move(gone + 1, end, gone);
+      --end;
+    }
+    const auto place = std::upper_bound(begin, end, sample[axis]);
+    std::move_backward(place, end, end + 1);
+    *place = sample[axis];
+  }
+  window.push(sample);
+}
+
 Vector3 ForceMeasurementChain::median() const {
-  // Until the window is full, `count` samples sit in slots [0, count), so the
-  // first `count` slots are always exactly the window's contents.
   const int count = median_window_.count;
   Vector3 result;
-  std::array<double, kMaxMedianWindow> scratch;
   for (int axis = 0; axis < 3; ++axis) {
-    for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) scratch[i] = median_window_.samples[i][axis];
-    const auto begin = scratch.begin();
-    const auto upper = begin + count / 2;
-    std::nth_element(begin, upper, begin + count);
+    const std::array<double, kMaxMedianWindow>& sorted = sorted_[static_cast<std::size_t>(axis)];
+    const std::size_t middle = static_cast<std::size_t>(count / 2);
     // An even count has no middle sample: average the two around the middle.
-    result[axis] = count % 2 == 1 ? *upper : 0.5 * (*upper + *std::max_element(begin, upper));
+    result[axis] = count % 2 == 1 ? sorted[middle] : 0.5 * (sorted[middle] + sorted[middle - 1]);
   }
   return result;
 }
@@ -57,7 +73,7 @@ StepResult<FilteredForce> ForceMeasurementChain::update(const Vector3& force_too
     return {ControlStatus::non_finite_input, latest_};
   }
 
-  median_window_.push(force_tool - offset_);
+  pushMedianSample(force_tool - offset_);
   const Vector3 median_output = median();
   if (!has_sample_ || !(lag_time_constant_ > 0.0)) {
     lag_state_ = median_output;  // start on the first value, not from zero
@@ -84,6 +100,13 @@ bool ForceMeasurementChain::zero() {
   const Vector3 shift = latest_.tool;
   offset_ += shift;
   for (int i = 0; i < median_window_.count; ++i) median_window_.samples[static_cast<std::size_t>(i)] -= shift;
+  // Rounding is monotone: the shifted values keep their order, and equal the
+  // window's shifted samples bit for bit.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int i = 0; i < median_window_.count; ++i) {
+      sorted_[static_cast<std::size_t>(axis)][static_cast<std::size_t>(i)] -= shift[axis];
+    }
+  }
   for (int i = 0; i < average_window_.count; ++i) average_window_.samples[static_cast<std::size_t>(i)] -= shift;
   lag_state_ -= shift;
   latest_.tool = average();

@@ -56,6 +56,11 @@ class ForceMeasurementChain {
     void clear() { count = next = 0; }
   };
 
+  // The median window's samples per axis, kept in ascending order as they come
+  // and go (a sample in, the oldest out: a shift of at most the window), so the
+  // median is read off the middle instead of selected afresh per sample.
+  void pushMedianSample(const Vector3& sample);
+  std::array<std::array<double, kMaxMedianWindow>, 3> sorted_{};
   Vector3 median() const;
   Vector3 average() const;
 
