@@ -46,8 +46,12 @@ std::int64_t floorToInteger(double value) {
 const PaintCell* PaintMap::FaceReader::cell(const FacePoint& point) const {
   const std::int64_t i = floorToInteger(point.x() * inverse_cell_size_);
   const std::int64_t j = floorToInteger(point.y() * inverse_cell_size_);
-  const std::int64_t tile_u = floorDivide(i, kTileCells);
-  const std::int64_t tile_v = floorDivide(j, kTileCells);
+  // Tiles are 16 cells wide: an arithmetic shift is the floor division (C++20
+  // defines >> on negative values so) and a mask the remainder, where the
+  // general floorDivide costs two 64-bit divisions per look-up.
+  static_assert(kTileCells == 16);
+  const std::int64_t tile_u = i >> 4;
+  const std::int64_t tile_v = j >> 4;
   const std::int64_t key = tileKey(tile_u, tile_v);
   if (!last_tile_ || key != last_key_) {
     const auto found = tiles_->find(key);
@@ -55,8 +59,7 @@ const PaintCell* PaintMap::FaceReader::cell(const FacePoint& point) const {
     last_key_ = key;
     last_tile_ = &found->second;
   }
-  const PaintCell& cell = last_tile_->cells[static_cast<std::size_t>((j - tile_v * kTileCells) * kTileCells +
-                                                                     (i - tile_u * kTileCells))];
+  const PaintCell& cell = last_tile_->cells[static_cast<std::size_t>((j & 15) * kTileCells + (i & 15))];
   return cell.mass_kg > 0.0F ? &cell : nullptr;
 }
 
