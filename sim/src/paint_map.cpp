@@ -31,11 +31,27 @@ std::int64_t PaintMap::floorDivide(std::int64_t value, std::int64_t divisor) {
   return quotient;
 }
 
+namespace {
+
+// std::floor and the conversion in one: without SSE 4.1 in the baseline ISA,
+// std::floor is a call through the PLT, a third of a cell look-up. The same
+// integer for every finite value in range.
+std::int64_t floorToInteger(double value) {
+  const auto truncated = static_cast<std::int64_t>(value);
+  return truncated - (value < static_cast<double>(truncated) ? 1 : 0);
+}
+
+}  // namespace
+
 const PaintCell* PaintMap::FaceReader::cell(const FacePoint& point) const {
-  const std::int64_t i = static_cast<std::int64_t>(std::floor(point.x() * inverse_cell_size_));
-  const std::int64_t j = static_cast<std::int64_t>(std::floor(point.y() * inverse_cell_size_));
-  const std::int64_t tile_u = floorDivide(i, kTileCells);
-  const std::int64_t tile_v = floorDivide(j, kTileCells);
+  const std::int64_t i = floorToInteger(point.x() * inverse_cell_size_);
+  const std::int64_t j = floorToInteger(point.y() * inverse_cell_size_);
+  // Tiles are 16 cells wide: an arithmetic shift is the floor division (C++20
+  // defines >> on negative values so) and a mask the remainder, where the
+  // general floorDivide costs two 64-bit divisions per look-up.
+  static_assert(kTileCells == 16);
+  const std::int64_t tile_u = i >> 4;
+  const std::int64_t tile_v = j >> 4;
   const std::int64_t key = tileKey(tile_u, tile_v);
   if (!last_tile_ || key != last_key_) {
     const auto found = tiles_->find(key);
@@ -43,8 +59,7 @@ const PaintCell* PaintMap::FaceReader::cell(const FacePoint& point) const {
     last_key_ = key;
     last_tile_ = &found->second;
   }
-  const PaintCell& cell = last_tile_->cells[static_cast<std::size_t>((j - tile_v * kTileCells) * kTileCells +
-                                                                     (i - tile_u * kTileCells))];
+  const PaintCell& cell = last_tile_->cells[static_cast<std::size_t>((j & 15) * kTileCells + (i & 15))];
   return cell.mass_kg > 0.0F ? &cell : nullptr;
 }
 
