@@ -42,3 +42,6 @@ set_target_properties(bondline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 # The mission API's HTTP client (issue 7).
 target_sources(bondline PRIVATE bondline/mission_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_api)
+# `bondline sim`: world and agents only, on a DDS domain (issue 7).
+target_sources(bondline PRIVATE bondline/sim_command.cpp)
+target_link_libraries(bondline PRIVATE bondline_bus)

@@ -74,3 +74,9 @@ bondline_test(api_tests
           api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(api_tests bondline)
+# End to end (issue 7): bondline serve and bondline sim as real processes on
+# loopback sockets and a private DDS domain; the tests drive them over HTTP.
+bondline_test(service_tests
+  SOURCES service/bondline_process.cpp service/service_test_support.cpp service/sim_process_test.cpp
+  LIBRARIES bondline_api bondline_bus nlohmann_json::nlohmann_json)
+add_dependencies(service_tests bondline)

@@ -18,6 +18,7 @@
 #include "embedded_configs.hpp"
 #include "mission_command.hpp"
 #include "plan_command.hpp"
+#include "sim_command.hpp"
 
 namespace {
 
@@ -263,8 +264,14 @@ int main(int argc, char** argv) {
   detect->footer(bondline::apps::kDetectHelpFooter);
 
   const bondline::apps::MissionCommands mission_commands(app);
+  const bondline::apps::SimCommand sim_command(app, loadScenarioArgument);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // CLI11 prints the message naming the flag; --help and --version are not errors.
+    return app.exit(error) == 0 ? kExitCompleted : kExitBadInput;
+  }
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
@@ -291,6 +298,7 @@ int main(int argc, char** argv) {
     }
     if (*detect) return bondline::apps::runDetectCommand(detect_options);
     if (mission_commands.selected()) return mission_commands.run();
+    if (sim_command.selected()) return sim_command.run();
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);

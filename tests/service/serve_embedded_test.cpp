@@ -1,0 +1,338 @@
+// `bondline serve` with its embedded simulation, as a real process on a real
+// loopback socket, driven over HTTP like a user would: a mission followed to
+// completion on its event stream, pause and resume during the cure, abort
+// during the approach, two missions queued. The resin of the test world cures
+// in 5 s (the scenario file the test writes) and the simulation runs as fast
+// as it can, so each test takes seconds of wall time.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <map>
+#include <optional>
+
+#include "service/service_test_support.hpp"
+
+namespace bondline::testing {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kResinCure_s = 5.0;
+constexpr double kMissionTimeout_s = 120.0;  // wall time for one mission start to end at --rtf 0
+constexpr double kSafeTimeout_s = 60.0;      // wall time for the manipulator to get home after an abort
+constexpr double kExitTimeout_s = 10.0;
+
+const std::vector<std::string> kPhases{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"};
+
+class ServeEmbeddedTest : public ::testing::Test {
+ protected:
+  ServeEmbeddedTest() : directory_("serve-e2e") {
+    scenario_ = writeShortCureScenario(directory_.path("short_cure.yaml"), kResinCure_s);
+    journal_ = directory_.path("journal.sqlite");
+  }
+
+  std::vector<std::string> arguments() const { return {"--scenario", scenario_, "--rtf", "0"}; }
+
+  // SIGTERM ends serve with exit 0 (the tests check it on the way out).
+  static void stopCleanly(ServeProcess& serve) {
+    serve.process().sendSignal(SIGTERM);
+    ASSERT_TRUE(serve.process().waitForExit(kExitTimeout_s)) << "SIGTERM did not end serve";
+    EXPECT_TRUE(serve.process().exitedWith(0)) << serve.process().describeExit() << "\n" << serve.failure();
+  }
+
+  static std::vector<std::string> statesEntered(const std::vector<StreamedEvent>& events) {
+    std::vector<std::string> states;
+    for (const StreamedEvent& event : events) {
+      if (event.type == "mission.state") states.push_back(event.data["data"].value("to", ""));
+    }
+    return states;
+  }
+
+  static double phaseLength(const json& view, const std::string& name) {
+    for (const json& phase : view["phases"]) {
+      if (phase.value("name", "") == name && phase["end_s"].is_number()) {
+        return phase["end_s"].get<double>() - phase["start_s"].get<double>();
+      }
+    }
+    return -1.0;
+  }
+
+  // The mission's timeline: the seven phases in order, each closed, each
+  // starting where the one before started or later.
+  static void expectCompleteTimeline(const json& view) {
+    const json& phases = view["phases"];
+    ASSERT_EQ(phases.size(), kPhases.size()) << phases.dump();
+    for (std::size_t i = 0; i < kPhases.size(); ++i) {
+      EXPECT_EQ(phases[i].value("name", ""), kPhases[i]);
+      ASSERT_TRUE(phases[i]["start_s"].is_number() && phases[i]["end_s"].is_number()) << phases[i].dump();
+      EXPECT_GE(phases[i]["end_s"].get<double>(), phases[i]["start_s"].get<double>());
+      if (i > 0) EXPECT_GE(phases[i]["start_s"].get<double>(), phases[i - 1]["start_s"].get<double>());
+    }
+  }
+
+  static void expectIncreasingIds(const std::vector<StreamedEvent>& events) {
+    for (std::size_t i = 1; i < events.size(); ++i) {
+      EXPECT_GT(events[i].id, events[i - 1].id) << "event " << i << " (" << events[i].type << ")";
+    }
+  }
+
+  ScratchDirectory directory_;
+  std::string scenario_;
+  std::string journal_;
+};
+
+TEST_F(ServeEmbeddedTest, GivenAMissionThenItsEventStreamFollowsItToCompletionAndTheResultIsMeasured) {
+  ServeProcess serve(journal_, arguments());
+  ASSERT_TRUE(serve.ready()) << serve.failure();
+  const api::ClientResponse created = serve.post("/v1/missions", missionRequest("pier-1", kResinCure_s));
+  ASSERT_EQ(created.status, 201) << created.body;
+  EXPECT_EQ(created.header("Location"), "/v1/missions/pier-1");
+
+  api::StreamOutcome outcome;
+  const std::vector<StreamedEvent> events =
+      serve.follow("/v1/missions/pier-1/events", std::nullopt, [](const StreamedEvent&) { return false; },
+                   kMissionTimeout_s, &outcome);
+  ASSERT_TRUE(outcome.ended_by_server) << "the stream did not end with the mission: " << outcome.error << "\n"
+                                       << serve.failure();
+  ASSERT_FALSE(events.empty());
+  expectIncreasingIds(events);
+  for (const StreamedEvent& event : events) {
+    EXPECT_EQ(event.data.value("mission_id", ""), "pier-1");
+    EXPECT_EQ(event.data.value("type", ""), event.type);
+    EXPECT_EQ(event.data.value("id", std::uint64_t{0}), event.id);
+  }
+  EXPECT_EQ(events.front().type, "mission.submitted");
+  // Every phase was entered, in the machine's order, and the mission ended completed.
+  const std::vector<std::string> states = statesEntered(events);
+  std::size_t next = 0;
+  for (const std::string& state : states) {
+    if (next < kPhases.size() && state.rfind(kPhases[next], 0) == 0) ++next;
+  }
+  EXPECT_EQ(next, kPhases.size()) << "states entered: " << json(states).dump();
+  ASSERT_FALSE(states.empty());
+  EXPECT_EQ(states.back(), "completed");
+  const auto finished = std::find_if(events.begin(), events.end(),
+                                     [](const StreamedEvent& event) { return event.type == "mission.finished"; });
+  ASSERT_NE(finished, events.end());
+  EXPECT_EQ(finished->data["data"].value("outcome", ""), "completed");
+  // The cure reported its progress: 5 s owed, counting down.
+  double last_remaining = kResinCure_s + 1e-9;
+  int progress_events = 0;
+  for (const StreamedEvent& event : events) {
+    if (event.type != "mission.progress") continue;
+    ++progress_events;
+    const json& data = event.data["data"];
+    EXPECT_EQ(data.value("cure_s", 0.0), kResinCure_s);
+    EXPECT_LE(data.value("cure_remaining_s", -1.0), last_remaining);
+    EXPECT_GE(data.value("cure_remaining_s", -1.0), 0.0);
+    last_remaining = data.value("cure_remaining_s", -1.0);
+  }
+  EXPECT_GE(progress_events, 1);
+
+  // The run's measurements (they may follow the end by a step).
+  bool measured = false;
+  const json view = serve.waitForMission(
+      "pier-1", [](const json& mission) { return isFinished(mission) && mission["result"].is_object(); }, 10.0,
+      &measured);
+  ASSERT_TRUE(measured) << describeMission(view) << "\n" << view.dump();
+  EXPECT_EQ(view.value("state", ""), "completed");
+  EXPECT_EQ(view.value("outcome", ""), "completed") << view.value("reason", "");
+  const json& result = view["result"];
+  EXPECT_EQ(result.value("bond", ""), "formed") << result.dump();
+  ASSERT_TRUE(result["placement_error_m"].is_number()) << result.dump();
+  EXPECT_LT(result["placement_error_m"].get<double>(), 0.02);
+  ASSERT_TRUE(result["orientation_dot"].is_number()) << result.dump();
+  EXPECT_GE(result["orientation_dot"].get<double>(), 0.9995);
+  expectCompleteTimeline(view);
+  EXPECT_GE(phaseLength(view, "cure"), kResinCure_s - 0.05);
+  EXPECT_EQ(view["progress"].value("cure_remaining_s", -1.0), 0.0) << view["progress"].dump();
+
+  // The stream of a finished mission: everything again, then the server closes it.
+  api::StreamOutcome again;
+  const std::vector<StreamedEvent> replay = serve.follow(
+      "/v1/missions/pier-1/events", std::nullopt, [](const StreamedEvent&) { return false; }, 10.0, &again);
+  EXPECT_TRUE(again.ended_by_server);
+  ASSERT_GE(replay.size(), events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) EXPECT_EQ(replay[i].id, events[i].id);
+  stopCleanly(serve);
+}
+
+TEST_F(ServeEmbeddedTest, GivenAPauseDuringTheCureThenTheCureIsNotShortenedAndTheMissionCompletes) {
+  constexpr double kCure_s = 10.0;  // long enough to pause and resume inside it
+  ServeProcess serve(journal_, arguments());
+  ASSERT_TRUE(serve.ready()) << serve.failure();
+  ASSERT_EQ(serve.post("/v1/missions", missionRequest("pier-2", kCure_s)).status, 201);
+  const auto in_cure = [](const StreamedEvent& event) {
+    return event.type == "mission.state" && event.data["data"].value("to", "") == "cure/hold";
+  };
+  const std::vector<StreamedEvent> before = serve.follow("/v1/missions/pier-2/events", std::nullopt, in_cure,
+                                                         kMissionTimeout_s);
+  ASSERT_TRUE(!before.empty() && in_cure(before.back())) << serve.failure();
+
+  const api::ClientResponse paused = serve.post("/v1/missions/pier-2/pause", json::object());
+  ASSERT_EQ(paused.status, 200) << paused.body;
+  const json paused_view = json::parse(paused.body);
+  EXPECT_EQ(paused_view.value("state", ""), "paused");
+  EXPECT_EQ(paused_view.value("paused_in", ""), "cure/hold");
+  const double remaining_at_pause = paused_view["progress"].value("cure_remaining_s", -1.0);
+  EXPECT_GT(remaining_at_pause, 0.0) << paused_view["progress"].dump();
+  EXPECT_LE(remaining_at_pause, kCure_s);
+  // A pause in the cure keeps the force on: the manipulator is still in contact.
+  const double paused_at_s = paused_view.value("now_s", 0.0);
+  bool waited = false;
+  const json still = serve.waitForMission(
+      "pier-2", [&](const json& view) { return view.value("now_s", 0.0) >= paused_at_s + 2.0; }, 30.0, &waited);
+  ASSERT_TRUE(waited) << "mission time does not advance while paused: " << describeMission(still);
+  EXPECT_EQ(still.value("state", ""), "paused") << "the machine does not advance while paused";
+  const json manipulator = serve.getJson("/v1/fleet/manipulator");
+  ASSERT_TRUE(manipulator.is_object());
+  EXPECT_TRUE(manipulator["state"].value("in_contact", false)) << manipulator.dump();
+  EXPECT_EQ(serve.post("/v1/missions/pier-2/pause", json::object()).status, 409) << "paused twice";
+
+  const api::ClientResponse resumed = serve.post("/v1/missions/pier-2/resume", json::object());
+  ASSERT_EQ(resumed.status, 200) << resumed.body;
+  const json resumed_view = json::parse(resumed.body);
+  EXPECT_NE(resumed_view.value("state", ""), "paused");
+  const double remaining_at_resume = resumed_view["progress"].value("cure_remaining_s", -1.0);
+  EXPECT_GE(remaining_at_resume, 0.0);
+  EXPECT_LE(remaining_at_resume, remaining_at_pause + 1e-6) << "the cure owed never grows";
+
+  bool done = false;
+  const json view = serve.waitForMission(
+      "pier-2", [](const json& mission) { return isFinished(mission) && mission["result"].is_object(); },
+      kMissionTimeout_s, &done);
+  ASSERT_TRUE(done) << describeMission(view);
+  EXPECT_EQ(view.value("outcome", ""), "completed") << view.value("reason", "");
+  expectCompleteTimeline(view);
+  // The whole cure was held: the phase is at least the cure long, the pause inside it.
+  EXPECT_GE(phaseLength(view, "cure"), kCure_s - 0.05) << view["phases"].dump();
+  ASSERT_EQ(view["pauses"].size(), 1u) << view["pauses"].dump();
+  const json& pause = view["pauses"][0];
+  EXPECT_EQ(pause.value("state", ""), "cure/hold");
+  ASSERT_TRUE(pause["end_s"].is_number());
+  EXPECT_GE(pause["end_s"].get<double>() - pause["start_s"].get<double>(), 2.0);
+  EXPECT_EQ(view["result"].value("bond", ""), "formed") << view["result"].dump();
+
+  // The pause and the resume are in the stream as commands.
+  const std::vector<StreamedEvent> all = serve.follow("/v1/missions/pier-2/events", std::nullopt,
+                                                      [](const StreamedEvent&) { return false; }, 10.0);
+  std::vector<std::string> commands;
+  for (const StreamedEvent& event : all) {
+    if (event.type == "mission.command") commands.push_back(event.data["data"].value("command", ""));
+  }
+  EXPECT_EQ(commands, (std::vector<std::string>{"pause", "resume"}));
+  stopCleanly(serve);
+}
+
+TEST_F(ServeEmbeddedTest, GivenAnAbortDuringTheApproachThenTheMissionIsAbortedAndTheManipulatorGetsSafe) {
+  ServeProcess serve(journal_, arguments());
+  ASSERT_TRUE(serve.ready()) << serve.failure();
+  ASSERT_EQ(serve.post("/v1/missions", missionRequest("pier-3", kResinCure_s)).status, 201);
+  const auto approaching = [](const StreamedEvent& event) {
+    return event.type == "mission.state" && event.data["data"].value("to", "") == "approach";
+  };
+  const std::vector<StreamedEvent> before =
+      serve.follow("/v1/missions/pier-3/events", std::nullopt, approaching, kMissionTimeout_s);
+  ASSERT_TRUE(!before.empty() && approaching(before.back())) << serve.failure();
+
+  const std::string reason = "e2e: operator abort during the approach";
+  const api::ClientResponse aborted = serve.post("/v1/missions/pier-3/abort", json{{"reason", reason}});
+  ASSERT_EQ(aborted.status, 200) << aborted.body;
+  const json aborted_view = json::parse(aborted.body);
+  EXPECT_EQ(aborted_view.value("outcome", ""), "aborted");
+  EXPECT_NE(aborted_view.value("reason", "").find(reason), std::string::npos) << aborted_view.value("reason", "");
+  EXPECT_EQ(serve.post("/v1/missions/pier-3/abort", json::object()).status, 409) << "aborted twice";
+  EXPECT_EQ(serve.post("/v1/missions/pier-3/resume", json::object()).status, 409);
+
+  // Safe: the manipulator never touches the wall after the abort, and ends
+  // landed (or hovering still, clear of the wall, with no skill left to run).
+  bool touched = false;
+  json last = nullptr;
+  const bool safe = pollFor(
+      [&] {
+        const json vehicle = serve.getJson("/v1/fleet/manipulator");
+        if (!vehicle.is_object() || !vehicle["state"].is_object()) return false;
+        last = vehicle;
+        const json& state = vehicle["state"];
+        touched = touched || state.value("in_contact", false);
+        if (!state.value("armed", true)) return true;
+        const json& velocity = state["velocity"];
+        const double speed = std::hypot(velocity[0].get<double>(), velocity[1].get<double>(), velocity[2].get<double>());
+        const std::string skill = state.value("active_skill", "");
+        return speed < 0.05 && (skill == "none" || skill == "hover");
+      },
+      kSafeTimeout_s, std::chrono::milliseconds(50));
+  EXPECT_TRUE(safe) << "the manipulator is neither landed nor in a still hover: " << last.dump();
+  EXPECT_FALSE(touched) << "the manipulator touched the wall after the abort";
+  ASSERT_TRUE(last.is_object());
+  EXPECT_LT(last["state"]["pose"]["position"][0].get<double>(), 6.0 - 0.3) << "clear of the pier wall (x = 6 m)";
+
+  const json view = serve.getJson("/v1/missions/pier-3");
+  EXPECT_EQ(view.value("state", ""), "aborted");
+  const std::vector<std::string> phase_names = [&] {
+    std::vector<std::string> names;
+    for (const json& phase : view["phases"]) names.push_back(phase.value("name", ""));
+    return names;
+  }();
+  EXPECT_EQ(std::count(phase_names.begin(), phase_names.end(), "contact"), 0) << "no contact after an abort in approach";
+  stopCleanly(serve);
+}
+
+TEST_F(ServeEmbeddedTest, GivenTwoMissionsThenTheSecondQueuesAndStartsAfterTheFirstAndBothComplete) {
+  ServeProcess serve(journal_, arguments());
+  ASSERT_TRUE(serve.ready()) << serve.failure();
+  ASSERT_EQ(serve.post("/v1/missions", missionRequest("first", kResinCure_s)).status, 201);
+  const api::ClientResponse second = serve.post("/v1/missions", missionRequest("second", kResinCure_s));
+  ASSERT_EQ(second.status, 201) << second.body;
+  EXPECT_EQ(json::parse(second.body).value("state", ""), "queued");
+  const json queued = serve.getJson("/v1/missions?state=queued");
+  ASSERT_TRUE(queued.is_object());
+  ASSERT_EQ(queued["missions"].size(), 1u) << queued.dump();
+  EXPECT_EQ(queued["missions"][0].value("id", ""), "second");
+
+  int finished_count = 0;
+  const std::vector<StreamedEvent> events = serve.follow(
+      "/v1/events", std::nullopt,
+      [&](const StreamedEvent& event) { return event.type == "mission.finished" && ++finished_count == 2; },
+      2.0 * kMissionTimeout_s);
+  ASSERT_EQ(finished_count, 2) << serve.failure();
+  expectIncreasingIds(events);
+  std::optional<std::uint64_t> first_finished_id, second_started_id;
+  double first_finished_s = 0.0, second_started_s = 0.0;
+  for (const StreamedEvent& event : events) {
+    const std::string mission = event.data.value("mission_id", "");
+    if (event.type == "mission.finished") {
+      EXPECT_EQ(event.data["data"].value("outcome", ""), "completed") << mission << ": " << event.data.dump();
+      if (mission == "first") {
+        first_finished_id = event.id;
+        first_finished_s = event.data.value("time_s", 0.0);
+      }
+      EXPECT_TRUE(mission != "second" || first_finished_id) << "the second finished before the first";
+    }
+    if (event.type == "mission.state" && mission == "second" && event.data["data"].value("from", "") == "queued" &&
+        !second_started_id) {
+      second_started_id = event.id;
+      second_started_s = event.data.value("time_s", 0.0);
+    }
+  }
+  ASSERT_TRUE(first_finished_id && second_started_id);
+  EXPECT_GT(*second_started_id, *first_finished_id) << "the second started before the first ended";
+  EXPECT_GE(second_started_s, first_finished_s);
+
+  const json list = serve.getJson("/v1/missions?state=completed");
+  ASSERT_TRUE(list.is_object());
+  ASSERT_EQ(list["missions"].size(), 2u) << list.dump();
+  EXPECT_EQ(list["missions"][0].value("id", ""), "first");
+  EXPECT_EQ(list["missions"][1].value("id", ""), "second");
+  const json first_view = serve.getJson("/v1/missions/first");
+  const json second_view = serve.getJson("/v1/missions/second");
+  ASSERT_FALSE(first_view["phases"].empty());
+  ASSERT_FALSE(second_view["phases"].empty());
+  EXPECT_GE(second_view["phases"][0]["start_s"].get<double>(), first_view["phases"].back()["end_s"].get<double>());
+  stopCleanly(serve);
+}
+
+}  // namespace
+}  // namespace bondline::testing

@@ -1,0 +1,156 @@
+// The two-process deployment: `bondline sim` (world and agents) and
+// `bondline serve --external-agents` (orchestrator and HTTP API) on one
+// private DDS domain over loopback. A mission runs across the two; killing
+// the sim with SIGKILL mid-mission makes serve see its vehicles lost within
+// 3 s (DDS liveliness) and fail the mission with that reason.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "service/service_test_support.hpp"
+
+namespace bondline::testing {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kResinCure_s = 5.0;
+constexpr double kLossBound_s = 3.0;
+constexpr double kAnnounceTimeout_s = 15.0;
+constexpr double kDiscoveryTimeout_s = 15.0;
+constexpr double kMissionTimeout_s = 90.0;
+// Both processes paced alike, fast enough for CI, slow enough that two
+// simulations-worth of work (the sim, serve's loop) fit on 2 cores.
+constexpr const char* kRealTimeFactor = "10";
+
+class ServeExternalAgentsTest : public ::testing::Test {
+ protected:
+  ServeExternalAgentsTest() : directory_("serve-external") {
+    scenario_ = writeShortCureScenario(directory_.path("short_cure.yaml"), kResinCure_s);
+    journal_ = directory_.path("journal.sqlite");
+    domain_ = std::to_string(claimTestDomain());
+  }
+
+  std::unique_ptr<BondlineProcess> startSim() const {
+    auto sim = std::make_unique<BondlineProcess>(
+        "sim", std::vector<std::string>{"sim", scenario_, "--domain", domain_, "--rtf", kRealTimeFactor, "--quiet"});
+    return sim;
+  }
+  std::unique_ptr<ServeProcess> startServe() const {
+    return std::make_unique<ServeProcess>(
+        journal_, std::vector<std::string>{"--scenario", scenario_, "--rtf", kRealTimeFactor, "--external-agents",
+                                           "--domain", domain_});
+  }
+  // Waits until serve's fleet has both vehicles alive.
+  static bool waitForFleet(const ServeProcess& serve) {
+    return pollFor(
+        [&] {
+          const json health = serve.getJson("/v1/health");
+          return health.is_object() && health["vehicles"].value("alive", 0) == 2;
+        },
+        kDiscoveryTimeout_s, std::chrono::milliseconds(50));
+  }
+
+  ScratchDirectory directory_;
+  std::string scenario_;
+  std::string journal_;
+  std::string domain_;
+};
+
+TEST_F(ServeExternalAgentsTest, GivenTheSimInAnotherProcessThenAMissionRunsAndKillingTheSimFailsItWithinThreeSeconds) {
+  const auto sim = startSim();
+  const auto announced = sim->waitForLine("bondline sim:", kAnnounceTimeout_s);
+  ASSERT_TRUE(announced) << sim->stderrText();
+  EXPECT_EQ(*announced, "bondline sim: 2 vehicles on DDS domain " + domain_);
+  const auto serve = startServe();
+  ASSERT_TRUE(serve->ready()) << serve->failure();
+  ASSERT_TRUE(waitForFleet(*serve)) << serve->getJson("/v1/health").dump() << "\n" << serve->failure();
+  const json fleet = serve->getJson("/v1/fleet");
+  ASSERT_EQ(fleet["vehicles"].size(), 2u) << fleet.dump();
+
+  ASSERT_EQ(serve->post("/v1/missions", missionRequest("remote-1", kResinCure_s)).status, 201);
+  // Mid-mission: the manipulator has flown out and is looking for the resin.
+  const auto detecting = [](const StreamedEvent& event) {
+    return event.type == "mission.state" && event.data["data"].value("to", "").rfind("detect/", 0) == 0;
+  };
+  const std::vector<StreamedEvent> before =
+      serve->follow("/v1/missions/remote-1/events", std::nullopt, detecting, kMissionTimeout_s);
+  ASSERT_TRUE(!before.empty() && detecting(before.back())) << serve->failure() << "\n--- sim ---\n"
+                                                             << sim->stderrText();
+  // The vehicles' states come from the other process: the manipulator is in the air.
+  const json manipulator = serve->getJson("/v1/fleet/manipulator");
+  ASSERT_TRUE(manipulator.is_object());
+  EXPECT_EQ(manipulator.value("health", ""), "alive");
+  EXPECT_TRUE(manipulator["state"].value("armed", false)) << manipulator.dump();
+
+  const auto killed_at = std::chrono::steady_clock::now();
+  sim->sendSignal(SIGKILL);
+  json last_fleet = nullptr;
+  const bool lost = pollFor(
+      [&] {
+        last_fleet = serve->getJson("/v1/fleet");
+        if (!last_fleet.is_object()) return false;
+        for (const json& vehicle : last_fleet["vehicles"]) {
+          if (vehicle.value("health", "") != "lost") return false;
+        }
+        return last_fleet["vehicles"].size() == 2;
+      },
+      2.0 * kLossBound_s, std::chrono::milliseconds(20));
+  const double lost_after_s = secondsSince(killed_at);
+  ASSERT_TRUE(sim->waitForExit(5.0));
+  EXPECT_TRUE(sim->killedBy(SIGKILL));
+  ASSERT_TRUE(lost) << "not lost within " << 2.0 * kLossBound_s << " s: " << last_fleet.dump();
+  std::printf("sim SIGKILL -> serve reports both vehicles lost after %.3f s\n", lost_after_s);
+  EXPECT_LT(lost_after_s, kLossBound_s);
+
+  bool failed = false;
+  const json view = serve->waitForMission(
+      "remote-1", [](const json& mission) { return isFinished(mission); }, kLossBound_s, &failed);
+  ASSERT_TRUE(failed) << "the mission did not end within " << kLossBound_s << " s of the loss: "
+                      << describeMission(view);
+  EXPECT_EQ(view.value("outcome", ""), "failed") << describeMission(view);
+  EXPECT_NE(view.value("reason", "").find("lost"), std::string::npos) << view.value("reason", "");
+  EXPECT_NE(view.value("reason", "").find("manipulator"), std::string::npos) << view.value("reason", "");
+  const json health = serve->getJson("/v1/health");
+  EXPECT_EQ(health["vehicles"].value("lost", 0), 2) << health.dump();
+
+  // serve itself is unharmed and still answers; a clean stop.
+  serve->process().sendSignal(SIGTERM);
+  ASSERT_TRUE(serve->process().waitForExit(10.0));
+  EXPECT_TRUE(serve->process().exitedWith(0)) << serve->process().describeExit();
+}
+
+TEST_F(ServeExternalAgentsTest, GivenTheSimInAnotherProcessThenAMissionCompletesAcrossTheTwo) {
+  const auto sim = startSim();
+  ASSERT_TRUE(sim->waitForLine("bondline sim:", kAnnounceTimeout_s)) << sim->stderrText();
+  const auto serve = startServe();
+  ASSERT_TRUE(serve->ready()) << serve->failure();
+  ASSERT_TRUE(waitForFleet(*serve)) << serve->failure();
+  ASSERT_EQ(serve->post("/v1/missions", missionRequest("remote-2", kResinCure_s)).status, 201);
+  api::StreamOutcome outcome;
+  const std::vector<StreamedEvent> events = serve->follow(
+      "/v1/missions/remote-2/events", std::nullopt, [](const StreamedEvent&) { return false; }, 2 * kMissionTimeout_s,
+      &outcome);
+  ASSERT_TRUE(outcome.ended_by_server) << serve->failure() << "\n--- sim ---\n" << sim->stderrText();
+  const json view = serve->getJson("/v1/missions/remote-2");
+  EXPECT_EQ(view.value("outcome", ""), "completed") << describeMission(view);
+  EXPECT_EQ(view["phases"].size(), 7u) << view["phases"].dump();
+  sim->sendSignal(SIGTERM);
+  ASSERT_TRUE(sim->waitForExit(10.0));
+  EXPECT_TRUE(sim->exitedWith(0)) << sim->describeExit();
+  // A clean exit is a departure, not a loss.
+  json vehicle = nullptr;
+  EXPECT_TRUE(pollFor(
+      [&] {
+        vehicle = serve->getJson("/v1/fleet/manipulator");
+        return vehicle.is_object() && vehicle.value("health", "") != "alive";
+      },
+      kLossBound_s));
+  EXPECT_NE(vehicle.value("health", ""), "lost") << vehicle.dump();
+  serve->process().sendSignal(SIGTERM);
+  ASSERT_TRUE(serve->process().waitForExit(10.0));
+  EXPECT_TRUE(serve->process().exitedWith(0)) << serve->process().describeExit();
+}
+
+}  // namespace
+}  // namespace bondline::testing
