@@ -78,5 +78,6 @@ add_dependencies(api_tests bondline)
 # loopback sockets and a private DDS domain; the tests drive them over HTTP.
 bondline_test(service_tests
   SOURCES service/bondline_process.cpp service/service_test_support.cpp service/sim_process_test.cpp
+          service/serve_embedded_test.cpp service/serve_restart_test.cpp service/serve_external_agents_test.cpp
   LIBRARIES bondline_api bondline_bus nlohmann_json::nlohmann_json)
 add_dependencies(service_tests bondline)

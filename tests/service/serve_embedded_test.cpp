@@ -68,7 +68,9 @@ class ServeEmbeddedTest : public ::testing::Test {
       EXPECT_EQ(phases[i].value("name", ""), kPhases[i]);
       ASSERT_TRUE(phases[i]["start_s"].is_number() && phases[i]["end_s"].is_number()) << phases[i].dump();
       EXPECT_GE(phases[i]["end_s"].get<double>(), phases[i]["start_s"].get<double>());
-      if (i > 0) EXPECT_GE(phases[i]["start_s"].get<double>(), phases[i - 1]["start_s"].get<double>());
+      if (i > 0) {
+        EXPECT_GE(phases[i]["start_s"].get<double>(), phases[i - 1]["start_s"].get<double>());
+      }
     }
   }
 

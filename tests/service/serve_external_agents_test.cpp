@@ -19,8 +19,8 @@ constexpr double kLossBound_s = 3.0;
 constexpr double kAnnounceTimeout_s = 15.0;
 constexpr double kDiscoveryTimeout_s = 15.0;
 constexpr double kMissionTimeout_s = 90.0;
-// Both processes paced alike, fast enough for CI, slow enough that two
-// simulations-worth of work (the sim, serve's loop) fit on 2 cores.
+// The sim's pace (serve's mission clock follows the agents' state stamps):
+// fast enough for CI, slow enough that the sim and serve share 2 cores.
 constexpr const char* kRealTimeFactor = "10";
 
 class ServeExternalAgentsTest : public ::testing::Test {
@@ -38,8 +38,7 @@ class ServeExternalAgentsTest : public ::testing::Test {
   }
   std::unique_ptr<ServeProcess> startServe() const {
     return std::make_unique<ServeProcess>(
-        journal_, std::vector<std::string>{"--scenario", scenario_, "--rtf", kRealTimeFactor, "--external-agents",
-                                           "--domain", domain_});
+        journal_, std::vector<std::string>{"--scenario", scenario_, "--external-agents", "--domain", domain_});
   }
   // Waits until serve's fleet has both vehicles alive.
   static bool waitForFleet(const ServeProcess& serve) {

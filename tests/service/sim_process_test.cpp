@@ -37,7 +37,7 @@ class SimProcessTest : public ::testing::Test {
     const auto start = std::chrono::steady_clock::now();
     const bool reached = pollFor(
         [&] {
-          monitor_.update(secondsSince(start));
+          monitor_.update(secondsSince(start_));
           for (const std::string& vehicle : vehicles) {
             const auto record = monitor_.record(vehicle);
             if (!record || record->health != health) return false;
@@ -56,6 +56,7 @@ class SimProcessTest : public ::testing::Test {
   }
   std::uint32_t domain_id() const { return domain_.id(); }
 
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   bus::BusDomain domain_{claimTestDomain()};
   bus::BusParticipant orchestrator_{domain_, {"test-orchestrator"}};
   bus::VehicleHealthMonitor monitor_{orchestrator_};
@@ -72,11 +73,11 @@ TEST_F(SimProcessTest, GivenTheMissionScenarioThenBothVehiclesAreOnTheDomainAndS
   // Paced at wall time: the states' simulation time advances at about 1 s per s.
   const double first = monitor_.record("manipulator")->last_state->time_s;
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  monitor_.update(100.0);
+  monitor_.update(secondsSince(start_));
   const double advanced = monitor_.record("manipulator")->last_state->time_s - first;
   EXPECT_GT(advanced, 0.6);
   EXPECT_LT(advanced, 1.4);
-  const auto& state = *monitor_.record("manipulator")->last_state;
+  const VehicleStateMessage state = *monitor_.record("manipulator")->last_state;
   EXPECT_FALSE(state.armed) << "nobody commanded it: it stays on the ground";
   EXPECT_GT(state.state_of_charge, 0.9);
 
@@ -110,17 +111,17 @@ TEST_F(SimProcessTest, GivenSigintThenTheSimExitsZero) {
 }
 
 TEST_F(SimProcessTest, GivenADurationThenTheSimStopsByItselfAfterThatMuchSimulationTime) {
-  BondlineProcess sim("sim", simArguments({"--rtf", "0", "--duration", "3"}));
+  BondlineProcess sim("sim", simArguments({"--rtf", "5", "--duration", "5"}));
   ASSERT_TRUE(sim.waitForLine("bondline sim:", kAnnounceTimeout_s)) << sim.stderrText();
   ASSERT_TRUE(waitForHealth(vehicles_, VehicleHealth::alive, kDiscoveryTimeout_s)) << sim.stderrText();
-  ASSERT_TRUE(sim.waitForExit(30.0)) << "3 s of simulation time did not end";
+  ASSERT_TRUE(sim.waitForExit(30.0)) << "5 s of simulation time did not end";
   EXPECT_TRUE(sim.exitedWith(0)) << sim.describeExit() << "\n" << sim.stderrText();
-  EXPECT_NE(sim.stderrText().find("stopped after 3.0 s of simulation time"), std::string::npos) << sim.stderrText();
+  EXPECT_NE(sim.stderrText().find("stopped after 5.0 s of simulation time"), std::string::npos) << sim.stderrText();
   ASSERT_TRUE(waitForHealth(vehicles_, VehicleHealth::departed, kLossBound_s));
-  // The last state it published is from the end of its 3 s.
+  // The last state it published is from the end of its 5 s.
   const double last_time = monitor_.record("sprayer")->last_state->time_s;
-  EXPECT_GT(last_time, 2.5);
-  EXPECT_LE(last_time, 3.0 + 1e-9);
+  EXPECT_GT(last_time, 4.5);
+  EXPECT_LE(last_time, 5.0 + 1e-9);
 }
 
 TEST_F(SimProcessTest, GivenAUserNamedLoopbackConfigurationThenTheVehiclesAreFoundThroughIt) {
