@@ -2,8 +2,8 @@
 // loopback socket, driven over HTTP like a user would: a mission followed to
 // completion on its event stream, pause and resume during the cure, abort
 // during the approach, two missions queued. The resin of the test world cures
-// in 5 s (the scenario file the test writes) and the simulation runs as fast
-// as it can, so each test takes seconds of wall time.
+// in 5 s (the scenario file the test writes) and the simulation runs at 10x
+// or as fast as it can, so each test takes seconds of wall time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,7 +33,12 @@ class ServeEmbeddedTest : public ::testing::Test {
     journal_ = directory_.path("journal.sqlite");
   }
 
-  std::vector<std::string> arguments() const { return {"--scenario", scenario_, "--rtf", "0"}; }
+  // --rtf 0 runs the world as fast as it can (about 25x on this machine); the
+  // tests that must act inside a phase a few seconds long run at 10x, where a
+  // command lands within a fraction of a second of mission time.
+  std::vector<std::string> arguments(const std::string& real_time_factor = "0") const {
+    return {"--scenario", scenario_, "--rtf", real_time_factor};
+  }
 
   // SIGTERM ends serve with exit 0 (the tests check it on the way out).
   static void stopCleanly(ServeProcess& serve) {
@@ -163,7 +168,7 @@ TEST_F(ServeEmbeddedTest, GivenAMissionThenItsEventStreamFollowsItToCompletionAn
 
 TEST_F(ServeEmbeddedTest, GivenAPauseDuringTheCureThenTheCureIsNotShortenedAndTheMissionCompletes) {
   constexpr double kCure_s = 10.0;  // long enough to pause and resume inside it
-  ServeProcess serve(journal_, arguments());
+  ServeProcess serve(journal_, arguments("10"));
   ASSERT_TRUE(serve.ready()) << serve.failure();
   ASSERT_EQ(serve.post("/v1/missions", missionRequest("pier-2", kCure_s)).status, 201);
   const auto in_cure = [](const StreamedEvent& event) {
@@ -229,7 +234,7 @@ TEST_F(ServeEmbeddedTest, GivenAPauseDuringTheCureThenTheCureIsNotShortenedAndTh
 }
 
 TEST_F(ServeEmbeddedTest, GivenAnAbortDuringTheApproachThenTheMissionIsAbortedAndTheManipulatorGetsSafe) {
-  ServeProcess serve(journal_, arguments());
+  ServeProcess serve(journal_, arguments("10"));
   ASSERT_TRUE(serve.ready()) << serve.failure();
   ASSERT_EQ(serve.post("/v1/missions", missionRequest("pier-3", kResinCure_s)).status, 201);
   const auto approaching = [](const StreamedEvent& event) {
