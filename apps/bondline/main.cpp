@@ -18,6 +18,7 @@
 #include "embedded_configs.hpp"
 #include "mission_command.hpp"
 #include "plan_command.hpp"
+#include "serve_command.hpp"
 #include "sim_command.hpp"
 
 namespace {
@@ -264,6 +265,7 @@ int main(int argc, char** argv) {
   detect->footer(bondline::apps::kDetectHelpFooter);
 
   const bondline::apps::MissionCommands mission_commands(app);
+  const bondline::apps::ServeCommand serve_command(app, loadScenarioArgument);
   const bondline::apps::SimCommand sim_command(app, loadScenarioArgument);
 
   try {
@@ -298,6 +300,7 @@ int main(int argc, char** argv) {
     }
     if (*detect) return bondline::apps::runDetectCommand(detect_options);
     if (mission_commands.selected()) return mission_commands.run();
+    if (serve_command.selected()) return serve_command.run();
     if (sim_command.selected()) return sim_command.run();
     if (*schema) return configSchema();
     if (*show) {
