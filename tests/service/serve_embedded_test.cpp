@@ -152,6 +152,9 @@ TEST_F(ServeEmbeddedTest, GivenAMissionThenItsEventStreamFollowsItToCompletionAn
   EXPECT_LT(result["placement_error_m"].get<double>(), 0.02);
   ASSERT_TRUE(result["orientation_dot"].is_number()) << result.dump();
   EXPECT_GE(result["orientation_dot"].get<double>(), 0.9995);
+  std::printf("pier-1: %zu events, placement %.4f m, orientation %.6f, bond %s, cure phase %.2f s\n", events.size(),
+              result["placement_error_m"].get<double>(), result["orientation_dot"].get<double>(),
+              result.value("bond", "").c_str(), phaseLength(view, "cure"));
   expectCompleteTimeline(view);
   EXPECT_GE(phaseLength(view, "cure"), kResinCure_s - 0.05);
   EXPECT_EQ(view["progress"].value("cure_remaining_s", -1.0), 0.0) << view["progress"].dump();
@@ -205,6 +208,8 @@ TEST_F(ServeEmbeddedTest, GivenAPauseDuringTheCureThenTheCureIsNotShortenedAndTh
   const double remaining_at_resume = resumed_view["progress"].value("cure_remaining_s", -1.0);
   EXPECT_GE(remaining_at_resume, 0.0);
   EXPECT_LE(remaining_at_resume, remaining_at_pause + 1e-6) << "the cure owed never grows";
+  std::printf("pier-2: paused with %.2f s of cure owed, resumed with %.2f s owed, %.2f s of mission time later\n",
+              remaining_at_pause, remaining_at_resume, resumed_view.value("now_s", 0.0) - paused_at_s);
 
   bool done = false;
   const json view = serve.waitForMission(
@@ -275,6 +280,10 @@ TEST_F(ServeEmbeddedTest, GivenAnAbortDuringTheApproachThenTheMissionIsAbortedAn
   EXPECT_FALSE(touched) << "the manipulator touched the wall after the abort";
   ASSERT_TRUE(last.is_object());
   EXPECT_LT(last["state"]["pose"]["position"][0].get<double>(), 6.0 - 0.3) << "clear of the pier wall (x = 6 m)";
+  std::printf("pier-3: after the abort the manipulator is %s at [%.2f, %.2f, %.2f]\n",
+              last["state"].value("armed", true) ? "hovering" : "landed",
+              last["state"]["pose"]["position"][0].get<double>(), last["state"]["pose"]["position"][1].get<double>(),
+              last["state"]["pose"]["position"][2].get<double>());
 
   const json view = serve.getJson("/v1/missions/pier-3");
   EXPECT_EQ(view.value("state", ""), "aborted");

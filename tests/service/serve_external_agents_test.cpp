@@ -76,11 +76,19 @@ TEST_F(ServeExternalAgentsTest, GivenTheSimInAnotherProcessThenAMissionRunsAndKi
       serve->follow("/v1/missions/remote-1/events", std::nullopt, detecting, kMissionTimeout_s);
   ASSERT_TRUE(!before.empty() && detecting(before.back())) << serve->failure() << "\n--- sim ---\n"
                                                              << sim->stderrText();
-  // The vehicles' states come from the other process: the manipulator is in the air.
-  const json manipulator = serve->getJson("/v1/fleet/manipulator");
-  ASSERT_TRUE(manipulator.is_object());
+  // The vehicles' states come from the other process: the manipulator takes off.
+  json manipulator = nullptr;
+  ASSERT_TRUE(pollFor(
+      [&] {
+        manipulator = serve->getJson("/v1/fleet/manipulator");
+        return manipulator.is_object() && manipulator["state"].is_object() &&
+               manipulator["state"].value("armed", false);
+      },
+      kMissionTimeout_s))
+      << manipulator.dump();
   EXPECT_EQ(manipulator.value("health", ""), "alive");
-  EXPECT_TRUE(manipulator["state"].value("armed", false)) << manipulator.dump();
+  EXPECT_EQ(manipulator.value("allocated_to", ""), "remote-1");
+  EXPECT_EQ(serve->getJson("/v1/missions/remote-1").value("outcome", ""), "in_progress");
 
   const auto killed_at = std::chrono::steady_clock::now();
   sim->sendSignal(SIGKILL);
@@ -134,18 +142,36 @@ TEST_F(ServeExternalAgentsTest, GivenTheSimInAnotherProcessThenAMissionCompletes
   const json view = serve->getJson("/v1/missions/remote-2");
   EXPECT_EQ(view.value("outcome", ""), "completed") << describeMission(view);
   EXPECT_EQ(view["phases"].size(), 7u) << view["phases"].dump();
-  sim->sendSignal(SIGTERM);
-  ASSERT_TRUE(sim->waitForExit(10.0));
-  EXPECT_TRUE(sim->exitedWith(0)) << sim->describeExit();
-  // A clean exit is a departure, not a loss.
+  // What the mission itself learnt over the bus (serve has no world of its
+  // own here to measure the bond on): where the manipulator found the resin.
+  ASSERT_TRUE(view["results"].is_object());
+  EXPECT_TRUE(view["results"]["blob_position"].is_array()) << view["results"].dump();
+  // The manipulator flies home and lands, on the sim's world.
   json vehicle = nullptr;
+  EXPECT_TRUE(pollFor(
+      [&] {
+        vehicle = serve->getJson("/v1/fleet/manipulator");
+        return vehicle.is_object() && vehicle["state"].is_object() && !vehicle["state"].value("armed", true);
+      },
+      kMissionTimeout_s))
+      << vehicle.dump();
+  EXPECT_LT(vehicle["state"]["pose"]["position"][2].get<double>(), 0.5) << "landed";
+  // A clean exit of the sim: its writers dispose the vehicles' instances, and
+  // serve stops counting them at once (no lease to wait for). The
+  // orchestrator's fleet knows alive, lost and unknown only, so a departed
+  // vehicle shows as lost.
+  sim->sendSignal(SIGTERM);
+  const auto stopped_at = std::chrono::steady_clock::now();
+  ASSERT_TRUE(sim->waitForExit(10.0));
+  EXPECT_TRUE(sim->exitedWith(0)) << sim->describeExit() << "\n" << sim->stderrText();
   EXPECT_TRUE(pollFor(
       [&] {
         vehicle = serve->getJson("/v1/fleet/manipulator");
         return vehicle.is_object() && vehicle.value("health", "") != "alive";
       },
-      kLossBound_s));
-  EXPECT_NE(vehicle.value("health", ""), "lost") << vehicle.dump();
+      kLossBound_s))
+      << vehicle.dump();
+  std::printf("sim SIGTERM -> serve stops counting the manipulator after %.3f s\n", secondsSince(stopped_at));
   serve->process().sendSignal(SIGTERM);
   ASSERT_TRUE(serve->process().waitForExit(10.0));
   EXPECT_TRUE(serve->process().exitedWith(0)) << serve->process().describeExit();

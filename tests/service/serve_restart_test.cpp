@@ -89,6 +89,9 @@ TEST(ServeRestart, GivenServeKilledMidMissionThenTheRestartShowsEverythingAndRec
   }
   for (std::size_t i = 1; i < everything.size(); ++i) EXPECT_GT(everything[i].id, everything[i - 1].id);
   EXPECT_GT(everything.back().id, last_seen) << "the ids continue after the restart";
+  std::printf("restart: %zu events seen before SIGKILL (last id %llu), %zu after the restart, reconciled as %s: %s\n",
+              before_kill.size(), static_cast<unsigned long long>(last_seen), everything.size(),
+              flying.value("state", "").c_str(), flying.value("reason", "").c_str());
   EXPECT_FALSE(everything.back().data["data"].value("reason", "").empty());
 
   // Resume where the killed stream stopped: exactly the rest.
