@@ -159,6 +159,9 @@ TEST(SimCommandInput, GivenBadFlagsOrABadScenarioThenExitTwoNamingIt) {
   std::ofstream(bad_scenario) << "scenario:\n  name: broken\nworld:\n  step_s: -1\n";
   const std::string no_interface = (directory / ("bondline-sim-dds-" + std::to_string(getpid()) + ".xml")).string();
   std::ofstream(no_interface) << "<CycloneDDS><Domain Id=\"any\"><General/></Domain></CycloneDDS>\n";
+  const std::string other_domain = (directory / ("bondline-sim-dds7-" + std::to_string(getpid()) + ".xml")).string();
+  std::ofstream(other_domain) << "<CycloneDDS><Domain Id=\"7\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
+                                 "</Interfaces></General></Domain></CycloneDDS>\n";
   const std::vector<Case> cases{
       {"sim bridge_mission --domain 999", "--domain"},
       {"sim bridge_mission --domain x", "--domain"},
@@ -170,6 +173,7 @@ TEST(SimCommandInput, GivenBadFlagsOrABadScenarioThenExitTwoNamingIt) {
       {"sim " + bad_scenario, "world.step_s"},
       {"sim bridge_mission --dds-config /nonexistent/site.xml", "--dds-config"},
       {"sim bridge_mission --dds-config " + no_interface, "NetworkInterface"},
+      {"sim bridge_mission --domain 42 --dds-config " + other_domain, "no <Domain> element for domain 42"},
   };
   for (const Case& c : cases) {
     const CommandResult result = runBondline(c.arguments);
@@ -179,6 +183,7 @@ TEST(SimCommandInput, GivenBadFlagsOrABadScenarioThenExitTwoNamingIt) {
   }
   std::filesystem::remove(bad_scenario);
   std::filesystem::remove(no_interface);
+  std::filesystem::remove(other_domain);
 }
 
 }  // namespace
