@@ -115,8 +115,8 @@ struct ServeSession::Implementation {
 
 void ServeSession::Implementation::stepService(double now_s) {
   clock_link->setMissionTime(now_s);
-  service->step(now_s);
   mission_time_s.store(now_s);
+  service->step(now_s);
   if (gate->isOpen()) return;
   const auto matched = static_cast<std::size_t>(std::max(0, bus_link->matchedAgents()));
   if (gate->update(expected_vehicles, service->fleet().bodyJson(), matched)) {
@@ -131,6 +131,9 @@ void ServeSession::Implementation::showProgress(const SteadyClock& wall, double&
   next_progress_wall = wall.nowSeconds() + kProgressPeriod;
   const double now = mission_time_s.load();
   std::string text = "[serve] t = " + std::to_string(static_cast<int>(now)) + " s";
+  if (const double elapsed = wall.nowSeconds(); elapsed > 1.0) {
+    text += ", " + std::to_string(static_cast<int>((now - summary.mission_time_s) / elapsed)) + "x";
+  }
   if (!gate->isOpen()) text += " | " + gate->waitingFor();
   const json missions = service->list("running").bodyJson().value("missions", json::array());
   for (const json& mission : missions) {
