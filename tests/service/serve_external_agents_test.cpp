@@ -112,9 +112,11 @@ TEST_F(ServeExternalAgentsTest, GivenTheSimInAnotherProcessThenAMissionRunsAndKi
 
   bool failed = false;
   const json view = serve->waitForMission(
-      "remote-1", [](const json& mission) { return isFinished(mission); }, kLossBound_s, &failed);
-  ASSERT_TRUE(failed) << "the mission did not end within " << kLossBound_s << " s of the loss: "
-                      << describeMission(view);
+      "remote-1", [](const json& mission) { return isFinished(mission); }, 2.0 * kLossBound_s, &failed);
+  const double failed_after_s = secondsSince(killed_at);
+  ASSERT_TRUE(failed) << "the mission did not end: " << describeMission(view);
+  std::printf("sim SIGKILL -> mission failed after %.3f s\n", failed_after_s);
+  EXPECT_LT(failed_after_s, kLossBound_s) << "the mission fails within 3 s of the kill";
   EXPECT_EQ(view.value("outcome", ""), "failed") << describeMission(view);
   EXPECT_NE(view.value("reason", "").find("lost"), std::string::npos) << view.value("reason", "");
   EXPECT_NE(view.value("reason", "").find("manipulator"), std::string::npos) << view.value("reason", "");
