@@ -48,3 +48,6 @@ target_link_libraries(bondline PRIVATE bondline_api)
 # `bondline serve` (issue 7).
 target_sources(bondline PRIVATE bondline/serve_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_service)
+# `bondline sim`: world and agents only, on a DDS domain (issue 7).
+target_sources(bondline PRIVATE bondline/sim_command.cpp)
+target_link_libraries(bondline PRIVATE bondline_bus)

@@ -87,3 +87,8 @@ target_link_libraries(fleet_peer PRIVATE bondline_runner bondline_bus bondline_c
 target_compile_definitions(fleet_peer PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(service_tests PRIVATE BONDLINE_FLEET_PEER="$<TARGET_FILE:fleet_peer>")
 add_dependencies(service_tests fleet_peer bondline)
+# End to end (issue 7): bondline serve and bondline sim as real processes on
+# loopback sockets and a private DDS domain; the tests drive them over HTTP.
+target_sources(service_tests PRIVATE service/bondline_process.cpp service/service_test_support.cpp
+  service/sim_process_test.cpp service/serve_embedded_test.cpp service/serve_restart_test.cpp
+  service/serve_external_agents_test.cpp)

@@ -19,6 +19,7 @@
 #include "mission_command.hpp"
 #include "plan_command.hpp"
 #include "serve_command.hpp"
+#include "sim_command.hpp"
 
 namespace {
 
@@ -278,8 +279,14 @@ int main(int argc, char** argv) {
 
   const bondline::apps::MissionCommands mission_commands(app);
   const bondline::apps::ServeCommand serve_command(app, loadScenarioArgument);
+  const bondline::apps::SimCommand sim_command(app, loadScenarioArgument);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // CLI11 prints the message naming the flag; --help and --version are not errors.
+    return app.exit(error) == 0 ? kExitCompleted : kExitBadInput;
+  }
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
@@ -307,6 +314,7 @@ int main(int argc, char** argv) {
     if (*detect) return bondline::apps::runDetectCommand(detect_options);
     if (mission_commands.selected()) return mission_commands.run();
     if (serve_command.selected()) return serve_command.run();
+    if (sim_command.selected()) return sim_command.run();
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);
