@@ -88,7 +88,14 @@ class ServeSessionTest : public ::testing::Test {
 TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMeasuredResult) {
   auto session = start(options());
   ASSERT_TRUE(session);
-  EXPECT_EQ(session->service().health().status, api::ServiceStatus::unavailable) << "not before the fleet reports";
+  // The fleet may report before the first look; whenever health says ok the
+  // fleet must already be connected, and before that it is unavailable.
+  const api::ServiceStatus first_health = session->service().health().status;
+  if (first_health == api::ServiceStatus::ok) {
+    EXPECT_TRUE(session->fleetConnected());
+  } else {
+    EXPECT_EQ(first_health, api::ServiceStatus::unavailable) << "not before the fleet reports";
+  }
   ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
   EXPECT_EQ(session->service().health().status, api::ServiceStatus::ok);
 
