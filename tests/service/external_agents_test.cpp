@@ -16,6 +16,7 @@
 
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/core/clock.hpp"
+#include "service_test_support.hpp"
 #include "bondline/service/serve.hpp"
 
 extern char** environ;
@@ -74,20 +75,14 @@ class ExternalAgentsTest : public ::testing::Test {
   void SetUp() override {
     claim_ = bus::DomainClaim::claim(bus::kPrivateDomainFirst, bus::kPrivateDomainCount);
     ASSERT_TRUE(claim_.has_value());
-    directory_ = fs::temp_directory_path() /
-                 ("bondline-external-" + std::to_string(::getpid()) + "-" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
   }
-  void TearDown() override { fs::remove_all(directory_); }
 
   service::ServeOptions options() const {
     service::ServeOptions options;
     options.scenario = loadScenarioFile(BONDLINE_SOURCE_DIR "/configs/scenarios/bridge_mission.yaml");
     options.external_agents = true;
     options.domain_id = claim_->id();
-    options.journal_path = (directory_ / "journal.sqlite").string();
+    options.journal_path = scratch_.path("journal.sqlite");
     return options;
   }
   static std::unique_ptr<service::ServeSession> start(const service::ServeOptions& options) {
@@ -100,7 +95,7 @@ class ExternalAgentsTest : public ::testing::Test {
   }
 
   std::optional<bus::DomainClaim> claim_;
-  fs::path directory_;
+  ScratchDirectory scratch_{"external"};
 };
 
 TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostAndTheMissionFailsWithin3Seconds) {

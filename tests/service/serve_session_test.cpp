@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "bondline/core/clock.hpp"
+#include "service_test_support.hpp"
 
 namespace bondline::testing {
 namespace {
@@ -46,20 +47,12 @@ json request(const std::string& id, const std::string& site = "pier-wall") {
 
 class ServeSessionTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("bondline-serve-" + std::to_string(::getpid()) + "-" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
 
   service::ServeOptions options() const {
     service::ServeOptions options;
     options.scenario = shortCureScenario();
     options.real_time_factor = 0.0;
-    options.journal_path = (directory_ / "journal.sqlite").string();
+    options.journal_path = scratch_.path("journal.sqlite");
     return options;
   }
   static std::unique_ptr<service::ServeSession> start(const service::ServeOptions& options) {
@@ -82,7 +75,7 @@ class ServeSessionTest : public ::testing::Test {
     return session.service().events("", 0, SIZE_MAX).events;
   }
 
-  fs::path directory_;
+  ScratchDirectory scratch_{"serve"};
 };
 
 TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMeasuredResult) {
