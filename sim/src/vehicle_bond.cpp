@@ -22,6 +22,10 @@ constexpr double kOverlapReuseDistance = 2e-5;  // m
 }  // namespace
 
 void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRaycaster& scene, const PaintMap& paint) {
+  // The gripper opens on the command's rising edge: a command still held
+  // after the ground crew loaded a new sensor does not drop that one too.
+  const bool release_now = command.release_payload && !release_command_held;
+  release_command_held = command.release_payload;
   if (!parameters.arm || truth.payload_released) return;
   const ArmParameters& arm = *parameters.arm;
   if (!bond_monitor) bond_monitor.emplace(bond_parameters);
@@ -55,7 +59,7 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
     }
   }
   bond_monitor->update(inputs, context.dt);
-  if (command.release_payload) {
+  if (release_now) {
     truth.bond = bond_monitor->release(inputs.time_s);
     truth.payload_released = true;
     const Quaternion tool_orientation = truth.contact_face.orientation;
@@ -67,7 +71,9 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
     const dReal* velocity = dBodyGetLinearVel(tool);
     release.linear_velocity = Vector3(velocity[0], velocity[1], velocity[2]);
     release.bonded = truth.bond.state == BondState::formed;
+    release.bond = truth.bond;
     pending_release = release;
+    tool_part_with_sensor = CarriedToolPart{tool_part_mass, tool_part_inertia, tool_part_centre};
     // The tool goes on without it: no payload geom, the payload's mass taken
     // off link 3's body (its centre of mass is kept where it was: ODE wants
     // the body origin there, and the 1-2 cm shift is below what the servos
@@ -84,5 +90,27 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
     truth.bond = bond_monitor->record();
   }
 }
+
+bool SimulatedVehicle::Impl::loadSensor() {
+  if (!parameters.arm || !truth.payload_released || !tool_part_with_sensor) return false;
+  const ArmParameters& arm = *parameters.arm;
+  dGeomEnable(payload_geom);
+  dMass body_mass;
+  dBodyGetMass(tool, &body_mass);
+  dMassAdjust(&body_mass, body_mass.mass + arm.payload_mass);
+  dBodySetMass(tool, &body_mass);
+  tool_part_mass = tool_part_with_sensor->mass;
+  tool_part_inertia = tool_part_with_sensor->inertia;
+  tool_part_centre = tool_part_with_sensor->centre;
+  tool_part_with_sensor.reset();
+  // A fresh sensor, a fresh bond: nothing of the last one's cure carries over.
+  truth.payload_released = false;
+  truth.bond = BondRecord{};
+  bond_monitor.reset();
+  last_overlap.reset();
+  return true;
+}
+
+bool SimulatedVehicle::loadSensor() { return impl_->loadSensor(); }
 
 }  // namespace bondline::sim

@@ -322,7 +322,7 @@ struct World::Impl {
       dGeomSetData(geom, probe_tags.back().get());
       has_debris = true;
     }
-    released_sensors.push_back(ReleasedSensor{body, ReleasedSensorTruth{vehicle_id, release.pose, release.bonded}});
+    released_sensors.push_back(ReleasedSensor{body, ReleasedSensorTruth{vehicle_id, release.pose, release.bonded, release.bond}});
   }
   std::vector<ReleasedSensor> released_sensors;
 

@@ -76,8 +76,19 @@ struct SimulatedVehicle::Impl {
     double mass = 0.0;
     Vector3 linear_velocity = Vector3::Zero();
     bool bonded = false;
+    BondRecord bond;
   };
   std::optional<SensorRelease> pending_release;
+  // The rod-and-sensor part as it was while the sensor was carried, restored
+  // when a new sensor is loaded (loadSensor).
+  struct CarriedToolPart {
+    double mass = 0.0;
+    Matrix3 inertia = Matrix3::Zero();
+    Vector3 centre = Vector3::Zero();
+  };
+  std::optional<CarriedToolPart> tool_part_with_sensor;
+  bool release_command_held = false;  // the last step's release command
+  bool loadSensor();
   void applyForces(const StepContext& context);
   void afterStep(const StepContext& context);
   void noteContact(GeomRole own_role, int other_key, bool other_is_ground);

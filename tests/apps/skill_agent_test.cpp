@@ -135,6 +135,7 @@ TEST(SkillAgent, GivenTheManipulatorWhenTheMountingSkillsRunInOrderThenEachSucce
   }
   EXPECT_GE(running, 30);
 
+  EXPECT_FALSE(rig.vehicle.loadSensor()) << "the sensor is still carried";
   const SkillStatus detached = rig.runGoal(goalOf(SkillKind::detach), 20.0);
   ASSERT_EQ(detached.state, SkillState::succeeded) << detached.reason;
   EXPECT_FALSE(rig.vehicle.truth().tool_in_contact);
@@ -151,6 +152,16 @@ TEST(SkillAgent, GivenTheManipulatorWhenTheMountingSkillsRunInOrderThenEachSucce
   for (int i = 0; i < 500; ++i) rig.step();
   EXPECT_FALSE(rig.agent.state(rig.world.timeSeconds()).armed);
   EXPECT_LT(rig.world.releasedSensors()[0].pose.position.z(), 0.1);  // it fell to the ground
+  EXPECT_EQ(rig.vehicle.truth().collisions, 0);
+
+  // The ground crew loads a new sensor: a fresh bond record on the vehicle,
+  // the released one keeps its own.
+  ASSERT_TRUE(rig.vehicle.loadSensor());
+  EXPECT_FALSE(rig.vehicle.truth().payload_released);
+  EXPECT_EQ(rig.vehicle.truth().bond.state, sim::BondState::none);
+  EXPECT_FALSE(rig.vehicle.loadSensor()) << "a sensor is carried already";
+  EXPECT_EQ(rig.world.releasedSensors()[0].bond.state, sim::BondState::failed);
+  for (int i = 0; i < 500; ++i) rig.step();
   EXPECT_EQ(rig.vehicle.truth().collisions, 0);
 }
 

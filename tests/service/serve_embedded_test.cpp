@@ -300,7 +300,8 @@ TEST_F(ServeEmbeddedTest, GivenTwoMissionsThenTheSecondQueuesAndStartsAfterTheFi
   ServeProcess serve(journal_, arguments());
   ASSERT_TRUE(serve.ready()) << serve.failure();
   ASSERT_EQ(serve.post("/v1/missions", missionRequest("first", kResinCure_s)).status, 201);
-  const api::ClientResponse second = serve.post("/v1/missions", missionRequest("second", kResinCure_s));
+  // Another site on the pier: the first sensor stays bonded where it was put.
+  const api::ClientResponse second = serve.post("/v1/missions", missionRequest("second", kResinCure_s, "pier-wall-north"));
   ASSERT_EQ(second.status, 201) << second.body;
   EXPECT_EQ(json::parse(second.body).value("state", ""), "queued");
   const json queued = serve.getJson("/v1/missions?state=queued");
@@ -342,6 +343,16 @@ TEST_F(ServeEmbeddedTest, GivenTwoMissionsThenTheSecondQueuesAndStartsAfterTheFi
   ASSERT_EQ(list["missions"].size(), 2u) << list.dump();
   EXPECT_EQ(list["missions"][0].value("id", ""), "first");
   EXPECT_EQ(list["missions"][1].value("id", ""), "second");
+  // The ground crew loaded a new sensor after the first landed: each mission
+  // mounted its own, on its own resin.
+  for (const std::string id : {"first", "second"}) {
+    const json view = serve.waitForMission(
+        id, [](const json& mission) { return isFinished(mission) && mission["result"].is_object(); }, 10.0);
+    const json& result = view["result"];
+    EXPECT_EQ(result.value("bond", ""), "formed") << id << ": " << result.dump();
+    ASSERT_TRUE(result["placement_error_m"].is_number()) << id << ": " << result.dump();
+    EXPECT_LT(result["placement_error_m"].get<double>(), 0.02) << id;
+  }
   const json first_view = serve.getJson("/v1/missions/first");
   const json second_view = serve.getJson("/v1/missions/second");
   ASSERT_FALSE(first_view["phases"].empty());

@@ -133,11 +133,15 @@ TEST_F(ServeSessionTest, GivenTwoMissionsThenTheSecondQueuesAndIsMeasuredOnItsOw
   const json& result = second["result"];
   ASSERT_TRUE(result["paint_centroid_m"].is_array()) << result.dump();
   EXPECT_NEAR(result["paint_centroid_m"][1].get<double>(), 1.0, 0.05) << result.dump();
-  // The manipulator carries one sensor, and the first mission bonded it.
-  EXPECT_EQ(result["bond"], "failed");
-  EXPECT_THAT(result["bond_reason"].get<std::string>(), HasSubstr("earlier mission"));
-  EXPECT_TRUE(result["sensor_position_m"].is_null());
-  EXPECT_TRUE(result["placement_error_m"].is_null());
+  // The ground crew loaded a new sensor once the manipulator had landed: the
+  // second mission mounted its own, on its own blob, apart from the first.
+  EXPECT_EQ(result["bond"], "formed") << result.dump();
+  ASSERT_TRUE(result["sensor_position_m"].is_array()) << result.dump();
+  EXPECT_NEAR(result["sensor_position_m"][1].get<double>(), 1.0, 0.05) << result.dump();
+  ASSERT_TRUE(result["placement_error_m"].is_number()) << result.dump();
+  EXPECT_LT(result["placement_error_m"].get<double>(), 0.02) << result.dump();
+  ASSERT_TRUE(first["result"]["sensor_position_m"].is_array()) << first["result"].dump();
+  EXPECT_NEAR(first["result"]["sensor_position_m"][1].get<double>(), 0.0, 0.05) << first["result"].dump();
 }
 
 TEST_F(ServeSessionTest, GivenARestartOnTheSameJournalThenTheStartedMissionIsInterruptedAndTimeGoesOn) {

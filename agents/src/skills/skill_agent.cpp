@@ -46,6 +46,9 @@ void SkillAgent::update(double time_s) {
   if (command.armed && !stack_.armed()) {
     stack_.resetIntegrators();
     stack_.arm();
+    // A new flight: the gripper holds whatever sensor is on the rod now (the
+    // ground crew may have loaded one since the last release).
+    payload_released_ = false;
   } else if (!command.armed && stack_.armed()) {
     stack_.disarm();
   }
@@ -53,7 +56,7 @@ void SkillAgent::update(double time_s) {
   ActuatorCommand actuators = stack_.update(time_s, estimate_);
   actuators.spray_on = last_tick_.spray_on;
   actuators.camera_enabled = last_tick_.camera_enabled;
-  // Once let go, the sensor stays released.
+  // Once let go, the gripper stays open for the rest of the flight.
   payload_released_ = payload_released_ || last_tick_.release_payload;
   actuators.release_payload = payload_released_;
   hardware_.write(actuators);

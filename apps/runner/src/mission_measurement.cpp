@@ -94,18 +94,15 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
     return;
   }
   if (sensorsReleasedBy(world, manipulator_id) <= window.sensors_released_before) {
-    entry.bond_reason = window.sensors_released_before > 0
-                            ? "no sensor released in this mission: the manipulator released the one it carries in an "
-                              "earlier mission (the simulation does not reload it)"
-                            : "the sensor was never released";
+    entry.bond_reason = "the sensor was never released in this mission";
     return;
   }
-  const sim::VehicleTruth& truth = world.vehicle(manipulator).truth();
-  entry.bond = truth.bond.state == sim::BondState::formed ? "formed" : "failed";
-  entry.bond_reason = truth.bond.reason;
-  // The latest sensor this manipulator let go of.
+  // The latest sensor this manipulator let go of (the ground crew loads a new
+  // one once it has landed, so the vehicle's own bond record may be fresh).
   for (const sim::ReleasedSensorTruth& sensor : world.releasedSensors()) {
     if (sensor.vehicle_id != manipulator_id) continue;
+    entry.bond = sensor.bond.state == sim::BondState::formed ? "formed" : "failed";
+    entry.bond_reason = sensor.bond.reason;
     const Vector3 axis = sensor.pose.orientation * Vector3::UnitX();
     const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
     const Vector3 face_centre = sensor.pose.position + half_thickness * axis;

@@ -48,6 +48,15 @@ bool SimulatedFleet::step() {
   implementation_->world.step();
   if (++step_count_ % exchange_steps_ != 0) return false;
   const double now = implementation_->world.timeSeconds();
+  if (options_.reload_sensor_when_landed) {
+    for (std::size_t i = 0; i < implementation_->agents.size(); ++i) {
+      sim::SimulatedVehicle& vehicle = implementation_->world.vehicle(i);
+      const sim::VehicleTruth& truth = vehicle.truth();
+      if (truth.payload_released && truth.feet_on_ground && !implementation_->agents[i]->state(now).armed) {
+        vehicle.loadSensor();
+      }
+    }
+  }
   for (auto& host : implementation_->hosts) host->exchange(now);
   return true;
 }

@@ -79,7 +79,7 @@ struct ActuatorCommand {
   Vector3 joint_torques = Vector3::Zero();  // N m, arm joints 1..3
   bool spray_on = false;        // open the nozzle (sprayer)
   bool camera_enabled = false;  // stream RGB-D frames (rendering costs time: on only while needed)
-  bool release_payload = false; // let go of the sensor at the tool's tip (once; it stays released)
+  bool release_payload = false; // let go of the sensor at the tool's tip (on the rising edge; held open while true)
 };
 
 class VehicleHardware {

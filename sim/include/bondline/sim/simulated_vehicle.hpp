@@ -45,6 +45,12 @@ class SimulatedVehicle final : public VehicleHardware {
   void write(const ActuatorCommand& command) override;
 
   const VehicleTruth& truth() const;
+  // The ground crew's part: a new sensor (hardener-coated) on the rod after
+  // the last one was released, with its mass back on the tool and a fresh
+  // bond record. False (and nothing changes) when a sensor is still carried
+  // or the vehicle has no arm. The caller decides when a crew could do it
+  // (SimulatedFleet: landed and disarmed).
+  bool loadSensor();
   Impl& impl() { return *impl_; }
 
  private:

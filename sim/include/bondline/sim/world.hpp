@@ -29,6 +29,7 @@ struct ReleasedSensorTruth {
   std::string vehicle_id;
   Pose pose;            // payload box centre and orientation (x: the tool axis at release)
   bool bonded = false;
+  BondRecord bond;      // the bond as decided at release
 };
 
 class World {

@@ -32,6 +32,9 @@ namespace bondline::runner {
 struct SimulatedFleetOptions {
   double exchange_period_s = 0.01;  // simulation time between bus exchanges
   double state_rate_hz = 20.0;      // vehicle state on the bus
+  // The ground crew: a manipulator that has released its sensor gets a new
+  // one once it stands landed and disarmed, so queued missions each mount one.
+  bool reload_sensor_when_landed = true;
 };
 
 class SimulatedFleet {
