@@ -122,8 +122,19 @@ TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostA
   RecordProperty("kill_to_failed_ms", static_cast<int>(detected_s * 1000.0));
   EXPECT_LT(detected_s, 3.0) << "the loss is noticed within 3 s";
   EXPECT_THAT(view(*session, "pier-1")["reason"].get<std::string>(), HasSubstr("lost"));
-  const json fleet = session->service().fleet().bodyJson();
-  for (const json& vehicle : fleet["vehicles"]) EXPECT_EQ(vehicle["health"], "lost") << vehicle.dump();
+  // Each vehicle's participant has its own lease: the mission fails at the
+  // first loss, the other vehicle's may be reported a moment later, but all
+  // within 3 s of the kill.
+  const auto all_lost = [&] {
+    const json fleet = session->service().fleet().bodyJson();
+    for (const json& vehicle : fleet["vehicles"]) {
+      if (vehicle["health"] != "lost") return false;
+    }
+    return !fleet["vehicles"].empty();
+  };
+  EXPECT_TRUE(waitFor(all_lost, std::max(0.0, 3.0 - wall.nowSeconds()) + 0.05))
+      << session->service().fleet().bodyJson().dump();
+  EXPECT_LT(wall.nowSeconds(), 3.1) << "every vehicle is lost within 3 s of the kill";
   EXPECT_LT(session->missionTime() - time_at_kill, 0.5) << "no agent clock, no mission time passing";
   EXPECT_TRUE(session->running()) << session->failure();
 }
