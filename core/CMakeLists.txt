@@ -2,6 +2,7 @@ add_library(bondline_core
   src/frames.cpp
   src/random.cpp
   src/parameter_reader.cpp
+  src/closest_name.cpp
   src/vehicle_parameters.cpp
   src/world_parameters.cpp
   src/scenario_parameters.cpp

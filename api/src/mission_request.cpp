@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "bondline/core/closest_name.hpp"
+
 namespace bondline::api {
 namespace {
 
@@ -24,21 +26,6 @@ const char* typeName(const json& value) {
   if (value.is_array()) return "an array";
   if (value.is_object()) return "an object";
   return "null";
-}
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 // Reads one object's fields, remembering which failed so the range checks that
@@ -98,12 +85,8 @@ class FieldReader {
     for (const auto& [key, value] : object_.items()) {
       if (known_.contains(key)) continue;
       std::string reason = "unknown field";
-      for (const std::string& candidate : known_) {
-        if (editDistance(key, candidate) <= 2) {
-          reason += " (did you mean '" + candidate + "'?)";
-          break;
-        }
-      }
+      const std::string nearest = closestName(key, known_);
+      if (!nearest.empty()) reason += " (did you mean '" + nearest + "'?)";
       fail(key, reason);
     }
   }
@@ -222,20 +205,12 @@ ParsedMissionRequest parseMissionRequest(const json& request, const SiteCatalog&
   }
   if (!errors.empty()) return parsed;
 
-  json hints = json::object();
-  if (spec.hints.spray_standoff_m) hints["spray_standoff_m"] = *spec.hints.spray_standoff_m;
-  if (spec.hints.detect_standoff_m) hints["detect_standoff_m"] = *spec.hints.detect_standoff_m;
-  if (spec.hints.approach_speed_mps) hints["approach_speed_mps"] = *spec.hints.approach_speed_mps;
-  parsed.normalized = {{"id", spec.id},
-                       {"site", site_json},
-                       {"force_n", spec.force_n},
-                       {"cure_s", spec.cure_s},
-                       {"worklife_s", spec.worklife_s},
-                       {"sensor", spec.sensor_type},
-                       {"spray_duration_s", spec.spray_duration_s},
-                       {"sprayer", spec.sprayer_id},
-                       {"manipulator", spec.manipulator_id},
-                       {"hints", hints}};
+  // The mission as behaviors keeps it, with the site as the client named it
+  // in place of the resolved target and normal.
+  parsed.normalized = behaviors::toJson(spec);
+  parsed.normalized.erase("target");
+  parsed.normalized.erase("normal");
+  parsed.normalized["site"] = site_json;
   return parsed;
 }
 

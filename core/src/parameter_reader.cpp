@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "bondline/core/closest_name.hpp"
+
 namespace bondline {
 namespace {
 
@@ -42,20 +44,6 @@ std::optional<double> parseNumber(const YAML::Node& node) {
   }
 }
 
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
 
 }  // namespace
 
@@ -105,15 +93,7 @@ ParameterReader::~ParameterReader() {
     const std::string key = item.first.as<std::string>("");
     if (consumed_.count(key)) continue;
     std::string reason = "unknown key";
-    std::string best;
-    std::size_t best_distance = 3;
-    for (const std::string& candidate : known) {
-      const std::size_t distance = editDistance(key, candidate);
-      if (distance < best_distance) {
-        best_distance = distance;
-        best = candidate;
-      }
-    }
+    const std::string best = closestName(key, known);
     if (!best.empty()) reason += " (did you mean '" + best + "'?)";
     errors_->add(childPath(key), reason);
   }

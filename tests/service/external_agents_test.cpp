@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <filesystem>
 #include <functional>
 #include <thread>
 
@@ -27,7 +26,6 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using nlohmann::json;
-namespace fs = std::filesystem;
 
 constexpr double kWallTimeout = 240.0;
 
@@ -57,17 +55,7 @@ class FleetPeer {
 };
 
 bool waitFor(const std::function<bool()>& done, double timeout_s = kWallTimeout) {
-  const SteadyClock wall;
-  while (wall.nowSeconds() < timeout_s) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-json request(const std::string& id) {
-  return {{"id", id}, {"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 5.0}, {"worklife_s", 600.0},
-          {"sensor", "accelerometer"}};
+  return pollFor(done, timeout_s, std::chrono::milliseconds(10));
 }
 
 class ExternalAgentsTest : public ::testing::Test {
@@ -104,7 +92,7 @@ TEST_F(ExternalAgentsTest, GivenThePeerIsKilledMidMissionThenItsVehiclesAreLostA
   auto session = start(options());
   ASSERT_TRUE(session);
   ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }, 30.0)) << "the peer's fleet never reported";
-  ASSERT_EQ(session->service().submit(request("pier-1")).status, api::ServiceStatus::created);
+  ASSERT_EQ(session->service().submit(missionRequest("pier-1", 5.0)).status, api::ServiceStatus::created);
   // Some seconds into the flight (a mission can reach spray/transit at once, at the peer's first state).
   ASSERT_TRUE(waitFor([&] {
     const json mission = view(*session, "pier-1");
@@ -147,7 +135,7 @@ TEST_F(ExternalAgentsTest, GivenTheServiceRestartsWhileThePeerRunsThenTheMission
     auto session = start(options());
     ASSERT_TRUE(session);
     ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }, 30.0));
-    ASSERT_EQ(session->service().submit(request("pier-1")).status, api::ServiceStatus::created);
+    ASSERT_EQ(session->service().submit(missionRequest("pier-1", 5.0)).status, api::ServiceStatus::created);
     ASSERT_TRUE(waitFor([&] { return view(*session, "pier-1")["state"] == "cure/hold"; }))
         << view(*session, "pier-1").dump();
     stopped_at = session->missionTime();

@@ -40,11 +40,6 @@ bool flying(const json& view) {
   return state != "queued" && state != "preflight" && view.value("outcome", "") == "in_progress";
 }
 
-json request(const std::string& id, const std::string& site = "pier-wall") {
-  return {{"id", id},       {"site", site},        {"force_n", 5.0},
-          {"cure_s", 5.0},  {"worklife_s", 600.0}, {"sensor", "accelerometer"}};
-}
-
 class ServeSessionTest : public ::testing::Test {
  protected:
 
@@ -61,12 +56,7 @@ class ServeSessionTest : public ::testing::Test {
     return std::move(started.session);
   }
   static bool waitFor(const std::function<bool()>& done, double timeout_s = kWallTimeout) {
-    const SteadyClock wall;
-    while (wall.nowSeconds() < timeout_s) {
-      if (done()) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
+    return pollFor(done, timeout_s);
   }
   static json view(service::ServeSession& session, const std::string& id) {
     return session.service().get(id).bodyJson();
@@ -92,7 +82,7 @@ TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMea
   ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
   EXPECT_EQ(session->service().health().status, api::ServiceStatus::ok);
 
-  const api::ServiceReply created = session->service().submit(request("pier-1"));
+  const api::ServiceReply created = session->service().submit(missionRequest("pier-1", 5.0));
   ASSERT_EQ(created.status, api::ServiceStatus::created) << created.message << behaviors::joinFieldErrors(created.errors);
   EXPECT_EQ(created.body["request"]["site"]["name"], "pier-wall");
   ASSERT_TRUE(waitFor([&] { return !view(*session, "pier-1")["result"].is_null(); })) << view(*session, "pier-1").dump();
@@ -118,8 +108,8 @@ TEST_F(ServeSessionTest, GivenTwoMissionsThenTheSecondQueuesAndIsMeasuredOnItsOw
   auto session = start(options());
   ASSERT_TRUE(session);
   ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
-  ASSERT_EQ(session->service().submit(request("first")).status, api::ServiceStatus::created);
-  ASSERT_EQ(session->service().submit(request("second", "pier-wall-north")).status, api::ServiceStatus::created);
+  ASSERT_EQ(session->service().submit(missionRequest("first", 5.0)).status, api::ServiceStatus::created);
+  ASSERT_EQ(session->service().submit(missionRequest("second", 5.0, "pier-wall-north")).status, api::ServiceStatus::created);
   EXPECT_EQ(view(*session, "second")["state"], "queued");
   ASSERT_TRUE(waitFor([&] { return !view(*session, "second")["result"].is_null(); })) << view(*session, "second").dump();
 
@@ -150,8 +140,8 @@ TEST_F(ServeSessionTest, GivenARestartOnTheSameJournalThenTheStartedMissionIsInt
     auto session = start(options());
     ASSERT_TRUE(session);
     ASSERT_TRUE(waitFor([&] { return session->fleetConnected(); }));
-    ASSERT_EQ(session->service().submit(request("first")).status, api::ServiceStatus::created);
-    ASSERT_EQ(session->service().submit(request("second", "pier-wall-north")).status, api::ServiceStatus::created);
+    ASSERT_EQ(session->service().submit(missionRequest("first", 5.0)).status, api::ServiceStatus::created);
+    ASSERT_EQ(session->service().submit(missionRequest("second", 5.0, "pier-wall-north")).status, api::ServiceStatus::created);
     ASSERT_TRUE(waitFor([&] { return flying(view(*session, "first")); }))
         << view(*session, "first").dump();
     EXPECT_EQ(view(*session, "second")["state"], "queued");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pressing_force.hpp"
+
 namespace bondline::runner {
 namespace {
 
@@ -21,7 +23,7 @@ constexpr std::size_t kResponseBuckets = 10;
 ContactStatistics::ContactStatistics(const VehicleSetup& setup, const WorldParameters& world)
     : task_(*setup.contact),
       world_(world),
-      tool_weight_n_((setup.vehicle.arm->tool_mass + setup.vehicle.arm->payload_mass) * world.gravity),
+      tool_weight_n_(toolWeightNewtons(*setup.vehicle.arm, world.gravity)),
       inward_(-setup.contact->normal.normalized()) {}
 
 void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const contact::ContactMission& mission) {
@@ -32,9 +34,7 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
   if (truth.tool_contact_element >= 0) touched_element_ = truth.tool_contact_element;
   if (!first_touch_s_ || hold_end_s_) return;
 
-  // The arm's force on the tool less what holds the tool up is what it presses with.
-  const Vector3 pressing = truth.force_torque.force_world - Vector3(0.0, 0.0, tool_weight_n_);
-  window_sum_ += pressing.dot(inward_);
+  window_sum_ += pressingForce(truth, tool_weight_n_).dot(inward_);
   if (++window_count_ == kAveragingSteps) {
     samples_.push_back(Sample{time_s, window_sum_ / kAveragingSteps});
     window_sum_ = 0.0;

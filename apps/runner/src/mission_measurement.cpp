@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bondline/runner/simulated_fleet.hpp"
+#include "pressing_force.hpp"
 #include "bondline/sim/paint_map.hpp"
 #include "bondline/sim/scene_raycaster.hpp"
 #include "bondline/sim/world.hpp"
@@ -16,14 +17,8 @@ void CureForceStatistics::sample(SimulatedFleet& fleet, std::size_t manipulator_
   if (manipulator_index >= fleet.agentCount()) return;
   const sim::SimulatedVehicle& vehicle = fleet.world().vehicle(manipulator_index);
   if (!vehicle.parameters().arm) return;
-  // What the sensor presses on the surface with: the arm's force on the tool
-  // less what holds the tool up, along the inward normal. The raw reading
-  // along the tool axis adds the weight's share, most of it on a surface seen
-  // from below (0.8 N of the 5 N on the 68 degree girder).
-  const ArmParameters& arm = *vehicle.parameters().arm;
-  const double tool_weight_n = (arm.tool_mass + arm.payload_mass) * fleet.world().parameters().gravity;
-  const Vector3 pressing = vehicle.truth().force_torque.force_world - Vector3(0.0, 0.0, tool_weight_n);
-  add(-pressing.dot(surface_normal.normalized()), dt_s);
+  const double tool_weight_n = toolWeightNewtons(*vehicle.parameters().arm, fleet.world().parameters().gravity);
+  add(-pressingForce(vehicle.truth(), tool_weight_n).dot(surface_normal.normalized()), dt_s);
 }
 
 void CureForceStatistics::add(double force_n, double dt_s) {

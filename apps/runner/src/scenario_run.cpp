@@ -19,6 +19,7 @@
 #include "mission_run.hpp"
 #include "detection_statistics.hpp"
 #include "plot_writer.hpp"
+#include "pressing_force.hpp"
 #include "telemetry_writer.hpp"
 
 namespace bondline::runner {
@@ -83,8 +84,7 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
     if (write_files) {
       const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
       const double tool_weight =
-          setup.vehicle.arm ? (setup.vehicle.arm->tool_mass + setup.vehicle.arm->payload_mass) * scenario.world.gravity
-                            : 0.0;
+          setup.vehicle.arm ? toolWeightNewtons(*setup.vehicle.arm, scenario.world.gravity) : 0.0;
       telemetry.push_back(std::make_unique<TelemetryWriter>(
           options.output_directory + "/" + name, setup.vehicle.arm.has_value(),
           setup.contact.has_value() && setup.vehicle.arm.has_value(), setup.vehicle.airframe.rotors.size(), tool_weight));

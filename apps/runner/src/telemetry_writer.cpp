@@ -3,6 +3,8 @@
 #include <array>
 #include <charconv>
 
+#include "pressing_force.hpp"
+
 namespace bondline::runner {
 
 TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, bool has_contact, std::size_t rotor_count,
@@ -109,12 +111,6 @@ void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim:
     line.fixed(truth.contact_face.position, 5);
   }
   line.writeTo(file_);
-}
-
-Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n) {
-  // The arm's force on the tool, less what holds the tool up: what the tool
-  // presses on the surface with (tool accelerations neglected).
-  return truth.force_torque.force_world - Vector3(0.0, 0.0, tool_weight_n);
 }
 
 }  // namespace bondline::runner

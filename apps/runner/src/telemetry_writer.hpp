@@ -24,6 +24,4 @@ class TelemetryWriter {
   double tool_weight_n_;
 };
 
-Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n);
-
 }  // namespace bondline::runner

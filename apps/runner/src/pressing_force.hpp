@@ -1,0 +1,23 @@
+#pragma once
+// What the sensor presses on the surface with, from the simulation's truth:
+// the arm's force on the tool less what holds the tool up (its and the
+// payload's weight; tool accelerations neglected). Along the inward normal it
+// is the contact force; the raw F/T reading along the tool axis adds the
+// weight's share, most of it on a surface seen from below (0.8 N of the 5 N on
+// the 68 degree girder). One definition for the contact scenarios, the mission
+// reports and the telemetry.
+#include "bondline/core/frames.hpp"
+#include "bondline/core/vehicle_parameters.hpp"
+#include "bondline/sim/simulated_vehicle.hpp"
+
+namespace bondline::runner {
+
+inline double toolWeightNewtons(const ArmParameters& arm, double gravity) {
+  return (arm.tool_mass + arm.payload_mass) * gravity;
+}
+
+inline Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n) {
+  return truth.force_torque.force_world - Vector3(0.0, 0.0, tool_weight_n);
+}
+
+}  // namespace bondline::runner
