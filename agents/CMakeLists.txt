@@ -17,6 +17,7 @@ add_library(bondline_agents
   src/contact/contact_controller.cpp
   src/contact/force_controlled_motion.cpp
   src/contact/contact_mission.cpp
+  src/contact/surface_stiffness_estimator.cpp
   src/vehicle_agent.cpp
   src/planning/model_in_the_loop.cpp
   src/skills/flight_skills.cpp

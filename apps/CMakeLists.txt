@@ -27,6 +27,7 @@ bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
         contact_wall=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_wall.yaml
         contact_incline68=${PROJECT_SOURCE_DIR}/configs/scenarios/contact_incline68.yaml
         beta_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/beta_sweep.yaml
+        stiffness_sweep=${PROJECT_SOURCE_DIR}/configs/scenarios/stiffness_sweep.yaml
         bridge_mission=${PROJECT_SOURCE_DIR}/configs/scenarios/bridge_mission.yaml
         bridge_mission_incline=${PROJECT_SOURCE_DIR}/configs/scenarios/bridge_mission_incline.yaml
         spray_detect=${PROJECT_SOURCE_DIR}/configs/scenarios/spray_detect.yaml)

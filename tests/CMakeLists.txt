@@ -74,7 +74,7 @@ bondline_test(api_tests
           api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(api_tests bondline)
-target_sources(agents_tests PRIVATE agents/contact_controller_test.cpp)
+target_sources(agents_tests PRIVATE agents/contact_controller_test.cpp agents/surface_stiffness_estimator_test.cpp)
 # `bondline serve` (issue 7): its pieces and the embedded session in-process.
 bondline_test(service_tests
   SOURCES service/mission_clock_test.cpp service/mission_clock_link_test.cpp service/fleet_gate_test.cpp

@@ -68,7 +68,7 @@ bool writeReport(const std::string& path, const std::string& json) {
 
 int runSweep(const bondline::ScenarioParameters& scenario, const bondline::runner::RunOptions& options,
              const std::string& report_path) {
-  const bondline::runner::SweepReport sweep = bondline::runner::runBetaSweep(scenario, options);
+  const bondline::runner::SweepReport sweep = bondline::runner::runSweep(scenario, options);
   const std::string json = bondline::runner::toJson(sweep);
   std::ofstream(options.output_directory + "/sweep.json") << json << "\n";
   if (!writeReport(report_path, json)) return kExitBadInput;
@@ -78,9 +78,13 @@ int runSweep(const bondline::ScenarioParameters& scenario, const bondline::runne
     for (const auto& vehicle : run.report.vehicles) {
       if (!vehicle.contact) continue;
       const auto& contact = *vehicle.contact;
-      std::printf("  %s = %.2f: %s, force error %.2f %%, std %.3f N, settling %.2f s, overshoot %.1f %%, lost %d\n",
+      std::printf("  %s = %g: %s, force error %.2f %%, std %.3f N, settling %.2f s, overshoot %.1f %%, lost %d, "
+                  "orientation %.5f, placement %.4f m, stiffness %s %.3g N/m\n",
                   sweep.parameter.c_str(), run.value, run.report.outcome.c_str(), contact.force_mean_error_pct,
-                  contact.force_std_n, contact.settling_time_s, contact.overshoot_pct, contact.contact_lost_count);
+                  contact.force_std_n, contact.settling_time_s, contact.overshoot_pct, contact.contact_lost_count,
+                  contact.orientation_dot, contact.contact_point_error_m,
+                  contact.stiffness_estimate_kind == "lower_bound" ? "at least" : "estimate",
+                  contact.stiffness_estimate_n_per_m);
     }
   }
   std::printf("  run folder: %s\n", options.output_directory.c_str());
@@ -142,6 +146,18 @@ int runCommand(const std::string& scenario_argument, const std::string& report_p
                   "", contact.surface.c_str(), contact.force_ref_n, contact.hold_s, contact.force_mean_error_pct,
                   contact.force_std_n, contact.settling_time_s, contact.overshoot_pct, contact.contact_lost_count,
                   contact.orientation_dot, contact.contact_point_error_m);
+      if (contact.stiffness_estimate_kind == "estimate") {
+        std::printf("  %-12s surface stiffness %.3g N/m (%.3g..%.3g)%s; true %.3g N/m, effective %.3g N/m\n", "",
+                    contact.stiffness_estimate_n_per_m, contact.stiffness_lower_bound_n_per_m,
+                    contact.stiffness_upper_bound_n_per_m, contact.stiffness_settled ? "" : ", still creeping",
+                    contact.stiffness_true_n_per_m, contact.stiffness_effective_n_per_m);
+      } else if (contact.stiffness_estimate_kind == "lower_bound") {
+        std::printf("  %-12s surface stiffness at least %.3g N/m (pressed depth %.3f +- %.3f mm, below what odometry "
+                    "resolves); true %.3g N/m, effective %.3g N/m\n",
+                    "", contact.stiffness_lower_bound_n_per_m, 1e3 * contact.pressed_depth_m,
+                    1e3 * contact.pressed_depth_std_m, contact.stiffness_true_n_per_m,
+                    contact.stiffness_effective_n_per_m);
+      }
     }
   }
   std::printf("  run folder: %s\n", output_directory.c_str());

@@ -84,6 +84,12 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       scenario.seed = static_cast<std::uint64_t>(seed);
       scenario.max_duration_s = header.number("max_duration_s", positive("s", scenario.max_duration_s, "simulation time limit"));
       scenario.beta_sweep = header.numberList("beta_sweep", between("", 0.0, 0.0, 1.0, "one run per beta for every contact task"), 1, std::vector<double>{});
+      scenario.stiffness_sweep = header.numberList(
+          "stiffness_sweep", positive("N/m", 0.0, "one run per stiffness of every bridge element (the controller is not told)"), 1,
+          std::vector<double>{});
+      if (!scenario.beta_sweep.empty() && !scenario.stiffness_sweep.empty()) {
+        errors.add("scenario.stiffness_sweep", "cannot be combined with beta_sweep: one swept parameter per scenario");
+      }
       scenario.telemetry_rate_hz = header.number("telemetry_rate_hz", between("Hz", scenario.telemetry_rate_hz, 1.0, 1000.0, "telemetry CSV rate"));
     }
     scenario.world = readWorld(root.section("world", false, "the static world"));

@@ -1,9 +1,17 @@
 // The contact scenarios in the ODE world, end to end (shortened holds).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "bondline/runner/scenario_run.hpp"
+#include "bondline/runner/scenario_sweep.hpp"
 
 namespace bondline::runner {
 namespace {
@@ -23,6 +31,24 @@ const ContactReport& contactOf(const RunReport& report) {
   throw std::runtime_error("no contact task in the report");
 }
 
+// The agent's own stiffness measurement against the truth of what the
+// simulated contact did (force over depth at the end of the hold): a settled
+// hold's 2-sigma interval holds it (an interval is all that 1 mm of odometry
+// noise allows on stiff surfaces); a hold that ends while the surface still
+// creeps reads stiffer than the material.
+void expectStiffnessMeasured(const ContactReport& contact) {
+  ASSERT_TRUE(contact.stiffness_estimate_kind == "estimate" || contact.stiffness_estimate_kind == "lower_bound")
+      << contact.stiffness_estimate_kind;
+  ASSERT_TRUE(std::isfinite(contact.stiffness_estimate_n_per_m));
+  ASSERT_TRUE(std::isfinite(contact.stiffness_effective_n_per_m));
+  if (!contact.stiffness_settled) {
+    EXPECT_GT(contact.stiffness_estimate_n_per_m, contact.stiffness_true_n_per_m) << "a creeping surface reads stiff";
+    return;
+  }
+  EXPECT_LE(contact.stiffness_lower_bound_n_per_m, contact.stiffness_effective_n_per_m);
+  EXPECT_GE(contact.stiffness_upper_bound_n_per_m, contact.stiffness_effective_n_per_m);  // infinite: a bound only
+}
+
 void expectSustainedContact(const RunReport& report, double stiffness) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   const ContactReport& contact = contactOf(report);
@@ -35,6 +61,7 @@ void expectSustainedContact(const RunReport& report, double stiffness) {
   EXPECT_LT(contact.contact_point_error_m, 0.02);
   EXPECT_DOUBLE_EQ(contact.stiffness_true_n_per_m, stiffness);
   for (const VehicleReport& vehicle : report.vehicles) EXPECT_EQ(vehicle.collisions, 0) << vehicle.id;
+  expectStiffnessMeasured(contact);
 }
 
 TEST(ContactScenarioTest, GivenPierWallWhenPressingFiveNewtonsThenForceSettlesAndContactHolds) {
@@ -45,15 +72,40 @@ TEST(ContactScenarioTest, GivenGirderUndersideAt68DegreesWhenPressingThenForceSe
   expectSustainedContact(runScenario(shortened("contact_incline68.yaml", 10.0), RunOptions{}), 2e5);
 }
 
-class WallStiffnessTest : public ::testing::TestWithParam<double> {};
-
-TEST_P(WallStiffnessTest, GivenWallOfUnknownStiffnessThenTheSameControllerHoldsTheForce) {
-  ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
-  for (BridgeElement& element : scenario.world.bridge) element.material.stiffness = GetParam();
-  expectSustainedContact(runScenario(scenario, RunOptions{}), GetParam());
+// The stiffness sweep scenario (hold shortened): one run per wall stiffness,
+// 1e2..1e5 N/m, with the same controller, each meeting the contact goals; the
+// sweep's summary has one line per run.
+TEST(ContactScenarioTest, GivenTheStiffnessSweepThenTheSameControllerHoldsTheForceOnEveryWall) {
+  const auto folder = std::filesystem::temp_directory_path() / ("bondline_test_stiffness_sweep_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  RunOptions options;
+  options.output_directory = folder.string();
+  const SweepReport sweep = runSweep(shortened("stiffness_sweep.yaml", 10.0), options);
+  EXPECT_EQ(sweep.parameter, "stiffness");
+  EXPECT_EQ(sweep.outcome, "completed");
+  ASSERT_EQ(sweep.runs.size(), 4u);
+  for (const SweepRun& run : sweep.runs) {
+    SCOPED_TRACE(run.value);
+    expectSustainedContact(run.report, run.value);
+  }
+  const auto json = nlohmann::json::parse(toJson(sweep));
+  ASSERT_EQ(json["summary"].size(), 4u);
+  EXPECT_EQ(json["sweep"], "stiffness");
+  EXPECT_DOUBLE_EQ(json["summary"][0]["stiffness"].get<double>(), 1e2);
+  EXPECT_DOUBLE_EQ(json["summary"][3]["stiffness_true_n_per_m"].get<double>(), 1e5);
+  EXPECT_EQ(json["summary"][3]["stiffness_estimate_kind"], "lower_bound");
+  // The measurement against the truth, as data (and as a plot where gnuplot is installed).
+  std::ifstream table(folder / "sweep_stiffness.csv");
+  std::string line;
+  std::getline(table, line);
+  EXPECT_EQ(line, "true_n_per_m,effective_n_per_m,estimate_n_per_m,lower_n_per_m,upper_n_per_m,resolved");
+  int rows = 0;
+  while (std::getline(table, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+  EXPECT_TRUE(std::filesystem::exists(folder / "sweep_stiffness.gp"));
+  EXPECT_TRUE(std::filesystem::exists(folder / "stiffness_1000" / "run.json"));
+  std::filesystem::remove_all(folder);
 }
-
-INSTANTIATE_TEST_SUITE_P(Stiffnesses, WallStiffnessTest, ::testing::Values(1e2, 1e3, 1e4, 1e5));
 
 class NoiseSeedTest : public ::testing::TestWithParam<int> {};
 
@@ -88,15 +140,43 @@ TEST(ContactScenarioTest, GivenBetaZeroOrOneWhenPressingThenTheArmOrTheUavTakesT
   EXPECT_LT(uav.arm_joint_travel_rad, 0.005) << "beta = 1 leaves the arm at q*";
   EXPECT_GT(arm.arm_joint_travel_rad, 0.015) << "beta = 0 moves the arm";
   EXPECT_GT(arm.arm_joint_travel_rad, 10.0 * uav.arm_joint_travel_rad);
-  // On this soft wall the tool travels f / k_e = 5 cm, far more than the errors
-  // of the estimate (touch point ~1 mm, the vehicle's force-balance residual
-  // ~1.6e-3 m/N, measured on rigid walls), so 1/compliance is within a factor
-  // of two of k_e. On stiff walls it is not (see ARCHITECTURE.md).
-  for (const ContactReport* contact : {&arm, &uav}) {
-    ASSERT_TRUE(std::isfinite(contact->stiffness_estimate_n_per_m));
-    EXPECT_GT(contact->stiffness_estimate_n_per_m, 0.5e2);
-    EXPECT_LT(contact->stiffness_estimate_n_per_m, 2e2);
+}
+
+// 5 N into 1e3 N/m is 5 mm, far above the odometry's resolution: the estimate
+// is resolved and close. Into the 1e5 N/m pier wall and the 2e5 N/m girder it
+// is 50 and 25 um: only a lower bound, but one that tells concrete from a soft
+// surface. The 1e2 N/m wall (damping 1e3 N s/m) still creeps when a 10 s hold
+// ends, and the report says so.
+TEST(ContactScenarioTest, GivenSurfacesOfEveryStiffnessThenTheAgentMeasuresWhatItCan) {
+  ScenarioParameters firm = shortened("contact_wall.yaml", 10.0);
+  for (BridgeElement& element : firm.world.bridge) element.material.stiffness = 1e3;
+  const ContactReport firm_contact = contactOf(runScenario(firm, RunOptions{}));
+  EXPECT_EQ(firm_contact.stiffness_estimate_kind, "estimate");
+  EXPECT_TRUE(firm_contact.stiffness_settled);
+  EXPECT_NEAR(firm_contact.stiffness_estimate_n_per_m / 1e3, 1.0, 0.15);
+  EXPECT_NEAR(firm_contact.pressed_depth_m, 4.9e-3, 0.5e-3) << "(5 N - onset) / k";
+  EXPECT_NEAR(firm_contact.stiffness_effective_n_per_m / 1e3, 1.0, 0.02) << "the simulated contact is the material's";
+
+  for (const char* file : {"contact_wall.yaml", "contact_incline68.yaml"}) {
+    const ContactReport stiff = contactOf(runScenario(shortened(file, 10.0), RunOptions{}));
+    EXPECT_EQ(stiff.stiffness_estimate_kind, "lower_bound") << file;
+    EXPECT_TRUE(std::isinf(stiff.stiffness_upper_bound_n_per_m)) << file;
+    EXPECT_GT(stiff.stiffness_lower_bound_n_per_m, 5e3) << file;
+    EXPECT_LT(stiff.stiffness_lower_bound_n_per_m, stiff.stiffness_true_n_per_m) << file;
+    EXPECT_LT(std::abs(stiff.pressed_depth_m), 3.0 * stiff.pressed_depth_std_m) << file;
+    // The face on an edge (tilted by milliradians) still presses the material's k.
+    EXPECT_NEAR(stiff.stiffness_effective_n_per_m / stiff.stiffness_true_n_per_m, 1.0, 0.05) << file;
   }
+
+  ScenarioParameters soft = shortened("contact_wall.yaml", 10.0);
+  for (BridgeElement& element : soft.world.bridge) element.material.stiffness = 1e2;
+  const ContactReport soft_contact = contactOf(runScenario(soft, RunOptions{}));
+  EXPECT_FALSE(soft_contact.stiffness_settled);
+  EXPECT_EQ(soft_contact.stiffness_estimate_kind, "estimate");
+  EXPECT_GT(soft_contact.stiffness_estimate_n_per_m, 1e2);
+  EXPECT_LT(soft_contact.stiffness_estimate_n_per_m, 5e2) << "the secant of a creep still well under way";
+  EXPECT_NEAR(soft_contact.stiffness_estimate_n_per_m / soft_contact.stiffness_effective_n_per_m, 1.0, 0.1)
+      << "what the agent measured is what the contact did";
 }
 
 TEST(ContactScenarioTest, GivenHoldThenKappaIsReportedFromTheHoldNotFromTheRetract) {
@@ -105,12 +185,6 @@ TEST(ContactScenarioTest, GivenHoldThenKappaIsReportedFromTheHoldNotFromTheRetra
   const ContactReport& contact = contactOf(report);
   ASSERT_TRUE(std::isfinite(contact.kappa_m_per_n));
   EXPECT_NE(contact.kappa_m_per_n, 0.0) << "kappa adapted during the hold";
-  ASSERT_TRUE(std::isfinite(contact.compliance_m_per_n));
-  if (contact.compliance_m_per_n > 0.0) {
-    EXPECT_DOUBLE_EQ(contact.stiffness_estimate_n_per_m, 1.0 / contact.compliance_m_per_n);
-  } else {
-    EXPECT_TRUE(std::isinf(contact.stiffness_estimate_n_per_m));
-  }
 }
 
 TEST(ContactScenarioTest, GivenHalfNewtonAsInThePaperThenForceIsHeld) {

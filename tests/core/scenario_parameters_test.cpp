@@ -50,6 +50,28 @@ vehicles:
   EXPECT_THAT(errors, HasSubstr("vehicles.manipulator.airframe.mass: must be > 0, got -2"));
 }
 
+TEST(ScenarioParametersTest, GivenStiffnessSweepThenItIsReadAndCheckedLikeAnyNumber) {
+  const ScenarioParameters scenario = loadScenarioText(R"(
+scenario: {name: sweep, stiffness_sweep: [1.0e2, 1.0e5]}
+vehicles:
+  manipulator: {type: manipulator}
+)",
+                                                       "test.yaml");
+  EXPECT_EQ(scenario.stiffness_sweep, (std::vector<double>{1e2, 1e5}));
+  EXPECT_THAT(errorsOf(R"(
+scenario: {name: bad, stiffness_sweep: [1.0e2, -3]}
+vehicles:
+  manipulator: {type: manipulator}
+)"),
+              HasSubstr("scenario.stiffness_sweep[1]: must be > 0, got -3"));
+  EXPECT_THAT(errorsOf(R"(
+scenario: {name: bad, stiffness_sweep: [1.0e2], beta_sweep: [0.5]}
+vehicles:
+  manipulator: {type: manipulator}
+)"),
+              HasSubstr("scenario.stiffness_sweep: cannot be combined with beta_sweep"));
+}
+
 TEST(ScenarioParametersTest, GivenUnknownKeyThenErrorSuggestsTheKnownOne) {
   const std::string errors = errorsOf(R"(
 scenario: {name: bad}

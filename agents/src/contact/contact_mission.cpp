@@ -11,6 +11,7 @@ constexpr double kApproachTimeMargin = 5.0;   // s beyond the nominal approach t
 constexpr double kRetractSpeedFactor = 2.0;   // retract this much faster than the approach
 constexpr double kSlowApproachDistance = 0.05;  // m before the expected surface
 constexpr double kSlowApproachFactor = 0.25;
+constexpr double kHoldMeasurementDelay = 1.0;  // s after the force ramp before the hold counts as steady
 
 }  // namespace
 
@@ -32,7 +33,7 @@ ContactMission::ContactMission(const VehicleSetup& setup)
     : task_(*setup.contact),
       pad_position_(setup.start_position + Vector3(0.0, 0.0, setup.vehicle.airframe.landing_gear_height)),
       home_pose_(setup.vehicle.arm->home_pose),
-      motion_(*setup.vehicle.arm, setup.controller.contact, setup.vehicle.totalMass(), setup.controller.position),
+      motion_(*setup.vehicle.arm, setup.controller.contact, setup.vehicle.totalMass()),
       outbound_(
           [&] {
             motion_.setGeometry(approachGeometry(*setup.vehicle.arm, setup.contact->normal, setup.start_yaw));
@@ -53,17 +54,24 @@ ContactMission::ContactMission(const VehicleSetup& setup)
                     setup.start_yaw, 0.0}};
 }
 
-void ContactMission::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
-  motion_.absorbForce(sample, estimate);
+ContactMission::Measuring ContactMission::measuring(double time_s) const {
+  if (phase_ == ContactPhase::approach) return Measuring::approach;
+  if (phase_ == ContactPhase::press && time_s - phase_start_s_ >= task_.force_ramp_s + kHoldMeasurementDelay) {
+    return Measuring::hold;
+  }
+  return Measuring::nothing;
 }
 
-std::optional<double> ContactMission::contactCompliance() const {
-  if (!contact_time_s_ || phase_ != ContactPhase::press) return std::nullopt;
-  const Vector3& inward = motion_.geometry().inward;
-  const double reference = force_reference_.dot(inward);
-  if (!(reference > touch_force_n_)) return std::nullopt;
-  const double travel = (contact_point_ - touch_point_).dot(inward) + motion_.equivalentNormalKappa() * reference;
-  return travel / (reference - touch_force_n_);
+void ContactMission::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
+  motion_.absorbForce(sample, estimate);
+  const Measuring what = measuring(sample.time_s);
+  // The touch's run of onset samples may outlast the approach: the filtered
+  // force that ends it lags the raw one.
+  const bool touching = !stiffness_.touched() && (what == Measuring::approach || phase_ == ContactPhase::press);
+  if (!touching && what != Measuring::hold) return;
+  const double force = motion_.rawNormalForce(sample, estimate);
+  if (touching) stiffness_.addApproachForce(sample.time_s, force);
+  if (what == Measuring::hold) stiffness_.addHoldForce(sample.time_s, force);
 }
 
 const char* ContactMission::phaseName() const {
@@ -82,6 +90,15 @@ flight::RouteCommand ContactMission::forceControlled(double time_s, const Vector
 
 flight::RouteCommand ContactMission::update(double time_s, const control::VehicleEstimate& estimate) {
   attitude_ = estimate.pose.orientation;
+  // A depth sample per odometry sample, at the time it was measured: the
+  // pose's noise dominates the tool point's, and sampling again at each encoder
+  // update (twice as fast) would count each pose's noise twice.
+  if (estimate.valid && (!last_pose_time_s_ || estimate.pose_time_s != *last_pose_time_s_)) {
+    last_pose_time_s_ = estimate.pose_time_s;
+    const Measuring what = measuring(time_s);
+    if (what == Measuring::approach) stiffness_.addApproachDepth(estimate.pose_time_s, motion_.toolDepth(estimate));
+    if (what == Measuring::hold) stiffness_.addHoldDepth(estimate.pose_time_s, motion_.toolDepth(estimate));
+  }
   const double elapsed = time_s - phase_start_s_;
   const auto enter = [&](ContactPhase next) {
     phase_ = next;
@@ -106,6 +123,7 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
       if (elapsed >= task_.settle_s) {
         motion_.zeroForceSensor();
         motion_.resetForceControl();
+        stiffness_.reset();
         enter(ContactPhase::approach);
       }
       return forceControlled(time_s, standoff_end_effector_, true);
@@ -130,8 +148,6 @@ flight::RouteCommand ContactMission::update(double time_s, const control::Vehicl
         const Vector3 measured =
             motion_.kinematics().endEffectorInWorld(estimate.pose, estimate.joint_positions).position;
         contact_point_ = (planned - measured).dot(inward) > 0.0 ? planned : measured;
-        touch_point_ = measured;
-        touch_force_n_ = motion_.measuredNormalForce();
         motion_.resetForceControl();
         enter(ContactPhase::press);
         return forceControlled(time_s, contact_point_, false);

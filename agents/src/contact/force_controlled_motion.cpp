@@ -18,26 +18,30 @@ ApproachGeometry approachGeometry(const ArmParameters& arm, const Vector3& norma
 }
 
 ForceControlledMotion::ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters,
-                                             double vehicle_mass, const PositionControlParameters& position)
+                                             double vehicle_mass)
     : kinematics_(arm), controller_(arm, parameters), schedule_(parameters.impedance.rate_hz),
-      vehicle_mass_(vehicle_mass),
-      position_stiffness_per_kg_(position.position_gain.cwiseProduct(position.velocity_gain)) {}
+      vehicle_mass_(vehicle_mass) {}
 
 void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
   geometry_ = geometry;
   controller_.setContactNormal(geometry_.inward);
 }
 
-void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
-  const Quaternion tool = estimate.pose.orientation * kinematics_.endEffectorInBody(estimate.joint_positions).orientation;
-  controller_.absorbForce(sample, tool);
+Quaternion ForceControlledMotion::toolOrientation(const control::VehicleEstimate& estimate) const {
+  return estimate.pose.orientation * kinematics_.endEffectorInBody(estimate.joint_positions).orientation;
 }
 
-double ForceControlledMotion::equivalentNormalKappa() const {
-  const double reference = last_force_reference_.dot(geometry_.inward);
-  const double position_stiffness = vehicle_mass_ * geometry_.inward.cwiseAbs2().dot(position_stiffness_per_kg_);
-  if (!(reference > 0.0) || !(position_stiffness > 0.0)) return kappa().x();
-  return kappa().x() + force_trim_ / (position_stiffness * reference);
+void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
+  controller_.absorbForce(sample, toolOrientation(estimate));
+}
+
+double ForceControlledMotion::rawNormalForce(const ForceTorqueSample& sample,
+                                             const control::VehicleEstimate& estimate) const {
+  return (toolOrientation(estimate) * (sample.force_tool - controller_.sensorOffset())).dot(geometry_.inward);
+}
+
+double ForceControlledMotion::toolDepth(const control::VehicleEstimate& estimate) const {
+  return kinematics_.endEffectorInWorld(estimate.pose, estimate.joint_positions).position.dot(geometry_.inward);
 }
 
 void ForceControlledMotion::resetForceControl() {
@@ -54,7 +58,6 @@ flight::RouteCommand ForceControlledMotion::update(double time_s, const Vector3&
                                                    const Quaternion& attitude, bool pressing, bool trim,
                                                    bool tracking) {
   planned_end_effector_ = planned_end_effector;
-  last_force_reference_ = force_reference;
   double dt = 0.0;
   if (schedule_.due(time_s, dt)) {
     const auto output = controller_.update(planned_end_effector, force_reference, beta, bodyFor(planned_end_effector),

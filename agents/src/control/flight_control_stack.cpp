@@ -7,6 +7,7 @@ namespace bondline::control {
 void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings) {
   if (readings.odometry) {
     estimate.pose = readings.odometry->pose;
+    estimate.pose_time_s = readings.odometry->time_s;
     estimate.linear_velocity = readings.odometry->linear_velocity;
     estimate.angular_velocity = readings.odometry->angular_velocity;
     estimate.valid = true;

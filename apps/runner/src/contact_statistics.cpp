@@ -17,6 +17,25 @@ constexpr double kLossDebounce = 0.02;      // s without touching that count as 
 // controller's bandwidth sees it: the millisecond impact spike of a stiff tool
 // meeting concrete is not an overshoot of the force loop.
 constexpr std::size_t kResponseBuckets = 10;
+constexpr double kEffectiveStiffnessWindow = 5.0;  // s: the agent's estimator averages the same end of the hold
+
+// A point of the element's face that the tool pushes on (outward normal most
+// against `inward`): the target is given to 0.1 mm in the scenarios, and a
+// stiff surface's depth is tens of micrometres.
+Vector3 undeformedSurfacePoint(const BridgeElement& element, const Vector3& inward) {
+  int best_axis = 0;
+  double best_alignment = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double alignment = (element.orientation * Vector3::Unit(axis)).dot(inward);
+    if (std::abs(alignment) > std::abs(best_alignment)) {
+      best_axis = axis;
+      best_alignment = alignment;
+    }
+  }
+  // The face's outward normal points against the push: -sign(alignment) along that axis.
+  const double side = best_alignment > 0.0 ? -1.0 : 1.0;
+  return element.center + element.orientation * (side * 0.5 * element.size[best_axis] * Vector3::Unit(best_axis));
+}
 
 }  // namespace
 
@@ -24,17 +43,23 @@ ContactStatistics::ContactStatistics(const VehicleSetup& setup, const WorldParam
     : task_(*setup.contact),
       world_(world),
       tool_weight_n_(toolWeightNewtons(*setup.vehicle.arm, world.gravity)),
-      inward_(-setup.contact->normal.normalized()) {}
+      inward_(-setup.contact->normal.normalized()),
+      face_half_width_(0.5 * setup.vehicle.arm->payload_width) {}
 
 void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const contact::ContactMission& mission) {
   if (!hold_start_s_ && mission.contactTime()) hold_start_s_ = *mission.contactTime();
   const bool pressing_phase = mission.phase() == contact::ContactPhase::press;
   if (hold_start_s_ && !pressing_phase && !hold_end_s_) hold_end_s_ = time_s;
   if (truth.tool_in_contact && !first_touch_s_) first_touch_s_ = time_s;
-  if (truth.tool_contact_element >= 0) touched_element_ = truth.tool_contact_element;
+  if (truth.tool_contact_element >= 0 && truth.tool_contact_element != touched_element_ &&
+      static_cast<std::size_t>(truth.tool_contact_element) < world_.bridge.size()) {
+    touched_element_ = truth.tool_contact_element;
+    surface_point_ = undeformedSurfacePoint(world_.bridge[static_cast<std::size_t>(touched_element_)], inward_);
+  }
   if (!first_touch_s_ || hold_end_s_) return;
 
-  window_sum_ += pressingForce(truth, tool_weight_n_).dot(inward_);
+  const double pressing = pressingForce(truth, tool_weight_n_).dot(inward_);
+  window_sum_ += pressing;
   if (++window_count_ == kAveragingSteps) {
     samples_.push_back(Sample{time_s, window_sum_ / kAveragingSteps});
     window_sum_ = 0.0;
@@ -48,7 +73,6 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
   // kappa as the hold leaves it: the retract ramps the reference down (sigma
   // divides by it) and walks x_e off the surface, which says nothing about it.
   hold_kappa_ = mission.kappa().x();  // the contact frame's x is the inward normal
-  if (const auto compliance = mission.contactCompliance()) hold_compliance_ = *compliance;
   // Contact losses during the hold, debounced.
   if (truth.tool_in_contact) {
     touching_ = true;
@@ -69,6 +93,32 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
     joint_travel_sum_ += (truth.joint_positions - joints_at_contact_).head<2>().norm();
     ++face_count_;
   }
+  if (pressing_phase && surface_point_ && time_s >= *hold_start_s_ + task_.hold_s - kEffectiveStiffnessWindow) {
+    end_force_sum_ += pressing;
+    end_depth_sum_ += pressedDepth(truth.contact_face);
+    ++end_count_;
+  }
+}
+
+double ContactStatistics::pressedDepth(const Pose& face) const {
+  // The mean depth of the face's corners that are in the surface: a face
+  // tilted by a few milliradians rests on an edge, and 20 mm of face then
+  // differ by more than a stiff surface's whole depth. (ODE shares the
+  // stiffness among the contact points, so the force goes with this mean.)
+  double sum = 0.0;
+  int count = 0;
+  for (const double along_y : {-1.0, 1.0}) {
+    for (const double along_z : {-1.0, 1.0}) {
+      const Vector3 corner = face.position + face.orientation * Vector3(0.0, along_y * face_half_width_,
+                                                                        along_z * face_half_width_);
+      const double depth = (corner - *surface_point_).dot(inward_);
+      if (depth > 0.0) {
+        sum += depth;
+        ++count;
+      }
+    }
+  }
+  return count > 0 ? sum / count : 0.0;
 }
 
 ContactReport ContactStatistics::finish(const contact::ContactMission& mission) const {
@@ -139,9 +189,23 @@ ContactReport ContactStatistics::finish(const contact::ContactMission& mission) 
     report.surface = world_.bridge[static_cast<std::size_t>(touched_element_)].name;
   }
   report.kappa_m_per_n = hold_kappa_;
-  report.compliance_m_per_n = hold_compliance_;
-  report.stiffness_estimate_n_per_m =
-      hold_compliance_ > 0.0 ? 1.0 / hold_compliance_ : std::numeric_limits<double>::infinity();
+  report.stiffness_effective_n_per_m =
+      end_count_ > 0 && end_depth_sum_ > 0.0 ? end_force_sum_ / end_depth_sum_ : std::numeric_limits<double>::infinity();
+  const double unknown = std::numeric_limits<double>::infinity();
+  report.stiffness_estimate_n_per_m = report.stiffness_lower_bound_n_per_m = report.stiffness_upper_bound_n_per_m =
+      report.compliance_m_per_n = report.compliance_std_m_per_n = report.pressed_depth_m =
+          report.pressed_depth_std_m = unknown;
+  if (const auto stiffness = mission.stiffnessEstimate()) {
+    report.stiffness_estimate_n_per_m = stiffness->stiffness_n_per_m;
+    report.stiffness_estimate_kind = stiffness->resolved ? "estimate" : "lower_bound";
+    report.stiffness_lower_bound_n_per_m = stiffness->lower_bound_n_per_m;
+    report.stiffness_upper_bound_n_per_m = stiffness->upper_bound_n_per_m;
+    report.stiffness_settled = stiffness->settled;
+    report.compliance_m_per_n = stiffness->compliance_m_per_n;
+    report.compliance_std_m_per_n = stiffness->compliance_std_m_per_n;
+    report.pressed_depth_m = stiffness->travel_m;
+    report.pressed_depth_std_m = stiffness->travel_std_m;
+  }
   report.failure = mission.failure();
   return report;
 }

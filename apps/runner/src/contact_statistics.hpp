@@ -19,6 +19,8 @@ class ContactStatistics {
   ContactReport finish(const contact::ContactMission& mission) const;
 
  private:
+  double pressedDepth(const Pose& face) const;
+
   struct Sample {
     double time_s;
     double force_n;  // pressing force along the inward normal, averaged over 10 ms
@@ -43,7 +45,13 @@ class ContactStatistics {
   int face_count_ = 0;
   int touched_element_ = -1;
   double hold_kappa_ = 0.0;       // m/N along the normal, last value while pressing
-  double hold_compliance_ = 0.0;  // m/N, ContactMission::contactCompliance then
+  // The last seconds of the hold, for the surface's effective stiffness (truth):
+  // pressing force over the face's depth below the undeformed surface.
+  double end_force_sum_ = 0.0;
+  double end_depth_sum_ = 0.0;
+  double face_half_width_ = 0.0;       // m, of the payload's square contact face
+  std::optional<Vector3> surface_point_;  // on the touched face, undeformed
+  int end_count_ = 0;
   std::optional<Vector3> body_at_contact_;
   Vector3 joints_at_contact_ = Vector3::Zero();
   double body_travel_sum_ = 0.0;

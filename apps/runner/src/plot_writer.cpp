@@ -1,8 +1,11 @@
 #include "plot_writer.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 
 namespace bondline::runner {
 namespace {
@@ -140,6 +143,49 @@ std::vector<std::string> writeSweepForcePlot(const std::string& directory, const
   if (gnuplotAvailable()) {
     const std::string command = "cd '" + directory + "' && gnuplot sweep_force.gp >> gnuplot.log 2>&1";
     if (std::system(command.c_str()) == 0) written.push_back("sweep_force.png");
+  }
+  return written;
+}
+
+std::vector<std::string> writeSweepStiffnessPlot(const std::string& directory, const std::string& title,
+                                                 const std::vector<StiffnessPoint>& points) {
+  std::vector<std::string> written;
+  if (points.empty()) return written;
+  double highest = 0.0, lowest = std::numeric_limits<double>::infinity();
+  for (const StiffnessPoint& point : points) {
+    highest = std::max({highest, point.true_n_per_m, point.estimate_n_per_m});
+    lowest = std::min({lowest, point.true_n_per_m, point.lower_n_per_m});
+  }
+  const double top = 10.0 * highest;  // an open interval is drawn to the top of the plot
+  {
+    std::ofstream data(directory + "/sweep_stiffness.csv");
+    data << "true_n_per_m,effective_n_per_m,estimate_n_per_m,lower_n_per_m,upper_n_per_m,resolved\n";
+    for (const StiffnessPoint& point : points) {
+      data << point.true_n_per_m << ',' << point.effective_n_per_m << ',' << point.estimate_n_per_m << ','
+           << point.lower_n_per_m << ',' << (std::isfinite(point.upper_n_per_m) ? point.upper_n_per_m : top) << ','
+           << (point.resolved ? 1 : 0) << '\n';
+    }
+  }
+  written.push_back("sweep_stiffness.csv");
+  {
+    std::ofstream script(directory + "/sweep_stiffness.gp");
+    script << "# gnuplot script written by bondline run; re-run with: gnuplot sweep_stiffness.gp\n";
+    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 900,700 font ',10'\n";
+    script << "set output 'sweep_stiffness.png'\nset title '" << title
+           << ": surface stiffness the agent measured'\nset logscale xy\nset xlabel 'wall stiffness (N/m)'\n"
+              "set ylabel 'stiffness (N/m)'\nset xrange [*:*]\nset yrange ["
+           << 0.5 * lowest << ":" << top << "]\nset key top left\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+    script << "plot x with lines dt 2 lc rgb '#000000' title 'measured = true', "
+              "'sweep_stiffness.csv' using 1:(column('resolved') == 1 ? column(3) : NaN):4:5 "
+              "with yerrorbars pt 7 ps 1.5 title 'agent: estimate, 2-sigma interval', "
+              "'' using 1:(column('resolved') == 0 ? column(4) : NaN):4:5 "
+              "with yerrorbars pt 9 ps 1.5 title 'agent: lower bound only (depth below odometry resolution)', "
+              "'' using 1:2 with points pt 2 ps 2 lw 2 title 'what the simulated contact did'\n";
+  }
+  written.push_back("sweep_stiffness.gp");
+  if (gnuplotAvailable()) {
+    const std::string command = "cd '" + directory + "' && gnuplot sweep_stiffness.gp >> gnuplot.log 2>&1";
+    if (std::system(command.c_str()) == 0) written.push_back("sweep_stiffness.png");
   }
   return written;
 }

@@ -24,6 +24,21 @@ std::vector<std::string> writeForcePlot(const std::string& directory, const std:
 std::vector<std::string> writeSweepForcePlot(const std::string& directory, const std::string& title,
                                              const std::vector<std::string>& series);
 
+// One point per run of a stiffness sweep: the wall's stiffness, what the
+// contact really did, and the agent's measurement with its interval.
+struct StiffnessPoint {
+  double true_n_per_m = 0.0;
+  double effective_n_per_m = 0.0;
+  double estimate_n_per_m = 0.0;
+  double lower_n_per_m = 0.0;
+  double upper_n_per_m = 0.0;  // infinite when only the lower bound is known
+  bool resolved = false;
+};
+// Writes sweep_stiffness.csv, sweep_stiffness.gp and, with gnuplot,
+// sweep_stiffness.png (log-log, measured against true); returns what it wrote.
+std::vector<std::string> writeSweepStiffnessPlot(const std::string& directory, const std::string& title,
+                                                 const std::vector<StiffnessPoint>& points);
+
 // The pressing force through the cure of one mission (truth and the agent's
 // filtered measurement) against the reference.
 std::vector<std::string> writeCurePlot(const std::string& directory, const std::string& mission_id,

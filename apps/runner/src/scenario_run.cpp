@@ -243,8 +243,18 @@ nlohmann::ordered_json contactJson(const ContactReport& contact) {
   json["orientation_dot"] = contact.orientation_dot;
   json["contact_point_error_m"] = contact.contact_point_error_m;
   json["stiffness_true_n_per_m"] = contact.stiffness_true_n_per_m;
+  json["stiffness_effective_n_per_m"] = finite(contact.stiffness_effective_n_per_m);
   json["stiffness_estimate_n_per_m"] = finite(contact.stiffness_estimate_n_per_m);
-  json["compliance_m_per_n"] = contact.compliance_m_per_n;
+  json["stiffness_estimate_kind"] =
+      contact.stiffness_estimate_kind.empty() ? nlohmann::ordered_json(nullptr)
+                                              : nlohmann::ordered_json(contact.stiffness_estimate_kind);
+  json["stiffness_lower_bound_n_per_m"] = finite(contact.stiffness_lower_bound_n_per_m);
+  json["stiffness_upper_bound_n_per_m"] = finite(contact.stiffness_upper_bound_n_per_m);
+  json["stiffness_settled"] = contact.stiffness_settled;
+  json["compliance_m_per_n"] = finite(contact.compliance_m_per_n);
+  json["compliance_std_m_per_n"] = finite(contact.compliance_std_m_per_n);
+  json["pressed_depth_m"] = finite(contact.pressed_depth_m);
+  json["pressed_depth_std_m"] = finite(contact.pressed_depth_std_m);
   json["kappa_m_per_n"] = contact.kappa_m_per_n;
   json["uav_normal_travel_m"] = contact.uav_normal_travel_m;
   json["arm_joint_travel_rad"] = contact.arm_joint_travel_rad;

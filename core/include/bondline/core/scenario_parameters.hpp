@@ -79,6 +79,7 @@ struct ScenarioParameters {
   double max_duration_s = 600.0;     // s of simulation time before the run is declared failed
   double telemetry_rate_hz = 50.0;
   std::vector<double> beta_sweep;    // when set: one run per beta for every contact task
+  std::vector<double> stiffness_sweep;  // N/m; when set: one run per stiffness of every bridge element
   WorldParameters world;
   std::vector<VehicleSetup> vehicles;
   std::vector<MissionSetup> missions;  // when set: an orchestrator runs them over the bus

@@ -53,6 +53,8 @@ class ContactController {
                                           const Vector3& planned_joints, const Quaternion& attitude, double dt);
 
   const Vector3& measuredForce() const { return measured_force_world_; }
+  // The sensor's offset that zeroForceSensor took (tool frame, N): raw readings less this read zero then.
+  const Vector3& sensorOffset() const { return force_chain_.offset(); }
   // kappa per contact-frame axis: x is the normal (m/N).
   Vector3 kappa() const;
   const ContactParameters& parameters() const { return parameters_; }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "bondline/agents/contact/force_controlled_motion.hpp"
+#include "bondline/agents/contact/surface_stiffness_estimator.hpp"
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/flight/route_follower.hpp"
 #include "bondline/core/arm_kinematics.hpp"
@@ -33,20 +34,18 @@ class ContactMission {
   const Vector3& forceReference() const { return force_reference_; }
   const Vector3& measuredForce() const { return motion_.measuredForce(); }
   Vector3 kappa() const { return motion_.kappa(); }
-  // The surface's compliance along the normal as the force loop has found it
-  // (m/N): the secant from the measured touch (estimated tool point, filtered
-  // force at contact detection) to x_r = x_e + kappa_eq f_r, kappa_eq the
-  // kappa that puts the force right without the thrust trim
-  // (ForceControlledMotion::equivalentNormalKappa): (x_r - x_touch) . n /
-  // (f_r - f_touch). x_e itself lies a position-loop lag (~1.5 cm) beyond the
-  // touch (see update), which kappa alone absorbs. Empty before contact or
-  // while f_r <= f_touch.
-  std::optional<double> contactCompliance() const;
+  // The surface's stiffness as the agent measured it (SurfaceStiffnessEstimator):
+  // empty before the touch and the first seconds of the hold; after the hold,
+  // what its end window measured.
+  std::optional<SurfaceStiffnessEstimate> stiffnessEstimate() const { return stiffness_.estimate(); }
   const ApproachGeometry& geometry() const { return motion_.geometry(); }
   const std::string& failure() const { return failure_; }
 
  private:
   flight::RouteCommand forceControlled(double time_s, const Vector3& planned_end_effector, bool tracking);
+  // Approach, or the hold once the force reference has stopped ramping and settled a moment.
+  enum class Measuring { nothing, approach, hold };
+  Measuring measuring(double time_s) const;
 
   ContactTaskParameters task_;
   Vector3 pad_position_;
@@ -60,8 +59,8 @@ class ContactMission {
   std::optional<double> contact_time_s_;
   Vector3 standoff_end_effector_ = Vector3::Zero();
   Vector3 contact_point_ = Vector3::Zero();
-  Vector3 touch_point_ = Vector3::Zero();  // estimated tool point at contact detection
-  double touch_force_n_ = 0.0;             // filtered normal force then
+  SurfaceStiffnessEstimator stiffness_;
+  std::optional<double> last_pose_time_s_;  // a new odometry sample is a new depth sample
   Vector3 force_reference_ = Vector3::Zero();
   Quaternion attitude_ = Quaternion::Identity();
   std::string failure_;

@@ -18,14 +18,13 @@ namespace bondline::contact {
 
 class ForceControlledMotion {
  public:
-  // `position`: the flight stack's position-loop gains, for its stiffness along
-  // the normal (equivalentNormalKappa needs it).
-  ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters, double vehicle_mass,
-                        const PositionControlParameters& position = {});
+  ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters, double vehicle_mass);
 
   void setGeometry(const ApproachGeometry& geometry);
   const ApproachGeometry& geometry() const { return geometry_; }
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
+  // The tool's orientation in the world as the agent estimates it (attitude and arm kinematics).
+  Quaternion toolOrientation(const control::VehicleEstimate& estimate) const;
   void zeroForceSensor() { controller_.zeroForceSensor(); }
   // A new contact: impedance and adaptation state forgotten, trim cleared.
   void resetForceControl();
@@ -42,13 +41,12 @@ class ForceControlledMotion {
   const Vector3& measuredForce() const { return controller_.measuredForce(); }
   double measuredNormalForce() const { return controller_.measuredForce().dot(geometry_.inward); }
   Vector3 kappa() const { return controller_.kappa(); }
-  // kappa and the thrust trim integrate the same force error, so the force is
-  // right for a whole line of (kappa, trim) pairs and kappa alone stays where
-  // the first second left it. This is the kappa that would put the force right
-  // with no trim: the trim T is what the position loop (stiffness k_p = mass x
-  // position gain x velocity gain along the normal) would push with x_r moved
-  // in by T / k_p, i.e. kappa + T / (k_p f_r). The controller's own gains, not k_e.
-  double equivalentNormalKappa() const;
+  // One F/T sample unfiltered, less the sensor offset, along the inward normal (N):
+  // for measurements that must line up in time with the pose, which the
+  // filter chain's ~80 ms lag would not.
+  double rawNormalForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) const;
+  // The tool point's position along the inward normal (m) as the agent estimates it.
+  double toolDepth(const control::VehicleEstimate& estimate) const;
   const Vector3& plannedEndEffector() const { return planned_end_effector_; }
   const ArmKinematics& kinematics() const { return kinematics_; }
 
@@ -57,10 +55,8 @@ class ForceControlledMotion {
   control::ContactController controller_;
   control::LoopSchedule schedule_;
   double vehicle_mass_;
-  Vector3 position_stiffness_per_kg_;  // position gain x velocity gain per world axis (1/s^2)
   ApproachGeometry geometry_;
   Vector3 planned_end_effector_ = Vector3::Zero();
-  Vector3 last_force_reference_ = Vector3::Zero();
   flight::RouteCommand last_command_;
   double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
 };

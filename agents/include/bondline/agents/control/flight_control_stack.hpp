@@ -18,6 +18,7 @@ namespace bondline::control {
 // What the agent believes about its vehicle, assembled from sensor readings.
 struct VehicleEstimate {
   Pose pose;
+  double pose_time_s = 0.0;                    // when the odometry behind `pose` was measured
   Vector3 linear_velocity = Vector3::Zero();   // world
   Vector3 angular_velocity = Vector3::Zero();  // body
   Vector3 joint_positions = Vector3::Zero();

@@ -36,11 +36,25 @@ struct ContactReport {
   double hold_s = 0.0;
   double orientation_dot = 0.0;
   double contact_point_error_m = 0.0;
-  double stiffness_true_n_per_m = 0.0;
-  // 1 / compliance_m_per_n at the end of the hold; infinite if that is <= 0.
+  double stiffness_true_n_per_m = 0.0;       // the surface material's declared k
+  // What the simulated contact really did at the end of the hold (truth): the
+  // pressing force over the face's depth below the undeformed surface. Equal to
+  // k unless more of the tool than its face is in the surface (deep presses
+  // into soft walls), or the depth is still creeping.
+  double stiffness_effective_n_per_m = 0.0;
+  // The agent's own measurement (contact::SurfaceStiffnessEstimator): 1 /
+  // compliance when resolved, otherwise the lower bound (kind "lower_bound").
+  // Infinite (null in JSON) when nothing was measured.
   double stiffness_estimate_n_per_m = 0.0;
-  double compliance_m_per_n = 0.0;          // ContactMission::contactCompliance: kappa referred to the touch
-  double kappa_m_per_n = 0.0;               // kappa along the normal itself, relative to x_e
+  std::string stiffness_estimate_kind;      // "estimate", "lower_bound", or empty when nothing was measured
+  double stiffness_lower_bound_n_per_m = 0.0;
+  double stiffness_upper_bound_n_per_m = 0.0;  // infinite when not resolved
+  bool stiffness_settled = false;           // the pressed depth had stopped creeping at the end of the hold
+  double compliance_m_per_n = 0.0;          // (d_hold - d_touch) / f_hold
+  double compliance_std_m_per_n = 0.0;
+  double pressed_depth_m = 0.0;             // d_hold - d_touch, the agent's estimate
+  double pressed_depth_std_m = 0.0;         // its standard error
+  double kappa_m_per_n = 0.0;               // the adaptation's kappa along the normal at the end of the hold
   // Where the correction went (truth, hold window, relative to contact detection):
   // the body's mean travel along the inward normal, and the arm's mean joint motion.
   double uav_normal_travel_m = 0.0;

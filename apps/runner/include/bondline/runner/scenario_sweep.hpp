@@ -1,6 +1,8 @@
 #pragma once
-// A scenario run once per value of a swept parameter (today: beta of every
-// contact task, as the paper's Figure 9), with one figure over all runs.
+// A scenario run once per value of a swept parameter, with one figure of the
+// force responses over all runs: beta of every contact task (the paper's
+// Figure 9), or the stiffness of every bridge element (the controller is not
+// told: the contact goals must hold across 1e2..1e5 N/m).
 #include <string>
 #include <vector>
 
@@ -15,15 +17,15 @@ struct SweepRun {
 
 struct SweepReport {
   std::string scenario;
-  std::string parameter;  // "beta"
+  std::string parameter;  // "beta" or "stiffness"
   std::string outcome;    // "completed" when every run completed
   std::vector<SweepRun> runs;
   std::vector<std::string> files;
 };
 
 bool hasSweep(const ScenarioParameters& scenario);
-// Each run writes into <output_directory>/beta_<value>/.
-SweepReport runBetaSweep(const ScenarioParameters& scenario, const RunOptions& options);
+// Each run writes into <output_directory>/<parameter>_<value>/.
+SweepReport runSweep(const ScenarioParameters& scenario, const RunOptions& options);
 std::string toJson(const SweepReport& report);
 
 }  // namespace bondline::runner
