@@ -108,6 +108,9 @@ void BM_ContactWallUnknownStiffness(benchmark::State& state) {
   state.counters["contact_lost"] = contact->contact_lost_count;
   state.counters["orientation_dot"] = contact->orientation_dot;
   state.counters["placement_mm"] = 1000.0 * contact->contact_point_error_m;
+  // The agent's measurement of the wall; the bound only when it could not resolve the depth.
+  state.counters["measured_stiffness_n_per_m"] = contact->stiffness_estimate_n_per_m;
+  state.counters["measured_is_lower_bound"] = contact->stiffness_estimate_kind == "lower_bound" ? 1.0 : 0.0;
   state.counters["real_time_factor"] = report.real_time_factor;
 }
 BENCHMARK(BM_ContactWallUnknownStiffness)->DenseRange(2, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
