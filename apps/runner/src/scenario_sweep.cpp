@@ -127,7 +127,9 @@ std::string toJson(const SweepReport& report) {
       line["stiffness_true_n_per_m"] = contact.stiffness_true_n_per_m;
       line["stiffness_effective_n_per_m"] = finite(contact.stiffness_effective_n_per_m);
       line["stiffness_estimate_n_per_m"] = finite(contact.stiffness_estimate_n_per_m);
-      line["stiffness_estimate_kind"] = contact.stiffness_estimate_kind;
+      line["stiffness_estimate_kind"] = contact.stiffness_estimate_kind.empty()
+                                            ? nlohmann::ordered_json(nullptr)
+                                            : nlohmann::ordered_json(contact.stiffness_estimate_kind);
       json["summary"].push_back(line);
       break;
     }
