@@ -169,9 +169,7 @@ std::vector<std::string> DetectionStatistics::writeFiles(const std::string& dire
   {
     std::ofstream script(directory + "/" + script_name);
     const std::string file = "'" + csv_name + "'";
-    script << "# gnuplot script written by bondline run; re-run with: gnuplot " << script_name << "\n";
-    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,1200 font ',10'\n";
-    script << "set output '" << image_name << "'\n";
+    writeScriptPreamble(script, script_name, image_name, 1400, 1200);
     script << "set multiplot layout 4,1 title '" << title << ": blob estimate of " << vehicle_id_
            << " (world frame; dashed: paint centroid, blue: filtered estimate, dots: frames with a detection)'\n";
     script << "set xlabel 't (s)'\nset key top right\n";
@@ -188,11 +186,7 @@ std::vector<std::string> DetectionStatistics::writeFiles(const std::string& dire
               "'#009e73' title 'locked'\n";
     script << "unset multiplot\n";
   }
-  written.push_back(script_name);
-  if (gnuplotAvailable()) {
-    const std::string command = "cd '" + directory + "' && gnuplot " + script_name + " >> gnuplot.log 2>&1";
-    if (std::system(command.c_str()) == 0) written.push_back(image_name);
-  }
+  drawScript(directory, script_name, image_name, written);
   return written;
 }
 

@@ -30,15 +30,30 @@ std::string reference(const std::string& axis) {
 
 bool gnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
+void writeScriptPreamble(std::ostream& script, const std::string& script_name, const std::string& image_name,
+                         int width, int height) {
+  script << "# gnuplot script written by bondline run; re-run with: gnuplot " << script_name << "\n";
+  script << "set datafile separator ','\nset terminal pngcairo noenhanced size " << width << "," << height
+         << " font ',10'\n";
+  script << "set output '" << image_name << "'\n";
+}
+
+void drawScript(const std::string& directory, const std::string& script_name, const std::string& image_name,
+                std::vector<std::string>& written) {
+  written.push_back(script_name);
+  if (!gnuplotAvailable()) return;
+  const std::string command = "cd '" + directory + "' && gnuplot " + script_name + " >> gnuplot.log 2>&1";
+  if (std::system(command.c_str()) == 0) written.push_back(image_name);
+}
+
 std::vector<std::string> writeFlightPlots(const std::string& directory, const ScenarioParameters& scenario,
                                           const std::vector<std::string>& vehicle_ids) {
   std::vector<std::string> written;
   const std::string script_path = directory + "/trajectory.gp";
   {
     std::ofstream script(script_path);
-    script << "# gnuplot script written by bondline run; re-run with: gnuplot trajectory.gp\n";
-    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1500,1000 font ',10'\n";
-    script << "set output 'trajectory.png'\nset multiplot layout 2,2 title '" << scenario.name
+    writeScriptPreamble(script, "trajectory.gp", "trajectory.png", 1500, 1000);
+    script << "set multiplot layout 2,2 title '" << scenario.name
            << ": trajectories (grey: bridge elements)'\nset key outside bottom\n";
     const auto plotLines = [&](const std::string& x_column, const std::string& y_column, bool with_reference) {
       script << "plot ";
@@ -77,11 +92,7 @@ std::vector<std::string> writeFlightPlots(const std::string& directory, const Sc
     }
     script << "\nunset multiplot\n";
   }
-  written.push_back("trajectory.gp");
-  if (gnuplotAvailable()) {
-    const std::string command = "cd '" + directory + "' && gnuplot trajectory.gp > gnuplot.log 2>&1";
-    if (std::system(command.c_str()) == 0) written.push_back("trajectory.png");
-  }
+  drawScript(directory, "trajectory.gp", "trajectory.png", written);
   return written;
 }
 
@@ -93,9 +104,7 @@ std::vector<std::string> writeForcePlot(const std::string& directory, const std:
   {
     std::ofstream script(directory + "/" + script_name);
     const std::string file = "'telemetry_" + vehicle_id + ".csv'";
-    script << "# gnuplot script written by bondline run; re-run with: gnuplot " << script_name << "\n";
-    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,1000 font ',10'\n";
-    script << "set output '" << image_name << "'\n";
+    writeScriptPreamble(script, script_name, image_name, 1400, 1000);
     script << "set multiplot layout 3,1 title '" << title << ": contact force of " << vehicle_id
            << " (world frame; dashed: reference, thin: true pressing force, thick: filtered measurement)'\n";
     if (contact_time_s) {
@@ -112,11 +121,7 @@ std::vector<std::string> writeForcePlot(const std::string& directory, const std:
     }
     script << "unset multiplot\n";
   }
-  written.push_back(script_name);
-  if (gnuplotAvailable()) {
-    const std::string command = "cd '" + directory + "' && gnuplot " + script_name + " >> gnuplot.log 2>&1";
-    if (std::system(command.c_str()) == 0) written.push_back(image_name);
-  }
+  drawScript(directory, script_name, image_name, written);
   return written;
 }
 
@@ -126,9 +131,8 @@ std::vector<std::string> writeSweepForcePlot(const std::string& directory, const
   if (series.size() < 3) return written;
   {
     std::ofstream script(directory + "/sweep_force.gp");
-    script << "# gnuplot script written by bondline run; re-run with: gnuplot sweep_force.gp\n";
-    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,700 font ',10'\n";
-    script << "set output 'sweep_force.png'\nset title '" << title
+    writeScriptPreamble(script, "sweep_force.gp", "sweep_force.png", 1400, 700);
+    script << "set title '" << title
            << ": measured contact force after contact'\nset xlabel 't - t_contact (s)'\n"
               "set ylabel '|f| (N)'\nset xrange [-1:15]\nset key bottom right\nplot ";
     for (std::size_t i = 0; i + 2 < series.size(); i += 3) {
@@ -139,11 +143,7 @@ std::vector<std::string> writeSweepForcePlot(const std::string& directory, const
     script << ", '" << series[0] << "' using (column('t') - " << series[1]
            << "):(sqrt(column('f_ref_x')**2 + column('f_ref_y')**2 + column('f_ref_z')**2)) with lines dt 2 lc rgb '#000000' title 'reference'\n";
   }
-  written.push_back("sweep_force.gp");
-  if (gnuplotAvailable()) {
-    const std::string command = "cd '" + directory + "' && gnuplot sweep_force.gp >> gnuplot.log 2>&1";
-    if (std::system(command.c_str()) == 0) written.push_back("sweep_force.png");
-  }
+  drawScript(directory, "sweep_force.gp", "sweep_force.png", written);
   return written;
 }
 
@@ -169,9 +169,8 @@ std::vector<std::string> writeSweepStiffnessPlot(const std::string& directory, c
   written.push_back("sweep_stiffness.csv");
   {
     std::ofstream script(directory + "/sweep_stiffness.gp");
-    script << "# gnuplot script written by bondline run; re-run with: gnuplot sweep_stiffness.gp\n";
-    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 900,700 font ',10'\n";
-    script << "set output 'sweep_stiffness.png'\nset title '" << title
+    writeScriptPreamble(script, "sweep_stiffness.gp", "sweep_stiffness.png", 900, 700);
+    script << "set title '" << title
            << ": surface stiffness the agent measured'\nset logscale xy\nset xlabel 'wall stiffness (N/m)'\n"
               "set ylabel 'stiffness (N/m)'\nset xrange [*:*]\nset yrange ["
            << 0.5 * lowest << ":" << top << "]\nset key top left\nset offsets graph 0.05, graph 0.05, 0, 0\n";
@@ -182,11 +181,7 @@ std::vector<std::string> writeSweepStiffnessPlot(const std::string& directory, c
               "with yerrorbars pt 9 ps 1.5 title 'agent: lower bound only (depth below odometry resolution)', "
               "'' using 1:2 with points pt 2 ps 2 lw 2 title 'what the simulated contact did'\n";
   }
-  written.push_back("sweep_stiffness.gp");
-  if (gnuplotAvailable()) {
-    const std::string command = "cd '" + directory + "' && gnuplot sweep_stiffness.gp >> gnuplot.log 2>&1";
-    if (std::system(command.c_str()) == 0) written.push_back("sweep_stiffness.png");
-  }
+  drawScript(directory, "sweep_stiffness.gp", "sweep_stiffness.png", written);
   return written;
 }
 
@@ -197,20 +192,15 @@ std::vector<std::string> writeCurePlot(const std::string& directory, const std::
   const std::string image_name = "cure_" + mission_id + ".png";
   {
     std::ofstream script(directory + "/" + script_name);
-    script << "# gnuplot script written by bondline run; re-run with: gnuplot " << script_name << "\n";
-    script << "set datafile separator ','\nset terminal pngcairo noenhanced size 1400,700 font ',10'\n";
-    script << "set output '" << image_name << "'\nset title '" << mission_id << ": pressing force during the cure ("
+    writeScriptPreamble(script, script_name, image_name, 1400, 700);
+    script << "set title '" << mission_id << ": pressing force during the cure ("
            << vehicle_id << ")'\nset xlabel 't since the cure began (s)'\nset ylabel 'force (N)'\nset key outside bottom\n";
     script << "set xrange [-5:*]\nplot 'telemetry_" << vehicle_id << ".csv' using (column('t')-" << cure_start_s
            << "):'force_n' with lines title 'true pressing force', '' using (column('t')-" << cure_start_s
            << "):'filtered_force_n' with lines title 'agent filtered |f|', " << force_n
            << " with lines dt 2 lw 2 title 'reference'\n";
   }
-  written.push_back(script_name);
-  if (gnuplotAvailable()) {
-    const std::string command = "cd '" + directory + "' && gnuplot " + script_name + " > gnuplot.log 2>&1";
-    if (std::system(command.c_str()) == 0) written.push_back(image_name);
-  }
+  drawScript(directory, script_name, image_name, written);
   return written;
 }
 

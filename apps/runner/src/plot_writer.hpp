@@ -1,6 +1,7 @@
 #pragma once
 // Plots of a run, drawn by gnuplot when it is installed (the CSV is always there).
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,14 @@
 namespace bondline::runner {
 
 bool gnuplotAvailable();
+// The lines every plot script starts with: how to re-run it, CSV input, a PNG
+// of width x height pixels.
+void writeScriptPreamble(std::ostream& script, const std::string& script_name, const std::string& image_name,
+                         int width, int height);
+// Lists the script in `written`, runs it in `directory` when gnuplot is
+// installed (its messages go to gnuplot.log) and lists the image if it drew.
+void drawScript(const std::string& directory, const std::string& script_name, const std::string& image_name,
+                std::vector<std::string>& written);
 // Returns the names of the files written into `directory`.
 std::vector<std::string> writeFlightPlots(const std::string& directory, const ScenarioParameters& scenario,
                                           const std::vector<std::string>& vehicle_ids);
