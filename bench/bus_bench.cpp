@@ -74,7 +74,7 @@ int runPeer() {
       if (goal.kind == SkillKind::hover) {
         for (int index = 0; index < static_cast<int>(goal.duration_s); ++index) (void)states.publish(stateFor(index));
       }
-      (void)statuses.publish({goal.vehicle_id, goal.goal_id, goal.kind, SkillState::succeeded, 1.0, 0.0, 0.0, ""});
+      (void)statuses.publish({goal.vehicle_id, goal.goal_id, goal.kind, SkillState::succeeded, 1.0, 0.0, 0.0, SkillFailure::none, ""});
     }
   }
   return 0;
@@ -136,7 +136,7 @@ void BM_GoalToStatusRoundTripInProcess(benchmark::State& state) {
       received = agent_goals.takeAll();
     }
     (void)agent_statuses.publish({"manipulator", received.back().goal_id, SkillKind::go_to, SkillState::succeeded,
-                                  1.0, 0.0, 0.0, ""});
+                                  1.0, 0.0, 0.0, SkillFailure::none, ""});
     if (!awaitStatus(statuses, id)) {
       state.SkipWithError("status lost");
       return;

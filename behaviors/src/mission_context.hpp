@@ -21,6 +21,7 @@ struct GoalRecord {
   double remaining_s = 0.0;
   double sent_at_s = 0.0;
   double last_status_at_s = 0.0;
+  SkillFailure failure = SkillFailure::none;
   std::string reason;
 
   bool sent() const { return goal.goal_id != 0; }

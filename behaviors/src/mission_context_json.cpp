@@ -48,7 +48,10 @@ json toJson(const SkillGoal& goal) {
           {"yaw", goal.yaw},
           {"force_n", goal.force_n},
           {"duration_s", goal.duration_s},
-          {"speed", goal.speed}};
+          {"speed", goal.speed},
+          {"camera_on", goal.camera_on},
+          {"spray_on", goal.spray_on},
+          {"keep_payload", goal.keep_payload}};
 }
 
 json toJson(const VehicleContext& vehicle) {
@@ -69,6 +72,7 @@ json toJson(const VehicleContext& vehicle) {
             {"remaining_s", record.remaining_s},
             {"sent_at_s", record.sent_at_s},
             {"last_status_at_s", record.last_status_at_s},
+            {"failure", skillFailureName(record.failure)},
             {"reason", record.reason}}}};
 }
 
@@ -85,6 +89,10 @@ void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, st
   fields.number("force_n", goal.force_n);
   fields.number("duration_s", goal.duration_s);
   fields.number("speed", goal.speed);
+  // Absent in snapshots written before the goal options existed.
+  fields.boolean("camera_on", goal.camera_on, false);
+  fields.boolean("spray_on", goal.spray_on, false);
+  fields.boolean("keep_payload", goal.keep_payload, false);
   fields.rejectUnknown();
   if (const auto parsed = skillKindFromName(kind)) {
     goal.kind = *parsed;
@@ -126,6 +134,15 @@ void readVehicle(const json& object, const std::string& prefix, VehicleContext& 
     goal_fields.number("sent_at_s", record.sent_at_s);
     goal_fields.number("last_status_at_s", record.last_status_at_s);
     goal_fields.text("reason", record.reason);
+    std::string failure;
+    goal_fields.text("failure", failure, false);  // absent in older snapshots: none
+    if (!failure.empty()) {
+      if (const auto parsed = skillFailureFromName(failure)) {
+        record.failure = *parsed;
+      } else {
+        goal_fields.error("failure", "unknown skill failure " + failure);
+      }
+    }
     goal_fields.rejectUnknown();
   }
   fields.rejectUnknown();

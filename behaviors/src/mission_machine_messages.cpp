@@ -102,6 +102,7 @@ void MissionMachine::onSkillStatus(const SkillStatus& status) {
   }
   record.state = status.state;
   record.remaining_s = status.remaining_s;
+  record.failure = status.failure;
   record.reason = status.reason;
   record.last_status_at_s = engine_.now();
   if (vehicle->duty != DutyStage::in_mission) {

@@ -95,6 +95,7 @@ void MissionMachine::resumeHeldStep(StateId step) {
     replay.kind = record.goal.kind;
     replay.state = *record.state;
     replay.remaining_s = record.remaining_s;
+    replay.failure = record.failure;
     replay.reason = record.reason;
     engine_.dispatch(Event(kSkillStatusEvent, replay));
     return;
@@ -360,7 +361,7 @@ void MissionMachine::updateContactDebounce() {
 
 bool MissionMachine::holdFailedForContactLoss(const Event& event) const {
   if (!stepStatusIs(event, SkillState::failed)) return false;
-  return event.payloadAs<SkillStatus>()->reason.rfind(kContactLostReason, 0) == 0;
+  return event.payloadAs<SkillStatus>()->failure == SkillFailure::contact_lost;
 }
 
 void MissionMachine::enterTerminal(MissionOutcome outcome) {

@@ -103,6 +103,36 @@ std::optional<SkillState> fromWire(bondline_bus_SkillState state) {
   return std::nullopt;
 }
 
+std::optional<bondline_bus_SkillFailure> toWire(SkillFailure failure) {
+  switch (failure) {
+    case SkillFailure::none: return bondline_bus_FAILURE_NONE;
+    case SkillFailure::rejected: return bondline_bus_FAILURE_REJECTED;
+    case SkillFailure::cancelled: return bondline_bus_FAILURE_CANCELLED;
+    case SkillFailure::preempted: return bondline_bus_FAILURE_PREEMPTED;
+    case SkillFailure::planning: return bondline_bus_FAILURE_PLANNING;
+    case SkillFailure::not_settled: return bondline_bus_FAILURE_NOT_SETTLED;
+    case SkillFailure::no_contact: return bondline_bus_FAILURE_NO_CONTACT;
+    case SkillFailure::not_in_contact: return bondline_bus_FAILURE_NOT_IN_CONTACT;
+    case SkillFailure::contact_lost: return bondline_bus_FAILURE_CONTACT_LOST;
+  }
+  return std::nullopt;
+}
+
+std::optional<SkillFailure> fromWire(bondline_bus_SkillFailure failure) {
+  switch (failure) {
+    case bondline_bus_FAILURE_NONE: return SkillFailure::none;
+    case bondline_bus_FAILURE_REJECTED: return SkillFailure::rejected;
+    case bondline_bus_FAILURE_CANCELLED: return SkillFailure::cancelled;
+    case bondline_bus_FAILURE_PREEMPTED: return SkillFailure::preempted;
+    case bondline_bus_FAILURE_PLANNING: return SkillFailure::planning;
+    case bondline_bus_FAILURE_NOT_SETTLED: return SkillFailure::not_settled;
+    case bondline_bus_FAILURE_NO_CONTACT: return SkillFailure::no_contact;
+    case bondline_bus_FAILURE_NOT_IN_CONTACT: return SkillFailure::not_in_contact;
+    case bondline_bus_FAILURE_CONTACT_LOST: return SkillFailure::contact_lost;
+  }
+  return std::nullopt;
+}
+
 // The first problem of several checks, in order.
 Problem firstOf(std::initializer_list<Problem> problems) {
   for (const Problem& problem : problems) {
@@ -133,6 +163,9 @@ std::optional<std::string> toWire(const SkillGoal& message, bondline_bus_SkillGo
   wire.force_n = message.force_n;
   wire.duration_s = message.duration_s;
   wire.speed = message.speed;
+  wire.camera_on = message.camera_on;
+  wire.spray_on = message.spray_on;
+  wire.keep_payload = message.keep_payload;
   return std::nullopt;
 }
 
@@ -154,6 +187,9 @@ std::optional<SkillGoal> fromWire(const bondline_bus_SkillGoal& wire) {
   message.force_n = wire.force_n;
   message.duration_s = wire.duration_s;
   message.speed = wire.speed;
+  message.camera_on = wire.camera_on;
+  message.spray_on = wire.spray_on;
+  message.keep_payload = wire.keep_payload;
   return message;
 }
 
@@ -161,8 +197,10 @@ std::optional<std::string> toWire(const SkillStatus& message, bondline_bus_Skill
   wire = {};
   const auto kind = toWire(message.kind);
   const auto state = toWire(message.state);
+  const auto failure = toWire(message.failure);
   if (!kind) return std::string("kind is not a known SkillKind");
   if (!state) return std::string("state is not a known SkillState");
+  if (!failure) return std::string("failure is not a known SkillFailure");
   if (Problem problem = firstOf({copyString(message.vehicle_id, wire.vehicle_id, "vehicle_id", true),
                                  copyString(message.reason, wire.reason, "reason", false),
                                  requireFinite(message.progress, "progress"),
@@ -176,6 +214,7 @@ std::optional<std::string> toWire(const SkillStatus& message, bondline_bus_Skill
   wire.progress = message.progress;
   wire.remaining_s = message.remaining_s;
   wire.agent_time_s = message.agent_time_s;
+  wire.failure = *failure;
   return std::nullopt;
 }
 
@@ -184,7 +223,8 @@ std::optional<SkillStatus> fromWire(const bondline_bus_SkillStatus& wire) {
   const auto reason = readString(wire.reason);
   const auto kind = fromWire(wire.kind);
   const auto state = fromWire(wire.state);
-  if (!vehicle_id || !reason || !kind || !state || !std::isfinite(wire.progress) ||
+  const auto failure = fromWire(wire.failure);
+  if (!vehicle_id || !reason || !kind || !state || !failure || !std::isfinite(wire.progress) ||
       !std::isfinite(wire.remaining_s) || !std::isfinite(wire.agent_time_s)) {
     return std::nullopt;
   }
@@ -196,6 +236,7 @@ std::optional<SkillStatus> fromWire(const bondline_bus_SkillStatus& wire) {
   message.progress = wire.progress;
   message.remaining_s = wire.remaining_s;
   message.agent_time_s = wire.agent_time_s;
+  message.failure = *failure;
   message.reason = *reason;
   return message;
 }

@@ -20,7 +20,33 @@ constexpr std::array<std::pair<SkillKind, const char*>, 11> kSkillNames{{
     {SkillKind::land, "land"},
 }};
 
+constexpr std::array<std::pair<SkillFailure, const char*>, 9> kFailureNames{{
+    {SkillFailure::none, "none"},
+    {SkillFailure::rejected, "rejected"},
+    {SkillFailure::cancelled, "cancelled"},
+    {SkillFailure::preempted, "preempted"},
+    {SkillFailure::planning, "planning"},
+    {SkillFailure::not_settled, "not_settled"},
+    {SkillFailure::no_contact, "no_contact"},
+    {SkillFailure::not_in_contact, "not_in_contact"},
+    {SkillFailure::contact_lost, "contact_lost"},
+}};
+
 }  // namespace
+
+const char* skillFailureName(SkillFailure failure) {
+  for (const auto& [candidate, name] : kFailureNames) {
+    if (candidate == failure) return name;
+  }
+  return "unknown";
+}
+
+std::optional<SkillFailure> skillFailureFromName(const std::string& name) {
+  for (const auto& [candidate, candidate_name] : kFailureNames) {
+    if (name == candidate_name) return candidate;
+  }
+  return std::nullopt;
+}
 
 const char* skillKindName(SkillKind kind) {
   for (const auto& [candidate, name] : kSkillNames) {

@@ -294,7 +294,7 @@ TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWit
     if (hold.phase() == SkillPhase::failed) failed_at = time;
   }
   ASSERT_GT(failed_at, 0.0);
-  EXPECT_NE(hold.reason().find("contact lost"), std::string::npos) << hold.reason();
+  EXPECT_EQ(hold.failure(), SkillFailure::contact_lost) << hold.reason();
   // The filtered force falls below the threshold shortly after 0.5 s, then the
   // debounce of contact_lost_s runs.
   EXPECT_GT(failed_at, 0.5 + parameters.contact_lost_s);

@@ -57,7 +57,7 @@ bool ScriptedFleet::inGap(double now) const {
 }
 
 void ScriptedFleet::report(SensorMountMission& mission, const FakeVehicle& vehicle, SkillState state, double now,
-                           double remaining_s, const std::string& reason) {
+                           double remaining_s, SkillFailure failure, const std::string& reason) {
   SkillStatus status;
   status.vehicle_id = vehicle.id;
   status.goal_id = vehicle.goal->goal_id;
@@ -65,6 +65,7 @@ void ScriptedFleet::report(SensorMountMission& mission, const FakeVehicle& vehic
   status.state = state;
   status.remaining_s = remaining_s;
   status.agent_time_s = now;
+  status.failure = failure;
   status.reason = reason;
   mission.onSkillStatus(status);
 }
@@ -74,7 +75,7 @@ void ScriptedFleet::receive(SensorMountMission& mission, const SkillGoal& goal, 
   if (vehicle == nullptr) return;
   if (goal.cancel) {
     if (vehicle->goal && vehicle->goal->goal_id == goal.goal_id) {
-      report(mission, *vehicle, SkillState::cancelled, now, 0.0, "cancelled on request");
+      report(mission, *vehicle, SkillState::cancelled, now, 0.0, SkillFailure::cancelled, "cancelled on request");
       vehicle->goal.reset();
     }
     return;
@@ -105,7 +106,8 @@ void ScriptedFleet::execute(SensorMountMission& mission, FakeVehicle& vehicle, d
                                     [now](const auto& g) { return now >= g.first && now < g.second; });
       if (now >= gap->first + contact_loss_report_delay_s - 1e-9) {
         vehicle.contact_loss_reported = true;
-        report(mission, vehicle, SkillState::failed, now, 0.0, "contact lost: normal force below 0.5 N");
+        report(mission, vehicle, SkillState::failed, now, 0.0, SkillFailure::contact_lost,
+               "contact lost: normal force below 0.5 N");
         vehicle.goal.reset();
         return;
       }
@@ -147,7 +149,7 @@ void ScriptedFleet::execute(SensorMountMission& mission, FakeVehicle& vehicle, d
   }
   const auto failure = failures.find(goal.kind);
   if (failure != failures.end()) {
-    report(mission, vehicle, SkillState::failed, now, 0.0, failure->second);
+    report(mission, vehicle, SkillState::failed, now, 0.0, SkillFailure::not_settled, failure->second);
   } else {
     report(mission, vehicle, SkillState::succeeded, now);
   }

@@ -74,7 +74,7 @@ class ScriptedFleet {
   void receive(SensorMountMission& mission, const SkillGoal& goal, double now);
   void execute(SensorMountMission& mission, FakeVehicle& vehicle, double now);
   void report(SensorMountMission& mission, const FakeVehicle& vehicle, SkillState state, double now,
-              double remaining_s = 0.0, const std::string& reason = {});
+              double remaining_s = 0.0, SkillFailure failure = SkillFailure::none, const std::string& reason = {});
   bool inGap(double now) const;
   FakeVehicle* vehicleById(const std::string& id);
 

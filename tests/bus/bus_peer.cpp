@@ -51,7 +51,7 @@ int run(const std::uint32_t domain_id, const std::string& vehicle_id, double lea
     bool land = false;
     for (const SkillGoal& goal : goals.takeAll()) {
       SkillStatus status{vehicle_id, goal.goal_id, goal.kind, SkillState::accepted, 0.0, goal.duration_s,
-                         clock.nowSeconds(), ""};
+                         clock.nowSeconds(), SkillFailure::none, ""};
       const PublishResult accepted = statuses.publish(status);
       status.state = SkillState::succeeded;
       status.progress = 1.0;

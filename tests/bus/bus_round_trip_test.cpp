@@ -74,6 +74,8 @@ TEST_F(BusRoundTripTest, GivenAGoalWhenPublishedThenEveryFieldArrives) {
   goal.force_n = 5.0;
   goal.duration_s = 300.0;
   goal.speed = 0.25;
+  goal.camera_on = true;
+  goal.keep_payload = true;
   ASSERT_TRUE(writer.publish(goal).ok());
   const std::vector<SkillGoal> received = receive(reader, 1);
   ASSERT_EQ(received.size(), 1u);
@@ -89,6 +91,9 @@ TEST_F(BusRoundTripTest, GivenAGoalWhenPublishedThenEveryFieldArrives) {
   EXPECT_EQ(got.force_n, goal.force_n);
   EXPECT_EQ(got.duration_s, goal.duration_s);
   EXPECT_EQ(got.speed, goal.speed);
+  EXPECT_TRUE(got.camera_on);
+  EXPECT_FALSE(got.spray_on);
+  EXPECT_TRUE(got.keep_payload);
 }
 
 TEST_F(BusRoundTripTest, GivenEverySkillKindAndStateThenEachMapsToItself) {
@@ -109,6 +114,7 @@ TEST_F(BusRoundTripTest, GivenEverySkillKindAndStateThenEachMapsToItself) {
       status.remaining_s = 299.5 - state;
       status.agent_time_s = 1000.0 + kind;
       status.reason = state == 3 ? "contact lost for 2.5 s (limit 1 s)" : "";
+      status.failure = state == 3 ? SkillFailure::contact_lost : SkillFailure::none;
       ASSERT_TRUE(writer.publish(status).ok());
       sent.push_back(status);
     }
@@ -126,6 +132,7 @@ TEST_F(BusRoundTripTest, GivenEverySkillKindAndStateThenEachMapsToItself) {
     EXPECT_EQ(match->remaining_s, expected.remaining_s);
     EXPECT_EQ(match->agent_time_s, expected.agent_time_s);
     EXPECT_EQ(match->reason, expected.reason);
+    EXPECT_EQ(match->failure, expected.failure);
   }
 }
 
@@ -259,7 +266,7 @@ TEST_F(BusRoundTripTest, GivenAGoalAndStatusesWrittenBeforeTheReaderExistedThenA
   goal.duration_s = 8.0;
   ASSERT_TRUE(goal_writer.publish(goal).ok());
   for (const SkillState state : {SkillState::accepted, SkillState::running, SkillState::succeeded}) {
-    ASSERT_TRUE(status_writer.publish({"sprayer", 11, SkillKind::spray, state, 0.5, 0.0, 3.0, ""}).ok());
+    ASSERT_TRUE(status_writer.publish({"sprayer", 11, SkillKind::spray, state, 0.5, 0.0, 3.0, SkillFailure::none, ""}).ok());
   }
   // Transient-local: readers created afterwards still get the goal and, in
   // order, every status the writer's keep-last-8 history holds.
@@ -300,7 +307,7 @@ TEST_F(BusRoundTripTest, GivenAnInvalidMessageThenItIsNotSentAndTheResultSaysWhy
   goal.kind = static_cast<SkillKind>(200);
   EXPECT_THAT(goal_writer.publish(goal).message, HasSubstr("not a known SkillKind"));
 
-  SkillStatus status{"manipulator", 1, SkillKind::hold, SkillState::failed, 0.0, 0.0, 0.0, std::string(256, 'r')};
+  SkillStatus status{"manipulator", 1, SkillKind::hold, SkillState::failed, 0.0, 0.0, 0.0, SkillFailure::contact_lost, std::string(256, 'r')};
   EXPECT_THAT(status_writer.publish(status).message, HasSubstr("reason is 256 characters, at most 255 fit"));
   status.reason = std::string(255, 'r');
   EXPECT_TRUE(status_writer.publish(status).ok());

@@ -29,7 +29,7 @@ ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, const ControllerP
 
 bool ApproachSkill::plan(const SkillInputs& inputs) {
   if (!vehicle_.arm) {
-    fail("the vehicle has no arm");
+    fail(SkillFailure::rejected, "the vehicle has no arm");
     return false;
   }
   const double start_yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
@@ -50,7 +50,7 @@ bool ApproachSkill::plan(const SkillInputs& inputs) {
   row(2, body_end, end_yaw, geometry.joints);
   const auto path = planning::CubicSplinePath::fromWaypoints(waypoints);
   if (!path.ok()) {
-    fail("approach path: " + path.message);
+    fail(SkillFailure::planning, "approach path: " + path.message);
     return false;
   }
   const ApproachSkillParameters& limits = parameters_.approach;
@@ -63,12 +63,12 @@ bool ApproachSkill::plan(const SkillInputs& inputs) {
       limits.yaw_acceleration, limits.joint_acceleration, limits.joint_acceleration, limits.joint_acceleration;
   const auto solution = planning::solveToppra(path.value, planning::plannedLimits(given, planning::dofRoles(kNames, {})));
   if (!solution.ok()) {
-    fail("approach time parametrisation: " + solution.message);
+    fail(SkillFailure::planning, "approach time parametrisation: " + solution.message);
     return false;
   }
   auto sampled = planning::sampleTrajectory(path.value, solution.value);
   if (!sampled.ok()) {
-    fail("approach sampling: " + sampled.message);
+    fail(SkillFailure::planning, "approach sampling: " + sampled.message);
     return false;
   }
   trajectory_ = std::move(sampled.value);
@@ -77,7 +77,7 @@ bool ApproachSkill::plan(const SkillInputs& inputs) {
     const auto columns = planning::manipulatorDofColumns(kNames);
     const auto correction = corrector.correct(*trajectory_, columns.value);
     if (!correction.ok()) {
-      fail("model-in-the-loop correction: " + correction.message);
+      fail(SkillFailure::planning, "model-in-the-loop correction: " + correction.message);
       return false;
     }
     trajectory_ = correction.value.corrected;

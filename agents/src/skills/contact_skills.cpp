@@ -73,7 +73,7 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
       }
       const double give_up = fast_time + (limit - fast_distance) / slow_speed + 5.0;
       if (elapsed > give_up) {
-        fail("no contact within " + std::to_string(limit) + " m of the standoff");
+        fail(SkillFailure::no_contact, "no contact within " + std::to_string(limit) + " m of the standoff");
       }
       return forceControlledTick(session_, inputs, planned, 0.0, parameters_.beta, false, false, true);
     }
@@ -102,7 +102,7 @@ HoldSkill::HoldSkill(ContactSession& session, double force_n, double duration_s,
 SkillTick HoldSkill::update(const SkillInputs& inputs) {
   const double now = inputs.time_s;
   if (!session_.established) {
-    fail("no contact to hold: run the contact skill first");
+    fail(SkillFailure::not_in_contact, "no contact to hold: run the contact skill first");
     return forceControlledTick(session_, inputs, session_.motion.plannedEndEffector(), 0.0, parameters_.beta, false,
                                false, true);
   }
@@ -124,7 +124,7 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
       if (below_since_s_ < 0.0) below_since_s_ = now;
       if (now - below_since_s_ >= parameters_.contact_lost_s) {
         session_.established = false;
-        fail("contact lost: normal force below " + std::to_string(parameters_.contact_threshold_n) + " N for " +
+        fail(SkillFailure::contact_lost, "contact lost: normal force below " + std::to_string(parameters_.contact_threshold_n) + " N for " +
              std::to_string(parameters_.contact_lost_s) + " s");
       }
     } else {

@@ -50,7 +50,7 @@ SkillTick SegmentSkill::update(const SkillInputs& inputs) {
   if (settled) {
     succeed();
   } else if (elapsed > segment_->duration() + parameters_.settle_timeout_s) {
-    fail("did not settle within " + std::to_string(parameters_.settle_radius) + " m of the target");
+    fail(SkillFailure::not_settled, "did not settle within " + std::to_string(parameters_.settle_radius) + " m of the target");
   }
   return tick;
 }

@@ -112,13 +112,15 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
   }
 }
 
-void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s, std::string reason) {
+void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s, SkillFailure failure,
+                         std::string reason) {
   SkillStatus status;
   status.vehicle_id = vehicle_.id;
   status.goal_id = goal.goal_id;
   status.kind = goal.kind;
   status.state = state;
   status.agent_time_s = time_s;
+  status.failure = failure;
   status.reason = std::move(reason);
   if (skill_) {
     status.progress = skill_->progress();
@@ -130,11 +132,12 @@ void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s
 
 void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate) {
   if (const auto problem = validate(goal)) {
-    emit(ActiveGoal{goal.goal_id, goal.kind, true, time_s}, SkillState::failed, time_s, "rejected: " + *problem);
+    emit(ActiveGoal{goal.goal_id, goal.kind, true, time_s}, SkillState::failed, time_s, SkillFailure::rejected,
+         "rejected: " + *problem);
     return;
   }
   if (active_ && !active_->final_reported) {
-    emit(*active_, SkillState::cancelled, time_s,
+    emit(*active_, SkillState::cancelled, time_s, goal.cancel ? SkillFailure::cancelled : SkillFailure::preempted,
          goal.cancel ? "cancelled" : "pre-empted by goal " + std::to_string(goal.goal_id));
   }
   if (goal.cancel) {
@@ -182,7 +185,7 @@ SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& e
         active_->final_reported = true;
         break;
       case SkillPhase::failed:
-        emit(*active_, SkillState::failed, time_s, skill_->reason());
+        emit(*active_, SkillState::failed, time_s, skill_->failure(), skill_->reason());
         active_->final_reported = true;
         skill_ = safeBehaviour(estimate);
         break;

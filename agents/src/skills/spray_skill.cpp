@@ -84,7 +84,7 @@ SkillTick SpraySkill::update(const SkillInputs& inputs) {
           stage_start_s_ = now;
         }
       } else if (elapsed > flight_.settle_timeout_s) {
-        fail("did not settle at the spray position");
+        fail(SkillFailure::not_settled, "did not settle at the spray position");
       }
       report(0.2, duration_s_);
       break;

@@ -52,8 +52,8 @@
 //   cure/hold       M: hold(force_n, duration = cure time still to go). The agent
 //                   times the hold; the machine supervises with a deadline
 //                   (cure start + cure_s + cure_margin_s + time out of contact).
-//                   Contact lost = the hold fails with a reason starting with
-//                   "contact lost", or in_contact stays false for
+//                   Contact lost = the hold fails with SkillFailure::contact_lost,
+//                   or in_contact stays false for
 //                   contact_debounce_s: -> recover (more than max_recoveries
 //                   losses: failed).
 //   cure/recover    M: contact(blob, blob normal, force_n); on success back to
@@ -106,10 +106,6 @@
 #include "bondline/core/mission_messages.hpp"
 
 namespace bondline::behaviors {
-
-// A hold that fails because the surface was lost says so with a reason that
-// starts with this; the mission then recovers contact instead of failing.
-inline constexpr const char* kContactLostReason = "contact lost";
 
 namespace detail {
 class MissionMachine;

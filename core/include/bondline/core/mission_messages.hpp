@@ -40,11 +40,33 @@ struct SkillGoal {
   double force_n = 0.0;                // N (contact, hold)
   double duration_s = 0.0;             // s (spray, hold, hover)
   double speed = 0.0;                  // m/s, 0 = the vehicle's default
+  // What the vehicle's equipment does during the goal. A scripted flight uses
+  // these; the orchestrator's sensor-mount mission leaves them at their defaults.
+  bool camera_on = false;     // go_to, hover: stream the RGB-D camera (the blob perception runs on it)
+  bool spray_on = false;      // hover (sprayer): the nozzle is open for the whole hover
+  bool keep_payload = false;  // detach: back off still holding the sensor (a pressing test), not let go
 };
 
 enum class SkillState : std::uint8_t { accepted = 0, running, succeeded, failed, cancelled };
 
 const char* skillStateName(SkillState state);
+
+// Why a goal did not succeed: what the orchestrator acts on. The status's
+// `reason` adds the figures for people and logs; no code reads it.
+enum class SkillFailure : std::uint8_t {
+  none = 0,
+  rejected,        // the goal was invalid for this vehicle; nothing changed
+  cancelled,       // a cancel goal stopped it
+  preempted,       // a newer goal replaced it
+  planning,        // no feasible trajectory (path, time parametrisation, sampling, model correction)
+  not_settled,     // the vehicle did not settle at the target within the timeout
+  no_contact,      // the approach met no surface within its reach
+  not_in_contact,  // a hold asked for while the tool is not on the surface
+  contact_lost,    // the surface was lost during a hold
+};
+
+const char* skillFailureName(SkillFailure failure);
+std::optional<SkillFailure> skillFailureFromName(const std::string& name);
 
 struct SkillStatus {
   std::string vehicle_id;
@@ -54,7 +76,8 @@ struct SkillStatus {
   double progress = 0.0;     // 0..1
   double remaining_s = 0.0;  // s of the timed part still to go (hold: the cure)
   double agent_time_s = 0.0; // agent clock when this status was produced
-  std::string reason;        // set when failed or cancelled
+  SkillFailure failure = SkillFailure::none;  // set when failed or cancelled
+  std::string reason;        // the failure in words, with its figures
 };
 
 struct VehicleStateMessage {

@@ -9,6 +9,7 @@
 
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/flight/route_follower.hpp"
+#include "bondline/core/mission_messages.hpp"
 
 namespace bondline::skills {
 
@@ -36,6 +37,7 @@ class Skill {
   SkillPhase phase() const { return phase_; }
   double progress() const { return progress_; }
   double remainingSeconds() const { return remaining_s_; }
+  SkillFailure failure() const { return failure_; }
   const std::string& reason() const { return reason_; }
 
  protected:
@@ -46,9 +48,10 @@ class Skill {
       remaining_s_ = 0.0;
     }
   }
-  void fail(std::string reason) {
+  void fail(SkillFailure failure, std::string reason) {
     if (phase_ == SkillPhase::running) {
       phase_ = SkillPhase::failed;
+      failure_ = failure;
       reason_ = std::move(reason);
     }
   }
@@ -61,6 +64,7 @@ class Skill {
   SkillPhase phase_ = SkillPhase::running;
   double progress_ = 0.0;
   double remaining_s_ = 0.0;
+  SkillFailure failure_ = SkillFailure::none;
   std::string reason_;
 };
 

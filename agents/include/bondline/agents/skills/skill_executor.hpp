@@ -52,7 +52,8 @@ class SkillExecutor {
   std::unique_ptr<Skill> makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate);
   std::unique_ptr<Skill> safeBehaviour(const control::VehicleEstimate& estimate);
   void startPending(const control::VehicleEstimate& estimate);
-  void emit(const ActiveGoal& goal, SkillState state, double time_s, std::string reason = {});
+  void emit(const ActiveGoal& goal, SkillState state, double time_s, SkillFailure failure = SkillFailure::none,
+            std::string reason = {});
   Vector3 holdJoints(const control::VehicleEstimate& estimate) const;
 
   const VehicleParameters& vehicle_;
