@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 using bondline::testing::CommandResult;
 using bondline::testing::runBondline;
 
-// The reference mission's DoFs (reference-parameters.md) plus force and beta.
+// The reference mission's DoFs (docs/REFERENCE_PARAMETERS.md) plus force and beta.
 constexpr const char* kHeader = "x,y,z,roll,pitch,yaw,q1,q2,q3,fx,beta";
 constexpr const char* kWaypoints =
     "0,0,1,0,0,0,0,0.5,-0.5,0,0.5\n"

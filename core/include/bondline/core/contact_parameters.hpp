@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the contact loop: force measurement chain, impedance filter
 // (paper eq. 10) and stiffness adaptation (eqs. 16-17, Appendix A). Defaults
-// are the paper's simulation values (reference-parameters.md, "Adaptive
+// are the paper's simulation values (docs/REFERENCE_PARAMETERS.md, "Adaptive
 // impedance control") unless a comment says otherwise.
 #include "bondline/core/frames.hpp"
 

@@ -2,7 +2,7 @@
 // Parameters of the blob detection framework (paper section 6, Figure 6):
 // synchroniser, colour segmentation and blob detection, 3-D blob (RANSAC
 // plane), pose tracker and the world-frame Kalman filter. Each stage takes its
-// own struct; defaults are the reference figures (reference-parameters.md,
+// own struct; defaults are the reference figures (docs/REFERENCE_PARAMETERS.md,
 // "Blob detection") where the authors give one, tightened where theirs are
 // too loose for centimetre work. Units are in the names or the comments.
 #include <string_view>

@@ -1,7 +1,7 @@
 #pragma once
 // How an agent carries out its skills: speeds, distances and tolerances.
 // Defaults are the contact task's (scenario_parameters.hpp) and the reference
-// planner limits (reference-parameters.md).
+// planner limits (docs/REFERENCE_PARAMETERS.md, "Trajectory planning").
 namespace bondline {
 
 struct FlightSkillParameters {

@@ -2,7 +2,7 @@
 // Adaptive position reference of eqs. (16)-(17), per world axis. Zero steady
 // force error needs x_r = x_e + f_r / k_e (eq. 15) with k_e unknown, so kappa
 // estimates 1/k_e and x_r = x_e + kappa f_r (eq. 16). Adaptation law, in the
-// form of reference-parameters.md (the paper's eq. 17 prints kappa'' twice):
+// reference form (docs/METHOD.md, eq. 17; the paper prints kappa'' twice):
 //   K kappa' + B kappa'' + M kappa''' = M gamma1 sigma + M gamma2 sigma',
 //   sigma = (Wp e + Wd e') / f_r,  e = f_r - f,
 // with M, B, K those of the impedance filter on the same axis. kappa' comes

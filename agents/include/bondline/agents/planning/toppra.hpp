@@ -55,7 +55,7 @@ struct ToppraOptions {
   int gridpoints = 0;  // N, including both ends; 0 = defaultGridpoints(waypoints)
 };
 
-// max(100, 2 x waypoints), the reference's choice (reference-parameters.md).
+// max(100, 2 x waypoints), the reference's choice (docs/REFERENCE_PARAMETERS.md).
 int defaultGridpoints(int waypoints);
 
 struct ToppraSolution {
