@@ -13,22 +13,23 @@ add_library(bondline_agents
   src/control/stiffness_adaptation.cpp
   src/control/beta_split.cpp
   src/flight/straight_segment.cpp
-  src/flight/route_follower.cpp
   src/contact/contact_controller.cpp
   src/contact/force_controlled_motion.cpp
-  src/contact/contact_mission.cpp
   src/contact/surface_stiffness_estimator.cpp
-  src/vehicle_agent.cpp
   src/planning/model_in_the_loop.cpp
+  src/planning/planning_worker.cpp
   src/skills/flight_skills.cpp
   src/skills/contact_skills.cpp
   src/skills/approach_skill.cpp
   src/skills/skill_executor.cpp
   src/skills/skill_agent.cpp
+  src/skills/goal_sequence.cpp
   src/skills/spray_skill.cpp
   src/skills/survey_skill.cpp)
 target_include_directories(bondline_agents PUBLIC include)
-target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning bondline_perception PRIVATE bondline_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning bondline_perception Threads::Threads
+                      PRIVATE bondline_warnings)
 
 # Planning (issue 4): time parametrisation of waypoint paths. Its own target:
 # it depends on nothing but core, and the planner tools need nothing else.

@@ -5,8 +5,9 @@ add_library(bondline_runner
   runner/src/contact_statistics.cpp
   runner/src/detection_statistics.cpp
   runner/src/scenario_sweep.cpp
-  runner/src/agent_bus_host.cpp
-  runner/src/mission_telemetry.cpp
+  runner/src/scripted_goals.cpp
+  runner/src/run_loop.cpp
+  runner/src/run_report_json.cpp
   runner/src/mission_run.cpp
   runner/src/simulated_fleet.cpp
   runner/src/mission_measurement.cpp)

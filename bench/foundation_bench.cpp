@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
-#include "bondline/agents/vehicle_agent.hpp"
 #include "bondline/runner/scenario_run.hpp"
+#include "bondline/runner/simulated_fleet.hpp"
 #include "bondline/sim/world.hpp"
 #include "embedded_configs.hpp"
 
@@ -17,20 +17,14 @@ bondline::ScenarioParameters flyScenario() {
 }
 
 // Both vehicles airborne on their routes: each iteration is one second of
-// simulation (1000 world steps plus both agents), from t = 6 s to t = 16 s.
+// simulation (1000 world steps plus both agents and their scripted goal
+// sequences), from t = 6 s to t = 16 s.
 void BM_SimulatedSecondBothVehiclesFlying(benchmark::State& state) {
   const bondline::ScenarioParameters scenario = flyScenario();
-  bondline::sim::World world(scenario.world, scenario.seed);
-  std::vector<std::unique_ptr<bondline::VehicleAgent>> agents;
-  for (const auto& setup : scenario.vehicles) {
-    auto& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
-    agents.push_back(std::make_unique<bondline::VehicleAgent>(vehicle, setup, scenario.world.gravity));
-  }
+  bondline::runner::SimulatedFleet fleet(scenario, bondline::runner::ScriptedAgents{});
+  bondline::sim::World& world = fleet.world();
   const auto advance = [&](int steps) {
-    for (int i = 0; i < steps; ++i) {
-      for (auto& agent : agents) agent->update(world.timeSeconds());
-      world.step();
-    }
+    for (int i = 0; i < steps; ++i) fleet.step();
   };
   advance(6000);  // both have taken off
   for (auto _ : state) {

@@ -12,7 +12,8 @@ add_library(bondline_core
   src/skill_parameters.cpp
   src/mission_setup.cpp
   src/camera_parameters.cpp
-  src/perception_parameters.cpp)
+  src/perception_parameters.cpp
+  src/duration_histogram.cpp)
 target_include_directories(bondline_core PUBLIC include)
 target_link_libraries(bondline_core
   PUBLIC Eigen3::Eigen

@@ -24,7 +24,6 @@ bondline_test(agents_tests
   SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
           agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp agents/beta_split_test.cpp
           agents/force_measurement_chain_test.cpp agents/impedance_filter_test.cpp agents/stiffness_adaptation_test.cpp
-          agents/route_follower_test.cpp
   LIBRARIES bondline_agents)
 bondline_test(flight_tests
   SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp

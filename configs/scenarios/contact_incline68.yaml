@@ -24,4 +24,3 @@ vehicles:
       normal: [-0.374607, 0.0, -0.927184]
       force_n: 5.0
       hold_s: 120
-      beta: 0.5

@@ -21,4 +21,3 @@ vehicles:
       normal: [-1.0, 0.0, 0.0]
       force_n: 5.0
       hold_s: 120
-      beta: 0.5

@@ -111,6 +111,11 @@ void ParameterReader::fail(std::string_view key, std::string reason) {
   errors_->add(key.empty() ? path_ : childPath(key), std::move(reason));
 }
 
+void ParameterReader::moved(std::string_view key, std::string_view new_path) {
+  consumed_.insert(std::string(key));
+  if (has(key)) errors_->add(childPath(key), "moved to " + std::string(new_path));
+}
+
 bool ParameterReader::has(std::string_view key) const {
   return node_ && node_.IsMap() && node_[std::string(key)] && !node_[std::string(key)].IsNull();
 }

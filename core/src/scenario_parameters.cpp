@@ -14,14 +14,15 @@ namespace {
 
 using namespace loaders;
 
-RouteParameters readRoute(ParameterReader reader, const VehicleParameters& vehicle) {
+RouteParameters readRoute(ParameterReader reader, const VehicleParameters& vehicle, const std::string& vehicle_path) {
   RouteParameters d;
   RouteParameters route;
   route.takeoff_altitude = reader.number("takeoff_altitude", between("m", d.takeoff_altitude, 0.3, 100.0, "climb to this height above the start"));
   route.cruise_speed = reader.number("cruise_speed", between("m/s", d.cruise_speed, 0.05, 10.0, "speed along segments"));
-  route.cruise_acceleration = reader.number("cruise_acceleration", between("m/s^2", d.cruise_acceleration, 0.05, 5.0, "acceleration along segments"));
-  route.vertical_speed = reader.number("vertical_speed", between("m/s", d.vertical_speed, 0.05, 3.0, "take-off and landing speed"));
-  route.settle_radius = reader.number("settle_radius", positive("m", d.settle_radius, "a waypoint is reached inside this distance"));
+  // How the skills fly is the vehicle's, whatever it is asked to do.
+  for (const char* key : {"cruise_acceleration", "vertical_speed", "settle_radius"}) {
+    reader.moved(key, vehicle_path + ".skills.flight." + key);
+  }
   route.land = reader.boolean("land", true, "land at the end of the route");
   for (ParameterReader& waypoint_reader : reader.list("waypoints", false, "points to visit in order")) {
     RouteWaypoint waypoint;
@@ -45,7 +46,8 @@ RouteParameters readRoute(ParameterReader reader, const VehicleParameters& vehic
   return route;
 }
 
-ContactTaskParameters readContact(ParameterReader reader) {
+ContactTaskParameters readContact(ParameterReader reader, const std::string& vehicle_path,
+                                  const ContactSkillParameters& skills) {
   ContactTaskParameters d;
   ContactTaskParameters c;
   c.target = reader.vector3("target", NumberRule{"m", {}, {}, {}, {}, {}, "point on the surface, world"}, std::nullopt);
@@ -56,15 +58,16 @@ ContactTaskParameters readContact(ParameterReader reader) {
     c.normal = normal.normalized();
   }
   c.force_n = reader.number("force_n", between("N", d.force_n, 0.1, 50.0, "force pressed along the inward normal"));
-  c.hold_s = reader.number("hold_s", between("s", d.hold_s, 1.0, 3600.0, "time held after contact"));
-  c.beta = reader.number("beta", between("", d.beta, 0.0, 1.0, "share of corrections flown by the UAV"));
-  c.standoff_m = reader.number("standoff_m", between("m", d.standoff_m, 0.1, 3.0, "contact face to surface before approach"));
-  c.approach_speed = reader.number("approach_speed", between("m/s", d.approach_speed, 0.01, 0.5, "approach speed along the normal"));
-  c.contact_threshold_n = reader.number("contact_threshold_n", positive("N", d.contact_threshold_n, "normal force that counts as contact"));
-  c.force_ramp_s = reader.number("force_ramp_s", nonNegative("s", d.force_ramp_s, "ramp of the force reference after contact"));
-  c.settle_s = reader.number("settle_s", nonNegative("s", d.settle_s, "hover at the standoff before approach"));
-  c.retract_m = reader.number("retract_m", between("m", d.retract_m, 0.1, 3.0, "back-off after the hold"));
-  if (c.contact_threshold_n >= c.force_n) reader.fail("contact_threshold_n", "must be below force_n");
+  c.hold_s = reader.number("hold_s", between("s", d.hold_s, 1.0, 3600.0, "time the force is held once contact has settled"));
+  // How the contact skills press is the vehicle's, for a scripted task and a mission alike.
+  for (const char* key : {"beta", "standoff_m", "approach_speed", "contact_threshold_n", "force_ramp_s", "settle_s",
+                          "retract_m"}) {
+    reader.moved(key, vehicle_path + ".skills.contact." + key);
+  }
+  if (skills.contact_threshold_n >= c.force_n) {
+    reader.fail("force_n", "must be above skills.contact.contact_threshold_n (" +
+                               std::to_string(skills.contact_threshold_n) + " N)");
+  }
   return c;
 }
 
@@ -108,19 +111,16 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
         setup.start_yaw = degreesToRadians(start.number("yaw_deg", between("deg", 0.0, -360.0, 360.0, "initial heading")));
         setup.start_delay_s = start.number("delay_s", nonNegative("s", 0.0, "wait before take-off"));
       }
-      setup.route = readRoute(vehicle_reader.section("route", false, "flight plan"), setup.vehicle);
+      const std::string vehicle_path = "vehicles." + id;
+      setup.route = readRoute(vehicle_reader.section("route", false, "flight plan"), setup.vehicle, vehicle_path);
       if (vehicle_reader.has("perception")) {
         ParameterReader perception = vehicle_reader.section("perception", false, "blob perception in the agent");
         setup.perception = readPerceptionParameters(perception);
-        if (!setup.vehicle.camera) errors.add("vehicles." + id + ".perception", "the vehicle has no camera");
-        const bool streams = std::any_of(setup.route.waypoints.begin(), setup.route.waypoints.end(),
-                                         [](const RouteWaypoint& waypoint) { return waypoint.camera_on; });
-        if (!streams) {
-          errors.add("vehicles." + id + ".perception", "no route waypoint has camera_on: the camera would never stream");
-        }
+        if (!setup.vehicle.camera) errors.add(vehicle_path + ".perception", "the vehicle has no camera");
       }
       if (vehicle_reader.has("contact")) {
-        setup.contact = readContact(vehicle_reader.section("contact", false, "contact task (manipulator)"));
+        setup.contact = readContact(vehicle_reader.section("contact", false, "contact task (manipulator)"), vehicle_path,
+                                    setup.skills.contact);
         if (setup.vehicle.type != VehicleType::manipulator) {
           errors.add("vehicles." + id + ".contact", "only a manipulator can make contact");
         }
@@ -136,10 +136,25 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       scenario.vehicles.push_back(std::move(setup));
     }
     scenario.missions = readMissions(root, scenario.vehicles);
+    // A scripted run streams the camera only on camera_on waypoints; a
+    // mission streams it in the search.
+    for (const VehicleSetup& setup : scenario.vehicles) {
+      const bool streams = std::any_of(setup.route.waypoints.begin(), setup.route.waypoints.end(),
+                                       [](const RouteWaypoint& waypoint) { return waypoint.camera_on; });
+      if (setup.perception && setup.vehicle.camera && !streams && scenario.missions.empty()) {
+        errors.add("vehicles." + setup.vehicle.id + ".perception",
+                   "no route waypoint has camera_on and no mission searches: the camera would never stream");
+      }
+    }
     scenario.sites = readSites(root, scenario.world.bridge);
   }
   if (!errors.empty()) throw ConfigError(errors);
   return scenario;
+}
+
+const PerceptionParameters& VehicleSetup::perceptionParameters() const {
+  static const PerceptionParameters defaults;
+  return perception ? *perception : defaults;
 }
 
 ScenarioParameters loadScenarioFile(const std::string& path) {

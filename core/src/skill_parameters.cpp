@@ -51,6 +51,9 @@ ApproachSkillParameters readApproachSkills(ParameterReader reader) {
   p.joint_acceleration = reader.number("joint_acceleration", between("rad/s^2", d.joint_acceleration, 0.05, 10.0, "TOPP-RA limit on q1..q3"));
   p.model_correction = reader.boolean("model_correction", d.model_correction, "rehearse on a simulated copy and correct the joints (section 5.3)");
   p.settle_s = reader.number("settle_s", between("s", d.settle_s, 0.0, 30.0, "hold at the standoff after the trajectory"));
+  p.planning_latency_s = reader.number(
+      "planning_latency_s", between("s", d.planning_latency_s, 0.0, 10.0,
+                                    "simulated computing time of the approach plan; the vehicle holds meanwhile"));
   return p;
 }
 

@@ -13,9 +13,14 @@
 namespace bondline::sim {
 namespace {
 
-void initialiseOdeOnce() {
+// ODE is initialised once per process, and its per-thread data once per
+// thread: the agents' planning workers step worlds of their own (the model in
+// the loop's copies) while the main world steps.
+void initialiseOdeForThisThread() {
   static std::once_flag once;
   std::call_once(once, [] { dInitODE2(0); });
+  thread_local const bool thread_ready = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  (void)thread_ready;
 }
 
 constexpr int kMaxContactsPerPair = 8;
@@ -49,8 +54,12 @@ struct World::Impl {
         wind(world_parameters.wind, random_seed),
         scene(world_parameters.bridge),
         paint(std::make_unique<PaintMap>(scene, PaintParameters::fromSprayer(SprayerPayloadParameters{}))) {
-    initialiseOdeOnce();
+    initialiseOdeForThisThread();
     world = dWorldCreate();
+    // A threading implementation of its own: ODE's default one is a single
+    // process-wide instance, which two worlds stepping in two threads would share.
+    threading = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
     dWorldSetGravity(world, 0.0, 0.0, -parameters.gravity);
     // No surface layer: penetration at rest is then exactly force / stiffness.
     dWorldSetContactSurfaceLayer(world, 0.0);
@@ -92,7 +101,9 @@ struct World::Impl {
     for (dSpaceID space : vehicle_spaces) dSpaceDestroy(space);
     dSpaceDestroy(static_space);
     dGeomDestroy(ground);
+    dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
     dWorldDestroy(world);
+    dThreadingFreeImplementation(threading);
   }
 
   const SurfaceMaterial& materialOf(const GeomTag& tag) const {
@@ -333,6 +344,7 @@ struct World::Impl {
   std::unique_ptr<PaintMap> paint;
   bool resin_adopted = false;
   dWorldID world = nullptr;
+  dThreadingImplementationID threading = nullptr;
   dSpaceID static_space = nullptr;
   dGeomID ground = nullptr;
   std::vector<dGeomID> structures;

@@ -31,11 +31,18 @@ const ContactReport& contactOf(const RunReport& report) {
   throw std::runtime_error("no contact task in the report");
 }
 
-// The agent's own stiffness measurement against the truth of what the
-// simulated contact did (force over depth at the end of the hold): a settled
-// hold's 2-sigma interval holds it (an interval is all that 1 mm of odometry
-// noise allows on stiff surfaces); a hold that ends while the surface still
-// creeps reads stiffer than the material.
+// The agent's 2-sigma interval of a settled hold holds the truth of what the
+// simulated contact did (force over depth at the end of the hold).
+bool intervalHoldsTheTruth(const ContactReport& contact) {
+  return contact.stiffness_lower_bound_n_per_m <= contact.stiffness_effective_n_per_m &&
+         contact.stiffness_effective_n_per_m <= contact.stiffness_upper_bound_n_per_m;  // infinite: a bound only
+}
+
+// The agent's own stiffness measurement: an estimate or a lower bound (all
+// that 1 mm of odometry noise allows on stiff surfaces), with an interval; a
+// hold that ends while the surface still creeps reads stiffer than the
+// material. How often the interval holds the truth is a claim over many
+// runs, tested over seeds below, not run by run.
 void expectStiffnessMeasured(const ContactReport& contact) {
   ASSERT_TRUE(contact.stiffness_estimate_kind == "estimate" || contact.stiffness_estimate_kind == "lower_bound")
       << contact.stiffness_estimate_kind;
@@ -45,8 +52,8 @@ void expectStiffnessMeasured(const ContactReport& contact) {
     EXPECT_GT(contact.stiffness_estimate_n_per_m, contact.stiffness_true_n_per_m) << "a creeping surface reads stiff";
     return;
   }
-  EXPECT_LE(contact.stiffness_lower_bound_n_per_m, contact.stiffness_effective_n_per_m);
-  EXPECT_GE(contact.stiffness_upper_bound_n_per_m, contact.stiffness_effective_n_per_m);  // infinite: a bound only
+  EXPECT_LE(contact.stiffness_lower_bound_n_per_m, contact.stiffness_upper_bound_n_per_m);
+  EXPECT_GT(contact.stiffness_lower_bound_n_per_m, 0.0);
 }
 
 void expectSustainedContact(const RunReport& report, double stiffness) {
@@ -126,7 +133,7 @@ TEST(ContactScenarioTest, GivenBetaZeroOrOneWhenPressingThenTheArmOrTheUavTakesT
   const auto run = [](double beta) {
     ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
     for (BridgeElement& element : scenario.world.bridge) element.material.stiffness = 1e2;
-    scenario.vehicles[0].contact->beta = beta;
+    scenario.vehicles[0].skills.contact.beta = beta;
     return runScenario(scenario, RunOptions{});
   };
   const RunReport arm_report = run(0.0);
@@ -135,8 +142,9 @@ TEST(ContactScenarioTest, GivenBetaZeroOrOneWhenPressingThenTheArmOrTheUavTakesT
   expectSustainedContact(uav_report, 1e2);
   const ContactReport& arm = contactOf(arm_report);
   const ContactReport& uav = contactOf(uav_report);
-  // Measured: 0.0007 rad with beta = 1 and 0.025 rad with beta = 0 (a few mm of
-  // tip: the correction x_c - x_e is small, the thrust carries the force).
+  // Measured from the pose the arm approached with (q* at the standoff):
+  // 0.0004 rad with beta = 1 and 0.13 rad with beta = 0, which corrects the
+  // tip with the arm from the approach on (the thrust carries the force).
   EXPECT_LT(uav.arm_joint_travel_rad, 0.005) << "beta = 1 leaves the arm at q*";
   EXPECT_GT(arm.arm_joint_travel_rad, 0.015) << "beta = 0 moves the arm";
   EXPECT_GT(arm.arm_joint_travel_rad, 10.0 * uav.arm_joint_travel_rad);
@@ -187,10 +195,32 @@ TEST(ContactScenarioTest, GivenHoldThenKappaIsReportedFromTheHoldNotFromTheRetra
   EXPECT_NE(contact.kappa_m_per_n, 0.0) << "kappa adapted during the hold";
 }
 
+// A 2-sigma interval is a claim about frequency: over twenty seeds of the
+// pier-wall press at 1e3 N/m (resolved: 5 mm of travel) and 1e4 N/m (0.5 mm,
+// at the edge of what odometry resolves), it holds the true stiffness in at
+// least 18 of 20 runs each (measured: 18 and 19; a calibrated interval gives
+// 19 on average).
+TEST(ContactScenarioTest, GivenTwentySeedsThenTheTwoSigmaStiffnessIntervalHoldsTheTruthInEighteenOrMore) {
+  for (const double stiffness : {1e3, 1e4}) {
+    int held = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
+      scenario.seed = seed;
+      for (BridgeElement& element : scenario.world.bridge) element.material.stiffness = stiffness;
+      const RunReport report = runScenario(scenario, RunOptions{});
+      ASSERT_EQ(report.outcome, "completed") << "seed " << seed << ": " << report.reason;
+      const ContactReport& contact = contactOf(report);
+      ASSERT_TRUE(contact.stiffness_settled) << "seed " << seed;
+      held += intervalHoldsTheTruth(contact) ? 1 : 0;
+    }
+    EXPECT_GE(held, 18) << stiffness << " N/m";
+  }
+}
+
 TEST(ContactScenarioTest, GivenHalfNewtonAsInThePaperThenForceIsHeld) {
   ScenarioParameters scenario = shortened("contact_wall.yaml", 10.0);
   scenario.vehicles[0].contact->force_n = 0.5;
-  scenario.vehicles[0].contact->contact_threshold_n = 0.2;
+  scenario.vehicles[0].skills.contact.contact_threshold_n = 0.2;
   const RunReport report = runScenario(scenario, RunOptions{});
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   const ContactReport& contact = contactOf(report);

@@ -90,7 +90,7 @@ TEST(ScenarioRunTest, GivenTooShortTimeLimitThenRunFailsAndSaysWhy) {
   scenario.max_duration_s = 3.0;
   const RunReport report = runScenario(scenario, RunOptions{});
   EXPECT_EQ(report.outcome, "failed");
-  EXPECT_NE(report.reason.find("did not finish its route"), std::string::npos) << report.reason;
+  EXPECT_NE(report.reason.find("did not finish its task"), std::string::npos) << report.reason;
 }
 
 TEST(ScenarioRunTest, GivenRouteIntoTheWallThenCollisionIsCountedAndRunFails) {

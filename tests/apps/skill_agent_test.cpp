@@ -22,7 +22,8 @@ struct Rig {
   sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
   sim::SimulatedVehicleCopyFactory copies{scenario.world.step_s, scenario.world.gravity, scenario.seed};
   SkillParameters parameters;
-  SkillAgent agent{vehicle, setup.controller, scenario.world.gravity, parameters, &copies};
+  SkillAgent agent{vehicle, setup.controller, scenario.world.gravity, parameters, setup.perceptionParameters(),
+                   AgentServices{&copies, nullptr}};
   std::uint64_t next_goal = 1;
   std::vector<SkillStatus> statuses;
 

@@ -53,7 +53,7 @@ Vector3 ForceControlledMotion::bodyFor(const Vector3& end_effector) const {
   return end_effector - Quaternion(Eigen::AngleAxisd(geometry_.yaw, Vector3::UnitZ())) * geometry_.end_effector_in_body;
 }
 
-flight::RouteCommand ForceControlledMotion::update(double time_s, const Vector3& planned_end_effector,
+flight::FlightCommand ForceControlledMotion::update(double time_s, const Vector3& planned_end_effector,
                                                    const Vector3& force_reference, double beta,
                                                    const Quaternion& attitude, bool pressing, bool trim,
                                                    bool tracking) {

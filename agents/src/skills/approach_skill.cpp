@@ -21,24 +21,22 @@ Vector3 columns3(const planning::TrajectoryMatrix& matrix, int row, int first) {
 
 }  // namespace
 
-ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
-                             const VehicleSimulationFactory* copies, const Vector3& target, const Vector3& normal,
-                             const SkillParameters& parameters)
-    : vehicle_(vehicle), controller_(controller), gravity_(gravity), copies_(copies), target_(target),
-      normal_(normal.normalized()), parameters_(parameters) {}
-
-bool ApproachSkill::plan(const SkillInputs& inputs) {
-  if (!vehicle_.arm) {
-    fail(SkillFailure::rejected, "the vehicle has no arm");
-    return false;
-  }
-  const double start_yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
-  const contact::ApproachGeometry geometry = contact::approachGeometry(*vehicle_.arm, normal_, start_yaw);
-  const Vector3 standoff = target_ + parameters_.contact.standoff_m * normal_;
+ApproachPlan planApproach(const ApproachProblem& problem) {
+  ApproachPlan plan;
+  const auto fail = [&](std::string reason) {
+    plan.trajectory.reset();
+    plan.failure = std::move(reason);
+    return plan;
+  };
+  if (!problem.vehicle.arm) return fail("the vehicle has no arm");
+  const Vector3 normal = problem.normal.normalized();
+  const double start_yaw = eulerFromQuaternion(problem.start_pose.orientation).yaw;
+  const contact::ApproachGeometry geometry = contact::approachGeometry(*problem.vehicle.arm, normal, start_yaw);
+  const Vector3 standoff = problem.target + problem.parameters.contact.standoff_m * normal;
   const Vector3 body_end =
       standoff - Quaternion(Eigen::AngleAxisd(geometry.yaw, Vector3::UnitZ())) * geometry.end_effector_in_body;
-  const Vector3& start = inputs.estimate.pose.position;
-  const Vector3& joints = inputs.estimate.joint_positions;
+  const Vector3& start = problem.start_pose.position;
+  const Vector3& joints = problem.start_joints;
   const double end_yaw = start_yaw + wrapAngle(geometry.yaw - start_yaw);
 
   Eigen::MatrixXd waypoints(3, kColumns);
@@ -49,11 +47,8 @@ bool ApproachSkill::plan(const SkillInputs& inputs) {
   row(1, 0.5 * (start + body_end), 0.5 * (start_yaw + end_yaw), geometry.joints);
   row(2, body_end, end_yaw, geometry.joints);
   const auto path = planning::CubicSplinePath::fromWaypoints(waypoints);
-  if (!path.ok()) {
-    fail(SkillFailure::planning, "approach path: " + path.message);
-    return false;
-  }
-  const ApproachSkillParameters& limits = parameters_.approach;
+  if (!path.ok()) return fail("approach path: " + path.message);
+  const ApproachSkillParameters& limits = problem.parameters.approach;
   planning::ToppraLimits given;
   given.velocity.resize(kColumns);
   given.acceleration.resize(kColumns);
@@ -62,45 +57,68 @@ bool ApproachSkill::plan(const SkillInputs& inputs) {
   given.acceleration << limits.linear_acceleration, limits.linear_acceleration, limits.vertical_acceleration, 1.0, 1.0,
       limits.yaw_acceleration, limits.joint_acceleration, limits.joint_acceleration, limits.joint_acceleration;
   const auto solution = planning::solveToppra(path.value, planning::plannedLimits(given, planning::dofRoles(kNames, {})));
-  if (!solution.ok()) {
-    fail(SkillFailure::planning, "approach time parametrisation: " + solution.message);
-    return false;
-  }
+  if (!solution.ok()) return fail("approach time parametrisation: " + solution.message);
   auto sampled = planning::sampleTrajectory(path.value, solution.value);
-  if (!sampled.ok()) {
-    fail(SkillFailure::planning, "approach sampling: " + sampled.message);
-    return false;
-  }
-  trajectory_ = std::move(sampled.value);
-  if (copies_ && limits.model_correction) {
-    const planning::ModelInTheLoopCorrector corrector(vehicle_, controller_, gravity_, *copies_);
+  if (!sampled.ok()) return fail("approach sampling: " + sampled.message);
+  plan.trajectory = std::move(sampled.value);
+  if (problem.copies && limits.model_correction) {
+    const planning::ModelInTheLoopCorrector corrector(problem.vehicle, problem.controller, problem.gravity,
+                                                      *problem.copies);
     const auto columns = planning::manipulatorDofColumns(kNames);
-    const auto correction = corrector.correct(*trajectory_, columns.value);
-    if (!correction.ok()) {
-      fail(SkillFailure::planning, "model-in-the-loop correction: " + correction.message);
-      return false;
-    }
-    trajectory_ = correction.value.corrected;
-    report_.corrected = true;
-    report_.initial_rms_orientation_rad = correction.value.initial_flight.error.rms_orientation_rad;
-    report_.corrected_rms_orientation_rad = correction.value.corrected_flight.error.rms_orientation_rad;
-    report_.initial_rms_position_m = correction.value.initial_flight.error.rms_position_m;
-    report_.corrected_rms_position_m = correction.value.corrected_flight.error.rms_position_m;
+    const auto correction = corrector.correct(*plan.trajectory, columns.value);
+    if (!correction.ok()) return fail("model-in-the-loop correction: " + correction.message);
+    plan.trajectory = correction.value.corrected;
+    plan.report.corrected = true;
+    plan.report.initial_rms_orientation_rad = correction.value.initial_flight.error.rms_orientation_rad;
+    plan.report.corrected_rms_orientation_rad = correction.value.corrected_flight.error.rms_orientation_rad;
+    plan.report.initial_rms_position_m = correction.value.initial_flight.error.rms_position_m;
+    plan.report.corrected_rms_position_m = correction.value.corrected_flight.error.rms_position_m;
   }
-  report_.duration_s = trajectory_->duration;
-  start_s_ = inputs.time_s;
-  return true;
+  plan.report.duration_s = plan.trajectory->duration;
+  return plan;
+}
+
+ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
+                             const VehicleSimulationFactory* copies, const Vector3& target, const Vector3& normal,
+                             const SkillParameters& parameters, planning::PlanningWorker& worker)
+    : vehicle_(vehicle), controller_(controller), gravity_(gravity), copies_(copies), target_(target),
+      normal_(normal.normalized()), parameters_(parameters), worker_(worker) {}
+
+SkillTick ApproachSkill::holdWhilePlanning() const {
+  SkillTick tick;
+  tick.command.setpoint.translation.position = hold_pose_.position;
+  tick.command.setpoint.yaw = eulerFromQuaternion(hold_pose_.orientation).yaw;
+  tick.command.armed = true;
+  tick.command.tracking = true;
+  if (vehicle_.arm) tick.command.joints = hold_joints_;
+  return tick;
 }
 
 SkillTick ApproachSkill::update(const SkillInputs& inputs) {
-  SkillTick tick;
-  if (!trajectory_ && phase() == SkillPhase::running && !plan(inputs)) {
-    tick.command.setpoint.translation.position = inputs.estimate.pose.position;
-    tick.command.setpoint.yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
-    tick.command.armed = true;
-    return tick;
+  if (!ticket_.valid()) {
+    hold_pose_ = inputs.estimate.pose;
+    hold_joints_ = inputs.estimate.joint_positions;
+    if (!vehicle_.arm) {
+      fail(SkillFailure::rejected, "the vehicle has no arm");
+      return holdWhilePlanning();
+    }
+    auto problem = std::make_shared<ApproachProblem>(ApproachProblem{
+        vehicle_, controller_, gravity_, copies_, parameters_, target_, normal_, hold_pose_, hold_joints_});
+    result_ = std::make_shared<ApproachPlan>();
+    ticket_ = worker_.start(inputs.time_s, [problem, result = result_] { *result = planApproach(*problem); });
   }
-  if (!trajectory_) return tick;
+  if (!trajectory_) {
+    if (phase() != SkillPhase::running || !worker_.ready(ticket_, inputs.time_s)) return holdWhilePlanning();
+    report_ = result_->report;
+    if (!result_->trajectory) {
+      fail(SkillFailure::planning, result_->failure);
+      return holdWhilePlanning();
+    }
+    trajectory_ = std::move(result_->trajectory);
+    result_.reset();
+    start_s_ = inputs.time_s;
+  }
+  SkillTick tick;
   const planning::SampledTrajectory& trajectory = *trajectory_;
   const double elapsed = inputs.time_s - start_s_;
   const int samples = static_cast<int>(trajectory.time.size());

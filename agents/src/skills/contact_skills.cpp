@@ -4,6 +4,31 @@
 #include <cmath>
 
 namespace bondline::skills {
+namespace {
+
+// The force ramp ends, then the hold needs a moment before it counts as steady.
+constexpr double kSteadyHoldDelay_s = 1.0;
+
+}  // namespace
+
+void ContactSession::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
+  motion.absorbForce(sample, estimate);
+  const bool onset = !stiffness.touched() && window != StiffnessWindow::none;
+  if (!onset && window != StiffnessWindow::steady_hold) return;
+  const double force = motion.rawNormalForce(sample, estimate);
+  if (onset) stiffness.addApproachForce(sample.time_s, force);
+  if (window == StiffnessWindow::steady_hold) stiffness.addHoldForce(sample.time_s, force);
+}
+
+void ContactSession::absorbPose(const control::VehicleEstimate& estimate) {
+  // One depth sample per odometry sample, at the time it was measured: the
+  // pose's noise dominates the tool point's, and sampling again at each
+  // encoder update (twice as fast) would count each pose's noise twice.
+  if (!estimate.valid || (last_pose_time_s_ && estimate.pose_time_s == *last_pose_time_s_)) return;
+  last_pose_time_s_ = estimate.pose_time_s;
+  if (window == StiffnessWindow::approach) stiffness.addApproachDepth(estimate.pose_time_s, motion.toolDepth(estimate));
+  if (window == StiffnessWindow::steady_hold) stiffness.addHoldDepth(estimate.pose_time_s, motion.toolDepth(estimate));
+}
 
 SkillTick forceControlledTick(ContactSession& session, const SkillInputs& inputs, const Vector3& planned,
                               double force_n, double beta, bool pressing, bool trim, bool tracking) {
@@ -37,12 +62,15 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
   };
   switch (stage_) {
     case Stage::settle:
+      session_.window = StiffnessWindow::none;
       report(0.1 * std::min(1.0, elapsed / parameters_.settle_s));
       if (elapsed >= parameters_.settle_s) {
         // Hovering still at the standoff, the sensor reads only the tool's
         // weight and its own offset: that is the zero.
         session_.motion.zeroForceSensor();
         session_.motion.resetForceControl();
+        session_.stiffness.reset();
+        session_.window = StiffnessWindow::approach;
         enter(Stage::approach);
       }
       return forceControlledTick(session_, inputs, standoff_, 0.0, parameters_.beta, false, false, true);
@@ -68,11 +96,13 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
         session_.established = true;
         session_.contact_time_s = now;
         session_.motion.resetForceControl();
+        session_.window = StiffnessWindow::pressing;
         enter(Stage::press);
         return forceControlledTick(session_, inputs, session_.contact_point, 0.0, parameters_.beta, true, false, false);
       }
       const double give_up = fast_time + (limit - fast_distance) / slow_speed + 5.0;
       if (elapsed > give_up) {
+        session_.window = StiffnessWindow::none;
         fail(SkillFailure::no_contact, "no contact within " + std::to_string(limit) + " m of the standoff");
       }
       return forceControlledTick(session_, inputs, planned, 0.0, parameters_.beta, false, false, true);
@@ -80,6 +110,8 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
     case Stage::press: {
       const double ramp = parameters_.force_ramp_s > 0.0 ? std::min(1.0, elapsed / parameters_.force_ramp_s) : 1.0;
       const bool ramped = ramp >= 1.0;
+      session_.window = elapsed >= parameters_.force_ramp_s + kSteadyHoldDelay_s ? StiffnessWindow::steady_hold
+                                                                                 : StiffnessWindow::pressing;
       const double error = std::abs(session_.motion.measuredNormalForce() - force_n_);
       if (ramped && error <= parameters_.force_tolerance * force_n_) {
         if (within_since_s_ < 0.0) within_since_s_ = now;
@@ -110,6 +142,7 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
     start_s_ = now;
     last_s_ = now;
   }
+  session_.window = StiffnessWindow::steady_hold;
   const double elapsed = now - *start_s_;
   const double dt = now - last_s_;
   last_s_ = now;
@@ -124,6 +157,7 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
       if (below_since_s_ < 0.0) below_since_s_ = now;
       if (now - below_since_s_ >= parameters_.contact_lost_s) {
         session_.established = false;
+        session_.window = StiffnessWindow::none;
         fail(SkillFailure::contact_lost, "contact lost: normal force below " + std::to_string(parameters_.contact_threshold_n) + " N for " +
              std::to_string(parameters_.contact_lost_s) + " s");
       }
@@ -142,6 +176,7 @@ DetachSkill::DetachSkill(ContactSession& session, bool release, const ContactSki
 
 SkillTick DetachSkill::update(const SkillInputs& inputs) {
   const double now = inputs.time_s;
+  session_.window = StiffnessWindow::none;
   if (!start_s_) {
     start_s_ = now;
     start_force_n_ = session_.force_n;

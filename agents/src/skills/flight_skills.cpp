@@ -10,8 +10,8 @@ constexpr double kLandingMaxLead = 0.3;     // m the descent reference may run b
 constexpr double kLandingStillSpeed = 0.05; // m/s
 constexpr double kLandingStillTime = 1.0;   // s
 
-flight::RouteCommand holdCommand(const Vector3& position, double yaw, const Vector3& joints) {
-  flight::RouteCommand command;
+flight::FlightCommand holdCommand(const Vector3& position, double yaw, const Vector3& joints) {
+  flight::FlightCommand command;
   command.setpoint.translation.position = position;
   command.setpoint.yaw = yaw;
   command.armed = true;
@@ -24,8 +24,9 @@ flight::RouteCommand holdCommand(const Vector3& position, double yaw, const Vect
 
 SegmentSkill::SegmentSkill(const Vector3& target, std::optional<double> target_yaw,
                            const flight::SegmentLimits& limits, const FlightSkillParameters& parameters,
-                           Vector3 joints)
-    : target_(target), target_yaw_(target_yaw), limits_(limits), parameters_(parameters), joints_(joints) {}
+                           Vector3 joints, bool tracked)
+    : target_(target), target_yaw_(target_yaw), limits_(limits), parameters_(parameters), joints_(joints),
+      tracked_(tracked) {}
 
 SkillTick SegmentSkill::update(const SkillInputs& inputs) {
   if (!segment_) {
@@ -37,6 +38,7 @@ SkillTick SegmentSkill::update(const SkillInputs& inputs) {
   const double elapsed = inputs.time_s - start_s_;
   SkillTick tick;
   tick.command = holdCommand(target_, *target_yaw_, joints_);
+  tick.command.tracking = tracked_;
   if (elapsed < segment_->duration()) {
     const flight::SegmentSample sample = segment_->sample(elapsed);
     tick.command.setpoint.translation = {sample.position, sample.velocity, sample.acceleration};

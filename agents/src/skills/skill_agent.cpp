@@ -2,12 +2,25 @@
 
 namespace bondline::skills {
 
+namespace {
+
+planning::PlanningWorker& plannerOf(AgentServices services,
+                                    std::unique_ptr<planning::InlinePlanningWorker>& inline_planner,
+                                    double latency_s) {
+  if (services.planner) return *services.planner;
+  inline_planner = std::make_unique<planning::InlinePlanningWorker>(latency_s);
+  return *inline_planner;
+}
+
+}  // namespace
+
 SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& controller, double gravity,
-                       const SkillParameters& parameters, const VehicleSimulationFactory* copies,
-                       const PerceptionParameters& perception)
+                       const SkillParameters& parameters, const PerceptionParameters& perception,
+                       AgentServices services)
     : hardware_(hardware),
       stack_(hardware.parameters(), controller, gravity),
-      executor_(hardware.parameters(), controller, gravity, parameters, copies) {
+      executor_(hardware.parameters(), controller, gravity, parameters, services.copies,
+                plannerOf(services, inline_planner_, parameters.approach.planning_latency_s)) {
   if (hardware.parameters().camera) {
     perception_ = std::make_unique<perception::BlobPerception>(perception, *hardware.parameters().camera,
                                                                hardware.parameters().id);
@@ -34,13 +47,14 @@ void SkillAgent::update(double time_s) {
     battery_received_ = true;
   }
   if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
+  perception_reports_.clear();
   if (perception_ && (readings.odometry || readings.color_image || readings.depth_image)) {
-    perception_->absorb(readings, estimate_);
+    perception_reports_ = perception_->absorb(readings, estimate_);
     if (auto detection = perception_->takeDetection(time_s)) detections_.push_back(std::move(*detection));
   }
 
   last_tick_ = executor_.update(time_s, estimate_);
-  const flight::RouteCommand& command = last_tick_.command;
+  const flight::FlightCommand& command = last_tick_.command;
   if (command.joints) stack_.setJointSetpoint(*command.joints, last_tick_.joint_rates);
   stack_.freezeVelocityIntegralAlong(command.contact_normal);
   if (command.armed && !stack_.armed()) {

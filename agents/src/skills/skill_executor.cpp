@@ -15,8 +15,10 @@ bool finite(const Vector3& vector) { return vector.allFinite(); }
 }  // namespace
 
 SkillExecutor::SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
-                             const SkillParameters& parameters, const VehicleSimulationFactory* copies)
-    : vehicle_(vehicle), controller_(controller), gravity_(gravity), parameters_(parameters), copies_(copies) {
+                             const SkillParameters& parameters, const VehicleSimulationFactory* copies,
+                             planning::PlanningWorker& planner)
+    : vehicle_(vehicle), controller_(controller), gravity_(gravity), parameters_(parameters), copies_(copies),
+      planner_(planner) {
   if (vehicle.arm) session_.emplace(*vehicle.arm, controller.contact, vehicle.totalMass());
 }
 
@@ -37,6 +39,14 @@ std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const 
     return "force_n: must be > 0 for " + std::string(skillKindName(goal.kind)) + ", got " + std::to_string(goal.force_n);
   }
   if (goal.kind == SkillKind::hold && !session_->established) return "hold: the tool is not in contact";
+  if (goal.camera_on && goal.kind != SkillKind::go_to && goal.kind != SkillKind::hover) {
+    return "camera_on: only for go_to and hover (survey streams on its own)";
+  }
+  if (goal.camera_on && !vehicle_.camera) return "camera_on: the vehicle has no camera";
+  if (goal.spray_on && goal.kind != SkillKind::hover) return "spray_on: only for hover (spray aims on its own)";
+  if (goal.spray_on && !vehicle_.sprayer) return "spray_on: the vehicle has no nozzle";
+  if (goal.spray_on && !(goal.duration_s > 0.0)) return "spray_on: the hover needs a duration_s > 0";
+  if (goal.keep_payload && goal.kind != SkillKind::detach) return "keep_payload: only for detach";
   switch (goal.kind) {
     case SkillKind::take_off:
     case SkillKind::go_to:
@@ -80,7 +90,7 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
       const Vector3 target(estimate.pose.position.x(), estimate.pose.position.y(), altitude);
       const flight::SegmentLimits limits{goal.speed > 0.0 ? goal.speed : flight.vertical_speed,
                                          std::min(flight.cruise_acceleration, 1.0), 0.6, 0.6};
-      return std::make_unique<SegmentSkill>(target, std::nullopt, limits, flight, arm_pose);
+      return std::make_unique<SegmentSkill>(target, std::nullopt, limits, flight, arm_pose, false);
     }
     case SkillKind::go_to: {
       const flight::SegmentLimits limits{speed, flight.cruise_acceleration, 0.6, 0.6};
@@ -93,13 +103,13 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
                                           goal.duration_s, holdJoints(estimate));
     case SkillKind::approach:
       return std::make_unique<ApproachSkill>(vehicle_, controller_, gravity_, copies_, goal.target, goal.normal,
-                                             parameters_);
+                                             parameters_, planner_);
     case SkillKind::contact:
       return std::make_unique<ContactSkill>(*session_, goal.target, goal.normal, goal.force_n, parameters_.contact);
     case SkillKind::hold:
       return std::make_unique<HoldSkill>(*session_, goal.force_n, goal.duration_s, parameters_.contact);
     case SkillKind::detach:
-      return std::make_unique<DetachSkill>(*session_, true, parameters_.contact);
+      return std::make_unique<DetachSkill>(*session_, !goal.keep_payload, parameters_.contact);
     case SkillKind::land:
       return std::make_unique<LandSkill>(flight, arm_pose);
     case SkillKind::survey:
@@ -146,7 +156,7 @@ void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::
     skill_ = safeBehaviour(estimate);
     return;
   }
-  active_ = ActiveGoal{goal.goal_id, goal.kind, false, time_s};
+  active_ = ActiveGoal{goal.goal_id, goal.kind, false, time_s, goal.camera_on, goal.spray_on};
   emit(*active_, SkillState::accepted, time_s);
   // A skill starts from where the vehicle is: before the first odometry
   // sample that is unknown, so the goal waits for it.
@@ -161,7 +171,7 @@ void SkillExecutor::startPending(const control::VehicleEstimate& estimate) {
 }
 
 void SkillExecutor::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
-  if (session_) session_->motion.absorbForce(sample, estimate);
+  if (session_) session_->absorbForce(sample, estimate);
 }
 
 SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& estimate) {
@@ -171,7 +181,14 @@ SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& e
     if (vehicle_.arm) idle.command.joints = vehicle_.arm->home_pose;
     return idle;
   }
+  if (session_) session_->absorbPose(estimate);
   SkillTick tick = skill_->update(SkillInputs{time_s, estimate});
+  // The goal's equipment runs with its skill, and stops when the skill ends
+  // (a hover that has held its time keeps hovering, not spraying).
+  if (active_ && !active_->final_reported && skill_->phase() == SkillPhase::running) {
+    tick.camera_enabled = tick.camera_enabled || active_->camera_on;
+    tick.spray_on = tick.spray_on || active_->spray_on;
+  }
   if (active_ && !active_->final_reported) {
     switch (skill_->phase()) {
       case SkillPhase::running:

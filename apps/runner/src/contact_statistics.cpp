@@ -46,11 +46,20 @@ ContactStatistics::ContactStatistics(const VehicleSetup& setup, const WorldParam
       inward_(-setup.contact->normal.normalized()),
       face_half_width_(0.5 * setup.vehicle.arm->payload_width) {}
 
-void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const contact::ContactMission& mission) {
-  if (!hold_start_s_ && mission.contactTime()) hold_start_s_ = *mission.contactTime();
-  const bool pressing_phase = mission.phase() == contact::ContactPhase::press;
+void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const skills::SkillAgent& agent) {
+  const skills::SkillExecutor& executor = agent.executor();
+  const skills::ContactSession& session = *executor.contactSession();
+  if (!hold_start_s_ && session.contact_time_s) hold_start_s_ = *session.contact_time_s;
+  // From the agent's contact detection to the detach.
+  const SkillKind skill = executor.activeKind();
+  const bool pressing_phase = session.established && (skill == SkillKind::contact || skill == SkillKind::hold);
   if (hold_start_s_ && !pressing_phase && !hold_end_s_) hold_end_s_ = time_s;
   if (truth.tool_in_contact && !first_touch_s_) first_touch_s_ = time_s;
+  // The arm's pose as the approach along the normal begins: q* held at the
+  // standoff, before the touch and its transient move the joints.
+  if (!joints_before_touch_ && session.window == skills::StiffnessWindow::approach) {
+    joints_before_touch_ = truth.joint_positions;
+  }
   if (truth.tool_contact_element >= 0 && truth.tool_contact_element != touched_element_ &&
       static_cast<std::size_t>(truth.tool_contact_element) < world_.bridge.size()) {
     touched_element_ = truth.tool_contact_element;
@@ -66,13 +75,10 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
     window_count_ = 0;
   }
   if (!hold_start_s_) return;
-  if (!body_at_contact_) {
-    body_at_contact_ = truth.pose.position;
-    joints_at_contact_ = truth.joint_positions;
-  }
+  if (!body_at_contact_) body_at_contact_ = truth.pose.position;
   // kappa as the hold leaves it: the retract ramps the reference down (sigma
   // divides by it) and walks x_e off the surface, which says nothing about it.
-  hold_kappa_ = mission.kappa().x();  // the contact frame's x is the inward normal
+  hold_kappa_ = session.motion.kappa().x();  // the contact frame's x is the inward normal
   // Contact losses during the hold, debounced.
   if (truth.tool_in_contact) {
     touching_ = true;
@@ -90,10 +96,12 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
     face_sum_ += truth.contact_face.position;
     body_travel_sum_ += (truth.pose.position - *body_at_contact_).dot(inward_);
     // Joints 1-2 only: joint 3 turns the tool back against the vehicle's tilt whatever beta is.
-    joint_travel_sum_ += (truth.joint_positions - joints_at_contact_).head<2>().norm();
+    const Vector3 reference = joints_before_touch_.value_or(truth.joint_positions);
+    joint_travel_sum_ += (truth.joint_positions - reference).head<2>().norm();
     ++face_count_;
   }
-  if (pressing_phase && surface_point_ && time_s >= *hold_start_s_ + task_.hold_s - kEffectiveStiffnessWindow) {
+  if (pressing_phase && skill == SkillKind::hold && surface_point_ &&
+      executor.activeRemainingSeconds() <= kEffectiveStiffnessWindow) {
     end_force_sum_ += pressing;
     end_depth_sum_ += pressedDepth(truth.contact_face);
     ++end_count_;
@@ -121,12 +129,12 @@ double ContactStatistics::pressedDepth(const Pose& face) const {
   return count > 0 ? sum / count : 0.0;
 }
 
-ContactReport ContactStatistics::finish(const contact::ContactMission& mission) const {
+ContactReport ContactStatistics::finish(const skills::SkillAgent& agent, const std::string& failure) const {
   ContactReport report;
   report.force_ref_n = task_.force_n;
   report.contact_made = hold_start_s_.has_value();
   if (!report.contact_made) {
-    report.failure = mission.failure().empty() ? "no contact" : mission.failure();
+    report.failure = failure.empty() ? "no contact" : failure;
     return report;
   }
   const double hold_end = hold_end_s_.value_or(samples_.empty() ? *hold_start_s_ : samples_.back().time_s);
@@ -195,7 +203,7 @@ ContactReport ContactStatistics::finish(const contact::ContactMission& mission) 
   report.stiffness_estimate_n_per_m = report.stiffness_lower_bound_n_per_m = report.stiffness_upper_bound_n_per_m =
       report.compliance_m_per_n = report.compliance_std_m_per_n = report.pressed_depth_m =
           report.pressed_depth_std_m = unknown;
-  if (const auto stiffness = mission.stiffnessEstimate()) {
+  if (const auto stiffness = agent.executor().contactSession()->stiffness.estimate()) {
     report.stiffness_estimate_n_per_m = stiffness->stiffness_n_per_m;
     report.stiffness_estimate_kind = stiffness->resolved ? "estimate" : "lower_bound";
     report.stiffness_lower_bound_n_per_m = stiffness->lower_bound_n_per_m;
@@ -206,7 +214,7 @@ ContactReport ContactStatistics::finish(const contact::ContactMission& mission) 
     report.pressed_depth_m = stiffness->travel_m;
     report.pressed_depth_std_m = stiffness->travel_std_m;
   }
-  report.failure = mission.failure();
+  report.failure = failure;
   return report;
 }
 

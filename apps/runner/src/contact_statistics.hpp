@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "bondline/agents/contact/contact_mission.hpp"
+#include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
@@ -15,8 +15,10 @@ namespace bondline::runner {
 class ContactStatistics {
  public:
   ContactStatistics(const VehicleSetup& setup, const WorldParameters& world);
-  void observe(double time_s, const sim::VehicleTruth& truth, const contact::ContactMission& mission);
-  ContactReport finish(const contact::ContactMission& mission) const;
+  // After every world step: the truth, and what the agent's contact skills are doing.
+  void observe(double time_s, const sim::VehicleTruth& truth, const skills::SkillAgent& agent);
+  // `failure`: why the task failed, empty when it did not.
+  ContactReport finish(const skills::SkillAgent& agent, const std::string& failure) const;
 
  private:
   double pressedDepth(const Pose& face) const;
@@ -53,7 +55,7 @@ class ContactStatistics {
   std::optional<Vector3> surface_point_;  // on the touched face, undeformed
   int end_count_ = 0;
   std::optional<Vector3> body_at_contact_;
-  Vector3 joints_at_contact_ = Vector3::Zero();
+  std::optional<Vector3> joints_before_touch_;
   double body_travel_sum_ = 0.0;
   double joint_travel_sum_ = 0.0;
 };

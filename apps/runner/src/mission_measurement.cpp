@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 #include "pressing_force.hpp"
 #include "bondline/sim/paint_map.hpp"
@@ -88,6 +89,9 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
     entry.bond_reason = "no vehicle '" + manipulator_id + "' in the world";
     return;
   }
+  if (const skills::ContactSession* session = fleet.agent(manipulator).executor().contactSession()) {
+    if (const auto estimate = session->stiffness.estimate()) entry.stiffness = stiffnessMeasurement(*estimate);
+  }
   if (sensorsReleasedBy(world, manipulator_id) <= window.sensors_released_before) {
     entry.bond_reason = "the sensor was never released in this mission";
     return;
@@ -105,6 +109,31 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
     entry.sensor_position_m = face_centre;
     if (paint_centroid) entry.placement_error_m = (face_centre - *paint_centroid).norm();
   }
+}
+
+StiffnessMeasurement stiffnessMeasurement(const contact::SurfaceStiffnessEstimate& estimate) {
+  StiffnessMeasurement measured;
+  measured.kind = estimate.resolved ? "estimate" : "lower_bound";
+  measured.stiffness_n_per_m = estimate.stiffness_n_per_m;
+  measured.lower_bound_n_per_m = estimate.lower_bound_n_per_m;
+  measured.upper_bound_n_per_m = estimate.upper_bound_n_per_m;
+  measured.settled = estimate.settled;
+  measured.pressed_depth_m = estimate.travel_m;
+  measured.pressed_depth_std_m = estimate.travel_std_m;
+  return measured;
+}
+
+nlohmann::ordered_json stiffnessJson(const StiffnessMeasurement& stiffness) {
+  const auto finite = [](double value) {
+    return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+  };
+  return {{"kind", stiffness.kind},
+          {"stiffness_n_per_m", finite(stiffness.stiffness_n_per_m)},
+          {"lower_bound_n_per_m", finite(stiffness.lower_bound_n_per_m)},
+          {"upper_bound_n_per_m", finite(stiffness.upper_bound_n_per_m)},
+          {"settled", stiffness.settled},
+          {"pressed_depth_m", finite(stiffness.pressed_depth_m)},
+          {"pressed_depth_std_m", finite(stiffness.pressed_depth_std_m)}};
 }
 
 nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
@@ -130,6 +159,8 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                    {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
                    {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s}};
+  // The agent's own measurement of the surface in the cure's hold (null: none).
+  entry["stiffness"] = mission.stiffness ? stiffnessJson(*mission.stiffness) : nlohmann::ordered_json(nullptr);
   return entry;
 }
 

@@ -196,9 +196,10 @@ std::vector<std::string> writeCurePlot(const std::string& directory, const std::
     script << "set title '" << mission_id << ": pressing force during the cure ("
            << vehicle_id << ")'\nset xlabel 't since the cure began (s)'\nset ylabel 'force (N)'\nset key outside bottom\n";
     script << "set xrange [-5:*]\nplot 'telemetry_" << vehicle_id << ".csv' using (column('t')-" << cure_start_s
-           << "):'force_n' with lines title 'true pressing force', '' using (column('t')-" << cure_start_s
-           << "):'filtered_force_n' with lines title 'agent filtered |f|', " << force_n
-           << " with lines dt 2 lw 2 title 'reference'\n";
+           << "):(sqrt(column('f_true_x')**2 + column('f_true_y')**2 + column('f_true_z')**2)) with lines title "
+              "'true pressing force |f|', '' using (column('t')-" << cure_start_s
+           << "):(sqrt(column('f_meas_x')**2 + column('f_meas_y')**2 + column('f_meas_z')**2)) with lines title "
+              "'agent filtered |f|', " << force_n << " with lines dt 2 lw 2 title 'reference'\n";
   }
   drawScript(directory, script_name, image_name, written);
   return written;

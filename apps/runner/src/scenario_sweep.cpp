@@ -34,7 +34,7 @@ SweptParameter sweptParameter(const ScenarioParameters& scenario) {
   }
   return {"beta", &scenario.beta_sweep, "%.2f", "", [](ScenarioParameters& variant, double beta) {
             for (VehicleSetup& setup : variant.vehicles) {
-              if (setup.contact) setup.contact->beta = beta;
+              if (setup.contact) setup.skills.contact.beta = beta;
             }
           }};
 }

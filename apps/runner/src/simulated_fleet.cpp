@@ -1,63 +1,126 @@
 #include "bondline/runner/simulated_fleet.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
-#include "agent_bus_host.hpp"
+#include "bondline/agents/planning/planning_worker.hpp"
+#include "bondline/agents/skills/goal_sequence.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/bus/agent_bus_link.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
 #include "bondline/sim/world.hpp"
+#include "scripted_goals.hpp"
 
 namespace bondline::runner {
+namespace {
+
+void report(const bus::PublishResult& result, const std::string& vehicle_id, const char* what) {
+  if (!result.ok()) std::fprintf(stderr, "bondline: %s of %s not published: %s\n", what, vehicle_id.c_str(),
+                                 result.message.c_str());
+}
+
+}  // namespace
+
+// One vehicle's on-board side and what drives it.
+struct FleetMember {
+  std::unique_ptr<planning::ThreadPlanningWorker> planner;
+  std::unique_ptr<skills::SkillAgent> agent;
+  std::unique_ptr<bus::AgentBusLink> link;     // on the bus, or
+  std::optional<skills::GoalSequence> script;  // scripted
+  DurationHistogram ticks;
+  std::optional<double> last_state_s;
+
+  void exchange(double time_s, double state_period_s) {
+    if (script) {
+      script->update(*agent, time_s);
+      return;
+    }
+    for (const SkillGoal& goal : link->takeGoals()) agent->submit(goal, time_s);
+    for (const SkillStatus& status : agent->takeStatusUpdates()) report(link->publish(status), agent->id(), "status");
+    for (const DetectionMessage& detection : agent->takeDetections()) {
+      report(link->publish(detection), agent->id(), "detection");
+    }
+    if (agent->ready() && (!last_state_s || time_s - *last_state_s >= state_period_s - 1e-9)) {
+      report(link->publish(agent->state(time_s)), agent->id(), "state");
+      last_state_s = time_s;
+    }
+  }
+};
 
 struct SimulatedFleet::Implementation {
-  Implementation(const ScenarioParameters& scenario, const bus::BusDomain& domain, double state_rate_hz)
-      : world(scenario.world, scenario.seed),
+  Implementation(const ScenarioParameters& given, const bus::BusDomain* domain)
+      : scenario(given),
+        world(scenario.world, scenario.seed),
         copies(scenario.world.step_s, scenario.world.gravity, scenario.seed) {
     for (const VehicleSetup& setup : scenario.vehicles) {
       sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
-      agents.push_back(std::make_unique<skills::SkillAgent>(vehicle, setup.controller, scenario.world.gravity,
-                                                            setup.skills, &copies));
+      FleetMember member;
+      member.planner = std::make_unique<planning::ThreadPlanningWorker>(setup.skills.approach.planning_latency_s);
+      member.agent = std::make_unique<skills::SkillAgent>(vehicle, setup.controller, scenario.world.gravity,
+                                                          setup.skills, setup.perceptionParameters(),
+                                                          skills::AgentServices{&copies, member.planner.get()});
+      if (domain) {
+        member.link = std::make_unique<bus::AgentBusLink>(*domain, setup.vehicle.id);
+      } else {
+        member.script.emplace(scriptedSequence(setup));
+      }
+      members.push_back(std::move(member));
     }
-    for (auto& agent : agents) hosts.push_back(std::make_unique<AgentBusHost>(domain, *agent, state_rate_hz));
   }
+  // A copy: the agents hold references into it for the fleet's lifetime.
+  const ScenarioParameters scenario;
   sim::World world;
   // The model-in-the-loop copies the approach skill rehearses on.
   const sim::SimulatedVehicleCopyFactory copies;
-  std::vector<std::unique_ptr<skills::SkillAgent>> agents;
-  std::vector<std::unique_ptr<AgentBusHost>> hosts;
+  std::vector<FleetMember> members;
 };
 
+SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, ScriptedAgents, SimulatedFleetOptions options)
+    : SimulatedFleet(scenario, nullptr, options) {}
+
 SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, const bus::BusDomain& domain,
+                               SimulatedFleetOptions options)
+    : SimulatedFleet(scenario, &domain, options) {}
+
+SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, const bus::BusDomain* domain,
                                SimulatedFleetOptions options)
     : options_(options) {
   if (!(options_.exchange_period_s > 0.0) || !(options_.state_rate_hz > 0.0)) {
     throw std::invalid_argument("SimulatedFleet: exchange period and state rate must be > 0");
   }
-  implementation_ = std::make_unique<Implementation>(scenario, domain, options_.state_rate_hz);
+  implementation_ = std::make_unique<Implementation>(scenario, domain);
   exchange_steps_ = std::max<std::int64_t>(1, std::llround(options_.exchange_period_s / scenario.world.step_s));
 }
 
 SimulatedFleet::~SimulatedFleet() = default;
 
 bool SimulatedFleet::step() {
-  const double time_s = implementation_->world.timeSeconds();
-  for (auto& agent : implementation_->agents) agent->update(time_s);
-  implementation_->world.step();
-  if (++step_count_ % exchange_steps_ != 0) return false;
-  const double now = implementation_->world.timeSeconds();
-  if (options_.reload_sensor_when_landed) {
-    for (std::size_t i = 0; i < implementation_->agents.size(); ++i) {
-      sim::SimulatedVehicle& vehicle = implementation_->world.vehicle(i);
-      const sim::VehicleTruth& truth = vehicle.truth();
-      if (truth.payload_released && truth.feet_on_ground && !implementation_->agents[i]->state(now).armed) {
-        vehicle.loadSensor();
-      }
-    }
+  Implementation& self = *implementation_;
+  const double time_s = self.world.timeSeconds();
+  for (FleetMember& member : self.members) {
+    // A plan due now that the worker has not finished holds the world, not the tick.
+    member.planner->awaitDue(time_s);
+    const auto start = std::chrono::steady_clock::now();
+    member.agent->update(time_s);
+    member.ticks.add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
+                         .count());
   }
-  for (auto& host : implementation_->hosts) host->exchange(now);
+  self.world.step();
+  if (++step_count_ % exchange_steps_ != 0) return false;
+  const double now = self.world.timeSeconds();
+  for (std::size_t i = 0; i < self.members.size(); ++i) {
+    if (!options_.reload_sensor_when_landed) break;
+    sim::SimulatedVehicle& vehicle = self.world.vehicle(i);
+    const sim::VehicleTruth& truth = vehicle.truth();
+    if (truth.payload_released && truth.feet_on_ground && !self.members[i].agent->state(now).armed) vehicle.loadSensor();
+  }
+  const double state_period_s = 1.0 / options_.state_rate_hz;
+  for (FleetMember& member : self.members) member.exchange(now, state_period_s);
   return true;
 }
 
@@ -65,21 +128,35 @@ double SimulatedFleet::timeSeconds() const { return implementation_->world.timeS
 std::int64_t SimulatedFleet::timeNanoseconds() const { return implementation_->world.clock().nowNanoseconds(); }
 
 bool SimulatedFleet::agentsConnected() const {
-  return std::all_of(implementation_->hosts.begin(), implementation_->hosts.end(),
-                     [](const auto& host) { return host->connected(); });
+  return std::all_of(implementation_->members.begin(), implementation_->members.end(),
+                     [](const FleetMember& member) { return !member.link || member.link->connected(); });
+}
+
+bool SimulatedFleet::scriptsFinished() const {
+  return std::all_of(implementation_->members.begin(), implementation_->members.end(),
+                     [](const FleetMember& member) { return member.script && member.script->finished(); });
 }
 
 sim::World& SimulatedFleet::world() { return implementation_->world; }
 const sim::World& SimulatedFleet::world() const { return implementation_->world; }
-std::size_t SimulatedFleet::agentCount() const { return implementation_->agents.size(); }
-skills::SkillAgent& SimulatedFleet::agent(std::size_t index) { return *implementation_->agents.at(index); }
-const skills::SkillAgent& SimulatedFleet::agent(std::size_t index) const { return *implementation_->agents.at(index); }
+std::size_t SimulatedFleet::agentCount() const { return implementation_->members.size(); }
+skills::SkillAgent& SimulatedFleet::agent(std::size_t index) { return *implementation_->members.at(index).agent; }
+const skills::SkillAgent& SimulatedFleet::agent(std::size_t index) const {
+  return *implementation_->members.at(index).agent;
+}
+const skills::GoalSequence* SimulatedFleet::script(std::size_t index) const {
+  const auto& script = implementation_->members.at(index).script;
+  return script ? &*script : nullptr;
+}
+DurationSummary SimulatedFleet::agentTickTimes(std::size_t index) const {
+  return implementation_->members.at(index).ticks.summary();
+}
 
 std::size_t SimulatedFleet::indexOf(const std::string& vehicle_id) const {
-  for (std::size_t i = 0; i < implementation_->agents.size(); ++i) {
-    if (implementation_->agents[i]->id() == vehicle_id) return i;
+  for (std::size_t i = 0; i < implementation_->members.size(); ++i) {
+    if (implementation_->members[i].agent->id() == vehicle_id) return i;
   }
-  return implementation_->agents.size();
+  return implementation_->members.size();
 }
 
 }  // namespace bondline::runner

@@ -7,19 +7,22 @@
 
 namespace bondline::runner {
 
-TelemetryWriter::TelemetryWriter(const std::string& path, bool has_arm, bool has_contact, std::size_t rotor_count,
-                                 double tool_weight_n)
-    : file_(std::fopen(path.c_str(), "w")), has_arm_(has_arm), has_contact_(has_contact), tool_weight_n_(tool_weight_n) {
+TelemetryWriter::TelemetryWriter(const std::string& path, const VehicleParameters& vehicle, double tool_weight_n)
+    : file_(std::fopen(path.c_str(), "w")),
+      has_arm_(vehicle.arm.has_value()),
+      has_sprayer_(vehicle.sprayer.has_value()),
+      tool_weight_n_(tool_weight_n) {
   if (!file_) return;
   std::fputs("t,phase,tracking,x,y,z,ref_x,ref_y,ref_z,roll,pitch,yaw,ref_yaw,vx,vy,vz,speed,thrust_n", file_);
-  for (std::size_t i = 0; i < rotor_count; ++i) std::fprintf(file_, ",rotor%zu", i);
+  for (std::size_t i = 0; i < vehicle.airframe.rotors.size(); ++i) std::fprintf(file_, ",rotor%zu", i);
   std::fputs(",battery_soc,remaining_flight_time_s,energy_j,collisions", file_);
-  if (has_arm_) std::fputs(",q1,q2,q3,ft_fx,ft_fy,ft_fz,ft_world_fx,ft_world_fy,ft_world_fz", file_);
-  if (has_contact_) {
-    std::fputs(",f_ref_x,f_ref_y,f_ref_z,f_meas_x,f_meas_y,f_meas_z,f_true_x,f_true_y,f_true_z,kappa_normal,kappa_tangent1,kappa_tangent2,"
-               "in_contact,tool_touching,face_x,face_y,face_z",
+  if (has_arm_) {
+    std::fputs(",q1,q2,q3,ft_fx,ft_fy,ft_fz,ft_world_fx,ft_world_fy,ft_world_fz"
+               ",f_ref_x,f_ref_y,f_ref_z,f_meas_x,f_meas_y,f_meas_z,f_true_x,f_true_y,f_true_z,kappa_normal,kappa_tangent1,"
+               "kappa_tangent2,in_contact,tool_touching,face_x,face_y,face_z",
                file_);
   }
+  if (has_sprayer_) std::fputs(",spraying", file_);
   std::fputs("\n", file_);
 }
 
@@ -71,15 +74,17 @@ class CsvLine {
 
 }  // namespace
 
-void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim::VehicleTruth& truth) {
+void TelemetryWriter::write(double time_s, const std::string& phase, const skills::SkillAgent& agent,
+                            const sim::VehicleTruth& truth) {
   if (!file_) return;
   const EulerAngles euler = eulerFromQuaternion(truth.pose.orientation);
-  const auto& setpoint = agent.lastCommand().setpoint;
+  const flight::FlightCommand& command = agent.lastTick().command;
+  const auto& setpoint = command.setpoint;
   const Vector3& v = truth.linear_velocity;
   CsvLine line;
   line.fixed(time_s, 3);
-  line.text(agent.phaseName());
-  line.integer(agent.lastCommand().tracking ? 1 : 0);
+  line.text(phase.c_str());
+  line.integer(command.tracking ? 1 : 0);
   line.fixed(truth.pose.position, 5);
   line.fixed(setpoint.translation.position, 5);
   line.fixed(euler.roll, 5);
@@ -98,18 +103,19 @@ void TelemetryWriter::write(double time_s, const VehicleAgent& agent, const sim:
     line.fixed(truth.joint_positions, 5);
     line.fixed(truth.force_torque.force_tool, 4);
     line.fixed(truth.force_torque.force_world, 4);
-  }
-  if (has_contact_) {
-    const contact::ContactMission& mission = *agent.contactMission();
-    line.fixed(mission.forceReference(), 4);
-    line.fixed(mission.measuredForce(), 4);
+    const skills::ContactSession* session = agent.executor().contactSession();
+    const Vector3 reference =
+        session ? Vector3(session->force_n * session->motion.geometry().inward) : Vector3(Vector3::Zero());
+    line.fixed(reference, 4);
+    line.fixed(agent.executor().filteredForce(), 4);
     line.fixed(pressingForce(truth, tool_weight_n_), 4);
-    const Vector3 kappa = mission.kappa();
+    const Vector3 kappa = session ? session->motion.kappa() : Vector3(Vector3::Zero());
     for (int i = 0; i < 3; ++i) line.general(kappa[i], 4);
-    line.integer(mission.inContact() ? 1 : 0);
+    line.integer(agent.executor().inContact() ? 1 : 0);
     line.integer(truth.tool_in_contact ? 1 : 0);
     line.fixed(truth.contact_face.position, 5);
   }
+  if (has_sprayer_) line.integer(truth.spraying ? 1 : 0);
   line.writeTo(file_);
 }
 

@@ -1,26 +1,31 @@
 #pragma once
-// Buffered CSV telemetry of one vehicle.
+// Buffered CSV telemetry of one vehicle, whatever drives it: pose against
+// the setpoint, attitude, speed, thrust, rotors, battery; with an arm the
+// joints and the wrist sensor; a manipulator's contact columns (force
+// reference, the agent's filtered force, the true pressing force, kappa,
+// contact); a sprayer's nozzle.
 #include <cstdio>
 #include <string>
 
-#include "bondline/agents/vehicle_agent.hpp"
+#include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
 
 namespace bondline::runner {
 
 class TelemetryWriter {
  public:
-  TelemetryWriter(const std::string& path, bool has_arm, bool has_contact, std::size_t rotor_count, double tool_weight_n);
+  TelemetryWriter(const std::string& path, const VehicleParameters& vehicle, double tool_weight_n);
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
-  void write(double time_s, const VehicleAgent& agent, const sim::VehicleTruth& truth);
+  // `phase`: what the vehicle is doing, as the telemetry's phase column shows it.
+  void write(double time_s, const std::string& phase, const skills::SkillAgent& agent, const sim::VehicleTruth& truth);
   bool ok() const { return file_ != nullptr; }
 
  private:
   std::FILE* file_ = nullptr;
   bool has_arm_;
-  bool has_contact_;
+  bool has_sprayer_;
   double tool_weight_n_;
 };
 

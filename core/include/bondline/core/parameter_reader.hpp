@@ -77,6 +77,9 @@ class ParameterReader {
 
   const std::string& path() const { return path_; }
   void fail(std::string_view key, std::string reason);
+  // A key that used to be read here: when given, "moved to <new_path>" (not
+  // "unknown key"), so an older file gets the fix in its error.
+  void moved(std::string_view key, std::string_view new_path);
   ConfigErrors& errors() { return *errors_; }
 
  private:

@@ -30,47 +30,46 @@ struct RouteWaypoint {
   bool camera_on = false;              // the camera streams on the segment to it and while holding here
 };
 
-// A flight plan: take off, visit the waypoints on straight segments, land.
+// A scripted flight: take off, visit the waypoints on straight segments, land.
+// It runs as a sequence of skill goals (take_off, go_to, hover, land) on the
+// agent; how the skills fly (accelerations, the landing speed, when a
+// waypoint counts as reached) is the vehicle's `skills.flight`.
 struct RouteParameters {
   double takeoff_altitude = 2.0;     // m above the start
-  double cruise_speed = 1.5;         // m/s along segments
-  double cruise_acceleration = 1.0;  // m/s^2
-  double vertical_speed = 0.8;       // m/s for take-off and landing
-  double settle_radius = 0.15;       // m: a waypoint counts as reached inside this
+  double cruise_speed = 1.5;         // m/s along segments (a waypoint may give its own)
   std::vector<RouteWaypoint> waypoints;
   bool land = true;
 };
 
-// A contact task for the manipulator (paper sections 4.2 and 7): fly to a
-// standoff in front of `target`, align the tool with the surface normal at the
-// optimal arm pose, approach until contact, hold `force_n` for `hold_s`, retract
-// and land. Replaces the route's waypoints; the route's speeds still apply.
+// A scripted contact task for the manipulator (paper sections 4.2 and 7): take
+// off, approach a standoff in front of `target` on a planned trajectory with
+// the arm at the optimal pose, make contact, hold `force_n` for `hold_s`, back
+// off still holding the sensor, fly home and land. It runs as the skill goals
+// the orchestrator's mission uses (approach, contact, hold, detach); how they
+// press is the vehicle's `skills.contact` (beta, standoff, approach speed, ...).
 struct ContactTaskParameters {
   Vector3 target = Vector3::Zero();   // m, world: the point on the surface
   Vector3 normal = -Vector3::UnitX(); // outward surface normal (towards the vehicle), unit
   double force_n = 5.0;               // N pressed along -normal
-  double hold_s = 120.0;              // s of force after contact
-  double beta = 0.5;                  // share of the correction flown by the UAV (eqs. 3-4)
-  double standoff_m = 0.5;            // m between the contact face and the surface before approach
-  double approach_speed = 0.1;        // m/s along the normal
-  double contact_threshold_n = 0.5;   // N along the normal that counts as contact
-  double force_ramp_s = 0.5;          // s to raise the force reference after contact
-  double settle_s = 3.0;              // s hovering at the standoff before approach
-  double retract_m = 0.6;             // m backed off along the normal after the hold
+  double hold_s = 120.0;              // s the force is held once contact has settled
 };
 
 struct VehicleSetup {
   VehicleParameters vehicle;
   ControllerParameters controller;
-  SkillParameters skills;                    // when an orchestrator drives the vehicle
+  SkillParameters skills;
   Vector3 start_position = Vector3::Zero();  // m, world; feet on the ground when z = 0
   double start_yaw = 0.0;                    // rad
   double start_delay_s = 0.0;                // s before take-off
   RouteParameters route;
   std::optional<ContactTaskParameters> contact;
-  // Blob perception (paper section 6) in the agent, on the frames of the
-  // route's camera_on waypoints. Needs a camera.
+  // Blob perception (paper section 6) in the agent, on the frames its camera
+  // streams; the section sets its parameters and, in a scripted run, asks for
+  // the detection report. A vehicle with a camera always runs it (with the
+  // defaults when the section is absent).
   std::optional<PerceptionParameters> perception;
+  // The parameters the agent runs with: the section's, or the defaults.
+  const PerceptionParameters& perceptionParameters() const;
 };
 
 struct ScenarioParameters {

@@ -41,6 +41,10 @@ struct ApproachSkillParameters {
   double joint_acceleration = 0.5;    // rad/s^2
   bool model_correction = true;       // rehearse on a simulated copy and correct (section 5.3)
   double settle_s = 1.0;              // s holding the standoff after the trajectory ends
+  // s from the request of a plan to its use, in simulation: the on-board
+  // computer's time for TOPP-RA and the two rehearsals (about 0.1 s on a
+  // desktop core, some times that on a flight computer). The vehicle holds meanwhile.
+  double planning_latency_s = 0.5;
 };
 
 struct SurveySkillParameters {

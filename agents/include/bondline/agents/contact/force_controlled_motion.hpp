@@ -10,7 +10,7 @@
 #include "bondline/agents/contact/approach_geometry.hpp"
 #include "bondline/agents/contact/contact_controller.hpp"
 #include "bondline/agents/control/flight_control_stack.hpp"
-#include "bondline/agents/flight/route_follower.hpp"
+#include "bondline/agents/flight/flight_command.hpp"
 #include "bondline/core/arm_kinematics.hpp"
 #include "bondline/core/controller_parameters.hpp"
 
@@ -32,7 +32,7 @@ class ForceControlledMotion {
   // `pressing`: the tool is on the surface (the position loop's integral then
   // holds along the normal); `trim`: the force reference is steady, so the
   // force error may be integrated into the thrust.
-  flight::RouteCommand update(double time_s, const Vector3& planned_end_effector, const Vector3& force_reference,
+  flight::FlightCommand update(double time_s, const Vector3& planned_end_effector, const Vector3& force_reference,
                               double beta, const Quaternion& attitude, bool pressing, bool trim, bool tracking);
 
   // The body position that puts the end-effector at `end_effector` under hover
@@ -57,7 +57,7 @@ class ForceControlledMotion {
   double vehicle_mass_;
   ApproachGeometry geometry_;
   Vector3 planned_end_effector_ = Vector3::Zero();
-  flight::RouteCommand last_command_;
+  flight::FlightCommand last_command_;
   double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
 };
 

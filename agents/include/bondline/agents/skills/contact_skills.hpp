@@ -3,24 +3,41 @@
 // the tool meets it, then raise the force), hold (keep the force for the cure
 // time, on the agent's clock) and detach (lower the force, release the sensor,
 // back off). They share one ContactSession, which the executor owns, so the
-// force filters, the adaptation and the contact point carry over from one
-// skill to the next.
+// force filters, the adaptation, the contact point and the surface's
+// stiffness measurement carry over from one skill to the next.
 #include <optional>
 
 #include "bondline/agents/contact/force_controlled_motion.hpp"
+#include "bondline/agents/contact/surface_stiffness_estimator.hpp"
 #include "bondline/agents/skills/skill.hpp"
 #include "bondline/core/skill_parameters.hpp"
 
 namespace bondline::skills {
 
+// What the surface stiffness estimator is fed (SurfaceStiffnessEstimator):
+// the free approach, the force ramp and first moments on the surface (the
+// touch's onset run may outlast the approach), and the steady hold.
+enum class StiffnessWindow { none, approach, pressing, steady_hold };
+
 struct ContactSession {
   ContactSession(const ArmParameters& arm, const ContactParameters& contact, double vehicle_mass)
       : motion(arm, contact, vehicle_mass) {}
+
+  // The wrist sensor's sample: into the force chain and, in a window, the estimator.
+  void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
+  // A new odometry sample is a new depth sample for the estimator.
+  void absorbPose(const control::VehicleEstimate& estimate);
+
   contact::ForceControlledMotion motion;
+  contact::SurfaceStiffnessEstimator stiffness;
+  StiffnessWindow window = StiffnessWindow::none;  // set by the skill of each tick
   bool established = false;           // the tool is on the surface
   Vector3 contact_point = Vector3::Zero();  // x_e while pressing
   double force_n = 0.0;               // the force reference's magnitude now
   std::optional<double> contact_time_s;
+
+ private:
+  std::optional<double> last_pose_time_s_;
 };
 
 class ContactSkill final : public Skill {

@@ -10,11 +10,13 @@
 namespace bondline::skills {
 
 // Flies one segment to `target`, then holds there; succeeds once settled.
-// Used for take-off (vertical) and go-to.
+// Used for take-off (vertical) and go-to. `tracked`: the setpoint counts as a
+// flown reference in tracking statistics (not during the take-off climb, whose
+// error is the motors spinning up).
 class SegmentSkill final : public Skill {
  public:
   SegmentSkill(const Vector3& target, std::optional<double> target_yaw, const flight::SegmentLimits& limits,
-               const FlightSkillParameters& parameters, Vector3 joints);
+               const FlightSkillParameters& parameters, Vector3 joints, bool tracked = true);
   SkillTick update(const SkillInputs& inputs) override;
 
  private:
@@ -23,6 +25,7 @@ class SegmentSkill final : public Skill {
   flight::SegmentLimits limits_;
   FlightSkillParameters parameters_;
   Vector3 joints_;
+  bool tracked_;
   std::optional<flight::StraightSegment> segment_;
   double start_s_ = 0.0;
 };

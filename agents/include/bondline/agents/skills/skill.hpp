@@ -8,7 +8,7 @@
 #include <string>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
-#include "bondline/agents/flight/route_follower.hpp"
+#include "bondline/agents/flight/flight_command.hpp"
 #include "bondline/core/mission_messages.hpp"
 
 namespace bondline::skills {
@@ -20,7 +20,7 @@ struct SkillInputs {
 
 // What the agent writes this tick besides the flight setpoint.
 struct SkillTick {
-  flight::RouteCommand command;
+  flight::FlightCommand command;
   bool spray_on = false;        // the sprayer's nozzle
   bool camera_enabled = false;  // the RGB-D camera renders only when asked
   bool release_payload = false; // the end-effector lets go of the sensor

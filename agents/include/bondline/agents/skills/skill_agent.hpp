@@ -1,9 +1,10 @@
 #pragma once
-// The on-board agent of one vehicle when an orchestrator drives it: reads its
+// The on-board agent of one vehicle, the one runtime of every run: reads its
 // hardware, keeps an estimate, runs the skill executor and the control stack,
 // writes the actuators. It knows its vehicle only through the hardware
 // interface; goals come in and statuses and state go out as the plain
-// messages of core/mission_messages.hpp (bus/ carries them).
+// messages of core/mission_messages.hpp, from an orchestrator over the bus
+// (bus/) or from a scripted sequence in the same process (GoalSequence).
 #include <memory>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
@@ -13,11 +14,19 @@
 
 namespace bondline::skills {
 
+// What the agent is given besides its parameters; both may be null.
+struct AgentServices {
+  const VehicleSimulationFactory* copies = nullptr;  // model-in-the-loop rehearsals (none: plans flown uncorrected)
+  // Plans off the control tick. Null: the agent runs each plan inline at the
+  // first tick, usable after skills.approach.planning_latency_s (unit tests, tools).
+  planning::PlanningWorker* planner = nullptr;
+};
+
 class SkillAgent {
  public:
+  // The parameters and services must outlive the agent.
   SkillAgent(VehicleHardware& hardware, const ControllerParameters& controller, double gravity,
-             const SkillParameters& parameters, const VehicleSimulationFactory* copies,
-             const PerceptionParameters& perception = PerceptionParameters{});
+             const SkillParameters& parameters, const PerceptionParameters& perception, AgentServices services);
 
   void submit(const SkillGoal& goal, double time_s);
   // One control tick at the physics rate.
@@ -27,6 +36,8 @@ class SkillAgent {
   // The blob perception's estimates since the last call (vehicles with a camera).
   std::vector<DetectionMessage> takeDetections();
   const perception::BlobPerception* perception() const { return perception_.get(); }
+  // What the perception made of the frames of the latest update (oldest first; usually none or one).
+  const std::vector<perception::PerceptionFrameReport>& perceptionReports() const { return perception_reports_; }
   VehicleStateMessage state(double time_s) const;
   // The estimate and the battery have both been heard from: a state before
   // that would report an empty battery at the origin.
@@ -35,17 +46,20 @@ class SkillAgent {
   const control::VehicleEstimate& estimate() const { return estimate_; }
   const SkillTick& lastTick() const { return last_tick_; }
   const SkillExecutor& executor() const { return executor_; }
+  const control::FlightControlStack& controlStack() const { return stack_; }
   const std::string& id() const { return hardware_.parameters().id; }
 
  private:
   VehicleHardware& hardware_;
   control::FlightControlStack stack_;
+  std::unique_ptr<planning::InlinePlanningWorker> inline_planner_;  // when no worker was given
   SkillExecutor executor_;
   control::VehicleEstimate estimate_;
   BatterySample battery_;
   SkillTick last_tick_;
   std::unique_ptr<perception::BlobPerception> perception_;  // with a camera only
   std::vector<DetectionMessage> detections_;
+  std::vector<perception::PerceptionFrameReport> perception_reports_;
   bool payload_released_ = false;
   bool battery_received_ = false;
 };

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "bondline/agents/planning/planning_worker.hpp"
 #include "bondline/agents/skills/contact_skills.hpp"
 #include "bondline/agents/skills/skill.hpp"
 #include "bondline/core/controller_parameters.hpp"
@@ -21,9 +22,11 @@ namespace bondline::skills {
 
 class SkillExecutor {
  public:
-  // `copies` may be null (no model-in-the-loop correction). Both references must outlive the executor.
+  // `copies` may be null (no model-in-the-loop correction). The references
+  // and the factory must outlive the executor.
   SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
-                const SkillParameters& parameters, const VehicleSimulationFactory* copies);
+                const SkillParameters& parameters, const VehicleSimulationFactory* copies,
+                planning::PlanningWorker& planner);
 
   void submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate);
   SkillTick update(double time_s, const control::VehicleEstimate& estimate);
@@ -35,6 +38,8 @@ class SkillExecutor {
 
   SkillKind activeKind() const { return active_ ? active_->kind : SkillKind::none; }
   std::uint64_t activeGoalId() const { return active_ ? active_->goal_id : 0; }
+  // The running skill's own account of its timed part (a hold: the cure still to go).
+  double activeRemainingSeconds() const { return skill_ ? skill_->remainingSeconds() : 0.0; }
   bool inContact() const { return session_ && session_->established; }
   Vector3 filteredForce() const { return session_ ? session_->motion.measuredForce() : Vector3::Zero(); }
   const ContactSession* contactSession() const { return session_ ? &*session_ : nullptr; }
@@ -47,6 +52,8 @@ class SkillExecutor {
     SkillKind kind = SkillKind::none;
     bool final_reported = false;
     double last_report_s = -1e9;
+    bool camera_on = false;  // the goal's equipment, while its skill runs
+    bool spray_on = false;
   };
   std::optional<std::string> validate(const SkillGoal& goal) const;
   std::unique_ptr<Skill> makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate);
@@ -61,6 +68,7 @@ class SkillExecutor {
   double gravity_;
   SkillParameters parameters_;
   const VehicleSimulationFactory* copies_;
+  planning::PlanningWorker& planner_;
   std::optional<ContactSession> session_;
   std::unique_ptr<Skill> skill_;
   std::optional<ActiveGoal> active_;

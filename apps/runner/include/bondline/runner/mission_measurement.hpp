@@ -13,6 +13,10 @@
 #include "bondline/core/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 
+namespace bondline::contact {
+struct SurfaceStiffnessEstimate;
+}
+
 namespace bondline::runner {
 
 class SimulatedFleet;
@@ -65,5 +69,9 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
 
 // The report's JSON form of one mission (as in `bondline run --report`).
 nlohmann::ordered_json missionReportJson(const MissionRunReport& mission);
+
+// The agent's stiffness estimate as the reports give it.
+StiffnessMeasurement stiffnessMeasurement(const contact::SurfaceStiffnessEstimate& estimate);
+nlohmann::ordered_json stiffnessJson(const StiffnessMeasurement& stiffness);
 
 }  // namespace bondline::runner

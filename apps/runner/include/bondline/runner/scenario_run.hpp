@@ -1,11 +1,14 @@
 #pragma once
-// Runs a scenario in one process: the shared world, one agent per vehicle,
-// stepped together on simulation time; writes telemetry, plots and a report.
+// Runs a scenario in one process: the shared world, one skill agent per
+// vehicle, stepped together on simulation time, driven by their scripted goal
+// sequences or (a scenario with missions) by the orchestrator over DDS on a
+// private loopback domain; writes telemetry, plots and a report.
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "bondline/core/duration_histogram.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 
 namespace bondline::runner {
@@ -55,10 +58,11 @@ struct ContactReport {
   double pressed_depth_m = 0.0;             // d_hold - d_touch, the agent's estimate
   double pressed_depth_std_m = 0.0;         // its standard error
   double kappa_m_per_n = 0.0;               // the adaptation's kappa along the normal at the end of the hold
-  // Where the correction went (truth, hold window, relative to contact detection):
-  // the body's mean travel along the inward normal, and the arm's mean joint motion.
+  // Where the correction went (truth, hold window): the body's mean travel
+  // along the inward normal since contact detection, and the arm's mean joint
+  // motion away from the pose it approached with (q* at the standoff).
   double uav_normal_travel_m = 0.0;
-  double arm_joint_travel_rad = 0.0;        // mean |(q1, q2) - at contact|: joint 3 only squares the tool to the tilt
+  double arm_joint_travel_rad = 0.0;        // mean |(q1, q2) - at the approach|: joint 3 only squares the tool to the tilt
 };
 
 struct VehicleReport {
@@ -72,6 +76,8 @@ struct VehicleReport {
   double remaining_flight_time_s = 0.0;
   int collisions = 0;
   bool finished = false;
+  // Wall time of the agent's control ticks over the run (planning is off the tick).
+  DurationSummary agent_tick_wall_us;
   std::optional<ContactReport> contact;
 };
 
@@ -106,6 +112,17 @@ struct CureReport {
   double cure_s = 0.0;  // simulation time spent in cure/hold
 };
 
+// The surface's stiffness as the manipulator's agent measured it in a hold.
+struct StiffnessMeasurement {
+  std::string kind;                  // "estimate" (resolved) or "lower_bound"
+  double stiffness_n_per_m = 0.0;    // the estimate, or the lower bound
+  double lower_bound_n_per_m = 0.0;  // of the 2-sigma interval
+  double upper_bound_n_per_m = 0.0;  // infinite when not resolved
+  bool settled = false;              // the depth had stopped creeping
+  double pressed_depth_m = 0.0;
+  double pressed_depth_std_m = 0.0;
+};
+
 // One sensor-mount mission, as the orchestrator ended it and as the
 // simulation's truth measured it.
 struct MissionRunReport {
@@ -122,6 +139,7 @@ struct MissionRunReport {
   std::optional<Vector3> blob_normal;        // and its surface normal
   std::optional<Vector3> sensor_position_m;  // truth: the released sensor's contact face centre
   CureReport cure;
+  std::optional<StiffnessMeasurement> stiffness;  // the agent's, from the cure's hold
 };
 
 struct RunReport {
@@ -137,8 +155,6 @@ struct RunReport {
   std::vector<std::string> files;  // what was written to the output directory
 };
 
-// Scenarios with missions run the orchestrator over the bus (mission_run.cpp);
-// the others fly their routes and contact tasks directly.
 RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& options);
 std::string toJson(const RunReport& report);
 
