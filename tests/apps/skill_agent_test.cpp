@@ -274,8 +274,8 @@ TEST(SkillAgent, GivenAHoldWhenCancelledThenTheToolBacksOffWithoutReleasingTheSe
 TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWithContactLost) {
   ArmParameters arm;
   ContactParameters contact;
-  ContactSession session(arm, contact, 2.5);
-  session.motion.setGeometry(contact::approachGeometry(arm, Vector3(-1.0, 0.0, 0.0), 0.0));
+  ContactSession session(std::make_shared<const ArmKinematics>(arm), contact, 2.5);
+  session.motion.setGeometry(contact::approachGeometry(session.motion.kinematics(), Vector3(-1.0, 0.0, 0.0), 0.0));
   session.established = true;
   session.contact_point = Vector3(6.0, 0.0, 3.0);
   session.force_n = 5.0;

@@ -5,21 +5,22 @@
 
 namespace bondline::contact {
 
-ApproachGeometry approachGeometry(const ArmParameters& arm, const Vector3& normal, double fallback_yaw) {
+ApproachGeometry approachGeometry(const ArmKinematics& kinematics, const Vector3& normal, double fallback_yaw) {
   ApproachGeometry geometry;
   geometry.inward = -normal.normalized();
   const double horizontal = geometry.inward.head<2>().norm();
   geometry.yaw = horizontal > 1e-3 ? std::atan2(geometry.inward.y(), geometry.inward.x()) : fallback_yaw;
   geometry.approach_angle = std::atan2(geometry.inward.z(), horizontal);
-  const ArmKinematics kinematics(arm);
   geometry.joints = kinematics.optimalPose(geometry.approach_angle).joints;
   geometry.end_effector_in_body = kinematics.endEffectorInBody(geometry.joints).position;
   return geometry;
 }
 
-ForceControlledMotion::ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters,
-                                             double vehicle_mass)
-    : kinematics_(arm), controller_(arm, parameters), schedule_(parameters.impedance.rate_hz),
+ForceControlledMotion::ForceControlledMotion(std::shared_ptr<const ArmKinematics> kinematics,
+                                             const ContactParameters& parameters, double vehicle_mass)
+    : kinematics_(std::move(kinematics)),
+      controller_(kinematics_->parameters(), parameters),
+      schedule_(parameters.impedance.rate_hz),
       vehicle_mass_(vehicle_mass) {}
 
 void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
@@ -28,7 +29,7 @@ void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
 }
 
 Quaternion ForceControlledMotion::toolOrientation(const control::VehicleEstimate& estimate) const {
-  return estimate.pose.orientation * kinematics_.endEffectorInBody(estimate.joint_positions).orientation;
+  return estimate.pose.orientation * kinematics_->endEffectorInBody(estimate.joint_positions).orientation;
 }
 
 void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
@@ -41,7 +42,7 @@ double ForceControlledMotion::rawNormalForce(const ForceTorqueSample& sample,
 }
 
 double ForceControlledMotion::toolDepth(const control::VehicleEstimate& estimate) const {
-  return kinematics_.endEffectorInWorld(estimate.pose, estimate.joint_positions).position.dot(geometry_.inward);
+  return kinematics_->endEffectorInWorld(estimate.pose, estimate.joint_positions).position.dot(geometry_.inward);
 }
 
 void ForceControlledMotion::resetForceControl() {

@@ -28,10 +28,10 @@ ApproachPlan planApproach(const ApproachProblem& problem) {
     plan.failure = std::move(reason);
     return plan;
   };
-  if (!problem.vehicle.arm) return fail("the vehicle has no arm");
+  if (!problem.vehicle.arm || !problem.kinematics) return fail("the vehicle has no arm");
   const Vector3 normal = problem.normal.normalized();
   const double start_yaw = eulerFromQuaternion(problem.start_pose.orientation).yaw;
-  const contact::ApproachGeometry geometry = contact::approachGeometry(*problem.vehicle.arm, normal, start_yaw);
+  const contact::ApproachGeometry geometry = contact::approachGeometry(*problem.kinematics, normal, start_yaw);
   const Vector3 standoff = problem.target + problem.parameters.contact.standoff_m * normal;
   const Vector3 body_end =
       standoff - Quaternion(Eigen::AngleAxisd(geometry.yaw, Vector3::UnitZ())) * geometry.end_effector_in_body;
@@ -78,10 +78,11 @@ ApproachPlan planApproach(const ApproachProblem& problem) {
   return plan;
 }
 
-ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
+ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, std::shared_ptr<const ArmKinematics> kinematics,
+                             const ControllerParameters& controller, double gravity,
                              const VehicleSimulationFactory* copies, const Vector3& target, const Vector3& normal,
                              const SkillParameters& parameters, planning::PlanningWorker& worker)
-    : vehicle_(vehicle), controller_(controller), gravity_(gravity), copies_(copies), target_(target),
+    : vehicle_(vehicle), kinematics_(std::move(kinematics)), controller_(controller), gravity_(gravity), copies_(copies), target_(target),
       normal_(normal.normalized()), parameters_(parameters), worker_(worker) {}
 
 SkillTick ApproachSkill::holdWhilePlanning() const {
@@ -103,7 +104,7 @@ SkillTick ApproachSkill::update(const SkillInputs& inputs) {
       return holdWhilePlanning();
     }
     auto problem = std::make_shared<ApproachProblem>(ApproachProblem{
-        vehicle_, controller_, gravity_, copies_, parameters_, target_, normal_, hold_pose_, hold_joints_});
+        vehicle_, kinematics_, controller_, gravity_, copies_, parameters_, target_, normal_, hold_pose_, hold_joints_});
     result_ = std::make_shared<ApproachPlan>();
     ticket_ = worker_.start(inputs.time_s, [problem, result = result_] { *result = planApproach(*problem); });
   }

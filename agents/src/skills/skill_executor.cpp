@@ -19,7 +19,10 @@ SkillExecutor::SkillExecutor(const VehicleParameters& vehicle, const ControllerP
                              planning::PlanningWorker& planner)
     : vehicle_(vehicle), controller_(controller), gravity_(gravity), parameters_(parameters), copies_(copies),
       planner_(planner) {
-  if (vehicle.arm) session_.emplace(*vehicle.arm, controller.contact, vehicle.totalMass());
+  if (vehicle.arm) {
+    kinematics_ = std::make_shared<const ArmKinematics>(*vehicle.arm);
+    session_.emplace(kinematics_, controller.contact, vehicle.totalMass());
+  }
 }
 
 std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const {
@@ -102,8 +105,8 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
       return std::make_unique<HoverSkill>(estimate.pose.position, eulerFromQuaternion(estimate.pose.orientation).yaw,
                                           goal.duration_s, holdJoints(estimate));
     case SkillKind::approach:
-      return std::make_unique<ApproachSkill>(vehicle_, controller_, gravity_, copies_, goal.target, goal.normal,
-                                             parameters_, planner_);
+      return std::make_unique<ApproachSkill>(vehicle_, kinematics_, controller_, gravity_, copies_, goal.target,
+                                             goal.normal, parameters_, planner_);
     case SkillKind::contact:
       return std::make_unique<ContactSkill>(*session_, goal.target, goal.normal, goal.force_n, parameters_.contact);
     case SkillKind::hold:

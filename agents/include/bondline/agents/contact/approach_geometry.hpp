@@ -14,7 +14,9 @@ struct ApproachGeometry {
   Vector3 end_effector_in_body = Vector3::Zero();
 };
 
-// A ceiling seen from straight below has no preferred heading: `fallback_yaw` is kept.
-ApproachGeometry approachGeometry(const ArmParameters& arm, const Vector3& normal, double fallback_yaw);
+// A ceiling seen from straight below has no preferred heading: `fallback_yaw`
+// is kept. q*(delta) costs milliseconds the first time for each delta: pass
+// the agent's one ArmKinematics, whose cache the planning worker fills first.
+ApproachGeometry approachGeometry(const ArmKinematics& kinematics, const Vector3& normal, double fallback_yaw);
 
 }  // namespace bondline::contact

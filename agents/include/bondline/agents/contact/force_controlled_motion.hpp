@@ -2,9 +2,10 @@
 // The end-effector moved to a planned point under adaptive impedance control,
 // at the impedance rate: the contact controller's UAV and arm setpoints, the
 // reference force as a thrust feed-forward, and an integral trim of the force
-// error once the reference has stopped ramping. Shared by the scripted contact
-// task and by the contact, hold and detach skills, which hand one instance on
-// so the filters and the adaptation survive from one skill to the next.
+// error once the reference has stopped ramping. The contact, hold and detach
+// skills hand one instance on, so the filters and the adaptation survive from
+// one skill to the next.
+#include <memory>
 #include <optional>
 
 #include "bondline/agents/contact/approach_geometry.hpp"
@@ -18,7 +19,10 @@ namespace bondline::contact {
 
 class ForceControlledMotion {
  public:
-  ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters, double vehicle_mass);
+  // The kinematics is the agent's one instance (its q* cache is shared with
+  // the planning worker).
+  ForceControlledMotion(std::shared_ptr<const ArmKinematics> kinematics, const ContactParameters& parameters,
+                        double vehicle_mass);
 
   void setGeometry(const ApproachGeometry& geometry);
   const ApproachGeometry& geometry() const { return geometry_; }
@@ -48,10 +52,10 @@ class ForceControlledMotion {
   // The tool point's position along the inward normal (m) as the agent estimates it.
   double toolDepth(const control::VehicleEstimate& estimate) const;
   const Vector3& plannedEndEffector() const { return planned_end_effector_; }
-  const ArmKinematics& kinematics() const { return kinematics_; }
+  const ArmKinematics& kinematics() const { return *kinematics_; }
 
  private:
-  ArmKinematics kinematics_;
+  std::shared_ptr<const ArmKinematics> kinematics_;
   control::ContactController controller_;
   control::LoopSchedule schedule_;
   double vehicle_mass_;

@@ -13,6 +13,7 @@
 #include "bondline/agents/planning/planning_worker.hpp"
 #include "bondline/agents/planning/trajectory_sampler.hpp"
 #include "bondline/agents/skills/skill.hpp"
+#include "bondline/core/arm_kinematics.hpp"
 #include "bondline/core/controller_parameters.hpp"
 #include "bondline/core/skill_parameters.hpp"
 #include "bondline/core/vehicle_simulation.hpp"
@@ -31,6 +32,7 @@ struct ApproachReport {
 // Everything the plan needs, copied: the job may outlive the skill.
 struct ApproachProblem {
   VehicleParameters vehicle;
+  std::shared_ptr<const ArmKinematics> kinematics;  // the agent's (its q* cache outlives the job)
   ControllerParameters controller;
   double gravity = 9.81;
   const VehicleSimulationFactory* copies = nullptr;  // null: no model-in-the-loop correction
@@ -55,9 +57,10 @@ class ApproachSkill final : public Skill {
   // `copies` may be null: the plan is then flown as TOPP-RA made it. The
   // vehicle and controller parameters, the factory and the worker must
   // outlive the skill.
-  ApproachSkill(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
-                const VehicleSimulationFactory* copies, const Vector3& target, const Vector3& normal,
-                const SkillParameters& parameters, planning::PlanningWorker& worker);
+  ApproachSkill(const VehicleParameters& vehicle, std::shared_ptr<const ArmKinematics> kinematics,
+                const ControllerParameters& controller, double gravity, const VehicleSimulationFactory* copies,
+                const Vector3& target, const Vector3& normal, const SkillParameters& parameters,
+                planning::PlanningWorker& worker);
   SkillTick update(const SkillInputs& inputs) override;
   const ApproachReport& approachReport() const { return report_; }
   // The plan has been taken from the worker (or failed).
@@ -67,6 +70,7 @@ class ApproachSkill final : public Skill {
   SkillTick holdWhilePlanning() const;
 
   const VehicleParameters& vehicle_;
+  std::shared_ptr<const ArmKinematics> kinematics_;
   const ControllerParameters& controller_;
   double gravity_;
   const VehicleSimulationFactory* copies_;

@@ -20,8 +20,9 @@ namespace bondline::skills {
 enum class StiffnessWindow { none, approach, pressing, steady_hold };
 
 struct ContactSession {
-  ContactSession(const ArmParameters& arm, const ContactParameters& contact, double vehicle_mass)
-      : motion(arm, contact, vehicle_mass) {}
+  ContactSession(std::shared_ptr<const ArmKinematics> kinematics, const ContactParameters& contact,
+                 double vehicle_mass)
+      : motion(std::move(kinematics), contact, vehicle_mass) {}
 
   // The wrist sensor's sample: into the force chain and, in a window, the estimator.
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);

@@ -69,6 +69,7 @@ class SkillExecutor {
   SkillParameters parameters_;
   const VehicleSimulationFactory* copies_;
   planning::PlanningWorker& planner_;
+  std::shared_ptr<const ArmKinematics> kinematics_;  // with an arm: shared by the contact session and the plans
   std::optional<ContactSession> session_;
   std::unique_ptr<Skill> skill_;
   std::optional<ActiveGoal> active_;
