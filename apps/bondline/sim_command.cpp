@@ -1,16 +1,13 @@
 #include "sim_command.hpp"
 
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
-#include <thread>
 
 #include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/bus/bus_configuration.hpp"
@@ -18,6 +15,7 @@
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/core/clock.hpp"
 #include "bondline/core/mission_messages.hpp"
+#include "bondline/runner/run_loop.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 
 namespace bondline::apps {
@@ -29,8 +27,6 @@ constexpr int kExitBadInput = 2;
 constexpr double kExchangePeriod_s = 0.01;  // the same bus timing as `bondline run` and `serve`
 constexpr double kStateRate_hz = 20.0;
 constexpr double kProgressPeriod_s = 0.25;  // wall time between progress lines
-// When paced, never sleep longer than this at once, so a signal is acted on promptly.
-constexpr double kLongestSleep_s = 0.05;
 
 // Set by SIGINT/SIGTERM; the loop ends at its next step.
 std::atomic<int> stop_signal{0};
@@ -145,27 +141,16 @@ int SimCommand::State::run() const {
   std::fflush(stdout);
 
   const SteadyClock wall_clock;
-  const bool progress = !quiet && isatty(STDERR_FILENO);
-  double next_progress_wall = 0.0;
   const double start_sim_s = fleet->timeSeconds();
-  while (stop_signal.load() == 0) {
-    if (duration_s && fleet->timeSeconds() - start_sim_s >= *duration_s) break;
-    if (!fleet->step()) continue;
-    const double simulated = fleet->timeSeconds() - start_sim_s;
-    if (real_time_factor > 0.0) {
-      // Sleep in short slices so a signal is acted on within a slice.
-      double ahead = simulated / real_time_factor - wall_clock.nowSeconds();
-      while (ahead > 0.0 && stop_signal.load() == 0) {
-        std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead, kLongestSleep_s)));
-        ahead = simulated / real_time_factor - wall_clock.nowSeconds();
-      }
-    }
-    if (progress && wall_clock.nowSeconds() >= next_progress_wall) {
-      next_progress_wall = wall_clock.nowSeconds() + kProgressPeriod_s;
-      std::fprintf(stderr, "\r\033[K%s", progressLine(scenario.name, *fleet, wall_clock.nowSeconds()).c_str());
-    }
-  }
-  if (progress) std::fprintf(stderr, "\n");
+  runner::RunLoopHooks hooks;
+  hooks.stop_requested = [] { return stop_signal.load() != 0; };
+  hooks.progress = [&](double) { return progressLine(scenario.name, *fleet, wall_clock.nowSeconds()); };
+  runner::RunLoopOptions loop;
+  loop.real_time_factor = real_time_factor;
+  loop.show_progress = !quiet;
+  loop.progress_period_s = kProgressPeriod_s;
+  if (duration_s) loop.until_s = start_sim_s + *duration_s;
+  runner::runFleet(*fleet, loop, hooks);
   const int signal_number = stop_signal.load();
   std::fprintf(stderr, "bondline sim: stopped after %.1f s of simulation time (%s)\n",
                fleet->timeSeconds() - start_sim_s,

@@ -20,6 +20,7 @@
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
 #include "bondline/orchestrator/orchestrator.hpp"
+#include "bondline/runner/run_loop.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 #include "bondline/service/fleet_gate.hpp"
 #include "bondline/service/mission_clock.hpp"
@@ -36,7 +37,6 @@ constexpr double kExchangePeriod = 0.01;   // s of simulation time between bus e
 constexpr double kStateRateHz = 20.0;      // vehicle state on the bus
 constexpr double kExternalPollPeriod = 0.01;  // s of wall time between steps without a world
 constexpr double kProgressPeriod = 0.25;   // s of wall time between status lines
-constexpr double kMaxPacingLag = 1.0;      // s of wall time behind the real-time factor before the pace is reset
 
 const char* kEmbeddedRestartReason =
     "the service restarted with a new simulated world: the mission's vehicles were reset";
@@ -150,26 +150,17 @@ void ServeSession::Implementation::showProgress(const SteadyClock& wall, double&
 void ServeSession::Implementation::runEmbedded() {
   const SteadyClock wall;
   double next_progress_wall = 0.0;
-  double pace_sim_start = fleet->timeSeconds();
-  double pace_wall_start = 0.0;
-  while (!stop_requested.load()) {
-    if (!fleet->step()) continue;
-    const double now = clock.onAgentTime(fleet->timeSeconds());
+  runner::RunLoopHooks hooks;
+  hooks.after_exchange = [&](double agent_time_s) {
+    const double now = clock.onAgentTime(agent_time_s);
     stepService(now);
     results->update(now, fleet->exchangePeriodSeconds());
-    if (options.real_time_factor > 0.0) {
-      const double due_wall = pace_wall_start + (fleet->timeSeconds() - pace_sim_start) / options.real_time_factor;
-      const double ahead = due_wall - wall.nowSeconds();
-      if (ahead > 0.0) {
-        std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
-      } else if (ahead < -kMaxPacingLag) {
-        // Too slow for the asked pace: go on from here rather than race to catch up.
-        pace_sim_start = fleet->timeSeconds();
-        pace_wall_start = wall.nowSeconds();
-      }
-    }
     showProgress(wall, next_progress_wall);
-  }
+  };
+  hooks.stop_requested = [&] { return stop_requested.load(); };
+  runner::RunLoopOptions loop;
+  loop.real_time_factor = options.real_time_factor;
+  runner::runFleet(*fleet, loop, hooks);
 }
 
 void ServeSession::Implementation::runExternal() {
