@@ -97,14 +97,20 @@ SkillTick ApproachSkill::holdWhilePlanning() const {
 
 SkillTick ApproachSkill::update(const SkillInputs& inputs) {
   if (!ticket_.valid()) {
+    // The plan leaves from where the vehicle is; meanwhile it keeps flying its last setpoint.
     hold_pose_ = inputs.estimate.pose;
+    if (inputs.flown) {
+      hold_pose_.position = inputs.flown->translation.position;
+      hold_pose_.orientation = Quaternion(Eigen::AngleAxisd(inputs.flown->yaw, Vector3::UnitZ()));
+    }
     hold_joints_ = inputs.estimate.joint_positions;
     if (!vehicle_.arm) {
       fail(SkillFailure::rejected, "the vehicle has no arm");
       return holdWhilePlanning();
     }
-    auto problem = std::make_shared<ApproachProblem>(ApproachProblem{
-        vehicle_, kinematics_, controller_, gravity_, copies_, parameters_, target_, normal_, hold_pose_, hold_joints_});
+    auto problem = std::make_shared<ApproachProblem>(ApproachProblem{vehicle_, kinematics_, controller_, gravity_, copies_,
+                                                                     parameters_, target_, normal_, inputs.estimate.pose,
+                                                                     hold_joints_});
     result_ = std::make_shared<ApproachPlan>();
     ticket_ = worker_.start(inputs.time_s, [problem, result = result_] { *result = planApproach(*problem); });
   }

@@ -30,9 +30,12 @@ SegmentSkill::SegmentSkill(const Vector3& target, std::optional<double> target_y
 
 SkillTick SegmentSkill::update(const SkillInputs& inputs) {
   if (!segment_) {
-    const double yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+    // In the air the segment leaves from the reference being flown: the
+    // estimate would put the tracking error (and its noise) into the reference.
+    const Vector3 start = inputs.flown ? inputs.flown->translation.position : inputs.estimate.pose.position;
+    const double yaw = inputs.flown ? inputs.flown->yaw : eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
     if (!target_yaw_) target_yaw_ = yaw;
-    segment_.emplace(inputs.estimate.pose.position, yaw, target_, *target_yaw_, limits_);
+    segment_.emplace(start, yaw, target_, *target_yaw_, limits_);
     start_s_ = inputs.time_s;
   }
   const double elapsed = inputs.time_s - start_s_;
@@ -57,11 +60,14 @@ SkillTick SegmentSkill::update(const SkillInputs& inputs) {
   return tick;
 }
 
-HoverSkill::HoverSkill(const Vector3& position, double yaw, double duration_s, Vector3 joints)
-    : position_(position), yaw_(yaw), duration_s_(duration_s), joints_(joints) {}
+HoverSkill::HoverSkill(double duration_s, Vector3 joints) : duration_s_(duration_s), joints_(joints) {}
 
 SkillTick HoverSkill::update(const SkillInputs& inputs) {
-  if (!start_s_) start_s_ = inputs.time_s;
+  if (!start_s_) {
+    start_s_ = inputs.time_s;
+    position_ = inputs.flown ? inputs.flown->translation.position : inputs.estimate.pose.position;
+    yaw_ = inputs.flown ? inputs.flown->yaw : eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+  }
   const double elapsed = inputs.time_s - *start_s_;
   if (duration_s_ > 0.0) {
     report(std::min(1.0, elapsed / duration_s_), std::max(0.0, duration_s_ - elapsed));

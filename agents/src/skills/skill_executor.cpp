@@ -79,8 +79,7 @@ Vector3 SkillExecutor::holdJoints(const control::VehicleEstimate& estimate) cons
 
 std::unique_ptr<Skill> SkillExecutor::safeBehaviour(const control::VehicleEstimate& estimate) {
   if (session_ && session_->established) return std::make_unique<DetachSkill>(*session_, false, parameters_.contact);
-  return std::make_unique<HoverSkill>(estimate.pose.position, eulerFromQuaternion(estimate.pose.orientation).yaw, 0.0,
-                                      holdJoints(estimate));
+  return std::make_unique<HoverSkill>(0.0, holdJoints(estimate));
 }
 
 std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate) {
@@ -102,8 +101,7 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
                                                                                               : arm_pose);
     }
     case SkillKind::hover:
-      return std::make_unique<HoverSkill>(estimate.pose.position, eulerFromQuaternion(estimate.pose.orientation).yaw,
-                                          goal.duration_s, holdJoints(estimate));
+      return std::make_unique<HoverSkill>(goal.duration_s, holdJoints(estimate));
     case SkillKind::approach:
       return std::make_unique<ApproachSkill>(vehicle_, kinematics_, controller_, gravity_, copies_, goal.target,
                                              goal.normal, parameters_, planner_);
@@ -182,10 +180,14 @@ SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& e
   if (!skill_) {
     SkillTick idle;  // disarmed where it stands, the arm folded
     if (vehicle_.arm) idle.command.joints = vehicle_.arm->home_pose;
+    last_command_ = idle.command;
     return idle;
   }
   if (session_) session_->absorbPose(estimate);
-  SkillTick tick = skill_->update(SkillInputs{time_s, estimate});
+  std::optional<control::FlightSetpoint> flown;
+  if (last_command_.armed) flown = last_command_.setpoint;
+  SkillTick tick = skill_->update(SkillInputs{time_s, estimate, flown});
+  last_command_ = tick.command;
   // The goal's equipment runs with its skill, and stops when the skill ends
   // (a hover that has held its time keeps hovering, not spraying).
   if (active_ && !active_->final_reported && skill_->phase() == SkillPhase::running) {

@@ -30,15 +30,16 @@ class SegmentSkill final : public Skill {
   double start_s_ = 0.0;
 };
 
-// Holds a position for a duration (0: until replaced; it then never succeeds).
+// Holds a position for a duration (0: until replaced; it then never succeeds):
+// the setpoint the vehicle was flying when it started, or where it stands.
 class HoverSkill final : public Skill {
  public:
-  HoverSkill(const Vector3& position, double yaw, double duration_s, Vector3 joints);
+  HoverSkill(double duration_s, Vector3 joints);
   SkillTick update(const SkillInputs& inputs) override;
 
  private:
-  Vector3 position_;
-  double yaw_;
+  Vector3 position_ = Vector3::Zero();
+  double yaw_ = 0.0;
   double duration_s_;
   Vector3 joints_;
   std::optional<double> start_s_;

@@ -5,6 +5,7 @@
 // returns the setpoint for this tick. A skill that has succeeded keeps
 // returning its final command (hover where it ended, keep pressing) until the
 // executor replaces it, so the vehicle is never without a setpoint.
+#include <optional>
 #include <string>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
@@ -16,6 +17,11 @@ namespace bondline::skills {
 struct SkillInputs {
   double time_s = 0.0;
   const control::VehicleEstimate& estimate;
+  // The setpoint the vehicle is flying now (the last tick's, while armed):
+  // a skill that starts in the air holds or leaves from it, not from the
+  // estimate, so handing over from one skill to the next is no step in the
+  // reference. None on the ground.
+  std::optional<control::FlightSetpoint> flown = std::nullopt;
 };
 
 // What the agent writes this tick besides the flight setpoint.

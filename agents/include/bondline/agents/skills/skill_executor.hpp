@@ -74,6 +74,7 @@ class SkillExecutor {
   std::unique_ptr<Skill> skill_;
   std::optional<ActiveGoal> active_;
   std::optional<SkillGoal> pending_;  // accepted, waiting for a valid estimate
+  flight::FlightCommand last_command_;  // the last tick's: what the vehicle is flying
   std::vector<SkillStatus> statuses_;
 };
 
