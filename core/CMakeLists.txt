@@ -3,6 +3,7 @@ add_library(bondline_core
   src/random.cpp
   src/parameter_reader.cpp
   src/closest_name.cpp
+  src/field_issue.cpp
   src/vehicle_parameters.cpp
   src/world_parameters.cpp
   src/scenario_parameters.cpp

@@ -10,7 +10,6 @@
 namespace bondline::api {
 namespace {
 
-using behaviors::FieldError;
 using nlohmann::json;
 
 std::string number(double value) {
@@ -32,7 +31,7 @@ const char* typeName(const json& value) {
 // follow do not report them twice.
 class FieldReader {
  public:
-  FieldReader(const json& object, std::string prefix, std::vector<FieldError>& errors, std::set<std::string>& failed)
+  FieldReader(const json& object, std::string prefix, std::vector<FieldIssue>& errors, std::set<std::string>& failed)
       : object_(object), prefix_(std::move(prefix)), errors_(errors), failed_(failed) {}
 
   std::string name(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
@@ -94,7 +93,7 @@ class FieldReader {
  private:
   const json& object_;
   std::string prefix_;
-  std::vector<FieldError>& errors_;
+  std::vector<FieldIssue>& errors_;
   std::set<std::string>& failed_;
   std::set<std::string> known_;
 };
@@ -116,8 +115,8 @@ const NamedSite* SiteCatalog::find(const std::string& name) const {
   return nullptr;
 }
 
-std::vector<FieldError> SiteCatalog::validate() const {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> SiteCatalog::validate() const {
+  std::vector<FieldIssue> errors;
   std::set<std::string> names;
   for (std::size_t i = 0; i < sites_.size(); ++i) {
     const NamedSite& site = sites_[i];
@@ -135,7 +134,7 @@ std::vector<FieldError> SiteCatalog::validate() const {
 ParsedMissionRequest parseMissionRequest(const json& request, const SiteCatalog& sites,
                                          const MissionDefaults& defaults, const std::string& generated_id) {
   ParsedMissionRequest parsed;
-  std::vector<FieldError>& errors = parsed.errors;
+  std::vector<FieldIssue>& errors = parsed.errors;
   if (!request.is_object()) {
     errors.push_back({"body", std::string("must be a JSON object, got ") + typeName(request)});
     return parsed;
@@ -193,7 +192,7 @@ ParsedMissionRequest parseMissionRequest(const json& request, const SiteCatalog&
   fields.rejectUnknown();
 
   // The mission layer's ranges, for every field that was read.
-  for (FieldError error : behaviors::validateMissionSpec(spec)) {
+  for (FieldIssue error : behaviors::validateMissionSpec(spec)) {
     if (error.field == "target") error.field = "site.point";
     if (error.field == "normal") error.field = "site.normal";
     const bool site_failed = failed.contains("site") && error.field.rfind("site", 0) == 0;
@@ -214,29 +213,29 @@ ParsedMissionRequest parseMissionRequest(const json& request, const SiteCatalog&
   return parsed;
 }
 
-std::optional<FieldError> checkCureFitsFlightTime(const behaviors::MissionSpec& spec, double remaining_flight_time_s,
+std::optional<FieldIssue> checkCureFitsFlightTime(const behaviors::MissionSpec& spec, double remaining_flight_time_s,
                                                   const behaviors::MissionPolicy& policy) {
   if (!std::isfinite(remaining_flight_time_s)) return std::nullopt;
   const double needed = (policy.approach_estimate_s + policy.contact_estimate_s + spec.cure_s +
                          policy.detach_estimate_s + policy.land_estimate_s) *
                         (1.0 + policy.battery_margin);
   if (needed <= remaining_flight_time_s) return std::nullopt;
-  return FieldError{"cure_s", "a cure of " + number(spec.cure_s) + " s needs about " + number(std::round(needed)) +
+  return FieldIssue{"cure_s", "a cure of " + number(spec.cure_s) + " s needs about " + number(std::round(needed)) +
                                   " s of flight with the approach, detach, landing and margin; manipulator '" +
                                   spec.manipulator_id + "' has " + number(std::round(remaining_flight_time_s)) +
                                   " s left"};
 }
 
-std::vector<FieldError> parseEmptyCommand(const json& body) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> parseEmptyCommand(const json& body) {
+  std::vector<FieldIssue> errors;
   if (body.is_null()) return errors;
   if (!body.is_object()) return {{"body", std::string("must be empty or a JSON object, got ") + typeName(body)}};
   for (const auto& [key, value] : body.items()) errors.push_back({key, "unknown field"});
   return errors;
 }
 
-std::vector<FieldError> parseAbortCommand(const json& body, std::string& reason) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> parseAbortCommand(const json& body, std::string& reason) {
+  std::vector<FieldIssue> errors;
   reason = kDefaultAbortReason;
   if (body.is_null()) return errors;
   if (!body.is_object()) return {{"body", std::string("must be empty or a JSON object, got ") + typeName(body)}};

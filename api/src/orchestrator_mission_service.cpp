@@ -28,13 +28,13 @@ bool settled(const json& view) {
 behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> OrchestratorMissionService::create(
     orchestrator::Orchestrator& orchestrator, orchestrator::Journal& journal, OrchestratorServiceOptions options) {
   using Result = behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>>;
-  std::vector<behaviors::FieldError> errors = options.sites.validate();
-  for (behaviors::FieldError error : behaviors::validateMissionPolicy(options.policy)) {
+  std::vector<FieldIssue> errors = options.sites.validate();
+  for (FieldIssue error : behaviors::validateMissionPolicy(options.policy)) {
     error.field = "policy." + error.field;
     errors.push_back(std::move(error));
   }
   if (!(options.progress_interval_s > 0.0)) errors.push_back({"progress_interval_s", "must be > 0"});
-  if (!errors.empty()) return Result::failure("mission service: " + behaviors::joinFieldErrors(errors));
+  if (!errors.empty()) return Result::failure("mission service: " + joinFieldIssues(errors));
   std::unique_ptr<OrchestratorMissionService> service(
       new OrchestratorMissionService(orchestrator, journal, std::move(options)));
   service->load();
@@ -253,10 +253,10 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   tracked.submitted_s = now_s_;
   tracked.view = initial_view;
   order_.push_back(spec.id);
-  const std::vector<behaviors::FieldError> refused = orchestrator_.submit(spec, now_s_);
+  const std::vector<FieldIssue> refused = orchestrator_.submit(spec, now_s_);
   if (!refused.empty()) {
     // Cannot happen with the checks above; if it does, the journal says so.
-    const std::string reason = "refused by the orchestrator: " + behaviors::joinFieldErrors(refused);
+    const std::string reason = "refused by the orchestrator: " + joinFieldIssues(refused);
     json view = initial_view;
     view["state"] = "failed";
     view["outcome"] = "failed";

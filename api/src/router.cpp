@@ -11,7 +11,6 @@
 namespace bondline::api {
 namespace {
 
-using behaviors::FieldError;
 using nlohmann::json;
 
 constexpr int kMaximumJsonDepth = 32;
@@ -19,7 +18,7 @@ constexpr int kMaximumJsonDepth = 32;
 struct ParsedTarget {
   std::vector<std::string> segments;  // after the leading '/', percent-decoded
   std::map<std::string, std::string> query;
-  std::vector<FieldError> errors;  // a malformed query
+  std::vector<FieldIssue> errors;  // a malformed query
 };
 
 int hexValue(char c) {
@@ -176,9 +175,9 @@ HttpResponse methodNotAllowed(const std::string& allowed) {
 }  // namespace
 
 HttpResponse errorResponse(int status, const std::string& code, const std::string& message,
-                           const std::vector<FieldError>& fields) {
+                           const std::vector<FieldIssue>& fields) {
   json field_list = json::array();
-  for (const FieldError& field : fields) field_list.push_back({{"field", field.field}, {"reason", field.reason}});
+  for (const FieldIssue& field : fields) field_list.push_back({{"field", field.field}, {"reason", field.reason}});
   json body = {{"error", code}, {"message", message}};
   if (!fields.empty()) body["fields"] = std::move(field_list);
   return jsonResponse(status, body);
@@ -208,7 +207,7 @@ HttpResponse Router::handle(const HttpRequest& request) const {
     const bool get = request.method == "GET";
     const bool post = request.method == "POST";
     const auto query = [&](std::initializer_list<const char*> allowed) {
-      std::vector<FieldError> errors = target.errors;
+      std::vector<FieldIssue> errors = target.errors;
       for (const auto& [key, value] : target.query) {
         if (std::none_of(allowed.begin(), allowed.end(), [&](const char* name) { return key == name; })) {
           errors.push_back({"query." + key, "unknown query parameter"});
@@ -216,7 +215,7 @@ HttpResponse Router::handle(const HttpRequest& request) const {
       }
       return errors;
     };
-    const auto badQuery = [](const std::vector<FieldError>& errors) {
+    const auto badQuery = [](const std::vector<FieldIssue>& errors) {
       return errorResponse(400, "invalid_request", "the query has invalid parameters", errors);
     };
     // POST: auth, then content type, then a JSON body (empty allowed when `body_optional`).

@@ -17,7 +17,7 @@ nlohmann::json optionalToJson(const std::optional<Vector3>& value) {
   return value ? vectorToJson(*value) : nlohmann::json();
 }
 
-JsonFields::JsonFields(const nlohmann::json& object, std::string prefix, std::vector<FieldError>& errors)
+JsonFields::JsonFields(const nlohmann::json& object, std::string prefix, std::vector<FieldIssue>& errors)
     : prefix_(std::move(prefix)), errors_(errors) {
   if (object.is_object()) {
     object_ = &object;

@@ -20,7 +20,7 @@ nlohmann::json optionalToJson(const std::optional<Vector3>& value);
 class JsonFields {
  public:
   // A non-object records one error and reads nothing.
-  JsonFields(const nlohmann::json& object, std::string prefix, std::vector<FieldError>& errors);
+  JsonFields(const nlohmann::json& object, std::string prefix, std::vector<FieldIssue>& errors);
 
   void number(const char* key, double& out, bool required = true);
   void optionalNumber(const char* key, std::optional<double>& out);  // absent or null = none
@@ -45,7 +45,7 @@ class JsonFields {
 
   const nlohmann::json* object_ = nullptr;
   std::string prefix_;
-  std::vector<FieldError>& errors_;
+  std::vector<FieldIssue>& errors_;
   std::set<std::string> seen_;
 };
 

@@ -89,6 +89,6 @@ nlohmann::json toJson(const PauseRecord& pause);
 nlohmann::json toJson(const CureProgress& cure);
 nlohmann::json toJson(const MissionResults& results);
 // Into `context` only when every field is good.
-std::vector<FieldError> missionContextFromJson(const nlohmann::json& json, MissionContext& context);
+std::vector<FieldIssue> missionContextFromJson(const nlohmann::json& json, MissionContext& context);
 
 }  // namespace bondline::behaviors::detail

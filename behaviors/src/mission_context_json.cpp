@@ -76,7 +76,7 @@ json toJson(const VehicleContext& vehicle) {
             {"reason", record.reason}}}};
 }
 
-void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, std::vector<FieldError>& errors) {
+void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, std::vector<FieldIssue>& errors) {
   JsonFields fields(object, prefix, errors);
   std::string kind;
   fields.text("vehicle_id", goal.vehicle_id);
@@ -102,7 +102,7 @@ void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, st
 }
 
 void readVehicle(const json& object, const std::string& prefix, VehicleContext& vehicle,
-                 std::vector<FieldError>& errors) {
+                 std::vector<FieldIssue>& errors) {
   JsonFields fields(object, prefix, errors);
   std::string duty;
   fields.text("id", vehicle.id);
@@ -149,7 +149,7 @@ void readVehicle(const json& object, const std::string& prefix, VehicleContext& 
 }
 
 template <class Record>
-void readTimeline(JsonFields& parent, const char* key, std::vector<Record>& out, std::vector<FieldError>& errors) {
+void readTimeline(JsonFields& parent, const char* key, std::vector<Record>& out, std::vector<FieldIssue>& errors) {
   const json* array = parent.array(key);
   if (array == nullptr) return;
   for (std::size_t i = 0; i < array->size(); ++i) {
@@ -237,8 +237,8 @@ json toJson(const MissionContext& context) {
           {"ignored_messages", context.ignored_messages}};
 }
 
-std::vector<FieldError> missionContextFromJson(const json& object, MissionContext& context) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContext& context) {
+  std::vector<FieldIssue> errors;
   MissionContext parsed;
   JsonFields fields(object, "context", errors);
   if (const json* sprayer = fields.object("sprayer")) readVehicle(*sprayer, "context.sprayer", parsed.sprayer, errors);

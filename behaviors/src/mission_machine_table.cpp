@@ -26,8 +26,8 @@ MissionMachine::MissionMachine(MissionSpec spec, MissionPolicy policy, SkillDisp
   engine_.setContextCodec(ContextCodec{[this] { return toJson(context_); },
                                        [this](const nlohmann::json& json) {
                                          MissionContext loaded;
-                                         const std::vector<FieldError> errors = missionContextFromJson(json, loaded);
-                                         if (!errors.empty()) return BehaviorStatus::failure(joinFieldErrors(errors));
+                                         const std::vector<FieldIssue> errors = missionContextFromJson(json, loaded);
+                                         if (!errors.empty()) return BehaviorStatus::failure(joinFieldIssues(errors));
                                          if (loaded.sprayer.id != spec_.sprayer_id ||
                                              loaded.manipulator.id != spec_.manipulator_id) {
                                            return BehaviorStatus::failure("vehicle ids differ from the spec's");

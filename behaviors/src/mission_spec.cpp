@@ -16,7 +16,7 @@ std::string number(double value) {
   return text.str();
 }
 
-void checkRange(std::vector<FieldError>& errors, const std::string& field, double value, double low, double high,
+void checkRange(std::vector<FieldIssue>& errors, const std::string& field, double value, double low, double high,
                 const char* unit) {
   if (!std::isfinite(value) || value < low || value > high) {
     errors.push_back(
@@ -24,11 +24,11 @@ void checkRange(std::vector<FieldError>& errors, const std::string& field, doubl
   }
 }
 
-void checkPositive(std::vector<FieldError>& errors, const std::string& field, double value) {
+void checkPositive(std::vector<FieldIssue>& errors, const std::string& field, double value) {
   if (!std::isfinite(value) || value <= 0.0) errors.push_back({field, "must be > 0, got " + number(value)});
 }
 
-void checkNonNegative(std::vector<FieldError>& errors, const std::string& field, double value) {
+void checkNonNegative(std::vector<FieldIssue>& errors, const std::string& field, double value) {
   if (!std::isfinite(value) || value < 0.0) errors.push_back({field, "must be >= 0, got " + number(value)});
 }
 
@@ -44,14 +44,8 @@ bool isIdentifier(const std::string& text) {
 
 }  // namespace
 
-std::string joinFieldErrors(const std::vector<FieldError>& errors) {
-  std::string text;
-  for (const FieldError& error : errors) text += (text.empty() ? "" : "; ") + error.text();
-  return text;
-}
-
-std::vector<FieldError> validateMissionSpec(const MissionSpec& spec) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> validateMissionSpec(const MissionSpec& spec) {
+  std::vector<FieldIssue> errors;
   const char* identifier_rule = "must be 1 to 64 characters of letters, digits, '_', '-' or '.'";
   if (!isIdentifier(spec.id)) errors.push_back({"id", identifier_rule});
   if (!spec.target.allFinite()) errors.push_back({"target", "must be finite"});
@@ -102,8 +96,8 @@ nlohmann::json toJson(const MissionSpec& spec) {
           {"hints", std::move(hints)}};
 }
 
-std::vector<FieldError> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec) {
+  std::vector<FieldIssue> errors;
   MissionSpec parsed;
   detail::JsonFields fields(json, "", errors);
   fields.text("id", parsed.id);
@@ -130,8 +124,8 @@ std::vector<FieldError> missionSpecFromJson(const nlohmann::json& json, MissionS
   return errors;
 }
 
-std::vector<FieldError> validateMissionPolicy(const MissionPolicy& policy) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy) {
+  std::vector<FieldIssue> errors;
   using Named = std::pair<const char*, double>;
   const Named positive[] = {{"preflight_timeout_s", policy.preflight_timeout_s},
                             {"state_freshness_s", policy.state_freshness_s},
@@ -217,8 +211,8 @@ nlohmann::json toJson(const MissionPolicy& policy) {
   return json;
 }
 
-std::vector<FieldError> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy) {
-  std::vector<FieldError> errors;
+std::vector<FieldIssue> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy) {
+  std::vector<FieldIssue> errors;
   MissionPolicy parsed = policy;
   detail::JsonFields fields(json, "policy", errors);
   visitPolicy(parsed, [&](const char* key, auto& value) {
@@ -231,7 +225,7 @@ std::vector<FieldError> missionPolicyFromJson(const nlohmann::json& json, Missio
   fields.rejectUnknown();
   if (!errors.empty()) return errors;
   errors = validateMissionPolicy(parsed);
-  for (FieldError& error : errors) error.field = "policy." + error.field;
+  for (FieldIssue& error : errors) error.field = "policy." + error.field;
   if (errors.empty()) policy = parsed;
   return errors;
 }

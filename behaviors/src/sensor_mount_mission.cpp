@@ -19,12 +19,12 @@ SensorMountMission::~SensorMountMission() = default;
 
 BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::create(MissionSpec spec, MissionPolicy policy,
                                                                                SkillDispatcher& dispatcher) {
-  std::vector<FieldError> errors = validateMissionSpec(spec);
-  for (FieldError& error : validateMissionPolicy(policy)) {
+  std::vector<FieldIssue> errors = validateMissionSpec(spec);
+  for (FieldIssue& error : validateMissionPolicy(policy)) {
     error.field = "policy." + error.field;
     errors.push_back(std::move(error));
   }
-  if (!errors.empty()) return BehaviorResult<std::unique_ptr<SensorMountMission>>::failure(joinFieldErrors(errors));
+  if (!errors.empty()) return BehaviorResult<std::unique_ptr<SensorMountMission>>::failure(joinFieldIssues(errors));
   auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
   return BehaviorResult<std::unique_ptr<SensorMountMission>>::success(
       std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine))));
@@ -37,9 +37,9 @@ BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(
     return Result::failure(std::string("mission snapshot: format must be \"") + kMissionSnapshotFormat + "\"");
   }
   MissionSpec spec;
-  std::vector<FieldError> errors;
+  std::vector<FieldIssue> errors;
   if (snapshot.contains("spec")) {
-    for (FieldError& error : missionSpecFromJson(snapshot["spec"], spec)) {
+    for (FieldIssue& error : missionSpecFromJson(snapshot["spec"], spec)) {
       error.field = "spec." + error.field;
       errors.push_back(std::move(error));
     }
@@ -48,11 +48,11 @@ BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(
   }
   MissionPolicy policy;
   if (snapshot.contains("policy")) {
-    for (FieldError& error : missionPolicyFromJson(snapshot["policy"], policy)) errors.push_back(std::move(error));
+    for (FieldIssue& error : missionPolicyFromJson(snapshot["policy"], policy)) errors.push_back(std::move(error));
   } else {
     errors.push_back({"policy", "is required"});
   }
-  if (!errors.empty()) return Result::failure("mission snapshot: " + joinFieldErrors(errors));
+  if (!errors.empty()) return Result::failure("mission snapshot: " + joinFieldIssues(errors));
   auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
   const BehaviorStatus restored = machine->engine().restore(snapshot.value("machine", nlohmann::json()));
   if (!restored.ok()) return Result::failure("mission snapshot: " + restored.message());

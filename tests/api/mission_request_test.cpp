@@ -20,7 +20,7 @@ json body() {
 
 TEST(MissionRequest, NamedSiteAndDefaultsMakeTheSpec) {
   const ParsedMissionRequest parsed = parseMissionRequest(body(), sites(), MissionDefaults{}, "m-7");
-  ASSERT_TRUE(parsed.errors.empty()) << behaviors::joinFieldErrors(parsed.errors);
+  ASSERT_TRUE(parsed.errors.empty()) << joinFieldIssues(parsed.errors);
   EXPECT_EQ(parsed.spec.id, "m-7");
   EXPECT_EQ(parsed.spec.target, Vector3(6.0, 0.0, 3.0));
   EXPECT_EQ(parsed.spec.normal, -Vector3::UnitX());
@@ -39,7 +39,7 @@ TEST(MissionRequest, CoordinatesIdHintsAndVehiclesAreTakenAsGiven) {
   given["manipulator"] = "m2";
   given["hints"] = {{"approach_speed_mps", 0.2}};
   const ParsedMissionRequest parsed = parseMissionRequest(given, sites(), MissionDefaults{}, "m-1");
-  ASSERT_TRUE(parsed.errors.empty()) << behaviors::joinFieldErrors(parsed.errors);
+  ASSERT_TRUE(parsed.errors.empty()) << joinFieldIssues(parsed.errors);
   EXPECT_EQ(parsed.spec.id, "deck-3");
   EXPECT_EQ(parsed.spec.normal, Vector3(0.0, 0.0, -1.0));
   EXPECT_EQ(parsed.spec.hints.approach_speed_mps, 0.2);

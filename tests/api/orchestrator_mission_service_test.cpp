@@ -134,7 +134,7 @@ TEST_F(OrchestratorServiceTest, SubmittedMissionRunsToTheEndWithEveryEventJourna
   Harness harness(journalPath());
   harness.step();  // the fleet reports in
   const api::ServiceReply created = harness.service->submit(request());
-  ASSERT_EQ(created.status, ServiceStatus::created) << created.message << behaviors::joinFieldErrors(created.errors);
+  ASSERT_EQ(created.status, ServiceStatus::created) << created.message << joinFieldIssues(created.errors);
   EXPECT_EQ(created.body["id"], "m-1");
   EXPECT_EQ(created.body["state"], "preflight");
   ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
@@ -246,8 +246,8 @@ TEST_F(OrchestratorServiceTest, RefusedRequestsLeaveTheJournalUntouched) {
     EXPECT_EQ(refused.status, ServiceStatus::invalid) << body.dump();
     EXPECT_FALSE(refused.errors.empty());
   }
-  EXPECT_THAT(behaviors::joinFieldErrors(harness.service->submit(request(1500.0)).errors), HasSubstr("cure_s"));
-  EXPECT_THAT(behaviors::joinFieldErrors(harness.service->submit(unknown_vehicle).errors),
+  EXPECT_THAT(joinFieldIssues(harness.service->submit(request(1500.0)).errors), HasSubstr("cure_s"));
+  EXPECT_THAT(joinFieldIssues(harness.service->submit(unknown_vehicle).errors),
               HasSubstr("no vehicle 'sprayer-9'"));
   EXPECT_TRUE(harness.journal->missions().empty());
   EXPECT_EQ(harness.journal->lastEventId(), 0u);

@@ -9,8 +9,8 @@
 namespace bondline::behaviors {
 namespace {
 
-bool hasError(const std::vector<FieldError>& errors, const std::string& field, const std::string& reason_part) {
-  for (const FieldError& error : errors) {
+bool hasError(const std::vector<FieldIssue>& errors, const std::string& field, const std::string& reason_part) {
+  for (const FieldIssue& error : errors) {
     if (error.field == field && error.reason.find(reason_part) != std::string::npos) return true;
   }
   return false;
@@ -23,7 +23,7 @@ TEST(MissionSpecTest, GivenTheTestSpecThenItIsValidAndSurvivesAJsonRoundTrip) {
   EXPECT_TRUE(validateMissionSpec(spec).empty());
   MissionSpec parsed;
   const auto errors = missionSpecFromJson(nlohmann::json::parse(toJson(spec).dump()), parsed);
-  ASSERT_TRUE(errors.empty()) << joinFieldErrors(errors);
+  ASSERT_TRUE(errors.empty()) << joinFieldIssues(errors);
   EXPECT_EQ(toJson(parsed), toJson(spec));
   EXPECT_EQ(parsed.hints.detect_standoff_m, 2.5);
   EXPECT_FALSE(parsed.hints.spray_standoff_m.has_value());
@@ -41,7 +41,7 @@ TEST(MissionSpecTest, GivenBadValuesThenEveryFieldIsNamedWithTheRule) {
   spec.sensor_type.clear();
   spec.sprayer_id.clear();
   spec.hints.spray_standoff_m = 20.0;
-  const std::vector<FieldError> errors = validateMissionSpec(spec);
+  const std::vector<FieldIssue> errors = validateMissionSpec(spec);
   EXPECT_TRUE(hasError(errors, "id", "letters, digits"));
   EXPECT_TRUE(hasError(errors, "target", "finite"));
   EXPECT_TRUE(hasError(errors, "normal", "unit vector, got length 0.7"));
@@ -64,7 +64,7 @@ TEST(MissionSpecTest, GivenJsonWithUnknownMissingAndMistypedFieldsThenAllAreRepo
   json["hints"]["speed"] = 1.0;
   MissionSpec spec;
   spec.id = "untouched";
-  const std::vector<FieldError> errors = missionSpecFromJson(json, spec);
+  const std::vector<FieldIssue> errors = missionSpecFromJson(json, spec);
   EXPECT_TRUE(hasError(errors, "cure_s", "is required"));
   EXPECT_TRUE(hasError(errors, "force_n", "must be a finite number"));
   EXPECT_TRUE(hasError(errors, "target", "array of 3 numbers"));
@@ -79,7 +79,7 @@ TEST(MissionSpecTest, GivenWellFormedJsonWithOutOfRangeValuesThenValidationError
   nlohmann::json json = toJson(testing::testSpec());
   json["force_n"] = 80.0;
   MissionSpec spec;
-  const std::vector<FieldError> errors = missionSpecFromJson(json, spec);
+  const std::vector<FieldIssue> errors = missionSpecFromJson(json, spec);
   ASSERT_EQ(errors.size(), 1U);
   EXPECT_EQ(errors[0].text(), "force_n: must be within [0.1, 50] N, got 80");
 }
@@ -99,14 +99,14 @@ TEST(MissionPolicyTest, GivenThePolicyJsonThenItRoundTripsAndPartialJsonKeepsDef
 
 TEST(MissionPolicyTest, GivenBadPolicyValuesThenTheyAreNamedUnderPolicy) {
   MissionPolicy policy;
-  const std::vector<FieldError> errors =
+  const std::vector<FieldIssue> errors =
       missionPolicyFromJson(nlohmann::json{{"search_timeout_s", -5.0}, {"max_recoveries", 1.5}, {"nap_s", 1}}, policy);
   EXPECT_TRUE(hasError(errors, "policy.max_recoveries", "integer"));
   EXPECT_TRUE(hasError(errors, "policy.nap_s", "unknown field"));
   MissionPolicy negative;
   negative.search_timeout_s = -5.0;
   negative.battery_margin = -0.1;
-  const std::vector<FieldError> invalid = validateMissionPolicy(negative);
+  const std::vector<FieldIssue> invalid = validateMissionPolicy(negative);
   EXPECT_TRUE(hasError(invalid, "search_timeout_s", "must be > 0"));
   EXPECT_TRUE(hasError(invalid, "battery_margin", "must be >= 0"));
 }

@@ -83,7 +83,7 @@ TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMea
   EXPECT_EQ(session->service().health().status, api::ServiceStatus::ok);
 
   const api::ServiceReply created = session->service().submit(missionRequest("pier-1", 5.0));
-  ASSERT_EQ(created.status, api::ServiceStatus::created) << created.message << behaviors::joinFieldErrors(created.errors);
+  ASSERT_EQ(created.status, api::ServiceStatus::created) << created.message << joinFieldIssues(created.errors);
   EXPECT_EQ(created.body["request"]["site"]["name"], "pier-wall");
   ASSERT_TRUE(waitFor([&] { return !view(*session, "pier-1")["result"].is_null(); })) << view(*session, "pier-1").dump();
   ASSERT_TRUE(session->running()) << session->failure();

@@ -33,7 +33,7 @@ constexpr double kStateRateHz = 20.0;         // vehicle state on the bus
 constexpr double kDiscoveryTimeout = 10.0;    // s of wall time for DDS discovery
 constexpr double kSettleAfterEnd = 2.0;       // s of simulation time after everything ended
 
-behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors::FieldError>& errors) {
+behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<FieldIssue>& errors) {
   behaviors::MissionSpec spec;
   errors = behaviors::missionSpecFromJson(nlohmann::json::parse(missionSpecJson(mission)), spec);
   return spec;
@@ -43,7 +43,7 @@ behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors
 std::vector<behaviors::MissionSpec> missionSpecs(const ScenarioParameters& scenario, std::vector<std::string>& problems) {
   std::vector<behaviors::MissionSpec> specs;
   for (const MissionSetup& mission : scenario.missions) {
-    std::vector<behaviors::FieldError> errors;
+    std::vector<FieldIssue> errors;
     specs.push_back(toSpec(mission, errors));
     for (const auto& error : errors) problems.push_back("missions." + mission.id + "." + error.text());
   }

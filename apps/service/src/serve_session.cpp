@@ -275,12 +275,12 @@ behaviors::BehaviorStatus ServeSession::Implementation::reconcile() {
   for (const std::string& id : reconciled.value().requeue) {
     const auto stored = journal->mission(id);
     behaviors::MissionSpec spec;
-    std::vector<behaviors::FieldError> errors = behaviors::missionSpecFromJson(stored->spec, spec);
+    std::vector<FieldIssue> errors = behaviors::missionSpecFromJson(stored->spec, spec);
     if (errors.empty()) errors = orchestrator->submit(spec, clock.now());
     if (errors.empty()) {
       summary.requeued.push_back(id);
     } else {
-      summary.warnings.push_back("mission " + id + " could not be queued again: " + behaviors::joinFieldErrors(errors));
+      summary.warnings.push_back("mission " + id + " could not be queued again: " + joinFieldIssues(errors));
     }
   }
   return behaviors::BehaviorStatus::success();

@@ -36,7 +36,7 @@ class SiteCatalog {
   const NamedSite* find(const std::string& name) const;
   const std::vector<NamedSite>& sites() const { return sites_; }
   // Every bad entry (name, finite point, unit normal, duplicates), as fields "sites[i]...".
-  std::vector<behaviors::FieldError> validate() const;
+  std::vector<FieldIssue> validate() const;
 
  private:
   std::vector<NamedSite> sites_;
@@ -53,7 +53,7 @@ struct ParsedMissionRequest {
   // The request as the service shows it back: every field present, the site
   // resolved ({"name", "point", "normal"}; name null for coordinates).
   nlohmann::json normalized;
-  std::vector<behaviors::FieldError> errors;  // empty = accepted
+  std::vector<FieldIssue> errors;  // empty = accepted
 };
 
 // `generated_id` is used when the request has no "id".
@@ -64,14 +64,14 @@ ParsedMissionRequest parseMissionRequest(const nlohmann::json& request, const Si
 // approach to the landing (policy estimates plus the cure) times
 // (1 + battery_margin) must not exceed its remaining flight time. The full
 // preflight check runs again when the mission starts; this one answers at once.
-std::optional<behaviors::FieldError> checkCureFitsFlightTime(const behaviors::MissionSpec& spec,
+std::optional<FieldIssue> checkCureFitsFlightTime(const behaviors::MissionSpec& spec,
                                                              double remaining_flight_time_s,
                                                              const behaviors::MissionPolicy& policy);
 
 // Bodies of POST .../pause and .../resume: empty or {}. POST .../abort:
 // empty, {} or {"reason": "text of at most 200 characters"}.
-std::vector<behaviors::FieldError> parseEmptyCommand(const nlohmann::json& body);
-std::vector<behaviors::FieldError> parseAbortCommand(const nlohmann::json& body, std::string& reason);
+std::vector<FieldIssue> parseEmptyCommand(const nlohmann::json& body);
+std::vector<FieldIssue> parseAbortCommand(const nlohmann::json& body, std::string& reason);
 
 inline constexpr const char* kDefaultAbortReason = "aborted by the operator";
 

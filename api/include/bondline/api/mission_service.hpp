@@ -29,7 +29,7 @@ enum class ServiceStatus {
 struct ServiceReply {
   ServiceStatus status = ServiceStatus::ok;
   nlohmann::json body = nlohmann::json::object();
-  std::vector<behaviors::FieldError> errors;
+  std::vector<FieldIssue> errors;
   std::string message;
   // When set, the body already serialised (an implementation's cache of a
   // view); `body` is then not used.
@@ -50,7 +50,7 @@ struct ServiceReply {
     return reply;
   }
   static ServiceReply failure(ServiceStatus status, std::string message,
-                              std::vector<behaviors::FieldError> errors = {}) {
+                              std::vector<FieldIssue> errors = {}) {
     ServiceReply reply;
     reply.status = status;
     reply.message = std::move(message);

@@ -59,7 +59,7 @@ class Router {
 // {"error": code, "message": message, "fields": [{"field", "reason"}]} with the
 // status; used for the errors the server answers itself (413, 431, ...).
 HttpResponse errorResponse(int status, const std::string& code, const std::string& message,
-                           const std::vector<behaviors::FieldError>& fields = {});
+                           const std::vector<FieldIssue>& fields = {});
 
 // "text/event-stream" framing of one event: id, event type, JSON data.
 std::string serverSentEvent(const MissionEvent& event);

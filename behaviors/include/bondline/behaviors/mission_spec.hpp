@@ -9,17 +9,10 @@
 #include <vector>
 
 #include "bondline/behaviors/behavior_result.hpp"
+#include "bondline/core/field_issue.hpp"
 #include "bondline/core/frames.hpp"
 
 namespace bondline::behaviors {
-
-struct FieldError {
-  std::string field;   // e.g. "force_n", "hints.detect_standoff_m"
-  std::string reason;  // e.g. "must be within [0.1, 50] N, got 80"
-  std::string text() const { return field + ": " + reason; }
-};
-
-std::string joinFieldErrors(const std::vector<FieldError>& errors);
 
 // Optional overrides of the policy's geometry for one site.
 struct MissionHints {
@@ -43,7 +36,7 @@ struct MissionSpec {
 };
 
 // Empty when the spec can run.
-std::vector<FieldError> validateMissionSpec(const MissionSpec& spec);
+std::vector<FieldIssue> validateMissionSpec(const MissionSpec& spec);
 
 // JSON form: {"id", "target": [x,y,z], "normal": [x,y,z], "force_n", "cure_s",
 // "worklife_s", "sensor", "spray_duration_s", "sprayer", "manipulator",
@@ -51,7 +44,7 @@ std::vector<FieldError> validateMissionSpec(const MissionSpec& spec);
 // Parsing rejects unknown fields, wrong types and missing required fields and
 // then validates, collecting every problem.
 nlohmann::json toJson(const MissionSpec& spec);
-std::vector<FieldError> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec);
+std::vector<FieldIssue> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec);
 
 // Figures the machine plans and supervises with. The defaults suit the
 // reference bridge; a deployment tunes them once, not per mission.
@@ -101,9 +94,9 @@ struct MissionPolicy {
   double max_out_of_contact_s = 30.0;  // in total over the cure
 };
 
-std::vector<FieldError> validateMissionPolicy(const MissionPolicy& policy);
+std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy);
 nlohmann::json toJson(const MissionPolicy& policy);
 // Fields not given keep their defaults; unknown fields are errors.
-std::vector<FieldError> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy);
+std::vector<FieldIssue> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy);
 
 }  // namespace bondline::behaviors

@@ -5,29 +5,26 @@
 #include <string>
 #include <vector>
 
-namespace bondline {
+#include "bondline/core/field_issue.hpp"
 
-struct ConfigIssue {
-  std::string path;    // e.g. "vehicles.manipulator.airframe.mass"
-  std::string reason;  // e.g. "must be > 0, got -2"
-  std::string text() const { return path.empty() ? reason : path + ": " + reason; }
-};
+namespace bondline {
 
 class ConfigErrors {
  public:
   void add(std::string path, std::string reason) {
-    issues_.push_back(ConfigIssue{std::move(path), std::move(reason)});
+    issues_.push_back(FieldIssue{std::move(path), std::move(reason)});
   }
+  void add(const std::vector<FieldIssue>& issues) { issues_.insert(issues_.end(), issues.begin(), issues.end()); }
   bool empty() const { return issues_.empty(); }
-  const std::vector<ConfigIssue>& issues() const { return issues_; }
+  const std::vector<FieldIssue>& issues() const { return issues_; }
   std::string message() const {
     std::string text;
-    for (const ConfigIssue& issue : issues_) text += issue.text() + "\n";
+    for (const FieldIssue& issue : issues_) text += issue.text() + "\n";
     return text;
   }
 
  private:
-  std::vector<ConfigIssue> issues_;
+  std::vector<FieldIssue> issues_;
 };
 
 // Thrown only at the edge (loading entry points) when a file cannot be used.

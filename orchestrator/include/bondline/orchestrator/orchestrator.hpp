@@ -34,7 +34,7 @@ class Orchestrator {
   Orchestrator& operator=(const Orchestrator&) = delete;
 
   // Validates (every bad field named; nothing changes then) and queues.
-  std::vector<behaviors::FieldError> submit(const behaviors::MissionSpec& spec, double now_s);
+  std::vector<FieldIssue> submit(const behaviors::MissionSpec& spec, double now_s);
   // Takes over a mission from its journaled snapshot after a restart
   // (SensorMountMission::restore; the goal ids given to this orchestrator must
   // lie above the snapshot's), started, with its vehicles allocated to it
