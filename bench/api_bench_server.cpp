@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     bondline::orchestrator::JournalingVehicleLink link(silent, *journal.value());
     bondline::orchestrator::Orchestrator orchestrator(link, bondline::behaviors::MissionPolicy{}, 1);
     bondline::api::OrchestratorServiceOptions service_options;
-    service_options.sites = bondline::api::SiteCatalog({{"pier-wall", {6.0, 0.0, 3.0}, {-1.0, 0.0, 0.0}, ""}});
+    service_options.sites = bondline::SiteCatalog({{"pier-wall", {6.0, 0.0, 3.0}, {-1.0, 0.0, 0.0}, ""}});
     auto service = bondline::api::OrchestratorMissionService::create(orchestrator, *journal.value(), service_options);
     if (!service) {
       std::cerr << service.message() << "\n";

@@ -17,7 +17,7 @@ void BM_BridgeMission(benchmark::State& state) {
       bondline::loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/bridge_mission.yaml");
   if (const char* cure = std::getenv("BONDLINE_BENCH_CURE_S")) {
     scenario.world.bond.cure_s = std::atof(cure);
-    for (auto& mission : scenario.missions) mission.cure_s = std::atof(cure);
+    for (auto& scheduled : scenario.missions) scheduled.mission.cure_s = std::atof(cure);
   }
   double simulated = 0.0;
   double wall = 0.0;

@@ -11,10 +11,13 @@ add_library(bondline_core
   src/arm_kinematics.cpp
   src/mission_messages.cpp
   src/skill_parameters.cpp
-  src/mission_setup.cpp
+  src/scenario_missions.cpp
+  src/mission_spec.cpp
+  src/field_reader.cpp
+  src/site_catalog.cpp
   src/camera_parameters.cpp
   src/perception_parameters.cpp)
 target_include_directories(bondline_core PUBLIC include)
 target_link_libraries(bondline_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp bondline_warnings)

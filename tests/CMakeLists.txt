@@ -13,8 +13,8 @@ endfunction()
 
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/scenario_parameters_test.cpp
-          core/sensing_parameters_test.cpp
-  LIBRARIES bondline_core)
+          core/sensing_parameters_test.cpp core/mission_spec_test.cpp core/mission_reader_test.cpp
+  LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
@@ -49,7 +49,7 @@ add_dependencies(bus_tests bus_peer)
 bondline_test(behaviors_tests
   SOURCES behaviors/state_machine_test.cpp behaviors/state_machine_history_timer_test.cpp behaviors/state_machine_snapshot_test.cpp
           behaviors/mission_test_support.cpp behaviors/sensor_mount_mission_test.cpp
-          behaviors/mission_pause_abort_test.cpp behaviors/mission_cure_test.cpp behaviors/mission_spec_test.cpp
+          behaviors/mission_pause_abort_test.cpp behaviors/mission_cure_test.cpp behaviors/mission_policy_test.cpp
   LIBRARIES bondline_behaviors nlohmann_json::nlohmann_json)
 bondline_test(perception_tests
   SOURCES support/synthetic_rgbd_frame.cpp perception/approximate_time_synchronizer_test.cpp

@@ -196,8 +196,11 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   if (!journal_error_.empty()) {
     return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  ParsedMissionRequest parsed = parseMissionRequest(request, options_.sites, options_.defaults, nextMissionId());
-  const behaviors::MissionSpec& spec = parsed.spec;
+  ParsedMissionRequest parsed = readMissionRequest(
+      request, {options_.sites, options_.default_sprayer_id, options_.default_manipulator_id});
+  if (parsed.spec.id.empty()) parsed.spec.id = nextMissionId();
+  const MissionSpec& spec = parsed.spec;
+  const json normalized = missionRequestJson(spec, parsed.site_name);
   if (parsed.errors.empty()) {
     const orchestrator::FleetRegistry& fleet = orchestrator_.fleet();
     const std::vector<orchestrator::FleetEntry> entries = fleet.entries();
@@ -228,18 +231,18 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   queued.state_path = "queued";
   queued.cure.cure_s = spec.cure_s;
   queued.cure.remaining_s = spec.cure_s;
-  const json initial_view = missionView({parsed.normalized, queued, now_s_, nullptr});
+  const json initial_view = missionView({normalized, queued, now_s_, nullptr});
   orchestrator::JournalWrite write;
   orchestrator::JournalMission stored;
   stored.id = spec.id;
   stored.sequence = journal_.lastMissionSequence() + 1;
   stored.submitted_s = now_s_;
-  stored.request = parsed.normalized;
-  stored.spec = behaviors::toJson(spec);
+  stored.request = normalized;
+  stored.spec = missionSpecToJson(spec);
   stored.view = initial_view;
   stored.updated_s = now_s_;
   write.new_missions.push_back(stored);
-  write.events.push_back({0, spec.id, "mission.submitted", now_s_, {{"request", parsed.normalized}}});
+  write.events.push_back({0, spec.id, "mission.submitted", now_s_, {{"request", normalized}}});
   // Write-ahead: the mission is durable before the orchestrator acts on it.
   const auto committed = journal_.commit(write);
   if (!committed) {
@@ -249,7 +252,7 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   publish({committed.value()[0], spec.id, "mission.submitted", now_s_, write.events[0].data});
   ++version_;
   Tracked& tracked = missions_[spec.id];
-  tracked.request = parsed.normalized;
+  tracked.request = normalized;
   tracked.submitted_s = now_s_;
   tracked.view = initial_view;
   order_.push_back(spec.id);

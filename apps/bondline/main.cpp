@@ -91,9 +91,10 @@ int runSweep(const bondline::ScenarioParameters& scenario, const bondline::runne
   return sweep.outcome == "completed" ? kExitCompleted : kExitRunFailed;
 }
 
-// The missions section's ranges are the mission spec's (behaviors), not the
-// scenario schema's: checked here, as the orchestrator would check them, so a
-// bad mission is rejected like any other bad key, before anything starts.
+// The loader reads the missions section with the mission's own declaration
+// (core/mission_spec.hpp), ranges included; this checks the typed missions
+// once more as the orchestrator will take them, so a scenario changed in code
+// is held to the same rules before anything starts.
 bool missionsValid(const bondline::ScenarioParameters& scenario) {
   const std::vector<std::string> problems = bondline::runner::missionProblems(scenario);
   if (problems.empty()) return true;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 
 namespace bondline::behaviors::detail {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bondline/behaviors/mission_report.hpp"
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/core/mission_messages.hpp"
 
 namespace bondline::behaviors::detail {

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/behaviors/skill_dispatcher.hpp"
 #include "bondline/behaviors/state_machine.hpp"
 #include "mission_context.hpp"

@@ -147,7 +147,7 @@ bool SensorMountMission::holdsVehicle(const std::string& vehicle_id) const {
 
 nlohmann::json SensorMountMission::snapshot() const {
   return {{"format", kMissionSnapshotFormat},
-          {"spec", toJson(spec())},
+          {"spec", missionSpecToJson(spec())},
           {"policy", toJson(policy())},
           {"machine", machine_->engine().snapshot()}};
 }

@@ -313,6 +313,49 @@ std::vector<ParameterReader> ParameterReader::list(std::string_view key, bool re
   return result;
 }
 
+FieldValue ParameterReader::fieldValue(std::string_view key, std::string type, std::string_view description) {
+  declare(key, std::move(type), nullptr, "optional", "", description);
+  const auto node = take(key, false, "section");
+  return node ? fieldValueFromYaml(*node) : FieldValue();
+}
+
+void ParameterReader::declareEntry(SchemaEntry entry) {
+  if (!schema_) return;
+  entry.path = childSchemaPath(entry.path);
+  schema_->record(std::move(entry));
+}
+
+FieldValue fieldValueFromYaml(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: {
+      const std::string& text = node.Scalar();
+      if (node.Tag() == "!") return FieldValue::text(text);  // quoted: text whatever it reads like
+      if (text == "~" || text == "null" || text == "Null" || text == "NULL") return FieldValue();
+      if (text == "true" || text == "True" || text == "yes") return FieldValue::boolean(true);
+      if (text == "false" || text == "False" || text == "no") return FieldValue::boolean(false);
+      if (text == ".inf" || text == "+.inf") return FieldValue::number(std::numeric_limits<double>::infinity());
+      if (text == "-.inf") return FieldValue::number(-std::numeric_limits<double>::infinity());
+      if (const auto value = parseNumber(node)) return FieldValue::number(*value);
+      return FieldValue::text(text);
+    }
+    case YAML::NodeType::Sequence: {
+      std::vector<FieldValue> items;
+      for (const YAML::Node& item : node) items.push_back(fieldValueFromYaml(item));
+      return FieldValue::list(std::move(items));
+    }
+    case YAML::NodeType::Map: {
+      std::vector<std::string> keys;
+      std::vector<FieldValue> values;
+      for (const auto& item : node) {
+        keys.push_back(item.first.as<std::string>(""));
+        values.push_back(fieldValueFromYaml(item.second));
+      }
+      return FieldValue::mapping(std::move(keys), std::move(values));
+    }
+    default: return FieldValue();
+  }
+}
+
 std::optional<YAML::Node> parseYaml(std::string_view text, std::string_view source_name, ConfigErrors& errors) {
   try {
     YAML::Node node = YAML::Load(std::string(text));

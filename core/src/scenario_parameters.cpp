@@ -7,7 +7,7 @@
 #include "bondline/core/units.hpp"
 #include "parameter_loaders.hpp"
 #include "skill_parameters_loader.hpp"
-#include "mission_setup_loader.hpp"
+#include "scenario_missions_loader.hpp"
 
 namespace bondline {
 namespace {

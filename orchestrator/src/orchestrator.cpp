@@ -36,8 +36,8 @@ const Orchestrator::MissionSlot* Orchestrator::find(const std::string& mission_i
   return nullptr;
 }
 
-std::vector<FieldIssue> Orchestrator::submit(const behaviors::MissionSpec& spec, double now_s) {
-  std::vector<FieldIssue> errors = behaviors::validateMissionSpec(spec);
+std::vector<FieldIssue> Orchestrator::submit(const MissionSpec& spec, double now_s) {
+  std::vector<FieldIssue> errors = validateMissionSpec(spec);
   if (find(spec.id)) errors.push_back({"id", "a mission '" + spec.id + "' exists already"});
   if (!errors.empty()) return errors;
   auto created = behaviors::SensorMountMission::create(spec, policy_, *dispatcher_);

@@ -14,21 +14,27 @@ using nlohmann::json;
 
 SiteCatalog sites() { return SiteCatalog({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), ""}}); }
 
+// A service configured with a team: requests that name no vehicle get these.
+MissionRequestContext withTeam() { return {sites(), "sprayer", "manipulator"}; }
+
 json body() {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 300.0}, {"worklife_s", 600.0}, {"sensor", "strain"}};
 }
 
 TEST(MissionRequest, NamedSiteAndDefaultsMakeTheSpec) {
-  const ParsedMissionRequest parsed = parseMissionRequest(body(), sites(), MissionDefaults{}, "m-7");
+  const ParsedMissionRequest parsed = readMissionRequest(body(), withTeam());
   ASSERT_TRUE(parsed.errors.empty()) << joinFieldIssues(parsed.errors);
-  EXPECT_EQ(parsed.spec.id, "m-7");
+  EXPECT_EQ(parsed.spec.id, "");  // the service names it
   EXPECT_EQ(parsed.spec.target, Vector3(6.0, 0.0, 3.0));
   EXPECT_EQ(parsed.spec.normal, -Vector3::UnitX());
   EXPECT_EQ(parsed.spec.sprayer_id, "sprayer");
   EXPECT_EQ(parsed.spec.manipulator_id, "manipulator");
   EXPECT_EQ(parsed.spec.spray_duration_s, 4.0);
-  EXPECT_EQ(parsed.normalized["site"]["name"], "pier-wall");
-  EXPECT_EQ(parsed.normalized["hints"], json::object());
+  EXPECT_EQ(parsed.site_name, std::optional<std::string>("pier-wall"));
+  const json shown = missionRequestJson(parsed.spec, parsed.site_name);
+  EXPECT_EQ(shown["site"]["name"], "pier-wall");
+  EXPECT_EQ(shown["site"]["point"], json::array({6.0, 0.0, 3.0}));
+  EXPECT_EQ(shown["hints"], json::object());
 }
 
 TEST(MissionRequest, CoordinatesIdHintsAndVehiclesAreTakenAsGiven) {
@@ -38,24 +44,27 @@ TEST(MissionRequest, CoordinatesIdHintsAndVehiclesAreTakenAsGiven) {
   given["sprayer"] = "s2";
   given["manipulator"] = "m2";
   given["hints"] = {{"approach_speed_mps", 0.2}};
-  const ParsedMissionRequest parsed = parseMissionRequest(given, sites(), MissionDefaults{}, "m-1");
+  const ParsedMissionRequest parsed = readMissionRequest(given, withTeam());
   ASSERT_TRUE(parsed.errors.empty()) << joinFieldIssues(parsed.errors);
   EXPECT_EQ(parsed.spec.id, "deck-3");
   EXPECT_EQ(parsed.spec.normal, Vector3(0.0, 0.0, -1.0));
   EXPECT_EQ(parsed.spec.hints.approach_speed_mps, 0.2);
-  EXPECT_TRUE(parsed.normalized["site"]["name"].is_null());
-  EXPECT_EQ(parsed.normalized["sprayer"], "s2");
+  EXPECT_FALSE(parsed.site_name);
+  const json shown = missionRequestJson(parsed.spec, parsed.site_name);
+  EXPECT_TRUE(shown["site"]["name"].is_null());
+  EXPECT_EQ(shown["sprayer"], "s2");
+  EXPECT_EQ(shown["id"], "deck-3");
 }
 
 TEST(MissionRequest, VehiclesAreRequiredWhenTheServiceHasNoDefault) {
-  const ParsedMissionRequest parsed = parseMissionRequest(body(), sites(), MissionDefaults{"", "", 4.0}, "m-1");
+  const ParsedMissionRequest parsed = readMissionRequest(body(), MissionRequestContext{sites(), "", ""});
   ASSERT_EQ(parsed.errors.size(), 2u);
   EXPECT_EQ(parsed.errors[0].text(), "sprayer: is required");
   EXPECT_EQ(parsed.errors[1].text(), "manipulator: is required");
 }
 
 TEST(MissionRequest, CureMustFitTheRemainingFlightTime) {
-  behaviors::MissionSpec spec;
+  MissionSpec spec;
   spec.cure_s = 300.0;
   spec.manipulator_id = "manipulator";
   const behaviors::MissionPolicy policy;

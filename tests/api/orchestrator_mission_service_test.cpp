@@ -68,7 +68,7 @@ struct Harness {
       }
     }
     api::OrchestratorServiceOptions options;
-    options.sites = api::SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}});
+    options.sites = SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}});
     auto created = api::OrchestratorMissionService::create(*orchestrator, *journal, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());

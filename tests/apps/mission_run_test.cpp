@@ -15,7 +15,7 @@ namespace {
 ScenarioParameters shortCure(const std::string& file) {
   ScenarioParameters scenario = loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/" + file);
   scenario.world.bond.cure_s = 20.0;
-  for (MissionSetup& mission : scenario.missions) mission.cure_s = 20.0;
+  for (ScheduledMission& scheduled : scenario.missions) scheduled.mission.cure_s = 20.0;
   scenario.max_duration_s = 300.0;
   return scenario;
 }
@@ -64,7 +64,7 @@ TEST(MissionRun, GivenTheGirderUndersideMissionThenTheSensorIsBondedOnTheBlob) {
 
 TEST(MissionRun, GivenAMissionWithAnOutOfRangeForceThenNothingStartsAndTheFieldIsNamed) {
   ScenarioParameters scenario = shortCure("bridge_mission.yaml");
-  scenario.missions[0].force_n = 80.0;
+  scenario.missions[0].mission.force_n = 80.0;
   const RunReport report = runScenario(scenario, RunOptions{});
   EXPECT_EQ(report.outcome, "failed");
   EXPECT_NE(report.reason.find("missions.pier_wall.force_n"), std::string::npos) << report.reason;

@@ -310,8 +310,8 @@ TEST(ScenarioParametersTest, GivenTheBridgeMissionScenariosThenTheirSitesAreTheM
         loadScenarioFile(std::string(BONDLINE_SOURCE_DIR "/configs/scenarios/") + name + ".yaml");
     ASSERT_FALSE(scenario.sites.empty()) << name;
     ASSERT_EQ(scenario.missions.size(), 1u) << name;
-    EXPECT_TRUE(scenario.sites[0].point.isApprox(scenario.missions[0].target, 1e-9)) << name;
-    EXPECT_TRUE(scenario.sites[0].normal.isApprox(scenario.missions[0].normal.normalized(), 1e-6)) << name;
+    EXPECT_TRUE(scenario.sites[0].point.isApprox(scenario.missions[0].mission.target, 1e-9)) << name;
+    EXPECT_TRUE(scenario.sites[0].normal.isApprox(scenario.missions[0].mission.normal.normalized(), 1e-6)) << name;
   }
 }
 

@@ -205,7 +205,7 @@ TEST_F(ServeSessionTest, GivenExternalAgentsWithoutADomainThenNothingStarts) {
 }
 
 TEST(ServeSiteCatalogTest, GivenTheScenarioSitesThenTheCatalogResolvesThem) {
-  const api::SiteCatalog catalog = service::siteCatalog(shortCureScenario());
+  const SiteCatalog catalog = service::siteCatalog(shortCureScenario());
   ASSERT_NE(catalog.find("pier-wall"), nullptr);
   EXPECT_TRUE(catalog.find("pier-wall")->point.isApprox(Vector3(6.0, 0.0, 3.0)));
   EXPECT_TRUE(catalog.validate().empty());

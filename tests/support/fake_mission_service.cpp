@@ -12,8 +12,10 @@ using behaviors::MissionOutcome;
 using nlohmann::json;
 
 FakeMissionService::FakeMissionService()
-    : sites_({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), "pier wall, 3 m up"},
-              {"girder-underside", Vector3(2.0, 0.0, 7.6), Vector3(0.0, -0.3746, -0.9272), "68 degree face"}}) {
+    : requests_{SiteCatalog({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), "pier wall, 3 m up"},
+                             {"girder-underside", Vector3(2.0, 0.0, 7.6), Vector3(0.0, -0.3746, -0.9272),
+                              "68 degree face"}}),
+                "sprayer", "manipulator"} {
   for (const auto& [id, flight_time] : {std::pair{"sprayer", 1500.0}, {"manipulator", 1500.0}}) {
     orchestrator::FleetEntry entry;
     entry.vehicle_id = id;
@@ -81,7 +83,9 @@ void FakeMissionService::startNextQueued() {
 ServiceReply FakeMissionService::submit(const json& request) {
   std::lock_guard lock(mutex_);
   const std::string generated = "m-" + std::to_string(missions_.size() + 1);
-  api::ParsedMissionRequest parsed = api::parseMissionRequest(request, sites_, defaults_, generated);
+  api::ParsedMissionRequest parsed = api::readMissionRequest(request, requests_);
+  if (parsed.spec.id.empty()) parsed.spec.id = generated;
+  const json normalized = api::missionRequestJson(parsed.spec, parsed.site_name);
   if (parsed.errors.empty()) {
     if (auto error = api::checkCureFitsFlightTime(parsed.spec, fleet_[1].state->remaining_flight_time_s, policy_)) {
       parsed.errors.push_back(*error);
@@ -94,7 +98,7 @@ ServiceReply FakeMissionService::submit(const json& request) {
     return ServiceReply::failure(ServiceStatus::conflict, "a mission '" + parsed.spec.id + "' exists already");
   }
   Mission mission;
-  mission.request = parsed.normalized;
+  mission.request = normalized;
   mission.submitted_s = now_s_;
   mission.report.id = parsed.spec.id;
   mission.report.state_path = "queued";
@@ -105,7 +109,7 @@ ServiceReply FakeMissionService::submit(const json& request) {
   index_[parsed.spec.id] = missions_.size();
   missions_.push_back(std::move(mission));
   ++mutations_;
-  emit(parsed.spec.id, "mission.submitted", {{"request", parsed.normalized}});
+  emit(parsed.spec.id, "mission.submitted", {{"request", normalized}});
   startNextQueued();
   return ServiceReply::success(view(missions_.back()), ServiceStatus::created);
 }

@@ -59,8 +59,7 @@ class FakeMissionService : public api::MissionService {
   void startNextQueued();
 
   mutable std::mutex mutex_;
-  api::SiteCatalog sites_;
-  api::MissionDefaults defaults_;
+  api::MissionRequestContext requests_;
   behaviors::MissionPolicy policy_;
   std::deque<Mission> missions_;  // a deque: growth never moves the missions
   std::map<std::string, std::size_t> index_;  // id -> position in missions_

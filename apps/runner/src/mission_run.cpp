@@ -9,11 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "bondline/agents/skills/skill_agent.hpp"
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/core/clock.hpp"
@@ -33,44 +32,19 @@ constexpr double kStateRateHz = 20.0;         // vehicle state on the bus
 constexpr double kDiscoveryTimeout = 10.0;    // s of wall time for DDS discovery
 constexpr double kSettleAfterEnd = 2.0;       // s of simulation time after everything ended
 
-behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<FieldIssue>& errors) {
-  behaviors::MissionSpec spec;
-  errors = behaviors::missionSpecFromJson(nlohmann::json::parse(missionSpecJson(mission)), spec);
-  return spec;
-}
-
 // Each mission as the orchestrator takes it; the problems found are appended.
-std::vector<behaviors::MissionSpec> missionSpecs(const ScenarioParameters& scenario, std::vector<std::string>& problems) {
-  std::vector<behaviors::MissionSpec> specs;
-  for (const MissionSetup& mission : scenario.missions) {
-    std::vector<FieldIssue> errors;
-    specs.push_back(toSpec(mission, errors));
-    for (const auto& error : errors) problems.push_back("missions." + mission.id + "." + error.text());
+std::vector<MissionSpec> missionSpecs(const ScenarioParameters& scenario, std::vector<std::string>& problems) {
+  std::vector<MissionSpec> specs;
+  for (const ScheduledMission& scheduled : scenario.missions) {
+    for (const FieldIssue& issue : validateMissionSpec(scheduled.mission)) {
+      problems.push_back("missions." + scheduled.mission.id + "." + issue.text());
+    }
+    specs.push_back(scheduled.mission);
   }
   return specs;
 }
 
 }  // namespace
-
-std::string missionSpecJson(const MissionSetup& mission) {
-  nlohmann::json json;
-  json["id"] = mission.id;
-  json["target"] = {mission.target.x(), mission.target.y(), mission.target.z()};
-  json["normal"] = {mission.normal.x(), mission.normal.y(), mission.normal.z()};
-  json["force_n"] = mission.force_n;
-  json["cure_s"] = mission.cure_s;
-  json["worklife_s"] = mission.worklife_s;
-  json["sensor"] = mission.sensor;
-  json["spray_duration_s"] = mission.spray_duration_s;
-  json["sprayer"] = mission.sprayer;
-  json["manipulator"] = mission.manipulator;
-  nlohmann::json hints = nlohmann::json::object();
-  if (mission.spray_standoff_m) hints["spray_standoff_m"] = *mission.spray_standoff_m;
-  if (mission.detect_standoff_m) hints["detect_standoff_m"] = *mission.detect_standoff_m;
-  if (mission.approach_speed_mps) hints["approach_speed_mps"] = *mission.approach_speed_mps;
-  if (!hints.empty()) json["hints"] = hints;
-  return json.dump();
-}
 
 std::vector<std::string> missionProblems(const ScenarioParameters& scenario) {
   std::vector<std::string> problems;
@@ -85,7 +59,7 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
 
   // Every mission is checked before anything starts.
   std::vector<std::string> problems;
-  const std::vector<behaviors::MissionSpec> specs = missionSpecs(scenario, problems);
+  const std::vector<MissionSpec> specs = missionSpecs(scenario, problems);
   if (!problems.empty()) {
     report.outcome = "failed";
     for (std::size_t i = 0; i < problems.size(); ++i) report.reason += (i ? "; " : "") + problems[i];

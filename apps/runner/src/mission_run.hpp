@@ -8,8 +8,4 @@ namespace bondline::runner {
 
 RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOptions& options);
 
-// The mission as the orchestrator takes it (behaviors::MissionSpec's JSON
-// form), from the scenario file's section; behaviors validates the ranges.
-std::string missionSpecJson(const MissionSetup& mission);
-
 }  // namespace bondline::runner

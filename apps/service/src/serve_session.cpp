@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "bondline/api/orchestrator_mission_service.hpp"
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/bus/bus_error.hpp"
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
@@ -63,11 +63,7 @@ ServeSession::Start failed(int exit_code, std::string error) {
 
 }  // namespace
 
-api::SiteCatalog siteCatalog(const ScenarioParameters& scenario) {
-  std::vector<api::NamedSite> sites;
-  for (const SiteSetup& site : scenario.sites) sites.push_back({site.name, site.point, site.normal, site.description});
-  return api::SiteCatalog(std::move(sites));
-}
+SiteCatalog siteCatalog(const ScenarioParameters& scenario) { return SiteCatalog(scenario.sites); }
 
 struct ServeSession::Implementation {
   explicit Implementation(const ServeOptions& given) : options(given), clock(0.0) {}
@@ -274,8 +270,8 @@ behaviors::BehaviorStatus ServeSession::Implementation::reconcile() {
   }
   for (const std::string& id : reconciled.value().requeue) {
     const auto stored = journal->mission(id);
-    behaviors::MissionSpec spec;
-    std::vector<FieldIssue> errors = behaviors::missionSpecFromJson(stored->spec, spec);
+    MissionSpec spec;
+    std::vector<FieldIssue> errors = missionSpecFromJson(stored->spec, spec);
     if (errors.empty()) errors = orchestrator->submit(spec, clock.now());
     if (errors.empty()) {
       summary.requeued.push_back(id);

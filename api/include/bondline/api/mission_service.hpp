@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 
 namespace bondline::api {
 

@@ -41,7 +41,9 @@ namespace bondline::api {
 
 struct OrchestratorServiceOptions {
   SiteCatalog sites;
-  MissionDefaults defaults;
+  // The vehicles a request gets when it names none (empty: it must name them).
+  std::string default_sprayer_id = "sprayer";
+  std::string default_manipulator_id = "manipulator";
   // The orchestrator's policy, for the check that a cure fits the battery.
   behaviors::MissionPolicy policy;
   // A "mission.progress" event (and a snapshot) at most this often per mission

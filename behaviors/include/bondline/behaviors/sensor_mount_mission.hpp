@@ -100,7 +100,7 @@
 
 #include "bondline/behaviors/behavior_result.hpp"
 #include "bondline/behaviors/mission_report.hpp"
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/behaviors/skill_dispatcher.hpp"
 #include "bondline/behaviors/state_machine.hpp"
 #include "bondline/core/mission_messages.hpp"

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bondline/core/config_error.hpp"
+#include "bondline/core/field_reader.hpp"
 #include "bondline/core/frames.hpp"
 #include "bondline/core/schema_entry.hpp"
 
@@ -74,6 +75,13 @@ class ParameterReader {
                                                                std::string_view description);
   // A list of mappings.
   std::vector<ParameterReader> list(std::string_view key, bool required, std::string_view description);
+  // The value under `key` as a format-free tree (null when absent), for a
+  // section read by a declaration of its own through FieldReader (the
+  // missions), which also checks its keys. Declared with `type`.
+  FieldValue fieldValue(std::string_view key, std::string type, std::string_view description);
+  // Adds a declaration of a key below this reader's path (entry.path relative
+  // to it) that a FieldReader declaration reads, for the schema.
+  void declareEntry(SchemaEntry entry);
 
   const std::string& path() const { return path_; }
   void fail(std::string_view key, std::string reason);
@@ -101,5 +109,10 @@ class ParameterReader {
 std::optional<YAML::Node> parseYaml(std::string_view text, std::string_view source_name, ConfigErrors& errors);
 
 std::string describeRange(const NumberRule& rule);
+
+// A YAML node as a FieldValue: plain scalars that read as numbers are numbers
+// (.inf and .nan too), true/false/yes/no booleans, ~ and null nothing; quoted
+// scalars are always text.
+FieldValue fieldValueFromYaml(const YAML::Node& node);
 
 }  // namespace bondline

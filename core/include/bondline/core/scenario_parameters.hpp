@@ -9,9 +9,9 @@
 
 #include "bondline/core/config_error.hpp"
 #include "bondline/core/controller_parameters.hpp"
-#include "bondline/core/mission_setup.hpp"
 #include "bondline/core/perception_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
+#include "bondline/core/scheduled_mission.hpp"
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/site_setup.hpp"
 #include "bondline/core/skill_parameters.hpp"
@@ -82,7 +82,7 @@ struct ScenarioParameters {
   std::vector<double> stiffness_sweep;  // N/m; when set: one run per stiffness of every bridge element
   WorldParameters world;
   std::vector<VehicleSetup> vehicles;
-  std::vector<MissionSetup> missions;  // when set: an orchestrator runs them over the bus
+  std::vector<ScheduledMission> missions;  // when set: an orchestrator runs them over the bus
   std::vector<SiteSetup> sites;        // named places a mission request may give instead of coordinates
 };
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/behaviors/sensor_mount_mission.hpp"
 #include "bondline/orchestrator/fleet_registry.hpp"
 #include "bondline/orchestrator/vehicle_link.hpp"
@@ -34,7 +34,7 @@ class Orchestrator {
   Orchestrator& operator=(const Orchestrator&) = delete;
 
   // Validates (every bad field named; nothing changes then) and queues.
-  std::vector<FieldIssue> submit(const behaviors::MissionSpec& spec, double now_s);
+  std::vector<FieldIssue> submit(const MissionSpec& spec, double now_s);
   // Takes over a mission from its journaled snapshot after a restart
   // (SensorMountMission::restore; the goal ids given to this orchestrator must
   // lie above the snapshot's), started, with its vehicles allocated to it
@@ -66,7 +66,7 @@ class Orchestrator {
  private:
   class Dispatcher;
   struct MissionSlot {
-    behaviors::MissionSpec spec;
+    MissionSpec spec;
     std::unique_ptr<behaviors::SensorMountMission> mission;
     bool started = false;
     bool released = false;

@@ -143,9 +143,9 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
 std::string toJson(const RunReport& report);
 
 // The checks a mission scenario passes before anything starts: each mission of
-// the missions section as the orchestrator would take it (the mission spec's
-// ranges), one "missions.<id>.<field>: <reason>" per problem. Empty when every
-// mission can run. `bondline config check` and runScenario both apply them.
+// the schedule as the orchestrator will take it (validateMissionSpec), one
+// "missions.<id>.<field>: <reason>" per problem. Empty when every mission can
+// run. `bondline config check` and runScenario both apply them.
 std::vector<std::string> missionProblems(const ScenarioParameters& scenario);
 
 }  // namespace bondline::runner

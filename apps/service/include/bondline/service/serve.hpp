@@ -43,7 +43,7 @@ struct ServeOptions {
 };
 
 // The named sites of a scenario, as the mission API resolves them.
-api::SiteCatalog siteCatalog(const ScenarioParameters& scenario);
+SiteCatalog siteCatalog(const ScenarioParameters& scenario);
 
 // What a start found in the journal and did with it.
 struct StartupSummary {

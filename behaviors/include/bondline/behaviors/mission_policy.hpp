@@ -1,50 +1,15 @@
 #pragma once
-// What one sensor-mount mission is asked to do, and the policy figures the
-// mission machine plans and supervises with. Both are validated before a
-// mission exists; every problem is reported with the field it belongs to, so an
-// HTTP layer can answer 400 with the full list in one go.
+// The policy figures the mission machine plans and supervises with, validated
+// before a mission exists, every problem with the field it belongs to. The
+// mission itself (what one mission is asked to do) is core's MissionSpec
+// (core/mission_spec.hpp), shared with the loader and the API.
 #include <nlohmann/json_fwd.hpp>
-#include <optional>
-#include <string>
 #include <vector>
 
-#include "bondline/behaviors/behavior_result.hpp"
 #include "bondline/core/field_issue.hpp"
-#include "bondline/core/frames.hpp"
+#include "bondline/core/mission_spec.hpp"
 
 namespace bondline::behaviors {
-
-// Optional overrides of the policy's geometry for one site.
-struct MissionHints {
-  std::optional<double> spray_standoff_m;    // sprayer nozzle distance from the surface
-  std::optional<double> detect_standoff_m;   // manipulator camera distance while searching
-  std::optional<double> approach_speed_mps;  // passed to the approach skill (0 = the vehicle's default)
-};
-
-struct MissionSpec {
-  std::string id;
-  Vector3 target = Vector3::Zero();    // m, world: where the sensor goes (and the resin)
-  Vector3 normal = -Vector3::UnitX();  // outward surface normal, unit
-  double force_n = 5.0;                // pressing force during contact and cure
-  double cure_s = 300.0;               // time the force must be held
-  double worklife_s = 600.0;           // resin open time: contact must begin within it
-  std::string sensor_type;
-  double spray_duration_s = 4.0;
-  std::string sprayer_id;
-  std::string manipulator_id;
-  MissionHints hints;
-};
-
-// Empty when the spec can run.
-std::vector<FieldIssue> validateMissionSpec(const MissionSpec& spec);
-
-// JSON form: {"id", "target": [x,y,z], "normal": [x,y,z], "force_n", "cure_s",
-// "worklife_s", "sensor", "spray_duration_s", "sprayer", "manipulator",
-// "hints": {"spray_standoff_m", "detect_standoff_m", "approach_speed_mps"}}.
-// Parsing rejects unknown fields, wrong types and missing required fields and
-// then validates, collecting every problem.
-nlohmann::json toJson(const MissionSpec& spec);
-std::vector<FieldIssue> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec);
 
 // Figures the machine plans and supervises with. The defaults suit the
 // reference bridge; a deployment tunes them once, not per mission.
@@ -97,6 +62,6 @@ struct MissionPolicy {
 std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy);
 nlohmann::json toJson(const MissionPolicy& policy);
 // Fields not given keep their defaults; unknown fields are errors.
-std::vector<FieldIssue> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy);
+[[nodiscard]] std::vector<FieldIssue> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy);
 
 }  // namespace bondline::behaviors

@@ -2,13 +2,16 @@
 // Private to core: the `missions` and `sites` sections of a scenario.
 #include <vector>
 
-#include "bondline/core/mission_setup.hpp"
 #include "bondline/core/parameter_reader.hpp"
 #include "bondline/core/scenario_parameters.hpp"
+#include "bondline/core/scheduled_mission.hpp"
 
 namespace bondline::loaders {
 
-std::vector<MissionSetup> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles);
+// The `missions` mapping, each entry read by the mission's own declaration
+// (core/mission_spec.hpp) plus its `submit_at_s`, and its vehicles checked
+// against the scenario's.
+std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles);
 // The `sites` list, checked against the bridge elements of the world.
 std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<BridgeElement>& bridge);
 

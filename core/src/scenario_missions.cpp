@@ -1,11 +1,10 @@
-#include "bondline/core/mission_setup.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 
-#include "mission_setup_loader.hpp"
 #include "parameter_loaders.hpp"
+#include "scenario_missions_loader.hpp"
 
 namespace bondline::loaders {
 namespace {
@@ -17,23 +16,14 @@ const VehicleSetup* vehicleById(const std::vector<VehicleSetup>& vehicles, const
   return nullptr;
 }
 
-void checkRole(ParameterReader& reader, std::string_view key, const std::string& id, VehicleType type,
+void checkRole(ParameterReader& reader, const std::string& field, const std::string& id, VehicleType type,
                const std::vector<VehicleSetup>& vehicles) {
   const VehicleSetup* setup = vehicleById(vehicles, id);
   if (!setup) {
-    reader.fail(key, "no vehicle '" + id + "' in this scenario");
+    reader.errors().add(field, "no vehicle '" + id + "' in this scenario");
   } else if (setup->vehicle.type != type) {
-    reader.fail(key, "vehicle '" + id + "' is a " + toString(setup->vehicle.type) + ", not a " + toString(type));
+    reader.errors().add(field, "vehicle '" + id + "' is a " + toString(setup->vehicle.type) + ", not a " + toString(type));
   }
-}
-
-std::optional<double> optionalNumber(ParameterReader& reader, std::string_view key, std::string_view unit,
-                                     std::string_view description) {
-  if (!reader.has(key)) {
-    reader.number(key, NumberRule{unit, 0.0, {}, 0.0, {}, {}, description});  // declares it for the schema
-    return std::nullopt;
-  }
-  return reader.number(key, NumberRule{unit, 0.0, {}, 0.0, {}, {}, description});
 }
 
 // Distance from `point` to the surface of a box (inside or out), and whether it is outside.
@@ -113,28 +103,51 @@ std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<Bridge
   return sites;
 }
 
-std::vector<MissionSetup> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles) {
-  std::vector<MissionSetup> missions;
-  const MissionSetup d;
-  for (auto& [id, reader] : root.entries("missions", false, "id", "sensor-mount missions the orchestrator runs, keyed by id")) {
-    MissionSetup mission;
-    mission.id = id;
-    mission.target = reader.vector3("target", NumberRule{"m", {}, {}, {}, {}, {}, "point on the surface, world"}, std::nullopt);
-    mission.normal = reader.vector3("normal", NumberRule{"", {}, {}, -1e3, 1e3, {}, "outward surface normal"}, std::nullopt);
-    mission.force_n = reader.number("force_n", anyNumber("N", d.force_n, "pressing force during contact and cure (0.1..50)"));
-    mission.cure_s = reader.number("cure_s", anyNumber("s", d.cure_s, "time the force is held (1..3600)"));
-    mission.worklife_s = reader.number("worklife_s", anyNumber("s", d.worklife_s, "resin open time: contact must begin within it"));
-    mission.sensor = reader.text("sensor", d.sensor, {}, "sensor type mounted");
-    mission.spray_duration_s = reader.number("spray_duration_s", anyNumber("s", d.spray_duration_s, "time the nozzle sprays"));
-    mission.sprayer = reader.text("sprayer", std::nullopt, {}, "id of the sprayer vehicle");
-    mission.manipulator = reader.text("manipulator", std::nullopt, {}, "id of the manipulator vehicle");
-    mission.submit_at_s = reader.number("submit_at_s", nonNegative("s", 0.0, "simulation time the mission is submitted"));
-    mission.spray_standoff_m = optionalNumber(reader, "spray_standoff_m", "m", "nozzle distance from the surface (default: policy)");
-    mission.detect_standoff_m = optionalNumber(reader, "detect_standoff_m", "m", "camera distance while searching (default: policy)");
-    mission.approach_speed_mps = optionalNumber(reader, "approach_speed_mps", "m/s", "approach speed (default: the vehicle's)");
-    if (!mission.sprayer.empty()) checkRole(reader, "sprayer", mission.sprayer, VehicleType::sprayer, vehicles);
-    if (!mission.manipulator.empty()) checkRole(reader, "manipulator", mission.manipulator, VehicleType::manipulator, vehicles);
-    missions.push_back(std::move(mission));
+std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles) {
+  constexpr const char* kSubmitAt = "submit_at_s";
+  root.declareEntry({"missions.<id>." + std::string(kSubmitAt), "number", "s", "0", ">= 0",
+                     "simulation time the mission is submitted"});
+  for (SchemaEntry& entry : missionSchema("missions.<id>")) root.declareEntry(std::move(entry));
+  std::vector<ScheduledMission> missions;
+  const FieldValue section =
+      root.fieldValue("missions", "mapping of id", "sensor-mount missions the orchestrator runs, keyed by id");
+  if (section.isNull()) return missions;
+  if (section.kind() != FieldValue::Kind::mapping) {
+    root.fail("missions", std::string("expected a mapping of id to settings, got ") + describeKind(section));
+    return missions;
+  }
+  for (std::size_t i = 0; i < section.keys().size(); ++i) {
+    const std::string& id = section.keys()[i];
+    const FieldValue& entry = section.items()[i];
+    const std::string path = "missions." + id;
+    if (entry.kind() != FieldValue::Kind::mapping) {
+      root.errors().add(path, std::string("expected a mapping, got ") + describeKind(entry));
+      continue;
+    }
+    std::vector<FieldIssue> issues;
+    FieldReader reader(entry, path, issues);
+    ScheduledMission scheduled;
+    if (const auto submit_at = reader.number(kSubmitAt, false)) {
+      if (std::isfinite(*submit_at) && *submit_at >= 0.0) {
+        scheduled.submit_at_s = *submit_at;
+      } else {
+        std::ostringstream text;
+        text << "must be >= 0, got " << *submit_at;
+        reader.fail(kSubmitAt, text.str());
+      }
+    }
+    MissionReadOptions options;
+    options.id = MissionReadOptions::Id::given;
+    options.given_id = id;
+    scheduled.mission = readMission(reader, options).spec;
+    root.errors().add(issues);
+    if (!reader.failed("sprayer")) {
+      checkRole(root, path + ".sprayer", scheduled.mission.sprayer_id, VehicleType::sprayer, vehicles);
+    }
+    if (!reader.failed("manipulator")) {
+      checkRole(root, path + ".manipulator", scheduled.mission.manipulator_id, VehicleType::manipulator, vehicles);
+    }
+    missions.push_back(std::move(scheduled));
   }
   return missions;
 }

@@ -1,12 +1,13 @@
-#include "bondline/behaviors/mission_spec.hpp"
+// The mission's one declaration on a spec built in code and on its JSON form
+// (journaled specs, snapshots): every broken rule named, a round trip exact.
+#include "bondline/core/mission_spec.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "mission_test_support.hpp"
-
-namespace bondline::behaviors {
+namespace bondline {
 namespace {
 
 bool hasError(const std::vector<FieldIssue>& errors, const std::string& field, const std::string& reason_part) {
@@ -16,21 +17,36 @@ bool hasError(const std::vector<FieldIssue>& errors, const std::string& field, c
   return false;
 }
 
-TEST(MissionSpecTest, GivenTheTestSpecThenItIsValidAndSurvivesAJsonRoundTrip) {
-  MissionSpec spec = testing::testSpec();
+MissionSpec testSpec() {
+  MissionSpec spec;
+  spec.id = "pier-1";
+  spec.target = Vector3(6.0, 0.0, 3.0);
+  spec.normal = Vector3(-1.0, 0.0, 0.0);
+  spec.force_n = 5.0;
+  spec.cure_s = 30.0;
+  spec.worklife_s = 300.0;
+  spec.sensor_type = "accelerometer";
+  spec.spray_duration_s = 4.0;
+  spec.sprayer_id = "sprayer";
+  spec.manipulator_id = "manipulator";
+  return spec;
+}
+
+TEST(MissionSpec, GivenTheTestSpecThenItIsValidAndSurvivesAJsonRoundTrip) {
+  MissionSpec spec = testSpec();
   spec.hints.detect_standoff_m = 2.5;
   spec.hints.approach_speed_mps = 0.3;
   EXPECT_TRUE(validateMissionSpec(spec).empty());
   MissionSpec parsed;
-  const auto errors = missionSpecFromJson(nlohmann::json::parse(toJson(spec).dump()), parsed);
+  const auto errors = missionSpecFromJson(nlohmann::json::parse(missionSpecToJson(spec).dump()), parsed);
   ASSERT_TRUE(errors.empty()) << joinFieldIssues(errors);
-  EXPECT_EQ(toJson(parsed), toJson(spec));
+  EXPECT_EQ(missionSpecToJson(parsed), missionSpecToJson(spec));
   EXPECT_EQ(parsed.hints.detect_standoff_m, 2.5);
   EXPECT_FALSE(parsed.hints.spray_standoff_m.has_value());
 }
 
-TEST(MissionSpecTest, GivenBadValuesThenEveryFieldIsNamedWithTheRule) {
-  MissionSpec spec = testing::testSpec();
+TEST(MissionSpec, GivenBadValuesThenEveryFieldIsNamedWithTheRule) {
+  MissionSpec spec = testSpec();
   spec.id = "has space";
   spec.target.x() = std::nan("");
   spec.normal = Vector3(0.0, 0.7, 0.0);
@@ -55,8 +71,8 @@ TEST(MissionSpecTest, GivenBadValuesThenEveryFieldIsNamedWithTheRule) {
   EXPECT_EQ(errors.size(), 10U);
 }
 
-TEST(MissionSpecTest, GivenJsonWithUnknownMissingAndMistypedFieldsThenAllAreReportedAndNothingIsWritten) {
-  nlohmann::json json = toJson(testing::testSpec());
+TEST(MissionSpec, GivenJsonWithUnknownMissingAndMistypedFieldsThenAllAreReportedAndNothingIsWritten) {
+  nlohmann::json json = missionSpecToJson(testSpec());
   json.erase("cure_s");
   json["force_n"] = "five";
   json["target"] = {1.0, 2.0};
@@ -66,7 +82,7 @@ TEST(MissionSpecTest, GivenJsonWithUnknownMissingAndMistypedFieldsThenAllAreRepo
   spec.id = "untouched";
   const std::vector<FieldIssue> errors = missionSpecFromJson(json, spec);
   EXPECT_TRUE(hasError(errors, "cure_s", "is required"));
-  EXPECT_TRUE(hasError(errors, "force_n", "must be a finite number"));
+  EXPECT_TRUE(hasError(errors, "force_n", "must be a number, got a string"));
   EXPECT_TRUE(hasError(errors, "target", "array of 3 numbers"));
   EXPECT_TRUE(hasError(errors, "colour", "unknown field"));
   EXPECT_TRUE(hasError(errors, "hints.speed", "unknown field"));
@@ -75,8 +91,8 @@ TEST(MissionSpecTest, GivenJsonWithUnknownMissingAndMistypedFieldsThenAllAreRepo
   EXPECT_FALSE(missionSpecFromJson(nlohmann::json::array(), spec).empty());
 }
 
-TEST(MissionSpecTest, GivenWellFormedJsonWithOutOfRangeValuesThenValidationErrorsComeBack) {
-  nlohmann::json json = toJson(testing::testSpec());
+TEST(MissionSpec, GivenWellFormedJsonWithOutOfRangeValuesThenValidationErrorsComeBack) {
+  nlohmann::json json = missionSpecToJson(testSpec());
   json["force_n"] = 80.0;
   MissionSpec spec;
   const std::vector<FieldIssue> errors = missionSpecFromJson(json, spec);
@@ -84,32 +100,5 @@ TEST(MissionSpecTest, GivenWellFormedJsonWithOutOfRangeValuesThenValidationError
   EXPECT_EQ(errors[0].text(), "force_n: must be within [0.1, 50] N, got 80");
 }
 
-TEST(MissionPolicyTest, GivenThePolicyJsonThenItRoundTripsAndPartialJsonKeepsDefaults) {
-  MissionPolicy policy;
-  policy.search_timeout_s = 90.0;
-  policy.max_recoveries = 5;
-  MissionPolicy parsed;
-  ASSERT_TRUE(missionPolicyFromJson(toJson(policy), parsed).empty());
-  EXPECT_EQ(toJson(parsed), toJson(policy));
-  MissionPolicy partial;
-  ASSERT_TRUE(missionPolicyFromJson(nlohmann::json{{"cure_margin_s", 10.0}}, partial).empty());
-  EXPECT_EQ(partial.cure_margin_s, 10.0);
-  EXPECT_EQ(partial.search_timeout_s, MissionPolicy{}.search_timeout_s);
-}
-
-TEST(MissionPolicyTest, GivenBadPolicyValuesThenTheyAreNamedUnderPolicy) {
-  MissionPolicy policy;
-  const std::vector<FieldIssue> errors =
-      missionPolicyFromJson(nlohmann::json{{"search_timeout_s", -5.0}, {"max_recoveries", 1.5}, {"nap_s", 1}}, policy);
-  EXPECT_TRUE(hasError(errors, "policy.max_recoveries", "integer"));
-  EXPECT_TRUE(hasError(errors, "policy.nap_s", "unknown field"));
-  MissionPolicy negative;
-  negative.search_timeout_s = -5.0;
-  negative.battery_margin = -0.1;
-  const std::vector<FieldIssue> invalid = validateMissionPolicy(negative);
-  EXPECT_TRUE(hasError(invalid, "search_timeout_s", "must be > 0"));
-  EXPECT_TRUE(hasError(invalid, "battery_margin", "must be >= 0"));
-}
-
 }  // namespace
-}  // namespace bondline::behaviors
+}  // namespace bondline

@@ -1,4 +1,4 @@
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -16,14 +16,6 @@ std::string number(double value) {
   return text.str();
 }
 
-void checkRange(std::vector<FieldIssue>& errors, const std::string& field, double value, double low, double high,
-                const char* unit) {
-  if (!std::isfinite(value) || value < low || value > high) {
-    errors.push_back(
-        {field, "must be within [" + number(low) + ", " + number(high) + "] " + unit + ", got " + number(value)});
-  }
-}
-
 void checkPositive(std::vector<FieldIssue>& errors, const std::string& field, double value) {
   if (!std::isfinite(value) || value <= 0.0) errors.push_back({field, "must be > 0, got " + number(value)});
 }
@@ -32,97 +24,7 @@ void checkNonNegative(std::vector<FieldIssue>& errors, const std::string& field,
   if (!std::isfinite(value) || value < 0.0) errors.push_back({field, "must be >= 0, got " + number(value)});
 }
 
-bool isIdentifier(const std::string& text) {
-  if (text.empty() || text.size() > 64) return false;
-  for (const char c : text) {
-    const bool allowed =
-        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-    if (!allowed) return false;
-  }
-  return true;
-}
-
 }  // namespace
-
-std::vector<FieldIssue> validateMissionSpec(const MissionSpec& spec) {
-  std::vector<FieldIssue> errors;
-  const char* identifier_rule = "must be 1 to 64 characters of letters, digits, '_', '-' or '.'";
-  if (!isIdentifier(spec.id)) errors.push_back({"id", identifier_rule});
-  if (!spec.target.allFinite()) errors.push_back({"target", "must be finite"});
-  if (!spec.normal.allFinite()) {
-    errors.push_back({"normal", "must be finite"});
-  } else if (std::abs(spec.normal.norm() - 1.0) > 1e-3) {
-    errors.push_back({"normal", "must be a unit vector, got length " + number(spec.normal.norm())});
-  }
-  checkRange(errors, "force_n", spec.force_n, 0.1, 50.0, "N");
-  checkRange(errors, "cure_s", spec.cure_s, 1.0, 3600.0, "s");
-  checkRange(errors, "worklife_s", spec.worklife_s, 1.0, 86400.0, "s");
-  checkRange(errors, "spray_duration_s", spec.spray_duration_s, 0.1, 120.0, "s");
-  if (spec.sensor_type.empty() || spec.sensor_type.size() > 64) {
-    errors.push_back({"sensor", "must be 1 to 64 characters"});
-  }
-  if (!isIdentifier(spec.sprayer_id)) errors.push_back({"sprayer", identifier_rule});
-  if (!isIdentifier(spec.manipulator_id)) errors.push_back({"manipulator", identifier_rule});
-  if (!spec.sprayer_id.empty() && spec.sprayer_id == spec.manipulator_id) {
-    errors.push_back({"manipulator", "must differ from the sprayer"});
-  }
-  if (spec.hints.spray_standoff_m) {
-    checkRange(errors, "hints.spray_standoff_m", *spec.hints.spray_standoff_m, 0.3, 10.0, "m");
-  }
-  if (spec.hints.detect_standoff_m) {
-    checkRange(errors, "hints.detect_standoff_m", *spec.hints.detect_standoff_m, 0.5, 10.0, "m");
-  }
-  if (spec.hints.approach_speed_mps) {
-    checkRange(errors, "hints.approach_speed_mps", *spec.hints.approach_speed_mps, 0.0, 2.0, "m/s");
-  }
-  return errors;
-}
-
-nlohmann::json toJson(const MissionSpec& spec) {
-  nlohmann::json hints = nlohmann::json::object();
-  if (spec.hints.spray_standoff_m) hints["spray_standoff_m"] = *spec.hints.spray_standoff_m;
-  if (spec.hints.detect_standoff_m) hints["detect_standoff_m"] = *spec.hints.detect_standoff_m;
-  if (spec.hints.approach_speed_mps) hints["approach_speed_mps"] = *spec.hints.approach_speed_mps;
-  return {{"id", spec.id},
-          {"target", detail::vectorToJson(spec.target)},
-          {"normal", detail::vectorToJson(spec.normal)},
-          {"force_n", spec.force_n},
-          {"cure_s", spec.cure_s},
-          {"worklife_s", spec.worklife_s},
-          {"sensor", spec.sensor_type},
-          {"spray_duration_s", spec.spray_duration_s},
-          {"sprayer", spec.sprayer_id},
-          {"manipulator", spec.manipulator_id},
-          {"hints", std::move(hints)}};
-}
-
-std::vector<FieldIssue> missionSpecFromJson(const nlohmann::json& json, MissionSpec& spec) {
-  std::vector<FieldIssue> errors;
-  MissionSpec parsed;
-  detail::JsonFields fields(json, "", errors);
-  fields.text("id", parsed.id);
-  fields.vector3("target", parsed.target);
-  fields.vector3("normal", parsed.normal);
-  fields.number("force_n", parsed.force_n);
-  fields.number("cure_s", parsed.cure_s);
-  fields.number("worklife_s", parsed.worklife_s);
-  fields.text("sensor", parsed.sensor_type);
-  fields.number("spray_duration_s", parsed.spray_duration_s);
-  fields.text("sprayer", parsed.sprayer_id);
-  fields.text("manipulator", parsed.manipulator_id);
-  if (const nlohmann::json* hints = fields.object("hints", false)) {
-    detail::JsonFields hint_fields(*hints, "hints", errors);
-    hint_fields.optionalNumber("spray_standoff_m", parsed.hints.spray_standoff_m);
-    hint_fields.optionalNumber("detect_standoff_m", parsed.hints.detect_standoff_m);
-    hint_fields.optionalNumber("approach_speed_mps", parsed.hints.approach_speed_mps);
-    hint_fields.rejectUnknown();
-  }
-  fields.rejectUnknown();
-  if (!errors.empty()) return errors;
-  errors = validateMissionSpec(parsed);
-  if (errors.empty()) spec = std::move(parsed);
-  return errors;
-}
 
 std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy) {
   std::vector<FieldIssue> errors;

@@ -1,0 +1,206 @@
+// The one reader of a mission: the same document as a scenario file's
+// `missions:` entry (YAML) and as a mission's JSON form gives the same mission,
+// and the same bad input gives the same issues, word for word.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "bondline/core/mission_spec.hpp"
+#include "bondline/core/scenario_parameters.hpp"
+
+namespace bondline {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kScenarioHead = R"(scenario: {name: reader}
+world: {bridge: [{name: wall, center: [7.0, 0.0, 3.0], size: [2.0, 4.0, 6.0]}]}
+vehicles:
+  sprayer: {type: sprayer, start: {position: [0, -2, 0]}}
+  manipulator: {type: manipulator, start: {position: [0, 2, 0]}}
+missions:
+)";
+
+json validMission() {
+  return {{"id", "m1"},        {"target", {6.0, 0.0, 3.0}},     {"normal", {-1.0, 0.0, 0.0}},
+          {"force_n", 5.0},    {"cure_s", 300.0},               {"worklife_s", 600.0},
+          {"sensor", "accelerometer"}, {"sprayer", "sprayer"}, {"manipulator", "manipulator"}};
+}
+
+struct Read {
+  std::optional<MissionSpec> spec;  // when there was no issue
+  std::vector<FieldIssue> issues;   // fields relative to the mission
+};
+
+// JSON is YAML's flow syntax: the same text is the scenario's entry, keyed by its id.
+Read readAsYaml(json mission) {
+  const std::string id = mission.value("id", "m1");
+  mission.erase("id");
+  const std::string text = std::string(kScenarioHead) + "  \"" + id + "\": " + mission.dump() + "\n";
+  try {
+    const ScenarioParameters scenario = loadScenarioText(text, "reader");
+    EXPECT_EQ(scenario.missions.size(), 1u);
+    return {scenario.missions.at(0).mission, {}};
+  } catch (const ConfigError& error) {
+    Read read;
+    const std::string prefix = "missions." + id + ".";
+    for (FieldIssue issue : error.errors().issues()) {
+      EXPECT_EQ(issue.field.rfind(prefix, 0), 0u) << issue.text() << " is not the mission's";
+      issue.field.erase(0, prefix.size());
+      read.issues.push_back(issue);
+    }
+    return read;
+  }
+}
+
+Read readAsJson(const json& mission) {
+  MissionSpec spec;
+  std::vector<FieldIssue> issues = missionSpecFromJson(mission, spec);
+  if (issues.empty()) return {spec, {}};
+  return {std::nullopt, issues};
+}
+
+std::vector<std::string> texts(const std::vector<FieldIssue>& issues) {
+  std::vector<std::string> text;
+  for (const FieldIssue& issue : issues) text.push_back(issue.text());
+  return text;
+}
+
+TEST(MissionReader, GivenTheSameDocumentThenYamlAndJsonGiveTheSameMissionOrTheSameIssues) {
+  struct Case {
+    const char* what;
+    json mission;
+    std::vector<std::string> issues;  // empty: valid
+  };
+  const auto with = [](const char* key, json value) {
+    json mission = validMission();
+    mission[key] = std::move(value);
+    return mission;
+  };
+  const auto without = [](const char* key) {
+    json mission = validMission();
+    mission.erase(key);
+    return mission;
+  };
+  json several = validMission();
+  several["force_n"] = "strong";
+  several["cure_s"] = 0;
+  several["colour"] = "red";
+  several.erase("sensor");
+  const std::vector<Case> cases{
+      {"valid", validMission(), {}},
+      {"valid with hints",
+       with("hints", {{"detect_standoff_m", 2.5}, {"approach_speed_mps", 0.2}}),
+       {}},
+      {"number as text", with("force_n", "5"), {"force_n: must be a number, got a string"}},
+      {"boolean for a number", with("cure_s", true), {"cure_s: must be a number, got a boolean"}},
+      {"missing required", without("worklife_s"), {"worklife_s: is required"}},
+      {"missing vehicle", without("sprayer"), {"sprayer: is required"}},
+      {"out of range", with("force_n", 80), {"force_n: must be within [0.1, 50] N, got 80"}},
+      {"spray time out of range", with("spray_duration_s", 200), {"spray_duration_s: must be within [0.1, 120] s, got 200"}},
+      {"normal not unit", with("normal", {0.0, 0.0, 2.0}), {"normal: must be a unit vector, got length 2"}},
+      {"short target", with("target", {1.0, 2.0}),
+       {"target: must be an array of 3 numbers [x, y, z] in metres, world frame"}},
+      {"text in the normal", with("normal", {0.0, "up", 1.0}),
+       {"normal: must be an array of 3 numbers [x, y, z], a unit vector in the world frame"}},
+      {"misspelt field", with("forse_n", 5), {"forse_n: unknown field (did you mean 'force_n'?)"}},
+      {"unknown hint", with("hints", {{"speed", 1.0}}), {"hints.speed: unknown field"}},
+      {"hint out of range", with("hints", {{"approach_speed_mps", 9.0}}),
+       {"hints.approach_speed_mps: must be within [0, 2] m/s, got 9"}},
+      {"hints not a mapping", with("hints", 3), {"hints: must be an object, got a number"}},
+      {"empty sensor", with("sensor", ""), {"sensor: must be 1 to 64 characters"}},
+      {"bad id", with("id", "has space"), {"id: must be 1 to 64 characters of letters, digits, '_', '-' or '.'"}},
+      {"several", several,
+       {"force_n: must be a number, got a string", "sensor: is required", "colour: unknown field",
+        "cure_s: must be within [1, 3600] s, got 0"}},
+  };
+  for (const Case& given : cases) {
+    SCOPED_TRACE(given.what);
+    const Read yaml = readAsYaml(given.mission);
+    const Read json = readAsJson(given.mission);
+    EXPECT_EQ(texts(yaml.issues), given.issues);
+    EXPECT_EQ(texts(json.issues), given.issues);
+    if (given.issues.empty()) {
+      ASSERT_TRUE(yaml.spec && json.spec);
+      EXPECT_EQ(missionSpecToJson(*yaml.spec), missionSpecToJson(*json.spec));
+      EXPECT_EQ(yaml.spec->spray_duration_s, kDefaultSprayDurationS);
+    }
+  }
+}
+
+TEST(MissionReader, GivenAScenarioMissionThenItsScheduleAndVehicleRolesAreChecked) {
+  json mission = validMission();
+  mission.erase("id");
+  mission["submit_at_s"] = 12.5;
+  const ScenarioParameters scenario = loadScenarioText(std::string(kScenarioHead) + "  m1: " + mission.dump() + "\n", "x");
+  ASSERT_EQ(scenario.missions.size(), 1u);
+  EXPECT_EQ(scenario.missions[0].submit_at_s, 12.5);
+  EXPECT_EQ(scenario.missions[0].mission.id, "m1");
+
+  mission["submit_at_s"] = -1;
+  mission["sprayer"] = "manipulator";
+  try {
+    loadScenarioText(std::string(kScenarioHead) + "  m1: " + mission.dump() + "\n", "x");
+    FAIL() << "a negative submit time and a manipulator as the sprayer were accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(texts(error.errors().issues()),
+              (std::vector<std::string>{"missions.m1.submit_at_s: must be >= 0, got -1",
+                                        "missions.m1.manipulator: must differ from the sprayer",
+                                        "missions.m1.sprayer: vehicle 'manipulator' is a manipulator, not a sprayer"}));
+  }
+}
+
+TEST(MissionReader, GivenARequestThenTheSiteAndTheServiceTeamFillTheMission) {
+  const SiteCatalog sites({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), ""}});
+  MissionReadOptions options;
+  options.place = MissionReadOptions::Place::site;
+  options.sites = &sites;
+  options.id = MissionReadOptions::Id::optional;
+  options.default_sprayer_id = "s1";
+  options.default_manipulator_id = "m1";
+  const FieldValue request = fieldValueFromJson(
+      {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 30.0}, {"worklife_s", 600.0}, {"sensor", "strain"}});
+  std::vector<FieldIssue> issues;
+  FieldReader reader(request, "", issues);
+  const MissionReading reading = readMission(reader, options);
+  ASSERT_TRUE(reading.issues.empty()) << joinFieldIssues(reading.issues);
+  EXPECT_EQ(reading.site_name, std::optional<std::string>("pier-wall"));
+  EXPECT_TRUE(reading.spec.id.empty());
+  EXPECT_EQ(reading.spec.target, Vector3(6.0, 0.0, 3.0));
+  EXPECT_EQ(reading.spec.sprayer_id, "s1");
+  EXPECT_EQ(reading.spec.manipulator_id, "m1");
+
+  const FieldValue unknown = fieldValueFromJson({{"site", "deck"}, {"force_n", 80.0}, {"cure_s", 30.0},
+                                                 {"worklife_s", 600.0}, {"sensor", "strain"}, {"target", {1, 2, 3}}});
+  std::vector<FieldIssue> refused;
+  FieldReader unknown_reader(unknown, "", refused);
+  EXPECT_EQ(texts(readMission(unknown_reader, options).issues),
+            (std::vector<std::string>{"site: unknown site 'deck' (known: pier-wall)", "target: unknown field",
+                                      "force_n: must be within [0.1, 50] N, got 80"}));
+}
+
+TEST(MissionReader, GivenTheSchemaThenEveryMissionKeyIsDeclaredWithItsUnitAndRange) {
+  const std::vector<SchemaEntry> entries = scenarioSchema();
+  const auto find = [&](const std::string& path) -> const SchemaEntry* {
+    for (const SchemaEntry& entry : entries) {
+      if (entry.path == path) return &entry;
+    }
+    return nullptr;
+  };
+  const SchemaEntry* force = find("missions.<id>.force_n");
+  ASSERT_NE(force, nullptr);
+  EXPECT_EQ(force->unit, "N");
+  EXPECT_EQ(force->default_text, "required");
+  EXPECT_EQ(force->range_text, ">= 0.1 and <= 50");
+  const SchemaEntry* spray = find("missions.<id>.spray_duration_s");
+  ASSERT_NE(spray, nullptr);
+  EXPECT_EQ(spray->default_text, "4");
+  for (const char* key : {"missions.<id>.target", "missions.<id>.normal", "missions.<id>.sensor",
+                          "missions.<id>.sprayer", "missions.<id>.manipulator", "missions.<id>.submit_at_s",
+                          "missions.<id>.hints.detect_standoff_m"}) {
+    EXPECT_NE(find(key), nullptr) << key;
+  }
+}
+
+}  // namespace
+}  // namespace bondline
