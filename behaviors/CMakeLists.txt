@@ -5,6 +5,7 @@ add_library(bondline_behaviors
   src/state_machine_snapshot.cpp
   src/json_fields.cpp
   src/mission_policy.cpp
+  src/mission_state.cpp
   src/mission_report.cpp
   src/mission_context_json.cpp
   src/mission_machine_table.cpp

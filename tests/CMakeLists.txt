@@ -50,6 +50,7 @@ bondline_test(behaviors_tests
   SOURCES behaviors/state_machine_test.cpp behaviors/state_machine_history_timer_test.cpp behaviors/state_machine_snapshot_test.cpp
           behaviors/mission_test_support.cpp behaviors/sensor_mount_mission_test.cpp
           behaviors/mission_pause_abort_test.cpp behaviors/mission_cure_test.cpp behaviors/mission_policy_test.cpp
+          behaviors/mission_state_test.cpp
   LIBRARIES bondline_behaviors nlohmann_json::nlohmann_json)
 bondline_test(perception_tests
   SOURCES support/synthetic_rgbd_frame.cpp perception/approximate_time_synchronizer_test.cpp

@@ -8,8 +8,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<const char*, 7> kPhases{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"};
-constexpr std::array<const char*, 5> kOutcomes{"in_progress", "completed", "aborted", "failed", "interrupted"};
 constexpr std::array<const char*, 4> kGroups{"queued", "paused", "running", "finished"};
 
 json vectorJson(const Vector3& vector) { return json::array({vector.x(), vector.y(), vector.z()}); }
@@ -19,22 +17,19 @@ json vectorJson(const Vector3& vector) { return json::array({vector.x(), vector.
 json missionView(const MissionViewInput& input) {
   const behaviors::MissionReport& report = input.report;
   json report_json = behaviors::toJson(report);
-  const std::string& state = report.state_path;
-  const std::size_t slash = state.find('/');
-  const std::string phase = state.substr(0, slash);
-  const std::string step = slash == std::string::npos ? std::string() : state.substr(slash + 1);
-  const double cure_s = report.cure.cure_s > 0.0 ? report.cure.cure_s : input.request.value("cure_s", 0.0);
-  const double remaining = report.cure.start_s ? report.cure.remaining_s : cure_s;
+  const behaviors::MissionStatePath state = report.state_path;
+  // Outside a phase (queued, paused, ended) the state itself stands in for the phase.
+  const std::string phase = state.phase() ? behaviors::missionPhaseName(*state.phase()) : state.text();
   json progress = {{"phase", phase},
-                   {"step", step},
-                   {"cure_s", cure_s},
-                   {"cure_remaining_s", remaining},
-                   {"cure_done_fraction", cure_s > 0.0 ? std::clamp(1.0 - remaining / cure_s, 0.0, 1.0) : 0.0}};
+                   {"step", std::string(state.step())},
+                   {"cure_s", report.cure.cure_s},
+                   {"cure_remaining_s", behaviors::cureRemaining(report)},
+                   {"cure_done_fraction", behaviors::cureDoneFraction(report)}};
   json view = {{"id", report.id},
-               {"state", state},
+               {"state", state.text()},
                {"outcome", behaviors::missionOutcomeName(report.outcome)},
                {"reason", report.reason},
-               {"paused_in", report.paused_in},
+               {"paused_in", report.paused_in ? report.paused_in->text() : std::string()},
                {"submitted_s", input.submitted_s},
                {"now_s", report.now_s},
                {"request", input.request},
@@ -65,30 +60,53 @@ json missionSummary(const json& view) {
           {"cure_remaining_s", remaining}};
 }
 
-bool isKnownStateFilter(const std::string& filter) {
-  const auto in = [&](const auto& list) {
-    return std::any_of(list.begin(), list.end(), [&](const char* name) { return filter == name; });
-  };
-  return in(kPhases) || in(kOutcomes) || in(kGroups);
+std::optional<StateFilter> StateFilter::parse(const std::string& text) {
+  StateFilter filter;
+  if (text.empty()) return filter;
+  if (const auto outcome = behaviors::missionOutcomeFromName(text)) {
+    filter.kind_ = Kind::outcome;
+    filter.outcome_ = *outcome;
+    return filter;
+  }
+  if (const auto phase = behaviors::missionPhaseFromName(text)) {
+    filter.kind_ = Kind::phase;
+    filter.phase_ = *phase;
+    return filter;
+  }
+  constexpr std::array<Kind, 4> kGroupKinds{Kind::queued, Kind::paused, Kind::running, Kind::finished};
+  for (std::size_t i = 0; i < kGroups.size(); ++i) {
+    if (text == kGroups[i]) {
+      filter.kind_ = kGroupKinds[i];
+      return filter;
+    }
+  }
+  return std::nullopt;
 }
+
+bool StateFilter::matches(behaviors::MissionStatePath state, behaviors::MissionOutcome outcome) const {
+  using behaviors::MissionOutcome;
+  using behaviors::MissionState;
+  switch (kind_) {
+    case Kind::all: return true;
+    case Kind::queued: return state == MissionState::queued;
+    case Kind::paused: return state == MissionState::paused;
+    case Kind::running:
+      return outcome == MissionOutcome::in_progress && state != MissionState::queued && state != MissionState::paused;
+    case Kind::finished: return outcome != MissionOutcome::in_progress;
+    case Kind::outcome: return outcome == outcome_;
+    case Kind::phase: return state.in(phase_);
+  }
+  return false;
+}
+
+bool isKnownStateFilter(const std::string& filter) { return StateFilter::parse(filter).has_value(); }
 
 std::string knownStateFilters() {
   std::string names;
   for (const char* name : kGroups) names += std::string(names.empty() ? "" : ", ") + name;
-  for (const char* name : kOutcomes) names += std::string(", ") + name;
-  for (const char* name : kPhases) names += std::string(", ") + name;
+  for (const auto outcome : behaviors::kMissionOutcomes) names += std::string(", ") + behaviors::missionOutcomeName(outcome);
+  for (const auto phase : behaviors::kMissionPhases) names += std::string(", ") + behaviors::missionPhaseName(phase);
   return names;
-}
-
-bool matchesStateFilter(const json& view, const std::string& filter) {
-  if (filter.empty()) return true;
-  const std::string state = view.value("state", "");
-  const std::string outcome = view.value("outcome", "");
-  if (filter == outcome) return true;
-  if (filter == "finished") return outcome != "in_progress";
-  if (filter == "queued" || filter == "paused") return state == filter;
-  if (filter == "running") return outcome == "in_progress" && state != "queued" && state != "paused";
-  return state == filter || state.rfind(filter + "/", 0) == 0;
 }
 
 json vehicleView(const orchestrator::FleetEntry& entry) {

@@ -23,6 +23,14 @@ bool settled(const json& view) {
                      [](const json& vehicle) { return settledStage(vehicle.value("stage", "")); });
 }
 
+// Interim: the state filter over a stored view (until the service keeps typed records).
+bool matchesStateFilter(const json& view, const std::string& filter) {
+  const auto parsed = StateFilter::parse(filter);
+  const auto state = behaviors::MissionStatePath::fromText(view.value("state", ""));
+  const auto outcome = behaviors::missionOutcomeFromName(view.value("outcome", ""));
+  return parsed && state && outcome && parsed->matches(*state, *outcome);
+}
+
 }  // namespace
 
 behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> OrchestratorMissionService::create(
@@ -96,7 +104,7 @@ bool OrchestratorMissionService::flush(std::vector<JournalEvent> events, const s
   write.events = std::move(events);
   for (const orchestrator::MissionTransitionEvent& transition : pending_transitions_) {
     write.events.push_back({0, transition.mission_id, "mission.state", transition.time_s,
-                            {{"from", transition.from}, {"to", transition.to}}});
+                            {{"from", transition.from.text()}, {"to", transition.to.text()}}});
     ids.insert(transition.mission_id);
   }
   pending_transitions_.clear();
@@ -184,7 +192,7 @@ void OrchestratorMissionService::step(double now_s) {
   std::vector<JournalEvent> ordered;
   for (const auto& transition : transitions) {
     ordered.push_back({0, transition.mission_id, "mission.state", transition.time_s,
-                       {{"from", transition.from}, {"to", transition.to}}});
+                       {{"from", transition.from.text()}, {"to", transition.to.text()}}});
     touched.push_back(transition.mission_id);
   }
   ordered.insert(ordered.end(), progress.begin(), progress.end());
@@ -228,7 +236,7 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   behaviors::MissionReport queued;
   queued.id = spec.id;
   queued.now_s = now_s_;
-  queued.state_path = "queued";
+  queued.state_path = behaviors::MissionState::queued;
   queued.cure.cure_s = spec.cure_s;
   queued.cure.remaining_s = spec.cure_s;
   const json initial_view = missionView({normalized, queued, now_s_, nullptr});

@@ -11,6 +11,7 @@
 
 #include "bondline/behaviors/mission_report.hpp"
 #include "bondline/behaviors/mission_policy.hpp"
+#include "bondline/behaviors/mission_state.hpp"
 #include "bondline/core/mission_messages.hpp"
 
 namespace bondline::behaviors::detail {
@@ -27,12 +28,6 @@ struct GoalRecord {
   bool sent() const { return goal.goal_id != 0; }
   bool live() const { return sent() && (!state || *state == SkillState::accepted || *state == SkillState::running); }
 };
-
-// The vehicle's duty, see VehicleDuty in mission_report.hpp.
-enum class DutyStage { in_mission, detaching, returning, landing, landed, idle, failed, lost };
-
-const char* dutyStageName(DutyStage stage);
-std::optional<DutyStage> dutyStageFromName(const std::string& name);
 
 struct VehicleContext {
   std::string id;

@@ -11,29 +11,10 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::pair<DutyStage, const char*>, 8> kDutyNames{{
-    {DutyStage::in_mission, "in_mission"},
-    {DutyStage::detaching, "detaching"},
-    {DutyStage::returning, "returning"},
-    {DutyStage::landing, "landing"},
-    {DutyStage::landed, "landed"},
-    {DutyStage::idle, "idle"},
-    {DutyStage::failed, "failed"},
-    {DutyStage::lost, "lost"},
-}};
-
 std::optional<SkillState> skillStateFromName(const std::string& name) {
   for (const SkillState state :
        {SkillState::accepted, SkillState::running, SkillState::succeeded, SkillState::failed, SkillState::cancelled}) {
     if (name == skillStateName(state)) return state;
-  }
-  return std::nullopt;
-}
-
-std::optional<MissionOutcome> outcomeFromName(const std::string& name) {
-  for (const MissionOutcome outcome :
-       {MissionOutcome::in_progress, MissionOutcome::completed, MissionOutcome::aborted, MissionOutcome::failed}) {
-    if (name == missionOutcomeName(outcome)) return outcome;
   }
   return std::nullopt;
 }
@@ -155,10 +136,22 @@ void readTimeline(JsonFields& parent, const char* key, std::vector<Record>& out,
   for (std::size_t i = 0; i < array->size(); ++i) {
     JsonFields fields((*array)[i], parent.field(key) + "[" + std::to_string(i) + "]", errors);
     Record record;
+    std::string name;
+    const std::size_t before = errors.size();
     if constexpr (std::is_same_v<Record, PhaseRecord>) {
-      fields.text("name", record.name);
+      fields.text("name", name);
+      if (const auto phase = missionPhaseFromName(name)) {
+        record.phase = *phase;
+      } else if (errors.size() == before) {
+        fields.error("name", "unknown phase '" + name + "'");
+      }
     } else {
-      fields.text("state", record.state);
+      fields.text("state", name);
+      if (const auto state = MissionStatePath::fromText(name)) {
+        record.state = *state;
+      } else if (errors.size() == before) {
+        fields.error("state", "unknown state '" + name + "'");
+      }
     }
     fields.number("start_s", record.start_s);
     fields.optionalNumber("end_s", record.end_s);
@@ -169,26 +162,12 @@ void readTimeline(JsonFields& parent, const char* key, std::vector<Record>& out,
 
 }  // namespace
 
-const char* dutyStageName(DutyStage stage) {
-  for (const auto& [candidate, name] : kDutyNames) {
-    if (candidate == stage) return name;
-  }
-  return "unknown";
-}
-
-std::optional<DutyStage> dutyStageFromName(const std::string& name) {
-  for (const auto& [candidate, candidate_name] : kDutyNames) {
-    if (name == candidate_name) return candidate;
-  }
-  return std::nullopt;
-}
-
 json toJson(const PhaseRecord& phase) {
-  return {{"name", phase.name}, {"start_s", phase.start_s}, {"end_s", optionalToJson(phase.end_s)}};
+  return {{"name", missionPhaseName(phase.phase)}, {"start_s", phase.start_s}, {"end_s", optionalToJson(phase.end_s)}};
 }
 
 json toJson(const PauseRecord& pause) {
-  return {{"state", pause.state}, {"start_s", pause.start_s}, {"end_s", optionalToJson(pause.end_s)}};
+  return {{"state", pause.state.text()}, {"start_s", pause.start_s}, {"end_s", optionalToJson(pause.end_s)}};
 }
 
 json toJson(const CureProgress& cure) {
@@ -262,7 +241,7 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
   fields.optionalNumber("contact_lost_at_s", parsed.contact_lost_at_s);
   std::string outcome;
   fields.text("outcome", outcome);
-  if (const auto known = outcomeFromName(outcome)) {
+  if (const auto known = missionOutcomeFromName(outcome); known && *known != MissionOutcome::interrupted) {
     parsed.outcome = *known;
   } else {
     fields.error("outcome", "unknown outcome " + outcome);

@@ -7,6 +7,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/behaviors/skill_dispatcher.hpp"
@@ -65,9 +67,10 @@ class MissionMachine {
   bool paused() const { return engine_.isActive(paused_); }
   bool finished() const { return context_.outcome != MissionOutcome::in_progress; }
   bool started() const { return engine_.running(); }
-  // "mission/active/cure/hold" -> "cure/hold", "mission/paused" -> "paused".
-  std::string relativePath(StateId state) const;
-  std::string pausedIn() const;
+  // The path of one of the engine's leaves ("mission/active/cure/hold" is
+  // cure_hold); not_started for anything else.
+  MissionStatePath pathOf(StateId state) const;
+  std::optional<MissionStatePath> pausedIn() const;
 
  private:
   enum class Role { sprayer, manipulator };
@@ -83,7 +86,7 @@ class MissionMachine {
   Role roleOf(StateId step) const;
   VehicleContext& vehicleFor(Role role);
   bool holdsOnPause(StateId step) const;
-  void enterPhase(const std::string& name, const Event& cause);
+  void enterPhase(MissionPhase phase, const Event& cause);
   void exitPhase(const Event& cause);
   void closeOpenRecords();
   void enterStep(StateId step, const Event& cause);
@@ -93,7 +96,7 @@ class MissionMachine {
   void pauseStep();
   void advanceTransitStage(StateId step);
   bool stepStatusIs(const Event& event, SkillState state) const;
-  std::string lastStepPath() const;
+  MissionStatePath lastStepPath() const;
   std::string stepFailureReason(const Event& event) const;
   PreflightVerdict preflightVerdict() const;
   bool usableDetection(const Event& event) const;
@@ -137,6 +140,8 @@ class MissionMachine {
   StateId approach_ = kNoState, contact_ = kNoState;
   StateId cure_ = kNoState, hold_ = kNoState, recover_ = kNoState, detach_ = kNoState;
   StateId paused_ = kNoState, completed_ = kNoState, aborted_ = kNoState, failed_ = kNoState;
+  // The naming of the engine's leaves as mission states (mission_state.hpp has their text).
+  std::vector<std::pair<StateId, MissionState>> leaf_states_;
 };
 
 }  // namespace bondline::behaviors::detail

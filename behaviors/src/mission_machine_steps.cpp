@@ -30,9 +30,9 @@ VehicleContext& MissionMachine::vehicleFor(Role role) {
 
 bool MissionMachine::holdsOnPause(StateId step) const { return step == contact_ || step == hold_ || step == recover_; }
 
-void MissionMachine::enterPhase(const std::string& name, const Event& cause) {
+void MissionMachine::enterPhase(MissionPhase phase, const Event& cause) {
   if (cause.name == kResumeEvent) return;
-  context_.phases.push_back(PhaseRecord{name, engine_.now(), std::nullopt});
+  context_.phases.push_back(PhaseRecord{phase, engine_.now(), std::nullopt});
 }
 
 void MissionMachine::exitPhase(const Event& cause) {
@@ -183,7 +183,7 @@ void MissionMachine::startStepDeadline(StateId step, const SkillGoal& goal) {
 
 void MissionMachine::pauseStep() {
   const StateId step = engine_.historyRecord(active_).value_or(preflight_);
-  context_.pauses.push_back(PauseRecord{relativePath(step), engine_.now(), std::nullopt});
+  context_.pauses.push_back(PauseRecord{pathOf(step), engine_.now(), std::nullopt});
   if (step == preflight_ || holdsOnPause(step)) return;
   VehicleContext& vehicle = vehicleFor(roleOf(step));
   const GoalRecord& record = vehicle.goal;
@@ -205,14 +205,14 @@ bool MissionMachine::stepStatusIs(const Event& event, SkillState state) const {
   return status != nullptr && status->goal_id == context_.step_goal_id && status->state == state;
 }
 
-std::string MissionMachine::lastStepPath() const {
-  return relativePath(engine_.historyRecord(active_).value_or(engine_.activeLeaf()));
+MissionStatePath MissionMachine::lastStepPath() const {
+  return pathOf(engine_.historyRecord(active_).value_or(engine_.activeLeaf()));
 }
 
 std::string MissionMachine::stepFailureReason(const Event& event) const {
   const auto* status = event.payloadAs<SkillStatus>();
   const char* what = status->state == SkillState::failed ? " failed" : " was cancelled by its agent";
-  return lastStepPath() + ": " + skillKindName(status->kind) + " on " + status->vehicle_id + what +
+  return lastStepPath().text() + ": " + skillKindName(status->kind) + " on " + status->vehicle_id + what +
          (status->reason.empty() ? std::string() : ": " + status->reason);
 }
 

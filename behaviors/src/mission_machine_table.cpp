@@ -66,18 +66,35 @@ void MissionMachine::buildTable() {
   aborted_ = m.addState("aborted", m.root());
   failed_ = m.addState("failed", m.root());
   m.setHistory(active_, HistoryKind::deep);
+  leaf_states_ = {{preflight_, MissionState::preflight},
+                  {spray_transit_, MissionState::spray_transit},
+                  {spraying_, MissionState::spray_spraying},
+                  {spray_clear_, MissionState::spray_clear},
+                  {detect_transit_, MissionState::detect_transit},
+                  {search_, MissionState::detect_search},
+                  {lock_, MissionState::detect_lock},
+                  {approach_, MissionState::approach},
+                  {contact_, MissionState::contact},
+                  {hold_, MissionState::cure_hold},
+                  {recover_, MissionState::cure_recover},
+                  {detach_, MissionState::detach},
+                  {paused_, MissionState::paused},
+                  {completed_, MissionState::completed},
+                  {aborted_, MissionState::aborted},
+                  {failed_, MissionState::failed}};
 
   // Phases keep the timeline; steps send their goals.
   for (const StateId phase : {preflight_, spray_, detect_, approach_, contact_, cure_, detach_}) {
     m.onExit(phase, [this](const Event& cause) { exitPhase(cause); });
   }
-  for (const StateId phase : {spray_, detect_}) {
-    m.onEntry(phase, [this, name = m.nameOf(phase)](const Event& cause) { enterPhase(name, cause); });
+  for (const auto [state, phase] : {std::pair{spray_, MissionPhase::spray}, {detect_, MissionPhase::detect}}) {
+    m.onEntry(state, [this, phase](const Event& cause) { enterPhase(phase, cause); });
   }
-  for (const StateId phase : {approach_, contact_, detach_}) {
-    m.onEntry(phase, [this, phase, name = m.nameOf(phase)](const Event& cause) {
-      enterPhase(name, cause);
-      enterStep(phase, cause);
+  for (const auto [state, phase] : {std::pair{approach_, MissionPhase::approach}, {contact_, MissionPhase::contact},
+                                    {detach_, MissionPhase::detach}}) {
+    m.onEntry(state, [this, state, phase](const Event& cause) {
+      enterPhase(phase, cause);
+      enterStep(state, cause);
     });
   }
   for (const StateId step :
@@ -85,12 +102,12 @@ void MissionMachine::buildTable() {
     m.onEntry(step, [this, step](const Event& cause) { enterStep(step, cause); });
   }
   m.onEntry(preflight_, [this](const Event& cause) {
-    enterPhase("preflight", cause);
+    enterPhase(MissionPhase::preflight, cause);
     engine_.startTimer(kPreflightTimeout, engine_.now() + policy_.preflight_timeout_s, preflight_);
     engine_.dispatch(Event(kPreflightCheckEvent));
   });
   m.onEntry(cure_, [this](const Event& cause) {
-    enterPhase("cure", cause);
+    enterPhase(MissionPhase::cure, cause);
     if (cause.name == kResumeEvent || context_.cure.start_s) return;
     context_.cure.start_s = engine_.now();
     context_.cure.remaining_s = spec_.cure_s;
@@ -209,7 +226,7 @@ void MissionMachine::addStepFailures() {
       [this](const Event& e) { return stepFailureReason(e); });
   failWith(active_, kStepDeadline, {}, [this](const Event& e) {
     const SkillGoal& goal = vehicleFor(roleOf(engine_.historyRecord(active_).value_or(preflight_))).goal.goal;
-    return lastStepPath() + ": " + skillKindName(goal.kind) + " on " + goal.vehicle_id +
+    return lastStepPath().text() + ": " + skillKindName(goal.kind) + " on " + goal.vehicle_id +
            " did not finish by its deadline t = " + seconds(e.payloadAs<TimerExpired>()->deadline_s);
   });
 }
@@ -244,18 +261,18 @@ void MissionMachine::addCureTransitions() {
   });
 }
 
-std::string MissionMachine::relativePath(StateId state) const {
-  std::string path = engine_.pathOf(state);
-  for (const std::string prefix : {"mission/active/", "mission/"}) {
-    if (path.rfind(prefix, 0) == 0) return path.substr(prefix.size());
+MissionStatePath MissionMachine::pathOf(StateId state) const {
+  for (const auto& [leaf, named] : leaf_states_) {
+    if (leaf == state) return named;
   }
-  return path;
+  return MissionState::not_started;
 }
 
-std::string MissionMachine::pausedIn() const {
-  if (!paused()) return {};
+std::optional<MissionStatePath> MissionMachine::pausedIn() const {
+  if (!paused()) return std::nullopt;
   const auto record = engine_.historyRecord(active_);
-  return record ? relativePath(*record) : std::string();
+  if (!record) return std::nullopt;
+  return pathOf(*record);
 }
 
 }  // namespace bondline::behaviors::detail

@@ -98,9 +98,9 @@ BehaviorStatus SensorMountMission::abort(std::string reason) {
 const MissionSpec& SensorMountMission::spec() const { return machine_->spec(); }
 const MissionPolicy& SensorMountMission::policy() const { return machine_->policy(); }
 
-std::string SensorMountMission::statePath() const {
+MissionStatePath SensorMountMission::statePath() const {
   const StateMachine& engine = machine_->engine();
-  return engine.running() ? machine_->relativePath(engine.activeLeaf()) : std::string();
+  return engine.running() ? machine_->pathOf(engine.activeLeaf()) : MissionStatePath();
 }
 
 std::string SensorMountMission::enginePath() const { return machine_->engine().activePath(); }
@@ -123,8 +123,8 @@ MissionReport SensorMountMission::report() const {
   report.pauses = context.pauses;
   report.cure = context.cure;
   report.results = context.results;
-  report.vehicles = {{context.sprayer.id, "sprayer", detail::dutyStageName(context.sprayer.duty)},
-                     {context.manipulator.id, "manipulator", detail::dutyStageName(context.manipulator.duty)}};
+  report.vehicles = {{context.sprayer.id, VehicleType::sprayer, context.sprayer.duty},
+                     {context.manipulator.id, VehicleType::manipulator, context.manipulator.duty}};
   report.warnings = context.warnings;
   report.ignored_messages = context.ignored_messages;
   return report;
@@ -135,10 +135,10 @@ bool SensorMountMission::holdsVehicle(const std::string& vehicle_id) const {
   for (const detail::VehicleContext* vehicle : {&context.sprayer, &context.manipulator}) {
     if (vehicle->id != vehicle_id) continue;
     switch (vehicle->duty) {
-      case detail::DutyStage::in_mission:
-      case detail::DutyStage::detaching:
-      case detail::DutyStage::returning:
-      case detail::DutyStage::landing: return true;
+      case DutyStage::in_mission:
+      case DutyStage::detaching:
+      case DutyStage::returning:
+      case DutyStage::landing: return true;
       default: return false;
     }
   }
@@ -152,18 +152,18 @@ nlohmann::json SensorMountMission::snapshot() const {
           {"machine", machine_->engine().snapshot()}};
 }
 
-void SensorMountMission::setTransitionListener(std::function<void(const TransitionRecord&)> listener) {
+void SensorMountMission::setTransitionListener(std::function<void(const MissionTransition&)> listener) {
   if (!listener) {
     machine_->engine().setTransitionObserver({});
     return;
   }
   detail::MissionMachine* machine = machine_.get();
   machine_->engine().setTransitionObserver([machine, listener = std::move(listener)](const TransitionRecord& record) {
-    TransitionRecord relative = record;
-    for (std::string* path : {&relative.from, &relative.to}) {
-      if (const auto state = machine->engine().findState(*path)) *path = machine->relativePath(*state);
-    }
-    listener(relative);
+    const auto pathOf = [machine](const std::string& engine_path) {
+      const auto state = machine->engine().findState(engine_path);
+      return state ? machine->pathOf(*state) : MissionStatePath();
+    };
+    listener(MissionTransition{record.time_s, pathOf(record.from), pathOf(record.to)});
   });
 }
 

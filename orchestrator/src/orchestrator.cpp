@@ -47,8 +47,8 @@ std::vector<FieldIssue> Orchestrator::submit(const MissionSpec& spec, double now
   slot->mission = std::move(created.value());
   slot->submitted_s = now_s;
   const std::string id = spec.id;
-  slot->mission->setTransitionListener([this, id](const behaviors::TransitionRecord& record) {
-    if (transition_listener_) transition_listener_({id, record.time_s, record.from, record.to});
+  slot->mission->setTransitionListener([this, id](const behaviors::MissionTransition& transition) {
+    if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
   missions_.push_back(std::move(slot));
   startQueued(now_s);
@@ -75,8 +75,8 @@ behaviors::BehaviorStatus Orchestrator::adopt(const nlohmann::json& snapshot, do
   for (const std::string& vehicle : held) {
     if (slot->mission->holdsVehicle(vehicle)) fleet_.allocate(vehicle, id);
   }
-  slot->mission->setTransitionListener([this, id](const behaviors::TransitionRecord& record) {
-    if (transition_listener_) transition_listener_({id, record.time_s, record.from, record.to});
+  slot->mission->setTransitionListener([this, id](const behaviors::MissionTransition& transition) {
+    if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
   missions_.push_back(std::move(slot));
   return behaviors::BehaviorStatus::success();
@@ -172,10 +172,12 @@ std::optional<behaviors::MissionReport> Orchestrator::report(const std::string& 
   behaviors::MissionReport report;
   report.id = slot->spec.id;
   report.now_s = now_s_;
+  report.cure.cure_s = slot->spec.cure_s;
+  report.cure.remaining_s = slot->spec.cure_s;
   if (slot->cancelled_reason.empty()) {
-    report.state_path = "queued";
+    report.state_path = behaviors::MissionState::queued;
   } else {
-    report.state_path = "aborted";
+    report.state_path = behaviors::MissionState::aborted;
     report.outcome = behaviors::MissionOutcome::aborted;
     report.reason = slot->cancelled_reason;
   }

@@ -66,9 +66,9 @@ TEST(ApiEvents, MissionStreamShowsItsOwnEventsAndEndsWithTheMission) {
   ASSERT_EQ(fake.post("/v1/missions", validMissionRequest()).status, 201);
   std::thread mover([&] {
     std::this_thread::sleep_for(milliseconds(50));
-    fake.service.moveTo("m-1", "spray/transit");
+    fake.service.moveTo("m-1", behaviors::MissionState::spray_transit);
     fake.service.emitServiceEvents(3);
-    fake.service.moveTo("m-1", "cure/hold");
+    fake.service.moveTo("m-1", behaviors::MissionState::cure_hold);
     fake.service.setCureRemaining("m-1", 12.5);
     fake.service.finish("m-1", behaviors::MissionOutcome::completed);
   });

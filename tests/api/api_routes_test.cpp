@@ -173,7 +173,7 @@ TEST(ApiRoutes, IllegalTransitionsAre409AndChangeNothing) {
   ServedFake fake;
   ASSERT_EQ(fake.post("/v1/missions", validMissionRequest()).status, 201);
   ASSERT_EQ(fake.post("/v1/missions", validMissionRequest()).status, 201);  // m-2 queued behind m-1
-  fake.service.moveTo("m-1", "cure/hold");
+  fake.service.moveTo("m-1", behaviors::MissionState::cure_hold);
   const Unchanged running(fake);
   const api::ClientResponse resume = fake.post("/v1/missions/m-1/resume", nullptr);
   EXPECT_EQ(resume.status, 409);
@@ -197,7 +197,7 @@ TEST(ApiRoutes, IllegalTransitionsAre409AndChangeNothing) {
 TEST(ApiRoutes, PauseResumeAndAbortAnswerWithTheMission) {
   ServedFake fake;
   ASSERT_EQ(fake.post("/v1/missions", validMissionRequest()).status, 201);
-  fake.service.moveTo("m-1", "cure/hold");
+  fake.service.moveTo("m-1", behaviors::MissionState::cure_hold);
   const api::ClientResponse paused = fake.post("/v1/missions/m-1/pause", nullptr);
   ASSERT_EQ(paused.status, 200) << paused.body;
   EXPECT_EQ(bodyOf(paused)["state"], "paused");
@@ -279,7 +279,7 @@ TEST(ApiRoutes, QueriesAreChecked) {
   ServedFake fake;
   ASSERT_EQ(fake.post("/v1/missions", validMissionRequest()).status, 201);
   ASSERT_EQ(fake.post("/v1/missions", validMissionRequest()).status, 201);
-  fake.service.moveTo("m-1", "cure/hold");
+  fake.service.moveTo("m-1", behaviors::MissionState::cure_hold);
   EXPECT_THAT(bodyOf(fake.get("/v1/missions?state=queued"))["missions"], SizeIs(1));
   EXPECT_EQ(bodyOf(fake.get("/v1/missions?state=cure"))["missions"][0]["id"], "m-1");
   EXPECT_THAT(bodyOf(fake.get("/v1/missions?state=running"))["missions"], SizeIs(1));

@@ -29,7 +29,7 @@ TEST(MissionCli, SubmitGetListAndCommands) {
   ASSERT_EQ(coordinates.exit_code, 0) << coordinates.output;
   EXPECT_THAT(coordinates.output, HasSubstr("\"id\":\"deck-2\""));
 
-  fake.service.moveTo("m-1", "cure/hold");
+  fake.service.moveTo("m-1", behaviors::MissionState::cure_hold);
   fake.service.setCureRemaining("m-1", 12.0);
   const CommandResult got = runBondline("mission " + at + " get m-1");
   ASSERT_EQ(got.exit_code, 0) << got.output;
@@ -80,7 +80,7 @@ TEST(MissionCli, WatchShowsPhasesAndCureProgressUntilTheEnd) {
   auto watched = std::async(std::launch::async, [&] { return runBondline("mission " + server(fake) + " watch m-1"); });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   fake.service.setTime(40.0);
-  fake.service.moveTo("m-1", "cure/hold");
+  fake.service.moveTo("m-1", behaviors::MissionState::cure_hold);
   fake.service.setTime(52.5);
   fake.service.setCureRemaining("m-1", 17.5);
   fake.service.setTime(90.0);

@@ -11,6 +11,7 @@ namespace {
 
 using testing::MissionHarness;
 using Strings = std::vector<std::string>;
+using States = std::vector<MissionStatePath>;
 
 std::vector<SkillGoal> goalsOfKind(const MissionHarness& harness, SkillKind kind) {
   std::vector<SkillGoal> found;
@@ -27,14 +28,15 @@ double firstStepAtOrAfter(double time) {
 
 TEST(MissionCureTest, GivenContactLostDuringTheCureThenItRecoversAndHoldsExactlyTheTimeStillOwed) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const double hold_started_on_agent = harness.now + MissionHarness::kStep;  // the agent starts it next step
   const double gap_start = harness.now + 10.05;
   harness.fleet.contact_gaps = {{gap_start, gap_start + 1.0}};
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
-  const Strings tail(harness.visited.end() - 5, harness.visited.end());
-  EXPECT_EQ(tail, (Strings{"cure/hold", "cure/recover", "cure/hold", "detach", "completed"}));
+  const States tail(harness.visited.end() - 5, harness.visited.end());
+  EXPECT_EQ(tail, (States{MissionState::cure_hold, MissionState::cure_recover, MissionState::cure_hold,
+                          MissionState::detach, MissionState::completed}));
 
   const std::vector<SkillGoal> holds = goalsOfKind(harness, SkillKind::hold);
   ASSERT_EQ(holds.size(), 2U);
@@ -61,10 +63,10 @@ TEST(MissionCureTest, GivenContactLostDuringTheCureThenItRecoversAndHoldsExactly
 TEST(MissionCureTest, GivenTheAgentKeepsHoldingThroughALossThenTheDebounceOnStatesStartsTheRecovery) {
   MissionHarness harness;
   harness.fleet.hold_fails_on_contact_loss = false;
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const double gap_start = harness.now + 8.05;
   harness.fleet.contact_gaps = {{gap_start, gap_start + 1.5}};
-  ASSERT_TRUE(harness.runUntilState("cure/recover"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_recover));
   // First state without contact one step into the gap, then the 0.5 s debounce.
   EXPECT_NEAR(harness.now, firstStepAtOrAfter(gap_start) + MissionHarness::kStep + 0.5, 1e-9);
   EXPECT_EQ(harness.dispatcher.goals.back().kind, SkillKind::contact);
@@ -76,7 +78,7 @@ TEST(MissionCureTest, GivenTheAgentKeepsHoldingThroughALossThenTheDebounceOnStat
 TEST(MissionCureTest, GivenABlipShorterThanTheDebounceThenTheCureGoesOnUntouched) {
   MissionHarness harness;
   harness.fleet.hold_fails_on_contact_loss = false;
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   harness.fleet.contact_gaps = {{harness.now + 8.05, harness.now + 8.25}};
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
@@ -90,7 +92,7 @@ TEST(MissionCureTest, GivenMoreLossesThanRecoveriesAllowedThenTheMissionFailsCou
   MissionPolicy policy = testing::testPolicy();
   policy.max_recoveries = 2;
   MissionHarness harness(spec, policy);
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const double t = harness.now;
   harness.fleet.contact_gaps = {{t + 5.05, t + 6.05}, {t + 15.05, t + 16.05}, {t + 25.05, t + 26.05}};
   ASSERT_TRUE(harness.runToEnd());
@@ -102,7 +104,7 @@ TEST(MissionCureTest, GivenMoreLossesThanRecoveriesAllowedThenTheMissionFailsCou
 
 TEST(MissionCureTest, GivenContactCannotBeRegainedThenTheOutOfContactBudgetFailsTheMission) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const double gap_start = harness.now + 5.05;
   harness.fleet.contact_gaps = {{gap_start, gap_start + 500.0}};
   ASSERT_TRUE(harness.runToEnd());
@@ -115,7 +117,7 @@ TEST(MissionCureTest, GivenContactCannotBeRegainedThenTheOutOfContactBudgetFails
 TEST(MissionCureTest, GivenAHoldThatNeverReportsSuccessThenTheCureDeadlineFailsTheMission) {
   MissionHarness harness;
   harness.fleet.stuck.insert(SkillKind::hold);
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const double cure_start = harness.now;
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
@@ -133,7 +135,7 @@ TEST(MissionCureTest, GivenAHoldFailingForAnotherReasonThenTheMissionFailsWithou
 
 TEST(MissionCureTest, GivenContactBeginsWhilePausedThenItCountsForTheWorklife) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("contact"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::contact));
   ASSERT_TRUE(harness.mission->pause().ok());
   harness.runUntil([&] { return harness.mission->report().results.contact_start_s.has_value(); }, 10.0);
   EXPECT_TRUE(harness.mission->paused());
@@ -145,32 +147,32 @@ TEST(MissionCureTest, GivenContactBeginsWhilePausedThenItCountsForTheWorklife) {
 
 // A snapshot taken in this step, restored into a fresh mission: from then on
 // both see the same messages and must send the same goals and end the same.
-class MissionSnapshotTest : public ::testing::TestWithParam<std::string> {};
+class MissionSnapshotTest : public ::testing::TestWithParam<MissionStatePath> {};
 
 TEST_P(MissionSnapshotTest, GivenASnapshotInThisStepThenTheRestoredMissionBehavesIdentically) {
   // Runs are deterministic: a probe tells when the hold begins.
   MissionHarness probe;
-  ASSERT_TRUE(probe.runUntilState("cure/hold"));
+  ASSERT_TRUE(probe.runUntilState(MissionState::cure_hold));
   const double hold_entered = probe.now;
   // A contact loss scripted for both, after the snapshot in the cure cases.
   MissionHarness harness;
   harness.fleet.contact_gaps = {{hold_entered + 12.05, hold_entered + 13.05}};
-  const std::string step = GetParam();
-  if (step == "paused") {
-    ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  const MissionStatePath step = GetParam();
+  if (step == MissionState::paused) {
+    ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
     harness.runUntil([] { return false; }, 4.0);
     ASSERT_TRUE(harness.mission->pause().ok());
     harness.runUntil([] { return false; }, 2.0);
   } else {
     ASSERT_TRUE(harness.runUntilState(step));
-    harness.runUntil([] { return false; }, step == "cure/hold" ? 6.0 : 0.5);
+    harness.runUntil([] { return false; }, step == MissionState::cure_hold ? 6.0 : 0.5);
     ASSERT_EQ(harness.mission->statePath(), step);
   }
   auto restored = MissionHarness::restoredFrom(harness);
   EXPECT_EQ(restored->mission->statePath(), harness.mission->statePath());
   EXPECT_EQ(restored->mission->snapshot(), harness.mission->snapshot());
   EXPECT_EQ(toJson(restored->mission->report()), toJson(harness.mission->report()));
-  if (step == "paused") {
+  if (step == MissionState::paused) {
     ASSERT_TRUE(harness.mission->resume().ok());
     ASSERT_TRUE(restored->mission->resume().ok());
   }
@@ -197,17 +199,21 @@ TEST_P(MissionSnapshotTest, GivenASnapshotInThisStepThenTheRestoredMissionBehave
 }
 
 INSTANTIATE_TEST_SUITE_P(Steps, MissionSnapshotTest,
-                         ::testing::Values("spray/spraying", "detect/lock", "approach", "cure/hold", "cure/recover",
-                                           "paused"),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param;
+                         ::testing::Values(MissionStatePath(MissionState::spray_spraying),
+                                           MissionStatePath(MissionState::detect_lock),
+                                           MissionStatePath(MissionState::approach),
+                                           MissionStatePath(MissionState::cure_hold),
+                                           MissionStatePath(MissionState::cure_recover),
+                                           MissionStatePath(MissionState::paused)),
+                         [](const ::testing::TestParamInfo<MissionStatePath>& info) {
+                           std::string name = info.param.text();
                            for (char& c : name) c = c == '/' ? '_' : c;
                            return name;
                          });
 
 TEST(MissionSnapshotTest, GivenABrokenSnapshotThenRestoreRefusesItSayingWhy) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const nlohmann::json good = harness.mission->snapshot();
   testing::RecordingDispatcher dispatcher;
   const auto refuse = [&](nlohmann::json snapshot, const std::string& expected) {

@@ -13,10 +13,10 @@ using Strings = std::vector<std::string>;
 
 // Drives a fresh mission into `step` and `extra_s` beyond. cure/recover needs a
 // loss of contact: one is scripted 5 s into the hold, lasting 3 s.
-void driveTo(MissionHarness& harness, const std::string& step, double extra_s = 0.0) {
-  if (step != "preflight") {
-    if (step == "cure/recover") {
-      ASSERT_TRUE(harness.runUntilState("cure/hold"));
+void driveTo(MissionHarness& harness, MissionStatePath step, double extra_s = 0.0) {
+  if (step != MissionState::preflight) {
+    if (step == MissionState::cure_recover) {
+      ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
       harness.fleet.contact_gaps = {{harness.now + 5.05, harness.now + 8.05}};
     }
     ASSERT_TRUE(harness.runUntilState(step)) << step;
@@ -26,10 +26,10 @@ void driveTo(MissionHarness& harness, const std::string& step, double extra_s = 
 }
 
 struct AbortCase {
-  std::string step;
+  MissionStatePath step;
   Strings sent_at_abort;  // goals sent by the abort itself
-  std::string manipulator_duty_after;
-  friend void PrintTo(const AbortCase& c, std::ostream* os) { *os << c.step; }
+  DutyStage manipulator_duty_after;
+  friend void PrintTo(const AbortCase& c, std::ostream* os) { *os << c.step.text(); }
 };
 
 class MissionAbortTest : public ::testing::TestWithParam<AbortCase> {};
@@ -42,21 +42,21 @@ TEST_P(MissionAbortTest, GivenAnAbortInThisStepThenTheVehiclesAreMadeSafeAndTheO
   ASSERT_TRUE(harness.mission->abort("operator test").ok());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::aborted);
   EXPECT_EQ(harness.mission->reason(), "operator test");
-  EXPECT_EQ(harness.mission->statePath(), "aborted");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::aborted);
   EXPECT_EQ(harness.goalsSince(before), c.sent_at_abort);
   const MissionReport report = harness.mission->report();
-  for (const PhaseRecord& phase : report.phases) EXPECT_TRUE(phase.end_s.has_value()) << phase.name;
+  for (const PhaseRecord& phase : report.phases) EXPECT_TRUE(phase.end_s.has_value()) << missionPhaseName(phase.phase);
   EXPECT_EQ(report.phases.back().end_s, harness.now);
 
   // Afterwards every vehicle that flew goes home and lands, whatever it did first.
   ASSERT_TRUE(harness.runUntilVehiclesHome());
-  EXPECT_EQ(harness.duty("manipulator"), c.manipulator_duty_after);
+  EXPECT_EQ(harness.duty(VehicleType::manipulator), c.manipulator_duty_after);
   const Strings after = harness.goalsSince(before);
-  if (c.manipulator_duty_after == "landed") {
+  if (c.manipulator_duty_after == DutyStage::landed) {
     ASSERT_GE(after.size(), 2U);
     EXPECT_EQ(after.back(), "manipulator land");
   }
-  if (c.step == "cure/hold" || c.step == "cure/recover" || c.step == "detach") {
+  if (c.step == MissionState::cure_hold || c.step == MissionState::cure_recover || c.step == MissionState::detach) {
     const Strings tail(after.end() - 2, after.end());
     EXPECT_EQ(tail, (Strings{"manipulator go_to", "manipulator land"}));
   }
@@ -64,29 +64,29 @@ TEST_P(MissionAbortTest, GivenAnAbortInThisStepThenTheVehiclesAreMadeSafeAndTheO
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryStep, MissionAbortTest,
-                         ::testing::Values(AbortCase{"preflight", {}, "idle"},
-                                           AbortCase{"spray/transit", {"sprayer go_to"}, "idle"},
-                                           AbortCase{"spray/spraying", {"sprayer go_to"}, "idle"},
-                                           AbortCase{"spray/clear", {"sprayer go_to"}, "idle"},
-                                           AbortCase{"detect/transit", {"manipulator go_to"}, "landed"},
-                                           AbortCase{"detect/search", {"manipulator go_to"}, "landed"},
-                                           AbortCase{"detect/lock", {"manipulator go_to"}, "landed"},
-                                           AbortCase{"approach", {"manipulator go_to"}, "landed"},
-                                           AbortCase{"contact", {"manipulator go_to"}, "landed"},
-                                           AbortCase{"cure/hold", {"manipulator detach"}, "landed"},
-                                           AbortCase{"cure/recover", {"manipulator detach"}, "landed"},
-                                           AbortCase{"detach", {}, "landed"}),
+                         ::testing::Values(AbortCase{MissionState::preflight, {}, DutyStage::idle},
+                                           AbortCase{MissionState::spray_transit, {"sprayer go_to"}, DutyStage::idle},
+                                           AbortCase{MissionState::spray_spraying, {"sprayer go_to"}, DutyStage::idle},
+                                           AbortCase{MissionState::spray_clear, {"sprayer go_to"}, DutyStage::idle},
+                                           AbortCase{MissionState::detect_transit, {"manipulator go_to"}, DutyStage::landed},
+                                           AbortCase{MissionState::detect_search, {"manipulator go_to"}, DutyStage::landed},
+                                           AbortCase{MissionState::detect_lock, {"manipulator go_to"}, DutyStage::landed},
+                                           AbortCase{MissionState::approach, {"manipulator go_to"}, DutyStage::landed},
+                                           AbortCase{MissionState::contact, {"manipulator go_to"}, DutyStage::landed},
+                                           AbortCase{MissionState::cure_hold, {"manipulator detach"}, DutyStage::landed},
+                                           AbortCase{MissionState::cure_recover, {"manipulator detach"}, DutyStage::landed},
+                                           AbortCase{MissionState::detach, {}, DutyStage::landed}),
                          [](const ::testing::TestParamInfo<AbortCase>& info) {
-                           std::string name = info.param.step;
+                           std::string name = info.param.step.text();
                            for (char& c : name) c = c == '/' ? '_' : c;
                            return name;
                          });
 
 TEST(MissionAbortTest, GivenTheSensorTouchesTheSurfaceDuringContactThenAnAbortDetachesFirst) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("contact"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::contact));
   ASSERT_TRUE(harness.runUntil([&] { return harness.mission->report().results.contact_start_s.has_value(); }));
-  ASSERT_EQ(harness.mission->statePath(), "contact");
+  ASSERT_EQ(harness.mission->statePath(), MissionState::contact);
   const std::size_t before = harness.dispatcher.goals.size();
   ASSERT_TRUE(harness.mission->abort("").ok());
   EXPECT_EQ(harness.mission->reason(), "aborted by the operator");
@@ -95,7 +95,7 @@ TEST(MissionAbortTest, GivenTheSensorTouchesTheSurfaceDuringContactThenAnAbortDe
 
 TEST(MissionAbortTest, GivenAPausedCureThenAnAbortDetachesAndLands) {
   MissionHarness harness;
-  driveTo(harness, "cure/hold", 3.0);
+  driveTo(harness, MissionState::cure_hold, 3.0);
   ASSERT_TRUE(harness.mission->pause().ok());
   harness.runUntil([] { return false; }, 2.0);
   const std::size_t before = harness.dispatcher.goals.size();
@@ -110,12 +110,12 @@ TEST(MissionAbortTest, GivenAPausedCureThenAnAbortDetachesAndLands) {
 }
 
 struct PauseCase {
-  std::string step;
+  MissionStatePath step;
   double extra_s;  // how far into the step the pause comes
   Strings sent_at_pause;
   Strings sent_at_resume;
-  std::string state_after_resume;  // empty: the step itself
-  friend void PrintTo(const PauseCase& c, std::ostream* os) { *os << c.step; }
+  std::optional<MissionStatePath> state_after_resume;  // none: the step itself
+  friend void PrintTo(const PauseCase& c, std::ostream* os) { *os << c.step.text(); }
 };
 
 class MissionPauseTest : public ::testing::TestWithParam<PauseCase> {};
@@ -128,7 +128,7 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
   const std::uint64_t running_goal = before_pause > 0 ? harness.dispatcher.goals.back().goal_id : 0;
   ASSERT_TRUE(harness.mission->pause().ok());
   EXPECT_TRUE(harness.mission->paused());
-  EXPECT_EQ(harness.mission->statePath(), "paused");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::paused);
   EXPECT_EQ(harness.mission->report().paused_in, c.step);
   EXPECT_EQ(harness.goalsSince(before_pause), c.sent_at_pause);
   if (!c.sent_at_pause.empty()) {
@@ -137,11 +137,11 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
 
   const std::size_t after_pause = harness.dispatcher.goals.size();
   harness.runUntil([] { return false; }, 3.0);
-  EXPECT_EQ(harness.mission->statePath(), "paused");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::paused);
   const std::size_t before_resume = harness.dispatcher.goals.size();
   EXPECT_EQ(before_resume, after_pause) << "nothing is sent while paused";
   ASSERT_TRUE(harness.mission->resume().ok());
-  EXPECT_EQ(harness.mission->statePath(), c.state_after_resume.empty() ? c.step : c.state_after_resume);
+  EXPECT_EQ(harness.mission->statePath(), c.state_after_resume.value_or(c.step));
   EXPECT_EQ(harness.goalsSince(before_resume), c.sent_at_resume);
   for (std::size_t i = before_resume; i < harness.dispatcher.goals.size(); ++i) {
     EXPECT_GT(harness.dispatcher.goals[i].goal_id, running_goal) << "a resumed step uses a new goal id";
@@ -154,7 +154,7 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
   EXPECT_EQ(report.pauses[0].state, c.step);
   EXPECT_NEAR(*report.pauses[0].end_s - report.pauses[0].start_s, 3.0, 1e-9);
   Strings phase_names;
-  for (const PhaseRecord& phase : report.phases) phase_names.push_back(phase.name);
+  for (const PhaseRecord& phase : report.phases) phase_names.push_back(missionPhaseName(phase.phase));
   EXPECT_EQ(phase_names, (Strings{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"}))
       << "a pause does not split a phase";
 }
@@ -162,29 +162,29 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
 INSTANTIATE_TEST_SUITE_P(EveryStep, MissionPauseTest,
                          ::testing::Values(
                              // Preflight re-checks on resume, finds fresh states and moves on at once.
-                             PauseCase{"preflight", 0.0, {}, {"sprayer take_off"}, "spray/transit"},
+                             PauseCase{MissionState::preflight, 0.0, {}, {"sprayer take_off"}, MissionState::spray_transit},
                              // The cancelled take-off left the vehicle armed: transit goes on with go_to.
-                             PauseCase{"spray/transit", 0.0, {"sprayer cancel take_off"}, {"sprayer go_to"}, {}},
-                             PauseCase{"spray/spraying", 1.0, {"sprayer cancel spray"}, {"sprayer spray"}, {}},
-                             PauseCase{"spray/clear", 1.0, {"sprayer cancel go_to"}, {"sprayer go_to"}, {}},
+                             PauseCase{MissionState::spray_transit, 0.0, {"sprayer cancel take_off"}, {"sprayer go_to"}, {}},
+                             PauseCase{MissionState::spray_spraying, 1.0, {"sprayer cancel spray"}, {"sprayer spray"}, {}},
+                             PauseCase{MissionState::spray_clear, 1.0, {"sprayer cancel go_to"}, {"sprayer go_to"}, {}},
                              PauseCase{
-                                 "detect/transit", 0.0, {"manipulator cancel take_off"}, {"manipulator go_to"}, {}},
-                             PauseCase{"detect/search", 1.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
-                             PauseCase{"detect/lock", 0.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
-                             PauseCase{"approach", 2.0, {"manipulator cancel approach"}, {"manipulator approach"}, {}},
+                                 MissionState::detect_transit, 0.0, {"manipulator cancel take_off"}, {"manipulator go_to"}, {}},
+                             PauseCase{MissionState::detect_search, 1.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
+                             PauseCase{MissionState::detect_lock, 0.0, {"manipulator cancel survey"}, {"manipulator survey"}, {}},
+                             PauseCase{MissionState::approach, 2.0, {"manipulator cancel approach"}, {"manipulator approach"}, {}},
                              // Contact and cure keep the force: nothing is sent either way.
-                             PauseCase{"contact", 1.0, {}, {}, {}}, PauseCase{"cure/hold", 5.0, {}, {}, {}},
-                             PauseCase{"cure/recover", 0.0, {}, {}, {}},
-                             PauseCase{"detach", 1.0, {"manipulator cancel detach"}, {"manipulator detach"}, {}}),
+                             PauseCase{MissionState::contact, 1.0, {}, {}, {}}, PauseCase{MissionState::cure_hold, 5.0, {}, {}, {}},
+                             PauseCase{MissionState::cure_recover, 0.0, {}, {}, {}},
+                             PauseCase{MissionState::detach, 1.0, {"manipulator cancel detach"}, {"manipulator detach"}, {}}),
                          [](const ::testing::TestParamInfo<PauseCase>& info) {
-                           std::string name = info.param.step;
+                           std::string name = info.param.step.text();
                            for (char& c : name) c = c == '/' ? '_' : c;
                            return name;
                          });
 
 TEST(MissionPauseTest, GivenAPausedSprayThenResumeSpraysOnlyTheTimeThatWasLeft) {
   MissionHarness harness;
-  driveTo(harness, "spray/spraying", 1.5);
+  driveTo(harness, MissionState::spray_spraying, 1.5);
   const double spray_start = *harness.mission->report().results.spray_start_s;
   ASSERT_TRUE(harness.mission->pause().ok());
   const SkillGoal first_spray = harness.dispatcher.goals[harness.dispatcher.goals.size() - 2];
@@ -202,19 +202,19 @@ TEST(MissionPauseTest, GivenAPausedSprayThenResumeSpraysOnlyTheTimeThatWasLeft) 
 
 TEST(MissionPauseTest, GivenTheHoldFinishesDuringAPauseThenResumeGoesStraightOnToDetach) {
   MissionHarness harness;
-  driveTo(harness, "cure/hold", 2.0);
+  driveTo(harness, MissionState::cure_hold, 2.0);
   const double cure_start = *harness.mission->report().cure.start_s;
   ASSERT_TRUE(harness.mission->pause().ok());
   // Longer than the cure and its margin: the deadline must have stopped.
   harness.runUntil([] { return false; }, 100.0);
-  EXPECT_EQ(harness.mission->statePath(), "paused");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::paused);
   const MissionReport paused = harness.mission->report();
   ASSERT_TRUE(paused.cure.end_s.has_value());
   EXPECT_NEAR(*paused.cure.end_s - cure_start, 30.1, 1e-6);  // the agent's 30 s, started one step later
   EXPECT_EQ(paused.cure.remaining_s, 0.0);
   const std::size_t before = harness.dispatcher.goals.size();
   ASSERT_TRUE(harness.mission->resume().ok());
-  EXPECT_EQ(harness.mission->statePath(), "detach");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::detach);
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator detach"}));
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
@@ -222,13 +222,13 @@ TEST(MissionPauseTest, GivenTheHoldFinishesDuringAPauseThenResumeGoesStraightOnT
 
 TEST(MissionPauseTest, GivenContactIsLostDuringAPausedCureThenResumeRecoversIt) {
   MissionHarness harness;
-  driveTo(harness, "cure/hold", 2.0);
+  driveTo(harness, MissionState::cure_hold, 2.0);
   harness.fleet.contact_gaps = {{harness.now + 1.05, harness.now + 3.05}};
   ASSERT_TRUE(harness.mission->pause().ok());
   harness.runUntil([] { return false; }, 4.0);
   const std::size_t before = harness.dispatcher.goals.size();
   ASSERT_TRUE(harness.mission->resume().ok());
-  EXPECT_EQ(harness.mission->statePath(), "cure/recover");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::cure_recover);
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator contact"}));
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
@@ -237,7 +237,7 @@ TEST(MissionPauseTest, GivenContactIsLostDuringAPausedCureThenResumeRecoversIt) 
 
 TEST(MissionPauseTest, GivenALongPauseBeforeContactThenTheWorklifeStillExpires) {
   MissionHarness harness;
-  driveTo(harness, "approach", 1.0);
+  driveTo(harness, MissionState::approach, 1.0);
   ASSERT_TRUE(harness.mission->pause().ok());
   ASSERT_TRUE(harness.runToEnd(400.0));
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
@@ -247,7 +247,7 @@ TEST(MissionPauseTest, GivenALongPauseBeforeContactThenTheWorklifeStillExpires) 
 
 TEST(MissionPauseTest, GivenAVehicleLostWhilePausedThenTheMissionFails) {
   MissionHarness harness;
-  driveTo(harness, "approach", 1.0);
+  driveTo(harness, MissionState::approach, 1.0);
   ASSERT_TRUE(harness.mission->pause().ok());
   harness.mission->onVehicleLost("manipulator");
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);

@@ -204,7 +204,7 @@ std::unique_ptr<MissionHarness> MissionHarness::restoredFrom(const MissionHarnes
 }
 
 void MissionHarness::listen() {
-  mission->setTransitionListener([this](const TransitionRecord& record) { visited.push_back(record.to); });
+  mission->setTransitionListener([this](const MissionTransition& transition) { visited.push_back(transition.to); });
 }
 
 void MissionHarness::step() {
@@ -224,7 +224,7 @@ bool MissionHarness::runUntil(const std::function<bool()>& done, double max_s) {
   return false;
 }
 
-bool MissionHarness::runUntilState(const std::string& path, double max_s) {
+bool MissionHarness::runUntilState(MissionStatePath path, double max_s) {
   return runUntil([&] { return mission->statePath() == path; }, max_s);
 }
 
@@ -233,18 +233,18 @@ bool MissionHarness::runToEnd(double max_s) {
 }
 
 bool MissionHarness::runUntilVehiclesHome(double max_s) {
-  const auto home = [&](const std::string& role) {
-    const std::string stage = duty(role);
-    return stage == "landed" || stage == "idle";
+  const auto home = [&](VehicleType role) {
+    const DutyStage stage = duty(role);
+    return stage == DutyStage::landed || stage == DutyStage::idle;
   };
-  return runUntil([&] { return home("sprayer") && home("manipulator"); }, max_s);
+  return runUntil([&] { return home(VehicleType::sprayer) && home(VehicleType::manipulator); }, max_s);
 }
 
-std::string MissionHarness::duty(const std::string& role) const {
+DutyStage MissionHarness::duty(VehicleType role) const {
   for (const VehicleDuty& vehicle : mission->report().vehicles) {
     if (vehicle.role == role) return vehicle.stage;
   }
-  return {};
+  return DutyStage::lost;  // no such vehicle: never home
 }
 
 }  // namespace bondline::behaviors::testing

@@ -9,12 +9,21 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "bondline/behaviors/sensor_mount_mission.hpp"
+
+namespace bondline::behaviors {
+
+// gtest and the failure messages print states and duties by name.
+inline std::ostream& operator<<(std::ostream& os, MissionStatePath path) { return os << '"' << path.text() << '"'; }
+inline void PrintTo(DutyStage stage, std::ostream* os) { *os << dutyStageName(stage); }
+
+}  // namespace bondline::behaviors
 
 namespace bondline::behaviors::testing {
 
@@ -96,17 +105,17 @@ class MissionHarness {
   void step();
   // Steps until `done` holds (checked after every step); false if max_s passed first.
   bool runUntil(const std::function<bool()>& done, double max_s = 1000.0);
-  bool runUntilState(const std::string& path, double max_s = 1000.0);
+  bool runUntilState(MissionStatePath path, double max_s = 1000.0);
   bool runToEnd(double max_s = 1000.0);
   // Runs on after the end until both vehicles are landed or idle.
   bool runUntilVehiclesHome(double max_s = 200.0);
   std::vector<std::string> goalsSince(std::size_t index) const { return describe(dispatcher.goals, index); }
-  std::string duty(const std::string& role) const;
+  DutyStage duty(VehicleType role) const;
 
   RecordingDispatcher dispatcher;
   ScriptedFleet fleet;
   std::unique_ptr<SensorMountMission> mission;
-  std::vector<std::string> visited;  // every state path entered, in order
+  std::vector<MissionStatePath> visited;  // every state entered, in order
   double now = 0.0;
   long tick = 0;
   static constexpr double kStep = 0.1;

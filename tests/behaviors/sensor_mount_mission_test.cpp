@@ -12,6 +12,7 @@ namespace {
 
 using testing::MissionHarness;
 using Strings = std::vector<std::string>;
+using States = std::vector<MissionStatePath>;
 
 const SkillGoal* lastGoalOf(const MissionHarness& harness, const std::string& vehicle, SkillKind kind) {
   for (auto goal = harness.dispatcher.goals.rbegin(); goal != harness.dispatcher.goals.rend(); ++goal) {
@@ -22,13 +23,15 @@ const SkillGoal* lastGoalOf(const MissionHarness& harness, const std::string& ve
 
 TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheExactGoals) {
   MissionHarness harness;
-  EXPECT_EQ(harness.mission->statePath(), "preflight");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::preflight);
   ASSERT_TRUE(harness.runToEnd(400.0));
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
-  EXPECT_EQ(harness.mission->statePath(), "completed");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::completed);
   EXPECT_EQ(harness.visited,
-            (Strings{"spray/transit", "spray/spraying", "spray/clear", "detect/transit", "detect/search", "detect/lock",
-                     "approach", "contact", "cure/hold", "detach", "completed"}));
+            (States{MissionState::spray_transit, MissionState::spray_spraying, MissionState::spray_clear,
+                    MissionState::detect_transit, MissionState::detect_search, MissionState::detect_lock,
+                    MissionState::approach, MissionState::contact, MissionState::cure_hold, MissionState::detach,
+                    MissionState::completed}));
   ASSERT_TRUE(harness.runUntilVehiclesHome());
   // The sprayer is sent home as soon as it has cleared the site, while the
   // manipulator starts; the manipulator goes home once it has let go.
@@ -37,8 +40,8 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
                      "manipulator take_off", "manipulator go_to", "sprayer land", "manipulator survey",
                      "manipulator approach", "manipulator contact", "manipulator hold", "manipulator detach",
                      "manipulator go_to", "manipulator land"}));
-  EXPECT_EQ(harness.duty("sprayer"), "landed");
-  EXPECT_EQ(harness.duty("manipulator"), "landed");
+  EXPECT_EQ(harness.duty(VehicleType::sprayer), DutyStage::landed);
+  EXPECT_EQ(harness.duty(VehicleType::manipulator), DutyStage::landed);
   EXPECT_FALSE(harness.mission->holdsVehicle("sprayer"));
   EXPECT_FALSE(harness.mission->holdsVehicle("manipulator"));
 
@@ -67,9 +70,9 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
   for (std::size_t i = 1; i < goals.size(); ++i) EXPECT_GT(goals[i].goal_id, goals[i - 1].goal_id);
 
   const MissionReport report = harness.mission->report();
-  Strings phase_names;
-  for (const PhaseRecord& phase : report.phases) phase_names.push_back(phase.name);
-  EXPECT_EQ(phase_names, (Strings{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"}));
+  std::vector<MissionPhase> phases;
+  for (const PhaseRecord& phase : report.phases) phases.push_back(phase.phase);
+  EXPECT_EQ(phases, std::vector<MissionPhase>(kMissionPhases.begin(), kMissionPhases.end()));
   for (std::size_t i = 0; i < report.phases.size(); ++i) {
     ASSERT_TRUE(report.phases[i].end_s.has_value());
     EXPECT_LE(report.phases[i].start_s, *report.phases[i].end_s);
@@ -99,7 +102,7 @@ TEST(SensorMountMissionTest, GivenTheMissionRunsThenItHoldsEachVehicleUntilThatV
   EXPECT_TRUE(harness.mission->holdsVehicle("manipulator"));
   EXPECT_FALSE(harness.mission->holdsVehicle("someone_else"));
   // The sprayer is free for another site while the manipulator cures.
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   EXPECT_FALSE(harness.mission->holdsVehicle("sprayer"));
   EXPECT_TRUE(harness.mission->holdsVehicle("manipulator"));
   ASSERT_TRUE(harness.runToEnd());
@@ -111,7 +114,7 @@ TEST(SensorMountMissionTest, GivenTheMissionRunsThenItHoldsEachVehicleUntilThatV
 TEST(SensorMountMissionTest, GivenNoBlobIsEverSeenThenTheSearchTimesOutAndTheMissionFailsSayingSo) {
   MissionHarness harness;
   harness.fleet.detections = false;
-  ASSERT_TRUE(harness.runUntilState("detect/search"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::detect_search));
   const double search_started = harness.now;
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
@@ -146,7 +149,7 @@ TEST(SensorMountMissionTest, GivenAnApproachSlowerThanTheWorklifeThenTheMissionF
   const MissionReport report = harness.mission->report();
   EXPECT_NE(report.reason.find("worklife expired: no contact within 120 s"), std::string::npos) << report.reason;
   EXPECT_NEAR(harness.now, *report.results.spray_start_s + 120.0, 1e-9);
-  EXPECT_EQ(report.phases.back().name, "approach");
+  EXPECT_EQ(report.phases.back().phase, MissionPhase::approach);
   EXPECT_FALSE(report.results.contact_start_s.has_value());
 }
 
@@ -155,7 +158,7 @@ TEST(SensorMountMissionTest, GivenContactBeginsInTimeThenTheWorklifeDeadlineIsCa
   spec.worklife_s = 110.0;
   spec.cure_s = 100.0;
   MissionHarness harness(spec);
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   const double worklife_deadline = *harness.mission->report().results.worklife_deadline_s;
   ASSERT_LT(harness.now, worklife_deadline);
   ASSERT_TRUE(harness.runToEnd());
@@ -182,28 +185,28 @@ TEST(SensorMountMissionTest, GivenASkillThatNeverFinishesThenItsDeadlineFailsThe
 
 TEST(SensorMountMissionTest, GivenTheManipulatorIsLostWhileSearchingThenTheMissionFailsAndOnlyTheSprayerIsCommanded) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("detect/search"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::detect_search));
   const std::size_t before = harness.dispatcher.goals.size();
   harness.mission->onVehicleLost("manipulator");
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
   EXPECT_EQ(harness.mission->reason(), "vehicle manipulator lost");
-  EXPECT_EQ(harness.duty("manipulator"), "lost");
+  EXPECT_EQ(harness.duty(VehicleType::manipulator), DutyStage::lost);
   harness.runUntil([] { return false; }, 30.0);
   for (const std::string& goal : harness.goalsSince(before)) EXPECT_EQ(goal.rfind("sprayer", 0), 0U) << goal;
 }
 
 TEST(SensorMountMissionTest, GivenTheSprayerIsLostWhileSprayingThenTheMissionFails) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("spray/spraying"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::spray_spraying));
   harness.mission->onVehicleLost("sprayer");
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
   EXPECT_EQ(harness.mission->reason(), "vehicle sprayer lost");
-  EXPECT_EQ(harness.duty("manipulator"), "idle");  // it never took off: nothing to send
+  EXPECT_EQ(harness.duty(VehicleType::manipulator), DutyStage::idle);  // it never took off: nothing to send
 }
 
 TEST(SensorMountMissionTest, GivenTheReleasedSprayerIsLostOnItsWayHomeThenTheMissionGoesOnWithAWarning) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("detect/transit"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::detect_transit));
   harness.mission->onVehicleLost("sprayer");
   EXPECT_FALSE(harness.mission->finished());
   ASSERT_TRUE(harness.runToEnd());
@@ -213,7 +216,7 @@ TEST(SensorMountMissionTest, GivenTheReleasedSprayerIsLostOnItsWayHomeThenTheMis
 
 TEST(SensorMountMissionTest, GivenStaleAndForeignMessagesThenTheyAreIgnoredAndCounted) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("approach"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::approach));
   const SkillGoal* survey = lastGoalOf(harness, "manipulator", SkillKind::survey);
   ASSERT_NE(survey, nullptr);
   const int ignored_before = harness.mission->report().ignored_messages;
@@ -243,7 +246,7 @@ TEST(SensorMountMissionTest, GivenStaleAndForeignMessagesThenTheyAreIgnoredAndCo
   sprayer_detection.vehicle_id = "sprayer";
   harness.mission->onDetection(sprayer_detection);
   harness.mission->onVehicleLost("someone_else");
-  EXPECT_EQ(harness.mission->statePath(), "approach");
+  EXPECT_EQ(harness.mission->statePath(), MissionState::approach);
   EXPECT_EQ(harness.mission->report().ignored_messages - ignored_before, 7);
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
@@ -251,7 +254,7 @@ TEST(SensorMountMissionTest, GivenStaleAndForeignMessagesThenTheyAreIgnoredAndCo
 
 TEST(SensorMountMissionTest, GivenASecondTerminalStatusForTheSameGoalThenItIsIgnored) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("approach"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::approach));
   ASSERT_TRUE(harness.mission->pause().ok());
   harness.step();  // the agent reports the approach cancelled
   const SkillGoal* approach = lastGoalOf(harness, "manipulator", SkillKind::approach);
@@ -277,7 +280,7 @@ TEST(SensorMountMissionTest, GivenTooLittleBatteryThenPreflightFailsNamingTheVeh
   EXPECT_EQ(reason.rfind("preflight: manipulator manipulator has 100 s of flight left, needs ", 0), 0U) << reason;
   EXPECT_NE(reason.find("+ 25 %"), std::string::npos);
   EXPECT_TRUE(harness.dispatcher.goals.empty());
-  EXPECT_EQ(harness.duty("sprayer"), "idle");
+  EXPECT_EQ(harness.duty(VehicleType::sprayer), DutyStage::idle);
 }
 
 TEST(SensorMountMissionTest, GivenAWorklifeShorterThanTheWayFromSprayToContactThenPreflightRefuses) {
@@ -302,7 +305,7 @@ TEST(SensorMountMissionTest, GivenIllegalOperatorCommandsThenTheyAreRefusedWithA
   MissionHarness not_started(testing::testSpec(), testing::testPolicy(), false);
   EXPECT_FALSE(not_started.mission->pause().ok());
   EXPECT_FALSE(not_started.mission->abort("x").ok());
-  EXPECT_EQ(not_started.mission->statePath(), "");
+  EXPECT_EQ(not_started.mission->statePath(), MissionStatePath());
 
   MissionHarness harness;
   EXPECT_EQ(harness.mission->resume().message(), "mission is not paused");
@@ -331,7 +334,7 @@ TEST(SensorMountMissionTest, GivenAnInvalidSpecOrPolicyThenCreateNamesEveryBadFi
 
 TEST(SensorMountMissionTest, GivenAReportThenItsJsonCarriesStatePhasesCureAndResults) {
   MissionHarness harness;
-  ASSERT_TRUE(harness.runUntilState("cure/hold"));
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
   harness.runUntil([] { return false; }, 5.0);
   const nlohmann::json json = toJson(harness.mission->report());
   EXPECT_EQ(json["id"], "pier-1");

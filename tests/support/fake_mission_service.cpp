@@ -9,6 +9,8 @@ namespace bondline::testing {
 using api::ServiceReply;
 using api::ServiceStatus;
 using behaviors::MissionOutcome;
+using behaviors::MissionState;
+using behaviors::MissionStatePath;
 using nlohmann::json;
 
 FakeMissionService::FakeMissionService()
@@ -48,18 +50,17 @@ void FakeMissionService::emit(const std::string& mission_id, const std::string& 
   events_.push_back({id, mission_id, type, now_s_, std::move(data)});
 }
 
-void FakeMissionService::transition(Mission& mission, const std::string& to) {
-  const std::string from = mission.report.state_path;
+void FakeMissionService::transition(Mission& mission, MissionStatePath to) {
+  const MissionStatePath from = mission.report.state_path;
   mission.report.state_path = to;
-  const std::string phase = to.substr(0, to.find('/'));
   auto& phases = mission.report.phases;
-  const bool new_phase = to != "paused" && to != "queued" && mission.report.outcome == MissionOutcome::in_progress &&
-                         (phases.empty() || phases.back().name != phase);
+  const bool new_phase = to.phase() && mission.report.outcome == MissionOutcome::in_progress &&
+                         (phases.empty() || phases.back().phase != *to.phase());
   if (new_phase) {
     if (!phases.empty() && !phases.back().end_s) phases.back().end_s = now_s_;
-    phases.push_back({phase, now_s_, std::nullopt});
+    phases.push_back({*to.phase(), now_s_, std::nullopt});
   }
-  emit(mission.report.id, "mission.state", {{"from", from}, {"to", to}});
+  emit(mission.report.id, "mission.state", {{"from", from.text()}, {"to", to.text()}});
 }
 
 // Missions start in submission order, one at a time (the benchmark submits
@@ -67,13 +68,13 @@ void FakeMissionService::transition(Mission& mission, const std::string& to) {
 void FakeMissionService::startNextQueued() {
   if (active_ != SIZE_MAX) {
     const behaviors::MissionReport& report = missions_[active_].report;
-    if (report.outcome == MissionOutcome::in_progress && report.state_path != "queued") return;
+    if (report.outcome == MissionOutcome::in_progress && report.state_path != MissionState::queued) return;
   }
   for (; queue_cursor_ < missions_.size(); ++queue_cursor_) {
     Mission& mission = missions_[queue_cursor_];
-    if (mission.report.state_path == "queued" && mission.report.outcome == MissionOutcome::in_progress) {
+    if (mission.report.state_path == MissionState::queued && mission.report.outcome == MissionOutcome::in_progress) {
       active_ = queue_cursor_++;
-      transition(mission, "preflight");
+      transition(mission, MissionState::preflight);
       return;
     }
   }
@@ -101,11 +102,11 @@ ServiceReply FakeMissionService::submit(const json& request) {
   mission.request = normalized;
   mission.submitted_s = now_s_;
   mission.report.id = parsed.spec.id;
-  mission.report.state_path = "queued";
+  mission.report.state_path = MissionState::queued;
   mission.report.cure.cure_s = parsed.spec.cure_s;
   mission.report.cure.remaining_s = parsed.spec.cure_s;
-  mission.report.vehicles = {{parsed.spec.sprayer_id, "sprayer", "in_mission"},
-                             {parsed.spec.manipulator_id, "manipulator", "in_mission"}};
+  mission.report.vehicles = {{parsed.spec.sprayer_id, VehicleType::sprayer, behaviors::DutyStage::in_mission},
+                             {parsed.spec.manipulator_id, VehicleType::manipulator, behaviors::DutyStage::in_mission}};
   index_[parsed.spec.id] = missions_.size();
   missions_.push_back(std::move(mission));
   ++mutations_;
@@ -117,9 +118,12 @@ ServiceReply FakeMissionService::submit(const json& request) {
 ServiceReply FakeMissionService::list(const std::string& state_filter) {
   std::lock_guard lock(mutex_);
   json missions = json::array();
+  const auto filter = api::StateFilter::parse(state_filter);
+  if (!filter) return ServiceReply::failure(ServiceStatus::invalid, "unknown state filter");
   for (const Mission& mission : missions_) {
-    const json shown = view(mission);
-    if (api::matchesStateFilter(shown, state_filter)) missions.push_back(api::missionSummary(shown));
+    if (filter->matches(mission.report.state_path, mission.report.outcome)) {
+      missions.push_back(api::missionSummary(view(mission)));
+    }
   }
   return ServiceReply::success({{"missions", std::move(missions)}});
 }
@@ -140,12 +144,16 @@ ServiceReply FakeMissionService::pause(const std::string& mission_id) {
   if (report.outcome != MissionOutcome::in_progress) {
     return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: the mission has ended");
   }
-  if (report.state_path == "queued") return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: still queued");
-  if (report.state_path == "paused") return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: paused already");
+  if (report.state_path == MissionState::queued) {
+    return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: still queued");
+  }
+  if (report.state_path == MissionState::paused) {
+    return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: paused already");
+  }
   report.paused_in = report.state_path;
   report.pauses.push_back({report.state_path, now_s_, std::nullopt});
   emit(mission_id, "mission.command", {{"command", "pause"}});
-  transition(*mission, "paused");
+  transition(*mission, MissionState::paused);
   ++mutations_;
   return ServiceReply::success(view(*mission));
 }
@@ -155,12 +163,12 @@ ServiceReply FakeMissionService::resume(const std::string& mission_id) {
   Mission* mission = find(mission_id);
   if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
   behaviors::MissionReport& report = mission->report;
-  if (report.state_path != "paused") {
-    return ServiceReply::failure(ServiceStatus::conflict, "cannot resume: the mission is " + report.state_path +
+  if (report.state_path != MissionState::paused || !report.paused_in) {
+    return ServiceReply::failure(ServiceStatus::conflict, "cannot resume: the mission is " + report.state_path.text() +
                                                               ", not paused");
   }
-  const std::string back = report.paused_in;
-  report.paused_in.clear();
+  const MissionStatePath back = *report.paused_in;
+  report.paused_in.reset();
   if (!report.pauses.empty()) report.pauses.back().end_s = now_s_;
   emit(mission_id, "mission.command", {{"command", "resume"}});
   transition(*mission, back);
@@ -178,7 +186,7 @@ ServiceReply FakeMissionService::abort(const std::string& mission_id, const std:
                                      behaviors::missionOutcomeName(mission->report.outcome) + ")");
   }
   emit(mission_id, "mission.command", {{"command", "abort"}, {"reason", reason}});
-  transition(*mission, "aborted");
+  transition(*mission, MissionState::aborted);
   mission->report.outcome = MissionOutcome::aborted;
   mission->report.reason = reason;
   emit(mission_id, "mission.finished", {{"outcome", "aborted"}, {"reason", reason}});
@@ -230,7 +238,7 @@ ServiceReply FakeMissionService::health() {
   return ServiceReply::success({{"status", "ok"}, {"time_s", now_s_}, {"missions", missions_.size()}});
 }
 
-void FakeMissionService::moveTo(const std::string& mission_id, const std::string& state_path) {
+void FakeMissionService::moveTo(const std::string& mission_id, MissionStatePath state_path) {
   std::lock_guard lock(mutex_);
   if (Mission* mission = find(mission_id)) transition(*mission, state_path);
 }
@@ -242,18 +250,20 @@ void FakeMissionService::setCureRemaining(const std::string& mission_id, double 
   mission->report.cure.start_s = mission->report.cure.start_s.value_or(now_s_);
   mission->report.cure.remaining_s = remaining_s;
   emit(mission_id, "mission.progress",
-       {{"state", mission->report.state_path}, {"cure_s", mission->report.cure.cure_s}, {"cure_remaining_s", remaining_s}});
+       {{"state", mission->report.state_path.text()}, {"cure_s", mission->report.cure.cure_s}, {"cure_remaining_s", remaining_s}});
 }
 
 void FakeMissionService::finish(const std::string& mission_id, MissionOutcome outcome, const std::string& reason) {
   std::lock_guard lock(mutex_);
   Mission* mission = find(mission_id);
   if (!mission) return;
-  transition(*mission, behaviors::missionOutcomeName(outcome));
+  transition(*mission, outcome == MissionOutcome::completed ? MissionState::completed
+                       : outcome == MissionOutcome::aborted ? MissionState::aborted
+                                                            : MissionState::failed);
   if (!mission->report.phases.empty()) mission->report.phases.back().end_s = now_s_;
   mission->report.outcome = outcome;
   mission->report.reason = reason;
-  for (auto& vehicle : mission->report.vehicles) vehicle.stage = "landed";
+  for (auto& vehicle : mission->report.vehicles) vehicle.stage = behaviors::DutyStage::landed;
   emit(mission_id, "mission.finished", {{"outcome", behaviors::missionOutcomeName(outcome)}, {"reason", reason}});
   startNextQueued();
 }

@@ -33,7 +33,7 @@ class FakeMissionService : public api::MissionService {
   api::ServiceReply health() override;
 
   // Test hooks: each emits the event a real service would.
-  void moveTo(const std::string& mission_id, const std::string& state_path);
+  void moveTo(const std::string& mission_id, behaviors::MissionStatePath state_path);
   void setCureRemaining(const std::string& mission_id, double remaining_s);
   void finish(const std::string& mission_id, behaviors::MissionOutcome outcome, const std::string& reason = {});
   // Emits `count` service-wide events (no mission).
@@ -55,7 +55,7 @@ class FakeMissionService : public api::MissionService {
   Mission* find(const std::string& id);
   nlohmann::json view(const Mission& mission) const;
   void emit(const std::string& mission_id, const std::string& type, nlohmann::json data);
-  void transition(Mission& mission, const std::string& to);
+  void transition(Mission& mission, behaviors::MissionStatePath to);
   void startNextQueued();
 
   mutable std::mutex mutex_;

@@ -117,7 +117,7 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
     orchestrator.update(now);
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const auto mission = orchestrator.report(specs[i].id);
-      if (!mission || mission->state_path != "cure/hold") continue;
+      if (!mission || mission->state_path != behaviors::MissionState::cure_hold) continue;
       cures[i].sample(fleet, fleet.indexOf(specs[i].manipulator_id), specs[i].normal, kExchangePeriod);
     }
     for (std::size_t v = 0; v < telemetry.size(); ++v) {
@@ -134,8 +134,8 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
       for (const auto& spec : specs) {
         const auto mission = orchestrator.report(spec.id);
         if (!mission) continue;
-        text += " | " + spec.id + ": " + mission->state_path;
-        if (mission->state_path.rfind("cure", 0) == 0) {
+        text += " | " + spec.id + ": " + mission->state_path.text();
+        if (mission->state_path.in(behaviors::MissionPhase::cure)) {
           text += " " + std::to_string(static_cast<int>(mission->cure.remaining_s)) + " s left";
         }
       }
@@ -174,7 +174,8 @@ RunReport runMissionScenario(const ScenarioParameters& scenario, const RunOption
       entry.outcome = behaviors::missionOutcomeName(mission->outcome);
       entry.reason = mission->reason;
       for (const auto& phase : mission->phases) {
-        entry.phases.push_back(PhaseSpan{phase.name, phase.start_s, phase.end_s.value_or(report.sim_time_s)});
+        entry.phases.push_back(
+            PhaseSpan{behaviors::missionPhaseName(phase.phase), phase.start_s, phase.end_s.value_or(report.sim_time_s)});
       }
       entry.cure.contact_lost_count = mission->cure.contact_lost_count;
       entry.blob_estimate_m = mission->results.blob_position;

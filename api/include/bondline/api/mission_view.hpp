@@ -2,6 +2,7 @@
 // The JSON shapes clients see (docs/API.md), built in one place so that every
 // MissionService implementation answers alike.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "bondline/api/mission_service.hpp"
@@ -31,9 +32,20 @@ nlohmann::json missionSummary(const nlohmann::json& view);
 // interrupted), "queued", "paused", "running" (in progress, neither queued nor
 // paused), "finished" (any end), or a phase (preflight, spray, detect,
 // approach, contact, cure, detach) which matches its steps too ("cure" matches
-// "cure/hold").
+// cure/hold). Read once from the query; missions are matched on their typed state.
+class StateFilter {
+ public:
+  // "" is every mission; nullopt for a text that is none of the above.
+  static std::optional<StateFilter> parse(const std::string& text);
+  bool matches(behaviors::MissionStatePath state, behaviors::MissionOutcome outcome) const;
+
+ private:
+  enum class Kind { all, queued, paused, running, finished, outcome, phase };
+  Kind kind_ = Kind::all;
+  behaviors::MissionOutcome outcome_ = behaviors::MissionOutcome::in_progress;
+  behaviors::MissionPhase phase_ = behaviors::MissionPhase::preflight;
+};
 bool isKnownStateFilter(const std::string& filter);
-bool matchesStateFilter(const nlohmann::json& view, const std::string& filter);
 std::string knownStateFilters();
 
 // GET /v1/fleet/{vehicle}: {"vehicle_id", "health", "allocated_to", "last_heard_s",

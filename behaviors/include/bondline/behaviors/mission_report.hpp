@@ -3,28 +3,38 @@
 // state, timeline in mission time, cure progress, results. Plain values; the
 // JSON form is what the service's GET /v1/missions/{id} shows.
 #include <nlohmann/json_fwd.hpp>
+#include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "bondline/behaviors/mission_state.hpp"
 #include "bondline/core/frames.hpp"
+#include "bondline/core/vehicle_parameters.hpp"
 
 namespace bondline::behaviors {
 
-enum class MissionOutcome { in_progress, completed, aborted, failed };
+// `interrupted` is never a machine's: a restarted service found no agent to
+// carry the mission on (orchestrator's journal reconciliation).
+enum class MissionOutcome { in_progress, completed, aborted, failed, interrupted };
+inline constexpr std::array<MissionOutcome, 5> kMissionOutcomes{MissionOutcome::in_progress, MissionOutcome::completed,
+                                                                MissionOutcome::aborted, MissionOutcome::failed,
+                                                                MissionOutcome::interrupted};
 
 const char* missionOutcomeName(MissionOutcome outcome);
+std::optional<MissionOutcome> missionOutcomeFromName(std::string_view name);
 
 // One top-level phase (preflight, spray, detect, approach, contact, cure,
 // detach). A pause does not end a phase: the pause has its own record.
 struct PhaseRecord {
-  std::string name;
+  MissionPhase phase = MissionPhase::preflight;
   double start_s = 0.0;
   std::optional<double> end_s;
 };
 
 struct PauseRecord {
-  std::string state;  // the sub-state it paused, e.g. "cure/hold"
+  MissionStatePath state;  // the step it paused, e.g. cure/hold
   double start_s = 0.0;
   std::optional<double> end_s;
 };
@@ -48,21 +58,28 @@ struct MissionResults {
   std::optional<double> contact_start_s;
 };
 
-// Where a vehicle is in its own duty: "in_mission" (working for this mission),
-// "detaching", "returning" (to its home hover), "landing", "landed",
-// "idle" (released without having flown), "failed" (a return skill failed; the
-// agent holds it in place), "lost".
+// Where a vehicle is in its own duty: in_mission (working for this mission),
+// detaching, returning (to its home hover), landing, landed, idle (released
+// without having flown), failed (a return skill failed; the agent holds it in
+// place), lost.
+enum class DutyStage { in_mission, detaching, returning, landing, landed, idle, failed, lost };
+
+const char* dutyStageName(DutyStage stage);
+std::optional<DutyStage> dutyStageFromName(std::string_view name);
+// Down for good: nothing the mission does will change it (landed, idle, failed, lost).
+bool dutySettled(DutyStage stage);
+
 struct VehicleDuty {
   std::string vehicle_id;
-  std::string role;  // "sprayer" | "manipulator"
-  std::string stage;
+  VehicleType role = VehicleType::sprayer;
+  DutyStage stage = DutyStage::in_mission;
 };
 
 struct MissionReport {
   std::string id;
   double now_s = 0.0;
-  std::string state_path;  // e.g. "cure/hold", "paused", "completed"
-  std::string paused_in;   // the sub-state a pause will resume, empty when not paused
+  MissionStatePath state_path;             // e.g. cure/hold, paused, completed
+  std::optional<MissionStatePath> paused_in;  // the step a resume returns to, while paused
   MissionOutcome outcome = MissionOutcome::in_progress;
   std::string reason;  // why it was aborted or failed
   std::vector<PhaseRecord> phases;
@@ -73,6 +90,11 @@ struct MissionReport {
   std::vector<std::string> warnings;  // e.g. a return flight that failed after the work was done
   int ignored_messages = 0;           // stale goal ids, other vehicles, non-finite values
 };
+
+// The cure still to go: the hold's last report once the cure has started, the whole cure before.
+double cureRemaining(const MissionReport& report);
+// 0 before the cure, 1 when it is done.
+double cureDoneFraction(const MissionReport& report);
 
 nlohmann::json toJson(const MissionReport& report);
 

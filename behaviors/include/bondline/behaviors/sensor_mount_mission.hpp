@@ -100,6 +100,7 @@
 
 #include "bondline/behaviors/behavior_result.hpp"
 #include "bondline/behaviors/mission_report.hpp"
+#include "bondline/behaviors/mission_state.hpp"
 #include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/behaviors/skill_dispatcher.hpp"
 #include "bondline/behaviors/state_machine.hpp"
@@ -110,6 +111,13 @@ namespace bondline::behaviors {
 namespace detail {
 class MissionMachine;
 }
+
+// One change of the mission's state, as a journal or an event stream records it.
+struct MissionTransition {
+  double time_s = 0.0;
+  MissionStatePath from;
+  MissionStatePath to;
+};
 
 class SensorMountMission {
  public:
@@ -141,8 +149,8 @@ class SensorMountMission {
 
   const MissionSpec& spec() const;
   const MissionPolicy& policy() const;
-  std::string statePath() const;   // "cure/hold", "paused", "completed", ...
-  std::string enginePath() const;  // "mission/active/cure/hold"
+  MissionStatePath statePath() const;  // cure/hold, paused, completed, ...; not_started before start()
+  std::string enginePath() const;      // the engine's own path, "mission/active/cure/hold"
   bool paused() const;
   bool finished() const;
   MissionOutcome outcome() const;
@@ -155,8 +163,8 @@ class SensorMountMission {
   // return skill fail, or was lost; and for vehicles not in this mission.
   bool holdsVehicle(const std::string& vehicle_id) const;
   nlohmann::json snapshot() const;
-  // Every state change, with mission-relative paths, e.g. for a journal.
-  void setTransitionListener(std::function<void(const TransitionRecord&)> listener);
+  // Every state change, e.g. for a journal.
+  void setTransitionListener(std::function<void(const MissionTransition&)> listener);
 
  private:
   explicit SensorMountMission(std::unique_ptr<detail::MissionMachine> machine);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bondline/behaviors/mission_policy.hpp"
+#include "bondline/behaviors/mission_state.hpp"
 #include "bondline/behaviors/sensor_mount_mission.hpp"
 #include "bondline/orchestrator/fleet_registry.hpp"
 #include "bondline/orchestrator/vehicle_link.hpp"
@@ -22,8 +23,8 @@ namespace bondline::orchestrator {
 struct MissionTransitionEvent {
   std::string mission_id;
   double time_s = 0.0;
-  std::string from;
-  std::string to;
+  behaviors::MissionStatePath from;
+  behaviors::MissionStatePath to;
 };
 
 class Orchestrator {
