@@ -23,18 +23,26 @@ bool settled(const json& view) {
                      [](const json& vehicle) { return settledStage(vehicle.value("stage", "")); });
 }
 
+// Interim: the state filter over a stored view (until the service keeps typed records).
+bool matchesStateFilter(const json& view, const std::string& filter) {
+  const auto parsed = StateFilter::parse(filter);
+  const auto state = behaviors::MissionStatePath::fromText(view.value("state", ""));
+  const auto outcome = behaviors::missionOutcomeFromName(view.value("outcome", ""));
+  return parsed && state && outcome && parsed->matches(*state, *outcome);
+}
+
 }  // namespace
 
 behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> OrchestratorMissionService::create(
     orchestrator::Orchestrator& orchestrator, orchestrator::Journal& journal, OrchestratorServiceOptions options) {
   using Result = behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>>;
-  std::vector<behaviors::FieldError> errors = options.sites.validate();
-  for (behaviors::FieldError error : behaviors::validateMissionPolicy(options.policy)) {
+  std::vector<FieldIssue> errors = options.sites.validate();
+  for (FieldIssue error : behaviors::validateMissionPolicy(options.policy)) {
     error.field = "policy." + error.field;
     errors.push_back(std::move(error));
   }
   if (!(options.progress_interval_s > 0.0)) errors.push_back({"progress_interval_s", "must be > 0"});
-  if (!errors.empty()) return Result::failure("mission service: " + behaviors::joinFieldErrors(errors));
+  if (!errors.empty()) return Result::failure("mission service: " + joinFieldIssues(errors));
   std::unique_ptr<OrchestratorMissionService> service(
       new OrchestratorMissionService(orchestrator, journal, std::move(options)));
   service->load();
@@ -96,7 +104,7 @@ bool OrchestratorMissionService::flush(std::vector<JournalEvent> events, const s
   write.events = std::move(events);
   for (const orchestrator::MissionTransitionEvent& transition : pending_transitions_) {
     write.events.push_back({0, transition.mission_id, "mission.state", transition.time_s,
-                            {{"from", transition.from}, {"to", transition.to}}});
+                            {{"from", transition.from.text()}, {"to", transition.to.text()}}});
     ids.insert(transition.mission_id);
   }
   pending_transitions_.clear();
@@ -184,7 +192,7 @@ void OrchestratorMissionService::step(double now_s) {
   std::vector<JournalEvent> ordered;
   for (const auto& transition : transitions) {
     ordered.push_back({0, transition.mission_id, "mission.state", transition.time_s,
-                       {{"from", transition.from}, {"to", transition.to}}});
+                       {{"from", transition.from.text()}, {"to", transition.to.text()}}});
     touched.push_back(transition.mission_id);
   }
   ordered.insert(ordered.end(), progress.begin(), progress.end());
@@ -196,8 +204,11 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   if (!journal_error_.empty()) {
     return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  ParsedMissionRequest parsed = parseMissionRequest(request, options_.sites, options_.defaults, nextMissionId());
-  const behaviors::MissionSpec& spec = parsed.spec;
+  ParsedMissionRequest parsed = readMissionRequest(
+      request, {options_.sites, options_.default_sprayer_id, options_.default_manipulator_id});
+  if (parsed.spec.id.empty()) parsed.spec.id = nextMissionId();
+  const MissionSpec& spec = parsed.spec;
+  const json normalized = missionRequestJson(spec, parsed.site_name);
   if (parsed.errors.empty()) {
     const orchestrator::FleetRegistry& fleet = orchestrator_.fleet();
     const std::vector<orchestrator::FleetEntry> entries = fleet.entries();
@@ -225,21 +236,21 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   behaviors::MissionReport queued;
   queued.id = spec.id;
   queued.now_s = now_s_;
-  queued.state_path = "queued";
+  queued.state_path = behaviors::MissionState::queued;
   queued.cure.cure_s = spec.cure_s;
   queued.cure.remaining_s = spec.cure_s;
-  const json initial_view = missionView({parsed.normalized, queued, now_s_, nullptr});
+  const json initial_view = missionView({normalized, queued, now_s_, nullptr});
   orchestrator::JournalWrite write;
   orchestrator::JournalMission stored;
   stored.id = spec.id;
   stored.sequence = journal_.lastMissionSequence() + 1;
   stored.submitted_s = now_s_;
-  stored.request = parsed.normalized;
-  stored.spec = behaviors::toJson(spec);
+  stored.request = normalized;
+  stored.spec = missionSpecToJson(spec);
   stored.view = initial_view;
   stored.updated_s = now_s_;
   write.new_missions.push_back(stored);
-  write.events.push_back({0, spec.id, "mission.submitted", now_s_, {{"request", parsed.normalized}}});
+  write.events.push_back({0, spec.id, "mission.submitted", now_s_, {{"request", normalized}}});
   // Write-ahead: the mission is durable before the orchestrator acts on it.
   const auto committed = journal_.commit(write);
   if (!committed) {
@@ -249,14 +260,14 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   publish({committed.value()[0], spec.id, "mission.submitted", now_s_, write.events[0].data});
   ++version_;
   Tracked& tracked = missions_[spec.id];
-  tracked.request = parsed.normalized;
+  tracked.request = normalized;
   tracked.submitted_s = now_s_;
   tracked.view = initial_view;
   order_.push_back(spec.id);
-  const std::vector<behaviors::FieldError> refused = orchestrator_.submit(spec, now_s_);
+  const std::vector<FieldIssue> refused = orchestrator_.submit(spec, now_s_);
   if (!refused.empty()) {
     // Cannot happen with the checks above; if it does, the journal says so.
-    const std::string reason = "refused by the orchestrator: " + behaviors::joinFieldErrors(refused);
+    const std::string reason = "refused by the orchestrator: " + joinFieldIssues(refused);
     json view = initial_view;
     view["state"] = "failed";
     view["outcome"] = "failed";

@@ -83,7 +83,7 @@ TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMea
   EXPECT_EQ(session->service().health().status, api::ServiceStatus::ok);
 
   const api::ServiceReply created = session->service().submit(missionRequest("pier-1", 5.0));
-  ASSERT_EQ(created.status, api::ServiceStatus::created) << created.message << behaviors::joinFieldErrors(created.errors);
+  ASSERT_EQ(created.status, api::ServiceStatus::created) << created.message << joinFieldIssues(created.errors);
   EXPECT_EQ(created.body["request"]["site"]["name"], "pier-wall");
   ASSERT_TRUE(waitFor([&] { return !view(*session, "pier-1")["result"].is_null(); })) << view(*session, "pier-1").dump();
   ASSERT_TRUE(session->running()) << session->failure();
@@ -205,7 +205,7 @@ TEST_F(ServeSessionTest, GivenExternalAgentsWithoutADomainThenNothingStarts) {
 }
 
 TEST(ServeSiteCatalogTest, GivenTheScenarioSitesThenTheCatalogResolvesThem) {
-  const api::SiteCatalog catalog = service::siteCatalog(shortCureScenario());
+  const SiteCatalog catalog = service::siteCatalog(shortCureScenario());
   ASSERT_NE(catalog.find("pier-wall"), nullptr);
   EXPECT_TRUE(catalog.find("pier-wall")->point.isApprox(Vector3(6.0, 0.0, 3.0)));
   EXPECT_TRUE(catalog.validate().empty());

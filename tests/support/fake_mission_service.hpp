@@ -33,7 +33,7 @@ class FakeMissionService : public api::MissionService {
   api::ServiceReply health() override;
 
   // Test hooks: each emits the event a real service would.
-  void moveTo(const std::string& mission_id, const std::string& state_path);
+  void moveTo(const std::string& mission_id, behaviors::MissionStatePath state_path);
   void setCureRemaining(const std::string& mission_id, double remaining_s);
   void finish(const std::string& mission_id, behaviors::MissionOutcome outcome, const std::string& reason = {});
   // Emits `count` service-wide events (no mission).
@@ -55,12 +55,11 @@ class FakeMissionService : public api::MissionService {
   Mission* find(const std::string& id);
   nlohmann::json view(const Mission& mission) const;
   void emit(const std::string& mission_id, const std::string& type, nlohmann::json data);
-  void transition(Mission& mission, const std::string& to);
+  void transition(Mission& mission, behaviors::MissionStatePath to);
   void startNextQueued();
 
   mutable std::mutex mutex_;
-  api::SiteCatalog sites_;
-  api::MissionDefaults defaults_;
+  api::MissionRequestContext requests_;
   behaviors::MissionPolicy policy_;
   std::deque<Mission> missions_;  // a deque: growth never moves the missions
   std::map<std::string, std::size_t> index_;  // id -> position in missions_

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
-#include "bondline/behaviors/mission_spec.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/core/clock.hpp"
 #include "bondline/orchestrator/bus_vehicle_link.hpp"
@@ -20,44 +19,19 @@ namespace {
 
 constexpr double kSettleAfterEnd = 2.0;  // s of simulation time after everything ended
 
-behaviors::MissionSpec toSpec(const MissionSetup& mission, std::vector<behaviors::FieldError>& errors) {
-  behaviors::MissionSpec spec;
-  errors = behaviors::missionSpecFromJson(nlohmann::json::parse(missionSpecJson(mission)), spec);
-  return spec;
-}
-
 // Each mission as the orchestrator takes it; the problems found are appended.
-std::vector<behaviors::MissionSpec> missionSpecs(const ScenarioParameters& scenario, std::vector<std::string>& problems) {
-  std::vector<behaviors::MissionSpec> specs;
-  for (const MissionSetup& mission : scenario.missions) {
-    std::vector<behaviors::FieldError> errors;
-    specs.push_back(toSpec(mission, errors));
-    for (const auto& error : errors) problems.push_back("missions." + mission.id + "." + error.text());
+std::vector<MissionSpec> missionSpecs(const ScenarioParameters& scenario, std::vector<std::string>& problems) {
+  std::vector<MissionSpec> specs;
+  for (const ScheduledMission& scheduled : scenario.missions) {
+    for (const FieldIssue& issue : validateMissionSpec(scheduled.mission)) {
+      problems.push_back("missions." + scheduled.mission.id + "." + issue.text());
+    }
+    specs.push_back(scheduled.mission);
   }
   return specs;
 }
 
 }  // namespace
-
-std::string missionSpecJson(const MissionSetup& mission) {
-  nlohmann::json json;
-  json["id"] = mission.id;
-  json["target"] = {mission.target.x(), mission.target.y(), mission.target.z()};
-  json["normal"] = {mission.normal.x(), mission.normal.y(), mission.normal.z()};
-  json["force_n"] = mission.force_n;
-  json["cure_s"] = mission.cure_s;
-  json["worklife_s"] = mission.worklife_s;
-  json["sensor"] = mission.sensor;
-  json["spray_duration_s"] = mission.spray_duration_s;
-  json["sprayer"] = mission.sprayer;
-  json["manipulator"] = mission.manipulator;
-  nlohmann::json hints = nlohmann::json::object();
-  if (mission.spray_standoff_m) hints["spray_standoff_m"] = *mission.spray_standoff_m;
-  if (mission.detect_standoff_m) hints["detect_standoff_m"] = *mission.detect_standoff_m;
-  if (mission.approach_speed_mps) hints["approach_speed_mps"] = *mission.approach_speed_mps;
-  if (!hints.empty()) json["hints"] = hints;
-  return json.dump();
-}
 
 std::vector<std::string> missionProblems(const ScenarioParameters& scenario) {
   std::vector<std::string> problems;
@@ -83,7 +57,7 @@ struct MissionDriver::Implementation {
   bus::BusParticipant participant;
   orchestrator::BusVehicleLink link;
   orchestrator::Orchestrator orchestrator;
-  std::vector<behaviors::MissionSpec> specs;
+  std::vector<MissionSpec> specs;
   std::vector<CureForceStatistics> cures;
   std::vector<bool> submitted;
   std::vector<std::string> submit_problems;
@@ -120,7 +94,7 @@ void MissionDriver::exchange(double now_s) {
   self.orchestrator.update(now_s);
   for (std::size_t i = 0; i < self.specs.size(); ++i) {
     const auto mission = self.orchestrator.report(self.specs[i].id);
-    if (!mission || mission->state_path != "cure/hold") continue;
+    if (!mission || mission->state_path != behaviors::MissionState::cure_hold) continue;
     self.cures[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), self.specs[i].normal,
                          self.fleet.exchangePeriodSeconds());
   }
@@ -139,8 +113,8 @@ std::string MissionDriver::progress() const {
   for (const auto& spec : implementation_->specs) {
     const auto mission = implementation_->orchestrator.report(spec.id);
     if (!mission) continue;
-    text += " | " + spec.id + ": " + mission->state_path;
-    if (mission->state_path.rfind("cure", 0) == 0) {
+    text += " | " + spec.id + ": " + mission->state_path.text();
+    if (mission->state_path.in(behaviors::MissionPhase::cure)) {
       text += " " + std::to_string(static_cast<int>(mission->cure.remaining_s)) + " s left";
     }
   }
@@ -159,7 +133,8 @@ std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<s
       entry.outcome = behaviors::missionOutcomeName(mission->outcome);
       entry.reason = mission->reason;
       for (const auto& phase : mission->phases) {
-        entry.phases.push_back(PhaseSpan{phase.name, phase.start_s, phase.end_s.value_or(end_s)});
+        entry.phases.push_back(
+            PhaseSpan{behaviors::missionPhaseName(phase.phase), phase.start_s, phase.end_s.value_or(end_s)});
       }
       entry.cure.contact_lost_count = mission->cure.contact_lost_count;
       entry.blob_estimate_m = mission->results.blob_position;

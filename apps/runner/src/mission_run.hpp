@@ -45,8 +45,4 @@ class MissionDriver {
   std::unique_ptr<Implementation> implementation_;
 };
 
-// The mission as the orchestrator takes it (behaviors::MissionSpec's JSON
-// form), from the scenario file's section; behaviors validates the ranges.
-std::string missionSpecJson(const MissionSetup& mission);
-
 }  // namespace bondline::runner
