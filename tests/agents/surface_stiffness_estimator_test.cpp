@@ -29,7 +29,7 @@ struct SyntheticPress {
 constexpr double kApproachSpeed = 0.025;
 constexpr double kApproachTime = 2.0;
 constexpr double kRamp = 0.5;
-constexpr double kHoldDelay = 1.0;  // as ContactMission: the hold counts from 1 s after the ramp
+constexpr double kHoldDelay = 1.0;  // as the contact skill: the hold counts from 1 s after the ramp
 constexpr double kStep = 0.002;     // 500 Hz; odometry every second step
 
 std::optional<SurfaceStiffnessEstimate> runPress(const SyntheticPress& press, SurfaceStiffnessEstimator& estimator) {
