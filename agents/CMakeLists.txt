@@ -25,11 +25,13 @@ add_library(bondline_agents
   src/skills/skill_agent.cpp
   src/skills/goal_sequence.cpp
   src/skills/spray_skill.cpp
-  src/skills/survey_skill.cpp)
+  src/skills/survey_skill.cpp
+  src/skills/skill_parameters.cpp
+  src/control/controller_parameters.cpp)
 target_include_directories(bondline_agents PUBLIC include)
 find_package(Threads REQUIRED)
 target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning bondline_perception Threads::Threads
-                      PRIVATE bondline_warnings)
+                      PRIVATE yaml-cpp bondline_warnings)
 
 # Planning (issue 4): time parametrisation of waypoint paths. Its own target:
 # it depends on nothing but core, and the planner tools need nothing else.
@@ -56,9 +58,10 @@ add_library(bondline_perception
   src/perception/blob_kalman_filter.cpp
   src/perception/blob_world_estimator.cpp
   src/perception/blob_pipeline.cpp
-  src/perception/blob_perception.cpp)
+  src/perception/blob_perception.cpp
+  src/perception/perception_parameters.cpp)
 target_include_directories(bondline_perception PUBLIC include)
 target_link_libraries(bondline_perception
   PUBLIC bondline_core
   PRIVATE opencv_core opencv_imgproc opencv_features2d pcl_common pcl_sample_consensus pcl_segmentation
-          bondline_warnings)
+          yaml-cpp bondline_warnings)

@@ -1,3 +1,11 @@
+# The scenario: the world, the vehicles with their agents' parameters and
+# tasks, the missions and sites, loaded from YAML and validated as a whole.
+add_library(bondline_scenario
+  scenario/src/scenario_parameters.cpp
+  scenario/src/scenario_missions.cpp)
+target_include_directories(bondline_scenario PUBLIC scenario/include PRIVATE scenario/src)
+target_link_libraries(bondline_scenario PUBLIC bondline_core bondline_agents PRIVATE yaml-cpp bondline_warnings)
+
 add_library(bondline_runner
   runner/src/scenario_run.cpp
   runner/src/telemetry_writer.cpp
@@ -13,7 +21,7 @@ add_library(bondline_runner
   runner/src/mission_measurement.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
-  PUBLIC bondline_core
+  PUBLIC bondline_core bondline_scenario
   PRIVATE bondline_sim bondline_agents bondline_bus bondline_orchestrator bondline_behaviors bondline_image_io
   nlohmann_json::nlohmann_json bondline_warnings)
 

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 
 namespace {

@@ -6,17 +6,13 @@ add_library(bondline_core
   src/field_issue.cpp
   src/vehicle_parameters.cpp
   src/world_parameters.cpp
-  src/scenario_parameters.cpp
   src/clock.cpp
   src/arm_kinematics.cpp
   src/mission_messages.cpp
-  src/skill_parameters.cpp
-  src/scenario_missions.cpp
   src/mission_spec.cpp
   src/field_reader.cpp
   src/site_catalog.cpp
   src/camera_parameters.cpp
-  src/perception_parameters.cpp
   src/duration_histogram.cpp)
 target_include_directories(bondline_core PUBLIC include)
 target_link_libraries(bondline_core

@@ -12,14 +12,18 @@ function(bondline_test name)
 endfunction()
 
 bondline_test(core_tests
-  SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/scenario_parameters_test.cpp
-          core/sensing_parameters_test.cpp core/mission_spec_test.cpp core/mission_reader_test.cpp
+  SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp
+          core/mission_spec_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
+bondline_test(scenario_tests
+  SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp
+          apps/scenario/mission_reader_test.cpp
+  LIBRARIES bondline_scenario nlohmann_json::nlohmann_json)
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
           sim/sensing_world_test.cpp sim/bond_monitor_test.cpp
-  LIBRARIES bondline_sim)
+  LIBRARIES bondline_sim bondline_scenario)
 bondline_test(agents_tests
   SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
           agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp agents/beta_split_test.cpp

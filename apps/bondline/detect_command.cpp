@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bondline/agents/perception/blob_pipeline.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/image_io/png_file.hpp"
 
 namespace bondline::apps {

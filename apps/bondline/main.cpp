@@ -11,7 +11,7 @@
 #include "bondline/core/arm_kinematics.hpp"
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/units.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
 #include "detect_command.hpp"

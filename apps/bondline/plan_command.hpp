@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 
 namespace bondline::apps {

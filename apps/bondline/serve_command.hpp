@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace CLI {
 class App;

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "bondline/core/units.hpp"
-#include "parameter_loaders.hpp"
+#include "bondline/core/parameter_loaders.hpp"
 
 namespace bondline {
 

@@ -1,7 +1,7 @@
 #include "bondline/core/world_parameters.hpp"
 
 #include "bondline/core/units.hpp"
-#include "parameter_loaders.hpp"
+#include "bondline/core/parameter_loaders.hpp"
 
 namespace bondline {
 

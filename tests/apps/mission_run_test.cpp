@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 
 namespace bondline::runner {

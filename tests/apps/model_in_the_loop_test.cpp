@@ -8,7 +8,7 @@
 #include "bondline/agents/planning/model_in_the_loop.hpp"
 #include "bondline/agents/planning/toppra.hpp"
 #include "bondline/core/arm_kinematics.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
 
 namespace bondline::planning {

@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "bondline/agents/skills/skill_agent.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
 #include "bondline/sim/world.hpp"
 

@@ -1,4 +1,4 @@
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

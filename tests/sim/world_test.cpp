@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "bondline/core/arm_kinematics.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::sim {
 namespace {

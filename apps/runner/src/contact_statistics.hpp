@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bondline/agents/skills/skill_agent.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::runner {
 

@@ -4,7 +4,7 @@
 // task (take off, approach, contact, hold, detach keeping the sensor, fly
 // home, land), with the recovery that brings it down after a failure.
 #include "bondline/agents/skills/goal_sequence.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::runner {
 

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "bondline/api/orchestrator_mission_service.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/mission_measurement.hpp"
 
 namespace bondline::runner {

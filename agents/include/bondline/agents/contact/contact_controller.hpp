@@ -14,7 +14,7 @@
 #include "bondline/agents/control/force_measurement_chain.hpp"
 #include "bondline/agents/control/impedance_filter.hpp"
 #include "bondline/agents/control/stiffness_adaptation.hpp"
-#include "bondline/core/contact_parameters.hpp"
+#include "bondline/agents/contact/contact_parameters.hpp"
 #include "bondline/core/vehicle_hardware.hpp"
 
 namespace bondline::control {

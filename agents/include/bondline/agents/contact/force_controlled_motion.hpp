@@ -13,7 +13,7 @@
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/flight/flight_command.hpp"
 #include "bondline/core/arm_kinematics.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::contact {
 

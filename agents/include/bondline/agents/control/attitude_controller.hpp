@@ -2,7 +2,7 @@
 // Quaternion attitude error to a body-rate setpoint (proportional, per axis),
 // as in PX4's AttitudeControl; rates are limited per axis.
 #include "bondline/agents/control/control_status.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::control {
 

@@ -9,7 +9,7 @@
 #include <array>
 
 #include "bondline/agents/control/control_status.hpp"
-#include "bondline/core/contact_parameters.hpp"
+#include "bondline/agents/contact/contact_parameters.hpp"
 
 namespace bondline::control {
 

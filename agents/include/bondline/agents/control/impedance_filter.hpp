@@ -8,7 +8,7 @@
 
 #include "bondline/agents/control/control_status.hpp"
 #include "bondline/agents/control/tustin_biquad.hpp"
-#include "bondline/core/contact_parameters.hpp"
+#include "bondline/agents/contact/contact_parameters.hpp"
 
 namespace bondline::control {
 

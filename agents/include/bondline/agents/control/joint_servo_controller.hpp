@@ -3,7 +3,7 @@
 // the rate error (the measured joint rate against the reference's, zero when
 // holding a pose), integral bounded, output limited to the servo torque.
 #include "bondline/agents/control/control_status.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::control {
 

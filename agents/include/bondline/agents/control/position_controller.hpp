@@ -2,7 +2,7 @@
 // Outer loops of the PX4-style cascade: position error to a velocity setpoint,
 // then velocity error (PID) to an acceleration setpoint. World frame throughout.
 #include "bondline/agents/control/control_status.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::control {
 

@@ -3,7 +3,7 @@
 // with the gyroscopic term of the rigid body added (rate_controller in PX4 lib/).
 // Derivative acts on the measurement so that setpoint steps do not kick.
 #include "bondline/agents/control/control_status.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::control {
 

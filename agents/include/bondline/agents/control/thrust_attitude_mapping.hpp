@@ -4,7 +4,7 @@
 // is limited while keeping the vertical component (altitude is safety), and the
 // heading fixes the rotation about that axis.
 #include "bondline/agents/control/control_status.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::control {
 

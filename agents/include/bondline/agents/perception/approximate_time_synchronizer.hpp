@@ -21,7 +21,7 @@
 #include <optional>
 #include <utility>
 
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 
 namespace bondline::perception {
 

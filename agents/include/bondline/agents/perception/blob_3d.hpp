@@ -24,7 +24,7 @@
 #include "bondline/agents/perception/blob_detector.hpp"
 #include "bondline/agents/perception/perception_status.hpp"
 #include "bondline/core/frames.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/core/rgbd_image.hpp"
 
 namespace bondline::perception {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "bondline/agents/perception/perception_status.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/core/rgbd_image.hpp"
 
 namespace bondline::perception {

@@ -13,7 +13,7 @@
 
 #include "bondline/agents/perception/perception_status.hpp"
 #include "bondline/core/frames.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 
 namespace bondline::perception {
 

@@ -34,7 +34,7 @@
 #include "bondline/agents/perception/blob_world_estimator.hpp"
 #include "bondline/core/camera_parameters.hpp"
 #include "bondline/core/mission_messages.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/core/vehicle_hardware.hpp"
 
 namespace bondline::perception {

@@ -9,7 +9,7 @@
 #include "bondline/agents/perception/blob_detector.hpp"
 #include "bondline/agents/perception/perception_status.hpp"
 #include "bondline/agents/perception/pose_tracker.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/core/rgbd_image.hpp"
 
 namespace bondline::perception {

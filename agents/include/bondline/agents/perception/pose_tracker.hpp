@@ -10,7 +10,7 @@
 
 #include "bondline/agents/perception/blob_3d.hpp"
 #include "bondline/agents/perception/perception_status.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 
 namespace bondline::perception {
 

@@ -26,7 +26,7 @@
 
 #include "bondline/agents/planning/planning_status.hpp"
 #include "bondline/agents/planning/trajectory_sampler.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 #include "bondline/core/vehicle_simulation.hpp"
 
 namespace bondline::planning {

@@ -14,8 +14,8 @@
 #include "bondline/agents/planning/trajectory_sampler.hpp"
 #include "bondline/agents/skills/skill.hpp"
 #include "bondline/core/arm_kinematics.hpp"
-#include "bondline/core/controller_parameters.hpp"
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 #include "bondline/core/vehicle_simulation.hpp"
 
 namespace bondline::skills {

@@ -10,7 +10,7 @@
 #include "bondline/agents/contact/force_controlled_motion.hpp"
 #include "bondline/agents/contact/surface_stiffness_estimator.hpp"
 #include "bondline/agents/skills/skill.hpp"
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 
 namespace bondline::skills {
 

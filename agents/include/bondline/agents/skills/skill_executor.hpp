@@ -13,9 +13,9 @@
 #include "bondline/agents/planning/planning_worker.hpp"
 #include "bondline/agents/skills/contact_skills.hpp"
 #include "bondline/agents/skills/skill.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 #include "bondline/core/mission_messages.hpp"
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 #include "bondline/core/vehicle_simulation.hpp"
 
 namespace bondline::skills {

@@ -7,7 +7,7 @@
 
 #include "bondline/agents/flight/straight_segment.hpp"
 #include "bondline/agents/skills/skill.hpp"
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 
 namespace bondline::skills {

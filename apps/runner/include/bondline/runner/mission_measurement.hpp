@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 
 namespace bondline::contact {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bondline/core/duration_histogram.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::runner {
 

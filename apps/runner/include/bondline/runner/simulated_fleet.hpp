@@ -21,7 +21,7 @@
 #include <string>
 
 #include "bondline/core/duration_histogram.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::bus {
 class BusDomain;

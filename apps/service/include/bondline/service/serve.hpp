@@ -24,7 +24,7 @@
 #include "bondline/api/http_server.hpp"
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_service.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::service {
 

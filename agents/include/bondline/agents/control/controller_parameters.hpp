@@ -3,7 +3,7 @@
 // vehicle's mass and inertia (accelerations per unit error), so the same numbers
 // suit vehicles of different weight; the stack multiplies by its model of the
 // vehicle. Tuned for the bandwidths of the reference cascade.
-#include "bondline/core/contact_parameters.hpp"
+#include "bondline/agents/contact/contact_parameters.hpp"
 #include "bondline/core/frames.hpp"
 
 namespace bondline {
@@ -54,5 +54,12 @@ struct ControllerParameters {
   ControlRates rates;
   ContactParameters contact;
 };
+
+class ParameterReader;
+
+namespace loaders {
+// The `control` section of a vehicle (every problem goes to the reader's errors).
+ControllerParameters readController(ParameterReader reader);
+}  // namespace loaders
 
 }  // namespace bondline

@@ -1,6 +1,7 @@
 #pragma once
-// Private to core: section readers shared by the scenario loader.
-#include "bondline/core/controller_parameters.hpp"
+// The section readers of core's parameters and the number rules every loader
+// declares its values with. Include it from loader .cpp files only: it brings
+// in yaml-cpp (parameter_reader.hpp).
 #include "bondline/core/parameter_reader.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
@@ -8,7 +9,6 @@
 namespace bondline::loaders {
 
 VehicleParameters readVehicle(ParameterReader& reader, const std::string& id);
-ControllerParameters readController(ParameterReader reader);
 WorldParameters readWorld(ParameterReader reader);
 CameraParameters readCamera(ParameterReader reader);
 SurfaceMaterial readMaterial(ParameterReader& reader, const SurfaceMaterial& defaults);

@@ -1,9 +1,9 @@
 #pragma once
-// Private to core: the `missions` and `sites` sections of a scenario.
+// The `missions` and `sites` sections of a scenario.
 #include <vector>
 
 #include "bondline/core/parameter_reader.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/core/scheduled_mission.hpp"
 
 namespace bondline::loaders {

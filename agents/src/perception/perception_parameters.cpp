@@ -1,6 +1,6 @@
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 
-#include "parameter_loaders.hpp"
+#include "bondline/core/parameter_loaders.hpp"
 
 namespace bondline {
 

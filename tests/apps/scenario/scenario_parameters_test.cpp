@@ -1,4 +1,4 @@
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "bondline/core/config_error.hpp"
-#include "bondline/core/controller_parameters.hpp"
-#include "bondline/core/perception_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
+#include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/scheduled_mission.hpp"
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/site_setup.hpp"
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
 
 namespace bondline {

@@ -1,7 +1,6 @@
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 
-#include "parameter_loaders.hpp"
-#include "skill_parameters_loader.hpp"
+#include "bondline/core/parameter_loaders.hpp"
 
 namespace bondline::loaders {
 namespace {

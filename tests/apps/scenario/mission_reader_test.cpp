@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bondline/core/mission_spec.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline {
 namespace {

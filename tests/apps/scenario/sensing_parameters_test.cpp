@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline {
 namespace {

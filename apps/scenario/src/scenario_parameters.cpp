@@ -1,12 +1,13 @@
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "bondline/core/units.hpp"
-#include "parameter_loaders.hpp"
-#include "skill_parameters_loader.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
+#include "bondline/core/parameter_loaders.hpp"
 #include "scenario_missions_loader.hpp"
 
 namespace bondline {

@@ -3,7 +3,7 @@
 #include <limits>
 #include <sstream>
 
-#include "parameter_loaders.hpp"
+#include "bondline/core/parameter_loaders.hpp"
 #include "scenario_missions_loader.hpp"
 
 namespace bondline::loaders {

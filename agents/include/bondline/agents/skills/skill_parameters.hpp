@@ -62,4 +62,11 @@ struct SkillParameters {
   ApproachSkillParameters approach;
 };
 
+class ParameterReader;
+
+namespace loaders {
+// The `skills` section of a vehicle (every problem goes to the reader's errors).
+SkillParameters readSkills(ParameterReader reader);
+}  // namespace loaders
+
 }  // namespace bondline
