@@ -318,8 +318,7 @@ ServiceReply OrchestratorMissionService::get(const std::string& mission_id) {
   return ServiceReply::serialized(tracked.cached_text);
 }
 
-ServiceReply OrchestratorMissionService::command(const std::string& mission_id, const std::string& name,
-                                                 const std::string& reason) {
+ServiceReply OrchestratorMissionService::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
   std::lock_guard lock(mutex_);
   const auto found = missions_.find(mission_id);
   if (found == missions_.end()) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
@@ -332,25 +331,16 @@ ServiceReply OrchestratorMissionService::command(const std::string& mission_id, 
   if (!journal_error_.empty()) {
     return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  const behaviors::BehaviorStatus done = name == "pause"    ? orchestrator_.pause(mission_id)
-                                         : name == "resume" ? orchestrator_.resume(mission_id)
-                                                            : orchestrator_.abort(mission_id, reason);
+  const behaviors::BehaviorStatus done = orchestrator_.command(mission_id, command);
   if (!done) return ServiceReply::failure(ServiceStatus::conflict, done.message());
+  const std::string name = behaviors::missionCommandName(command.kind);
   json data = {{"command", name}};
-  if (name == "abort") data["reason"] = reason;
+  if (command.kind == behaviors::MissionCommandKind::abort) data["reason"] = command.reason;
   if (!flush({{0, mission_id, "mission.command", now_s_, data}}, {mission_id})) {
     return ServiceReply::failure(ServiceStatus::unavailable,
                                  "the " + name + " was carried out but the journal failed: " + journal_error_);
   }
   return ServiceReply::success(tracked.view);
-}
-
-ServiceReply OrchestratorMissionService::pause(const std::string& mission_id) { return command(mission_id, "pause", {}); }
-ServiceReply OrchestratorMissionService::resume(const std::string& mission_id) {
-  return command(mission_id, "resume", {});
-}
-ServiceReply OrchestratorMissionService::abort(const std::string& mission_id, const std::string& reason) {
-  return command(mission_id, "abort", reason);
 }
 
 ServiceReply OrchestratorMissionService::setMissionResult(const std::string& mission_id, const json& result) {

@@ -305,24 +305,23 @@ HttpResponse Router::handle(const HttpRequest& request) const {
       if (auto refused = readBody(false, body)) return *refused;
       return fromReply(service_.submit(body));
     }
-    if (is({"v1", "missions", "*", "pause"}) || is({"v1", "missions", "*", "resume"}) ||
-        is({"v1", "missions", "*", "abort"})) {
+    // POST /v1/missions/{id}/<command>: the path segment is the one place a command is a name.
+    const std::optional<behaviors::MissionCommandKind> command_kind =
+        is({"v1", "missions", "*", "*"}) ? behaviors::missionCommandFromName(path[3]) : std::nullopt;
+    if (command_kind) {
       if (!post) return methodNotAllowed("POST");
       if (auto errors = query({}); !errors.empty()) return badQuery(errors);
       json body;
       if (auto refused = readBody(true, body)) return *refused;
-      const std::string& command = path[3];
-      if (command == "abort") {
-        std::string reason;
-        if (auto errors = parseAbortCommand(body, reason); !errors.empty()) {
+      behaviors::MissionCommand command{*command_kind, {}};
+      if (*command_kind == behaviors::MissionCommandKind::abort) {
+        if (auto errors = parseAbortCommand(body, command.reason); !errors.empty()) {
           return errorResponse(400, "invalid_request", "the abort has invalid fields", errors);
         }
-        return fromReply(service_.abort(path[2], reason));
+      } else if (auto errors = parseEmptyCommand(body); !errors.empty()) {
+        return errorResponse(400, "invalid_request", "the " + path[3] + " takes no fields", errors);
       }
-      if (auto errors = parseEmptyCommand(body); !errors.empty()) {
-        return errorResponse(400, "invalid_request", "the " + command + " takes no fields", errors);
-      }
-      return fromReply(command == "pause" ? service_.pause(path[2]) : service_.resume(path[2]));
+      return fromReply(service_.command(path[2], command));
     }
     return errorResponse(404, "not_found", "no such resource: " + request.target.substr(0, 200));
   } catch (const std::exception& error) {

@@ -1,5 +1,7 @@
 #include "bondline/behaviors/mission_state.hpp"
 
+#include "bondline/behaviors/mission_command.hpp"
+
 #include <array>
 
 namespace bondline::behaviors {
@@ -86,6 +88,22 @@ std::optional<MissionStatePath> MissionStatePath::fromText(std::string_view text
   if (text.empty()) return std::nullopt;
   for (const StateName& entry : kStates) {
     if (text == entry.text) return MissionStatePath(entry.state);
+  }
+  return std::nullopt;
+}
+
+const char* missionCommandName(MissionCommandKind kind) {
+  switch (kind) {
+    case MissionCommandKind::pause: return "pause";
+    case MissionCommandKind::resume: return "resume";
+    case MissionCommandKind::abort: return "abort";
+  }
+  return "";
+}
+
+std::optional<MissionCommandKind> missionCommandFromName(std::string_view name) {
+  for (const MissionCommandKind kind : {MissionCommandKind::pause, MissionCommandKind::resume, MissionCommandKind::abort}) {
+    if (name == missionCommandName(kind)) return kind;
   }
   return std::nullopt;
 }

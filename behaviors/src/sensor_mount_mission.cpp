@@ -71,27 +71,24 @@ void SensorMountMission::onDetection(const DetectionMessage& detection) { machin
 
 void SensorMountMission::onVehicleLost(const std::string& vehicle_id) { machine_->onVehicleLost(vehicle_id); }
 
-BehaviorStatus SensorMountMission::pause() {
+BehaviorStatus SensorMountMission::command(const MissionCommand& command) {
   if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
   if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
-  if (paused()) return BehaviorStatus::failure("mission is already paused");
-  machine_->engine().dispatch(behaviors::Event(detail::kPauseEvent));
-  return BehaviorStatus::success();
-}
-
-BehaviorStatus SensorMountMission::resume() {
-  if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
-  if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
-  if (!paused()) return BehaviorStatus::failure("mission is not paused");
-  machine_->engine().dispatch(behaviors::Event(detail::kResumeEvent));
-  return BehaviorStatus::success();
-}
-
-BehaviorStatus SensorMountMission::abort(std::string reason) {
-  if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
-  if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
-  if (reason.empty()) reason = "aborted by the operator";
-  machine_->engine().dispatch(behaviors::Event(detail::kAbortEvent, detail::AbortRequest{std::move(reason)}));
+  switch (command.kind) {
+    case MissionCommandKind::pause:
+      if (paused()) return BehaviorStatus::failure("mission is already paused");
+      machine_->engine().dispatch(Event(detail::kPauseEvent));
+      break;
+    case MissionCommandKind::resume:
+      if (!paused()) return BehaviorStatus::failure("mission is not paused");
+      machine_->engine().dispatch(Event(detail::kResumeEvent));
+      break;
+    case MissionCommandKind::abort: {
+      std::string reason = command.reason.empty() ? "aborted by the operator" : command.reason;
+      machine_->engine().dispatch(Event(detail::kAbortEvent, detail::AbortRequest{std::move(reason)}));
+      break;
+    }
+  }
   return BehaviorStatus::success();
 }
 

@@ -129,29 +129,18 @@ void Orchestrator::update(double now_s) {
   startQueued(now_s);
 }
 
-behaviors::BehaviorStatus Orchestrator::pause(const std::string& mission_id) {
+behaviors::BehaviorStatus Orchestrator::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
   MissionSlot* slot = find(mission_id);
   if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
-  if (!slot->started) return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' has not started");
-  return slot->mission->pause();
-}
-
-behaviors::BehaviorStatus Orchestrator::resume(const std::string& mission_id) {
-  MissionSlot* slot = find(mission_id);
-  if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
-  if (!slot->started) return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' has not started");
-  return slot->mission->resume();
-}
-
-behaviors::BehaviorStatus Orchestrator::abort(const std::string& mission_id, std::string reason) {
-  MissionSlot* slot = find(mission_id);
-  if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
-  if (!slot->started) {
-    if (!slot->cancelled_reason.empty()) return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' is aborted already");
-    slot->cancelled_reason = reason.empty() ? "aborted while queued" : std::move(reason);
-    return behaviors::BehaviorStatus::success();
+  if (slot->started) return slot->mission->command(command);
+  if (command.kind != behaviors::MissionCommandKind::abort) {
+    return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' has not started");
   }
-  return slot->mission->abort(std::move(reason));
+  if (!slot->cancelled_reason.empty()) {
+    return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' is aborted already");
+  }
+  slot->cancelled_reason = command.reason.empty() ? "aborted while queued" : command.reason;
+  return behaviors::BehaviorStatus::success();
 }
 
 std::vector<std::string> Orchestrator::missionIds() const {

@@ -176,15 +176,15 @@ TEST_F(OrchestratorServiceTest, PauseInTheCureHoldsAndResumeReturnsToTheExactSte
   harness.step();
   ASSERT_EQ(harness.service->submit(request(30.0)).status, ServiceStatus::created);
   ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
-  EXPECT_EQ(harness.service->resume("m-1").status, ServiceStatus::conflict);  // running, not paused
-  const api::ServiceReply paused = harness.service->pause("m-1");
+  EXPECT_EQ(harness.service->command("m-1", behaviors::MissionCommand::resume()).status, ServiceStatus::conflict);  // running, not paused
+  const api::ServiceReply paused = harness.service->command("m-1", behaviors::MissionCommand::pause());
   ASSERT_EQ(paused.status, ServiceStatus::ok) << paused.message;
   EXPECT_EQ(paused.body["state"], "paused");
   EXPECT_EQ(paused.body["paused_in"], "cure/hold");
-  EXPECT_EQ(harness.service->pause("m-1").status, ServiceStatus::conflict);
+  EXPECT_EQ(harness.service->command("m-1", behaviors::MissionCommand::pause()).status, ServiceStatus::conflict);
   for (int i = 0; i < 20; ++i) harness.step();
   EXPECT_EQ(harness.state("m-1"), "paused");
-  const api::ServiceReply resumed = harness.service->resume("m-1");
+  const api::ServiceReply resumed = harness.service->command("m-1", behaviors::MissionCommand::resume());
   ASSERT_EQ(resumed.status, ServiceStatus::ok) << resumed.message;
   EXPECT_EQ(resumed.body["state"], "cure/hold");
   ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-1")["outcome"] == "completed"; }));
@@ -201,11 +201,11 @@ TEST_F(OrchestratorServiceTest, AbortDuringTheApproachEndsTheMissionAndBringsThe
   harness.step();
   ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
   ASSERT_TRUE(harness.reaches("m-1", "approach"));
-  const api::ServiceReply aborted = harness.service->abort("m-1", "gusts over 8 m/s");
+  const api::ServiceReply aborted = harness.service->command("m-1", behaviors::MissionCommand::abort("gusts over 8 m/s"));
   ASSERT_EQ(aborted.status, ServiceStatus::ok) << aborted.message;
   EXPECT_EQ(aborted.body["outcome"], "aborted");
   EXPECT_EQ(aborted.body["reason"], "gusts over 8 m/s");
-  const api::ServiceReply again = harness.service->abort("m-1", "twice");
+  const api::ServiceReply again = harness.service->command("m-1", behaviors::MissionCommand::abort("twice"));
   EXPECT_EQ(again.status, ServiceStatus::conflict);
   ASSERT_TRUE(harness.runUntil([&] {
     const json vehicles = harness.view("m-1")["vehicles"];
@@ -222,7 +222,7 @@ TEST_F(OrchestratorServiceTest, SecondMissionQueuesAndStartsWhenTheTeamIsFree) {
   const api::ServiceReply second = harness.service->submit(request());
   ASSERT_EQ(second.status, ServiceStatus::created);
   EXPECT_EQ(second.body["state"], "queued");
-  EXPECT_EQ(harness.service->pause("m-2").status, ServiceStatus::conflict);
+  EXPECT_EQ(harness.service->command("m-2", behaviors::MissionCommand::pause()).status, ServiceStatus::conflict);
   ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
   EXPECT_EQ(harness.state("m-2"), "queued");
   EXPECT_EQ(harness.service->list("queued").body["missions"].size(), 1u);
@@ -274,7 +274,7 @@ TEST_F(OrchestratorServiceTest, RestartShowsEverythingAgainAndMarksTheMissionInF
   const json interrupted = restarted.view("m-2");
   EXPECT_EQ(interrupted["state"], "interrupted");
   EXPECT_THAT(interrupted["reason"].get<std::string>(), HasSubstr("restarted"));
-  EXPECT_EQ(restarted.service->pause("m-2").status, ServiceStatus::conflict);
+  EXPECT_EQ(restarted.service->command("m-2", behaviors::MissionCommand::pause()).status, ServiceStatus::conflict);
   const std::vector<api::MissionEvent> events = restarted.events();
   ASSERT_EQ(events.size(), last_event + 1);  // every event, then the interruption
   EXPECT_EQ(events.back().type, "mission.interrupted");

@@ -136,11 +136,11 @@ TEST(MissionCureTest, GivenAHoldFailingForAnotherReasonThenTheMissionFailsWithou
 TEST(MissionCureTest, GivenContactBeginsWhilePausedThenItCountsForTheWorklife) {
   MissionHarness harness;
   ASSERT_TRUE(harness.runUntilState(MissionState::contact));
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   harness.runUntil([&] { return harness.mission->report().results.contact_start_s.has_value(); }, 10.0);
   EXPECT_TRUE(harness.mission->paused());
   ASSERT_TRUE(harness.mission->report().results.contact_start_s.has_value());
-  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
 }
@@ -161,7 +161,7 @@ TEST_P(MissionSnapshotTest, GivenASnapshotInThisStepThenTheRestoredMissionBehave
   if (step == MissionState::paused) {
     ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
     harness.runUntil([] { return false; }, 4.0);
-    ASSERT_TRUE(harness.mission->pause().ok());
+    ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
     harness.runUntil([] { return false; }, 2.0);
   } else {
     ASSERT_TRUE(harness.runUntilState(step));
@@ -173,8 +173,8 @@ TEST_P(MissionSnapshotTest, GivenASnapshotInThisStepThenTheRestoredMissionBehave
   EXPECT_EQ(restored->mission->snapshot(), harness.mission->snapshot());
   EXPECT_EQ(toJson(restored->mission->report()), toJson(harness.mission->report()));
   if (step == MissionState::paused) {
-    ASSERT_TRUE(harness.mission->resume().ok());
-    ASSERT_TRUE(restored->mission->resume().ok());
+    ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
+    ASSERT_TRUE(restored->mission->command(MissionCommand::resume()).ok());
   }
   const std::size_t split = harness.dispatcher.goals.size();
   for (int i = 0; i < 3000 && !(harness.mission->finished() && restored->mission->finished()); ++i) {

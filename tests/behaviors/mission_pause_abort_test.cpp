@@ -39,7 +39,7 @@ TEST_P(MissionAbortTest, GivenAnAbortInThisStepThenTheVehiclesAreMadeSafeAndTheO
   MissionHarness harness;
   driveTo(harness, c.step);
   const std::size_t before = harness.dispatcher.goals.size();
-  ASSERT_TRUE(harness.mission->abort("operator test").ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::abort("operator test")).ok());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::aborted);
   EXPECT_EQ(harness.mission->reason(), "operator test");
   EXPECT_EQ(harness.mission->statePath(), MissionState::aborted);
@@ -88,7 +88,7 @@ TEST(MissionAbortTest, GivenTheSensorTouchesTheSurfaceDuringContactThenAnAbortDe
   ASSERT_TRUE(harness.runUntil([&] { return harness.mission->report().results.contact_start_s.has_value(); }));
   ASSERT_EQ(harness.mission->statePath(), MissionState::contact);
   const std::size_t before = harness.dispatcher.goals.size();
-  ASSERT_TRUE(harness.mission->abort("").ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::abort("")).ok());
   EXPECT_EQ(harness.mission->reason(), "aborted by the operator");
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator detach"}));
 }
@@ -96,10 +96,10 @@ TEST(MissionAbortTest, GivenTheSensorTouchesTheSurfaceDuringContactThenAnAbortDe
 TEST(MissionAbortTest, GivenAPausedCureThenAnAbortDetachesAndLands) {
   MissionHarness harness;
   driveTo(harness, MissionState::cure_hold, 3.0);
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   harness.runUntil([] { return false; }, 2.0);
   const std::size_t before = harness.dispatcher.goals.size();
-  ASSERT_TRUE(harness.mission->abort("weather").ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::abort("weather")).ok());
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator detach"}));
   ASSERT_TRUE(harness.runUntilVehiclesHome());
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator detach", "manipulator go_to", "manipulator land"}));
@@ -126,7 +126,7 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
   driveTo(harness, c.step, c.extra_s);
   const std::size_t before_pause = harness.dispatcher.goals.size();
   const std::uint64_t running_goal = before_pause > 0 ? harness.dispatcher.goals.back().goal_id : 0;
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   EXPECT_TRUE(harness.mission->paused());
   EXPECT_EQ(harness.mission->statePath(), MissionState::paused);
   EXPECT_EQ(harness.mission->report().paused_in, c.step);
@@ -140,7 +140,7 @@ TEST_P(MissionPauseTest, GivenAPauseInThisStepThenResumeReturnsToItAndTheMission
   EXPECT_EQ(harness.mission->statePath(), MissionState::paused);
   const std::size_t before_resume = harness.dispatcher.goals.size();
   EXPECT_EQ(before_resume, after_pause) << "nothing is sent while paused";
-  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   EXPECT_EQ(harness.mission->statePath(), c.state_after_resume.value_or(c.step));
   EXPECT_EQ(harness.goalsSince(before_resume), c.sent_at_resume);
   for (std::size_t i = before_resume; i < harness.dispatcher.goals.size(); ++i) {
@@ -186,11 +186,11 @@ TEST(MissionPauseTest, GivenAPausedSprayThenResumeSpraysOnlyTheTimeThatWasLeft) 
   MissionHarness harness;
   driveTo(harness, MissionState::spray_spraying, 1.5);
   const double spray_start = *harness.mission->report().results.spray_start_s;
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   const SkillGoal first_spray = harness.dispatcher.goals[harness.dispatcher.goals.size() - 2];
   ASSERT_EQ(first_spray.kind, SkillKind::spray);
   harness.runUntil([] { return false; }, 2.0);
-  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   const SkillGoal& resumed = harness.dispatcher.goals.back();
   ASSERT_EQ(resumed.kind, SkillKind::spray);
   // The agent last reported 4 - 1.4 s to go (one step behind the mission).
@@ -204,7 +204,7 @@ TEST(MissionPauseTest, GivenTheHoldFinishesDuringAPauseThenResumeGoesStraightOnT
   MissionHarness harness;
   driveTo(harness, MissionState::cure_hold, 2.0);
   const double cure_start = *harness.mission->report().cure.start_s;
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   // Longer than the cure and its margin: the deadline must have stopped.
   harness.runUntil([] { return false; }, 100.0);
   EXPECT_EQ(harness.mission->statePath(), MissionState::paused);
@@ -213,7 +213,7 @@ TEST(MissionPauseTest, GivenTheHoldFinishesDuringAPauseThenResumeGoesStraightOnT
   EXPECT_NEAR(*paused.cure.end_s - cure_start, 30.1, 1e-6);  // the agent's 30 s, started one step later
   EXPECT_EQ(paused.cure.remaining_s, 0.0);
   const std::size_t before = harness.dispatcher.goals.size();
-  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   EXPECT_EQ(harness.mission->statePath(), MissionState::detach);
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator detach"}));
   ASSERT_TRUE(harness.runToEnd());
@@ -224,10 +224,10 @@ TEST(MissionPauseTest, GivenContactIsLostDuringAPausedCureThenResumeRecoversIt) 
   MissionHarness harness;
   driveTo(harness, MissionState::cure_hold, 2.0);
   harness.fleet.contact_gaps = {{harness.now + 1.05, harness.now + 3.05}};
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   harness.runUntil([] { return false; }, 4.0);
   const std::size_t before = harness.dispatcher.goals.size();
-  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   EXPECT_EQ(harness.mission->statePath(), MissionState::cure_recover);
   EXPECT_EQ(harness.goalsSince(before), (Strings{"manipulator contact"}));
   ASSERT_TRUE(harness.runToEnd());
@@ -238,7 +238,7 @@ TEST(MissionPauseTest, GivenContactIsLostDuringAPausedCureThenResumeRecoversIt) 
 TEST(MissionPauseTest, GivenALongPauseBeforeContactThenTheWorklifeStillExpires) {
   MissionHarness harness;
   driveTo(harness, MissionState::approach, 1.0);
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   ASSERT_TRUE(harness.runToEnd(400.0));
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
   EXPECT_EQ(harness.mission->reason().rfind("worklife expired", 0), 0U) << harness.mission->reason();
@@ -248,12 +248,12 @@ TEST(MissionPauseTest, GivenALongPauseBeforeContactThenTheWorklifeStillExpires) 
 TEST(MissionPauseTest, GivenAVehicleLostWhilePausedThenTheMissionFails) {
   MissionHarness harness;
   driveTo(harness, MissionState::approach, 1.0);
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   harness.mission->onVehicleLost("manipulator");
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
   EXPECT_EQ(harness.mission->reason(), "vehicle manipulator lost");
   EXPECT_FALSE(harness.mission->paused());
-  EXPECT_EQ(harness.mission->resume().message(), "mission already failed");
+  EXPECT_EQ(harness.mission->command(MissionCommand::resume()).message(), "mission already failed");
 }
 
 }  // namespace

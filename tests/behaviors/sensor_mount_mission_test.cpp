@@ -255,7 +255,7 @@ TEST(SensorMountMissionTest, GivenStaleAndForeignMessagesThenTheyAreIgnoredAndCo
 TEST(SensorMountMissionTest, GivenASecondTerminalStatusForTheSameGoalThenItIsIgnored) {
   MissionHarness harness;
   ASSERT_TRUE(harness.runUntilState(MissionState::approach));
-  ASSERT_TRUE(harness.mission->pause().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
   harness.step();  // the agent reports the approach cancelled
   const SkillGoal* approach = lastGoalOf(harness, "manipulator", SkillKind::approach);
   const int ignored_before = harness.mission->report().ignored_messages;
@@ -266,7 +266,7 @@ TEST(SensorMountMissionTest, GivenASecondTerminalStatusForTheSameGoalThenItIsIgn
   late_failure.reason = "late";
   harness.mission->onSkillStatus(late_failure);
   EXPECT_EQ(harness.mission->report().ignored_messages - ignored_before, 1);
-  ASSERT_TRUE(harness.mission->resume().ok());
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
 }
@@ -303,18 +303,18 @@ TEST(SensorMountMissionTest, GivenNoVehicleStatesThenPreflightTimesOutNamingBoth
 
 TEST(SensorMountMissionTest, GivenIllegalOperatorCommandsThenTheyAreRefusedWithAReason) {
   MissionHarness not_started(testing::testSpec(), testing::testPolicy(), false);
-  EXPECT_FALSE(not_started.mission->pause().ok());
-  EXPECT_FALSE(not_started.mission->abort("x").ok());
+  EXPECT_FALSE(not_started.mission->command(MissionCommand::pause()).ok());
+  EXPECT_FALSE(not_started.mission->command(MissionCommand::abort("x")).ok());
   EXPECT_EQ(not_started.mission->statePath(), MissionStatePath());
 
   MissionHarness harness;
-  EXPECT_EQ(harness.mission->resume().message(), "mission is not paused");
-  ASSERT_TRUE(harness.mission->pause().ok());
-  EXPECT_EQ(harness.mission->pause().message(), "mission is already paused");
-  ASSERT_TRUE(harness.mission->resume().ok());
+  EXPECT_EQ(harness.mission->command(MissionCommand::resume()).message(), "mission is not paused");
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
+  EXPECT_EQ(harness.mission->command(MissionCommand::pause()).message(), "mission is already paused");
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
   ASSERT_TRUE(harness.runToEnd());
-  EXPECT_EQ(harness.mission->abort("late").message(), "mission already completed");
-  EXPECT_EQ(harness.mission->pause().message(), "mission already completed");
+  EXPECT_EQ(harness.mission->command(MissionCommand::abort("late")).message(), "mission already completed");
+  EXPECT_EQ(harness.mission->command(MissionCommand::pause()).message(), "mission already completed");
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed);
 }
 

@@ -136,10 +136,21 @@ ServiceReply FakeMissionService::get(const std::string& mission_id) {
   return ServiceReply::serialized(mission->cached_view);
 }
 
-ServiceReply FakeMissionService::pause(const std::string& mission_id) {
+ServiceReply FakeMissionService::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
   std::lock_guard lock(mutex_);
   Mission* mission = find(mission_id);
   if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+  switch (command.kind) {
+    case behaviors::MissionCommandKind::pause: return pause(*mission);
+    case behaviors::MissionCommandKind::resume: return resume(*mission);
+    case behaviors::MissionCommandKind::abort: return abort(*mission, command.reason);
+  }
+  return ServiceReply::failure(ServiceStatus::conflict, "unknown command");
+}
+
+ServiceReply FakeMissionService::pause(Mission& mission_record) {
+  Mission* mission = &mission_record;
+  const std::string& mission_id = mission->report.id;
   behaviors::MissionReport& report = mission->report;
   if (report.outcome != MissionOutcome::in_progress) {
     return ServiceReply::failure(ServiceStatus::conflict, "cannot pause: the mission has ended");
@@ -158,10 +169,9 @@ ServiceReply FakeMissionService::pause(const std::string& mission_id) {
   return ServiceReply::success(view(*mission));
 }
 
-ServiceReply FakeMissionService::resume(const std::string& mission_id) {
-  std::lock_guard lock(mutex_);
-  Mission* mission = find(mission_id);
-  if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+ServiceReply FakeMissionService::resume(Mission& mission_record) {
+  Mission* mission = &mission_record;
+  const std::string& mission_id = mission->report.id;
   behaviors::MissionReport& report = mission->report;
   if (report.state_path != MissionState::paused || !report.paused_in) {
     return ServiceReply::failure(ServiceStatus::conflict, "cannot resume: the mission is " + report.state_path.text() +
@@ -176,10 +186,9 @@ ServiceReply FakeMissionService::resume(const std::string& mission_id) {
   return ServiceReply::success(view(*mission));
 }
 
-ServiceReply FakeMissionService::abort(const std::string& mission_id, const std::string& reason) {
-  std::lock_guard lock(mutex_);
-  Mission* mission = find(mission_id);
-  if (!mission) return ServiceReply::failure(ServiceStatus::not_found, "no mission '" + mission_id + "'");
+ServiceReply FakeMissionService::abort(Mission& mission_record, const std::string& reason) {
+  Mission* mission = &mission_record;
+  const std::string& mission_id = mission->report.id;
   if (mission->report.outcome != MissionOutcome::in_progress) {
     return ServiceReply::failure(ServiceStatus::conflict,
                                  std::string("cannot abort: the mission has ended (") +

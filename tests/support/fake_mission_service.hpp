@@ -24,9 +24,7 @@ class FakeMissionService : public api::MissionService {
   api::ServiceReply submit(const nlohmann::json& request) override;
   api::ServiceReply list(const std::string& state_filter) override;
   api::ServiceReply get(const std::string& mission_id) override;
-  api::ServiceReply pause(const std::string& mission_id) override;
-  api::ServiceReply resume(const std::string& mission_id) override;
-  api::ServiceReply abort(const std::string& mission_id, const std::string& reason) override;
+  api::ServiceReply command(const std::string& mission_id, const behaviors::MissionCommand& command) override;
   api::EventPage events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) override;
   api::ServiceReply fleet() override;
   api::ServiceReply vehicle(const std::string& vehicle_id) override;
@@ -57,6 +55,10 @@ class FakeMissionService : public api::MissionService {
   void emit(const std::string& mission_id, const std::string& type, nlohmann::json data);
   void transition(Mission& mission, behaviors::MissionStatePath to);
   void startNextQueued();
+  // The commands, under the lock, on a mission that exists.
+  api::ServiceReply pause(Mission& mission);
+  api::ServiceReply resume(Mission& mission);
+  api::ServiceReply abort(Mission& mission, const std::string& reason);
 
   mutable std::mutex mutex_;
   api::MissionRequestContext requests_;

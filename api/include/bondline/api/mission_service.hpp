@@ -13,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "bondline/behaviors/mission_policy.hpp"
+#include "bondline/behaviors/mission_command.hpp"
+#include "bondline/core/field_issue.hpp"
 
 namespace bondline::api {
 
@@ -91,9 +92,7 @@ class MissionService {
   virtual ServiceReply get(const std::string& mission_id) = 0;
   // POST /v1/missions/{id}/pause|resume|abort: ok + the mission view after the
   // command; conflict (409) when the state machine refuses it.
-  virtual ServiceReply pause(const std::string& mission_id) = 0;
-  virtual ServiceReply resume(const std::string& mission_id) = 0;
-  virtual ServiceReply abort(const std::string& mission_id, const std::string& reason) = 0;
+  virtual ServiceReply command(const std::string& mission_id, const behaviors::MissionCommand& command) = 0;
   // Events after `after_id`, at most `limit`; `mission_id` empty = every mission.
   virtual EventPage events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) = 0;
   // GET /v1/fleet: {"vehicles": [...]}; GET /v1/fleet/{vehicle}; GET /v1/health.

@@ -69,9 +69,7 @@ class OrchestratorMissionService final : public MissionService {
   ServiceReply submit(const nlohmann::json& request) override;
   ServiceReply list(const std::string& state_filter) override;
   ServiceReply get(const std::string& mission_id) override;
-  ServiceReply pause(const std::string& mission_id) override;
-  ServiceReply resume(const std::string& mission_id) override;
-  ServiceReply abort(const std::string& mission_id, const std::string& reason) override;
+  ServiceReply command(const std::string& mission_id, const behaviors::MissionCommand& command) override;
   EventPage events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) override;
   ServiceReply fleet() override;
   ServiceReply vehicle(const std::string& vehicle_id) override;
@@ -100,7 +98,6 @@ class OrchestratorMissionService final : public MissionService {
   // Journals the pending transitions, `extra` events and the touched missions,
   // then publishes the events. False (and degraded) when the journal failed.
   bool flush(std::vector<orchestrator::JournalEvent> extra, const std::vector<std::string>& touched);
-  ServiceReply command(const std::string& mission_id, const std::string& name, const std::string& reason);
   std::string nextMissionId() const;
 
   orchestrator::Orchestrator& orchestrator_;

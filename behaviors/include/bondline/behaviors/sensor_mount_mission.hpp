@@ -99,6 +99,7 @@
 #include <string>
 
 #include "bondline/behaviors/behavior_result.hpp"
+#include "bondline/behaviors/mission_command.hpp"
 #include "bondline/behaviors/mission_report.hpp"
 #include "bondline/behaviors/mission_state.hpp"
 #include "bondline/behaviors/mission_policy.hpp"
@@ -141,11 +142,10 @@ class SensorMountMission {
   void onDetection(const DetectionMessage& detection);
   void onVehicleLost(const std::string& vehicle_id);
 
-  // Operator commands; refused (with the reason) when illegal, e.g. resume
-  // while running or abort after the end.
-  BehaviorStatus pause();
-  BehaviorStatus resume();
-  BehaviorStatus abort(std::string reason);
+  // An operator's command; refused (with the reason) when illegal, e.g.
+  // resume while running or abort after the end. An abort without a reason
+  // says "aborted by the operator".
+  [[nodiscard]] BehaviorStatus command(const MissionCommand& command);
 
   const MissionSpec& spec() const;
   const MissionPolicy& policy() const;

@@ -35,20 +35,20 @@ class Orchestrator {
   Orchestrator& operator=(const Orchestrator&) = delete;
 
   // Validates (every bad field named; nothing changes then) and queues.
-  std::vector<FieldIssue> submit(const MissionSpec& spec, double now_s);
+  [[nodiscard]] std::vector<FieldIssue> submit(const MissionSpec& spec, double now_s);
   // Takes over a mission from its journaled snapshot after a restart
   // (SensorMountMission::restore; the goal ids given to this orchestrator must
   // lie above the snapshot's), started, with its vehicles allocated to it
   // again. Refused when the snapshot does not restore, the id exists, or a
   // vehicle it holds is allocated to another mission. Mission time must go on
   // from the snapshot's (update() with an earlier time is refused by the machine).
-  behaviors::BehaviorStatus adopt(const nlohmann::json& snapshot, double submitted_s);
+  [[nodiscard]] behaviors::BehaviorStatus adopt(const nlohmann::json& snapshot, double submitted_s);
   // Polls the link, feeds the running missions, starts queued ones.
   void update(double now_s);
 
-  behaviors::BehaviorStatus pause(const std::string& mission_id);
-  behaviors::BehaviorStatus resume(const std::string& mission_id);
-  behaviors::BehaviorStatus abort(const std::string& mission_id, std::string reason);
+  // An operator's command. A queued mission can only be aborted (it never
+  // starts then); the machine decides for a started one.
+  [[nodiscard]] behaviors::BehaviorStatus command(const std::string& mission_id, const behaviors::MissionCommand& command);
 
   std::vector<std::string> missionIds() const;
   bool queued(const std::string& mission_id) const;

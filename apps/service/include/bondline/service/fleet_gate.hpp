@@ -32,10 +32,8 @@ class FleetGate final : public api::MissionService {
   api::ServiceReply submit(const nlohmann::json& request) override;
   api::ServiceReply list(const std::string& state_filter) override { return inner_.list(state_filter); }
   api::ServiceReply get(const std::string& mission_id) override { return inner_.get(mission_id); }
-  api::ServiceReply pause(const std::string& mission_id) override { return inner_.pause(mission_id); }
-  api::ServiceReply resume(const std::string& mission_id) override { return inner_.resume(mission_id); }
-  api::ServiceReply abort(const std::string& mission_id, const std::string& reason) override {
-    return inner_.abort(mission_id, reason);
+  api::ServiceReply command(const std::string& mission_id, const behaviors::MissionCommand& command) override {
+    return inner_.command(mission_id, command);
   }
   api::EventPage events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) override {
     return inner_.events(mission_id, after_id, limit);
