@@ -14,5 +14,6 @@ bondline_embed_files(bondline_api NAMESPACE bondline::api::embedded
   FILES openapi=${PROJECT_SOURCE_DIR}/docs/openapi.json)
 target_include_directories(bondline_api PUBLIC include PRIVATE src)
 target_link_libraries(bondline_api
-  PUBLIC bondline_core bondline_behaviors bondline_orchestrator bondline_journal nlohmann_json::nlohmann_json
+  PUBLIC bondline_core bondline_behaviors bondline_orchestrator bondline_journal bondline_mission_desk
+  nlohmann_json::nlohmann_json
   PRIVATE Boost::headers Threads::Threads bondline_warnings)

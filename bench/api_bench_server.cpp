@@ -1,8 +1,8 @@
 // The mission API under load (docs/BENCHMARKS.md): serves /v1 on 127.0.0.1
 // until SIGINT, for wrk to hit. Two backends:
 //   --service fake     the in-memory fake of the tests (the HTTP layer alone)
-//   --service journal  OrchestratorMissionService over a real Orchestrator and
-//                      a journal in a temporary folder (no agents: missions
+//   --service journal  OrchestratorMissionService over the mission desk, a real
+//                      Orchestrator and a journal in a temporary folder (no agents: missions
 //                      wait in preflight), so POST pays for its fsyncs
 // One mission "bench-1" exists before the server starts.
 #include <unistd.h>
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bondline/api/http_server.hpp"
+#include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
 #include "support/fake_mission_service.hpp"
@@ -71,9 +72,17 @@ int main(int argc, char** argv) {
     SilentLink silent;
     bondline::orchestrator::JournalingVehicleLink link(silent, *journal.value());
     bondline::orchestrator::Orchestrator orchestrator(link, bondline::behaviors::MissionPolicy{}, 1);
+    bondline::orchestrator::MissionDeskOptions desk_options;
+    desk_options.presenter = &bondline::api::missionPresenter();
+    auto desk = bondline::orchestrator::MissionDesk::create(orchestrator, *journal.value(), desk_options);
+    if (!desk) {
+      std::cerr << desk.message() << "\n";
+      return 2;
+    }
     bondline::api::OrchestratorServiceOptions service_options;
-    service_options.sites = bondline::SiteCatalog({{"pier-wall", {6.0, 0.0, 3.0}, {-1.0, 0.0, 0.0}, ""}});
-    auto service = bondline::api::OrchestratorMissionService::create(orchestrator, *journal.value(), service_options);
+    service_options.requests = {bondline::SiteCatalog({{"pier-wall", {6.0, 0.0, 3.0}, {-1.0, 0.0, 0.0}, ""}}), "sprayer",
+                                "manipulator"};
+    auto service = bondline::api::OrchestratorMissionService::create(*desk.value(), service_options);
     if (!service) {
       std::cerr << service.message() << "\n";
       return 2;

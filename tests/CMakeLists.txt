@@ -70,7 +70,7 @@ bondline_test(image_io_tests
 # fake, the journal, the service over a real orchestrator, the mission CLI.
 find_package(SQLite3 REQUIRED)
 bondline_test(api_tests
-  SOURCES support/fake_mission_service.cpp api/api_test_support.cpp api/scripted_vehicle_link.cpp
+  SOURCES support/fake_mission_service.cpp api/api_test_support.cpp support/scripted_vehicle_link.cpp
           api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
           api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)

@@ -1,7 +1,5 @@
 #include "bondline/api/mission_request.hpp"
 
-#include <cmath>
-#include <sstream>
 
 #include "bondline/core/field_reader.hpp"
 
@@ -9,12 +7,6 @@ namespace bondline::api {
 namespace {
 
 using nlohmann::json;
-
-std::string number(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 
 json vectorJson(const Vector3& vector) { return json::array({vector.x(), vector.y(), vector.z()}); }
 
@@ -54,19 +46,6 @@ json missionRequestJson(const MissionSpec& spec, const std::optional<std::string
                    {"point", vectorJson(spec.target)},
                    {"normal", vectorJson(spec.normal)}};
   return shown;
-}
-
-std::optional<FieldIssue> checkCureFitsFlightTime(const MissionSpec& spec, double remaining_flight_time_s,
-                                                  const behaviors::MissionPolicy& policy) {
-  if (!std::isfinite(remaining_flight_time_s)) return std::nullopt;
-  const double needed = (policy.approach_estimate_s + policy.contact_estimate_s + spec.cure_s +
-                         policy.detach_estimate_s + policy.land_estimate_s) *
-                        (1.0 + policy.battery_margin);
-  if (needed <= remaining_flight_time_s) return std::nullopt;
-  return FieldIssue{"cure_s", "a cure of " + number(spec.cure_s) + " s needs about " + number(std::round(needed)) +
-                                  " s of flight with the approach, detach, landing and margin; manipulator '" +
-                                  spec.manipulator_id + "' has " + number(std::round(remaining_flight_time_s)) +
-                                  " s left"};
 }
 
 std::vector<FieldIssue> parseEmptyCommand(const json& body) {

@@ -1,5 +1,7 @@
 #include "bondline/api/mission_view.hpp"
 
+#include "bondline/api/mission_request.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -39,6 +41,30 @@ json missionView(const MissionViewInput& input) {
   }
   view["result"] = input.result;
   return view;
+}
+
+json missionView(const orchestrator::MissionRecord& record) {
+  if (record.live) return missionView({record.request_view, record.report, record.submitted_s, record.result});
+  json view = record.stored_view;
+  if (view.is_object() && !record.result.is_null()) view["result"] = record.result;
+  return view;
+}
+
+namespace {
+
+class ApiMissionPresenter final : public orchestrator::MissionPresenter {
+ public:
+  json request(const MissionSpec& spec, const std::optional<std::string>& site_name) const override {
+    return missionRequestJson(spec, site_name);
+  }
+  json view(const orchestrator::MissionRecord& record) const override { return missionView(record); }
+};
+
+}  // namespace
+
+const orchestrator::MissionPresenter& missionPresenter() {
+  static const ApiMissionPresenter presenter;
+  return presenter;
 }
 
 json missionSummary(const json& view) {

@@ -10,5 +10,5 @@ add_library(bondline_service
   src/mission_results.cpp)
 target_include_directories(bondline_service PUBLIC include PRIVATE src)
 target_link_libraries(bondline_service
-  PUBLIC bondline_core bondline_api nlohmann_json::nlohmann_json
+  PUBLIC bondline_core bondline_api bondline_mission_desk nlohmann_json::nlohmann_json
   PRIVATE bondline_runner bondline_orchestrator bondline_bus bondline_behaviors bondline_journal bondline_warnings)

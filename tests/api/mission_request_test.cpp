@@ -1,5 +1,5 @@
 // The POST /v1/missions body on its own: sites, defaults, the normalised form,
-// the battery check, the command bodies, and the router's answers without sockets.
+// the command bodies, and the router's answers without sockets.
 #include <gmock/gmock.h>
 
 #include "bondline/api/mission_request.hpp"
@@ -61,19 +61,6 @@ TEST(MissionRequest, VehiclesAreRequiredWhenTheServiceHasNoDefault) {
   ASSERT_EQ(parsed.errors.size(), 2u);
   EXPECT_EQ(parsed.errors[0].text(), "sprayer: is required");
   EXPECT_EQ(parsed.errors[1].text(), "manipulator: is required");
-}
-
-TEST(MissionRequest, CureMustFitTheRemainingFlightTime) {
-  MissionSpec spec;
-  spec.cure_s = 300.0;
-  spec.manipulator_id = "manipulator";
-  const behaviors::MissionPolicy policy;
-  // (30 + 15 + 300 + 10 + 10) * 1.25 = 456.25 s
-  EXPECT_FALSE(checkCureFitsFlightTime(spec, 456.25, policy));
-  const auto refused = checkCureFitsFlightTime(spec, 456.0, policy);
-  ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->field, "cure_s");
-  EXPECT_THAT(refused->reason, HasSubstr("needs about 456 s"));
 }
 
 TEST(MissionRequest, CommandBodies) {

@@ -1,6 +1,7 @@
-// OrchestratorMissionService over a real Orchestrator, a real journal and two
-// scripted agents behind the VehicleLink: missions run, pause, resume, abort
-// and queue; everything is journaled and comes back after a restart.
+// OrchestratorMissionService (the HTTP side) over the mission desk, a real
+// Orchestrator, a real journal and two scripted agents behind the VehicleLink:
+// missions run, pause, resume, abort and queue; everything is journaled and
+// comes back after a restart, in the views clients see.
 #include <gmock/gmock.h>
 #include <unistd.h>
 
@@ -9,10 +10,11 @@
 #include <thread>
 
 #include "api_test_support.hpp"
+#include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
-#include "scripted_vehicle_link.hpp"
+#include "support/scripted_vehicle_link.hpp"
 
 namespace bondline::testing {
 namespace {
@@ -67,9 +69,14 @@ struct Harness {
         if (!adopted) throw std::runtime_error(adopted.message());
       }
     }
+    orchestrator::MissionDeskOptions desk_options;
+    desk_options.presenter = &api::missionPresenter();
+    auto made = orchestrator::MissionDesk::create(*orchestrator, *journal, desk_options);
+    if (!made) throw std::runtime_error(made.message());
+    desk = std::move(made.value());
     api::OrchestratorServiceOptions options;
-    options.sites = SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}});
-    auto created = api::OrchestratorMissionService::create(*orchestrator, *journal, options);
+    options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator"};
+    auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());
   }
@@ -78,7 +85,7 @@ struct Harness {
     now += 0.1;
     scripted.setTime(now);
     link->setTime(now);
-    service->step(now);
+    desk->step(now);
   }
   bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
     const double end = now + max_s;
@@ -102,6 +109,7 @@ struct Harness {
   std::unique_ptr<orchestrator::Journal> journal;
   std::unique_ptr<orchestrator::JournalingVehicleLink> link;
   std::unique_ptr<orchestrator::Orchestrator> orchestrator;
+  std::unique_ptr<orchestrator::MissionDesk> desk;
   std::unique_ptr<api::OrchestratorMissionService> service;
   std::vector<std::string> interrupted;
   std::vector<std::string> reattached;

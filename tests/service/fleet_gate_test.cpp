@@ -11,13 +11,24 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-json fleetWith(const std::vector<std::pair<std::string, std::string>>& vehicles) {
-  json list = json::array();
+std::vector<orchestrator::FleetEntry> fleetWith(
+    const std::vector<std::pair<std::string, orchestrator::VehicleHealth>>& vehicles) {
+  std::vector<orchestrator::FleetEntry> fleet;
   for (const auto& [id, health] : vehicles) {
-    list.push_back({{"vehicle_id", id}, {"health", health}, {"state", {{"time_s", 1.0}}}});
+    orchestrator::FleetEntry entry;
+    entry.vehicle_id = id;
+    entry.health = health;
+    VehicleStateMessage state;
+    state.vehicle_id = id;
+    state.time_s = 1.0;
+    entry.state = state;
+    fleet.push_back(entry);
   }
-  return {{"vehicles", list}};
+  return fleet;
 }
+
+constexpr auto kAlive = orchestrator::VehicleHealth::alive;
+constexpr auto kLost = orchestrator::VehicleHealth::lost;
 
 json request() {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 20.0}, {"worklife_s", 300.0}, {"sensor", "strain"}};
@@ -26,7 +37,7 @@ json request() {
 TEST(FleetGateTest, GivenTheFleetHasNotReportedThenHealthAndSubmitAre503AndNothingChanges) {
   FakeMissionService inner;
   service::FleetGate gate(inner);
-  EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, fleetWith({{"sprayer", "alive"}}), 2));
+  EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, fleetWith({{"sprayer", kAlive}}), 2));
   const api::ServiceReply health = gate.health();
   EXPECT_EQ(health.status, api::ServiceStatus::unavailable);
   EXPECT_THAT(health.message, HasSubstr("manipulator (not heard from)"));
@@ -40,8 +51,8 @@ TEST(FleetGateTest, GivenTheFleetHasNotReportedThenHealthAndSubmitAre503AndNothi
 TEST(FleetGateTest, GivenALostOrSilentVehicleThenTheGateStaysClosedAndSaysWhy) {
   FakeMissionService inner;
   service::FleetGate gate(inner);
-  json fleet = fleetWith({{"sprayer", "lost"}, {"manipulator", "alive"}});
-  fleet["vehicles"][1]["state"] = nullptr;
+  std::vector<orchestrator::FleetEntry> fleet = fleetWith({{"sprayer", kLost}, {"manipulator", kAlive}});
+  fleet[1].state.reset();
   EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, fleet, 2));
   EXPECT_THAT(gate.waitingFor(), HasSubstr("sprayer (lost)"));
   EXPECT_THAT(gate.waitingFor(), HasSubstr("manipulator (no state yet)"));
@@ -50,7 +61,7 @@ TEST(FleetGateTest, GivenALostOrSilentVehicleThenTheGateStaysClosedAndSaysWhy) {
 TEST(FleetGateTest, GivenEveryVehicleAliveThenTheGateOpensForGood) {
   FakeMissionService inner;
   service::FleetGate gate(inner);
-  const json all_alive = fleetWith({{"sprayer", "alive"}, {"manipulator", "alive"}});
+  const std::vector<orchestrator::FleetEntry> all_alive = fleetWith({{"sprayer", kAlive}, {"manipulator", kAlive}});
   EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, all_alive, 1));
   EXPECT_THAT(gate.waitingFor(), HasSubstr("1 of 2 goal readers matched"));
   EXPECT_TRUE(gate.update({"sprayer", "manipulator"}, all_alive, 2));
@@ -63,7 +74,7 @@ TEST(FleetGateTest, GivenEveryVehicleAliveThenTheGateOpensForGood) {
 TEST(FleetGateTest, GivenNoExpectedVehicleThenTheGateNeverOpensByItself) {
   FakeMissionService inner;
   service::FleetGate gate(inner);
-  EXPECT_FALSE(gate.update({}, fleetWith({{"sprayer", "alive"}}), 0));
+  EXPECT_FALSE(gate.update({}, fleetWith({{"sprayer", kAlive}}), 0));
   EXPECT_THAT(gate.waitingFor(), HasSubstr("names no vehicle"));
 }
 

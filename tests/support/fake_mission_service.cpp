@@ -88,7 +88,7 @@ ServiceReply FakeMissionService::submit(const json& request) {
   if (parsed.spec.id.empty()) parsed.spec.id = generated;
   const json normalized = api::missionRequestJson(parsed.spec, parsed.site_name);
   if (parsed.errors.empty()) {
-    if (auto error = api::checkCureFitsFlightTime(parsed.spec, fleet_[1].state->remaining_flight_time_s, policy_)) {
+    if (auto error = orchestrator::checkCureFitsFlightTime(parsed.spec, fleet_[1].state->remaining_flight_time_s, policy_)) {
       parsed.errors.push_back(*error);
     }
   }

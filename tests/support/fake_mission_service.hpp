@@ -14,6 +14,7 @@
 #include "bondline/api/mission_service.hpp"
 #include "bondline/behaviors/mission_report.hpp"
 #include "bondline/orchestrator/fleet_registry.hpp"
+#include "bondline/orchestrator/mission_desk.hpp"
 
 namespace bondline::testing {
 

@@ -1,21 +1,25 @@
 #include "bondline/service/fleet_gate.hpp"
 
+#include <algorithm>
+
 namespace bondline::service {
 
-bool FleetGate::update(const std::vector<std::string>& expected, const nlohmann::json& fleet_reply,
+bool FleetGate::update(const std::vector<std::string>& expected, const std::vector<orchestrator::FleetEntry>& fleet,
                        std::size_t matched_goal_readers) {
   if (open_.load()) return true;
   std::string missing;
   for (const std::string& id : expected) {
-    std::string health = "not heard from";
-    if (fleet_reply.contains("vehicles") && fleet_reply["vehicles"].is_array()) {
-      for (const nlohmann::json& vehicle : fleet_reply["vehicles"]) {
-        if (vehicle.value("vehicle_id", "") != id) continue;
-        health = vehicle.value("health", "unknown");
-        if (health == "alive" && vehicle.contains("state") && vehicle["state"].is_null()) health = "no state yet";
-      }
+    const auto entry = std::find_if(fleet.begin(), fleet.end(),
+                                    [&](const orchestrator::FleetEntry& candidate) { return candidate.vehicle_id == id; });
+    std::string why;
+    if (entry == fleet.end()) {
+      why = "not heard from";
+    } else if (entry->health != orchestrator::VehicleHealth::alive) {
+      why = orchestrator::vehicleHealthName(entry->health);
+    } else if (!entry->state) {
+      why = "no state yet";
     }
-    if (health != "alive") missing += (missing.empty() ? "" : ", ") + id + " (" + health + ")";
+    if (!why.empty()) missing += (missing.empty() ? "" : ", ") + id + " (" + why + ")";
   }
   if (matched_goal_readers < expected.size()) {
     missing += (missing.empty() ? "" : "; ") + std::to_string(matched_goal_readers) + " of " +

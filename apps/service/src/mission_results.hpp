@@ -3,15 +3,16 @@
 // truth, with the same definitions as the `bondline run` report
 // (runner/mission_measurement.hpp): the tool force over the cure, and once a
 // mission has finished and the world has settled, the bond, the sensor's
-// placement and orientation. Follows the service's own event stream (no second
-// view of the orchestrator) and posts each result with setMissionResult.
-// Runs on the simulation thread, between fleet steps.
+// placement and orientation. Follows the desk's typed event log (no second
+// view of the orchestrator), takes the manipulator and the surface normal from
+// the typed mission, and posts each result with MissionDesk::setResult. Runs
+// on the simulation thread, between fleet steps.
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 
-#include "bondline/api/orchestrator_mission_service.hpp"
+#include "bondline/orchestrator/mission_desk.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 #include "bondline/runner/mission_measurement.hpp"
 
@@ -28,8 +29,8 @@ class MissionResults {
   static constexpr double kSettleAfterFinish = 2.0;  // s of mission time
 
   // Events up to `after_event_id` (the journal's, from before this run) are not followed.
-  MissionResults(api::OrchestratorMissionService& service, runner::SimulatedFleet& fleet,
-                 const ScenarioParameters& scenario, std::uint64_t after_event_id);
+  MissionResults(orchestrator::MissionDesk& desk, runner::SimulatedFleet& fleet, const ScenarioParameters& scenario,
+                 std::uint64_t after_event_id);
 
   // After each exchange: follow the new events, sample the cures, post the
   // results that are due. `dt_s` is the exchange period.
@@ -49,7 +50,7 @@ class MissionResults {
   Followed& follow(const std::string& mission_id);
   void post(const std::string& mission_id, Followed& followed);
 
-  api::OrchestratorMissionService& service_;
+  orchestrator::MissionDesk& desk_;
   runner::SimulatedFleet& fleet_;
   const ScenarioParameters& scenario_;
   std::uint64_t last_event_id_;

@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/bus/bus_error.hpp"
@@ -19,6 +20,7 @@
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "bondline/orchestrator/mission_desk.hpp"
 #include "bondline/orchestrator/orchestrator.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 #include "bondline/service/fleet_gate.hpp"
@@ -65,6 +67,19 @@ ServeSession::Start failed(int exit_code, std::string error) {
 
 SiteCatalog siteCatalog(const ScenarioParameters& scenario) { return SiteCatalog(scenario.sites); }
 
+api::MissionRequestContext missionRequests(const ScenarioParameters& scenario) {
+  api::MissionRequestContext context{siteCatalog(scenario), {}, {}};
+  // A request that names no vehicle gets the scenario's one of each type; with
+  // two of a type it must say which.
+  for (const auto& [type, id] : {std::pair{VehicleType::sprayer, &context.default_sprayer_id},
+                                 {VehicleType::manipulator, &context.default_manipulator_id}}) {
+    const auto of_type = [type = type](const VehicleSetup& setup) { return setup.vehicle.type == type; };
+    const auto count = std::count_if(scenario.vehicles.begin(), scenario.vehicles.end(), of_type);
+    if (count == 1) *id = std::find_if(scenario.vehicles.begin(), scenario.vehicles.end(), of_type)->vehicle.id;
+  }
+  return context;
+}
+
 struct ServeSession::Implementation {
   explicit Implementation(const ServeOptions& given) : options(given), clock(0.0) {}
 
@@ -80,6 +95,7 @@ struct ServeSession::Implementation {
   std::unique_ptr<orchestrator::JournalingVehicleLink> journaling_link;
   std::unique_ptr<MissionClockLink> clock_link;
   std::unique_ptr<orchestrator::Orchestrator> orchestrator;
+  std::unique_ptr<orchestrator::MissionDesk> desk;
   std::unique_ptr<api::OrchestratorMissionService> service;
   std::unique_ptr<FleetGate> gate;
   std::unique_ptr<MissionResults> results;
@@ -112,10 +128,10 @@ struct ServeSession::Implementation {
 void ServeSession::Implementation::stepService(double now_s) {
   clock_link->setMissionTime(now_s);
   mission_time_s.store(now_s);
-  service->step(now_s);
+  desk->step(now_s);
   if (gate->isOpen()) return;
   const auto matched = static_cast<std::size_t>(std::max(0, bus_link->matchedAgents()));
-  if (gate->update(expected_vehicles, service->fleet().bodyJson(), matched)) {
+  if (gate->update(expected_vehicles, desk->fleet(), matched)) {
     const bool progress_line = options.show_progress && isatty(STDERR_FILENO);
     std::fprintf(stderr, "%sbondline serve: the fleet is connected (%zu vehicles) at t = %.1f s\n",
                  progress_line ? "\r\033[K" : "", expected_vehicles.size(), now_s);
@@ -131,15 +147,20 @@ void ServeSession::Implementation::showProgress(const SteadyClock& wall, double&
     text += ", " + std::to_string(static_cast<int>((now - summary.mission_time_s) / elapsed)) + "x";
   }
   if (!gate->isOpen()) text += " | " + gate->waitingFor();
-  const json missions = service->list("running").bodyJson().value("missions", json::array());
-  for (const json& mission : missions) {
-    text += " | " + mission.value("id", "") + ": " + mission.value("state", "");
-    if (mission.value("state", "").rfind("cure", 0) == 0) {
-      text += " " + std::to_string(static_cast<int>(mission.value("cure_remaining_s", 0.0))) + " s left";
+  std::size_t queued = 0;
+  for (const orchestrator::MissionRecord& mission : desk->records()) {
+    const behaviors::MissionReport& report = mission.report;
+    if (report.state_path == behaviors::MissionState::queued) ++queued;
+    if (report.outcome != behaviors::MissionOutcome::in_progress || report.state_path == behaviors::MissionState::queued ||
+        report.state_path == behaviors::MissionState::paused) {
+      continue;
+    }
+    text += " | " + mission.id + ": " + report.state_path.text();
+    if (report.state_path.in(behaviors::MissionPhase::cure)) {
+      text += " " + std::to_string(static_cast<int>(behaviors::cureRemaining(report))) + " s left";
     }
   }
-  const json queued = service->list("queued").bodyJson().value("missions", json::array());
-  if (!queued.empty()) text += " | " + std::to_string(queued.size()) + " queued";
+  if (queued > 0) text += " | " + std::to_string(queued) + " queued";
   std::fprintf(stderr, "\r\033[K%s", text.c_str());
 }
 
@@ -328,14 +349,17 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
   self.summary.mission_time_s = self.clock.now();
   self.mission_time_s.store(self.clock.now());
 
-  api::OrchestratorServiceOptions service_options;
-  service_options.sites = siteCatalog(options.scenario);
-  auto created = api::OrchestratorMissionService::create(*self.orchestrator, *self.journal, service_options);
+  orchestrator::MissionDeskOptions desk_options;
+  desk_options.presenter = &api::missionPresenter();
+  auto desk = orchestrator::MissionDesk::create(*self.orchestrator, *self.journal, desk_options);
+  if (!desk) return failed(2, "--journal " + options.journal_path + ": " + desk.message());
+  self.desk = std::move(desk.value());
+  auto created = api::OrchestratorMissionService::create(*self.desk, {missionRequests(options.scenario)});
   if (!created) return failed(2, "--scenario: " + created.message());
   self.service = std::move(created.value());
   self.gate = std::make_unique<FleetGate>(*self.service);
   if (self.fleet) {
-    self.results = std::make_unique<MissionResults>(*self.service, *self.fleet, self.options.scenario,
+    self.results = std::make_unique<MissionResults>(*self.desk, *self.fleet, self.options.scenario,
                                                     self.journal->lastEventId());
   }
   self.loop = std::thread([&self] {

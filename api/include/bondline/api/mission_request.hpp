@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/core/mission_spec.hpp"
 #include "bondline/core/site_setup.hpp"
 
@@ -43,13 +42,6 @@ struct ParsedMissionRequest {
 // The request as the service shows it back: every field present, the site as
 // the client gave it ({"name", "point", "normal"}; name null for coordinates).
 nlohmann::json missionRequestJson(const MissionSpec& spec, const std::optional<std::string>& site_name);
-
-// A cure must fit the manipulator's battery: the flight still needed from the
-// approach to the landing (policy estimates plus the cure) times
-// (1 + battery_margin) must not exceed its remaining flight time. The full
-// preflight check runs again when the mission starts; this one answers at once.
-std::optional<FieldIssue> checkCureFitsFlightTime(const MissionSpec& spec, double remaining_flight_time_s,
-                                                  const behaviors::MissionPolicy& policy);
 
 // Bodies of POST .../pause and .../resume: empty or {}. POST .../abort:
 // empty, {} or {"reason": "text of at most 200 characters"}.

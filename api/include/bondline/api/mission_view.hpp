@@ -8,6 +8,7 @@
 #include "bondline/api/mission_service.hpp"
 #include "bondline/behaviors/mission_report.hpp"
 #include "bondline/orchestrator/fleet_registry.hpp"
+#include "bondline/orchestrator/mission_desk.hpp"
 
 namespace bondline::api {
 
@@ -25,6 +26,11 @@ struct MissionViewInput {
 //  "request", "progress": {"phase", "step", "cure_s", "cure_remaining_s", "cure_done_fraction"},
 //  "phases", "pauses", "cure", "results", "vehicles", "warnings", "result"}
 nlohmann::json missionView(const MissionViewInput& input);
+// The view of one of the desk's records: built from its report while the
+// service runs it, else the view the journal last stored (with its result).
+nlohmann::json missionView(const orchestrator::MissionRecord& record);
+// The API's request and mission views, for the desk to journal.
+const orchestrator::MissionPresenter& missionPresenter();
 // One entry of GET /v1/missions: {"id", "state", "outcome", "reason", "site", "submitted_s", "cure_remaining_s"}.
 nlohmann::json missionSummary(const nlohmann::json& view);
 

@@ -38,8 +38,8 @@ struct JournalMission {
   std::int64_t sequence = 0;  // submission order, from 1
   double submitted_s = 0.0;   // mission time of the submission
   nlohmann::json request;     // the accepted request, as the API shows it
-  nlohmann::json spec;        // behaviors::toJson(MissionSpec)
-  std::string state = "queued";       // state path: "queued", "cure/hold", "completed", "interrupted", ...
+  nlohmann::json spec;        // missionSpecToJson(MissionSpec)
+  std::string state = "queued";       // the state path as text (behaviors::MissionStatePath::text())
   std::string outcome = "in_progress";  // in_progress | completed | aborted | failed | interrupted
   std::string reason;
   bool started = false;       // left the queue: its vehicles were allocated

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bondline/api/mission_service.hpp"
+#include "bondline/orchestrator/fleet_registry.hpp"
 
 namespace bondline::service {
 
@@ -18,12 +19,12 @@ class FleetGate final : public api::MissionService {
  public:
   explicit FleetGate(api::MissionService& inner) : inner_(inner) {}
 
-  // Opens the gate once every vehicle in `expected` is in `fleet_reply` (the
-  // service's GET /v1/fleet body) with health "alive" and a state, and as many
-  // agents' goal readers are matched (`matched_goal_readers`: a goal sent
-  // before discovery would go nowhere); else records what is missing.
-  // Returns whether the gate is open.
-  bool update(const std::vector<std::string>& expected, const nlohmann::json& fleet_reply,
+  // Opens the gate once every vehicle in `expected` is in `fleet` (the
+  // orchestrator's entries) alive and with a state, and as many agents' goal
+  // readers are matched (`matched_goal_readers`: a goal sent before discovery
+  // would go nowhere); else records what is missing. Returns whether the gate
+  // is open.
+  bool update(const std::vector<std::string>& expected, const std::vector<orchestrator::FleetEntry>& fleet,
               std::size_t matched_goal_readers);
   void open();
   bool isOpen() const { return open_.load(); }

@@ -44,6 +44,10 @@ struct ServeOptions {
 
 // The named sites of a scenario, as the mission API resolves them.
 SiteCatalog siteCatalog(const ScenarioParameters& scenario);
+// What the mission API fills in for a request over this scenario: its sites,
+// and the vehicles a request gets when it names none (the scenario's one
+// sprayer and one manipulator; none of a type that has two).
+api::MissionRequestContext missionRequests(const ScenarioParameters& scenario);
 
 // What a start found in the journal and did with it.
 struct StartupSummary {

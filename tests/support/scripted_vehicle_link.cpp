@@ -1,4 +1,4 @@
-#include "scripted_vehicle_link.hpp"
+#include "support/scripted_vehicle_link.hpp"
 
 namespace bondline::testing {
 

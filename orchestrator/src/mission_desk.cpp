@@ -1,0 +1,505 @@
+#include "bondline/orchestrator/mission_desk.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace bondline::orchestrator {
+namespace {
+
+using behaviors::MissionOutcome;
+using behaviors::MissionState;
+using behaviors::MissionStatePath;
+using nlohmann::json;
+
+constexpr std::array<std::pair<MissionEventType, const char*>, 7> kEventTypeNames{{
+    {MissionEventType::submitted, "mission.submitted"},
+    {MissionEventType::state, "mission.state"},
+    {MissionEventType::command, "mission.command"},
+    {MissionEventType::progress, "mission.progress"},
+    {MissionEventType::result, "mission.result"},
+    {MissionEventType::finished, "mission.finished"},
+    {MissionEventType::interrupted, "mission.interrupted"},
+}};
+
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+JournalEvent journalEvent(const std::string& mission_id, MissionEventType type, double time_s, json data) {
+  return {0, mission_id, missionEventTypeName(type), time_s, std::move(data)};
+}
+
+JournalEvent stateEvent(const std::string& mission_id, double time_s, MissionStatePath from, MissionStatePath to) {
+  return journalEvent(mission_id, MissionEventType::state, time_s, {{"from", from.text()}, {"to", to.text()}});
+}
+
+bool sameDuties(const std::vector<behaviors::VehicleDuty>& a, const std::vector<behaviors::VehicleDuty>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.vehicle_id == y.vehicle_id && x.role == y.role && x.stage == y.stage;
+  });
+}
+
+}  // namespace
+
+const char* missionEventTypeName(MissionEventType type) {
+  for (const auto& [candidate, name] : kEventTypeNames) {
+    if (candidate == type) return name;
+  }
+  return "";
+}
+
+std::optional<MissionEventType> missionEventTypeFromName(std::string_view name) {
+  for (const auto& [type, candidate] : kEventTypeNames) {
+    if (name == candidate) return type;
+  }
+  return std::nullopt;
+}
+
+std::optional<FieldIssue> checkCureFitsFlightTime(const MissionSpec& spec, double remaining_flight_time_s,
+                                                  const behaviors::MissionPolicy& policy) {
+  if (!std::isfinite(remaining_flight_time_s)) return std::nullopt;
+  const double needed = (policy.approach_estimate_s + policy.contact_estimate_s + spec.cure_s +
+                         policy.detach_estimate_s + policy.land_estimate_s) *
+                        (1.0 + policy.battery_margin);
+  if (needed <= remaining_flight_time_s) return std::nullopt;
+  return FieldIssue{"cure_s", "a cure of " + number(spec.cure_s) + " s needs about " + number(std::round(needed)) +
+                                  " s of flight with the approach, detach, landing and margin; manipulator '" +
+                                  spec.manipulator_id + "' has " + number(std::round(remaining_flight_time_s)) +
+                                  " s left"};
+}
+
+// One mission as the desk keeps it: what was asked, and what the journal
+// holds of it (the last commit), which is all there is of a journal-only one.
+struct MissionDesk::Tracked {
+  MissionSpec spec;
+  json request_view;
+  double submitted_s = 0.0;
+  bool live = false;
+  bool started = false;
+  MissionStatePath journaled_state = MissionState::queued;
+  MissionOutcome journaled_outcome = MissionOutcome::in_progress;
+  std::string journaled_reason;
+  std::vector<behaviors::VehicleDuty> journaled_vehicles;
+  json stored_view;  // journal-only missions
+  double last_progress_s = -1e300;
+  double last_progress_remaining = -1.0;
+  json result;
+
+  // A finished mission whose vehicles are all down has nothing left to change.
+  bool settled() const {
+    return journaled_outcome != MissionOutcome::in_progress &&
+           std::all_of(journaled_vehicles.begin(), journaled_vehicles.end(),
+                       [](const behaviors::VehicleDuty& duty) { return behaviors::dutySettled(duty.stage); });
+  }
+};
+
+behaviors::BehaviorResult<std::unique_ptr<MissionDesk>> MissionDesk::create(Orchestrator& orchestrator, Journal& journal,
+                                                                             MissionDeskOptions options) {
+  using Result = behaviors::BehaviorResult<std::unique_ptr<MissionDesk>>;
+  std::vector<FieldIssue> issues = prefixFieldIssues(behaviors::validateMissionPolicy(options.policy), "policy");
+  if (!(options.progress_interval_s > 0.0)) issues.push_back({"progress_interval_s", "must be > 0"});
+  if (!issues.empty()) return Result::failure("mission service: " + joinFieldIssues(issues));
+  std::unique_ptr<MissionDesk> desk(new MissionDesk(orchestrator, journal, std::move(options)));
+  if (const behaviors::BehaviorStatus loaded = desk->load(); !loaded) return Result::failure(loaded.message());
+  return Result::success(std::move(desk));
+}
+
+MissionDesk::MissionDesk(Orchestrator& orchestrator, Journal& journal, MissionDeskOptions options)
+    : orchestrator_(orchestrator), journal_(journal), options_(std::move(options)) {
+  // Called only from inside orchestrator calls, which all run under mutex_.
+  orchestrator_.setTransitionListener(
+      [this](const MissionTransitionEvent& event) { pending_transitions_.push_back(event); });
+}
+
+MissionDesk::~MissionDesk() { orchestrator_.setTransitionListener({}); }
+
+behaviors::BehaviorStatus MissionDesk::load() {
+  std::lock_guard lock(mutex_);
+  for (const JournalMission& stored : journal_.missions()) {
+    auto tracked = std::make_unique<Tracked>();
+    if (!missionSpecFromJson(stored.spec, tracked->spec).empty()) tracked->spec.id = stored.id;
+    tracked->request_view = stored.request;
+    tracked->submitted_s = stored.submitted_s;
+    tracked->stored_view = stored.view;
+    tracked->started = stored.started;
+    tracked->journaled_reason = stored.reason;
+    const auto state = MissionStatePath::fromText(stored.state);
+    const auto outcome = behaviors::missionOutcomeFromName(stored.outcome);
+    if (!state || !outcome) {
+      return behaviors::BehaviorStatus::failure("journal " + journal_.path() + ": mission '" + stored.id +
+                                                "' has a state or outcome this version does not know ('" +
+                                                stored.state + "', '" + stored.outcome + "')");
+    }
+    tracked->journaled_state = *state;
+    tracked->journaled_outcome = *outcome;
+    tracked->live = orchestrator_.report(stored.id).has_value();  // re-attached or requeued by the caller
+    order_.push_back(stored.id);
+    missions_[stored.id] = std::move(tracked);
+  }
+  for (const JournalEvent& stored : journal_.events(0, SIZE_MAX)) {
+    if (!missionEventTypeFromName(stored.type)) {
+      return behaviors::BehaviorStatus::failure("journal " + journal_.path() + ": event " + std::to_string(stored.id) +
+                                                " has a type this version does not know ('" + stored.type + "')");
+    }
+    publish(stored, stored.id);
+    // The latest result of a mission is its result.
+    const auto found = missions_.find(stored.mission_id);
+    if (found != missions_.end() && stored.type == missionEventTypeName(MissionEventType::result)) {
+      found->second->result = stored.data;
+    }
+  }
+  return behaviors::BehaviorStatus::success();
+}
+
+void MissionDesk::publish(const JournalEvent& stored, std::uint64_t id) {
+  MissionLogEvent event;
+  event.id = id;
+  event.mission_id = stored.mission_id;
+  event.type = missionEventTypeFromName(stored.type).value_or(MissionEventType::state);
+  event.time_s = stored.time_s;
+  event.data = stored.data;
+  if (event.type == MissionEventType::state && event.data.is_object()) {
+    event.from = MissionStatePath::fromText(event.data.value("from", "")).value_or(MissionStatePath());
+    event.to = MissionStatePath::fromText(event.data.value("to", "")).value_or(MissionStatePath());
+  }
+  if (!event.mission_id.empty()) events_by_mission_[event.mission_id].push_back(events_.size());
+  events_.push_back(std::move(event));
+}
+
+MissionRecord MissionDesk::recordOf(const std::string& id, const Tracked& tracked) const {
+  MissionRecord record;
+  record.id = id;
+  record.spec = tracked.spec;
+  record.submitted_s = tracked.submitted_s;
+  record.live = tracked.live;
+  record.started = tracked.started;
+  record.request_view = tracked.request_view;
+  record.result = tracked.result;
+  if (tracked.live) {
+    if (auto report = orchestrator_.report(id)) {
+      record.report = std::move(*report);
+      return record;
+    }
+  }
+  record.report.id = id;
+  record.report.now_s = now_s_;
+  record.report.state_path = tracked.journaled_state;
+  record.report.outcome = tracked.journaled_outcome;
+  record.report.reason = tracked.journaled_reason;
+  record.report.vehicles = tracked.journaled_vehicles;
+  record.stored_view = tracked.stored_view;
+  return record;
+}
+
+json MissionDesk::viewOf(const MissionRecord& record) const {
+  return options_.presenter ? options_.presenter->view(record) : json();
+}
+
+std::string MissionDesk::nextMissionId() const {
+  std::size_t number = order_.size() + 1;
+  while (missions_.contains("m-" + std::to_string(number))) ++number;
+  return "m-" + std::to_string(number);
+}
+
+bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched) {
+  ++version_;
+  JournalWrite write;
+  std::set<std::string> ids(touched.begin(), touched.end());
+  // Command events come first: they caused the transitions.
+  write.events = std::move(events);
+  for (const MissionTransitionEvent& transition : pending_transitions_) {
+    write.events.push_back(stateEvent(transition.mission_id, transition.time_s, transition.from, transition.to));
+    ids.insert(transition.mission_id);
+  }
+  pending_transitions_.clear();
+  std::vector<std::pair<Tracked*, behaviors::MissionReport>> changed;
+  for (const std::string& id : ids) {
+    const auto found = missions_.find(id);
+    if (found == missions_.end() || !found->second->live) continue;
+    Tracked& tracked = *found->second;
+    MissionRecord record = recordOf(id, tracked);
+    const behaviors::MissionReport& report = record.report;
+    // A change without a transition (a queued mission starting, or aborted in
+    // the queue) still shows in the log.
+    const bool transitioned = std::any_of(write.events.begin(), write.events.end(), [&](const JournalEvent& event) {
+      return event.mission_id == id && event.type == missionEventTypeName(MissionEventType::state);
+    });
+    if (report.state_path != tracked.journaled_state && !transitioned) {
+      write.events.push_back(stateEvent(id, now_s_, tracked.journaled_state, report.state_path));
+    }
+    const std::optional<json> snapshot = orchestrator_.snapshot(id);
+    if (report.outcome != tracked.journaled_outcome && report.outcome != MissionOutcome::in_progress) {
+      write.events.push_back(journalEvent(id, MissionEventType::finished, now_s_,
+                                          {{"outcome", behaviors::missionOutcomeName(report.outcome)},
+                                           {"reason", report.reason},
+                                           {"state", report.state_path.text()}}));
+    }
+    record.started = tracked.started || snapshot.has_value();
+    write.updates.push_back({id, report.state_path.text(), behaviors::missionOutcomeName(report.outcome), report.reason,
+                             record.started, viewOf(record), snapshot.value_or(json()), now_s_});
+    changed.emplace_back(&tracked, report);
+  }
+  const auto committed = journal_.commit(write);
+  if (!committed) {
+    journal_error_ = committed.message();
+    return false;
+  }
+  for (std::size_t i = 0; i < write.events.size(); ++i) publish(write.events[i], committed.value()[i]);
+  for (std::size_t i = 0; i < changed.size(); ++i) {
+    Tracked& tracked = *changed[i].first;
+    const behaviors::MissionReport& report = changed[i].second;
+    tracked.journaled_state = report.state_path;
+    tracked.journaled_outcome = report.outcome;
+    tracked.journaled_reason = report.reason;
+    tracked.journaled_vehicles = report.vehicles;
+    tracked.started = write.updates[i].started;
+  }
+  return true;
+}
+
+void MissionDesk::step(double now_s) {
+  std::lock_guard lock(mutex_);
+  now_s_ = now_s;
+  ++version_;
+  orchestrator_.update(now_s);
+  std::vector<JournalEvent> progress;
+  std::vector<std::string> touched;
+  for (auto& [id, tracked] : missions_) {
+    if (!tracked->live || tracked->settled()) continue;
+    const std::optional<behaviors::MissionReport> report = orchestrator_.report(id);
+    if (!report) continue;
+    if (report->state_path.in(behaviors::MissionPhase::cure)) {
+      const double remaining = behaviors::cureRemaining(*report);
+      if (now_s - tracked->last_progress_s >= options_.progress_interval_s &&
+          remaining != tracked->last_progress_remaining) {
+        tracked->last_progress_s = now_s;
+        tracked->last_progress_remaining = remaining;
+        progress.push_back(journalEvent(id, MissionEventType::progress, now_s,
+                                        {{"state", report->state_path.text()},
+                                         {"cure_s", report->cure.cure_s},
+                                         {"cure_remaining_s", remaining},
+                                         {"cure_done_fraction", behaviors::cureDoneFraction(*report)}}));
+        touched.push_back(id);
+      }
+    }
+    // States that change without a transition (a start from the queue) and
+    // vehicle duties (return flights): keep the journal's record current.
+    if (report->state_path != tracked->journaled_state || !sameDuties(report->vehicles, tracked->journaled_vehicles)) {
+      touched.push_back(id);
+    }
+  }
+  if (pending_transitions_.empty() && touched.empty()) return;
+  // Transitions first, then the progress they led to.
+  std::vector<JournalEvent> ordered;
+  for (const MissionTransitionEvent& transition : pending_transitions_) {
+    ordered.push_back(stateEvent(transition.mission_id, transition.time_s, transition.from, transition.to));
+    touched.push_back(transition.mission_id);
+  }
+  pending_transitions_.clear();
+  ordered.insert(ordered.end(), progress.begin(), progress.end());
+  flush(std::move(ordered), touched);
+}
+
+std::vector<FieldIssue> MissionDesk::fleetIssues(const MissionSpec& spec) const {
+  std::vector<FieldIssue> issues;
+  const FleetRegistry& fleet = orchestrator_.fleet();
+  const std::vector<FleetEntry> entries = fleet.entries();
+  // Only a fleet that has reported can tell a wrong name from a late vehicle.
+  if (!entries.empty()) {
+    std::string known;
+    for (const FleetEntry& entry : entries) known += (known.empty() ? "" : ", ") + entry.vehicle_id;
+    for (const auto& [field, id] : {std::pair{"sprayer", spec.sprayer_id}, {"manipulator", spec.manipulator_id}}) {
+      if (!fleet.find(id)) issues.push_back({field, "no vehicle '" + id + "' in the fleet (known: " + known + ")"});
+    }
+  }
+  const FleetEntry* manipulator = fleet.find(spec.manipulator_id);
+  if (manipulator && manipulator->state) {
+    if (auto issue = checkCureFitsFlightTime(spec, manipulator->state->remaining_flight_time_s, options_.policy)) {
+      issues.push_back(*issue);
+    }
+  }
+  return issues;
+}
+
+DeskResult MissionDesk::submit(MissionSpec spec, const std::optional<std::string>& site_name) {
+  std::lock_guard lock(mutex_);
+  const auto failure = [](DeskStatus status, std::string message, std::vector<FieldIssue> issues = {}) {
+    return DeskResult{status, std::move(message), std::move(issues), {}, std::nullopt};
+  };
+  if (!journal_error_.empty()) return failure(DeskStatus::unavailable, "the journal cannot be written: " + journal_error_);
+  if (spec.id.empty()) spec.id = nextMissionId();
+  std::vector<FieldIssue> issues = validateMissionSpec(spec);
+  if (issues.empty()) issues = fleetIssues(spec);
+  if (!issues.empty()) return failure(DeskStatus::invalid, "the mission request has invalid fields", std::move(issues));
+  const std::string id = spec.id;
+  if (missions_.contains(id)) return failure(DeskStatus::conflict, "a mission '" + id + "' exists already");
+
+  auto owned = std::make_unique<Tracked>();
+  Tracked& tracked = *owned;
+  tracked.spec = spec;
+  tracked.request_view = options_.presenter ? options_.presenter->request(spec, site_name) : json();
+  tracked.submitted_s = now_s_;
+  // The mission as it waits in the queue, for the journal's first view of it.
+  MissionRecord queued;
+  queued.id = id;
+  queued.spec = spec;
+  queued.submitted_s = now_s_;
+  queued.live = true;
+  queued.request_view = tracked.request_view;
+  queued.report.id = id;
+  queued.report.now_s = now_s_;
+  queued.report.state_path = MissionState::queued;
+  queued.report.cure.cure_s = spec.cure_s;
+  queued.report.cure.remaining_s = spec.cure_s;
+
+  JournalWrite write;
+  JournalMission stored;
+  stored.id = id;
+  stored.sequence = journal_.lastMissionSequence() + 1;
+  stored.submitted_s = now_s_;
+  stored.request = tracked.request_view;
+  stored.spec = missionSpecToJson(spec);
+  stored.view = viewOf(queued);
+  stored.updated_s = now_s_;
+  write.new_missions.push_back(stored);
+  write.events.push_back(journalEvent(id, MissionEventType::submitted, now_s_, {{"request", tracked.request_view}}));
+  // Write-ahead: the mission is durable before the orchestrator acts on it.
+  const auto committed = journal_.commit(write);
+  if (!committed) {
+    journal_error_ = committed.message();
+    return failure(DeskStatus::unavailable, "the journal cannot be written: " + journal_error_);
+  }
+  publish(write.events[0], committed.value()[0]);
+  ++version_;
+  order_.push_back(id);
+  missions_[id] = std::move(owned);
+
+  const std::vector<FieldIssue> refused = orchestrator_.submit(spec, now_s_);
+  if (!refused.empty()) {
+    // Cannot happen with the checks above; if it does, the journal says so.
+    const std::string reason = "refused by the orchestrator: " + joinFieldIssues(refused);
+    MissionRecord failed = queued;
+    failed.report.state_path = MissionState::failed;
+    failed.report.outcome = MissionOutcome::failed;
+    failed.report.reason = reason;
+    tracked.stored_view = viewOf(failed);
+    tracked.journaled_state = MissionState::failed;
+    tracked.journaled_outcome = MissionOutcome::failed;
+    tracked.journaled_reason = reason;
+    JournalWrite failure_write;
+    failure_write.updates.push_back({id, "failed", "failed", reason, false, tracked.stored_view, nullptr, now_s_});
+    failure_write.events.push_back(journalEvent(id, MissionEventType::finished, now_s_,
+                                                {{"outcome", "failed"}, {"reason", reason}}));
+    if (const auto done = journal_.commit(failure_write)) publish(failure_write.events[0], done.value()[0]);
+    return failure(DeskStatus::invalid, reason, refused);
+  }
+  tracked.live = true;
+  if (!flush({}, {id})) {
+    return failure(DeskStatus::unavailable, "the mission was accepted but the journal failed afterwards: " + journal_error_);
+  }
+  return DeskResult{DeskStatus::done, {}, {}, id, recordOf(id, tracked)};
+}
+
+DeskResult MissionDesk::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
+  std::lock_guard lock(mutex_);
+  const auto found = missions_.find(mission_id);
+  if (found == missions_.end()) return {DeskStatus::not_found, "no mission '" + mission_id + "'", {}, mission_id, {}};
+  Tracked& tracked = *found->second;
+  if (!tracked.live) {
+    const std::string state = tracked.journaled_state.text();
+    return {DeskStatus::conflict,
+            "mission '" + mission_id + "' is " + (state.empty() ? behaviors::missionOutcomeName(tracked.journaled_outcome) : state) +
+                " and no longer run by this service",
+            {},
+            mission_id,
+            {}};
+  }
+  if (!journal_error_.empty()) {
+    return {DeskStatus::unavailable, "the journal cannot be written: " + journal_error_, {}, mission_id, {}};
+  }
+  const behaviors::BehaviorStatus done = orchestrator_.command(mission_id, command);
+  if (!done) return {DeskStatus::conflict, done.message(), {}, mission_id, {}};
+  const std::string name = behaviors::missionCommandName(command.kind);
+  json data = {{"command", name}};
+  if (command.kind == behaviors::MissionCommandKind::abort) data["reason"] = command.reason;
+  if (!flush({journalEvent(mission_id, MissionEventType::command, now_s_, data)}, {mission_id})) {
+    return {DeskStatus::unavailable, "the " + name + " was carried out but the journal failed: " + journal_error_, {},
+            mission_id, {}};
+  }
+  return {DeskStatus::done, {}, {}, mission_id, recordOf(mission_id, tracked)};
+}
+
+DeskResult MissionDesk::setResult(const std::string& mission_id, json result) {
+  std::lock_guard lock(mutex_);
+  const auto found = missions_.find(mission_id);
+  if (found == missions_.end()) return {DeskStatus::not_found, "no mission '" + mission_id + "'", {}, mission_id, {}};
+  found->second->result = result;
+  if (!flush({journalEvent(mission_id, MissionEventType::result, now_s_, std::move(result))}, {mission_id})) {
+    return {DeskStatus::unavailable, "the journal cannot be written: " + journal_error_, {}, mission_id, {}};
+  }
+  return {DeskStatus::done, {}, {}, mission_id, recordOf(mission_id, *found->second)};
+}
+
+std::optional<MissionRecord> MissionDesk::record(const std::string& mission_id) const {
+  std::lock_guard lock(mutex_);
+  const auto found = missions_.find(mission_id);
+  if (found == missions_.end()) return std::nullopt;
+  return recordOf(mission_id, *found->second);
+}
+
+std::vector<MissionRecord> MissionDesk::records() const {
+  std::lock_guard lock(mutex_);
+  std::vector<MissionRecord> records;
+  records.reserve(order_.size());
+  for (const std::string& id : order_) records.push_back(recordOf(id, *missions_.at(id)));
+  return records;
+}
+
+MissionEventPage MissionDesk::events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) const {
+  std::lock_guard lock(mutex_);
+  MissionEventPage page;
+  if (mission_id.empty()) {
+    auto next = std::upper_bound(events_.begin(), events_.end(), after_id,
+                                 [](std::uint64_t id, const MissionLogEvent& event) { return id < event.id; });
+    for (; next != events_.end() && page.events.size() < limit; ++next) page.events.push_back(*next);
+    return page;
+  }
+  const auto found = missions_.find(mission_id);
+  if (found == missions_.end()) {
+    page.found = false;
+    return page;
+  }
+  // One mission's events through its own index: an idle stream costs a lookup, not a scan.
+  static const std::vector<std::size_t> kNone;
+  const auto indexed = events_by_mission_.find(mission_id);
+  const std::vector<std::size_t>& positions = indexed == events_by_mission_.end() ? kNone : indexed->second;
+  auto next = std::upper_bound(positions.begin(), positions.end(), after_id,
+                               [&](std::uint64_t id, std::size_t position) { return id < events_[position].id; });
+  for (; next != positions.end() && page.events.size() < limit; ++next) page.events.push_back(events_[*next]);
+  page.complete = found->second->journaled_outcome != MissionOutcome::in_progress && next == positions.end();
+  return page;
+}
+
+std::vector<FleetEntry> MissionDesk::fleet() const {
+  std::lock_guard lock(mutex_);
+  return orchestrator_.fleet().entries();
+}
+
+std::optional<FleetEntry> MissionDesk::vehicle(const std::string& vehicle_id) const {
+  std::lock_guard lock(mutex_);
+  const FleetEntry* entry = orchestrator_.fleet().find(vehicle_id);
+  if (!entry) return std::nullopt;
+  return *entry;
+}
+
+DeskHealth MissionDesk::health() const {
+  std::lock_guard lock(mutex_);
+  return {now_s_, journal_.path(), journal_error_, events_.empty() ? 0 : events_.back().id};
+}
+
+}  // namespace bondline::orchestrator
