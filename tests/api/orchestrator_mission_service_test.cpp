@@ -1,6 +1,7 @@
-// OrchestratorMissionService over a real Orchestrator, a real journal and two
-// scripted agents behind the VehicleLink: missions run, pause, resume, abort
-// and queue; everything is journaled and comes back after a restart.
+// OrchestratorMissionService (the HTTP side) over the mission desk, a real
+// Orchestrator, a real journal and two scripted agents behind the VehicleLink:
+// missions run, pause, resume, abort and queue; everything is journaled and
+// comes back after a restart, in the views clients see.
 #include <gmock/gmock.h>
 #include <unistd.h>
 
@@ -9,10 +10,11 @@
 #include <thread>
 
 #include "api_test_support.hpp"
+#include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
-#include "scripted_vehicle_link.hpp"
+#include "support/scripted_vehicle_link.hpp"
 
 namespace bondline::testing {
 namespace {
@@ -67,9 +69,14 @@ struct Harness {
         if (!adopted) throw std::runtime_error(adopted.message());
       }
     }
+    orchestrator::MissionDeskOptions desk_options;
+    desk_options.presenter = &api::missionPresenter();
+    auto made = orchestrator::MissionDesk::create(*orchestrator, *journal, desk_options);
+    if (!made) throw std::runtime_error(made.message());
+    desk = std::move(made.value());
     api::OrchestratorServiceOptions options;
-    options.sites = SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}});
-    auto created = api::OrchestratorMissionService::create(*orchestrator, *journal, options);
+    options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator"};
+    auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());
   }
@@ -78,7 +85,7 @@ struct Harness {
     now += 0.1;
     scripted.setTime(now);
     link->setTime(now);
-    service->step(now);
+    desk->step(now);
   }
   bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
     const double end = now + max_s;
@@ -102,6 +109,7 @@ struct Harness {
   std::unique_ptr<orchestrator::Journal> journal;
   std::unique_ptr<orchestrator::JournalingVehicleLink> link;
   std::unique_ptr<orchestrator::Orchestrator> orchestrator;
+  std::unique_ptr<orchestrator::MissionDesk> desk;
   std::unique_ptr<api::OrchestratorMissionService> service;
   std::vector<std::string> interrupted;
   std::vector<std::string> reattached;
@@ -176,15 +184,15 @@ TEST_F(OrchestratorServiceTest, PauseInTheCureHoldsAndResumeReturnsToTheExactSte
   harness.step();
   ASSERT_EQ(harness.service->submit(request(30.0)).status, ServiceStatus::created);
   ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
-  EXPECT_EQ(harness.service->resume("m-1").status, ServiceStatus::conflict);  // running, not paused
-  const api::ServiceReply paused = harness.service->pause("m-1");
+  EXPECT_EQ(harness.service->command("m-1", behaviors::MissionCommand::resume()).status, ServiceStatus::conflict);  // running, not paused
+  const api::ServiceReply paused = harness.service->command("m-1", behaviors::MissionCommand::pause());
   ASSERT_EQ(paused.status, ServiceStatus::ok) << paused.message;
   EXPECT_EQ(paused.body["state"], "paused");
   EXPECT_EQ(paused.body["paused_in"], "cure/hold");
-  EXPECT_EQ(harness.service->pause("m-1").status, ServiceStatus::conflict);
+  EXPECT_EQ(harness.service->command("m-1", behaviors::MissionCommand::pause()).status, ServiceStatus::conflict);
   for (int i = 0; i < 20; ++i) harness.step();
   EXPECT_EQ(harness.state("m-1"), "paused");
-  const api::ServiceReply resumed = harness.service->resume("m-1");
+  const api::ServiceReply resumed = harness.service->command("m-1", behaviors::MissionCommand::resume());
   ASSERT_EQ(resumed.status, ServiceStatus::ok) << resumed.message;
   EXPECT_EQ(resumed.body["state"], "cure/hold");
   ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-1")["outcome"] == "completed"; }));
@@ -201,11 +209,11 @@ TEST_F(OrchestratorServiceTest, AbortDuringTheApproachEndsTheMissionAndBringsThe
   harness.step();
   ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
   ASSERT_TRUE(harness.reaches("m-1", "approach"));
-  const api::ServiceReply aborted = harness.service->abort("m-1", "gusts over 8 m/s");
+  const api::ServiceReply aborted = harness.service->command("m-1", behaviors::MissionCommand::abort("gusts over 8 m/s"));
   ASSERT_EQ(aborted.status, ServiceStatus::ok) << aborted.message;
   EXPECT_EQ(aborted.body["outcome"], "aborted");
   EXPECT_EQ(aborted.body["reason"], "gusts over 8 m/s");
-  const api::ServiceReply again = harness.service->abort("m-1", "twice");
+  const api::ServiceReply again = harness.service->command("m-1", behaviors::MissionCommand::abort("twice"));
   EXPECT_EQ(again.status, ServiceStatus::conflict);
   ASSERT_TRUE(harness.runUntil([&] {
     const json vehicles = harness.view("m-1")["vehicles"];
@@ -222,7 +230,7 @@ TEST_F(OrchestratorServiceTest, SecondMissionQueuesAndStartsWhenTheTeamIsFree) {
   const api::ServiceReply second = harness.service->submit(request());
   ASSERT_EQ(second.status, ServiceStatus::created);
   EXPECT_EQ(second.body["state"], "queued");
-  EXPECT_EQ(harness.service->pause("m-2").status, ServiceStatus::conflict);
+  EXPECT_EQ(harness.service->command("m-2", behaviors::MissionCommand::pause()).status, ServiceStatus::conflict);
   ASSERT_TRUE(harness.reaches("m-1", "cure/hold"));
   EXPECT_EQ(harness.state("m-2"), "queued");
   EXPECT_EQ(harness.service->list("queued").body["missions"].size(), 1u);
@@ -274,7 +282,7 @@ TEST_F(OrchestratorServiceTest, RestartShowsEverythingAgainAndMarksTheMissionInF
   const json interrupted = restarted.view("m-2");
   EXPECT_EQ(interrupted["state"], "interrupted");
   EXPECT_THAT(interrupted["reason"].get<std::string>(), HasSubstr("restarted"));
-  EXPECT_EQ(restarted.service->pause("m-2").status, ServiceStatus::conflict);
+  EXPECT_EQ(restarted.service->command("m-2", behaviors::MissionCommand::pause()).status, ServiceStatus::conflict);
   const std::vector<api::MissionEvent> events = restarted.events();
   ASSERT_EQ(events.size(), last_event + 1);  // every event, then the interruption
   EXPECT_EQ(events.back().type, "mission.interrupted");
