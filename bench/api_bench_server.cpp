@@ -19,10 +19,10 @@
 
 namespace {
 
-class SilentLink final : public bondline::orchestrator::VehicleLink {
+class SilentLink final : public bondline::VehicleLink {
  public:
   void send(const bondline::SkillGoal&) override {}
-  bondline::orchestrator::LinkInbox poll() override { return {}; }
+  bondline::LinkInbox poll() override { return {}; }
 };
 
 const nlohmann::json kRequest = {{"id", "bench-1"},     {"site", "pier-wall"},   {"force_n", 5.0},

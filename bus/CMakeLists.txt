@@ -16,7 +16,8 @@ add_library(bondline_bus
   src/bus_reader.cpp
   src/vehicle_health_monitor.cpp
   src/domain_claim.cpp
-  src/agent_bus_link.cpp)
+  src/agent_bus_link.cpp
+  src/bus_vehicle_link.cpp)
 bondline_embed_files(bondline_bus NAMESPACE bondline::bus::embedded
   FILES loopback=${PROJECT_SOURCE_DIR}/configs/dds/loopback.xml)
 target_include_directories(bondline_bus PUBLIC include PRIVATE src)

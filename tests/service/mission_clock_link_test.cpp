@@ -9,11 +9,11 @@ namespace bondline::testing {
 namespace {
 
 // A link below that records the times it was stamped with and serves given states.
-class RecordingLink final : public orchestrator::VehicleLink {
+class RecordingLink final : public VehicleLink {
  public:
   void send(const SkillGoal& goal) override { sent.push_back(goal); }
-  orchestrator::LinkInbox poll() override {
-    orchestrator::LinkInbox inbox;
+  LinkInbox poll() override {
+    LinkInbox inbox;
     inbox.states = std::move(next_states);
     next_states.clear();
     return inbox;

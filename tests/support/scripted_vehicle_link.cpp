@@ -25,7 +25,7 @@ void ScriptedVehicleLink::send(const SkillGoal& goal) {
   unread_.push_back(goal);
 }
 
-void ScriptedVehicleLink::status(orchestrator::LinkInbox& inbox, const Agent& agent, SkillState state,
+void ScriptedVehicleLink::status(LinkInbox& inbox, const Agent& agent, SkillState state,
                                  double remaining_s, const std::string& reason) const {
   SkillStatus status;
   status.vehicle_id = agent.id;
@@ -38,7 +38,7 @@ void ScriptedVehicleLink::status(orchestrator::LinkInbox& inbox, const Agent& ag
   inbox.statuses.push_back(status);
 }
 
-void ScriptedVehicleLink::execute(orchestrator::LinkInbox& inbox, Agent& agent) {
+void ScriptedVehicleLink::execute(LinkInbox& inbox, Agent& agent) {
   if (!agent.goal) return;
   const SkillGoal goal = *agent.goal;
   const double elapsed = now_s_ - agent.started_s;
@@ -71,8 +71,8 @@ void ScriptedVehicleLink::execute(orchestrator::LinkInbox& inbox, Agent& agent) 
   agent.goal.reset();
 }
 
-orchestrator::LinkInbox ScriptedVehicleLink::poll() {
-  orchestrator::LinkInbox inbox;
+LinkInbox ScriptedVehicleLink::poll() {
+  LinkInbox inbox;
   for (const SkillGoal& goal : unread_) {
     Agent* target = agent(goal.vehicle_id);
     if (!target) continue;

@@ -8,17 +8,17 @@
 #include <string>
 #include <vector>
 
-#include "bondline/orchestrator/vehicle_link.hpp"
+#include "bondline/core/vehicle_link.hpp"
 
 namespace bondline::testing {
 
-class ScriptedVehicleLink final : public orchestrator::VehicleLink {
+class ScriptedVehicleLink final : public VehicleLink {
  public:
   ScriptedVehicleLink(Vector3 blob_position, Vector3 blob_normal);
 
   void setTime(double now_s) { now_s_ = now_s; }
   void send(const SkillGoal& goal) override;
-  orchestrator::LinkInbox poll() override;
+  LinkInbox poll() override;
 
   std::vector<SkillGoal> received;
   std::map<SkillKind, double> durations;
@@ -32,9 +32,9 @@ class ScriptedVehicleLink final : public orchestrator::VehicleLink {
     std::optional<SkillGoal> goal;
     double started_s = 0.0;
   };
-  void status(orchestrator::LinkInbox& inbox, const Agent& agent, SkillState state, double remaining_s = 0.0,
+  void status(LinkInbox& inbox, const Agent& agent, SkillState state, double remaining_s = 0.0,
               const std::string& reason = {}) const;
-  void execute(orchestrator::LinkInbox& inbox, Agent& agent);
+  void execute(LinkInbox& inbox, Agent& agent);
   Agent* agent(const std::string& id);
 
   Vector3 blob_position_;

@@ -8,7 +8,7 @@
 #include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/core/clock.hpp"
-#include "bondline/orchestrator/bus_vehicle_link.hpp"
+#include "bondline/bus/bus_vehicle_link.hpp"
 #include "bondline/orchestrator/orchestrator.hpp"
 #include "bondline/runner/mission_measurement.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
@@ -55,7 +55,7 @@ struct MissionDriver::Implementation {
   const ScenarioParameters& scenario;
   SimulatedFleet& fleet;
   bus::BusParticipant participant;
-  orchestrator::BusVehicleLink link;
+  bus::BusVehicleLink link;
   orchestrator::Orchestrator orchestrator;
   std::vector<MissionSpec> specs;
   std::vector<CureForceStatistics> cures;

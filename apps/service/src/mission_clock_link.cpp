@@ -15,9 +15,9 @@ void MissionClockLink::send(const SkillGoal& goal) {
   inner_.send(goal);
 }
 
-orchestrator::LinkInbox MissionClockLink::poll() {
+LinkInbox MissionClockLink::poll() {
   if (stamp_) stamp_(now_s_.load());
-  orchestrator::LinkInbox inbox = inner_.poll();
+  LinkInbox inbox = inner_.poll();
   // The newest stamp of this poll, not of all time: a restarted sim reads lower
   // again, and the mission clock must see that to take a new offset.
   std::optional<double> newest;

@@ -16,7 +16,7 @@
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/core/clock.hpp"
-#include "bondline/orchestrator/bus_vehicle_link.hpp"
+#include "bondline/bus/bus_vehicle_link.hpp"
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
@@ -91,7 +91,7 @@ struct ServeSession::Implementation {
   std::unique_ptr<bus::BusDomain> domain;
   std::unique_ptr<runner::SimulatedFleet> fleet;  // embedded only
   std::unique_ptr<bus::BusParticipant> participant;
-  std::unique_ptr<orchestrator::BusVehicleLink> bus_link;
+  std::unique_ptr<bus::BusVehicleLink> bus_link;
   std::unique_ptr<orchestrator::JournalingVehicleLink> journaling_link;
   std::unique_ptr<MissionClockLink> clock_link;
   std::unique_ptr<orchestrator::Orchestrator> orchestrator;
@@ -207,7 +207,7 @@ void ServeSession::Implementation::connectBus(const std::function<bool()>& cance
                                                      runner::SimulatedFleetOptions{kExchangePeriod, kStateRateHz});
   }
   participant = std::make_unique<bus::BusParticipant>(*domain, bus::ParticipantOptions{"bondline-serve"});
-  bus_link = std::make_unique<orchestrator::BusVehicleLink>(*participant);
+  bus_link = std::make_unique<bus::BusVehicleLink>(*participant);
   journaling_link = std::make_unique<orchestrator::JournalingVehicleLink>(*bus_link, *journal);
   clock_link = std::make_unique<MissionClockLink>(*journaling_link, [this](double now_s) {
     bus_link->setTime(now_s);

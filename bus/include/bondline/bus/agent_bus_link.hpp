@@ -3,7 +3,7 @@
 // in; statuses, state and detections out. Plain messages of
 // core/mission_messages.hpp only: it knows no agent, so a real vehicle's
 // process uses it as the simulated fleet does. The orchestrator's end is
-// orchestrator::BusVehicleLink.
+// bus::BusVehicleLink.
 #include <memory>
 #include <string>
 #include <vector>

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bondline/orchestrator/journal.hpp"
-#include "bondline/orchestrator/vehicle_link.hpp"
+#include "bondline/core/vehicle_link.hpp"
 
 namespace bondline::orchestrator {
 

@@ -16,7 +16,7 @@
 #include "bondline/behaviors/mission_state.hpp"
 #include "bondline/behaviors/sensor_mount_mission.hpp"
 #include "bondline/orchestrator/fleet_registry.hpp"
-#include "bondline/orchestrator/vehicle_link.hpp"
+#include "bondline/core/vehicle_link.hpp"
 
 namespace bondline::orchestrator {
 

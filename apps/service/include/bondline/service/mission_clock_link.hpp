@@ -8,14 +8,14 @@
 #include <functional>
 #include <optional>
 
-#include "bondline/orchestrator/vehicle_link.hpp"
+#include "bondline/core/vehicle_link.hpp"
 
 namespace bondline::service {
 
-class MissionClockLink final : public orchestrator::VehicleLink {
+class MissionClockLink final : public VehicleLink {
  public:
   // `stamp` gives the links below the mission time (their setTime); `inner` must outlive this.
-  MissionClockLink(orchestrator::VehicleLink& inner, std::function<void(double now_s)> stamp)
+  MissionClockLink(VehicleLink& inner, std::function<void(double now_s)> stamp)
       : inner_(inner), stamp_(std::move(stamp)) {}
 
   void setMissionTime(double now_s) { now_s_.store(now_s); }
@@ -25,10 +25,10 @@ class MissionClockLink final : public orchestrator::VehicleLink {
   std::optional<double> latestAgentTime() const;
 
   void send(const SkillGoal& goal) override;
-  orchestrator::LinkInbox poll() override;
+  LinkInbox poll() override;
 
  private:
-  orchestrator::VehicleLink& inner_;
+  VehicleLink& inner_;
   std::function<void(double)> stamp_;
   std::atomic<double> now_s_{0.0};
   std::atomic<bool> heard_{false};

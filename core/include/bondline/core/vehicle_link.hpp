@@ -1,13 +1,14 @@
 #pragma once
 // How the orchestrator reaches the agents: goals out; statuses, states,
-// detections and health changes in. bus/ implements it over Cyclone DDS; unit
-// tests implement it with scripted agents.
+// detections and health changes in. bus/ implements it over Cyclone DDS
+// (BusVehicleLink, beside the agents' end, AgentBusLink); the journal wraps it
+// (JournalingVehicleLink); unit tests implement it with scripted agents.
 #include <string>
 #include <vector>
 
 #include "bondline/core/mission_messages.hpp"
 
-namespace bondline::orchestrator {
+namespace bondline {
 
 struct LinkInbox {
   std::vector<SkillStatus> statuses;
@@ -25,4 +26,4 @@ class VehicleLink {
   virtual LinkInbox poll() = 0;
 };
 
-}  // namespace bondline::orchestrator
+}  // namespace bondline

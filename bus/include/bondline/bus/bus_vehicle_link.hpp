@@ -4,13 +4,12 @@
 // liveliness monitor. Poll-style: nothing here runs on a DDS thread.
 #include <memory>
 
-#include "bondline/orchestrator/vehicle_link.hpp"
+#include "bondline/core/vehicle_link.hpp"
 
 namespace bondline::bus {
-class BusParticipant;
-}
 
-namespace bondline::orchestrator {
+class BusParticipant;
+
 
 class BusVehicleLink final : public VehicleLink {
  public:
@@ -34,4 +33,4 @@ class BusVehicleLink final : public VehicleLink {
   int rejected_goals_ = 0;
 };
 
-}  // namespace bondline::orchestrator
+}  // namespace bondline::bus

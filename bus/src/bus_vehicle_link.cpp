@@ -1,4 +1,4 @@
-#include "bondline/orchestrator/bus_vehicle_link.hpp"
+#include "bondline/bus/bus_vehicle_link.hpp"
 
 #include <cstdio>
 
@@ -6,25 +6,25 @@
 #include "bondline/bus/bus_writer.hpp"
 #include "bondline/bus/vehicle_health_monitor.hpp"
 
-namespace bondline::orchestrator {
+namespace bondline::bus {
 
 struct BusVehicleLink::Implementation {
-  explicit Implementation(const bus::BusParticipant& participant)
+  explicit Implementation(const BusParticipant& participant)
       : goals(participant), statuses(participant), detections(participant), health(participant) {}
-  bus::SkillGoalWriter goals;
-  bus::BusReader<SkillStatus> statuses;
-  bus::BusReader<DetectionMessage> detections;
-  bus::VehicleHealthMonitor health;
+  SkillGoalWriter goals;
+  BusReader<SkillStatus> statuses;
+  BusReader<DetectionMessage> detections;
+  VehicleHealthMonitor health;
   std::map<std::string, double> last_state_time;  // agent clock of the last state passed on, per vehicle
 };
 
-BusVehicleLink::BusVehicleLink(const bus::BusParticipant& participant)
+BusVehicleLink::BusVehicleLink(const BusParticipant& participant)
     : implementation_(std::make_unique<Implementation>(participant)) {}
 
 BusVehicleLink::~BusVehicleLink() = default;
 
 void BusVehicleLink::send(const SkillGoal& goal) {
-  const bus::PublishResult result = implementation_->goals.publish(goal);
+  const PublishResult result = implementation_->goals.publish(goal);
   if (!result.ok()) {
     ++rejected_goals_;
     std::fprintf(stderr, "bondline: goal %llu to %s not sent: %s\n", static_cast<unsigned long long>(goal.goal_id),
@@ -38,16 +38,16 @@ LinkInbox BusVehicleLink::poll() {
   LinkInbox inbox;
   inbox.statuses = implementation_->statuses.takeAll();
   inbox.detections = implementation_->detections.takeAll();
-  const bus::HealthUpdate update = implementation_->health.update(now_s_);
-  for (const bus::VehicleHealthChange& change : update.changes) {
-    if (change.health == bus::VehicleHealth::alive) {
+  const HealthUpdate update = implementation_->health.update(now_s_);
+  for (const VehicleHealthChange& change : update.changes) {
+    if (change.health == VehicleHealth::alive) {
       inbox.alive_vehicles.push_back(change.vehicle_id);
     } else {
       inbox.lost_vehicles.push_back(change.vehicle_id);
     }
   }
   // The monitor keeps the latest state per vehicle; pass on the new ones.
-  for (const bus::VehicleHealthRecord& record : implementation_->health.records()) {
+  for (const VehicleHealthRecord& record : implementation_->health.records()) {
     if (!record.last_state) continue;
     auto [entry, inserted] = implementation_->last_state_time.try_emplace(record.vehicle_id, -1e300);
     if (record.last_state->time_s > entry->second) {
@@ -58,4 +58,4 @@ LinkInbox BusVehicleLink::poll() {
   return inbox;
 }
 
-}  // namespace bondline::orchestrator
+}  // namespace bondline::bus
