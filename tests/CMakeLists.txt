@@ -91,3 +91,8 @@ add_dependencies(service_tests fleet_peer bondline)
 target_sources(service_tests PRIVATE service/bondline_process.cpp service/service_test_support.cpp
   service/sim_process_test.cpp service/serve_embedded_test.cpp service/serve_restart_test.cpp
   service/serve_external_agents_test.cpp)
+# Skills (issue 13): the agent, the executor, the goal sequence and every skill
+# on a mock VehicleHardware: no world, no ODE (only bondline_agents).
+bondline_test(skills_tests
+  SOURCES support/mock_vehicle_hardware.cpp agents/skills/flight_skills_test.cpp
+  LIBRARIES bondline_agents)
