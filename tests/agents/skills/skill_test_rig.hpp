@@ -148,7 +148,7 @@ class SkillRig {
       const control::FlightSetpoint& setpoint = agent.controlStack().flightSetpoint();
       state.pose.position = setpoint.translation.position;
       state.linear_velocity = setpoint.translation.velocity;
-      state.pose.orientation = Quaternion(Eigen::AngleAxisd(setpoint.yaw, Vector3::UnitZ()));
+      state.pose.orientation = Quaternion(Eigen::AngleAxisd(setpoint.yaw, Vector3::UnitZ())) * tilt;
     } else {
       state.linear_velocity = Vector3::Zero();
     }
@@ -174,6 +174,7 @@ class SkillRig {
   bool follow = true;
   bool collect_statuses = true;     // off when a GoalSequence takes the statuses
   std::optional<double> ground_z;   // the body cannot go below this (landing)
+  Quaternion tilt = Quaternion::Identity();  // the attitude the vehicle holds besides the setpoint's yaw
   std::function<void(double)> before_update;  // called before each agent update, at its time
   std::vector<SkillStatus> statuses;
 
