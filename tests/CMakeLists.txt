@@ -96,5 +96,5 @@ target_sources(service_tests PRIVATE service/bondline_process.cpp service/servic
 bondline_test(skills_tests
   SOURCES support/mock_vehicle_hardware.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
           agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
-          agents/skills/contact_skills_test.cpp
+          agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
   LIBRARIES bondline_agents)

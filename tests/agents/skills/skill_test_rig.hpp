@@ -85,9 +85,7 @@ class SkillRig {
     hardware.setTime(now);
     if (before_update) before_update(now);
     agent.update(now);
-    if (collect_statuses) {
-      for (SkillStatus& status : agent.takeStatusUpdates()) statuses.push_back(std::move(status));
-    }
+    collect();
     if (follow) followSetpoint();
     ++ticks_;
   }
@@ -109,7 +107,14 @@ class SkillRig {
     goal.vehicle_id = setup.vehicle.id;
     goal.goal_id = next_goal_++;
     agent.submit(goal, time());
+    collect();
     return goal.goal_id;
+  }
+
+  // The agent's statuses so far (after each tick and each submit), unless a GoalSequence takes them.
+  void collect() {
+    if (!collect_statuses) return;
+    for (SkillStatus& status : agent.takeStatusUpdates()) statuses.push_back(std::move(status));
   }
 
   std::vector<SkillStatus> statusesOf(std::uint64_t goal_id) const {
