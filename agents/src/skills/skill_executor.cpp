@@ -156,7 +156,14 @@ void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::
   if (goal.cancel) {
     active_.reset();
     pending_.reset();
-    skill_ = safeBehaviour(estimate);
+    // Only a flying vehicle needs the safe behaviour. Landed, or before the
+    // first odometry, "hover where it is" would spin the rotors up on the pad
+    // (or fly to the origin of an unknown pose): it stays idle instead.
+    if (flying_) {
+      skill_ = safeBehaviour(estimate);
+    } else {
+      skill_.reset();
+    }
     return;
   }
   active_ = ActiveGoal{goal.goal_id, goal.kind, false, time_s, goal.camera_on, goal.spray_on};
@@ -182,6 +189,7 @@ SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& e
   if (!skill_) {
     SkillTick idle;  // disarmed where it stands, the arm folded
     if (vehicle_.arm) idle.command.joints = vehicle_.arm->home_pose;
+    flying_ = false;
     return idle;
   }
   if (session_) session_->absorbPose(estimate);
@@ -211,6 +219,7 @@ SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& e
         break;
     }
   }
+  flying_ = tick.command.armed;
   return tick;
 }
 

@@ -340,5 +340,85 @@ TEST(SkillExecutor, GivenAGoalBeforeTheFirstOdometryThenItWaitsDisarmedAndStarts
   EXPECT_TRUE(rig.hardware.state().pose.position.isApprox(Vector3(pad.x(), pad.y(), 2.5), 1e-9));
 }
 
+
+// A cancel stops what the vehicle is doing; on the ground there is nothing to
+// stop, and "hover where it is" would spin the rotors up on the pad.
+SkillGoal cancelGoal() {
+  SkillGoal cancel;
+  cancel.cancel = true;
+  return cancel;
+}
+
+void expectDisarmedSince(const SkillRig& rig, double since_s) {
+  int checked = 0;
+  for (const testing::RecordedWrite& write : rig.hardware.writes()) {
+    if (write.time_s < since_s) continue;
+    ++checked;
+    EXPECT_FALSE(write.command.armed) << "armed at " << write.time_s;
+    for (const double speed : write.command.rotor_speeds) EXPECT_EQ(speed, 0.0) << "at " << write.time_s;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(SkillExecutor, GivenALandedVehicleWhenACancelArrivesThenItStaysDisarmedOnTheGround) {
+  SkillRig rig;
+  rig.ground_z = 0.16;
+  ASSERT_EQ(rig.runGoal(goalOf(SkillKind::land), 10.0)->state, SkillState::succeeded);
+  rig.run(0.5);
+  const Vector3 landed = rig.hardware.state().pose.position;
+  const std::size_t statuses = rig.statuses.size();
+  const double cancelled_at = rig.time();
+  rig.submit(cancelGoal());
+  rig.run(2.0);
+  expectDisarmedSince(rig, cancelled_at);
+  EXPECT_EQ(rig.statuses.size(), statuses) << "nothing ran: nothing to report";
+  EXPECT_TRUE(rig.hardware.state().pose.position.isApprox(landed, 1e-12));
+}
+
+TEST(SkillExecutor, GivenAnIdleVehicleOnThePadWhenACancelArrivesThenItStaysDisarmed) {
+  RigOptions options;
+  options.start = hoveringAt(Vector3(1.0, 1.0, 0.16), 0.0, testing::referenceSetup(VehicleType::manipulator).vehicle.arm->home_pose);
+  SkillRig rig(options);
+  rig.run(0.5);
+  rig.submit(cancelGoal());
+  rig.run(2.0);
+  expectDisarmedSince(rig, 0.0);
+  EXPECT_EQ(rig.agent.executor().activeKind(), SkillKind::none);
+}
+
+TEST(SkillExecutor, GivenACancelBeforeTheFirstOdometryThenTheVehicleStaysDisarmedInsteadOfFlyingToTheOrigin) {
+  SkillRig rig;
+  rig.hardware.stopMirror();
+  rig.follow = false;
+  rig.submit(cancelGoal());
+  rig.run(0.5);
+  const Vector3 pad(2.0, -3.0, 0.16);
+  rig.hardware.startMirror(hoveringAt(pad, 0.0, rig.setup.vehicle.arm->home_pose));
+  rig.follow = true;
+  rig.run(2.0);
+  expectDisarmedSince(rig, 0.0);
+  EXPECT_TRUE(rig.hardware.state().pose.position.isApprox(pad, 1e-12));
+  // A goal after it still flies from the pad.
+  SkillGoal take_off = goalOf(SkillKind::take_off);
+  take_off.target = Vector3(0.0, 0.0, 2.0);
+  ASSERT_EQ(rig.runGoal(take_off, 10.0)->state, SkillState::succeeded);
+  EXPECT_TRUE(rig.hardware.state().pose.position.isApprox(Vector3(pad.x(), pad.y(), 2.0), 1e-9));
+}
+
+TEST(SkillExecutor, GivenACancelOfAGoalStillWaitingForOdometryThenItIsCancelledAndNothingFlies) {
+  SkillRig rig;
+  rig.hardware.stopMirror();
+  rig.follow = false;
+  const std::uint64_t id = rig.submit(goalOf(SkillKind::take_off));
+  rig.run(0.2);
+  rig.submit(cancelGoal());
+  ASSERT_TRUE(rig.finalStatus(id));
+  EXPECT_EQ(rig.finalStatus(id)->failure, SkillFailure::cancelled);
+  rig.hardware.startMirror(hoveringAt(Vector3(2.0, -3.0, 0.16), 0.0, rig.setup.vehicle.arm->home_pose));
+  rig.follow = true;
+  rig.run(2.0);
+  expectDisarmedSince(rig, 0.0);
+}
+
 }  // namespace
 }  // namespace bondline::skills

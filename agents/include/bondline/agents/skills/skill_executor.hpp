@@ -4,7 +4,8 @@
 // pre-empts the running one (reported cancelled). A cancel, or a skill that
 // fails, hands over to a safe behaviour: hover where the vehicle is, or, when
 // the tool is on a surface, lower the force and back off first. So the vehicle
-// always has a setpoint. Timed skills (hover, hold) count on this clock, so a
+// always has a setpoint. A cancel to a vehicle that is not flying (landed, idle,
+// before its first odometry) leaves it disarmed. Timed skills (hover, hold) count on this clock, so a
 // slow orchestrator cannot shorten or stretch a cure.
 #include <memory>
 #include <optional>
@@ -74,6 +75,7 @@ class SkillExecutor {
   std::unique_ptr<Skill> skill_;
   std::optional<ActiveGoal> active_;
   std::optional<SkillGoal> pending_;  // accepted, waiting for a valid estimate
+  bool flying_ = false;               // the latest tick armed the motors
   std::vector<SkillStatus> statuses_;
 };
 
