@@ -1,15 +1,15 @@
 // The skills on the surface on the mock hardware: contact, hold, detach and
-// the stiffness measurement they feed. The surface is the test's: a wall at
-// x = 6 m facing -x that pushes back k times the contact face's depth in it
-// (F = k * penetration along the normal), read by a wrist sensor at 500 Hz
-// that also carries the tool's weight and a bias (the zero removes both).
+// the stiffness measurement they feed. The surface is the test's SpringWall
+// (skill_test_rig.hpp): a wall at x = 6 m facing -x that pushes back k times
+// the contact face's depth in it (F = k * penetration along the normal), read
+// by a wrist sensor at 500 Hz that also carries the tool's weight and a bias
+// (the zero removes both).
 #include "bondline/agents/skills/contact_skills.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "bondline/agents/contact/approach_geometry.hpp"
 #include "skill_test_rig.hpp"
 
 namespace bondline::skills {
@@ -24,29 +24,27 @@ constexpr double kTick = SkillRig::kDt;
 const Vector3 kTarget(6.0, 0.0, 3.0);
 const Vector3 kNormal(-1.0, 0.0, 0.0);
 
-struct Wall {
-  double x = 6.0;              // m: the surface plane
-  double stiffness = 1000.0;   // N/m
-  Vector3 bias_tool{0.8, 0.05, -0.1};  // N: the sensor's own offset, tool frame (0.8 N along the rod: above the threshold)
-  bool present = true;         // false: the surface is gone (contact lost)
-};
+// The wall of the file's header comment, with a 0.8 N bias along the rod
+// (above the contact threshold: only the zero keeps it from reading as contact).
+testing::SpringWall referenceWall() {
+  testing::SpringWall wall;
+  wall.point = kTarget;
+  wall.normal = kNormal;
+  wall.bias_tool = Vector3(0.8, 0.05, -0.1);
+  return wall;
+}
 
 class ContactRig {
  public:
-  explicit ContactRig(Wall wall_in = {}) : wall(wall_in), rig(options()), kinematics(*rig.setup.vehicle.arm) {
-    rig.before_update = [this](double time_s) { sense(time_s); };
+  explicit ContactRig(testing::SpringWall wall_in = referenceWall()) : wall(wall_in), rig(options(wall)) {
+    wall.attach(rig);
   }
+  ContactRig(const ContactRig&) = delete;
+  ContactRig& operator=(const ContactRig&) = delete;
 
-  // Standing off the wall as the approach leaves it: contact face standoff_m in
-  // front of the target, the arm at q*, facing the wall.
-  static RigOptions options() {
-    const VehicleSetup& setup = testing::referenceSetup(VehicleType::manipulator);
-    const ArmKinematics kinematics(*setup.vehicle.arm);
-    const contact::ApproachGeometry geometry = contact::approachGeometry(kinematics, kNormal, 0.0);
-    const SkillParameters skills;
-    const Vector3 face = kTarget + skills.contact.standoff_m * kNormal;
+  static RigOptions options(const testing::SpringWall& wall) {
     RigOptions options;
-    options.start = hoveringAt(face - geometry.end_effector_in_body, geometry.yaw, geometry.joints);
+    options.start = wall.standoffState(testing::referenceSetup(VehicleType::manipulator), SkillParameters{}.contact.standoff_m);
     // The reference sensor rates: odometry 250 Hz, IMU and encoders 500 Hz.
     options.mirror.odometry_period_s = 0.004;
     options.mirror.imu_period_s = 0.002;
@@ -54,40 +52,15 @@ class ContactRig {
     return options;
   }
 
-  Vector3 face() const {
-    const testing::KinematicState& state = rig.hardware.state();
-    return kinematics.endEffectorInWorld(state.pose, state.joint_positions).position;
-  }
-  double penetration() const { return face().x() - wall.x; }
-  double trueForce() const { return wall.present ? wall.stiffness * std::max(0.0, penetration()) : 0.0; }
-
-  // A wrist sensor sample every 2 ms: the wall's push and the tool's weight, in the tool frame, plus the bias.
-  void sense(double time_s) {
-    if (std::lround(time_s / kTick) % 2 != 0) return;
-    const testing::KinematicState& state = rig.hardware.state();
-    const Quaternion tool = state.pose.orientation * kinematics.endEffectorInBody(state.joint_positions).orientation;
-    const ArmParameters& arm = *rig.setup.vehicle.arm;
-    const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.payload_mass) * 9.81);  // held up by the arm
-    ForceTorqueSample sample;
-    sample.time_s = time_s;
-    sample.force_world = trueForce() * Vector3::UnitX() + weight;
-    sample.force_tool = tool.conjugate() * sample.force_world + wall.bias_tool;
-    rig.hardware.next().force_torque = sample;
-  }
-
-  SkillGoal contactGoal(double force_n = 5.0) const {
-    SkillGoal goal = goalOf(SkillKind::contact);
-    goal.target = kTarget;
-    goal.normal = kNormal;
-    goal.force_n = force_n;
-    return goal;
-  }
+  Vector3 face() const { return wall.face(rig); }
+  double penetration() const { return wall.penetration(rig); }
+  double trueForce() const { return wall.force(rig); }
+  SkillGoal contactGoal(double force_n = 5.0) const { return wall.contactGoal(force_n); }
   double filteredNormalForce() const { return rig.agent.executor().filteredForce().dot(-kNormal); }
   const ContactSession& session() const { return *rig.agent.executor().contactSession(); }
 
-  Wall wall;
+  testing::SpringWall wall;
   SkillRig rig;
-  ArmKinematics kinematics;
 };
 
 // What the tests look at, each tick.
@@ -206,7 +179,7 @@ TEST(ContactSkill, GivenTheWallThenContactIsTheFilteredForceCrossingTheThreshold
   // touches at 8.5 s (after the 2 s settle), detected 80 ms later.
   EXPECT_NEAR(ticks[touch].time_s, 8.58, 0.01);
   // x_e is the deeper of the planned and the measured point.
-  EXPECT_GE(contact.session().contact_point.x(), contact.wall.x);
+  EXPECT_GE(contact.session().contact_point.x(), contact.wall.point.x());
   EXPECT_EQ(ticks[touch].window, StiffnessWindow::pressing);
   // The reference rises over force_ramp_s (0.5 s) from zero.
   EXPECT_NEAR(at(ticks, ticks[touch].time_s + 0.25).reference_n, 2.5, 0.01);
@@ -231,7 +204,7 @@ TEST(ContactSkill, GivenTheWallThenContactIsTheFilteredForceCrossingTheThreshold
 }
 
 TEST(ContactSkill, GivenNoSurfaceThenItGivesUpPastTheOvershootWithNoContact) {
-  Wall absent;
+  testing::SpringWall absent = referenceWall();
   absent.present = false;
   ContactRig contact(absent);
   const std::uint64_t id = contact.rig.submit(contact.contactGoal());
@@ -465,7 +438,7 @@ TEST(DetachSkill, GivenKeepPayloadThenItBacksOffStillHoldingTheSensor) {
 
 TEST(ContactSkills, GivenAPressOnAKnownSpringThenTheStiffnessEstimateIsNearItsStiffness) {
   for (const double stiffness : {1000.0, 300.0}) {
-    Wall wall;
+    testing::SpringWall wall = referenceWall();
     wall.stiffness = stiffness;
     ContactRig contact(wall);
     const std::uint64_t id = contact.rig.submit(contact.contactGoal());

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 
-#include "bondline/agents/contact/approach_geometry.hpp"
 #include "skill_test_rig.hpp"
 
 namespace bondline::skills {
@@ -178,26 +177,14 @@ TEST(SkillExecutor, GivenACancelThenTheGoalIsCancelledAndTheVehicleHoversWhereIt
 }
 
 TEST(SkillExecutor, GivenACancelWhileHoldingThenTheToolBacksOffTheSurfaceStillHoldingTheSensor) {
-  // The contact made by hand: the executor's session is the agent's, so the
-  // contact skill runs against a scripted spring (as contact_skills_test).
+  // Pressed on a spring wall first (as contact_skills_test).
   SkillRig rig;
-  const ArmKinematics kinematics(*rig.setup.vehicle.arm);
-  const Vector3 normal(-1.0, 0.0, 0.0);
-  const Vector3 target(6.0, 0.0, 3.0);
-  const contact::ApproachGeometry geometry = contact::approachGeometry(kinematics, normal, 0.0);
-  rig.hardware.setState(hoveringAt(target + 0.5 * normal - geometry.end_effector_in_body, 0.0, geometry.joints));
-  const auto face = [&] {
-    return kinematics.endEffectorInWorld(rig.hardware.state().pose, rig.hardware.state().joint_positions).position;
-  };
-  rig.before_update = [&](double time_s) {
-    if (std::lround(time_s / kTick) % 2 != 0) return;
-    const Quaternion tool = rig.hardware.state().pose.orientation *
-                            kinematics.endEffectorInBody(rig.hardware.state().joint_positions).orientation;
-    ForceTorqueSample sample;
-    sample.time_s = time_s;
-    sample.force_tool = tool.conjugate() * (1000.0 * std::max(0.0, face().x() - target.x()) * Vector3::UnitX());
-    rig.hardware.next().force_torque = sample;
-  };
+  testing::SpringWall wall;
+  wall.attach(rig);
+  rig.hardware.setState(wall.standoffState(rig.setup, rig.skills.contact.standoff_m));
+  const Vector3 normal = wall.normal;
+  const Vector3 target = wall.point;
+  const auto face = [&] { return wall.face(rig); };
   SkillGoal contact = goalOf(SkillKind::contact);
   contact.target = target;
   contact.normal = normal;

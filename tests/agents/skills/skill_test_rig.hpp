@@ -7,11 +7,13 @@
 // the vehicle elsewhere turns `follow` off and sets the state itself.
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "bondline/agents/contact/approach_geometry.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/core/scenario_parameters.hpp"
 #include "support/mock_vehicle_hardware.hpp"
@@ -186,6 +188,62 @@ class SkillRig {
  private:
   long ticks_ = 0;
   std::uint64_t next_goal_ = 1;
+};
+
+// A flat surface for the skills on it: the plane through `point` with outward
+// normal `normal` pushes back `stiffness` times the contact face's depth in it
+// (F = k * penetration, along the inward normal; no friction), read by the
+// wrist sensor every 2 ms (500 Hz) in the tool frame together with the tool's
+// weight and a sensor bias (the F/T zero must remove both).
+struct SpringWall {
+  Vector3 point{6.0, 0.0, 3.0};
+  Vector3 normal{-1.0, 0.0, 0.0};  // outward, unit
+  double stiffness = 1000.0;       // N/m
+  Vector3 bias_tool = Vector3::Zero();  // N, the sensor's own offset
+  bool present = true;             // false: the surface has gone
+
+  // Feeds the rig's wrist sensor from the wall (replaces its before_update hook).
+  void attach(SkillRig& rig) {
+    kinematics_ = std::make_shared<const ArmKinematics>(*rig.setup.vehicle.arm);
+    rig.before_update = [this, &rig](double time_s) {
+      if (std::lround(time_s / SkillRig::kDt) % 2 != 0) return;
+      const KinematicState& state = rig.hardware.state();
+      const Quaternion tool = state.pose.orientation * kinematics_->endEffectorInBody(state.joint_positions).orientation;
+      const ArmParameters& arm = *rig.setup.vehicle.arm;
+      const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.payload_mass) * 9.81);  // held up by the arm
+      ForceTorqueSample sample;
+      sample.time_s = time_s;
+      sample.force_world = force(rig) * -normal + weight;
+      sample.force_tool = tool.conjugate() * sample.force_world + bias_tool;
+      rig.hardware.next().force_torque = sample;
+    };
+  }
+  Vector3 face(const SkillRig& rig) const {
+    const KinematicState& state = rig.hardware.state();
+    return kinematics_->endEffectorInWorld(state.pose, state.joint_positions).position;
+  }
+  double penetration(const SkillRig& rig) const { return (point - face(rig)).dot(normal); }
+  double force(const SkillRig& rig) const { return present ? stiffness * std::max(0.0, penetration(rig)) : 0.0; }
+
+  // Where the approach leaves the vehicle: the contact face `standoff_m` off the
+  // wall in front of `point`, the arm at q*, facing the wall.
+  KinematicState standoffState(const VehicleSetup& setup, double standoff_m) const {
+    const ArmKinematics kinematics(*setup.vehicle.arm);
+    const contact::ApproachGeometry geometry = contact::approachGeometry(kinematics, normal, 0.0);
+    const Vector3 body = point + standoff_m * normal -
+                         Quaternion(Eigen::AngleAxisd(geometry.yaw, Vector3::UnitZ())) * geometry.end_effector_in_body;
+    return hoveringAt(body, geometry.yaw, geometry.joints);
+  }
+  SkillGoal contactGoal(double force_n) const {
+    SkillGoal goal = goalOf(SkillKind::contact);
+    goal.target = point;
+    goal.normal = normal;
+    goal.force_n = force_n;
+    return goal;
+  }
+
+ private:
+  std::shared_ptr<const ArmKinematics> kinematics_;
 };
 
 }  // namespace bondline::testing
