@@ -48,6 +48,7 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
   if (!stage_start_s_) {
     const double yaw = eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
     session_.motion.setGeometry(contact::approachGeometry(session_.motion.kinematics(), normal_, yaw));
+    session_.sought = true;
     session_.motion.resetForceControl();
     session_.established = false;
     session_.contact_time_s.reset();

@@ -42,6 +42,11 @@ std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const 
     return "force_n: must be > 0 for " + std::string(skillKindName(goal.kind)) + ", got " + std::to_string(goal.force_n);
   }
   if (goal.kind == SkillKind::hold && !session_->established) return "hold: the tool is not in contact";
+  // Without a surface the detach would back off from the session's unset
+  // planned point, the world origin.
+  if (goal.kind == SkillKind::detach && !session_->sought) {
+    return "detach: no contact was sought (no surface to back off from)";
+  }
   if (goal.camera_on && goal.kind != SkillKind::go_to && goal.kind != SkillKind::hover) {
     return "camera_on: only for go_to and hover (survey streams on its own)";
   }

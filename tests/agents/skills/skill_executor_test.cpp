@@ -407,5 +407,42 @@ TEST(SkillExecutor, GivenACancelOfAGoalStillWaitingForOdometryThenItIsCancelledA
   expectDisarmedSince(rig, 0.0);
 }
 
+
+TEST(SkillExecutor, GivenNoContactSoughtYetWhenADetachArrivesThenItIsRejectedAndTheVehicleKeepsHovering) {
+  // The contact session has no surface yet (no contact skill ran): backing off
+  // from its planned point, the world origin, would fly the vehicle there.
+  SkillRig rig;
+  const std::uint64_t hover = rig.submit(goalOf(SkillKind::hover));
+  rig.run(1.0);
+  const std::uint64_t id = rig.submit(goalOf(SkillKind::detach));
+  ASSERT_TRUE(rig.finalStatus(id));
+  EXPECT_EQ(rig.finalStatus(id)->state, SkillState::failed);
+  EXPECT_EQ(rig.finalStatus(id)->failure, SkillFailure::rejected);
+  EXPECT_EQ(rig.finalStatus(id)->reason, "rejected: detach: no contact was sought (no surface to back off from)");
+  rig.run(2.0);
+  EXPECT_EQ(rig.agent.executor().activeGoalId(), hover);
+  EXPECT_TRUE(rig.agent.controlStack().flightSetpoint().translation.position.isApprox(Vector3(0.0, 0.0, 3.0), 1e-12));
+}
+
+TEST(SkillExecutor, GivenAContactSoughtButNotMadeWhenADetachArrivesThenItBacksOffFromWhereTheApproachStopped) {
+  SkillRig rig;
+  testing::SpringWall wall;
+  wall.present = false;
+  wall.attach(rig);
+  rig.hardware.setState(wall.standoffState(rig.setup, rig.skills.contact.standoff_m));
+  rig.submit(wall.contactGoal(5.0));
+  rig.run(4.0);  // settled, zeroed, 0.2 m into the approach
+  SkillGoal cancel;
+  cancel.cancel = true;
+  rig.submit(cancel);
+  rig.run(1.0);
+  const Vector3 stopped = wall.face(rig);
+  const auto final = rig.runGoal(goalOf(SkillKind::detach), 10.0);
+  ASSERT_TRUE(final);
+  EXPECT_EQ(final->state, SkillState::succeeded) << final->reason;
+  EXPECT_NEAR((wall.face(rig) - stopped).dot(wall.normal), rig.skills.contact.retract_m, 0.01);
+  EXPECT_NEAR((wall.face(rig) - stopped).cross(wall.normal).norm(), 0.0, 0.01);
+}
+
 }  // namespace
 }  // namespace bondline::skills

@@ -32,6 +32,7 @@ struct ContactSession {
   contact::ForceControlledMotion motion;
   contact::SurfaceStiffnessEstimator stiffness;
   StiffnessWindow window = StiffnessWindow::none;  // set by the skill of each tick
+  bool sought = false;                // a contact skill has set the surface's geometry (there is one to back off from)
   bool established = false;           // the tool is on the surface
   Vector3 contact_point = Vector3::Zero();  // x_e while pressing
   double force_n = 0.0;               // the force reference's magnitude now
