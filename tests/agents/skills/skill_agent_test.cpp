@@ -1,0 +1,241 @@
+// The skill agent on the mock hardware: what it reads and writes. Arming and
+// disarming the stack as its skills command, the skills' spray, camera and
+// release flags on the hardware (the release latched until the next arming),
+// the state it reports, when it is ready, the camera frames it hands to its
+// perception, and garbage sensor data.
+#include "bondline/agents/skills/skill_agent.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "skill_test_rig.hpp"
+#include "support/synthetic_rgbd_frame.hpp"
+
+namespace bondline::skills {
+namespace {
+
+using testing::goalOf;
+using testing::hoveringAt;
+using testing::RigOptions;
+using testing::SkillRig;
+
+constexpr double kTick = SkillRig::kDt;
+
+RigOptions onThePad(VehicleType type = VehicleType::manipulator) {
+  RigOptions options;
+  options.type = type;
+  const VehicleSetup& setup = testing::referenceSetup(type);
+  options.start = hoveringAt(Vector3(0.0, 0.0, 0.16), 0.0, setup.vehicle.arm ? setup.vehicle.arm->home_pose : Vector3::Zero());
+  return options;
+}
+
+bool finite(const ActuatorCommand& command) {
+  for (const double speed : command.rotor_speeds) {
+    if (!std::isfinite(speed)) return false;
+  }
+  return command.joint_torques.allFinite();
+}
+
+TEST(SkillAgent, GivenNoGoalThenTheAgentWritesEveryTickDisarmedWithTheArmHeldAtHome) {
+  SkillRig rig(onThePad());
+  rig.run(0.5);
+  ASSERT_EQ(rig.hardware.writes().size(), 500u);
+  EXPECT_EQ(rig.hardware.readCount(), 500u);
+  for (const testing::RecordedWrite& write : rig.hardware.writes()) {
+    EXPECT_FALSE(write.command.armed);
+    ASSERT_EQ(write.command.rotor_speeds.size(), rig.setup.vehicle.airframe.rotors.size());
+    for (const double speed : write.command.rotor_speeds) EXPECT_EQ(speed, 0.0);
+    EXPECT_FALSE(write.command.spray_on || write.command.camera_enabled || write.command.release_payload);
+  }
+  // The idle skill holds the arm at its home pose: standing there, no torque.
+  EXPECT_TRUE(rig.hardware.lastCommand().joint_torques.isZero(1e-9)) << rig.hardware.lastCommand().joint_torques.transpose();
+  EXPECT_FALSE(rig.agent.controlStack().armed());
+}
+
+TEST(SkillAgent, GivenATakeOffThenItArmsAtOnceAndHoveringEveryRotorCarriesAQuarterOfTheWeight) {
+  SkillRig rig(onThePad());
+  SkillGoal take_off = goalOf(SkillKind::take_off);
+  take_off.target = Vector3(0.0, 0.0, 2.0);
+  rig.submit(take_off);
+  rig.step();
+  EXPECT_TRUE(rig.agent.controlStack().armed());
+  EXPECT_TRUE(rig.hardware.lastCommand().armed);
+  ASSERT_EQ(rig.runGoal(goalOf(SkillKind::hover), 6.0), std::nullopt);  // hovering, no duration
+  // On the setpoint and at rest, the thrust is the model's weight, shared evenly.
+  const AirframeParameters& airframe = rig.setup.vehicle.airframe;
+  const double hover_speed = std::sqrt(rig.setup.vehicle.totalMass() * 9.81 /
+                                       (static_cast<double>(airframe.rotors.size()) * airframe.thrust_constant));
+  for (const double speed : rig.hardware.lastCommand().rotor_speeds) EXPECT_NEAR(speed, hover_speed, 1e-6 * hover_speed);
+}
+
+TEST(SkillAgent, GivenALandingThenTheAgentDisarmsTheStackOnceLandedAndTheRotorsStop) {
+  SkillRig rig;
+  rig.ground_z = 0.16;
+  rig.submit(goalOf(SkillKind::hover));
+  rig.run(0.5);
+  ASSERT_TRUE(rig.agent.controlStack().armed());
+  ASSERT_EQ(rig.runGoal(goalOf(SkillKind::land), 10.0)->state, SkillState::succeeded);
+  EXPECT_FALSE(rig.agent.controlStack().armed());
+  EXPECT_FALSE(rig.hardware.lastCommand().armed);
+  for (const double speed : rig.hardware.lastCommand().rotor_speeds) EXPECT_EQ(speed, 0.0);
+  EXPECT_FALSE(rig.agent.state(rig.time()).armed);
+}
+
+TEST(SkillAgent, GivenTheSkillsFlagsThenTheAgentWritesThemToTheHardware) {
+  SkillRig manipulator;
+  SkillGoal survey = goalOf(SkillKind::survey);
+  survey.target = Vector3(6.0, 0.0, 3.0);
+  survey.normal = Vector3(-1.0, 0.0, 0.0);
+  manipulator.submit(survey);
+  manipulator.step();
+  EXPECT_TRUE(manipulator.agent.lastTick().camera_enabled);
+  EXPECT_TRUE(manipulator.hardware.lastCommand().camera_enabled);
+  EXPECT_FALSE(manipulator.hardware.lastCommand().spray_on);
+
+  RigOptions options;
+  options.type = VehicleType::sprayer;
+  SkillRig sprayer(options);
+  SkillGoal spray = goalOf(SkillKind::spray);
+  spray.target = Vector3(3.0, 0.0, 3.2);  // 2.75 m ahead of the nozzle, at its height once aimed
+  spray.normal = Vector3(-1.0, 0.0, 0.0);
+  spray.duration_s = 1.0;
+  const std::uint64_t id = sprayer.submit(spray);
+  sprayer.runUntil([&] { return sprayer.agent.lastTick().spray_on; }, 10.0);
+  EXPECT_TRUE(sprayer.hardware.lastCommand().spray_on);
+  EXPECT_FALSE(sprayer.hardware.lastCommand().camera_enabled);
+  sprayer.runUntil([&] { return sprayer.finalStatus(id).has_value(); }, 5.0);
+  EXPECT_FALSE(sprayer.hardware.lastCommand().spray_on);
+}
+
+TEST(SkillAgent, GivenADetachThenTheReleaseLatchesThroughTheFlightAndOpensOnlyUntilTheNextArming) {
+  SkillRig rig;
+  testing::SpringWall wall;
+  wall.attach(rig);
+  rig.ground_z = 0.16;
+  rig.hardware.setState(wall.standoffState(rig.setup, rig.skills.contact.standoff_m));
+  ASSERT_EQ(rig.runGoal(wall.contactGoal(5.0), 30.0)->state, SkillState::succeeded);
+  for (const testing::RecordedWrite& write : rig.hardware.writes()) ASSERT_FALSE(write.command.release_payload);
+  ASSERT_EQ(rig.runGoal(goalOf(SkillKind::detach), 10.0)->state, SkillState::succeeded);
+  EXPECT_TRUE(rig.hardware.lastCommand().release_payload);
+  // The hover after it does not ask for a release; the gripper stays open anyway.
+  ASSERT_EQ(rig.runGoal(goalOf(SkillKind::hover), 1.0), std::nullopt);
+  EXPECT_FALSE(rig.agent.lastTick().release_payload);
+  EXPECT_TRUE(rig.hardware.lastCommand().release_payload);
+  ASSERT_EQ(rig.runGoal(goalOf(SkillKind::land), 20.0)->state, SkillState::succeeded);
+  rig.run(1.0);
+  EXPECT_TRUE(rig.hardware.lastCommand().release_payload) << "landed and disarmed: still open";
+  // The next flight: the gripper closes with the arming (a new sensor may be on the rod).
+  SkillGoal take_off = goalOf(SkillKind::take_off);
+  take_off.target = Vector3(0.0, 0.0, 2.0);
+  rig.submit(take_off);
+  rig.step();
+  EXPECT_TRUE(rig.hardware.lastCommand().armed);
+  EXPECT_FALSE(rig.hardware.lastCommand().release_payload);
+}
+
+TEST(SkillAgent, GivenOdometryAndBatteryThenTheStateReflectsTheEstimateTheBatteryAndTheActiveGoal) {
+  SkillRig rig;
+  testing::KinematicState state = hoveringAt(Vector3(1.0, 2.0, 3.0), 0.7, Vector3(0.1, 0.8, -0.5));
+  state.linear_velocity = Vector3(0.2, -0.1, 0.05);
+  state.angular_velocity = Vector3(0.01, 0.02, 0.03);
+  rig.hardware.setState(state);
+  rig.follow = false;
+  const std::uint64_t id = rig.submit(goalOf(SkillKind::hover));
+  rig.step();
+  const VehicleStateMessage message = rig.agent.state(12.5);
+  EXPECT_EQ(message.vehicle_id, rig.setup.vehicle.id);
+  EXPECT_EQ(message.time_s, 12.5);
+  EXPECT_TRUE(message.pose.position.isApprox(state.pose.position, 1e-12));
+  EXPECT_NEAR(testing::yawOf(message.pose.orientation), 0.7, 1e-12);
+  EXPECT_TRUE(message.twist.linear.isApprox(state.linear_velocity, 1e-12));
+  EXPECT_TRUE(message.twist.angular.isApprox(state.angular_velocity, 1e-12));
+  EXPECT_TRUE(message.joint_positions.isApprox(state.joint_positions, 1e-12));
+  EXPECT_EQ(message.state_of_charge, 0.8);  // the rig's battery sample
+  EXPECT_EQ(message.remaining_flight_time_s, 1200.0);
+  EXPECT_TRUE(message.armed);
+  EXPECT_EQ(message.active_skill, SkillKind::hover);
+  EXPECT_EQ(message.active_goal_id, id);
+  EXPECT_FALSE(message.in_contact);
+  EXPECT_EQ(message.filtered_force_world, Vector3::Zero());
+  // A later battery sample replaces it.
+  BatterySample battery;
+  battery.state_of_charge = 0.42;
+  battery.remaining_flight_time_s = 300.0;
+  rig.hardware.next().battery = battery;
+  rig.step();
+  EXPECT_EQ(rig.agent.state(rig.time()).state_of_charge, 0.42);
+  EXPECT_EQ(rig.agent.state(rig.time()).remaining_flight_time_s, 300.0);
+}
+
+TEST(SkillAgent, GivenOnlyOdometryOrOnlyTheBatteryThenItIsNotReady) {
+  RigOptions no_battery;
+  no_battery.battery = false;
+  SkillRig odometry_only(no_battery);
+  odometry_only.run(0.1);
+  EXPECT_TRUE(odometry_only.agent.estimate().valid);
+  EXPECT_FALSE(odometry_only.agent.ready());
+  BatterySample battery;
+  battery.state_of_charge = 0.9;
+  odometry_only.hardware.next().battery = battery;
+  odometry_only.step();
+  EXPECT_TRUE(odometry_only.agent.ready());
+
+  SkillRig battery_only;
+  battery_only.hardware.stopMirror();
+  battery_only.follow = false;
+  battery_only.run(0.1);
+  EXPECT_FALSE(battery_only.agent.estimate().valid);
+  EXPECT_FALSE(battery_only.agent.ready());
+}
+
+TEST(SkillAgent, GivenCameraFramesOfABlobAheadThenTheAgentsPerceptionLocksOnItInTheWorld) {
+  SkillRig rig;  // the manipulator: it has a camera
+  rig.hardware.setState(hoveringAt(Vector3(4.0, 0.0, 3.0), 0.0, rig.setup.vehicle.arm->home_pose));
+  rig.step();
+  const CameraParameters& camera = *rig.setup.vehicle.camera;
+  const Pose optical = hoveringAt(Vector3(4.0, 0.0, 3.0)).pose.compose(camera.opticalInBody());
+  // A 12.5 cm disc of resin on the wall at x = 6 m, straight ahead.
+  const Vector3 blob(6.0, 0.0, 3.0);
+  testing::SyntheticScene scene;
+  scene.intrinsics = camera.intrinsics;
+  scene.discs = {testing::SyntheticDisc{optical.inverse().transformPoint(blob), 0.0625, 0.0}};
+  scene.plane_normal = optical.orientation.conjugate() * Vector3(-1.0, 0.0, 0.0);
+  std::vector<DetectionMessage> detections;
+  int reports = 0;
+  int detected = 0;
+  for (int frame = 0; frame < 15; ++frame) {
+    // Colour on the 30 Hz grid, its depth 3 ms later (as the reference camera).
+    while (rig.time() < frame / camera.rate_hz - 0.5 * kTick) rig.step();
+    scene.stamp_s = rig.time();
+    scene.seed = static_cast<std::uint64_t>(frame + 1);
+    const RgbdFrame rendered = testing::renderSyntheticFrame(scene);
+    rig.hardware.next().color_image = rendered.color;
+    rig.step();
+    while (rig.time() < scene.stamp_s + camera.depth_time_offset_s - 0.5 * kTick) rig.step();
+    DepthImage depth = rendered.depth;
+    depth.stamp_s = rig.time();
+    rig.hardware.next().depth_image = depth;
+    rig.step();
+    for (const perception::PerceptionFrameReport& report : rig.agent.perceptionReports()) {
+      ++reports;
+      EXPECT_TRUE(report.has_pose) << "odometry covers the exposure";
+      detected += report.detected;
+    }
+    for (DetectionMessage& detection : rig.agent.takeDetections()) detections.push_back(std::move(detection));
+  }
+  EXPECT_EQ(reports, 15);
+  EXPECT_EQ(detected, 15);
+  ASSERT_EQ(detections.size(), 15u);
+  const DetectionMessage& last = detections.back();
+  EXPECT_EQ(last.vehicle_id, rig.setup.vehicle.id);
+  EXPECT_TRUE(last.locked);
+  EXPECT_LT((last.position - blob).norm(), 0.01) << last.position.transpose();
+  EXPECT_GT(last.normal.dot(Vector3(-1.0, 0.0, 0.0)), 0.99);
+  EXPECT_NEAR(last.radius_m, 0.0625, 0.01);
+  EXPECT_FALSE(detections.front().locked) << "ten frames in a row before a lock";
+}
+
+}  // namespace
+}  // namespace bondline::skills
