@@ -4,16 +4,31 @@
 
 namespace bondline::control {
 
+namespace {
+
+// A sample with a non-finite field, or an attitude that is no rotation, is
+// dropped: one such sample would otherwise become the estimate, and a skill
+// started from it plans from NaN (every setpoint rejected, the stack flying
+// to its initial setpoint, the origin).
+bool usable(const OdometrySample& odometry) {
+  const Quaternion& attitude = odometry.pose.orientation;
+  return std::isfinite(odometry.time_s) && odometry.pose.position.allFinite() && allFinite(attitude) &&
+         std::abs(attitude.norm() - 1.0) < 1e-3 && odometry.linear_velocity.allFinite() &&
+         odometry.angular_velocity.allFinite();
+}
+
+}  // namespace
+
 void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings) {
-  if (readings.odometry) {
+  if (readings.odometry && usable(*readings.odometry)) {
     estimate.pose = readings.odometry->pose;
     estimate.pose_time_s = readings.odometry->time_s;
     estimate.linear_velocity = readings.odometry->linear_velocity;
     estimate.angular_velocity = readings.odometry->angular_velocity;
     estimate.valid = true;
   }
-  if (readings.imu) estimate.angular_velocity = readings.imu->angular_velocity;
-  if (readings.joints) {
+  if (readings.imu && readings.imu->angular_velocity.allFinite()) estimate.angular_velocity = readings.imu->angular_velocity;
+  if (readings.joints && readings.joints->position.allFinite() && readings.joints->velocity.allFinite()) {
     estimate.joint_positions = readings.joints->position;
     estimate.joint_velocities = readings.joints->velocity;
   }

@@ -237,5 +237,144 @@ TEST(SkillAgent, GivenCameraFramesOfABlobAheadThenTheAgentsPerceptionLocksOnItIn
   EXPECT_FALSE(detections.front().locked) << "ten frames in a row before a lock";
 }
 
+
+// Garbage from the sensors: every kind of non-finite or degenerate sample.
+struct Garbage {
+  std::string what;
+  std::function<void(SensorReadings&, double)> put;
+};
+
+std::vector<Garbage> garbage() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto odometry = [](double time_s) {
+    OdometrySample sample;
+    sample.time_s = time_s;
+    sample.pose = hoveringAt(Vector3(0.0, 0.0, 3.0)).pose;
+    return sample;
+  };
+  return {
+      {"NaN position", [=](SensorReadings& r, double t) { r.odometry = odometry(t); r.odometry->pose.position.x() = nan; }},
+      {"infinite velocity", [=](SensorReadings& r, double t) { r.odometry = odometry(t); r.odometry->linear_velocity.z() = -inf; }},
+      {"NaN body rate", [=](SensorReadings& r, double t) { r.odometry = odometry(t); r.odometry->angular_velocity.y() = nan; }},
+      {"zero quaternion", [=](SensorReadings& r, double t) { r.odometry = odometry(t); r.odometry->pose.orientation = Quaternion(0.0, 0.0, 0.0, 0.0); }},
+      {"NaN quaternion", [=](SensorReadings& r, double t) { r.odometry = odometry(t); r.odometry->pose.orientation.w() = nan; }},
+      {"NaN odometry stamp", [=](SensorReadings& r, double) { r.odometry = odometry(nan); }},
+      {"NaN gyro", [=](SensorReadings& r, double t) { r.imu = ImuSample{t, Vector3(nan, 0.0, 0.0), Vector3(0.0, 0.0, 9.81)}; }},
+      {"NaN joints", [=](SensorReadings& r, double t) { r.joints = JointStateSample{t, Vector3(0.0, nan, 0.0), Vector3::Zero()}; }},
+      {"infinite joint rate", [=](SensorReadings& r, double t) { r.joints = JointStateSample{t, Vector3::Zero(), Vector3(inf, 0.0, 0.0)}; }},
+      {"NaN force", [=](SensorReadings& r, double t) {
+         ForceTorqueSample sample;
+         sample.time_s = t;
+         sample.force_tool = Vector3(nan, 0.0, 0.0);
+         r.force_torque = sample;
+       }},
+      {"NaN battery", [=](SensorReadings& r, double t) {
+         BatterySample battery;
+         battery.time_s = t;
+         battery.state_of_charge = nan;
+         battery.remaining_flight_time_s = nan;
+         r.battery = battery;
+       }},
+  };
+}
+
+TEST(SkillAgent, GivenGarbageSensorDataWhileHoveringThenNoActuatorCommandIsNonFiniteAndTheHoverHoldsItsSetpoint) {
+  for (const Garbage& bad : garbage()) {
+    SCOPED_TRACE(bad.what);
+    SkillRig rig;
+    rig.submit(goalOf(SkillKind::hover));
+    rig.run(1.0);
+    rig.follow = false;
+    const Vector3 held = rig.agent.controlStack().flightSetpoint().translation.position;
+    // 50 ms of garbage, every tick, then good data again.
+    for (int i = 0; i < 50; ++i) {
+      bad.put(rig.hardware.next(), rig.time());
+      rig.step();
+      ASSERT_TRUE(finite(rig.hardware.lastCommand())) << "tick " << i;
+      ASSERT_TRUE(rig.agent.controlStack().flightSetpoint().translation.position.isApprox(held, 1e-12));
+    }
+    rig.run(1.0);
+    EXPECT_TRUE(finite(rig.hardware.lastCommand()));
+    EXPECT_TRUE(rig.hardware.lastCommand().armed);
+    EXPECT_TRUE(rig.agent.controlStack().flightSetpoint().translation.position.isApprox(held, 1e-12));
+  }
+}
+
+TEST(SkillAgent, GivenAGarbageOdometryOrEncoderSampleThenTheEstimateKeepsTheLastValidOne) {
+  for (const Garbage& bad : garbage()) {
+    if (bad.what.find("force") != std::string::npos || bad.what.find("battery") != std::string::npos) continue;
+    SCOPED_TRACE(bad.what);
+    SkillRig rig;
+    rig.follow = false;
+    rig.run(0.1);
+    const control::VehicleEstimate before = rig.agent.estimate();
+    rig.hardware.stopMirror();  // nothing but the garbage
+    bad.put(rig.hardware.next(), rig.time());
+    rig.step();
+    const control::VehicleEstimate& after = rig.agent.estimate();
+    EXPECT_TRUE(after.valid);
+    EXPECT_EQ(after.pose.position, before.pose.position);
+    EXPECT_TRUE(after.pose.orientation.isApprox(before.pose.orientation, 0.0));
+    EXPECT_EQ(after.pose_time_s, before.pose_time_s);
+    EXPECT_EQ(after.linear_velocity, before.linear_velocity);
+    EXPECT_EQ(after.angular_velocity, before.angular_velocity);
+    EXPECT_EQ(after.joint_positions, before.joint_positions);
+    EXPECT_EQ(after.joint_velocities, before.joint_velocities);
+  }
+}
+
+TEST(SkillAgent, GivenANonFiniteFirstOdometryWhenATakeOffWaitsThenItStartsFromTheFirstValidSample) {
+  // One bad first sample used to start the take-off from NaN: every setpoint
+  // was rejected and the stack, armed, flew to its initial setpoint, the origin.
+  SkillRig rig(onThePad());
+  rig.hardware.setState(hoveringAt(Vector3(2.0, -3.0, 0.16), 0.0, rig.setup.vehicle.arm->home_pose));
+  OdometrySample bad;
+  bad.pose.position = Vector3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  rig.hardware.next().odometry = bad;
+  SkillGoal take_off = goalOf(SkillKind::take_off);
+  take_off.target = Vector3(0.0, 0.0, 2.5);
+  const std::uint64_t id = rig.submit(take_off);
+  rig.step();
+  EXPECT_FALSE(rig.agent.estimate().valid);
+  EXPECT_FALSE(rig.hardware.lastCommand().armed) << "still waiting for a valid estimate";
+  const auto final = [&] {
+    std::optional<SkillStatus> status;
+    rig.runUntil([&] { return (status = rig.finalStatus(id)).has_value(); }, 10.0);
+    return status;
+  }();
+  ASSERT_TRUE(final);
+  EXPECT_EQ(final->state, SkillState::succeeded);
+  EXPECT_TRUE(rig.hardware.state().pose.position.isApprox(Vector3(2.0, -3.0, 2.5), 1e-9))
+      << rig.hardware.state().pose.position.transpose();
+}
+
+TEST(SkillAgent, GivenANonFiniteForceSampleDuringTheHoldThenTheStiffnessEstimateStaysFinite) {
+  SkillRig rig;
+  testing::SpringWall wall;
+  wall.attach(rig);
+  rig.hardware.setState(wall.standoffState(rig.setup, rig.skills.contact.standoff_m));
+  ASSERT_EQ(rig.runGoal(wall.contactGoal(5.0), 30.0)->state, SkillState::succeeded);
+  SkillGoal hold = goalOf(SkillKind::hold);
+  hold.force_n = 5.0;
+  hold.duration_s = 8.0;
+  const std::uint64_t id = rig.submit(hold);
+  rig.run(4.0);
+  const std::function<void(double)> sense = rig.before_update;
+  rig.before_update = [&](double time_s) {
+    sense(time_s);
+    if (rig.hardware.next().force_torque) rig.hardware.next().force_torque->force_tool.x() = std::nan("");
+  };
+  rig.run(0.01);  // five bad samples
+  rig.before_update = sense;
+  rig.runUntil([&] { return rig.finalStatus(id).has_value(); }, 10.0);
+  ASSERT_EQ(rig.finalStatus(id)->state, SkillState::succeeded);
+  EXPECT_TRUE(std::isfinite(rig.agent.executor().filteredForce().norm()));
+  const auto estimate = rig.agent.executor().contactSession()->stiffness.estimate();
+  ASSERT_TRUE(estimate);
+  EXPECT_TRUE(std::isfinite(estimate->stiffness_n_per_m));
+  EXPECT_NEAR(estimate->stiffness_n_per_m, 1000.0, 20.0);
+}
+
 }  // namespace
 }  // namespace bondline::skills

@@ -28,6 +28,8 @@ struct VehicleEstimate {
 
 // Folds new sensor samples into the estimate: odometry gives pose and
 // velocity, the faster gyro overrides the body rates, encoders the joints.
+// A sample with a non-finite field (or an attitude quaternion that is not a
+// unit one) is dropped and the estimate keeps what it had.
 void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings);
 
 struct FlightSetpoint {
