@@ -97,5 +97,5 @@ bondline_test(skills_tests
   SOURCES support/mock_vehicle_hardware.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
           agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
           agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
-          agents/skills/skill_agent_test.cpp support/synthetic_rgbd_frame.cpp
+          agents/skills/skill_agent_test.cpp agents/skills/goal_sequence_test.cpp support/synthetic_rgbd_frame.cpp
   LIBRARIES bondline_agents)

@@ -204,23 +204,24 @@ struct SpringWall {
 
   // Feeds the rig's wrist sensor from the wall (replaces its before_update hook).
   void attach(SkillRig& rig) {
-    kinematics_ = std::make_shared<const ArmKinematics>(*rig.setup.vehicle.arm);
-    rig.before_update = [this, &rig](double time_s) {
-      if (std::lround(time_s / SkillRig::kDt) % 2 != 0) return;
-      const KinematicState& state = rig.hardware.state();
-      const Quaternion tool = state.pose.orientation * kinematics_->endEffectorInBody(state.joint_positions).orientation;
-      const ArmParameters& arm = *rig.setup.vehicle.arm;
-      const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.payload_mass) * 9.81);  // held up by the arm
-      ForceTorqueSample sample;
-      sample.time_s = time_s;
-      sample.force_world = force(rig) * -normal + weight;
-      sample.force_tool = tool.conjugate() * sample.force_world + bias_tool;
-      rig.hardware.next().force_torque = sample;
-    };
+    rig.before_update = [this, &rig](double time_s) { sense(rig, time_s); };
+  }
+  // One tick of the sensor: a sample on every second millisecond.
+  void sense(SkillRig& rig, double time_s) {
+    if (std::lround(time_s / SkillRig::kDt) % 2 != 0) return;
+    const KinematicState& state = rig.hardware.state();
+    const Quaternion tool = state.pose.orientation * kinematics(rig).endEffectorInBody(state.joint_positions).orientation;
+    const ArmParameters& arm = *rig.setup.vehicle.arm;
+    const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.payload_mass) * 9.81);  // held up by the arm
+    ForceTorqueSample sample;
+    sample.time_s = time_s;
+    sample.force_world = force(rig) * -normal + weight;
+    sample.force_tool = tool.conjugate() * sample.force_world + bias_tool;
+    rig.hardware.next().force_torque = sample;
   }
   Vector3 face(const SkillRig& rig) const {
     const KinematicState& state = rig.hardware.state();
-    return kinematics_->endEffectorInWorld(state.pose, state.joint_positions).position;
+    return kinematics(rig).endEffectorInWorld(state.pose, state.joint_positions).position;
   }
   double penetration(const SkillRig& rig) const { return (point - face(rig)).dot(normal); }
   double force(const SkillRig& rig) const { return present ? stiffness * std::max(0.0, penetration(rig)) : 0.0; }
@@ -243,7 +244,11 @@ struct SpringWall {
   }
 
  private:
-  std::shared_ptr<const ArmKinematics> kinematics_;
+  const ArmKinematics& kinematics(const SkillRig& rig) const {
+    if (!kinematics_) kinematics_ = std::make_shared<const ArmKinematics>(*rig.setup.vehicle.arm);
+    return *kinematics_;
+  }
+  mutable std::shared_ptr<const ArmKinematics> kinematics_;
 };
 
 }  // namespace bondline::testing
