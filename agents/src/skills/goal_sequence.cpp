@@ -45,7 +45,11 @@ std::string GoalSequence::phaseName() const {
     if (failure_) return "failed";
     return !goals_.empty() && goals_.back().goal.kind == SkillKind::land ? "landed" : "finished";
   }
-  if (!running_ && next_ == 0 && !failure_) return "waiting";
+  if (!running_ && next_ == 0) {
+    // Before the first goal; or after a failure, before the first recovery goal
+    // (the executor is still making the vehicle safe after the failed one).
+    return failure_ ? skillKindName(failure_->kind) : "waiting";
+  }
   const std::size_t index = running_ ? next_ : next_ - 1;
   return skillKindName(list()[std::min(index, list().size() - 1)].goal.kind);
 }

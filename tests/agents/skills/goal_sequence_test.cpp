@@ -195,8 +195,10 @@ TEST(GoalSequence, GivenAFailureOnTheSurfaceThenTheRecoveryWaitsUntilTheToolIsOf
   EXPECT_NEAR(off_surface_at - cancelled_at, 0.5 + kTick, 1.5 * kTick);
   EXPECT_GE(run.submitted[2].time_s, off_surface_at);
   EXPECT_LE(run.submitted[2].time_s, off_surface_at + kTick);
-  EXPECT_EQ(run.phases.back(), "failed");
-  EXPECT_EQ(run.phases.front(), "contact");
+  // While the tool backs off, the phase stays the failed goal's: the recovery
+  // has not started (it read "land", the recovery's last goal, before).
+  const std::vector<std::string> expected{"contact", "hold", "go_to", "land", "failed"};
+  EXPECT_EQ(run.phases, expected);
 }
 
 TEST(GoalSequence, GivenARecoveryThatFailsThenTheSequenceFinishesFailedWithoutTryingMore) {

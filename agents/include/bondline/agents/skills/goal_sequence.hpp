@@ -32,8 +32,9 @@ class GoalSequence {
   bool failed() const { return failure_.has_value(); }
   // The goal that failed, and why (empty when none failed).
   const std::optional<SkillStatus>& failure() const { return failure_; }
-  // "waiting" before the first goal, the running goal's skill, then "landed"
-  // (the last goal was a landing), "finished", or "failed".
+  // "waiting" before the first goal, the running goal's skill (between goals,
+  // and after a failure until the recovery starts, the last one's), then
+  // "landed" (the last goal was a landing), "finished", or "failed".
   std::string phaseName() const;
 
  private:
