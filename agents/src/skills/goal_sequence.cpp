@@ -23,6 +23,17 @@ void GoalSequence::update(SkillAgent& agent, double time_s) {
       } else {
         failure_ = status;
         next_ = 0;
+        // A rejected goal changed nothing: the skill before it still runs (on a
+        // surface it keeps pressing, and the recovery would wait for ever). A
+        // cancel hands the vehicle to the executor's safe behaviour, as a
+        // failure does.
+        if (status.failure == SkillFailure::rejected) {
+          SkillGoal cancel;
+          cancel.vehicle_id = agent.id();
+          cancel.goal_id = status.goal_id;
+          cancel.cancel = true;
+          agent.submit(cancel, time_s);
+        }
       }
     }
   }

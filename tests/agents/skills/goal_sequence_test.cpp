@@ -222,5 +222,28 @@ TEST(GoalSequence, GivenNoGoalsThenItIsFinishedAtOnce) {
   EXPECT_TRUE(run.submitted.empty());
 }
 
+
+TEST(GoalSequence, GivenAGoalRejectedWhileOnTheSurfaceThenTheToolIsBackedOffAndTheRecoveryRuns) {
+  // A rejection changes nothing in the executor: the contact skill before it
+  // would keep pressing, and a recovery waiting for the tool to come off the
+  // surface would wait for ever.
+  testing::SpringWall wall;
+  RigOptions options;
+  options.start = wall.standoffState(testing::referenceSetup(VehicleType::manipulator), SkillParameters{}.contact.standoff_m);
+  ScriptedGoal contact;
+  contact.goal = wall.contactGoal(5.0);
+  ScriptedGoal bad_hold = scripted(SkillKind::hold);  // no force: rejected
+  SequenceRig run({contact, bad_hold}, {goTo(Vector3(4.0, 0.0, 3.0)), scripted(SkillKind::land)}, options);
+  run.extra_before_update = [&](double time_s) { wall.sense(run.rig, time_s); };
+  ASSERT_TRUE(run.runToEnd(60.0)) << "phase " << run.sequence.phaseName();
+  ASSERT_TRUE(run.sequence.failure());
+  EXPECT_EQ(run.sequence.failure()->failure, SkillFailure::rejected);
+  EXPECT_EQ(run.sequence.failure()->kind, SkillKind::hold);
+  EXPECT_FALSE(run.rig.agent.executor().inContact());
+  EXPECT_LT(wall.penetration(run.rig), -0.5) << "backed off and flown home";
+  for (const testing::RecordedWrite& write : run.rig.hardware.writes()) EXPECT_FALSE(write.command.release_payload);
+  EXPECT_FALSE(run.rig.hardware.lastCommand().armed) << "landed";
+}
+
 }  // namespace
 }  // namespace bondline::skills

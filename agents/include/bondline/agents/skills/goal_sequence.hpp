@@ -3,7 +3,8 @@
 // bus. Each goal is submitted once the one before it has succeeded, and not
 // before its own start time. A goal that fails or is cancelled ends the list:
 // the executor has already made the vehicle safe (hover, or back off the
-// surface), and once the tool is off the surface the sequence submits its
+// surface; after a rejected goal, which changes nothing, the sequence cancels
+// to get there), and once the tool is off the surface the sequence submits its
 // recovery goals (fly home, land), so a failed run still ends on the ground.
 #include <cstdint>
 #include <optional>
