@@ -94,7 +94,7 @@ target_sources(service_tests PRIVATE service/bondline_process.cpp service/servic
 # Skills (issue 13): the agent, the executor, the goal sequence and every skill
 # on a mock VehicleHardware: no world, no ODE (only bondline_agents).
 bondline_test(skills_tests
-  SOURCES support/mock_vehicle_hardware.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
+  SOURCES support/mock_vehicle_hardware.cpp support/mock_vehicle_hardware_test.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
           agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
           agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
           agents/skills/skill_agent_test.cpp agents/skills/goal_sequence_test.cpp support/synthetic_rgbd_frame.cpp

@@ -466,5 +466,36 @@ TEST(ContactSkills, GivenAPressOnAKnownSpringThenTheStiffnessEstimateIsNearItsSt
   }
 }
 
+
+TEST(ContactSkills, GivenOneMillimetreOfOdometryNoiseThenTheStiffnessIntervalStillHoldsTheTrueStiffness) {
+  // The reference odometry's noise (1 mm per axis at 250 Hz), seeded: on
+  // 1e3 N/m the travel (4.9 mm) is resolved; on 1e4 N/m (0.49 mm against
+  // 0.2 mm of error) it may be only a lower bound, but the interval holds k.
+  for (const double stiffness : {1000.0, 1e4}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      SCOPED_TRACE(std::to_string(stiffness) + " N/m, seed " + std::to_string(seed));
+      testing::SpringWall wall = referenceWall();
+      wall.stiffness = stiffness;
+      RigOptions options = ContactRig::options(wall);
+      options.mirror.position_noise_m = 1e-3;
+      options.mirror.seed = seed;
+      SkillRig rig(options);
+      wall.attach(rig);
+      ASSERT_EQ(rig.runGoal(wall.contactGoal(5.0), 30.0)->state, SkillState::succeeded);
+      ASSERT_EQ(rig.runGoal(holdGoal(15.0), 20.0)->state, SkillState::succeeded);
+      const auto estimate = rig.agent.executor().contactSession()->stiffness.estimate();
+      ASSERT_TRUE(estimate);
+      // Measured: the travel's standard error 0.21-0.22 mm.
+      EXPECT_NEAR(estimate->travel_std_m, 0.21e-3, 0.02e-3);
+      EXPECT_LE(estimate->lower_bound_n_per_m, stiffness);
+      EXPECT_GE(estimate->upper_bound_n_per_m, stiffness);
+      if (stiffness == 1000.0) {
+        EXPECT_TRUE(estimate->resolved);
+        EXPECT_NEAR(estimate->stiffness_n_per_m, stiffness, 0.05 * stiffness);  // measured 956..1011
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace bondline::skills
