@@ -78,6 +78,14 @@ std::optional<SkillStatus> record(SkillRig& rig, std::uint64_t id, double limit_
   return final;
 }
 
+// The first tick at or after `time_s`.
+const Tick& at(const std::vector<Tick>& ticks, double time_s) {
+  for (const Tick& tick : ticks) {
+    if (tick.time_s >= time_s - 0.5 * kTick) return tick;
+  }
+  return ticks.back();
+}
+
 // The plan the skill must fly: the same problem, solved here.
 ApproachPlan expectedPlan(const SkillRig& rig, const Vector3& target) {
   ApproachProblem problem;
@@ -129,6 +137,22 @@ TEST(ApproachSkill, GivenThePlanThenTheVehicleFliesItToTheStandoffWithTheArmAtTh
   const ApproachPlan plan = expectedPlan(rig, kTarget);
   ASSERT_TRUE(plan.trajectory) << plan.failure;
   EXPECT_FALSE(plan.report.corrected) << "no copies: flown as TOPP-RA made it";
+  // The setpoints are the plan's samples, 10 ms each, from the tick the plan may be used.
+  const planning::SampledTrajectory& trajectory = *plan.trajectory;
+  const double plan_start = at(ticks, t0 + kLatency).time_s;
+  int compared = 0;
+  for (const Tick& tick : ticks) {
+    const double elapsed = tick.time_s - plan_start;
+    if (elapsed < 0.0 || elapsed >= trajectory.duration) continue;
+    const int row = static_cast<int>(std::floor(elapsed / 0.01 + 1e-9));
+    const Vector3 planned(trajectory.position(row, 0), trajectory.position(row, 1), trajectory.position(row, 2));
+    const Vector3 planned_joints(trajectory.position(row, 6), trajectory.position(row, 7), trajectory.position(row, 8));
+    ASSERT_TRUE(tick.setpoint.translation.position.isApprox(planned, 1e-12)) << "at " << tick.time_s;
+    ASSERT_NEAR(tick.setpoint.yaw, trajectory.position(row, 5), 1e-12);
+    ASSERT_TRUE(tick.joints.isApprox(planned_joints, 1e-12));
+    ++compared;
+  }
+  EXPECT_EQ(compared, static_cast<int>(std::ceil(trajectory.duration / kTick - 1e-9)));
   // Latency, the trajectory, then settle_s (1 s) holding its end.
   EXPECT_NEAR(final->agent_time_s - t0, kLatency + plan.trajectory->duration + rig.skills.approach.settle_s, 2.5 * kTick);
   // The end: the contact face on the normal through the target, standoff_m (0.5 m) off,
