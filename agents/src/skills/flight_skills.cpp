@@ -60,13 +60,19 @@ SkillTick SegmentSkill::update(const SkillInputs& inputs) {
   return tick;
 }
 
-HoverSkill::HoverSkill(double duration_s, Vector3 joints) : duration_s_(duration_s), joints_(joints) {}
+HoverSkill::HoverSkill(double duration_s, Vector3 joints)
+    : duration_s_(duration_s), joints_(joints), from_flown_setpoint_(true) {}
+
+HoverSkill::HoverSkill(const Vector3& position, double yaw, double duration_s, Vector3 joints)
+    : position_(position), yaw_(yaw), duration_s_(duration_s), joints_(joints), from_flown_setpoint_(false) {}
 
 SkillTick HoverSkill::update(const SkillInputs& inputs) {
   if (!start_s_) {
     start_s_ = inputs.time_s;
-    position_ = inputs.flown ? inputs.flown->translation.position : inputs.estimate.pose.position;
-    yaw_ = inputs.flown ? inputs.flown->yaw : eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+    if (from_flown_setpoint_) {
+      position_ = inputs.flown ? inputs.flown->translation.position : inputs.estimate.pose.position;
+      yaw_ = inputs.flown ? inputs.flown->yaw : eulerFromQuaternion(inputs.estimate.pose.orientation).yaw;
+    }
   }
   const double elapsed = inputs.time_s - *start_s_;
   if (duration_s_ > 0.0) {

@@ -23,6 +23,17 @@ void GoalSequence::update(SkillAgent& agent, double time_s) {
       } else {
         failure_ = status;
         next_ = 0;
+        // A rejected goal changed nothing: the skill before it still runs (on a
+        // surface it keeps pressing, and the recovery would wait for ever). A
+        // cancel hands the vehicle to the executor's safe behaviour, as a
+        // failure does.
+        if (status.failure == SkillFailure::rejected) {
+          SkillGoal cancel;
+          cancel.vehicle_id = agent.id();
+          cancel.goal_id = status.goal_id;
+          cancel.cancel = true;
+          agent.submit(cancel, time_s);
+        }
       }
     }
   }
@@ -45,7 +56,11 @@ std::string GoalSequence::phaseName() const {
     if (failure_) return "failed";
     return !goals_.empty() && goals_.back().goal.kind == SkillKind::land ? "landed" : "finished";
   }
-  if (!running_ && next_ == 0 && !failure_) return "waiting";
+  if (!running_ && next_ == 0) {
+    // Before the first goal; or after a failure, before the first recovery goal
+    // (the executor is still making the vehicle safe after the failed one).
+    return failure_ ? skillKindName(failure_->kind) : "waiting";
+  }
   const std::size_t index = running_ ? next_ : next_ - 1;
   return skillKindName(list()[std::min(index, list().size() - 1)].goal.kind);
 }

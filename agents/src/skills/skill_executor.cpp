@@ -42,6 +42,11 @@ std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const 
     return "force_n: must be > 0 for " + std::string(skillKindName(goal.kind)) + ", got " + std::to_string(goal.force_n);
   }
   if (goal.kind == SkillKind::hold && !session_->established) return "hold: the tool is not in contact";
+  // Without a surface the detach would back off from the session's unset
+  // planned point, the world origin.
+  if (goal.kind == SkillKind::detach && !session_->sought) {
+    return "detach: no contact was sought (no surface to back off from)";
+  }
   if (goal.camera_on && goal.kind != SkillKind::go_to && goal.kind != SkillKind::hover) {
     return "camera_on: only for go_to and hover (survey streams on its own)";
   }
@@ -79,7 +84,8 @@ Vector3 SkillExecutor::holdJoints(const control::VehicleEstimate& estimate) cons
 
 std::unique_ptr<Skill> SkillExecutor::safeBehaviour(const control::VehicleEstimate& estimate) {
   if (session_ && session_->established) return std::make_unique<DetachSkill>(*session_, false, parameters_.contact);
-  return std::make_unique<HoverSkill>(0.0, holdJoints(estimate));
+  return std::make_unique<HoverSkill>(estimate.pose.position, eulerFromQuaternion(estimate.pose.orientation).yaw, 0.0,
+                                      holdJoints(estimate));
 }
 
 std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate) {
@@ -154,7 +160,14 @@ void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::
   if (goal.cancel) {
     active_.reset();
     pending_.reset();
-    skill_ = safeBehaviour(estimate);
+    // Only a flying vehicle needs the safe behaviour. Landed, or before the
+    // first odometry, "hover where it is" would spin the rotors up on the pad
+    // (or fly to the origin of an unknown pose): it stays idle instead.
+    if (last_command_.armed) {
+      skill_ = safeBehaviour(estimate);
+    } else {
+      skill_.reset();
+    }
     return;
   }
   active_ = ActiveGoal{goal.goal_id, goal.kind, false, time_s, goal.camera_on, goal.spray_on};

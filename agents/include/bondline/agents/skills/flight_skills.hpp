@@ -30,11 +30,15 @@ class SegmentSkill final : public Skill {
   double start_s_ = 0.0;
 };
 
-// Holds a position for a duration (0: until replaced; it then never succeeds):
-// the setpoint the vehicle was flying when it started, or where it stands.
+// Holds a position for a duration (0: until replaced; it then never succeeds).
+// A hover asked for holds the setpoint the vehicle was flying (no step in the
+// reference after a go-to); the safe behaviour after a cancel or a failure
+// holds where the vehicle was then (the old setpoint may be what it could
+// not reach).
 class HoverSkill final : public Skill {
  public:
   HoverSkill(double duration_s, Vector3 joints);
+  HoverSkill(const Vector3& position, double yaw, double duration_s, Vector3 joints);
   SkillTick update(const SkillInputs& inputs) override;
 
  private:
@@ -42,6 +46,7 @@ class HoverSkill final : public Skill {
   double yaw_ = 0.0;
   double duration_s_;
   Vector3 joints_;
+  bool from_flown_setpoint_;
   std::optional<double> start_s_;
 };
 

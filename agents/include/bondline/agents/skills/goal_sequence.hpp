@@ -3,7 +3,8 @@
 // bus. Each goal is submitted once the one before it has succeeded, and not
 // before its own start time. A goal that fails or is cancelled ends the list:
 // the executor has already made the vehicle safe (hover, or back off the
-// surface), and once the tool is off the surface the sequence submits its
+// surface; after a rejected goal, which changes nothing, the sequence cancels
+// to get there), and once the tool is off the surface the sequence submits its
 // recovery goals (fly home, land), so a failed run still ends on the ground.
 #include <cstdint>
 #include <optional>
@@ -32,8 +33,9 @@ class GoalSequence {
   bool failed() const { return failure_.has_value(); }
   // The goal that failed, and why (empty when none failed).
   const std::optional<SkillStatus>& failure() const { return failure_; }
-  // "waiting" before the first goal, the running goal's skill, then "landed"
-  // (the last goal was a landing), "finished", or "failed".
+  // "waiting" before the first goal, the running goal's skill (between goals,
+  // and after a failure until the recovery starts, the last one's), then
+  // "landed" (the last goal was a landing), "finished", or "failed".
   std::string phaseName() const;
 
  private:
