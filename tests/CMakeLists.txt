@@ -75,6 +75,11 @@ bondline_test(api_tests
           api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 add_dependencies(api_tests bondline)
+# The mission desk (issue 13): the typed mission service over a real
+# orchestrator and journal, without HTTP.
+bondline_test(orchestrator_tests
+  SOURCES support/scripted_vehicle_link.cpp orchestrator/mission_desk_test.cpp
+  LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 target_sources(agents_tests PRIVATE agents/contact_controller_test.cpp agents/surface_stiffness_estimator_test.cpp)
 # `bondline serve` (issue 7): its pieces and the embedded session in-process.
 bondline_test(service_tests

@@ -10,6 +10,14 @@ namespace {
 
 constexpr const char* kMissionSnapshotFormat = "bondline.sensor_mount_mission/1";
 
+// A restored machine that is only read: restoring sends nothing, and nothing
+// here steps it.
+class ReadOnlyDispatcher final : public SkillDispatcher {
+ public:
+  std::uint64_t nextGoalId() override { return 0; }
+  void send(const SkillGoal&) override {}
+};
+
 }  // namespace
 
 SensorMountMission::SensorMountMission(std::unique_ptr<detail::MissionMachine> machine)
@@ -57,6 +65,13 @@ BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(
   const BehaviorStatus restored = machine->engine().restore(snapshot.value("machine", nlohmann::json()));
   if (!restored.ok()) return Result::failure("mission snapshot: " + restored.message());
   return Result::success(std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine))));
+}
+
+BehaviorResult<MissionReport> SensorMountMission::reportFromSnapshot(const nlohmann::json& snapshot) {
+  ReadOnlyDispatcher dispatcher;
+  auto restored = restore(snapshot, dispatcher);
+  if (!restored) return BehaviorResult<MissionReport>::failure(restored.message());
+  return BehaviorResult<MissionReport>::success(restored.value()->report());
 }
 
 BehaviorStatus SensorMountMission::start(double now_s) { return machine_->engine().start(now_s); }

@@ -1,5 +1,7 @@
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 
+#include "bondline/behaviors/sensor_mount_mission.hpp"
+
 namespace bondline::orchestrator {
 
 behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
@@ -34,14 +36,12 @@ behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
 bool agentsStillRunJournaledGoals(const JournalMission& mission,
                                   const std::map<std::string, JournalGoal>& last_goals,
                                   const std::map<std::string, VehicleStateMessage>& latest_states) {
-  if (!mission.view.is_object() || !mission.view.contains("vehicles") || !mission.view["vehicles"].is_array()) {
-    return false;
-  }
+  const auto report = behaviors::SensorMountMission::reportFromSnapshot(mission.snapshot);
+  if (!report) return false;
   int working = 0;
-  for (const nlohmann::json& vehicle : mission.view["vehicles"]) {
-    const std::string stage = vehicle.value("stage", "");
-    if (stage != "in_mission" && stage != "detaching") continue;
-    const std::string id = vehicle.value("vehicle_id", "");
+  for (const behaviors::VehicleDuty& vehicle : report.value().vehicles) {
+    if (vehicle.stage != behaviors::DutyStage::in_mission && vehicle.stage != behaviors::DutyStage::detaching) continue;
+    const std::string& id = vehicle.vehicle_id;
     const auto goal = last_goals.find(id);
     const auto state = latest_states.find(id);
     if (goal == last_goals.end() || state == latest_states.end()) return false;

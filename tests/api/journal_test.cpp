@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 
+#include "bondline/behaviors/sensor_mount_mission.hpp"
 #include "bondline/core/random.hpp"
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
@@ -59,6 +60,32 @@ JournalMission mission(const std::string& id) {
   stored.spec = {{"id", id}};
   stored.view = {{"id", id}, {"state", "queued"}};
   return stored;
+}
+
+// The snapshot of a started mission whose sprayer has landed and whose
+// manipulator still works for it.
+json workingSnapshot() {
+  class Silent final : public behaviors::SkillDispatcher {
+   public:
+    std::uint64_t nextGoalId() override { return ++id; }
+    void send(const SkillGoal&) override {}
+    std::uint64_t id = 0;
+  } dispatcher;
+  MissionSpec spec;
+  spec.id = "m";
+  spec.target = Vector3(6.0, 0.0, 3.0);
+  spec.force_n = 5.0;
+  spec.cure_s = 30.0;
+  spec.worklife_s = 300.0;
+  spec.sensor_type = "strain";
+  spec.sprayer_id = "sprayer";
+  spec.manipulator_id = "manipulator";
+  auto created = behaviors::SensorMountMission::create(spec, behaviors::MissionPolicy{}, dispatcher);
+  EXPECT_TRUE(created) << created.message();
+  EXPECT_TRUE(created.value()->start(1.0));
+  json snapshot = created.value()->snapshot();
+  snapshot["machine"]["context"]["sprayer"]["duty"] = "landed";
+  return snapshot;
 }
 
 JournalEvent event(const std::string& mission_id, const std::string& type, double time_s) {
@@ -285,10 +312,13 @@ TEST_F(JournalTest, ReconciliationMarksUnconfirmedMissionsInterrupted) {
   ASSERT_TRUE(journal);
   JournalWrite write;
   for (const char* id : {"m-done", "m-curing", "m-approaching", "m-queued"}) write.new_missions.push_back(mission(id));
-  const json working = {{"vehicles", {{{"vehicle_id", "manipulator"}, {"stage", "in_mission"}}}}};
+  // Which vehicles a mission still works with is in its snapshot: here the
+  // sprayer has gone home and the manipulator works on.
+  const json curing = workingSnapshot();
+  const json approaching = workingSnapshot();
   write.updates = {{"m-done", "completed", "completed", "", true, json::object(), nullptr, 5.0},
-                   {"m-curing", "cure/hold", "in_progress", "", true, working, {{"snapshot", 1}}, 5.0},
-                   {"m-approaching", "approach", "in_progress", "", true, working, {{"snapshot", 2}}, 5.0}};
+                   {"m-curing", "cure/hold", "in_progress", "", true, json::object(), curing, 5.0},
+                   {"m-approaching", "approach", "in_progress", "", true, json::object(), approaching, 5.0}};
   write.goals = {{12, "manipulator", "hold", false, 4.0, json::object()}};
   ASSERT_TRUE(journal->commit(write));
   const std::map<std::string, JournalGoal> goals = journal->lastGoalPerVehicle();
@@ -311,7 +341,7 @@ TEST_F(JournalTest, ReconciliationMarksUnconfirmedMissionsInterrupted) {
   EXPECT_EQ(interrupted->outcome, "interrupted");
   EXPECT_EQ(interrupted->view["state"], "interrupted");
   EXPECT_THAT(interrupted->reason, HasSubstr("no agent confirmed"));
-  EXPECT_EQ(interrupted->snapshot["snapshot"], 2);  // kept for the record
+  EXPECT_EQ(interrupted->snapshot, approaching);  // kept for the record
   const std::vector<JournalEvent> events = journal->events(0, 10);
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].type, "mission.interrupted");

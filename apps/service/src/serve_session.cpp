@@ -245,8 +245,10 @@ void ServeSession::Implementation::connectBus(const std::function<bool()>& cance
 void ServeSession::Implementation::waitForExternalAgents(const std::function<bool()>& cancelled) {
   std::set<std::string> needed;
   for (const orchestrator::JournalMission& mission : journal->missions()) {
-    if (mission.outcome != "in_progress" || !mission.started || !mission.view.is_object()) continue;
-    for (const json& vehicle : mission.view.value("vehicles", json::array())) needed.insert(vehicle.value("vehicle_id", ""));
+    MissionSpec spec;
+    if (mission.outcome != "in_progress" || !mission.started || !missionSpecFromJson(mission.spec, spec).empty()) continue;
+    needed.insert(spec.sprayer_id);
+    needed.insert(spec.manipulator_id);
   }
   if (needed.empty()) return;
   const SteadyClock wall;

@@ -130,6 +130,9 @@ class SensorMountMission {
   // in the snapshot.
   static BehaviorResult<std::unique_ptr<SensorMountMission>> restore(const nlohmann::json& snapshot,
                                                                      SkillDispatcher& dispatcher);
+  // The report of the mission a snapshot holds, without running it (e.g. which
+  // vehicles a journaled mission still works with).
+  static BehaviorResult<MissionReport> reportFromSnapshot(const nlohmann::json& snapshot);
   ~SensorMountMission();
   SensorMountMission(const SensorMountMission&) = delete;
   SensorMountMission& operator=(const SensorMountMission&) = delete;

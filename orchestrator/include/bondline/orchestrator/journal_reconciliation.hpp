@@ -28,9 +28,9 @@ behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
     Journal& journal, const std::function<bool(const JournalMission&)>& agents_confirm, double now_s,
     const std::string& reason = "the service restarted and no agent confirmed the mission's goals");
 
-// A ready-made confirmation: every vehicle the mission still works with (its
-// view's vehicles in stage "in_mission" or "detaching") reports, in its latest
-// state, the goal id the journal last sent to it as its active goal.
+// A ready-made confirmation: every vehicle the mission still works with (in
+// its journaled snapshot, the vehicles in_mission or detaching) reports, in
+// its latest state, the goal id the journal last sent to it as its active goal.
 bool agentsStillRunJournaledGoals(const JournalMission& mission,
                                   const std::map<std::string, JournalGoal>& last_goals,
                                   const std::map<std::string, VehicleStateMessage>& latest_states);

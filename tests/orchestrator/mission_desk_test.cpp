@@ -1,0 +1,371 @@
+// The mission desk without HTTP: typed missions and commands over a real
+// Orchestrator, a real journal and two scripted agents. What a caller can see
+// (records, the event log) has been committed to the journal first; a journal
+// that cannot be written shows nothing new; ids continue across a reload.
+#include "bondline/orchestrator/mission_desk.hpp"
+
+#include <gmock/gmock.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "bondline/orchestrator/journal_reconciliation.hpp"
+#include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/scripted_vehicle_link.hpp"
+
+namespace bondline::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using behaviors::MissionCommand;
+using behaviors::MissionOutcome;
+using behaviors::MissionState;
+using behaviors::MissionStatePath;
+using orchestrator::DeskStatus;
+using orchestrator::MissionEventType;
+namespace fs = std::filesystem;
+
+const Vector3 kTarget(6.0, 0.0, 3.0);
+
+MissionSpec mission(const std::string& id = {}, double cure_s = 20.0) {
+  MissionSpec spec;
+  spec.id = id;
+  spec.target = kTarget;
+  spec.normal = -Vector3::UnitX();
+  spec.force_n = 5.0;
+  spec.cure_s = cure_s;
+  spec.worklife_s = 300.0;
+  spec.sensor_type = "strain";
+  spec.sprayer_id = "sprayer";
+  spec.manipulator_id = "manipulator";
+  return spec;
+}
+
+// Journal, scripted agents, journaling link, orchestrator and desk, stepped
+// every 0.1 s. A reload keeps the agents that kept running and the time.
+struct DeskHarness {
+  explicit DeskHarness(const std::string& journal_path, bool reconcile = false, ScriptedVehicleLink* running = nullptr,
+                       double start_s = 0.0)
+      : own_agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX()),
+        agents(running ? *running : own_agents),
+        now(start_s) {
+    auto opened = orchestrator::Journal::open(journal_path);
+    if (!opened) throw std::runtime_error(opened.message());
+    journal = std::move(opened.value());
+    link = std::make_unique<orchestrator::JournalingVehicleLink>(agents, *journal);
+    orchestrator = std::make_unique<orchestrator::Orchestrator>(*link, behaviors::MissionPolicy{},
+                                                                journal->lastGoalId() + 1);
+    if (reconcile) {
+      agents.setTime(now);
+      orchestrator->update(now);
+      std::map<std::string, VehicleStateMessage> states;
+      for (const auto& entry : orchestrator->fleet().entries()) {
+        if (entry.state) states[entry.vehicle_id] = *entry.state;
+      }
+      const auto goals = journal->lastGoalPerVehicle();
+      auto reconciled = orchestrator::reconcileInFlightMissions(
+          *journal, [&](const orchestrator::JournalMission& stored) {
+            return orchestrator::agentsStillRunJournaledGoals(stored, goals, states);
+          },
+          now);
+      if (!reconciled) throw std::runtime_error(reconciled.message());
+      for (const std::string& id : reconciled.value().reattach) {
+        const auto stored = journal->mission(id);
+        if (const auto adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s); !adopted) {
+          throw std::runtime_error(adopted.message());
+        }
+      }
+    }
+    auto made = orchestrator::MissionDesk::create(*orchestrator, *journal, orchestrator::MissionDeskOptions{});
+    if (!made) throw std::runtime_error(made.message());
+    desk = std::move(made.value());
+  }
+
+  void step() {
+    now += 0.1;
+    agents.setTime(now);
+    link->setTime(now);
+    desk->step(now);
+  }
+  bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
+    const double end = now + max_s;
+    while (now < end) {
+      step();
+      if (done()) return true;
+    }
+    return false;
+  }
+  MissionStatePath state(const std::string& id) const { return desk->record(id)->report.state_path; }
+  bool reaches(const std::string& id, MissionStatePath path, double max_s = 600.0) {
+    return runUntil([&] { return state(id) == path; }, max_s);
+  }
+  std::vector<orchestrator::MissionLogEvent> events(const std::string& mission_id = {}) const {
+    return desk->events(mission_id, 0, SIZE_MAX).events;
+  }
+
+  ScriptedVehicleLink own_agents;
+  ScriptedVehicleLink& agents;
+  std::unique_ptr<orchestrator::Journal> journal;
+  std::unique_ptr<orchestrator::JournalingVehicleLink> link;
+  std::unique_ptr<orchestrator::Orchestrator> orchestrator;
+  std::unique_ptr<orchestrator::MissionDesk> desk;
+  double now = 0.0;
+};
+
+// Holds SQLite's write lock on the journal from a second connection, as a
+// stuck writer or a full disk would: every commit of the desk fails meanwhile.
+class JournalBlocker {
+ public:
+  explicit JournalBlocker(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &database_, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK ||
+        sqlite3_exec(database_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK) {
+      throw std::runtime_error("cannot take the journal's write lock");
+    }
+  }
+  ~JournalBlocker() {
+    sqlite3_exec(database_, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_close(database_);
+  }
+
+ private:
+  sqlite3* database_ = nullptr;
+};
+
+class MissionDeskTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() / ("bondline-desk-" + std::to_string(::getpid()) + "-" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+  std::string journalPath() const { return (directory_ / "journal.db").string(); }
+  fs::path directory_;
+};
+
+// What the desk shows and what the journal holds, event for event.
+void expectLogIsJournaled(const DeskHarness& harness) {
+  const std::vector<orchestrator::MissionLogEvent> shown = harness.events();
+  const std::vector<orchestrator::JournalEvent> stored = harness.journal->events(0, SIZE_MAX);
+  ASSERT_EQ(shown.size(), stored.size()) << "at t = " << harness.now;
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    EXPECT_EQ(shown[i].id, stored[i].id);
+    EXPECT_EQ(orchestrator::missionEventTypeName(shown[i].type), stored[i].type);
+    EXPECT_EQ(shown[i].data, stored[i].data);
+  }
+}
+
+TEST(CureFitsFlightTime, GivenTheManipulatorsRemainingFlightTimeThenALongerCureIsRefusedNamingIt) {
+  MissionSpec spec = mission("m", 300.0);
+  const behaviors::MissionPolicy policy;
+  // (30 + 15 + 300 + 10 + 10) * 1.25 = 456.25 s
+  EXPECT_FALSE(orchestrator::checkCureFitsFlightTime(spec, 456.25, policy));
+  const auto refused = orchestrator::checkCureFitsFlightTime(spec, 456.0, policy);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->field, "cure_s");
+  EXPECT_THAT(refused->reason, HasSubstr("needs about 456 s"));
+  EXPECT_THAT(refused->reason, HasSubstr("manipulator 'manipulator' has 456 s left"));
+}
+
+TEST_F(MissionDeskTest, GivenATypedMissionThenItRunsToTheEndAndEverythingShownIsJournaledFirst) {
+  DeskHarness harness(journalPath());
+  harness.step();  // the fleet reports in
+  const orchestrator::DeskResult submitted = harness.desk->submit(mission());
+  ASSERT_TRUE(submitted.ok()) << submitted.message << joinFieldIssues(submitted.issues);
+  EXPECT_EQ(submitted.mission_id, "m-1");
+  ASSERT_TRUE(submitted.mission);
+  EXPECT_EQ(submitted.mission->report.state_path, MissionState::preflight);
+  expectLogIsJournaled(harness);
+  // At every step: what a caller can see of the mission is what the journal holds.
+  while (harness.desk->record("m-1")->report.outcome == MissionOutcome::in_progress && harness.now < 600.0) {
+    harness.step();
+    const orchestrator::MissionRecord record = *harness.desk->record("m-1");
+    EXPECT_EQ(harness.journal->mission("m-1")->state, record.report.state_path.text()) << "t = " << harness.now;
+    expectLogIsJournaled(harness);
+  }
+  EXPECT_EQ(harness.desk->record("m-1")->report.outcome, MissionOutcome::completed);
+
+  std::vector<MissionStatePath> entered;
+  std::vector<MissionEventType> types;
+  for (const orchestrator::MissionLogEvent& event : harness.events("m-1")) {
+    types.push_back(event.type);
+    if (event.type == MissionEventType::state) entered.push_back(event.to);
+  }
+  ASSERT_FALSE(types.empty());
+  EXPECT_EQ(types.front(), MissionEventType::submitted);
+  EXPECT_EQ(types.back(), MissionEventType::finished);
+  EXPECT_THAT(types, ::testing::Contains(MissionEventType::progress));
+  for (const MissionState state : {MissionState::preflight, MissionState::spray_spraying, MissionState::detect_search,
+                                   MissionState::approach, MissionState::contact, MissionState::cure_hold,
+                                   MissionState::detach, MissionState::completed}) {
+    EXPECT_THAT(entered, ::testing::Contains(MissionStatePath(state))) << MissionStatePath(state).text();
+  }
+  EXPECT_TRUE(harness.desk->events("m-1", harness.events("m-1").back().id, 10).complete);
+  EXPECT_EQ(harness.journal->mission("m-1")->snapshot["format"], "bondline.sensor_mount_mission/1");
+  EXPECT_EQ(harness.journal->lastGoalId(), harness.agents.received.back().goal_id);
+}
+
+TEST_F(MissionDeskTest, GivenAJournalThatCannotBeWrittenThenNothingNewIsShownAndSubmitIsUnavailable) {
+  DeskHarness harness(journalPath());
+  harness.step();
+  ASSERT_TRUE(harness.desk->submit(mission("first")).ok());
+  ASSERT_TRUE(harness.reaches("first", MissionState::spray_transit));
+  const std::size_t shown_before = harness.events().size();
+  {
+    JournalBlocker blocker(journalPath());
+    // The machine goes on (the vehicles stay commanded), but nothing it did is
+    // shown: no event the journal does not hold.
+    for (int i = 0; i < 100; ++i) harness.step();
+    expectLogIsJournaled(harness);
+    EXPECT_EQ(harness.events().size(), shown_before);
+    EXPECT_THAT(harness.desk->health().journal_error, HasSubstr("journal"));
+    const orchestrator::DeskResult refused = harness.desk->submit(mission("second"));
+    EXPECT_EQ(refused.status, DeskStatus::unavailable);
+    EXPECT_FALSE(harness.desk->record("second"));
+    const orchestrator::DeskResult command = harness.desk->command("first", MissionCommand::pause());
+    EXPECT_EQ(command.status, DeskStatus::unavailable);
+  }
+  EXPECT_FALSE(harness.journal->mission("second"));
+  EXPECT_EQ(harness.desk->records().size(), 1u);
+}
+
+TEST_F(MissionDeskTest, GivenTypedCommandsThenTheMachineCarriesThemOutAndTheLogNamesThem) {
+  DeskHarness harness(journalPath());
+  harness.step();
+  ASSERT_TRUE(harness.desk->submit(mission("m", 30.0)).ok());
+  ASSERT_TRUE(harness.desk->submit(mission("waiting")).ok());
+  ASSERT_TRUE(harness.reaches("m", MissionState::cure_hold));
+  EXPECT_EQ(harness.desk->command("m", MissionCommand::resume()).status, DeskStatus::conflict);
+  const orchestrator::DeskResult paused = harness.desk->command("m", MissionCommand::pause());
+  ASSERT_TRUE(paused.ok()) << paused.message;
+  EXPECT_EQ(paused.mission->report.state_path, MissionState::paused);
+  EXPECT_EQ(paused.mission->report.paused_in, MissionStatePath(MissionState::cure_hold));
+  const orchestrator::DeskResult resumed = harness.desk->command("m", MissionCommand::resume());
+  ASSERT_TRUE(resumed.ok()) << resumed.message;
+  EXPECT_EQ(resumed.mission->report.state_path, MissionState::cure_hold);
+  // A queued mission can only be aborted; its reason is kept.
+  EXPECT_EQ(harness.desk->command("waiting", MissionCommand::pause()).status, DeskStatus::conflict);
+  const orchestrator::DeskResult cancelled = harness.desk->command("waiting", MissionCommand::abort("site closed"));
+  ASSERT_TRUE(cancelled.ok()) << cancelled.message;
+  EXPECT_EQ(cancelled.mission->report.outcome, MissionOutcome::aborted);
+  EXPECT_EQ(cancelled.mission->report.reason, "site closed");
+  const orchestrator::DeskResult aborted = harness.desk->command("m", MissionCommand::abort("gusts over 8 m/s"));
+  ASSERT_TRUE(aborted.ok()) << aborted.message;
+  EXPECT_EQ(aborted.mission->report.outcome, MissionOutcome::aborted);
+  EXPECT_EQ(aborted.mission->report.reason, "gusts over 8 m/s");
+  EXPECT_EQ(harness.desk->command("m", MissionCommand::abort("twice")).status, DeskStatus::conflict);
+  EXPECT_EQ(harness.desk->command("nope", MissionCommand::pause()).status, DeskStatus::not_found);
+
+  std::vector<nlohmann::json> commands;
+  for (const orchestrator::MissionLogEvent& event : harness.events("m")) {
+    if (event.type == MissionEventType::command) commands.push_back(event.data);
+  }
+  EXPECT_EQ(commands, (std::vector<nlohmann::json>{{{"command", "pause"}},
+                                                   {{"command", "resume"}},
+                                                   {{"command", "abort"}, {"reason", "gusts over 8 m/s"}}}));
+  EXPECT_EQ(harness.journal->mission("m")->outcome, "aborted");
+  expectLogIsJournaled(harness);
+}
+
+TEST_F(MissionDeskTest, GivenABadMissionThenEveryProblemIsNamedAndNothingIsJournaled) {
+  DeskHarness harness(journalPath());
+  harness.step();
+  MissionSpec bad = mission("bad");
+  bad.force_n = 80.0;
+  bad.sprayer_id = "sprayer-9";
+  const orchestrator::DeskResult invalid = harness.desk->submit(bad);
+  EXPECT_EQ(invalid.status, DeskStatus::invalid);
+  EXPECT_EQ(joinFieldIssues(invalid.issues), "force_n: must be within [0.1, 50] N, got 80");
+  bad.force_n = 5.0;
+  const orchestrator::DeskResult unknown = harness.desk->submit(bad);
+  EXPECT_EQ(unknown.status, DeskStatus::invalid);
+  EXPECT_THAT(joinFieldIssues(unknown.issues), HasSubstr("sprayer: no vehicle 'sprayer-9' in the fleet"));
+  const orchestrator::DeskResult too_long = harness.desk->submit(mission("long", 1500.0));
+  EXPECT_THAT(joinFieldIssues(too_long.issues), HasSubstr("cure_s: a cure of 1500 s"));
+  EXPECT_TRUE(harness.journal->missions().empty());
+  EXPECT_EQ(harness.journal->lastEventId(), 0u);
+  EXPECT_TRUE(harness.desk->records().empty());
+  ASSERT_TRUE(harness.desk->submit(mission("once")).ok());
+  EXPECT_EQ(harness.desk->submit(mission("once")).status, DeskStatus::conflict);
+}
+
+TEST_F(MissionDeskTest, GivenAReloadThenTheLogComesBackTypedAndIdsAndNamesContinue) {
+  std::uint64_t last_event = 0;
+  std::vector<orchestrator::MissionLogEvent> before;
+  {
+    DeskHarness harness(journalPath());
+    harness.step();
+    ASSERT_TRUE(harness.desk->submit(mission()).ok());
+    ASSERT_TRUE(harness.runUntil([&] { return harness.desk->record("m-1")->report.outcome != MissionOutcome::in_progress; }));
+    ASSERT_TRUE(harness.desk->setResult("m-1", {{"bond", "formed"}}).ok());
+    ASSERT_TRUE(harness.desk->submit(mission()).ok());
+    ASSERT_TRUE(harness.reaches("m-2", MissionState::cure_hold));
+    before = harness.events();
+    last_event = before.back().id;
+  }  // gone without a word, as after SIGKILL
+  DeskHarness reloaded(journalPath(), true);
+  const std::vector<orchestrator::MissionLogEvent> after = reloaded.events();
+  ASSERT_EQ(after.size(), before.size() + 1);  // every event, then the interruption
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(after[i].id, before[i].id);
+    EXPECT_EQ(after[i].type, before[i].type);
+    EXPECT_EQ(after[i].from, before[i].from);
+    EXPECT_EQ(after[i].to, before[i].to);
+  }
+  EXPECT_EQ(after.back().type, MissionEventType::interrupted);
+  EXPECT_EQ(after.back().mission_id, "m-2");
+
+  const orchestrator::MissionRecord first = *reloaded.desk->record("m-1");
+  EXPECT_FALSE(first.live);
+  EXPECT_EQ(first.report.outcome, MissionOutcome::completed);
+  EXPECT_EQ(first.result, (nlohmann::json{{"bond", "formed"}}));
+  EXPECT_EQ(first.spec.cure_s, 20.0) << "the journaled spec reads back typed";
+  const orchestrator::MissionRecord second = *reloaded.desk->record("m-2");
+  EXPECT_EQ(second.report.state_path, MissionState::interrupted);
+  EXPECT_EQ(second.report.outcome, MissionOutcome::interrupted);
+  EXPECT_EQ(reloaded.desk->command("m-2", MissionCommand::pause()).status, DeskStatus::conflict);
+
+  reloaded.step();
+  const orchestrator::DeskResult third = reloaded.desk->submit(mission());
+  ASSERT_TRUE(third.ok()) << third.message;
+  EXPECT_EQ(third.mission_id, "m-3");
+  EXPECT_GT(reloaded.events().back().id, last_event + 1);
+  expectLogIsJournaled(reloaded);
+}
+
+TEST_F(MissionDeskTest, GivenAgentsThatKeptRunningThenTheReloadedDeskCarriesTheMissionOn) {
+  ScriptedVehicleLink agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX());
+  double killed_at = 0.0;
+  std::uint64_t last_event = 0;
+  {
+    DeskHarness harness(journalPath(), false, &agents);
+    harness.step();
+    ASSERT_TRUE(harness.desk->submit(mission("m", 30.0)).ok());
+    ASSERT_TRUE(harness.reaches("m", MissionState::cure_hold));
+    for (int i = 0; i < 80; ++i) harness.step();
+    killed_at = harness.now;
+    last_event = harness.events().back().id;
+  }
+  DeskHarness reloaded(journalPath(), true, &agents, killed_at);
+  const orchestrator::MissionRecord record = *reloaded.desk->record("m");
+  EXPECT_TRUE(record.live);
+  EXPECT_EQ(record.report.state_path, MissionState::cure_hold);
+  ASSERT_TRUE(reloaded.runUntil([&] { return reloaded.desk->record("m")->report.outcome == MissionOutcome::completed; }));
+  EXPECT_GT(reloaded.events("m").back().id, last_event);
+  EXPECT_EQ(reloaded.events("m").back().type, MissionEventType::finished);
+  EXPECT_EQ(reloaded.journal->mission("m")->outcome, "completed");
+}
+
+TEST(MissionEventType, GivenEveryTypeThenItsNameReadsBack) {
+  for (const MissionEventType type : {MissionEventType::submitted, MissionEventType::state, MissionEventType::command,
+                                      MissionEventType::progress, MissionEventType::result, MissionEventType::finished,
+                                      MissionEventType::interrupted}) {
+    EXPECT_EQ(orchestrator::missionEventTypeFromName(orchestrator::missionEventTypeName(type)), type);
+  }
+  EXPECT_FALSE(orchestrator::missionEventTypeFromName("service.tick"));
+}
+
+}  // namespace
+}  // namespace bondline::testing
