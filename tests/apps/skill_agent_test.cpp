@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "bondline/agents/skills/skill_agent.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
 #include "bondline/sim/world.hpp"
 
@@ -22,7 +22,8 @@ struct Rig {
   sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
   sim::SimulatedVehicleCopyFactory copies{scenario.world.step_s, scenario.world.gravity, scenario.seed};
   SkillParameters parameters;
-  SkillAgent agent{vehicle, setup.controller, scenario.world.gravity, parameters, &copies};
+  SkillAgent agent{vehicle, setup.controller, scenario.world.gravity, parameters, setup.perceptionParameters(),
+                   AgentServices{&copies, nullptr}};
   std::uint64_t next_goal = 1;
   std::vector<SkillStatus> statuses;
 
@@ -273,8 +274,8 @@ TEST(SkillAgent, GivenAHoldWhenCancelledThenTheToolBacksOffWithoutReleasingTheSe
 TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWithContactLost) {
   ArmParameters arm;
   ContactParameters contact;
-  ContactSession session(arm, contact, 2.5);
-  session.motion.setGeometry(contact::approachGeometry(arm, Vector3(-1.0, 0.0, 0.0), 0.0));
+  ContactSession session(std::make_shared<const ArmKinematics>(arm), contact, 2.5);
+  session.motion.setGeometry(contact::approachGeometry(session.motion.kinematics(), Vector3(-1.0, 0.0, 0.0), 0.0));
   session.established = true;
   session.contact_point = Vector3(6.0, 0.0, 3.0);
   session.force_n = 5.0;
@@ -290,7 +291,7 @@ TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWit
     sample.time_s = time;
     sample.force_tool = Vector3(time < 0.5 ? 5.0 : 0.0, 0.0, 0.0);  // pressing, then nothing
     session.motion.absorbForce(sample, estimate);
-    hold.update(SkillInputs{time, estimate});
+    hold.update(SkillInputs{time, estimate, std::nullopt});
     if (hold.phase() == SkillPhase::failed) failed_at = time;
   }
   ASSERT_GT(failed_at, 0.0);

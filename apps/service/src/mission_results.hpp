@@ -13,7 +13,7 @@
 #include <string>
 
 #include "bondline/orchestrator/mission_desk.hpp"
-#include "bondline/core/scenario_parameters.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/mission_measurement.hpp"
 
 namespace bondline::runner {

@@ -2,23 +2,27 @@
 // The end-effector moved to a planned point under adaptive impedance control,
 // at the impedance rate: the contact controller's UAV and arm setpoints, the
 // reference force as a thrust feed-forward, and an integral trim of the force
-// error once the reference has stopped ramping. Shared by the scripted contact
-// task and by the contact, hold and detach skills, which hand one instance on
-// so the filters and the adaptation survive from one skill to the next.
+// error once the reference has stopped ramping. The contact, hold and detach
+// skills hand one instance on, so the filters and the adaptation survive from
+// one skill to the next.
+#include <memory>
 #include <optional>
 
 #include "bondline/agents/contact/approach_geometry.hpp"
 #include "bondline/agents/contact/contact_controller.hpp"
 #include "bondline/agents/control/flight_control_stack.hpp"
-#include "bondline/agents/flight/route_follower.hpp"
+#include "bondline/agents/flight/flight_command.hpp"
 #include "bondline/core/arm_kinematics.hpp"
-#include "bondline/core/controller_parameters.hpp"
+#include "bondline/agents/control/controller_parameters.hpp"
 
 namespace bondline::contact {
 
 class ForceControlledMotion {
  public:
-  ForceControlledMotion(const ArmParameters& arm, const ContactParameters& parameters, double vehicle_mass);
+  // The kinematics is the agent's one instance (its q* cache is shared with
+  // the planning worker).
+  ForceControlledMotion(std::shared_ptr<const ArmKinematics> kinematics, const ContactParameters& parameters,
+                        double vehicle_mass);
 
   void setGeometry(const ApproachGeometry& geometry);
   const ApproachGeometry& geometry() const { return geometry_; }
@@ -32,7 +36,7 @@ class ForceControlledMotion {
   // `pressing`: the tool is on the surface (the position loop's integral then
   // holds along the normal); `trim`: the force reference is steady, so the
   // force error may be integrated into the thrust.
-  flight::RouteCommand update(double time_s, const Vector3& planned_end_effector, const Vector3& force_reference,
+  flight::FlightCommand update(double time_s, const Vector3& planned_end_effector, const Vector3& force_reference,
                               double beta, const Quaternion& attitude, bool pressing, bool trim, bool tracking);
 
   // The body position that puts the end-effector at `end_effector` under hover
@@ -48,16 +52,16 @@ class ForceControlledMotion {
   // The tool point's position along the inward normal (m) as the agent estimates it.
   double toolDepth(const control::VehicleEstimate& estimate) const;
   const Vector3& plannedEndEffector() const { return planned_end_effector_; }
-  const ArmKinematics& kinematics() const { return kinematics_; }
+  const ArmKinematics& kinematics() const { return *kinematics_; }
 
  private:
-  ArmKinematics kinematics_;
+  std::shared_ptr<const ArmKinematics> kinematics_;
   control::ContactController controller_;
   control::LoopSchedule schedule_;
   double vehicle_mass_;
   ApproachGeometry geometry_;
   Vector3 planned_end_effector_ = Vector3::Zero();
-  flight::RouteCommand last_command_;
+  flight::FlightCommand last_command_;
   double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
 };
 

@@ -5,16 +5,18 @@
 
 #include "bondline/agents/flight/straight_segment.hpp"
 #include "bondline/agents/skills/skill.hpp"
-#include "bondline/core/skill_parameters.hpp"
+#include "bondline/agents/skills/skill_parameters.hpp"
 
 namespace bondline::skills {
 
 // Flies one segment to `target`, then holds there; succeeds once settled.
-// Used for take-off (vertical) and go-to.
+// Used for take-off (vertical) and go-to. `tracked`: the setpoint counts as a
+// flown reference in tracking statistics (not during the take-off climb, whose
+// error is the motors spinning up).
 class SegmentSkill final : public Skill {
  public:
   SegmentSkill(const Vector3& target, std::optional<double> target_yaw, const flight::SegmentLimits& limits,
-               const FlightSkillParameters& parameters, Vector3 joints);
+               const FlightSkillParameters& parameters, Vector3 joints, bool tracked = true);
   SkillTick update(const SkillInputs& inputs) override;
 
  private:
@@ -23,19 +25,21 @@ class SegmentSkill final : public Skill {
   flight::SegmentLimits limits_;
   FlightSkillParameters parameters_;
   Vector3 joints_;
+  bool tracked_;
   std::optional<flight::StraightSegment> segment_;
   double start_s_ = 0.0;
 };
 
-// Holds a position for a duration (0: until replaced; it then never succeeds).
+// Holds a position for a duration (0: until replaced; it then never succeeds):
+// the setpoint the vehicle was flying when it started, or where it stands.
 class HoverSkill final : public Skill {
  public:
-  HoverSkill(const Vector3& position, double yaw, double duration_s, Vector3 joints);
+  HoverSkill(double duration_s, Vector3 joints);
   SkillTick update(const SkillInputs& inputs) override;
 
  private:
-  Vector3 position_;
-  double yaw_;
+  Vector3 position_ = Vector3::Zero();
+  double yaw_ = 0.0;
   double duration_s_;
   Vector3 joints_;
   std::optional<double> start_s_;

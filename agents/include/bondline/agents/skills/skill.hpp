@@ -5,10 +5,11 @@
 // returns the setpoint for this tick. A skill that has succeeded keeps
 // returning its final command (hover where it ended, keep pressing) until the
 // executor replaces it, so the vehicle is never without a setpoint.
+#include <optional>
 #include <string>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
-#include "bondline/agents/flight/route_follower.hpp"
+#include "bondline/agents/flight/flight_command.hpp"
 #include "bondline/core/mission_messages.hpp"
 
 namespace bondline::skills {
@@ -16,11 +17,16 @@ namespace bondline::skills {
 struct SkillInputs {
   double time_s = 0.0;
   const control::VehicleEstimate& estimate;
+  // The setpoint the vehicle is flying now (the last tick's, while armed):
+  // a skill that starts in the air holds or leaves from it, not from the
+  // estimate, so handing over from one skill to the next is no step in the
+  // reference. None on the ground.
+  std::optional<control::FlightSetpoint> flown = std::nullopt;
 };
 
 // What the agent writes this tick besides the flight setpoint.
 struct SkillTick {
-  flight::RouteCommand command;
+  flight::FlightCommand command;
   bool spray_on = false;        // the sprayer's nozzle
   bool camera_enabled = false;  // the RGB-D camera renders only when asked
   bool release_payload = false; // the end-effector lets go of the sensor

@@ -1,0 +1,18 @@
+#pragma once
+// The `missions` and `sites` sections of a scenario.
+#include <vector>
+
+#include "bondline/core/parameter_reader.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
+#include "bondline/core/scheduled_mission.hpp"
+
+namespace bondline::loaders {
+
+// The `missions` mapping, each entry read by the mission's own declaration
+// (core/mission_spec.hpp) plus its `submit_at_s`, and its vehicles checked
+// against the scenario's.
+std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles);
+// The `sites` list, checked against the bridge elements of the world.
+std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<BridgeElement>& bridge);
+
+}  // namespace bondline::loaders
