@@ -105,12 +105,13 @@ std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<Bridge
 
 std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles) {
   constexpr const char* kSubmitAt = "submit_at_s";
-  root.declareEntry({"missions.<id>." + std::string(kSubmitAt), "number", "s", "0", ">= 0",
-                     "simulation time the mission is submitted"});
-  for (SchemaEntry& entry : missionSchema("missions.<id>")) root.declareEntry(std::move(entry));
   std::vector<ScheduledMission> missions;
   const FieldValue section =
       root.fieldValue("missions", "mapping of id", "sensor-mount missions the orchestrator runs, keyed by id");
+  // The schedule's own key, then the mission's declaration, as the schema lists them.
+  root.declareEntry({"missions.<id>." + std::string(kSubmitAt), "number", "s", "0", ">= 0",
+                     "simulation time the mission is submitted"});
+  for (SchemaEntry& entry : missionSchema("missions.<id>")) root.declareEntry(std::move(entry));
   if (section.isNull()) return missions;
   if (section.kind() != FieldValue::Kind::mapping) {
     root.fail("missions", std::string("expected a mapping of id to settings, got ") + describeKind(section));
