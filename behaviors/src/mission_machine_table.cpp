@@ -87,10 +87,10 @@ void MissionMachine::buildTable() {
   for (const StateId phase : {preflight_, spray_, detect_, approach_, contact_, cure_, detach_}) {
     m.onExit(phase, [this](const Event& cause) { exitPhase(cause); });
   }
-  for (const auto [state, phase] : {std::pair{spray_, MissionPhase::spray}, {detect_, MissionPhase::detect}}) {
+  for (const auto& [state, phase] : {std::pair{spray_, MissionPhase::spray}, {detect_, MissionPhase::detect}}) {
     m.onEntry(state, [this, phase](const Event& cause) { enterPhase(phase, cause); });
   }
-  for (const auto [state, phase] : {std::pair{approach_, MissionPhase::approach}, {contact_, MissionPhase::contact},
+  for (const auto& [state, phase] : {std::pair{approach_, MissionPhase::approach}, {contact_, MissionPhase::contact},
                                     {detach_, MissionPhase::detach}}) {
     m.onEntry(state, [this, state, phase](const Event& cause) {
       enterPhase(phase, cause);

@@ -158,17 +158,21 @@ std::optional<behaviors::MissionReport> Orchestrator::report(const std::string& 
   const MissionSlot* slot = find(mission_id);
   if (!slot) return std::nullopt;
   if (slot->started) return slot->mission->report();
+  return waitingReport(*slot);
+}
+
+// A mission still in the queue, or aborted there, as its report says it.
+behaviors::MissionReport Orchestrator::waitingReport(const MissionSlot& slot) const {
   behaviors::MissionReport report;
-  report.id = slot->spec.id;
+  report.id = slot.spec.id;
   report.now_s = now_s_;
-  report.cure.cure_s = slot->spec.cure_s;
-  report.cure.remaining_s = slot->spec.cure_s;
-  if (slot->cancelled_reason.empty()) {
-    report.state_path = behaviors::MissionState::queued;
-  } else {
+  report.cure.cure_s = slot.spec.cure_s;
+  report.cure.remaining_s = slot.spec.cure_s;
+  report.state_path = behaviors::MissionState::queued;
+  if (!slot.cancelled_reason.empty()) {
     report.state_path = behaviors::MissionState::aborted;
     report.outcome = behaviors::MissionOutcome::aborted;
-    report.reason = slot->cancelled_reason;
+    report.reason = slot.cancelled_reason;
   }
   return report;
 }

@@ -115,7 +115,9 @@ std::string MissionDriver::progress() const {
     if (!mission) continue;
     text += " | " + spec.id + ": " + mission->state_path.text();
     if (mission->state_path.in(behaviors::MissionPhase::cure)) {
-      text += " " + std::to_string(static_cast<int>(mission->cure.remaining_s)) + " s left";
+      text += ' ';
+      text += std::to_string(static_cast<int>(mission->cure.remaining_s));
+      text += " s left";
     }
   }
   return text;

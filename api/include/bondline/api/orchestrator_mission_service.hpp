@@ -26,7 +26,7 @@ struct OrchestratorServiceOptions {
 class OrchestratorMissionService final : public MissionService {
  public:
   // Fails when the site catalog is not valid.
-  static behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> create(orchestrator::MissionDesk& desk,
+  [[nodiscard]] static behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> create(orchestrator::MissionDesk& desk,
                                                                                        OrchestratorServiceOptions options);
 
   ServiceReply submit(const nlohmann::json& request) override;

@@ -132,7 +132,7 @@ class SensorMountMission {
                                                                      SkillDispatcher& dispatcher);
   // The report of the mission a snapshot holds, without running it (e.g. which
   // vehicles a journaled mission still works with).
-  static BehaviorResult<MissionReport> reportFromSnapshot(const nlohmann::json& snapshot);
+  [[nodiscard]] static BehaviorResult<MissionReport> reportFromSnapshot(const nlohmann::json& snapshot);
   ~SensorMountMission();
   SensorMountMission(const SensorMountMission&) = delete;
   SensorMountMission& operator=(const SensorMountMission&) = delete;

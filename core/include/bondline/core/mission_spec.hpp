@@ -47,7 +47,7 @@ struct MissionSpec {
 
 // Every broken rule of a spec built in code (fields as in the JSON form, e.g.
 // "force_n", "hints.detect_standoff_m"); empty when it can run.
-std::vector<FieldIssue> validateMissionSpec(const MissionSpec& spec);
+[[nodiscard]] std::vector<FieldIssue> validateMissionSpec(const MissionSpec& spec);
 
 // How a document gives the mission's place and identity, and what the reader
 // fills in when a field is absent.
@@ -82,7 +82,7 @@ struct MissionReading {
 // from the same reader first), then checks the rules of every field that was
 // read. Problems go to the reader's issues and to the result, in that order:
 // presence and kind, unknown fields, ranges and rules.
-MissionReading readMission(FieldReader& reader, const MissionReadOptions& options);
+[[nodiscard]] MissionReading readMission(FieldReader& reader, const MissionReadOptions& options);
 
 // The JSON form (Place::coordinates, Id::field): {"id", "target", "normal",
 // "force_n", "cure_s", "worklife_s", "sensor", "spray_duration_s", "sprayer",

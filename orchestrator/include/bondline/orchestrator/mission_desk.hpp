@@ -142,7 +142,7 @@ struct DeskHealth {
 // the mission starts): the flight still needed from the approach to the
 // landing (policy estimates plus the cure) times (1 + battery_margin) must not
 // exceed the manipulator's remaining flight time.
-std::optional<FieldIssue> checkCureFitsFlightTime(const MissionSpec& spec, double remaining_flight_time_s,
+[[nodiscard]] std::optional<FieldIssue> checkCureFitsFlightTime(const MissionSpec& spec, double remaining_flight_time_s,
                                                   const behaviors::MissionPolicy& policy);
 
 class MissionDesk {
@@ -150,7 +150,7 @@ class MissionDesk {
   // Loads the journal's missions and events (a caller re-attaches or requeues
   // in-flight missions on the orchestrator first). Fails when the options are
   // not valid or the journal holds what this version cannot read.
-  static behaviors::BehaviorResult<std::unique_ptr<MissionDesk>> create(Orchestrator& orchestrator, Journal& journal,
+  [[nodiscard]] static behaviors::BehaviorResult<std::unique_ptr<MissionDesk>> create(Orchestrator& orchestrator, Journal& journal,
                                                                          MissionDeskOptions options);
   ~MissionDesk();
   MissionDesk(const MissionDesk&) = delete;

@@ -77,6 +77,7 @@ class Orchestrator {
   MissionSlot* find(const std::string& mission_id);
   const MissionSlot* find(const std::string& mission_id) const;
   void startQueued(double now_s);
+  behaviors::MissionReport waitingReport(const MissionSlot& slot) const;
 
   VehicleLink& link_;
   behaviors::MissionPolicy policy_;
