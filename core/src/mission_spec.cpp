@@ -125,13 +125,15 @@ void checkPlace(const MissionSpec& spec, std::vector<FieldIssue>& issues) {
   }
 }
 
-std::vector<FieldIssue> rulesOf(const MissionSpec& spec) {
+// `vehicles_read`: both vehicle ids are what was asked for (not a fallback
+// after a field failed), so whether they differ means something.
+std::vector<FieldIssue> rulesOf(const MissionSpec& spec, bool vehicles_read = true) {
   std::vector<FieldIssue> issues;
   if (!isIdentifier(spec.id)) issues.push_back({"id", kIdentifierRule});
   checkPlace(spec, issues);
   RuleChecker checker(issues);
   visitMissionFields(spec, checker);
-  if (!spec.sprayer_id.empty() && spec.sprayer_id == spec.manipulator_id) {
+  if (vehicles_read && !spec.sprayer_id.empty() && spec.sprayer_id == spec.manipulator_id) {
     issues.push_back({"manipulator", "must differ from the sprayer"});
   }
   return issues;
@@ -290,9 +292,8 @@ MissionReading readMission(FieldReader& reader, const MissionReadOptions& option
   reader.rejectUnknown();
 
   const bool vehicle_failed = reader.failed("sprayer") || reader.failed("manipulator");
-  for (FieldIssue issue : rulesOf(spec)) {
+  for (FieldIssue issue : rulesOf(spec, !vehicle_failed)) {
     if (issue.field == "id" && id_absent) continue;
-    if (issue.reason == "must differ from the sprayer" && vehicle_failed) continue;
     const std::optional<std::string> field = placeField(issue.field, options, reading.site_name, reader);
     if (!field || reader.failed(*field)) continue;
     reader.fail(*field, std::move(issue.reason));
