@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
@@ -60,6 +61,52 @@ TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
 // pressed into free air and met the girder 12 cm up the slope.
 TEST(MissionRun, GivenTheGirderUndersideMissionThenTheSensorIsBondedOnTheBlob) {
   expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{}));
+}
+
+// A mission runs the perception with the scenario's parameters: a colour
+// window of blue sees no orange resin, the search finds nothing to lock on and
+// the mission fails in detect (with the defaults it completes, above); a lock
+// that wants three times the consecutive detections locks later.
+TEST(MissionRun, GivenPerceptionParametersInTheScenarioThenTheMissionsPerceptionUsesThem) {
+  const auto manipulatorOf = [](ScenarioParameters& scenario) -> VehicleSetup& {
+    for (VehicleSetup& setup : scenario.vehicles) {
+      if (setup.vehicle.type == VehicleType::manipulator) return setup;
+    }
+    throw std::runtime_error("no manipulator");
+  };
+  const auto detectPhase = [](const MissionRunReport& mission) {
+    for (const PhaseSpan& phase : mission.phases) {
+      if (phase.name == "detect") return phase;
+    }
+    return PhaseSpan{};
+  };
+
+  ScenarioParameters blind = shortCure("bridge_mission.yaml");
+  PerceptionParameters blue;
+  blue.detector.hsv_low = {100.0, 150.0, 50.0};
+  blue.detector.hsv_high = {130.0, 255.0, 255.0};
+  manipulatorOf(blind).perception = blue;
+  const RunReport blind_report = runScenario(blind, RunOptions{});
+  ASSERT_EQ(blind_report.missions.size(), 1u);
+  const MissionRunReport& blind_mission = blind_report.missions[0];
+  EXPECT_EQ(blind_mission.outcome, "failed");
+  ASSERT_FALSE(blind_mission.phases.empty());
+  EXPECT_EQ(blind_mission.phases.back().name, "detect") << blind_mission.reason;
+  EXPECT_FALSE(blind_mission.blob_estimate_m.has_value());
+
+  ScenarioParameters patient = shortCure("bridge_mission.yaml");
+  ScenarioParameters standard = shortCure("bridge_mission.yaml");
+  PerceptionParameters slow_lock;
+  slow_lock.lock.min_consecutive_detections = 3 * PerceptionParameters{}.lock.min_consecutive_detections;
+  manipulatorOf(patient).perception = slow_lock;
+  const RunReport patient_report = runScenario(patient, RunOptions{});
+  const RunReport standard_report = runScenario(standard, RunOptions{});
+  ASSERT_EQ(patient_report.outcome, "completed") << patient_report.reason;
+  ASSERT_EQ(standard_report.outcome, "completed") << standard_report.reason;
+  const PhaseSpan patient_detect = detectPhase(patient_report.missions[0]);
+  const PhaseSpan standard_detect = detectPhase(standard_report.missions[0]);
+  // 20 more frames at 30 Hz: about 0.67 s more before the lock.
+  EXPECT_GT(patient_detect.end_s - patient_detect.start_s, standard_detect.end_s - standard_detect.start_s + 0.5);
 }
 
 TEST(MissionRun, GivenAMissionWithAnOutOfRangeForceThenNothingStartsAndTheFieldIsNamed) {
