@@ -121,4 +121,21 @@ TEST(CliTest, SchemaListsKeysWithUnits) {
   EXPECT_THAT(schema.output, HasSubstr("| vehicles.<id>.airframe.mass | number | kg | 2.083 | > 0 |"));
 }
 
+// docs/CONFIGURATION.md's table of every key is the schema's output, line for
+// line: a parameter added, moved or re-ranged without the docs fails here.
+TEST(CliTest, GivenTheConfigurationDocThenItsTableOfEveryKeyIsTheSchema) {
+  const CommandResult schema = runBondline("config schema", false);
+  ASSERT_EQ(schema.exit_code, 0);
+  std::ifstream document(std::string(BONDLINE_SOURCE_DIR) + "/docs/CONFIGURATION.md");
+  ASSERT_TRUE(document) << "docs/CONFIGURATION.md";
+  std::string table;
+  bool inside = false;
+  for (std::string line; std::getline(document, line);) {
+    if (line.rfind("| key | type |", 0) == 0) inside = true;
+    if (inside && line.rfind("|", 0) != 0) break;
+    if (inside) table += line + "\n";
+  }
+  EXPECT_EQ(table, schema.output) << "regenerate the table with `bondline config schema`";
+}
+
 }  // namespace
