@@ -83,6 +83,137 @@ std::string phaseOf(const SimulatedFleet& fleet, std::size_t index) {
   return skillKindName(fleet.agent(index).executor().activeKind());
 }
 
+// What a run measures and writes besides the fleet, vehicle by vehicle: the
+// telemetry, the tracking statistics and, for a scripted contact task or
+// detection, their statistics against the truth.
+class RunObservers {
+ public:
+  RunObservers(const ScenarioParameters& scenario, SimulatedFleet& fleet, bool missions, const RunOptions& options,
+               std::vector<std::string>& files)
+      : scenario_(scenario),
+        fleet_(fleet),
+        options_(options),
+        tracking_(fleet.agentCount()),
+        contact_(fleet.agentCount()),
+        detection_(fleet.agentCount()),
+        telemetry_period_ns_(secondsToNanoseconds(1.0 / scenario.telemetry_rate_hz)) {
+    if (!options.output_directory.empty()) std::filesystem::create_directories(options.output_directory);
+    for (std::size_t i = 0; i < fleet.agentCount(); ++i) {
+      const VehicleSetup& setup = scenario.vehicles[i];
+      if (!missions && setup.contact && setup.vehicle.arm) {
+        contact_[i] = std::make_unique<ContactStatistics>(setup, scenario.world);
+      }
+      if (!missions && setup.perception && setup.vehicle.camera) {
+        detection_[i] = std::make_unique<DetectionStatistics>(setup.vehicle.id);
+      }
+      if (options.output_directory.empty()) continue;
+      const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
+      const double tool_weight = setup.vehicle.arm ? toolWeightNewtons(*setup.vehicle.arm, scenario.world.gravity) : 0.0;
+      telemetry_.push_back(
+          std::make_unique<TelemetryWriter>(options.output_directory + "/" + name, setup.vehicle, tool_weight));
+      files.push_back(name);
+    }
+  }
+
+  // After every world step: the contact and detection statistics; at the
+  // telemetry rate the tracking and the CSV.
+  void afterStep() {
+    sim::World& world = fleet_.world();
+    const double now = world.timeSeconds();
+    for (std::size_t i = 0; i < fleet_.agentCount(); ++i) {
+      const skills::SkillAgent& agent = fleet_.agent(i);
+      if (contact_[i]) contact_[i]->observe(now, world.vehicle(i).truth(), agent);
+      if (detection_[i]) detection_[i]->observe(agent.perceptionReports(), *agent.perception(), world.paint());
+    }
+    if (world.clock().nowNanoseconds() < next_telemetry_ns_) return;
+    next_telemetry_ns_ += telemetry_period_ns_;
+    for (std::size_t i = 0; i < fleet_.agentCount(); ++i) {
+      const sim::VehicleTruth& truth = world.vehicle(i).truth();
+      const flight::FlightCommand& command = fleet_.agent(i).lastTick().command;
+      tracking_[i].max_tilt = std::max(tracking_[i].max_tilt, tiltAngle(truth.pose.orientation));
+      if (command.tracking) tracking_[i].add((truth.pose.position - command.setpoint.translation.position).norm());
+      if (!telemetry_.empty()) telemetry_[i]->write(now, phaseOf(fleet_, i), fleet_.agent(i), truth);
+    }
+  }
+
+  // The vehicle's entry of the report; what went wrong is appended to `problems`.
+  VehicleReport vehicleReport(std::size_t i, double end_s, RunReport& report, std::vector<std::string>& problems) {
+    const sim::VehicleTruth& truth = fleet_.world().vehicle(i).truth();
+    const skills::SkillAgent& agent = fleet_.agent(i);
+    const skills::GoalSequence* script = fleet_.script(i);
+    VehicleReport vehicle;
+    vehicle.id = agent.id();
+    vehicle.type = toString(scenario_.vehicles[i].vehicle.type);
+    vehicle.final_phase = phaseOf(fleet_, i);
+    vehicle.tracking_rms_m = tracking_[i].rms();
+    vehicle.max_tracking_error_m = tracking_[i].max_error;
+    vehicle.max_tilt_rad = tracking_[i].max_tilt;
+    vehicle.energy_j = truth.energy_used_j;
+    vehicle.remaining_flight_time_s = truth.battery.remaining_flight_time_s;
+    vehicle.collisions = truth.collisions;
+    vehicle.agent_tick_wall_us = fleet_.agentTickTimes(i);
+    vehicle.finished = script ? script->finished() && !script->failed() : !agent.state(end_s).armed;
+    const std::string failure = script && script->failed() ? script->failure()->reason : std::string();
+    if (contact_[i]) {
+      vehicle.contact = contact_[i]->finish(agent, failure);
+      if (!vehicle.contact->contact_made) problems.push_back(vehicle.id + ": " + vehicle.contact->failure);
+      if (vehicle.contact->contact_lost_count > 0) {
+        problems.push_back(vehicle.id + " lost contact " + std::to_string(vehicle.contact->contact_lost_count) +
+                           " time(s) during the hold");
+      }
+    }
+    if (detection_[i] && !report.detection) {
+      report.detection = detection_[i]->finish(fleet_.world().paint());
+      if (!report.detection->locked) problems.push_back(vehicle.id + ": the blob estimate never locked");
+    }
+    if (script && script->failed() && !(vehicle.contact && !vehicle.contact->contact_made)) {
+      problems.push_back(vehicle.id + ": " + skillKindName(script->failure()->kind) + " failed: " + failure);
+    } else if (script && !script->finished()) {
+      problems.push_back(vehicle.id + " did not finish its task (" + vehicle.final_phase + ")");
+    }
+    if (vehicle.collisions > 0) {
+      problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
+    }
+    if (truth.battery.remaining_energy_j <= 0.0) problems.push_back(vehicle.id + " ran out of battery");
+    return vehicle;
+  }
+
+  // Detections, flight, force and cure plots, after the telemetry is flushed.
+  void writeFiles(const MissionDriver* missions, RunReport& report) {
+    if (options_.output_directory.empty()) return;
+    telemetry_.clear();  // flush before plotting
+    const std::string& directory = options_.output_directory;
+    const auto add = [&](const std::vector<std::string>& names) {
+      report.files.insert(report.files.end(), names.begin(), names.end());
+    };
+    for (const auto& detection : detection_) {
+      if (detection) add(detection->writeFiles(directory, scenario_.name, options_.write_plots));
+    }
+    if (!options_.write_plots) return;
+    std::vector<std::string> ids;
+    for (std::size_t i = 0; i < fleet_.agentCount(); ++i) ids.push_back(fleet_.agent(i).id());
+    add(writeFlightPlots(directory, scenario_, ids));
+    for (std::size_t i = 0; i < report.vehicles.size(); ++i) {
+      const auto& contact = report.vehicles[i].contact;
+      if (!contact) continue;
+      add(writeForcePlot(directory, scenario_.name, ids[i],
+                         contact->contact_made ? std::optional<double>(contact->contact_time_s) : std::nullopt));
+    }
+    if (missions) add(missions->writeCurePlots(directory));
+  }
+
+ private:
+  const ScenarioParameters& scenario_;
+  SimulatedFleet& fleet_;
+  const RunOptions& options_;
+  std::vector<TrackingStatistics> tracking_;
+  std::vector<std::unique_ptr<ContactStatistics>> contact_;
+  std::vector<std::unique_ptr<DetectionStatistics>> detection_;
+  std::vector<std::unique_ptr<TelemetryWriter>> telemetry_;
+  std::int64_t telemetry_period_ns_;
+  std::int64_t next_telemetry_ns_ = 0;
+};
+
 }  // namespace
 
 RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& options) {
@@ -97,55 +228,10 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
   }
   RunParts parts = buildRun(scenario);
   SimulatedFleet& fleet = *parts.fleet;
-  sim::World& world = fleet.world();
-  const std::size_t vehicles = fleet.agentCount();
+  RunObservers observers(scenario, fleet, parts.missions != nullptr, options, report.files);
 
-  const bool write_files = !options.output_directory.empty();
-  if (write_files) std::filesystem::create_directories(options.output_directory);
-  std::vector<std::unique_ptr<TelemetryWriter>> telemetry;
-  std::vector<TrackingStatistics> tracking(vehicles);
-  std::vector<std::unique_ptr<ContactStatistics>> contact_statistics(vehicles);
-  std::vector<std::unique_ptr<DetectionStatistics>> detection_statistics(vehicles);
-  for (std::size_t i = 0; i < vehicles; ++i) {
-    const VehicleSetup& setup = scenario.vehicles[i];
-    if (!parts.missions && setup.contact && setup.vehicle.arm) {
-      contact_statistics[i] = std::make_unique<ContactStatistics>(setup, scenario.world);
-    }
-    if (!parts.missions && setup.perception && setup.vehicle.camera) {
-      detection_statistics[i] = std::make_unique<DetectionStatistics>(setup.vehicle.id);
-    }
-    if (write_files) {
-      const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
-      const double tool_weight =
-          setup.vehicle.arm ? toolWeightNewtons(*setup.vehicle.arm, scenario.world.gravity) : 0.0;
-      telemetry.push_back(
-          std::make_unique<TelemetryWriter>(options.output_directory + "/" + name, setup.vehicle, tool_weight));
-      report.files.push_back(name);
-    }
-  }
-
-  const std::int64_t telemetry_period_ns = secondsToNanoseconds(1.0 / scenario.telemetry_rate_hz);
-  std::int64_t next_telemetry_ns = 0;
   RunLoopHooks hooks;
-  hooks.after_step = [&] {
-    const double now = world.timeSeconds();
-    for (std::size_t i = 0; i < vehicles; ++i) {
-      if (contact_statistics[i]) contact_statistics[i]->observe(now, world.vehicle(i).truth(), fleet.agent(i));
-      if (detection_statistics[i]) {
-        const skills::SkillAgent& agent = fleet.agent(i);
-        detection_statistics[i]->observe(agent.perceptionReports(), *agent.perception(), world.paint());
-      }
-    }
-    if (world.clock().nowNanoseconds() < next_telemetry_ns) return;
-    next_telemetry_ns += telemetry_period_ns;
-    for (std::size_t i = 0; i < vehicles; ++i) {
-      const sim::VehicleTruth& truth = world.vehicle(i).truth();
-      const flight::FlightCommand& command = fleet.agent(i).lastTick().command;
-      tracking[i].max_tilt = std::max(tracking[i].max_tilt, tiltAngle(truth.pose.orientation));
-      if (command.tracking) tracking[i].add((truth.pose.position - command.setpoint.translation.position).norm());
-      if (write_files) telemetry[i]->write(now, phaseOf(fleet, i), fleet.agent(i), truth);
-    }
-  };
+  hooks.after_step = [&] { observers.afterStep(); };
   if (parts.missions) hooks.after_exchange = [&](double now) { parts.missions->exchange(now); };
   hooks.done = [&](double now) { return parts.missions ? parts.missions->done(now) : fleet.scriptsFinished(); };
   hooks.progress = [&](double now) {
@@ -154,7 +240,7 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
                   scenario.max_duration_s, now / std::max(wall_clock.nowSeconds(), 1e-9));
     std::string text = head;
     if (parts.missions) return text + parts.missions->progress();
-    for (std::size_t i = 0; i < vehicles; ++i) text += " | " + fleet.agent(i).id() + ": " + phaseOf(fleet, i);
+    for (std::size_t i = 0; i < fleet.agentCount(); ++i) text += " | " + fleet.agent(i).id() + ": " + phaseOf(fleet, i);
     return text;
   };
   RunLoopOptions loop;
@@ -163,83 +249,17 @@ RunReport runScenario(const ScenarioParameters& scenario, const RunOptions& opti
   loop.show_progress = options.show_progress;
   runFleet(fleet, loop, hooks);
 
-  report.sim_time_s = world.timeSeconds();
+  report.sim_time_s = fleet.timeSeconds();
   report.wall_time_s = wall_clock.nowSeconds();
   report.real_time_factor = report.sim_time_s / std::max(report.wall_time_s, 1e-9);
   std::vector<std::string> problems;
-  for (std::size_t i = 0; i < vehicles; ++i) {
-    const sim::VehicleTruth& truth = world.vehicle(i).truth();
-    const skills::SkillAgent& agent = fleet.agent(i);
-    const skills::GoalSequence* script = fleet.script(i);
-    VehicleReport vehicle;
-    vehicle.id = agent.id();
-    vehicle.type = toString(scenario.vehicles[i].vehicle.type);
-    vehicle.final_phase = phaseOf(fleet, i);
-    vehicle.tracking_rms_m = tracking[i].rms();
-    vehicle.max_tracking_error_m = tracking[i].max_error;
-    vehicle.max_tilt_rad = tracking[i].max_tilt;
-    vehicle.energy_j = truth.energy_used_j;
-    vehicle.remaining_flight_time_s = truth.battery.remaining_flight_time_s;
-    vehicle.collisions = truth.collisions;
-    vehicle.agent_tick_wall_us = fleet.agentTickTimes(i);
-    vehicle.finished = script ? script->finished() && !script->failed() : !agent.state(report.sim_time_s).armed;
-    const std::string failure = script && script->failed() ? script->failure()->reason : std::string();
-    if (contact_statistics[i]) {
-      vehicle.contact = contact_statistics[i]->finish(agent, failure);
-      if (!vehicle.contact->contact_made) problems.push_back(vehicle.id + ": " + vehicle.contact->failure);
-      if (vehicle.contact->contact_lost_count > 0) {
-        problems.push_back(vehicle.id + " lost contact " + std::to_string(vehicle.contact->contact_lost_count) +
-                           " time(s) during the hold");
-      }
-    }
-    if (detection_statistics[i] && !report.detection) {
-      report.detection = detection_statistics[i]->finish(world.paint());
-      if (!report.detection->locked) problems.push_back(vehicle.id + ": the blob estimate never locked");
-    }
-    if (script && script->failed() && !(vehicle.contact && !vehicle.contact->contact_made)) {
-      problems.push_back(vehicle.id + ": " + skillKindName(script->failure()->kind) + " failed: " + failure);
-    } else if (script && !script->finished()) {
-      problems.push_back(vehicle.id + " did not finish its task (" + vehicle.final_phase + ")");
-    }
-    if (vehicle.collisions > 0) problems.push_back(vehicle.id + " collided " + std::to_string(vehicle.collisions) + " time(s)");
-    if (truth.battery.remaining_energy_j <= 0.0) problems.push_back(vehicle.id + " ran out of battery");
-    report.vehicles.push_back(vehicle);
+  for (std::size_t i = 0; i < fleet.agentCount(); ++i) {
+    report.vehicles.push_back(observers.vehicleReport(i, report.sim_time_s, report, problems));
   }
   if (parts.missions) report.missions = parts.missions->reports(report.sim_time_s, problems);
   report.outcome = problems.empty() ? "completed" : "failed";
   report.reason = joined(problems);
-
-  if (write_files) {
-    telemetry.clear();  // flush before plotting
-    for (std::size_t i = 0; i < vehicles; ++i) {
-      if (!detection_statistics[i]) continue;
-      for (const std::string& file :
-           detection_statistics[i]->writeFiles(options.output_directory, scenario.name, options.write_plots)) {
-        report.files.push_back(file);
-      }
-    }
-    if (options.write_plots) {
-      std::vector<std::string> ids;
-      for (std::size_t i = 0; i < vehicles; ++i) ids.push_back(fleet.agent(i).id());
-      for (const std::string& plot : writeFlightPlots(options.output_directory, scenario, ids)) {
-        report.files.push_back(plot);
-      }
-      for (std::size_t i = 0; i < vehicles; ++i) {
-        const auto& contact = report.vehicles[i].contact;
-        if (!contact) continue;
-        for (const std::string& plot :
-             writeForcePlot(options.output_directory, scenario.name, fleet.agent(i).id(),
-                            contact->contact_made ? std::optional<double>(contact->contact_time_s) : std::nullopt)) {
-          report.files.push_back(plot);
-        }
-      }
-      if (parts.missions) {
-        for (const std::string& plot : parts.missions->writeCurePlots(options.output_directory)) {
-          report.files.push_back(plot);
-        }
-      }
-    }
-  }
+  observers.writeFiles(parts.missions.get(), report);
   return report;
 }
 
