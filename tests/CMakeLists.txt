@@ -1,6 +1,8 @@
 include(GoogleTest)
+find_package(SQLite3 REQUIRED)
 
-# One executable per layer keeps link times short and failures easy to place.
+# The tests mirror the source tree; one executable per layer or library keeps
+# link times short and failures easy to place (tests/README.md has the map).
 function(bondline_test name)
   cmake_parse_arguments(TEST "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${TEST_SOURCES})
@@ -11,36 +13,57 @@ function(bondline_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# core/
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp
           core/mission_spec_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
-bondline_test(scenario_tests
-  SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp
-          apps/scenario/mission_reader_test.cpp
-  LIBRARIES bondline_scenario nlohmann_json::nlohmann_json)
+# sim/
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
           sim/sensing_world_test.cpp sim/bond_monitor_test.cpp
   LIBRARIES bondline_sim bondline_scenario)
+# agents/control, agents/contact, agents/flight: one loop at a time, no world.
 bondline_test(agents_tests
-  SOURCES agents/rate_controller_test.cpp agents/attitude_controller_test.cpp agents/position_controller_test.cpp
-          agents/control_allocator_test.cpp agents/straight_segment_test.cpp agents/joint_servo_controller_test.cpp agents/beta_split_test.cpp
-          agents/force_measurement_chain_test.cpp agents/impedance_filter_test.cpp agents/stiffness_adaptation_test.cpp
+  SOURCES agents/control/rate_controller_test.cpp agents/control/attitude_controller_test.cpp
+          agents/control/position_controller_test.cpp agents/control/control_allocator_test.cpp
+          agents/control/joint_servo_controller_test.cpp agents/control/beta_split_test.cpp
+          agents/control/force_measurement_chain_test.cpp agents/control/impedance_filter_test.cpp
+          agents/control/stiffness_adaptation_test.cpp
+          agents/contact/contact_controller_test.cpp agents/contact/surface_stiffness_estimator_test.cpp
+          agents/flight/straight_segment_test.cpp
   LIBRARIES bondline_agents)
-bondline_test(flight_tests
-  SOURCES apps/closed_loop_flight_test.cpp apps/scenario_run_test.cpp apps/cli_test.cpp apps/contact_scenario_test.cpp
-          apps/model_in_the_loop_test.cpp apps/skill_agent_test.cpp apps/mission_run_test.cpp apps/spray_detect_scenario_test.cpp
-  LIBRARIES bondline_runner bondline_sim bondline_agents bondline_image_io nlohmann_json::nlohmann_json)
+# agents/planning
 bondline_test(planning_tests
-  SOURCES planning/cubic_spline_path_test.cpp planning/stage_lp_test.cpp planning/toppra_test.cpp
-          planning/step_interpolation_test.cpp planning/trajectory_sampler_test.cpp planning/dof_roles_test.cpp
-          planning/plan_command_test.cpp
+  SOURCES agents/planning/cubic_spline_path_test.cpp agents/planning/stage_lp_test.cpp agents/planning/toppra_test.cpp
+          agents/planning/step_interpolation_test.cpp agents/planning/trajectory_sampler_test.cpp
+          agents/planning/dof_roles_test.cpp
   LIBRARIES bondline_planning nlohmann_json::nlohmann_json)
-# The CLI tests run the bondline executable.
-add_dependencies(planning_tests bondline)
-# Bus (issue 6): the peer is a second process the two-process tests start.
+# agents/perception (blob_perception_test renders its frames with the simulated camera).
+bondline_test(perception_tests
+  SOURCES support/synthetic_rgbd_frame.cpp support/painted_bridge_scene.cpp
+          agents/perception/approximate_time_synchronizer_test.cpp agents/perception/blob_detector_test.cpp
+          agents/perception/blob_3d_test.cpp agents/perception/pose_tracker_test.cpp
+          agents/perception/blob_kalman_filter_test.cpp agents/perception/world_transform_test.cpp
+          agents/perception/blob_world_estimator_test.cpp agents/perception/blob_pipeline_test.cpp
+          agents/perception/perception_parameters_test.cpp agents/perception/blob_perception_test.cpp
+  LIBRARIES bondline_perception bondline_sim nlohmann_json::nlohmann_json)
+# agents/skills (issue 13): the agent, the executor, the goal sequence and every
+# skill on a mock VehicleHardware: no world, no ODE (only bondline_agents).
+bondline_test(skills_tests
+  SOURCES support/mock_vehicle_hardware.cpp support/mock_vehicle_hardware_test.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
+          agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
+          agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
+          agents/skills/skill_agent_test.cpp agents/skills/goal_sequence_test.cpp support/synthetic_rgbd_frame.cpp
+  LIBRARIES bondline_agents bondline_scenario)
+# The agents in closed loop on the ODE world: the flight control stack, the
+# model-in-the-loop planner and the skill agent flying simulated vehicles.
+bondline_test(flight_tests
+  SOURCES agents/control/closed_loop_flight_test.cpp agents/planning/model_in_the_loop_test.cpp
+          agents/skills/skill_agent_world_test.cpp
+  LIBRARIES bondline_agents bondline_sim bondline_scenario)
+# bus/ (issue 6): the peer is a second process the two-process tests start.
 add_executable(bus_peer bus/bus_peer.cpp)
 target_link_libraries(bus_peer PRIVATE bondline_bus bondline_core bondline_warnings)
 bondline_test(bus_tests
@@ -49,63 +72,63 @@ bondline_test(bus_tests
   LIBRARIES bondline_bus)
 target_compile_definitions(bus_tests PRIVATE BONDLINE_BUS_PEER="$<TARGET_FILE:bus_peer>")
 add_dependencies(bus_tests bus_peer)
+# behaviors/
 bondline_test(behaviors_tests
   SOURCES behaviors/state_machine_test.cpp behaviors/state_machine_history_timer_test.cpp behaviors/state_machine_snapshot_test.cpp
           behaviors/mission_test_support.cpp behaviors/sensor_mount_mission_test.cpp
           behaviors/mission_pause_abort_test.cpp behaviors/mission_cure_test.cpp behaviors/mission_policy_test.cpp
           behaviors/mission_state_test.cpp
   LIBRARIES bondline_behaviors nlohmann_json::nlohmann_json)
-bondline_test(perception_tests
-  SOURCES support/synthetic_rgbd_frame.cpp perception/approximate_time_synchronizer_test.cpp
-          perception/blob_detector_test.cpp perception/blob_3d_test.cpp perception/pose_tracker_test.cpp
-          perception/blob_kalman_filter_test.cpp perception/world_transform_test.cpp
-          perception/blob_world_estimator_test.cpp perception/blob_pipeline_test.cpp
-          perception/perception_parameters_test.cpp perception/detect_command_test.cpp
-          support/painted_bridge_scene.cpp perception/blob_perception_test.cpp
-  LIBRARIES bondline_perception bondline_sim bondline_image_io nlohmann_json::nlohmann_json)
-# The CLI tests run the bondline executable.
-add_dependencies(perception_tests bondline)
-# PNG files (apps/image_io).
-bondline_test(image_io_tests
-  SOURCES image_io/png_file_test.cpp
-  LIBRARIES bondline_image_io)
-# The service (issue 7): HTTP API on real loopback sockets against the in-memory
-# fake, the journal, the service over a real orchestrator, the mission CLI.
-find_package(SQLite3 REQUIRED)
-bondline_test(api_tests
-  SOURCES support/fake_mission_service.cpp api/api_test_support.cpp support/scripted_vehicle_link.cpp
-          api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
-          api/journal_test.cpp api/orchestrator_mission_service_test.cpp api/mission_cli_test.cpp
-  LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
-add_dependencies(api_tests bondline)
-# The mission desk (issue 13): the typed mission service over a real
-# orchestrator and journal, without HTTP.
+# orchestrator/ (issue 13): the mission desk (the typed mission service over a
+# real orchestrator and journal, without HTTP) and the SQLite journal.
 bondline_test(orchestrator_tests
-  SOURCES support/scripted_vehicle_link.cpp orchestrator/mission_desk_test.cpp
+  SOURCES support/scripted_vehicle_link.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
   LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
-target_sources(agents_tests PRIVATE agents/contact_controller_test.cpp agents/surface_stiffness_estimator_test.cpp)
-# `bondline serve` (issue 7): its pieces and the embedded session in-process.
+# api/ (issue 7): HTTP API on real loopback sockets against the in-memory fake,
+# and the service over a real orchestrator and journal.
+bondline_test(api_tests
+  SOURCES support/fake_mission_service.cpp support/api_test_support.cpp support/scripted_vehicle_link.cpp
+          api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
+          api/orchestrator_mission_service_test.cpp
+  LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# apps/scenario
+bondline_test(scenario_tests
+  SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp
+          apps/scenario/mission_reader_test.cpp
+  LIBRARIES bondline_scenario nlohmann_json::nlohmann_json)
+# apps/runner: whole scenarios in one process (world, agents, orchestrator).
+bondline_test(runner_tests
+  SOURCES apps/runner/scenario_run_test.cpp apps/runner/contact_scenario_test.cpp apps/runner/mission_run_test.cpp
+          apps/runner/spray_detect_scenario_test.cpp
+  LIBRARIES bondline_runner bondline_image_io nlohmann_json::nlohmann_json)
+# apps/image_io: PNG files.
+bondline_test(image_io_tests
+  SOURCES apps/image_io/png_file_test.cpp
+  LIBRARIES bondline_image_io)
+# apps/service (issue 7): `bondline serve`'s pieces and the embedded session
+# in-process, and over an external fleet in another process.
 bondline_test(service_tests
-  SOURCES service/mission_clock_test.cpp service/mission_clock_link_test.cpp service/fleet_gate_test.cpp
-          service/serve_session_test.cpp service/external_agents_test.cpp service/serve_cli_test.cpp
+  SOURCES apps/service/mission_clock_test.cpp apps/service/mission_clock_link_test.cpp apps/service/fleet_gate_test.cpp
+          apps/service/serve_session_test.cpp apps/service/external_agents_test.cpp
           support/fake_mission_service.cpp
   LIBRARIES bondline_service bondline_api bondline_orchestrator bondline_bus nlohmann_json::nlohmann_json)
 # The other process of the external-agents tests (a stand-in for `bondline sim`).
-add_executable(fleet_peer service/fleet_peer.cpp)
+add_executable(fleet_peer apps/service/fleet_peer.cpp)
 target_link_libraries(fleet_peer PRIVATE bondline_runner bondline_bus bondline_core bondline_warnings)
 target_compile_definitions(fleet_peer PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(service_tests PRIVATE BONDLINE_FLEET_PEER="$<TARGET_FILE:fleet_peer>")
 add_dependencies(service_tests fleet_peer bondline)
 # End to end (issue 7): bondline serve and bondline sim as real processes on
 # loopback sockets and a private DDS domain; the tests drive them over HTTP.
-target_sources(service_tests PRIVATE service/bondline_process.cpp service/service_test_support.cpp
-  service/sim_process_test.cpp service/serve_embedded_test.cpp service/serve_restart_test.cpp
-  service/serve_external_agents_test.cpp)
-# Skills (issue 13): the agent, the executor, the goal sequence and every skill
-# on a mock VehicleHardware: no world, no ODE (only bondline_agents).
-bondline_test(skills_tests
-  SOURCES support/mock_vehicle_hardware.cpp support/mock_vehicle_hardware_test.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
-          agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
-          agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
-          agents/skills/skill_agent_test.cpp agents/skills/goal_sequence_test.cpp support/synthetic_rgbd_frame.cpp
-  LIBRARIES bondline_agents bondline_scenario)
+target_sources(service_tests PRIVATE apps/service/bondline_process.cpp apps/service/service_test_support.cpp
+  apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
+  apps/service/serve_external_agents_test.cpp)
+# apps/bondline: the bondline executable as a user runs it (run, config, arm,
+# plan, detect, mission, serve), against files, a fake API server, a real port.
+bondline_test(cli_tests
+  SOURCES apps/bondline/cli_test.cpp apps/bondline/plan_command_test.cpp apps/bondline/detect_command_test.cpp
+          apps/bondline/mission_cli_test.cpp apps/bondline/serve_cli_test.cpp
+          support/synthetic_rgbd_frame.cpp support/painted_bridge_scene.cpp
+          support/fake_mission_service.cpp support/api_test_support.cpp
+  LIBRARIES bondline_api bondline_perception bondline_sim bondline_image_io nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests bondline)

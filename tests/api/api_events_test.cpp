@@ -6,7 +6,7 @@
 #include <atomic>
 #include <thread>
 
-#include "api_test_support.hpp"
+#include "support/api_test_support.hpp"
 #include "bondline/core/random.hpp"
 
 namespace bondline::testing {

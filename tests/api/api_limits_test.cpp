@@ -11,7 +11,7 @@
 #include <set>
 #include <thread>
 
-#include "api_test_support.hpp"
+#include "support/api_test_support.hpp"
 #include "bondline/core/random.hpp"
 
 namespace bondline::testing {

@@ -3,7 +3,7 @@
 // offending field, and leaves the service exactly as it was.
 #include <gmock/gmock.h>
 
-#include "api_test_support.hpp"
+#include "support/api_test_support.hpp"
 
 namespace bondline::testing {
 namespace {

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "api_test_support.hpp"
+#include "support/api_test_support.hpp"
 #include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"

@@ -6,7 +6,7 @@
 
 #include "bondline/agents/perception/approximate_time_synchronizer.hpp"
 #include "bondline/agents/perception/blob_world_estimator.hpp"
-#include "perception/perception_test_support.hpp"
+#include "support/perception_test_support.hpp"
 
 namespace bondline::perception {
 namespace {

@@ -10,7 +10,7 @@
 #include <functional>
 
 #include "bondline/core/units.hpp"
-#include "perception/perception_test_support.hpp"
+#include "support/perception_test_support.hpp"
 #include "support/painted_bridge_scene.hpp"
 
 namespace bondline {

@@ -5,7 +5,7 @@
 #include <future>
 #include <thread>
 
-#include "api_test_support.hpp"
+#include "support/api_test_support.hpp"
 #include "support/run_bondline.hpp"
 
 namespace bondline::testing {

@@ -1,5 +1,5 @@
 // `bondline serve --external-agents` in this process over a fleet in another
-// (tests/service/fleet_peer.cpp, the world and agents as `bondline sim` runs
+// (tests/apps/service/fleet_peer.cpp, the world and agents as `bondline sim` runs
 // them) on a claimed DDS domain: missions run on the peer's clock; a killed
 // peer's vehicles are lost and the mission fails with that reason within 3 s;
 // a service restarted while the peer runs re-attaches the mission.

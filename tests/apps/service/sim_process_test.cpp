@@ -16,8 +16,8 @@
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/bus/vehicle_health_monitor.hpp"
-#include "service/bondline_process.hpp"
-#include "service/service_test_support.hpp"
+#include "apps/service/bondline_process.hpp"
+#include "apps/service/service_test_support.hpp"
 #include "support/run_bondline.hpp"
 
 namespace bondline::testing {

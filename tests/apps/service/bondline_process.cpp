@@ -1,4 +1,4 @@
-#include "service/bondline_process.hpp"
+#include "apps/service/bondline_process.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

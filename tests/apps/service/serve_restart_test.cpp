@@ -8,7 +8,7 @@
 
 #include <csignal>
 
-#include "service/service_test_support.hpp"
+#include "apps/service/service_test_support.hpp"
 
 namespace bondline::testing {
 namespace {

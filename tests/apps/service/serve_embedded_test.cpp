@@ -12,7 +12,7 @@
 #include <map>
 #include <optional>
 
-#include "service/service_test_support.hpp"
+#include "apps/service/service_test_support.hpp"
 
 namespace bondline::testing {
 namespace {

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "bondline/core/random.hpp"
-#include "perception/perception_test_support.hpp"
+#include "support/perception_test_support.hpp"
 
 namespace bondline::perception {
 namespace {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bondline/image_io/png_file.hpp"
-#include "perception/perception_test_support.hpp"
+#include "support/perception_test_support.hpp"
 #include "support/painted_bridge_scene.hpp"
 #include "support/run_bondline.hpp"
 

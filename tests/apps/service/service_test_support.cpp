@@ -1,4 +1,4 @@
-#include "service/service_test_support.hpp"
+#include "apps/service/service_test_support.hpp"
 
 #include <unistd.h>
 

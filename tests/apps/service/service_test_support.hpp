@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bondline/api/http_client.hpp"
-#include "service/bondline_process.hpp"
+#include "apps/service/bondline_process.hpp"
 
 namespace bondline::testing {
 
