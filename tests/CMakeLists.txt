@@ -1,12 +1,18 @@
 include(GoogleTest)
 find_package(SQLite3 REQUIRED)
 
+# Every test's scratch directory.
+add_library(bondline_test_support STATIC support/scratch_directory.cpp)
+target_include_directories(bondline_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bondline_test_support PUBLIC GTest::gtest PRIVATE bondline_warnings)
+
 # The tests mirror the source tree; one executable per layer or library keeps
 # link times short and failures easy to place (tests/README.md has the map).
 function(bondline_test name)
   cmake_parse_arguments(TEST "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${TEST_SOURCES})
-  target_link_libraries(${name} PRIVATE ${TEST_LIBRARIES} GTest::gtest_main GTest::gmock bondline_warnings)
+  target_link_libraries(${name} PRIVATE ${TEST_LIBRARIES} bondline_test_support GTest::gtest_main GTest::gmock
+                                        bondline_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                BONDLINE_BINARY="$<TARGET_FILE:bondline>")

@@ -14,6 +14,7 @@
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
 
 namespace bondline::testing {
@@ -118,16 +119,8 @@ struct Harness {
 
 class OrchestratorServiceTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("bondline-service-" + std::to_string(::getpid()) + "-" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
   std::string journalPath() const { return (directory_ / "journal.db").string(); }
-  fs::path directory_;
+  const ScratchDirectory directory_;
 };
 
 std::vector<std::string> statesEntered(const std::vector<api::MissionEvent>& events) {

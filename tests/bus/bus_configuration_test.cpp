@@ -16,6 +16,7 @@
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/bus_writer.hpp"
 #include "bus/bus_test_support.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace {
 
@@ -32,9 +33,10 @@ std::string readText(const std::filesystem::path& path) {
   return text.str();
 }
 
+// This process's scratch directory (removed at exit): one subfolder per name.
 std::filesystem::path scratchDirectory(const std::string& name) {
-  const auto directory = std::filesystem::temp_directory_path() /
-                         ("bondline_bus_" + name + "_" + std::to_string(getpid()));
+  static const bondline::testing::ScratchDirectory scratch;
+  const auto directory = scratch / name;
   std::filesystem::remove_all(directory);
   std::filesystem::create_directories(directory);
   return directory;

@@ -17,6 +17,7 @@
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::orchestrator {
 namespace {
@@ -27,14 +28,6 @@ namespace fs = std::filesystem;
 
 class JournalTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("bondline-journal-" + std::to_string(::getpid()) + "-" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
   std::string path(const std::string& name = "journal.db") const { return (directory_ / name).string(); }
 
   static std::unique_ptr<Journal> openOrFail(const std::string& file) {
@@ -50,7 +43,7 @@ class JournalTest : public ::testing::Test {
     std::ofstream(file, std::ios::binary) << content;
   }
 
-  fs::path directory_;
+  const testing::ScratchDirectory directory_;
 };
 
 JournalMission mission(const std::string& id) {

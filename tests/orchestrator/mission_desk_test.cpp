@@ -12,6 +12,7 @@
 
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
 
 namespace bondline::testing {
@@ -134,15 +135,8 @@ class JournalBlocker {
 
 class MissionDeskTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() / ("bondline-desk-" + std::to_string(::getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
   std::string journalPath() const { return (directory_ / "journal.db").string(); }
-  fs::path directory_;
+  const ScratchDirectory directory_;
 };
 
 // What the desk shows and what the journal holds, event for event.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_bondline.hpp"
+#include "support/scratch_directory.hpp"
 
 #include <array>
 #include <cstdio>
@@ -18,6 +19,7 @@ using ::testing::HasSubstr;
 
 using bondline::testing::CommandResult;
 using bondline::testing::runBondline;
+using bondline::testing::ScratchDirectory;
 
 TEST(CliTest, EverySubcommandExplainsItself) {
   for (const std::string subcommand :
@@ -29,9 +31,7 @@ TEST(CliTest, EverySubcommandExplainsItself) {
 }
 
 TEST(CliTest, GivenInvalidScenarioThenExitTwoNamingTheKeyAndNothingRuns) {
-  const auto directory = std::filesystem::temp_directory_path() / "bondline_cli_bad";
-  std::filesystem::remove_all(directory);
-  std::filesystem::create_directories(directory);
+  const ScratchDirectory directory;
   const std::string path = (directory / "bad.yaml").string();
   std::ofstream(path) << "scenario: {name: bad}\nvehicles:\n  manipulator: {type: manipulator, airframe: {mass: -2}}\n";
   const CommandResult check = runBondline("config check " + path);
@@ -44,9 +44,7 @@ TEST(CliTest, GivenInvalidScenarioThenExitTwoNamingTheKeyAndNothingRuns) {
 }
 
 TEST(CliTest, GivenAMissionOutOfRangeThenConfigCheckAndRunExitTwoNamingTheMissionField) {
-  const auto directory = std::filesystem::temp_directory_path() / "bondline_cli_bad_mission";
-  std::filesystem::remove_all(directory);
-  std::filesystem::create_directories(directory);
+  const ScratchDirectory directory;
   std::ifstream original(BONDLINE_SOURCE_DIR "/configs/scenarios/bridge_mission.yaml");
   std::stringstream text;
   text << original.rdbuf();
@@ -83,10 +81,8 @@ TEST(CliTest, GivenBadFlagsThenClearErrors) {
 }
 
 TEST(CliTest, GivenEmbeddedFlyScenarioWhenRunThenReportHasTheContractFields) {
-  const auto directory = std::filesystem::temp_directory_path() / "bondline_cli_fly";
-  std::filesystem::remove_all(directory);
+  const ScratchDirectory directory;
   const std::string report = (directory / "r.json").string();
-  std::filesystem::create_directories(directory);
   const CommandResult run =
       runBondline("run " BONDLINE_SOURCE_DIR "/configs/scenarios/fly.yaml --quiet --no-plots --out " +
                   (directory / "run").string() + " --report " + report);

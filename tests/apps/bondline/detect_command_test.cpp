@@ -11,6 +11,7 @@
 #include "support/perception_test_support.hpp"
 #include "support/painted_bridge_scene.hpp"
 #include "support/run_bondline.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline {
 namespace {
@@ -23,12 +24,6 @@ constexpr const char* kIntrinsics = " --fx 615 --fy 615 --cx 320 --cy 240";
 
 class DetectCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::filesystem::remove_all(directory_);
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
-
   std::string path(const std::string& name) const { return (directory_ / name).string(); }
 
   // 8-bit RGB colour; depth in millimetres, 16-bit.
@@ -60,9 +55,7 @@ class DetectCommandTest : public ::testing::Test {
     return runBondline("detect --color " + path(color) + " --depth " + path(depth) + kIntrinsics + extra, with_stderr);
   }
 
-  std::filesystem::path directory_ =
-      std::filesystem::temp_directory_path() /
-      ("bondline_detect_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  const testing::ScratchDirectory directory_;
 };
 
 TEST_F(DetectCommandTest, GivenASyntheticFrameThenTheJsonMatchesTheTruth) {

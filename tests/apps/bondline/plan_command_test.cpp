@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "support/run_bondline.hpp"
+#include "support/scratch_directory.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -33,11 +34,6 @@ constexpr const char* kLimits =
 
 class PlanCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::filesystem::remove_all(directory_);
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
   std::string write(const std::string& name, const std::string& text) const {
     const std::string path = (directory_ / name).string();
     std::ofstream(path) << text;
@@ -46,10 +42,7 @@ class PlanCommandTest : public ::testing::Test {
   std::string waypoints() const { return write("W.csv", std::string(kHeader) + "\n" + kWaypoints); }
   std::string limits() const { return write("L.csv", std::string(kHeader) + "\n" + kLimits); }
 
-  // One folder per test: ctest may run them in parallel.
-  std::filesystem::path directory_ =
-      std::filesystem::temp_directory_path() /
-      ("bondline_plan_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  const bondline::testing::ScratchDirectory directory_;
 };
 
 TEST_F(PlanCommandTest, GivenValidFilesThenTheJsonHasTheContractFieldsAndTheCsvItsColumns) {

@@ -19,6 +19,7 @@
 #include "bondline/api/http_client.hpp"
 #include "bondline/core/clock.hpp"
 #include "support/run_bondline.hpp"
+#include "support/scratch_directory.hpp"
 
 extern char** environ;
 
@@ -29,15 +30,8 @@ using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path directory = fs::temp_directory_path() / ("bondline-serve-cli-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(directory);
-  fs::create_directories(directory);
-  return directory;
-}
-
 TEST(ServeCliTest, GivenAFreePortThenItPrintsOneLineServesHealthAndStopsCleanlyOnSigterm) {
-  const fs::path directory = scratch("smoke");
+  const ScratchDirectory directory("smoke");
   const std::string journal = (directory / "journal.sqlite").string();
   int out[2];
   ASSERT_EQ(pipe(out), 0);
@@ -84,11 +78,10 @@ TEST(ServeCliTest, GivenAFreePortThenItPrintsOneLineServesHealthAndStopsCleanlyO
   EXPECT_EQ(fgets(line, sizeof line, stream), nullptr) << "exactly one line on stdout, got another: " << line;
   fclose(stream);
   EXPECT_TRUE(fs::exists(journal));
-  fs::remove_all(directory);
 }
 
 TEST(ServeCliTest, GivenBadInputThenExit2NamesTheFlagAndNothingIsCreated) {
-  const fs::path directory = scratch("bad");
+  const ScratchDirectory directory("bad");
   const std::string journal = " --journal " + (directory / "journal.sqlite").string();
   struct Case {
     std::string arguments;
@@ -124,7 +117,6 @@ TEST(ServeCliTest, GivenBadInputThenExit2NamesTheFlagAndNothingIsCreated) {
   EXPECT_EQ(taken.exit_code, 2) << taken.output;
   EXPECT_THAT(taken.output, HasSubstr("--listen 127.0.0.1:" + port + ": cannot bind"));
   EXPECT_FALSE(fs::exists(directory / "journal.sqlite"));
-  fs::remove_all(directory);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bondline/core/random.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::image_io {
 namespace {
@@ -35,12 +36,6 @@ const std::vector<std::uint8_t> kGrey16Png = {
 
 class PngFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::filesystem::remove_all(directory_);
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
-
   std::string path(const std::string& name) const { return (directory_ / name).string(); }
   void writeBytes(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
     std::ofstream file(path(name), std::ios::binary);
@@ -66,9 +61,7 @@ class PngFileTest : public ::testing::Test {
     return image;
   }
 
-  std::filesystem::path directory_ =
-      std::filesystem::temp_directory_path() /
-      ("bondline_png_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  const testing::ScratchDirectory directory_;
 };
 
 TEST_F(PngFileTest, GivenEveryLayoutThenAWriteAndReadRoundTripIsExact) {

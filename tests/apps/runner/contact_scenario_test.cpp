@@ -1,8 +1,6 @@
 // The contact scenarios in the ODE world, end to end (shortened holds).
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +10,7 @@
 
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::runner {
 namespace {
@@ -83,8 +82,7 @@ TEST(ContactScenarioTest, GivenGirderUndersideAt68DegreesWhenPressingThenForceSe
 // 1e2..1e5 N/m, with the same controller, each meeting the contact goals; the
 // sweep's summary has one line per run.
 TEST(ContactScenarioTest, GivenTheStiffnessSweepThenTheSameControllerHoldsTheForceOnEveryWall) {
-  const auto folder = std::filesystem::temp_directory_path() / ("bondline_test_stiffness_sweep_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(folder);
+  const testing::ScratchDirectory folder;
   RunOptions options;
   options.output_directory = folder.string();
   const SweepReport sweep = runSweep(shortened("stiffness_sweep.yaml", 10.0), options);
@@ -111,7 +109,6 @@ TEST(ContactScenarioTest, GivenTheStiffnessSweepThenTheSameControllerHoldsTheFor
   EXPECT_EQ(rows, 4);
   EXPECT_TRUE(std::filesystem::exists(folder / "sweep_stiffness.gp"));
   EXPECT_TRUE(std::filesystem::exists(folder / "stiffness_1000" / "run.json"));
-  std::filesystem::remove_all(folder);
 }
 
 class NoiseSeedTest : public ::testing::TestWithParam<int> {};

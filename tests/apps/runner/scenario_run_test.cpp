@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/scratch_directory.hpp"
+
 namespace bondline::runner {
 namespace {
 
@@ -36,8 +38,10 @@ std::string readFile(const std::filesystem::path& path) {
   return buffer.str();
 }
 
+// This process's scratch directory (removed at exit): one run folder per name.
 std::filesystem::path scratch(const std::string& name) {
-  const auto path = std::filesystem::temp_directory_path() / ("bondline_test_" + name);
+  static const testing::ScratchDirectory directory;
+  const auto path = directory / name;
   std::filesystem::remove_all(path);
   return path;
 }

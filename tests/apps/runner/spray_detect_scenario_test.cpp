@@ -11,11 +11,16 @@
 
 #include "bondline/image_io/png_file.hpp"
 #include "bondline/runner/scenario_run.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::runner {
 namespace {
 
-std::string runDirectory() { return (std::filesystem::temp_directory_path() / "bondline_spray_detect_test").string(); }
+// This process's scratch directory (removed at exit).
+std::string runDirectory() {
+  static const testing::ScratchDirectory directory;
+  return directory.string();
+}
 
 void expectTheGoals(const RunReport& report) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
@@ -89,7 +94,6 @@ void expectTheFiles(const RunReport& report) {
 
 // One run (3 s of wall time) checked three ways.
 TEST(SprayDetectScenarioTest, GivenTheSurveyPassThenTheGoalsHoldAndTheReportAndFilesAreComplete) {
-  std::filesystem::remove_all(runDirectory());
   const ScenarioParameters scenario =
       loadScenarioFile(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/spray_detect.yaml");
   RunOptions options;
@@ -110,7 +114,6 @@ TEST(SprayDetectScenarioTest, GivenTheSurveyPassThenTheGoalsHoldAndTheReportAndF
     SCOPED_TRACE("files");
     expectTheFiles(report);
   }
-  std::filesystem::remove_all(runDirectory());
 }
 
 }  // namespace

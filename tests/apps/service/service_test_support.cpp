@@ -1,9 +1,6 @@
 #include "apps/service/service_test_support.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -34,22 +31,6 @@ std::uint32_t claimTestDomain() {
   if (!claim) throw std::runtime_error("no free DDS test domain id in 100..229");
   return claim->id();
 }
-
-ScratchDirectory::ScratchDirectory(const std::string& name) {
-  static int sequence = 0;
-  directory_ = (std::filesystem::temp_directory_path() /
-                ("bondline-" + name + "-" + std::to_string(getpid()) + "-" + std::to_string(++sequence)))
-                   .string();
-  std::filesystem::remove_all(directory_);
-  std::filesystem::create_directories(directory_);
-}
-
-ScratchDirectory::~ScratchDirectory() {
-  std::error_code ignored;
-  std::filesystem::remove_all(directory_, ignored);
-}
-
-std::string ScratchDirectory::path(const std::string& file) const { return directory_ + "/" + file; }
 
 std::string writeShortCureScenario(const std::string& path, double cure_s) {
   std::ifstream source(std::string(BONDLINE_SOURCE_DIR) + "/configs/scenarios/bridge_mission.yaml");

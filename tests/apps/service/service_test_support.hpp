@@ -14,6 +14,7 @@
 
 #include "bondline/api/http_client.hpp"
 #include "apps/service/bondline_process.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::testing {
 
@@ -25,19 +26,6 @@ bool pollFor(const std::function<bool()>& done, double timeout_s,
 // A DDS domain id of this test process's own (100..229, see bus::DomainClaim),
 // held until the process exits; the processes a test starts are handed it.
 std::uint32_t claimTestDomain();
-
-// A fresh directory for one test's journal and files, removed on destruction.
-class ScratchDirectory {
- public:
-  explicit ScratchDirectory(const std::string& name);
-  ~ScratchDirectory();
-  ScratchDirectory(const ScratchDirectory&) = delete;
-  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
-  std::string path(const std::string& file) const;
-
- private:
-  std::string directory_;
-};
 
 // The embedded bridge_mission scenario with a resin that cures in `cure_s`
 // (the world's bond) -- so a mission with that cure forms its bond in CI

@@ -19,6 +19,7 @@
 #include "apps/service/bondline_process.hpp"
 #include "apps/service/service_test_support.hpp"
 #include "support/run_bondline.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::testing {
 namespace {
@@ -143,8 +144,8 @@ TEST_F(SimProcessTest, GivenADurationThenTheSimStopsByItselfAfterThatMuchSimulat
 }
 
 TEST_F(SimProcessTest, GivenAUserNamedLoopbackConfigurationThenTheVehiclesAreFoundThroughIt) {
-  const std::filesystem::path config = std::filesystem::temp_directory_path() /
-                                       ("bondline-sim-dds-" + std::to_string(getpid()) + ".xml");
+  const ScratchDirectory directory;
+  const std::filesystem::path config = directory / "dds.xml";
   std::ofstream(config) << "<CycloneDDS xmlns=\"https://cdds.io/config\">\n"
                            "  <Domain Id=\"any\">\n"
                            "    <General>\n"
@@ -164,7 +165,6 @@ TEST_F(SimProcessTest, GivenAUserNamedLoopbackConfigurationThenTheVehiclesAreFou
   sim.sendSignal(SIGTERM);
   EXPECT_TRUE(sim.waitForExit(kExitTimeout_s));
   EXPECT_TRUE(sim.exitedWith(0)) << sim.describeExit();
-  std::filesystem::remove(config);
 }
 
 TEST(SimCommandInput, GivenBadFlagsOrABadScenarioThenExitTwoNamingIt) {
@@ -172,12 +172,12 @@ TEST(SimCommandInput, GivenBadFlagsOrABadScenarioThenExitTwoNamingIt) {
     std::string arguments;
     std::string named;
   };
-  const std::filesystem::path directory = std::filesystem::temp_directory_path();
-  const std::string bad_scenario = (directory / ("bondline-sim-bad-" + std::to_string(getpid()) + ".yaml")).string();
+  const ScratchDirectory directory;
+  const std::string bad_scenario = (directory / "bad.yaml").string();
   std::ofstream(bad_scenario) << "scenario:\n  name: broken\nworld:\n  step_s: -1\n";
-  const std::string no_interface = (directory / ("bondline-sim-dds-" + std::to_string(getpid()) + ".xml")).string();
+  const std::string no_interface = (directory / "no_interface.xml").string();
   std::ofstream(no_interface) << "<CycloneDDS><Domain Id=\"any\"><General/></Domain></CycloneDDS>\n";
-  const std::string other_domain = (directory / ("bondline-sim-dds7-" + std::to_string(getpid()) + ".xml")).string();
+  const std::string other_domain = (directory / "other_domain.xml").string();
   std::ofstream(other_domain) << "<CycloneDDS><Domain Id=\"7\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
                                  "</Interfaces></General></Domain></CycloneDDS>\n";
   const std::vector<Case> cases{
@@ -199,9 +199,6 @@ TEST(SimCommandInput, GivenBadFlagsOrABadScenarioThenExitTwoNamingIt) {
     EXPECT_NE(result.output.find(c.named), std::string::npos) << c.arguments << "\n" << result.output;
     EXPECT_EQ(result.output.find("bondline sim:"), std::string::npos) << c.arguments << ": nothing may start";
   }
-  std::filesystem::remove(bad_scenario);
-  std::filesystem::remove(no_interface);
-  std::filesystem::remove(other_domain);
 }
 
 }  // namespace
