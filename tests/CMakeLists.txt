@@ -1,8 +1,8 @@
 include(GoogleTest)
 find_package(SQLite3 REQUIRED)
 
-# Every test's scratch directory.
-add_library(bondline_test_support STATIC support/scratch_directory.cpp)
+# Every test's way to start a child process and to get a scratch directory.
+add_library(bondline_test_support STATIC support/child_process.cpp support/scratch_directory.cpp)
 target_include_directories(bondline_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bondline_test_support PUBLIC GTest::gtest PRIVATE bondline_warnings)
 
@@ -126,7 +126,7 @@ target_compile_definitions(service_tests PRIVATE BONDLINE_FLEET_PEER="$<TARGET_F
 add_dependencies(service_tests fleet_peer bondline)
 # End to end (issue 7): bondline serve and bondline sim as real processes on
 # loopback sockets and a private DDS domain; the tests drive them over HTTP.
-target_sources(service_tests PRIVATE apps/service/bondline_process.cpp apps/service/service_test_support.cpp
+target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
   apps/service/serve_external_agents_test.cpp)
 # apps/bondline: the bondline executable as a user runs it (run, config, arm,

@@ -1,12 +1,7 @@
 #pragma once
 // Shared by the bus tests: a domain id of this process's own, waiting with a
 // bound, and the peer process the two-process tests start.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/file.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <optional>
@@ -18,8 +13,7 @@
 #include <vector>
 
 #include "bondline/bus/domain_claim.hpp"
-
-extern char** environ;
+#include "support/child_process.hpp"
 
 namespace bondline::bus::testing {
 
@@ -50,51 +44,26 @@ inline bool pollUntil(const std::function<bool()>& done, double timeout_s,
   return done();
 }
 
-// tests/bus/bus_peer.cpp as a child process; killed and reaped on destruction
-// if still running, so a failing test leaves nothing behind.
-class PeerProcess {
+// tests/bus/bus_peer.cpp as a child process (bondline::testing::ChildProcess),
+// its output in the test's; killed and reaped on destruction if still running,
+// so a failing test leaves nothing behind.
+class PeerProcess : public bondline::testing::ChildProcess {
  public:
-  explicit PeerProcess(const std::vector<std::string>& arguments) {
-    std::vector<std::string> storage{BONDLINE_BUS_PEER};
-    storage.insert(storage.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (std::string& argument : storage) argv.push_back(argument.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, BONDLINE_BUS_PEER, nullptr, nullptr, argv.data(), environ) != 0) {
-      throw std::runtime_error(std::string("posix_spawn failed for ") + BONDLINE_BUS_PEER);
-    }
-  }
-  ~PeerProcess() {
-    if (running()) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, &status_, 0);
-    }
-  }
-  PeerProcess(const PeerProcess&) = delete;
-  PeerProcess& operator=(const PeerProcess&) = delete;
+  explicit PeerProcess(const std::vector<std::string>& arguments)
+      : ChildProcess(BONDLINE_BUS_PEER, arguments, inheritedOutput()) {}
 
-  pid_t pid() const { return pid_; }
-  void killHard() { kill(pid_, SIGKILL); }
-
-  // Reaps the process if it ended within `timeout_s`; true when it did.
-  bool waitForExit(double timeout_s) {
-    return pollUntil([this] { return !running(); }, timeout_s, std::chrono::milliseconds(10));
-  }
-  bool exitedCleanly() const { return reaped_ && WIFEXITED(status_) && WEXITSTATUS(status_) == 0; }
-  bool killedBy(int signal_number) const {
-    return reaped_ && WIFSIGNALED(status_) && WTERMSIG(status_) == signal_number;
-  }
+  // SIGKILL; waitForExit reaps it.
+  void killHard() { sendSignal(SIGKILL); }
+  bool exitedCleanly() const { return exitedWith(0); }
 
  private:
-  bool running() {
-    if (reaped_) return false;
-    if (waitpid(pid_, &status_, WNOHANG) == pid_) reaped_ = true;
-    return !reaped_;
+  static bondline::testing::ChildOptions inheritedOutput() {
+    bondline::testing::ChildOptions options;
+    options.name = "bus-peer";
+    options.stdout_to = bondline::testing::ChildOptions::Stdout::inherit;
+    options.stderr_to = bondline::testing::ChildOptions::Stderr::inherit;
+    return options;
   }
-
-  pid_t pid_ = -1;
-  int status_ = 0;
-  bool reaped_ = false;
 };
 
 }  // namespace bondline::bus::testing

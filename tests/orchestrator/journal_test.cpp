@@ -17,6 +17,7 @@
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
 
 namespace bondline::orchestrator {
@@ -247,9 +248,8 @@ TEST_F(JournalTest, SecondOpenOfAJournalInUseIsRefused) {
 TEST_F(JournalTest, WriterKilledMidWriteLeavesEveryAcknowledgedWriteAndAConsistentFile) {
   int acknowledgements[2];
   ASSERT_EQ(::pipe(acknowledgements), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
+  testing::ChildProcess child = testing::ChildProcess::fork();
+  if (child.inChild()) {
     ::close(acknowledgements[0]);
     auto opened = Journal::open(path());
     if (!opened) ::_exit(3);
@@ -270,9 +270,8 @@ TEST_F(JournalTest, WriterKilledMidWriteLeavesEveryAcknowledgedWriteAndAConsiste
   std::uint64_t acknowledged = 0;
   std::uint64_t value = 0;
   while (acknowledged < 120 && ::read(acknowledgements[0], &value, sizeof value) == sizeof value) acknowledged = value;
-  ::kill(child, SIGKILL);
-  int status = 0;
-  ::waitpid(child, &status, 0);
+  child.killAndReap();
+  const int status = child.waitStatus();
   while (::read(acknowledgements[0], &value, sizeof value) == sizeof value) acknowledged = value;
   ::close(acknowledgements[0]);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the writer stopped by itself with " << WEXITSTATUS(status);

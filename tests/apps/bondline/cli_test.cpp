@@ -2,7 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "support/run_bondline.hpp"
+#include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
 
 #include <array>

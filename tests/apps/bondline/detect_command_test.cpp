@@ -10,7 +10,7 @@
 #include "bondline/image_io/png_file.hpp"
 #include "support/perception_test_support.hpp"
 #include "support/painted_bridge_scene.hpp"
-#include "support/run_bondline.hpp"
+#include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
 
 namespace bondline {

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "support/api_test_support.hpp"
-#include "support/run_bondline.hpp"
+#include "support/child_process.hpp"
 
 namespace bondline::testing {
 namespace {

@@ -7,21 +7,16 @@
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <thread>
 
 #include "bondline/api/http_client.hpp"
 #include "bondline/core/clock.hpp"
-#include "support/run_bondline.hpp"
+#include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
-
-extern char** environ;
 
 namespace bondline::testing {
 namespace {
@@ -30,29 +25,21 @@ using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 namespace fs = std::filesystem;
 
+constexpr double kLineTimeout_s = 60.0;  // process start, scenario load, world build
+constexpr double kExitTimeout_s = 30.0;
+
 TEST(ServeCliTest, GivenAFreePortThenItPrintsOneLineServesHealthAndStopsCleanlyOnSigterm) {
   const ScratchDirectory directory("smoke");
   const std::string journal = (directory / "journal.sqlite").string();
-  int out[2];
-  ASSERT_EQ(pipe(out), 0);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, out[0]);
-  std::vector<std::string> storage{BONDLINE_BINARY, "serve", "--listen", "127.0.0.1:0", "--rtf", "0",
-                                   "--journal", journal, "--quiet"};
-  std::vector<char*> argv;
-  for (std::string& argument : storage) argv.push_back(argument.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, BONDLINE_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  close(out[1]);
+  ChildOptions inherited_stderr;
+  inherited_stderr.stderr_to = ChildOptions::Stderr::inherit;
+  BondlineProcess serve("serve",
+                        {"serve", "--listen", "127.0.0.1:0", "--rtf", "0", "--journal", journal, "--quiet"},
+                        inherited_stderr);
 
-  FILE* stream = fdopen(out[0], "r");
-  char line[256] = {0};
-  ASSERT_NE(fgets(line, sizeof line, stream), nullptr) << "no line on stdout";
-  const std::string text(line);
+  const std::optional<std::string> line = serve.waitForLine("", kLineTimeout_s);
+  ASSERT_TRUE(line) << "no line on stdout";
+  const std::string text = *line + "\n";
   EXPECT_THAT(text, MatchesRegex("bondline serve: listening on 127\\.0\\.0\\.1:[0-9]+\n"));
   const auto port = static_cast<std::uint16_t>(std::stoul(text.substr(text.rfind(':') + 1)));
   api::ClientOptions options;
@@ -70,13 +57,11 @@ TEST(ServeCliTest, GivenAFreePortThenItPrintsOneLineServesHealthAndStopsCleanlyO
   EXPECT_EQ(status, 200);
   EXPECT_EQ(client.request("GET", "/v1/missions").status, 200);
 
-  kill(pid, SIGTERM);
-  int wait_status = 0;
-  ASSERT_EQ(waitpid(pid, &wait_status, 0), pid);
-  EXPECT_TRUE(WIFEXITED(wait_status)) << "ended by a signal";
-  EXPECT_EQ(WEXITSTATUS(wait_status), 0);
-  EXPECT_EQ(fgets(line, sizeof line, stream), nullptr) << "exactly one line on stdout, got another: " << line;
-  fclose(stream);
+  serve.sendSignal(SIGTERM);
+  ASSERT_TRUE(serve.waitForExit(kExitTimeout_s)) << "SIGTERM did not end serve";
+  EXPECT_TRUE(serve.exitCode().has_value()) << "ended by a signal";
+  EXPECT_EQ(serve.exitCode(), 0);
+  EXPECT_EQ(serve.stdoutText(), text) << "exactly one line on stdout, got another: " << serve.stdoutText();
   EXPECT_TRUE(fs::exists(journal));
 }
 

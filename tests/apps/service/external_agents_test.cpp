@@ -4,10 +4,6 @@
 // peer's vehicles are lost and the mission fails with that reason within 3 s;
 // a service restarted while the peer runs re-attaches the mission.
 #include <gmock/gmock.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <functional>
@@ -17,8 +13,7 @@
 #include "bondline/core/clock.hpp"
 #include "service_test_support.hpp"
 #include "bondline/service/serve.hpp"
-
-extern char** environ;
+#include "support/child_process.hpp"
 
 namespace bondline::testing {
 namespace {
@@ -29,29 +24,23 @@ using nlohmann::json;
 
 constexpr double kWallTimeout = 240.0;
 
-class FleetPeer {
+// tests/apps/service/fleet_peer.cpp as a child process, its output in the
+// test's; killed and reaped on destruction.
+class FleetPeer : public ChildProcess {
  public:
-  FleetPeer(std::uint32_t domain_id, double rtf) {
-    std::vector<std::string> storage{BONDLINE_FLEET_PEER, std::to_string(domain_id), std::to_string(rtf), "600"};
-    std::vector<char*> argv;
-    for (std::string& argument : storage) argv.push_back(argument.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, BONDLINE_FLEET_PEER, nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
-  }
-  ~FleetPeer() { killHard(); }
-  FleetPeer(const FleetPeer&) = delete;
-  FleetPeer& operator=(const FleetPeer&) = delete;
-  bool started() const { return pid_ > 0; }
-  void killHard() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGKILL);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-  }
+  FleetPeer(std::uint32_t domain_id, double rtf)
+      : ChildProcess(BONDLINE_FLEET_PEER, {std::to_string(domain_id), std::to_string(rtf), "600"}, inheritedOutput()) {}
+  bool started() const { return pid() > 0; }
+  void killHard() { killAndReap(); }
 
  private:
-  pid_t pid_ = -1;
+  static ChildOptions inheritedOutput() {
+    ChildOptions options;
+    options.name = "fleet-peer";
+    options.stdout_to = ChildOptions::Stdout::inherit;
+    options.stderr_to = ChildOptions::Stderr::inherit;
+    return options;
+  }
 };
 
 bool waitFor(const std::function<bool()>& done, double timeout_s = kWallTimeout) {

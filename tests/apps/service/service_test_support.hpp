@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bondline/api/http_client.hpp"
-#include "apps/service/bondline_process.hpp"
+#include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
 
 namespace bondline::testing {

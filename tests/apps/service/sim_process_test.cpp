@@ -16,9 +16,8 @@
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/bus/vehicle_health_monitor.hpp"
-#include "apps/service/bondline_process.hpp"
 #include "apps/service/service_test_support.hpp"
-#include "support/run_bondline.hpp"
+#include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
 
 namespace bondline::testing {
