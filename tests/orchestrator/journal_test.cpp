@@ -17,6 +17,8 @@
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_reconciliation.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/child_process.hpp"
+#include "support/scratch_directory.hpp"
 
 namespace bondline::orchestrator {
 namespace {
@@ -27,14 +29,6 @@ namespace fs = std::filesystem;
 
 class JournalTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("bondline-journal-" + std::to_string(::getpid()) + "-" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
   std::string path(const std::string& name = "journal.db") const { return (directory_ / name).string(); }
 
   static std::unique_ptr<Journal> openOrFail(const std::string& file) {
@@ -50,7 +44,7 @@ class JournalTest : public ::testing::Test {
     std::ofstream(file, std::ios::binary) << content;
   }
 
-  fs::path directory_;
+  const testing::ScratchDirectory directory_;
 };
 
 JournalMission mission(const std::string& id) {
@@ -254,9 +248,8 @@ TEST_F(JournalTest, SecondOpenOfAJournalInUseIsRefused) {
 TEST_F(JournalTest, WriterKilledMidWriteLeavesEveryAcknowledgedWriteAndAConsistentFile) {
   int acknowledgements[2];
   ASSERT_EQ(::pipe(acknowledgements), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
+  testing::ChildProcess child = testing::ChildProcess::fork();
+  if (child.inChild()) {
     ::close(acknowledgements[0]);
     auto opened = Journal::open(path());
     if (!opened) ::_exit(3);
@@ -277,9 +270,8 @@ TEST_F(JournalTest, WriterKilledMidWriteLeavesEveryAcknowledgedWriteAndAConsiste
   std::uint64_t acknowledged = 0;
   std::uint64_t value = 0;
   while (acknowledged < 120 && ::read(acknowledgements[0], &value, sizeof value) == sizeof value) acknowledged = value;
-  ::kill(child, SIGKILL);
-  int status = 0;
-  ::waitpid(child, &status, 0);
+  child.killAndReap();
+  const int status = child.waitStatus();
   while (::read(acknowledgements[0], &value, sizeof value) == sizeof value) acknowledged = value;
   ::close(acknowledgements[0]);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the writer stopped by itself with " << WEXITSTATUS(status);

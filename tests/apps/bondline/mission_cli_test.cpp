@@ -5,8 +5,8 @@
 #include <future>
 #include <thread>
 
-#include "api_test_support.hpp"
-#include "support/run_bondline.hpp"
+#include "support/api_test_support.hpp"
+#include "support/child_process.hpp"
 
 namespace bondline::testing {
 namespace {
