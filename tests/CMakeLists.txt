@@ -13,7 +13,7 @@ endfunction()
 
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp
-          core/mission_spec_test.cpp
+          core/mission_spec_test.cpp core/result_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 bondline_test(scenario_tests
   SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp

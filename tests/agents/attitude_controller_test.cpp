@@ -19,37 +19,37 @@ class AttitudeControllerTest : public ::testing::Test {
 };
 
 TEST_F(AttitudeControllerTest, GivenIdentityWhenSetpointIdentityThenZeroRate) {
-  const StepResult<Vector3> result = controller_.update(Quaternion::Identity(), Quaternion::Identity());
+  const Result<Vector3, ControlCode> result = controller_.update(Quaternion::Identity(), Quaternion::Identity());
   ASSERT_TRUE(result.ok());
-  EXPECT_EQ(result.output, Vector3::Zero());
+  EXPECT_EQ(result.value(), Vector3::Zero());
 }
 
 TEST_F(AttitudeControllerTest, GivenAttitudeOnSetpointWhenUpdatedThenZeroRate) {
   const Quaternion attitude = quaternionFromEuler(0.2, -0.3, 1.4);
-  const StepResult<Vector3> result = controller_.update(attitude, attitude);
+  const Result<Vector3, ControlCode> result = controller_.update(attitude, attitude);
   ASSERT_TRUE(result.ok());
-  EXPECT_NEAR(result.output.norm(), 0.0, 1e-12);
+  EXPECT_NEAR(result.value().norm(), 0.0, 1e-12);
 }
 
 TEST_F(AttitudeControllerTest, GivenLevelWhenSmallRollErrorThenRollRateProportional) {
   for (const double error : {0.1, -0.1}) {
-    const StepResult<Vector3> result = controller_.update(Quaternion::Identity(), aboutAxis(error, Vector3::UnitX()));
+    const Result<Vector3, ControlCode> result = controller_.update(Quaternion::Identity(), aboutAxis(error, Vector3::UnitX()));
     ASSERT_TRUE(result.ok());
-    EXPECT_NEAR(result.output.x(), 2.0 * parameters_.attitude_gain.x() * std::sin(error / 2.0), 1e-12);
-    EXPECT_NEAR(result.output.x(), parameters_.attitude_gain.x() * error, 1e-3);
-    EXPECT_GT(result.output.x() * error, 0.0);
-    EXPECT_NEAR(result.output.y(), 0.0, 1e-12);
-    EXPECT_NEAR(result.output.z(), 0.0, 1e-12);
+    EXPECT_NEAR(result.value().x(), 2.0 * parameters_.attitude_gain.x() * std::sin(error / 2.0), 1e-12);
+    EXPECT_NEAR(result.value().x(), parameters_.attitude_gain.x() * error, 1e-3);
+    EXPECT_GT(result.value().x() * error, 0.0);
+    EXPECT_NEAR(result.value().y(), 0.0, 1e-12);
+    EXPECT_NEAR(result.value().z(), 0.0, 1e-12);
   }
 }
 
 TEST_F(AttitudeControllerTest, GivenLevelWhenSmallPitchOrYawErrorThenThatAxisRate) {
   for (int axis = 1; axis < 3; ++axis) {
     const Vector3 unit = Vector3::Unit(axis);
-    const StepResult<Vector3> result = controller_.update(Quaternion::Identity(), aboutAxis(-0.05, unit));
+    const Result<Vector3, ControlCode> result = controller_.update(Quaternion::Identity(), aboutAxis(-0.05, unit));
     ASSERT_TRUE(result.ok());
-    EXPECT_NEAR(result.output[axis], 2.0 * parameters_.attitude_gain[axis] * std::sin(-0.025), 1e-12);
-    EXPECT_NEAR((result.output - result.output[axis] * unit).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(result.value()[axis], 2.0 * parameters_.attitude_gain[axis] * std::sin(-0.025), 1e-12);
+    EXPECT_NEAR((result.value() - result.value()[axis] * unit).norm(), 0.0, 1e-12);
   }
 }
 
@@ -57,25 +57,25 @@ TEST_F(AttitudeControllerTest, GivenYawedVehicleWhenRollErrorInBodyFrameThenBody
   // The error is expressed in the body frame: heading must not leak into roll/pitch.
   const Quaternion attitude = aboutAxis(kPi / 2.0, Vector3::UnitZ());
   const Quaternion setpoint = attitude * aboutAxis(0.1, Vector3::UnitX());
-  const StepResult<Vector3> result = controller_.update(attitude, setpoint);
+  const Result<Vector3, ControlCode> result = controller_.update(attitude, setpoint);
   ASSERT_TRUE(result.ok());
-  EXPECT_NEAR(result.output.x(), 2.0 * parameters_.attitude_gain.x() * std::sin(0.05), 1e-12);
-  EXPECT_NEAR(result.output.y(), 0.0, 1e-12);
-  EXPECT_NEAR(result.output.z(), 0.0, 1e-12);
+  EXPECT_NEAR(result.value().x(), 2.0 * parameters_.attitude_gain.x() * std::sin(0.05), 1e-12);
+  EXPECT_NEAR(result.value().y(), 0.0, 1e-12);
+  EXPECT_NEAR(result.value().z(), 0.0, 1e-12);
 }
 
 TEST_F(AttitudeControllerTest, GivenLargeErrorWhenUpdatedThenRateSaturatesAtMaxRate) {
-  const StepResult<Vector3> roll = controller_.update(Quaternion::Identity(), aboutAxis(1.5, Vector3::UnitX()));
+  const Result<Vector3, ControlCode> roll = controller_.update(Quaternion::Identity(), aboutAxis(1.5, Vector3::UnitX()));
   ASSERT_TRUE(roll.ok());
-  EXPECT_DOUBLE_EQ(roll.output.x(), parameters_.max_rate.x());
-  const StepResult<Vector3> pitch = controller_.update(Quaternion::Identity(), aboutAxis(-1.5, Vector3::UnitY()));
-  EXPECT_DOUBLE_EQ(pitch.output.y(), -parameters_.max_rate.y());
-  const StepResult<Vector3> yaw = controller_.update(Quaternion::Identity(), aboutAxis(2.5, Vector3::UnitZ()));
-  EXPECT_DOUBLE_EQ(yaw.output.z(), parameters_.max_rate.z());
+  EXPECT_DOUBLE_EQ(roll.value().x(), parameters_.max_rate.x());
+  const Result<Vector3, ControlCode> pitch = controller_.update(Quaternion::Identity(), aboutAxis(-1.5, Vector3::UnitY()));
+  EXPECT_DOUBLE_EQ(pitch.value().y(), -parameters_.max_rate.y());
+  const Result<Vector3, ControlCode> yaw = controller_.update(Quaternion::Identity(), aboutAxis(2.5, Vector3::UnitZ()));
+  EXPECT_DOUBLE_EQ(yaw.value().z(), parameters_.max_rate.z());
   // Any attitude error: every axis within its limit.
-  const StepResult<Vector3> mixed =
+  const Result<Vector3, ControlCode> mixed =
       controller_.update(quaternionFromEuler(-1.0, 0.5, 2.0), quaternionFromEuler(1.2, -0.7, -2.5));
-  for (int axis = 0; axis < 3; ++axis) EXPECT_LE(std::abs(mixed.output[axis]), parameters_.max_rate[axis]);
+  for (int axis = 0; axis < 3; ++axis) EXPECT_LE(std::abs(mixed.value()[axis]), parameters_.max_rate[axis]);
 }
 
 TEST_F(AttitudeControllerTest, GivenNegatedSetpointQuaternionWhenUpdatedThenSameRate) {
@@ -83,21 +83,21 @@ TEST_F(AttitudeControllerTest, GivenNegatedSetpointQuaternionWhenUpdatedThenSame
   const Quaternion setpoint = quaternionFromEuler(-0.1, 0.15, 0.6);
   Quaternion negated = setpoint;
   negated.coeffs() *= -1.0;
-  const Vector3 direct = controller_.update(attitude, setpoint).output;
+  const Vector3 direct = controller_.update(attitude, setpoint).value();
   EXPECT_GT(direct.norm(), 0.1);
-  EXPECT_TRUE(controller_.update(attitude, negated).output.isApprox(direct, 1e-12));
+  EXPECT_TRUE(controller_.update(attitude, negated).value().isApprox(direct, 1e-12));
   Quaternion negated_attitude = attitude;
   negated_attitude.coeffs() *= -1.0;
-  EXPECT_TRUE(controller_.update(negated_attitude, setpoint).output.isApprox(direct, 1e-12));
+  EXPECT_TRUE(controller_.update(negated_attitude, setpoint).value().isApprox(direct, 1e-12));
 }
 
 TEST_F(AttitudeControllerTest, GivenErrorBeyondHalfTurnWhenUpdatedThenTurnsTheShortWay) {
   // 350 degrees of yaw is 10 degrees the other way.
-  const StepResult<Vector3> result =
+  const Result<Vector3, ControlCode> result =
       controller_.update(Quaternion::Identity(), aboutAxis(350.0 * kPi / 180.0, Vector3::UnitZ()));
   ASSERT_TRUE(result.ok());
-  EXPECT_NEAR(result.output.z(), 2.0 * parameters_.attitude_gain.z() * std::sin(-5.0 * kPi / 180.0), 1e-12);
-  EXPECT_LT(result.output.z(), 0.0);
+  EXPECT_NEAR(result.value().z(), 2.0 * parameters_.attitude_gain.z() * std::sin(-5.0 * kPi / 180.0), 1e-12);
+  EXPECT_LT(result.value().z(), 0.0);
 }
 
 TEST_F(AttitudeControllerTest, GivenUnnormalisedQuaternionsWhenUpdatedThenSameAsNormalised) {
@@ -108,20 +108,20 @@ TEST_F(AttitudeControllerTest, GivenUnnormalisedQuaternionsWhenUpdatedThenSameAs
   Quaternion scaled_attitude = attitude;
   scaled_attitude.coeffs() *= 0.5;
   EXPECT_TRUE(controller_.update(scaled_attitude, scaled_setpoint)
-                  .output.isApprox(controller_.update(attitude, setpoint).output, 1e-12));
+                  .value().isApprox(controller_.update(attitude, setpoint).value(), 1e-12));
 }
 
 TEST_F(AttitudeControllerTest, GivenNonFiniteOrZeroQuaternionWhenUpdatedThenRejected) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Quaternion bad(nan, 0.0, 0.0, 0.0);
-  const StepResult<Vector3> bad_attitude = controller_.update(bad, Quaternion::Identity());
-  EXPECT_EQ(bad_attitude.status, ControlStatus::non_finite_input);
-  EXPECT_EQ(bad_attitude.output, Vector3::Zero());
-  EXPECT_EQ(controller_.update(Quaternion::Identity(), bad).status, ControlStatus::non_finite_input);
+  const Result<Vector3, ControlCode> bad_attitude = controller_.update(bad, Quaternion::Identity());
+  EXPECT_EQ(bad_attitude.code(), ControlCode::non_finite_input);
+  EXPECT_EQ(bad_attitude.value(), Vector3::Zero());
+  EXPECT_EQ(controller_.update(Quaternion::Identity(), bad).code(), ControlCode::non_finite_input);
   const Quaternion infinite(1.0, std::numeric_limits<double>::infinity(), 0.0, 0.0);
-  EXPECT_EQ(controller_.update(Quaternion::Identity(), infinite).status, ControlStatus::non_finite_input);
+  EXPECT_EQ(controller_.update(Quaternion::Identity(), infinite).code(), ControlCode::non_finite_input);
   const Quaternion zero(0.0, 0.0, 0.0, 0.0);
-  EXPECT_EQ(controller_.update(zero, Quaternion::Identity()).status, ControlStatus::non_finite_input);
+  EXPECT_EQ(controller_.update(zero, Quaternion::Identity()).code(), ControlCode::non_finite_input);
 }
 
 }  // namespace

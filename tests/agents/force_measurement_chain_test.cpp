@@ -19,12 +19,12 @@ Quaternion about(const Vector3& axis, double angle) { return Quaternion(Eigen::A
 // Feeds the same reading `samples` times and returns the last output.
 FilteredForce feed(ForceMeasurementChain& chain, const Vector3& force, int samples,
                    const Quaternion& orientation = kLevel) {
-  StepResult<FilteredForce> result;
+  Result<FilteredForce, ControlCode> result;
   for (int i = 0; i < samples; ++i) {
     result = chain.update(force, orientation, kDt);
     EXPECT_TRUE(result.ok());
   }
-  return result.output;
+  return result.value();
 }
 
 class ForceMeasurementChainTest : public ::testing::Test {
@@ -46,7 +46,7 @@ TEST_F(ForceMeasurementChainTest, GivenSettledForceWhenSingleSample100NewtonSpik
   const Vector3 spike = base + Vector3::Constant(100.0);
   double worst = 0.0;
   for (int i = 0; i < 200; ++i) {
-    const Vector3 tool = chain_.update(i == 0 ? spike : base, kLevel, kDt).output.tool;
+    const Vector3 tool = chain_.update(i == 0 ? spike : base, kLevel, kDt).value().tool;
     worst = std::max(worst, (tool - base).cwiseQuotient(base).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 0.01);
@@ -58,7 +58,7 @@ TEST_F(ForceMeasurementChainTest, GivenStepWhenFilteredThenCrosses63PercentAfter
   // Output k samples after the step (k = 0 is the first sample at the new value).
   std::vector<double> response;
   for (int k = 0; k < 400; ++k) {
-    response.push_back(chain_.update(Vector3(step, 0.0, 0.0), kLevel, kDt).output.tool.x());
+    response.push_back(chain_.update(Vector3(step, 0.0, 0.0), kLevel, kDt).value().tool.x());
   }
 
   // The median (21) holds the old value until 11 of its samples are new: it
@@ -107,7 +107,7 @@ TEST_F(ForceMeasurementChainTest, GivenConstantSensorOffsetWhenZeroedThenItIsRem
   ASSERT_TRUE(chain_.zero());
   EXPECT_NEAR((chain_.offset() - offset).norm(), 0.0, 1e-9);
   // Still reading only the offset: no decaying step, zero from the first sample.
-  for (int i = 0; i < 100; ++i) EXPECT_NEAR(chain_.update(offset, kLevel, kDt).output.tool.norm(), 0.0, 1e-9);
+  for (int i = 0; i < 100; ++i) EXPECT_NEAR(chain_.update(offset, kLevel, kDt).value().tool.norm(), 0.0, 1e-9);
   // A real contact force on top of the offset is reported without it.
   const Vector3 contact(4.0, 0.0, -1.0);
   const FilteredForce output = feed(chain_, offset + contact, 2000);  // 40 T
@@ -121,13 +121,13 @@ TEST_F(ForceMeasurementChainTest, GivenAVibratingSensorWhenZeroedThenTheOutputSt
   // The airframe shakes the tool at 80 Hz by +-1 N around a 0.4 N offset.
   const auto raw = [](int i) { return Vector3(0.4 + std::sin(2.0 * 3.141592653589793 * 80.0 * kDt * i), 0.0, 0.0); };
   int i = 0;
-  for (; i < 1000; ++i) chain_.update(raw(i), kLevel, kDt);
+  for (; i < 1000; ++i) ASSERT_TRUE(chain_.update(raw(i), kLevel, kDt).ok());
   const double filtered_before = std::abs(chain_.latest().tool.x() - 0.4);
   ASSERT_TRUE(chain_.zero());
   EXPECT_NEAR(chain_.latest().tool.norm(), 0.0, 1e-12);
   // Right after the zero the output stays as small as the filtered ripple was.
   double largest = 0.0;
-  for (int k = 0; k < 50; ++k, ++i) largest = std::max(largest, std::abs(chain_.update(raw(i), kLevel, kDt).output.tool.x()));
+  for (int k = 0; k < 50; ++k, ++i) largest = std::max(largest, std::abs(chain_.update(raw(i), kLevel, kDt).value().tool.x()));
   EXPECT_LT(largest, filtered_before + 0.05);
   EXPECT_LT(largest, 0.2);  // a restarted chain passes the first raw sample: up to 1 N
 }
@@ -143,21 +143,21 @@ TEST_F(ForceMeasurementChainTest, GivenNonFiniteInputOrBadDtWhenUpdatedThenRejec
   feed(twin, Vector3(1.0, 2.0, 3.0), 30);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(chain_.update(Vector3(nan, 0.0, 0.0), kLevel, kDt).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(chain_.update(Vector3(0.0, inf, 0.0), kLevel, kDt).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(chain_.update(Vector3::Zero(), Quaternion(nan, 0.0, 0.0, 0.0), kDt).status,
-            ControlStatus::non_finite_input);
-  EXPECT_EQ(chain_.update(Vector3::Zero(), Quaternion(0.0, 0.0, 0.0, 0.0), kDt).status,
-            ControlStatus::non_finite_input);
-  EXPECT_EQ(chain_.update(Vector3::Zero(), kLevel, 0.0).status, ControlStatus::non_positive_dt);
-  EXPECT_EQ(chain_.update(Vector3::Zero(), kLevel, -kDt).status, ControlStatus::non_positive_dt);
-  EXPECT_EQ(chain_.update(Vector3::Zero(), kLevel, nan).status, ControlStatus::non_positive_dt);
-  const StepResult<FilteredForce> rejected = chain_.update(Vector3(nan, 0.0, 0.0), kLevel, kDt);
-  EXPECT_EQ(rejected.output.tool, twin.latest().tool);  // the previous output comes back
+  EXPECT_EQ(chain_.update(Vector3(nan, 0.0, 0.0), kLevel, kDt).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(chain_.update(Vector3(0.0, inf, 0.0), kLevel, kDt).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(chain_.update(Vector3::Zero(), Quaternion(nan, 0.0, 0.0, 0.0), kDt).code(),
+            ControlCode::non_finite_input);
+  EXPECT_EQ(chain_.update(Vector3::Zero(), Quaternion(0.0, 0.0, 0.0, 0.0), kDt).code(),
+            ControlCode::non_finite_input);
+  EXPECT_EQ(chain_.update(Vector3::Zero(), kLevel, 0.0).code(), ControlCode::non_positive_dt);
+  EXPECT_EQ(chain_.update(Vector3::Zero(), kLevel, -kDt).code(), ControlCode::non_positive_dt);
+  EXPECT_EQ(chain_.update(Vector3::Zero(), kLevel, nan).code(), ControlCode::non_positive_dt);
+  const Result<FilteredForce, ControlCode> rejected = chain_.update(Vector3(nan, 0.0, 0.0), kLevel, kDt);
+  EXPECT_EQ(rejected.value().tool, twin.latest().tool);  // the previous output comes back
   // After the rejections both chains still produce identical outputs.
   for (int i = 0; i < 50; ++i) {
     const Vector3 sample(std::sin(0.1 * i), 2.0, -1.0);
-    EXPECT_EQ(chain_.update(sample, kLevel, kDt).output.tool, twin.update(sample, kLevel, kDt).output.tool);
+    EXPECT_EQ(chain_.update(sample, kLevel, kDt).value().tool, twin.update(sample, kLevel, kDt).value().tool);
   }
 }
 
@@ -167,7 +167,7 @@ TEST(ForceMeasurementChainWindowTest, GivenFewerSamplesThanWindowWhenFilteredThe
   const double inputs[] = {1.0, 9.0, 2.0, 8.0, 3.0, 100.0, 4.0};
   const double expected[] = {1.0, 5.0, 2.0, 5.0, 3.0, 8.0, 4.0};  // the last two: windows {9,2,8,3,100}, {2,8,3,100,4}
   for (std::size_t i = 0; i < 7; ++i) {
-    const Vector3 output = chain.update(Vector3::Constant(inputs[i]), kLevel, kDt).output.tool;
+    const Vector3 output = chain.update(Vector3::Constant(inputs[i]), kLevel, kDt).value().tool;
     EXPECT_DOUBLE_EQ(output.x(), expected[i]) << "sample " << i;
   }
 }
@@ -178,7 +178,7 @@ TEST_F(ForceMeasurementChainTest, GivenHistoryWhenResetThenRestartsOnNextSampleA
   feed(chain_, Vector3(5.0, 5.0, 5.0), 200);
   chain_.reset();
   EXPECT_EQ(chain_.latest().tool, Vector3::Zero());
-  const Vector3 output = chain_.update(Vector3(3.0, 3.0, 3.0), kLevel, kDt).output.tool;
+  const Vector3 output = chain_.update(Vector3(3.0, 3.0, 3.0), kLevel, kDt).value().tool;
   EXPECT_NEAR((output - Vector3(2.0, 2.0, 2.0)).norm(), 0.0, 1e-9);  // no history, offset still applied
 }
 

@@ -31,9 +31,9 @@ double worstStepError(const ImpedanceParameters& parameters, double dt) {
   const double m = parameters.mass.x(), b = parameters.damping.x(), k = parameters.stiffness.x();
   double worst = 0.0;
   for (int n = 0; n * dt < 20.0; ++n) {
-    const StepResult<Vector3> result = filter.update(Vector3::Zero(), Vector3(1.0, 0.0, 0.0), Vector3::Zero(), dt);
+    const Result<Vector3, ControlCode> result = filter.update(Vector3::Zero(), Vector3(1.0, 0.0, 0.0), Vector3::Zero(), dt);
     EXPECT_TRUE(result.ok());
-    worst = std::max(worst, std::abs(result.output.x() - continuousStep(m, b, k, (n + 0.5) * dt)) * k);
+    worst = std::max(worst, std::abs(result.value().x() - continuousStep(m, b, k, (n + 0.5) * dt)) * k);
   }
   return worst;
 }
@@ -44,13 +44,13 @@ TEST(ImpedanceFilterTest, GivenConstantForceErrorWhenSettledThenOffsetIsErrorOve
   ImpedanceFilter filter(parameters);
   const Vector3 reference(1.0, -2.0, 3.0);
   const Vector3 force_reference(5.0, 2.0, -1.0), force(1.0, 3.0, 0.5);
-  StepResult<Vector3> result;
+  Result<Vector3, ControlCode> result;
   for (int n = 0; n < 6000; ++n) result = filter.update(reference, force_reference, force, kDt);  // 60 s
   ASSERT_TRUE(result.ok());
   const Vector3 error = force_reference - force;
   EXPECT_EQ(filter.forceError(), error);
   for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_NEAR(result.output[axis] - reference[axis], error[axis] / parameters.stiffness[axis], 1e-9);
+    EXPECT_NEAR(result.value()[axis] - reference[axis], error[axis] / parameters.stiffness[axis], 1e-9);
   }
 }
 
@@ -74,12 +74,14 @@ TEST(ImpedanceFilterTest, GivenNewDtWhenUpdatedThenCoefficientsFollowIt) {
   // Run at 100 Hz, then at 500 Hz: it settles to the same 1/K, and a 500 Hz
   // filter matches the continuous step (error (w dt)^2 / 12 = 1.3e-6 there).
   ImpedanceFilter filter(ImpedanceParameters{});
-  for (int n = 0; n < 100; ++n) filter.update(Vector3::Zero(), Vector3(2.0, 0.0, 0.0), Vector3::Zero(), kDt);
-  StepResult<Vector3> result;
+  for (int n = 0; n < 100; ++n) {
+    ASSERT_TRUE(filter.update(Vector3::Zero(), Vector3(2.0, 0.0, 0.0), Vector3::Zero(), kDt).ok());
+  }
+  Result<Vector3, ControlCode> result;
   for (int n = 0; n < 20000; ++n) {
     result = filter.update(Vector3::Zero(), Vector3(2.0, 0.0, 0.0), Vector3::Zero(), 0.002);
   }
-  EXPECT_NEAR(result.output.x(), 2.0 / 100.0, 1e-9);
+  EXPECT_NEAR(result.value().x(), 2.0 / 100.0, 1e-9);
   EXPECT_LT(worstStepError(ImpedanceParameters{}, 0.002), 2e-5);
 }
 
@@ -89,8 +91,8 @@ TEST(ImpedanceFilterTest, GivenErrorGainWhenUpdatedThenErrorIsScaledBeforeFilter
   for (int n = 0; n < 300; ++n) {
     const Vector3 force(std::sin(0.05 * n), 0.0, 1.0);
     const Vector3 x_scaled =
-        scaled.update(Vector3::Zero(), Vector3(2.0, 0.0, 3.0), force, kDt, Vector3(0.25, 1.0, 0.0)).output;
-    const Vector3 x_plain = plain.update(Vector3::Zero(), Vector3(2.0, 0.0, 3.0), force, kDt).output;
+        scaled.update(Vector3::Zero(), Vector3(2.0, 0.0, 3.0), force, kDt, Vector3(0.25, 1.0, 0.0)).value();
+    const Vector3 x_plain = plain.update(Vector3::Zero(), Vector3(2.0, 0.0, 3.0), force, kDt).value();
     EXPECT_NEAR(x_scaled.x(), 0.25 * x_plain.x(), 1e-15);
     EXPECT_EQ(x_scaled.z(), 0.0);
   }
@@ -103,34 +105,36 @@ TEST(ImpedanceFilterTest, GivenNonFiniteInputOrBadDtWhenUpdatedThenRejectedAndSt
   const Vector3 f_r(3.0, 0.0, 1.0), f(1.0, 0.0, 0.0);
   Vector3 last;
   for (int n = 0; n < 20; ++n) {
-    last = filter.update(Vector3::Zero(), f_r, f, kDt).output;
-    twin.update(Vector3::Zero(), f_r, f, kDt);
+    last = filter.update(Vector3::Zero(), f_r, f, kDt).value();
+    ASSERT_TRUE(twin.update(Vector3::Zero(), f_r, f, kDt).ok());
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Vector3 bad(nan, 0.0, 0.0);
-  EXPECT_EQ(filter.update(bad, f_r, f, kDt).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(filter.update(Vector3::Zero(), bad, f, kDt).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(filter.update(Vector3::Zero(), f_r, bad, kDt).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(filter.update(Vector3::Zero(), f_r, f, kDt, bad).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(filter.update(Vector3::Zero(), f_r, f, 0.0).status, ControlStatus::non_positive_dt);
-  const StepResult<Vector3> rejected = filter.update(Vector3::Zero(), f_r, f, -kDt);
-  EXPECT_EQ(rejected.status, ControlStatus::non_positive_dt);
-  EXPECT_EQ(rejected.output, last);  // the previous command comes back
+  EXPECT_EQ(filter.update(bad, f_r, f, kDt).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(filter.update(Vector3::Zero(), bad, f, kDt).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(filter.update(Vector3::Zero(), f_r, bad, kDt).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(filter.update(Vector3::Zero(), f_r, f, kDt, bad).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(filter.update(Vector3::Zero(), f_r, f, 0.0).code(), ControlCode::non_positive_dt);
+  const Result<Vector3, ControlCode> rejected = filter.update(Vector3::Zero(), f_r, f, -kDt);
+  EXPECT_EQ(rejected.code(), ControlCode::non_positive_dt);
+  EXPECT_EQ(rejected.value(), last);  // the previous command comes back
   EXPECT_EQ(filter.forceError(), twin.forceError());
   for (int n = 0; n < 20; ++n) {
-    EXPECT_EQ(filter.update(Vector3::Zero(), f_r, f, kDt).output, twin.update(Vector3::Zero(), f_r, f, kDt).output);
+    EXPECT_EQ(filter.update(Vector3::Zero(), f_r, f, kDt).value(), twin.update(Vector3::Zero(), f_r, f, kDt).value());
   }
 }
 
 TEST(ImpedanceFilterTest, GivenHistoryWhenResetThenBehavesLikeNewFilter) {
   ImpedanceFilter used(ImpedanceParameters{});
-  for (int n = 0; n < 200; ++n) used.update(Vector3::Zero(), Vector3(4.0, -1.0, 2.0), Vector3::Zero(), kDt);
+  for (int n = 0; n < 200; ++n) {
+    ASSERT_TRUE(used.update(Vector3::Zero(), Vector3(4.0, -1.0, 2.0), Vector3::Zero(), kDt).ok());
+  }
   used.reset();
   ImpedanceFilter fresh(ImpedanceParameters{});
   EXPECT_EQ(used.forceError(), Vector3::Zero());
   for (int n = 0; n < 50; ++n) {
-    EXPECT_EQ(used.update(Vector3::Ones(), Vector3(1.0, 0.0, 0.0), Vector3::Zero(), kDt).output,
-              fresh.update(Vector3::Ones(), Vector3(1.0, 0.0, 0.0), Vector3::Zero(), kDt).output);
+    EXPECT_EQ(used.update(Vector3::Ones(), Vector3(1.0, 0.0, 0.0), Vector3::Zero(), kDt).value(),
+              fresh.update(Vector3::Ones(), Vector3(1.0, 0.0, 0.0), Vector3::Zero(), kDt).value());
   }
 }
 
@@ -147,11 +151,11 @@ TEST_P(ImpedanceContactLoopTest, GivenFixedReferenceAtSurfaceWhenPressingThenSet
   double position = 0.0, error = 0.0;
   for (int n = 0; n < 3000; ++n) {  // 30 s; the slowest case (1e3 N/m, lagged) is within 1e-4 N by 10 s
     const double force = surface_stiffness * std::max(0.0, position);
-    const StepResult<Vector3> command = filter.update(Vector3::Zero(), Vector3(force_reference, 0.0, 0.0),
+    const Result<Vector3, ControlCode> command = filter.update(Vector3::Zero(), Vector3(force_reference, 0.0, 0.0),
                                                       Vector3(force, 0.0, 0.0), kDt);
     ASSERT_TRUE(command.ok());
-    position = lag > 0.0 ? position + (1.0 - std::exp(-kDt / lag)) * (command.output.x() - position)
-                         : command.output.x();
+    position = lag > 0.0 ? position + (1.0 - std::exp(-kDt / lag)) * (command.value().x() - position)
+                         : command.value().x();
     error = filter.forceError().x();
   }
   // Eq. (14) with x_r = x_e: e = f_r k / (k + k_e), the force f_r k_e / (k + k_e).

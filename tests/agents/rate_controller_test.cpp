@@ -20,18 +20,18 @@ class RateControllerTest : public ::testing::Test {
 };
 
 TEST_F(RateControllerTest, GivenLevelHoverWhenZeroErrorThenZeroTorque) {
-  const StepResult<Vector3> result = controller_.update(Vector3::Zero(), Vector3::Zero(), kDt);
+  const Result<Vector3, ControlCode> result = controller_.update(Vector3::Zero(), Vector3::Zero(), kDt);
   ASSERT_TRUE(result.ok());
-  EXPECT_NEAR(result.output.norm(), 0.0, 1e-15);
+  EXPECT_NEAR(result.value().norm(), 0.0, 1e-15);
 }
 
 TEST_F(RateControllerTest, GivenSpinningBodyWhenZeroErrorThenOnlyGyroscopicTorque) {
   const Vector3 rate(0.5, -0.3, 0.2);
-  const StepResult<Vector3> result = controller_.update(rate, rate, kDt);
+  const Result<Vector3, ControlCode> result = controller_.update(rate, rate, kDt);
   ASSERT_TRUE(result.ok());
   const Vector3 gyroscopic = rate.cross(inertia_.cwiseProduct(rate));
   EXPECT_GT(gyroscopic.norm(), 1e-4);  // the term is really exercised
-  EXPECT_TRUE(result.output.isApprox(gyroscopic, 1e-12));
+  EXPECT_TRUE(result.value().isApprox(gyroscopic, 1e-12));
 }
 
 TEST_F(RateControllerTest, GivenLevelHoverWhenRateErrorThenTorqueOpposesError) {
@@ -40,18 +40,18 @@ TEST_F(RateControllerTest, GivenLevelHoverWhenRateErrorThenTorqueOpposesError) {
       RateController controller(parameters_, inertia_);
       Vector3 setpoint = Vector3::Zero();
       setpoint[axis] = error;
-      const StepResult<Vector3> result = controller.update(Vector3::Zero(), setpoint, kDt);
+      const Result<Vector3, ControlCode> result = controller.update(Vector3::Zero(), setpoint, kDt);
       ASSERT_TRUE(result.ok());
       // The integral is updated before it is applied, so the first step carries one increment of it.
       const double expected =
           inertia_[axis] * (parameters_.rate_gain[axis] + parameters_.rate_integral_gain[axis] * kDt) * error;
-      EXPECT_NEAR(result.output[axis], expected, 1e-12 * std::abs(expected)) << "axis " << axis;
-      EXPECT_NEAR(result.output[axis], inertia_[axis] * parameters_.rate_gain[axis] * error,
+      EXPECT_NEAR(result.value()[axis], expected, 1e-12 * std::abs(expected)) << "axis " << axis;
+      EXPECT_NEAR(result.value()[axis], inertia_[axis] * parameters_.rate_gain[axis] * error,
                   1e-3 * std::abs(expected));
-      EXPECT_GT(result.output[axis] * error, 0.0);
+      EXPECT_GT(result.value()[axis] * error, 0.0);
       for (int other = 0; other < 3; ++other) {
         if (other != axis) {
-          EXPECT_NEAR(result.output[other], 0.0, 1e-15);
+          EXPECT_NEAR(result.value()[other], 0.0, 1e-15);
         }
       }
     }
@@ -84,7 +84,9 @@ TEST_F(RateControllerTest, GivenOneStepWhenUpdatedThenIntegralIsGainTimesErrorTi
 }
 
 TEST_F(RateControllerTest, GivenWoundUpIntegralWhenResetThenIntegralCleared) {
-  for (int step = 0; step < 100; ++step) controller_.update(Vector3(0.1, 0.2, 0.0), Vector3(1, 1, 1), kDt);
+  for (int step = 0; step < 100; ++step) {
+    ASSERT_TRUE(controller_.update(Vector3(0.1, 0.2, 0.0), Vector3(1, 1, 1), kDt).ok());
+  }
   ASSERT_GT(controller_.integral().norm(), 0.1);
   controller_.reset();
   EXPECT_EQ(controller_.integral(), Vector3::Zero());
@@ -92,27 +94,27 @@ TEST_F(RateControllerTest, GivenWoundUpIntegralWhenResetThenIntegralCleared) {
   RateController fresh(parameters_, inertia_);
   const Vector3 rate(0.7, -0.4, 0.1);
   const Vector3 setpoint(0.2, 0.3, -0.1);
-  EXPECT_TRUE(controller_.update(rate, setpoint, kDt).output.isApprox(fresh.update(rate, setpoint, kDt).output, 1e-12));
+  EXPECT_TRUE(controller_.update(rate, setpoint, kDt).value().isApprox(fresh.update(rate, setpoint, kDt).value(), 1e-12));
 }
 
 TEST_F(RateControllerTest, GivenRateIncreasingWhenUpdatedThenDerivativeOpposesMotion) {
   ASSERT_TRUE(controller_.update(Vector3::Zero(), Vector3::Zero(), kDt).ok());
   const Vector3 rate(0.01, 0.0, 0.0);
-  const StepResult<Vector3> result = controller_.update(rate, rate, kDt);
+  const Result<Vector3, ControlCode> result = controller_.update(rate, rate, kDt);
   ASSERT_TRUE(result.ok());
   // Zero error, so only the derivative on the measurement (and a negligible gyroscopic term) acts.
   const double expected = -inertia_.x() * parameters_.rate_derivative_gain.x() * rate.x() / kDt;
-  EXPECT_NEAR(result.output.x(), expected, 1e-12);
-  EXPECT_LT(result.output.x(), 0.0);
+  EXPECT_NEAR(result.value().x(), expected, 1e-12);
+  EXPECT_LT(result.value().x(), 0.0);
 }
 
 TEST_F(RateControllerTest, GivenSteadyRateWhenSetpointStepsThenNoDerivativeKick) {
   const Vector3 rate(0.1, 0.0, 0.0);
   ASSERT_TRUE(controller_.update(rate, rate, kDt).ok());
   const Vector3 setpoint(1.1, 0.0, 0.0);
-  const StepResult<Vector3> result = controller_.update(rate, setpoint, kDt);
+  const Result<Vector3, ControlCode> result = controller_.update(rate, setpoint, kDt);
   const double expected = inertia_.x() * (parameters_.rate_gain.x() * 1.0 + controller_.integral().x());
-  EXPECT_NEAR(result.output.x(), expected, 1e-12);
+  EXPECT_NEAR(result.value().x(), expected, 1e-12);
 }
 
 TEST_F(RateControllerTest, GivenNonFiniteInputWhenUpdatedThenRejectedAndStateUnchanged) {
@@ -120,28 +122,28 @@ TEST_F(RateControllerTest, GivenNonFiniteInputWhenUpdatedThenRejectedAndStateUnc
   const double inf = std::numeric_limits<double>::infinity();
   RateController twin(parameters_, inertia_);
   for (int step = 0; step < 10; ++step) {
-    controller_.update(Vector3(0.1, 0.0, 0.0), Vector3(0.5, 0.5, 0.5), kDt);
-    twin.update(Vector3(0.1, 0.0, 0.0), Vector3(0.5, 0.5, 0.5), kDt);
+    ASSERT_TRUE(controller_.update(Vector3(0.1, 0.0, 0.0), Vector3(0.5, 0.5, 0.5), kDt).ok());
+    ASSERT_TRUE(twin.update(Vector3(0.1, 0.0, 0.0), Vector3(0.5, 0.5, 0.5), kDt).ok());
   }
   const Vector3 integral_before = controller_.integral();
-  const StepResult<Vector3> bad_rate = controller_.update(Vector3(nan, 0.0, 0.0), Vector3::Zero(), kDt);
-  EXPECT_EQ(bad_rate.status, ControlStatus::non_finite_input);
+  const Result<Vector3, ControlCode> bad_rate = controller_.update(Vector3(nan, 0.0, 0.0), Vector3::Zero(), kDt);
+  EXPECT_EQ(bad_rate.code(), ControlCode::non_finite_input);
   EXPECT_FALSE(bad_rate.ok());
-  const StepResult<Vector3> bad_setpoint = controller_.update(Vector3::Zero(), Vector3(0.0, inf, 0.0), kDt);
-  EXPECT_EQ(bad_setpoint.status, ControlStatus::non_finite_input);
+  const Result<Vector3, ControlCode> bad_setpoint = controller_.update(Vector3::Zero(), Vector3(0.0, inf, 0.0), kDt);
+  EXPECT_EQ(bad_setpoint.code(), ControlCode::non_finite_input);
   EXPECT_EQ(controller_.integral(), integral_before);
   // The derivative memory is untouched too: the next good step matches a controller that never saw NaN.
   const Vector3 rate(0.3, 0.0, -0.1);
-  EXPECT_TRUE(controller_.update(rate, Vector3::Zero(), kDt).output.isApprox(twin.update(rate, Vector3::Zero(), kDt).output,
+  EXPECT_TRUE(controller_.update(rate, Vector3::Zero(), kDt).value().isApprox(twin.update(rate, Vector3::Zero(), kDt).value(),
                                                                              1e-12));
 }
 
 TEST_F(RateControllerTest, GivenNonPositiveDtWhenUpdatedThenRejectedAndIntegratorUnchanged) {
-  controller_.update(Vector3::Zero(), Vector3(1.0, 1.0, 1.0), kDt);
+  ASSERT_TRUE(controller_.update(Vector3::Zero(), Vector3(1.0, 1.0, 1.0), kDt).ok());
   const Vector3 integral_before = controller_.integral();
   for (const double dt : {0.0, -0.002}) {
-    const StepResult<Vector3> result = controller_.update(Vector3::Zero(), Vector3(1.0, 1.0, 1.0), dt);
-    EXPECT_EQ(result.status, ControlStatus::non_positive_dt) << "dt " << dt;
+    const Result<Vector3, ControlCode> result = controller_.update(Vector3::Zero(), Vector3(1.0, 1.0, 1.0), dt);
+    EXPECT_EQ(result.code(), ControlCode::non_positive_dt) << "dt " << dt;
     EXPECT_EQ(controller_.integral(), integral_before);
   }
   EXPECT_FALSE(controller_.update(Vector3::Zero(), Vector3::Zero(), std::numeric_limits<double>::quiet_NaN()).ok());

@@ -42,12 +42,12 @@ LoopOutcome pressAgainstSurface(double surface_stiffness, double lag, const Adap
   for (int n = 0; n * dt < kDuration; ++n) {
     const double time = n * dt;
     const Vector3 force(surface_stiffness * std::max(0.0, position), 0.0, 0.0);
-    const StepResult<Vector3> reference = adapter.update(environment, force_reference, force, dt);
-    const StepResult<Vector3> command =
-        filter.update(reference.output, force_reference, force, dt, adapter.gainScale());
+    const Result<Vector3, ControlCode> reference = adapter.update(environment, force_reference, force, dt);
+    const Result<Vector3, ControlCode> command =
+        filter.update(reference.value(), force_reference, force, dt, adapter.gainScale());
     outcome.all_ok = outcome.all_ok && reference.ok() && command.ok();
-    position = lag > 0.0 ? position + (1.0 - std::exp(-dt / lag)) * (command.output.x() - position)
-                         : command.output.x();
+    position = lag > 0.0 ? position + (1.0 - std::exp(-dt / lag)) * (command.value().x() - position)
+                         : command.value().x();
     const double error = std::abs(filter.forceError().x());
     if (error > 0.01 * kForceReference) outcome.settling_time = time;
     if (time >= kAllowedSettling) outcome.worst_late_error = std::max(outcome.worst_late_error, error);
@@ -123,10 +123,10 @@ TEST(StiffnessAdaptationTest, GivenZeroOrTinyForceReferenceWhenUpdatedThenKappaH
   const Vector3 surface(1.0, 2.0, 3.0);
   const Vector3 small(0.0, 0.04, -0.049);  // all below min_reference_force = 0.05 N
   for (int n = 0; n < 500; ++n) {
-    const StepResult<Vector3> result = adapter.update(surface, small, Vector3(3.0, -1.0, 0.5), kDt);
+    const Result<Vector3, ControlCode> result = adapter.update(surface, small, Vector3(3.0, -1.0, 0.5), kDt);
     ASSERT_TRUE(result.ok());
     EXPECT_EQ(adapter.kappa(), Vector3::Constant(2e-3));
-    EXPECT_EQ(result.output, surface + 2e-3 * small);
+    EXPECT_EQ(result.value(), surface + 2e-3 * small);
     for (int axis = 0; axis < 3; ++axis) EXPECT_FALSE(adapter.active(axis));
   }
 }
@@ -135,11 +135,15 @@ TEST(StiffnessAdaptationTest, GivenActiveAxisWhenReferenceDropsAndReturnsThenRes
   const AdaptationParameters adaptation;
   StiffnessAdaptation adapter(adaptation, ImpedanceParameters{});
   const Vector3 reference(2.0, 0.0, 0.0);
-  for (int n = 0; n < 300; ++n) adapter.update(Vector3::Zero(), reference, Vector3(0.5, 0.0, 0.0), kDt);
+  for (int n = 0; n < 300; ++n) {
+    ASSERT_TRUE(adapter.update(Vector3::Zero(), reference, Vector3(0.5, 0.0, 0.0), kDt).ok());
+  }
   ASSERT_TRUE(adapter.active(0));
   const double adapted = adapter.kappa().x();
   ASSERT_GT(adapted, 0.0);
-  for (int n = 0; n < 100; ++n) adapter.update(Vector3::Zero(), Vector3::Zero(), Vector3(0.5, 0.0, 0.0), kDt);
+  for (int n = 0; n < 100; ++n) {
+    ASSERT_TRUE(adapter.update(Vector3::Zero(), Vector3::Zero(), Vector3(0.5, 0.0, 0.0), kDt).ok());
+  }
   EXPECT_FALSE(adapter.active(0));
   EXPECT_EQ(adapter.kappa().x(), adapted);
   // From re-activation on it must match an adapter that starts at the held kappa with no history.
@@ -148,8 +152,8 @@ TEST(StiffnessAdaptationTest, GivenActiveAxisWhenReferenceDropsAndReturnsThenRes
   StiffnessAdaptation fresh(from_held, ImpedanceParameters{});
   for (int n = 0; n < 300; ++n) {
     const Vector3 force(1.0 + 0.5 * std::sin(0.1 * n), 0.0, 0.0);
-    EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, kDt).output.x(),
-              fresh.update(Vector3::Zero(), reference, force, kDt).output.x());
+    EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, kDt).value().x(),
+              fresh.update(Vector3::Zero(), reference, force, kDt).value().x());
   }
 }
 
@@ -159,22 +163,22 @@ TEST(StiffnessAdaptationTest, GivenNonFiniteInputOrBadDtWhenUpdatedThenRejectedA
   const Vector3 reference(5.0, -3.0, 1.0), force(1.0, -1.0, 0.2);
   Vector3 last;
   for (int n = 0; n < 50; ++n) {
-    last = adapter.update(Vector3::Zero(), reference, force, kDt).output;
-    twin.update(Vector3::Zero(), reference, force, kDt);
+    last = adapter.update(Vector3::Zero(), reference, force, kDt).value();
+    ASSERT_TRUE(twin.update(Vector3::Zero(), reference, force, kDt).ok());
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Vector3 bad(0.0, nan, 0.0);
-  EXPECT_EQ(adapter.update(bad, reference, force, kDt).status, ControlStatus::non_finite_input);
-  EXPECT_EQ(adapter.update(Vector3::Zero(), bad, force, kDt).status, ControlStatus::non_finite_input);
-  const StepResult<Vector3> rejected = adapter.update(Vector3::Zero(), reference, bad, kDt);
-  EXPECT_EQ(rejected.status, ControlStatus::non_finite_input);
-  EXPECT_EQ(rejected.output, last);
-  EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, 0.0).status, ControlStatus::non_positive_dt);
-  EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, nan).status, ControlStatus::non_positive_dt);
+  EXPECT_EQ(adapter.update(bad, reference, force, kDt).code(), ControlCode::non_finite_input);
+  EXPECT_EQ(adapter.update(Vector3::Zero(), bad, force, kDt).code(), ControlCode::non_finite_input);
+  const Result<Vector3, ControlCode> rejected = adapter.update(Vector3::Zero(), reference, bad, kDt);
+  EXPECT_EQ(rejected.code(), ControlCode::non_finite_input);
+  EXPECT_EQ(rejected.value(), last);
+  EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, 0.0).code(), ControlCode::non_positive_dt);
+  EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, nan).code(), ControlCode::non_positive_dt);
   EXPECT_EQ(adapter.kappa(), twin.kappa());
   for (int n = 0; n < 50; ++n) {
-    EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, kDt).output,
-              twin.update(Vector3::Zero(), reference, force, kDt).output);
+    EXPECT_EQ(adapter.update(Vector3::Zero(), reference, force, kDt).value(),
+              twin.update(Vector3::Zero(), reference, force, kDt).value());
   }
 }
 
@@ -193,14 +197,14 @@ TEST(StiffnessAdaptationTest, GivenKappaWhenAskedForStiffnessThenReciprocalOrInf
 TEST(StiffnessAdaptationTest, GivenNoKappaYetWhenScalingThenAssumesStiffestAllowedSurface) {
   const AdaptationParameters adaptation;
   StiffnessAdaptation adapter(adaptation, ImpedanceParameters{});
-  adapter.update(Vector3::Zero(), Vector3(5.0, 0.0, 0.0), Vector3::Zero(), kDt);
+  ASSERT_TRUE(adapter.update(Vector3::Zero(), Vector3(5.0, 0.0, 0.0), Vector3::Zero(), kDt).ok());
   const double fast_gain = adaptation.gamma2 * adaptation.weight_derivative;
   const double floor = adaptation.scheduled_loop_gain / (adaptation.max_environment_stiffness * fast_gain * kDt);
   EXPECT_DOUBLE_EQ(adapter.gainScale().x(), floor);
   AdaptationParameters unscaled = adaptation;
   unscaled.max_environment_stiffness = 0.0;
   StiffnessAdaptation paper(unscaled, ImpedanceParameters{});
-  paper.update(Vector3::Zero(), Vector3(5.0, 0.0, 0.0), Vector3::Zero(), kDt);
+  ASSERT_TRUE(paper.update(Vector3::Zero(), Vector3(5.0, 0.0, 0.0), Vector3::Zero(), kDt).ok());
   EXPECT_EQ(paper.gainScale(), Vector3::Ones());
 }
 

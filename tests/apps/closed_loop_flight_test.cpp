@@ -34,7 +34,7 @@ class ClosedLoop {
     control::FlightSetpoint setpoint;
     setpoint.translation.position = position;
     setpoint.yaw = yaw;
-    ASSERT_EQ(stack_.setFlightSetpoint(setpoint), control::ControlStatus::ok);
+    ASSERT_EQ(stack_.setFlightSetpoint(setpoint).code(), control::ControlCode::ok);
   }
 
   template <class Observer>

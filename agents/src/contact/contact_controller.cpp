@@ -21,7 +21,7 @@ void ContactController::absorbForce(const ForceTorqueSample& sample, const Quate
   last_force_time_s_ = sample.time_s;
   if (dt <= 0.0) return;
   const auto filtered = force_chain_.update(sample.force_tool, tool_orientation, dt);
-  if (filtered.ok()) measured_force_world_ = filtered.output.world;
+  if (filtered.ok()) measured_force_world_ = filtered.value().world;
 }
 
 void ContactController::zeroForceSensor() {
@@ -43,7 +43,7 @@ void ContactController::resetForceControl() {
   adaptation_.reset();
 }
 
-StepResult<ContactControlOutput> ContactController::update(const Vector3& planned_end_effector,
+Result<ContactControlOutput, ControlCode> ContactController::update(const Vector3& planned_end_effector,
                                                            const Vector3& force_reference, double beta,
                                                            const Vector3& planned_uav_position,
                                                            const Vector3& planned_joints, const Quaternion& attitude,
@@ -55,7 +55,7 @@ StepResult<ContactControlOutput> ContactController::update(const Vector3& planne
   const Vector3 reference_contact = to_contact * force_reference;
   const Vector3 measured_contact = to_contact * measured_force_world_;
   const auto reference = adaptation_.update(planned_contact, reference_contact, measured_contact, dt);
-  if (!reference.ok()) return {reference.status, {}};
+  if (!reference.ok()) return reference.status();
   // The adaptation's gain scaling protects the loop along the pressing axis.
   // Axes without a force reference keep the plain impedance of eq. (10): there
   // the tool is held by friction and the loop sees the vehicle's compliance,
@@ -64,18 +64,18 @@ StepResult<ContactControlOutput> ContactController::update(const Vector3& planne
   for (int axis = 0; axis < 3; ++axis) {
     if (adaptation_.active(axis)) error_gain[axis] = adaptation_.gainScale()[axis];
   }
-  const auto command = impedance_.update(reference.output, reference_contact, measured_contact, dt, error_gain);
-  if (!command.ok()) return {command.status, {}};
-  const Vector3 commanded = contact_frame_ * command.output;
+  const auto command = impedance_.update(reference.value(), reference_contact, measured_contact, dt, error_gain);
+  if (!command.ok()) return command.status();
+  const Vector3 commanded = contact_frame_ * command.value();
   const auto split = split_.update(planned_uav_position, attitude, planned_joints,
                                    ArmKinematics::approachAngle(planned_joints), commanded - planned_end_effector, beta);
-  if (!split.ok()) return {split.status, {}};
+  if (!split.ok()) return split.status();
   ContactControlOutput output;
-  output.uav_position = split.output.uav_position;
-  output.joints = split.output.joints;
+  output.uav_position = split.value().uav_position;
+  output.joints = split.value().joints;
   output.commanded_end_effector = commanded;
-  output.arm_limited = split.output.arm_limited;
-  return {ControlStatus::ok, output};
+  output.arm_limited = split.value().arm_limited;
+  return output;
 }
 
 }  // namespace bondline::control

@@ -80,9 +80,9 @@ flight::FlightCommand ForceControlledMotion::update(double time_s, const Vector3
       }
       const Vector3 thrust_force = force_reference + (reference > 0.0 ? force_trim_ : 0.0) * geometry_.inward;
       last_command_.setpoint.translation =
-          control::TranslationalSetpoint{output.output.uav_position, Vector3::Zero(), thrust_force / vehicle_mass_};
+          control::TranslationalSetpoint{output.value().uav_position, Vector3::Zero(), thrust_force / vehicle_mass_};
       last_command_.setpoint.yaw = geometry_.yaw;
-      last_command_.joints = output.output.joints;
+      last_command_.joints = output.value().joints;
     }
   }
   last_command_.armed = true;

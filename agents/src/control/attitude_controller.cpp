@@ -4,10 +4,10 @@
 
 namespace bondline::control {
 
-StepResult<Vector3> AttitudeController::update(const Quaternion& attitude, const Quaternion& attitude_setpoint) const {
+Result<Vector3, ControlCode> AttitudeController::update(const Quaternion& attitude, const Quaternion& attitude_setpoint) const {
   if (!attitude.coeffs().allFinite() || !attitude_setpoint.coeffs().allFinite() ||
       attitude_setpoint.norm() < 1e-6 || attitude.norm() < 1e-6) {
-    return {ControlStatus::non_finite_input, Vector3::Zero()};
+    return {failure(ControlCode::non_finite_input), Vector3::Zero()};
   }
   Quaternion error = attitude.normalized().conjugate() * attitude_setpoint.normalized();
   if (error.w() < 0.0) error.coeffs() *= -1.0;  // the short way round
@@ -16,7 +16,7 @@ StepResult<Vector3> AttitudeController::update(const Quaternion& attitude, const
   for (int axis = 0; axis < 3; ++axis) {
     rate[axis] = std::clamp(rate[axis], -parameters_.max_rate[axis], parameters_.max_rate[axis]);
   }
-  return {ControlStatus::ok, rate};
+  return rate;
 }
 
 }  // namespace bondline::control

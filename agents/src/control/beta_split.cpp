@@ -30,13 +30,13 @@ double headingOf(const Quaternion& attitude) {
 
 BetaSplit::BetaSplit(const ArmParameters& arm, double limit_margin) : kinematics_(withMargin(arm, limit_margin)) {}
 
-StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_position, const Quaternion& attitude,
+Result<BetaSplitOutput, ControlCode> BetaSplit::update(const Vector3& planned_uav_position, const Quaternion& attitude,
                                               const Vector3& planned_joints, double approach_angle,
                                               const Vector3& displacement_world, double beta) const {
   if (!planned_uav_position.allFinite() || !attitude.coeffs().allFinite() || attitude.norm() < 1e-6 ||
       !planned_joints.allFinite() || !std::isfinite(approach_angle) || !displacement_world.allFinite() ||
       !std::isfinite(beta)) {
-    return {ControlStatus::non_finite_input, {}};
+    return failure(ControlCode::non_finite_input);
   }
   beta = std::clamp(beta, 0.0, 1.0);
   const Quaternion orientation = attitude.normalized();
@@ -67,13 +67,13 @@ StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_positio
   output.uav_position =
       uav_reference.position + (target - kinematics_.endEffectorInWorld(uav_reference, solution.joints).position);
   output.arm_limited = !solution.exact;
-  return {ControlStatus::ok, output};
+  return output;
 }
 
-StepResult<BetaSplitOutput> BetaSplit::update(const Vector3& planned_uav_position, double yaw,
+Result<BetaSplitOutput, ControlCode> BetaSplit::update(const Vector3& planned_uav_position, double yaw,
                                               const Vector3& planned_joints, const Vector3& displacement_world,
                                               double beta) const {
-  if (!std::isfinite(yaw)) return {ControlStatus::non_finite_input, {}};
+  if (!std::isfinite(yaw)) return failure(ControlCode::non_finite_input);
   return update(planned_uav_position, Quaternion(Eigen::AngleAxisd(yaw, Vector3::UnitZ())), planned_joints,
                 ArmKinematics::approachAngle(planned_joints), displacement_world, beta);
 }

@@ -2,11 +2,11 @@
 
 namespace bondline::control {
 
-const char* toString(ControlStatus status) {
-  switch (status) {
-    case ControlStatus::ok: return "ok";
-    case ControlStatus::non_finite_input: return "non-finite input";
-    case ControlStatus::non_positive_dt: return "non-positive dt";
+const char* toString(ControlCode code) {
+  switch (code) {
+    case ControlCode::ok: return "ok";
+    case ControlCode::non_finite_input: return "non-finite input";
+    case ControlCode::non_positive_dt: return "non-positive dt";
   }
   return "unknown";
 }

@@ -62,20 +62,20 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
   if (vehicle.arm) joint_setpoint_ = vehicle.arm->home_pose;
 }
 
-ControlStatus FlightControlStack::setFlightSetpoint(const FlightSetpoint& setpoint) {
+Status<ControlCode> FlightControlStack::setFlightSetpoint(const FlightSetpoint& setpoint) {
   if (!setpoint.translation.position.allFinite() || !setpoint.translation.velocity.allFinite() ||
       !setpoint.translation.acceleration.allFinite() || !std::isfinite(setpoint.yaw)) {
-    return ControlStatus::non_finite_input;
+    return failure(ControlCode::non_finite_input);
   }
   setpoint_ = setpoint;
-  return ControlStatus::ok;
+  return {};
 }
 
-ControlStatus FlightControlStack::setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities) {
-  if (!joint_positions.allFinite() || !joint_velocities.allFinite()) return ControlStatus::non_finite_input;
+Status<ControlCode> FlightControlStack::setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities) {
+  if (!joint_positions.allFinite() || !joint_velocities.allFinite()) return failure(ControlCode::non_finite_input);
   joint_setpoint_ = joint_positions;
   joint_velocity_setpoint_ = joint_velocities;
-  return ControlStatus::ok;
+  return {};
 }
 
 void FlightControlStack::arm() { armed_ = true; }
@@ -98,7 +98,7 @@ const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEs
   if (has_arm_ && joint_schedule_.due(time_s, dt) && estimate.valid) {
     const auto servo = joint_servo_.update(estimate.joint_positions, estimate.joint_velocities, joint_setpoint_, dt,
                                              joint_velocity_setpoint_);
-    if (servo.ok()) command_.joint_torques = servo.output;
+    if (servo.ok()) command_.joint_torques = servo.value();
   }
   command_.armed = armed_;
   if (!armed_ || !estimate.valid) {
@@ -109,22 +109,22 @@ const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEs
     const TranslationalState state{estimate.pose.position, estimate.linear_velocity};
     const auto velocity_setpoint = position_controller_.update(state, setpoint_.translation);
     if (velocity_setpoint.ok()) {
-      const auto acceleration = velocity_controller_.update(estimate.linear_velocity, velocity_setpoint.output,
+      const auto acceleration = velocity_controller_.update(estimate.linear_velocity, velocity_setpoint.value(),
                                                             setpoint_.translation.acceleration, dt);
       if (acceleration.ok()) {
-        const auto mapped = thrust_attitude_mapping_.update(estimate.pose.orientation, acceleration.output,
+        const auto mapped = thrust_attitude_mapping_.update(estimate.pose.orientation, acceleration.value(),
                                                             setpoint_.yaw);
-        if (mapped.ok()) thrust_attitude_ = mapped.output;
+        if (mapped.ok()) thrust_attitude_ = mapped.value();
       }
     }
   }
   if (attitude_schedule_.due(time_s, dt)) {
     const auto rates = attitude_controller_.update(estimate.pose.orientation, thrust_attitude_.attitude);
-    if (rates.ok()) rate_setpoint_ = rates.output;
+    if (rates.ok()) rate_setpoint_ = rates.value();
   }
   if (rate_schedule_.due(time_s, dt)) {
     const auto torque = rate_controller_.update(estimate.angular_velocity, rate_setpoint_, dt);
-    if (torque.ok()) torque_setpoint_ = torque.output;
+    if (torque.ok()) torque_setpoint_ = torque.value();
     const AllocationResult allocation = allocator_.allocate(torque_setpoint_, thrust_attitude_.thrust);
     command_.rotor_speeds = allocation.rotor_speeds;
   }

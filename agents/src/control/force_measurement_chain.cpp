@@ -65,12 +65,12 @@ Vector3 ForceMeasurementChain::average() const {
   return sum / average_window_.count;
 }
 
-StepResult<FilteredForce> ForceMeasurementChain::update(const Vector3& force_tool, const Quaternion& tool_orientation,
+Result<FilteredForce, ControlCode> ForceMeasurementChain::update(const Vector3& force_tool, const Quaternion& tool_orientation,
                                                         double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return {ControlStatus::non_positive_dt, latest_};
+  if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), latest_};
   const double norm = tool_orientation.norm();
   if (!force_tool.allFinite() || !std::isfinite(norm) || norm < kMinQuaternionNorm) {
-    return {ControlStatus::non_finite_input, latest_};
+    return {failure(ControlCode::non_finite_input), latest_};
   }
 
   pushMedianSample(force_tool - offset_);
@@ -88,7 +88,7 @@ StepResult<FilteredForce> ForceMeasurementChain::update(const Vector3& force_too
   latest_.tool = average();
   last_orientation_ = tool_orientation.normalized();
   latest_.world = last_orientation_ * latest_.tool;
-  return {ControlStatus::ok, latest_};
+  return latest_;
 }
 
 bool ForceMeasurementChain::zero() {

@@ -15,19 +15,19 @@ TustinBiquad axisFilter(const ImpedanceParameters& parameters, int axis) {
 ImpedanceFilter::ImpedanceFilter(const ImpedanceParameters& parameters)
     : axes_{axisFilter(parameters, 0), axisFilter(parameters, 1), axisFilter(parameters, 2)} {}
 
-StepResult<Vector3> ImpedanceFilter::update(const Vector3& position_reference, const Vector3& force_reference,
+Result<Vector3, ControlCode> ImpedanceFilter::update(const Vector3& position_reference, const Vector3& force_reference,
                                             const Vector3& force, double dt, const Vector3& error_gain) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return {ControlStatus::non_positive_dt, command_};
+  if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), command_};
   if (!position_reference.allFinite() || !force_reference.allFinite() || !force.allFinite() ||
       !error_gain.allFinite()) {
-    return {ControlStatus::non_finite_input, command_};
+    return {failure(ControlCode::non_finite_input), command_};
   }
   force_error_ = force_reference - force;
   for (int axis = 0; axis < 3; ++axis) {
     const std::size_t index = static_cast<std::size_t>(axis);
     command_[axis] = position_reference[axis] + axes_[index].step(error_gain[axis] * force_error_[axis], dt);
   }
-  return {ControlStatus::ok, command_};
+  return command_;
 }
 
 void ImpedanceFilter::reset() {

@@ -8,13 +8,13 @@ namespace bondline::control {
 JointServoController::JointServoController(const JointServoParameters& parameters, const Vector3& torque_limits)
     : parameters_(parameters), torque_limits_(torque_limits) {}
 
-StepResult<Vector3> JointServoController::update(const Vector3& position, const Vector3& velocity,
+Result<Vector3, ControlCode> JointServoController::update(const Vector3& position, const Vector3& velocity,
                                                  const Vector3& position_setpoint, double dt,
                                                  const Vector3& velocity_setpoint) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return {ControlStatus::non_positive_dt, Vector3::Zero()};
+  if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), Vector3::Zero()};
   if (!position.allFinite() || !velocity.allFinite() || !position_setpoint.allFinite() ||
       !velocity_setpoint.allFinite()) {
-    return {ControlStatus::non_finite_input, Vector3::Zero()};
+    return {failure(ControlCode::non_finite_input), Vector3::Zero()};
   }
   const Vector3 error = position_setpoint - position;
   Vector3 torque;
@@ -25,7 +25,7 @@ StepResult<Vector3> JointServoController::update(const Vector3& position, const 
                                    parameters_.derivative_gain[joint] * (velocity[joint] - velocity_setpoint[joint]),
                                -torque_limits_[joint], torque_limits_[joint]);
   }
-  return {ControlStatus::ok, torque};
+  return torque;
 }
 
 void JointServoController::reset() { integral_.setZero(); }

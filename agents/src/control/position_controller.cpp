@@ -16,24 +16,23 @@ Vector3 limitHorizontalVertical(Vector3 vector, double horizontal_max, double up
 
 }  // namespace
 
-StepResult<Vector3> PositionController::update(const TranslationalState& state,
+Result<Vector3, ControlCode> PositionController::update(const TranslationalState& state,
                                                const TranslationalSetpoint& setpoint) const {
   if (!state.position.allFinite() || !state.velocity.allFinite() || !setpoint.position.allFinite() ||
       !setpoint.velocity.allFinite()) {
-    return {ControlStatus::non_finite_input, Vector3::Zero()};
+    return {failure(ControlCode::non_finite_input), Vector3::Zero()};
   }
   const Vector3 velocity_setpoint =
       setpoint.velocity + parameters_.position_gain.cwiseProduct(setpoint.position - state.position);
-  return {ControlStatus::ok,
-          limitHorizontalVertical(velocity_setpoint, parameters_.max_horizontal_speed, parameters_.max_ascent_speed,
-                                  parameters_.max_descent_speed)};
+  return limitHorizontalVertical(velocity_setpoint, parameters_.max_horizontal_speed, parameters_.max_ascent_speed,
+                                 parameters_.max_descent_speed);
 }
 
-StepResult<Vector3> VelocityController::update(const Vector3& velocity, const Vector3& velocity_setpoint,
+Result<Vector3, ControlCode> VelocityController::update(const Vector3& velocity, const Vector3& velocity_setpoint,
                                                const Vector3& acceleration_feedforward, double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return {ControlStatus::non_positive_dt, Vector3::Zero()};
+  if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), Vector3::Zero()};
   if (!velocity.allFinite() || !velocity_setpoint.allFinite() || !acceleration_feedforward.allFinite()) {
-    return {ControlStatus::non_finite_input, Vector3::Zero()};
+    return {failure(ControlCode::non_finite_input), Vector3::Zero()};
   }
   const Vector3 error = velocity_setpoint - velocity;
   if (has_previous_) {
@@ -63,7 +62,7 @@ StepResult<Vector3> VelocityController::update(const Vector3& velocity, const Ve
     const Vector3 increment = integral_ - integral_before;
     integral_ -= increment.dot(frozen_direction_) * frozen_direction_;
   }
-  return {ControlStatus::ok, limited};
+  return limited;
 }
 
 void VelocityController::freezeIntegralAlong(const Vector3& direction) {

@@ -46,11 +46,11 @@ double StiffnessAdaptation::scaleFor(double kappa, double dt) const {
   return std::min(1.0, parameters_.scheduled_loop_gain * compliance / (fast_gain * dt));
 }
 
-StepResult<Vector3> StiffnessAdaptation::update(const Vector3& environment_position, const Vector3& force_reference,
+Result<Vector3, ControlCode> StiffnessAdaptation::update(const Vector3& environment_position, const Vector3& force_reference,
                                                 const Vector3& force, double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return {ControlStatus::non_positive_dt, reference_};
+  if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), reference_};
   if (!environment_position.allFinite() || !force_reference.allFinite() || !force.allFinite()) {
-    return {ControlStatus::non_finite_input, reference_};
+    return {failure(ControlCode::non_finite_input), reference_};
   }
   const double rate_smoothing = 1.0 - std::exp(-dt / kErrorRateTimeConstant);
   for (int index = 0; index < 3; ++index) {
@@ -77,7 +77,7 @@ StepResult<Vector3> StiffnessAdaptation::update(const Vector3& environment_posit
     axis.previous_kappa_rate = kappa_rate;
   }
   reference_ = environment_position + kappa_.cwiseProduct(force_reference);
-  return {ControlStatus::ok, reference_};
+  return reference_;
 }
 
 Vector3 StiffnessAdaptation::stiffnessEstimate() const {

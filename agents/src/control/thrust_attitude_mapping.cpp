@@ -9,11 +9,11 @@ ThrustAttitudeMapping::ThrustAttitudeMapping(const PositionControlParameters& pa
                                              double max_thrust, double gravity)
     : parameters_(parameters), mass_(mass), max_thrust_(max_thrust), gravity_(gravity) {}
 
-StepResult<ThrustAttitudeSetpoint> ThrustAttitudeMapping::update(const Quaternion& attitude,
+Result<ThrustAttitudeSetpoint, ControlCode> ThrustAttitudeMapping::update(const Quaternion& attitude,
                                                                  const Vector3& acceleration_setpoint,
                                                                  double yaw_setpoint) const {
   if (!attitude.coeffs().allFinite() || !acceleration_setpoint.allFinite() || !std::isfinite(yaw_setpoint)) {
-    return {ControlStatus::non_finite_input, {}};
+    return failure(ControlCode::non_finite_input);
   }
   // Specific force the rotors must provide; never let it point down.
   Vector3 specific_force = acceleration_setpoint + Vector3(0.0, 0.0, gravity_);
@@ -38,7 +38,7 @@ StepResult<ThrustAttitudeSetpoint> ThrustAttitudeMapping::update(const Quaternio
   const double projected = mass_ * specific_force.dot(current_z);
   const double thrust = std::clamp(projected, parameters_.min_thrust_fraction * max_thrust_,
                                    parameters_.max_thrust_fraction * max_thrust_);
-  return {ControlStatus::ok, ThrustAttitudeSetpoint{Quaternion(rotation).normalized(), thrust}};
+  return ThrustAttitudeSetpoint{Quaternion(rotation).normalized(), thrust};
 }
 
 }  // namespace bondline::control

@@ -48,7 +48,7 @@ class ContactController {
   // planned_uav_position and planned_joints put it there under hover. The
   // estimated attitude corrects the arm's approach angle for the body's pitch:
   // pressing needs the vehicle tilted, and the tool must stay on the normal.
-  StepResult<ContactControlOutput> update(const Vector3& planned_end_effector, const Vector3& force_reference,
+  Result<ContactControlOutput, ControlCode> update(const Vector3& planned_end_effector, const Vector3& force_reference,
                                           double beta, const Vector3& planned_uav_position,
                                           const Vector3& planned_joints, const Quaternion& attitude, double dt);
 

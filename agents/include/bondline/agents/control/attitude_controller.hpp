@@ -9,7 +9,7 @@ namespace bondline::control {
 class AttitudeController {
  public:
   explicit AttitudeController(const AttitudeControlParameters& parameters) : parameters_(parameters) {}
-  StepResult<Vector3> update(const Quaternion& attitude, const Quaternion& attitude_setpoint) const;
+  Result<Vector3, ControlCode> update(const Quaternion& attitude, const Quaternion& attitude_setpoint) const;
 
  private:
   AttitudeControlParameters parameters_;

@@ -1,17 +1,13 @@
 #pragma once
-// Controllers return errors as values. A rejected input leaves the controller's
-// state untouched, so the caller can keep flying on the previous output.
+// What a controller can reject (core/result.hpp holds the shape). A rejected
+// input leaves the controller's state untouched and the result carries its
+// previous output, so the caller can keep flying on it.
+#include "bondline/core/result.hpp"
+
 namespace bondline::control {
 
-enum class ControlStatus { ok, non_finite_input, non_positive_dt };
+enum class ControlCode { ok, non_finite_input, non_positive_dt };
 
-template <class Output>
-struct StepResult {
-  ControlStatus status = ControlStatus::ok;
-  Output output{};
-  bool ok() const { return status == ControlStatus::ok; }
-};
-
-const char* toString(ControlStatus status);
+const char* toString(ControlCode code);
 
 }  // namespace bondline::control

@@ -54,10 +54,11 @@ class FlightControlStack {
  public:
   FlightControlStack(const VehicleParameters& vehicle, const ControllerParameters& parameters, double gravity);
 
-  // Non-finite setpoints are rejected and the previous one is kept.
-  ControlStatus setFlightSetpoint(const FlightSetpoint& setpoint);
+  // Non-finite setpoints are rejected (non_finite_input) and the previous one
+  // is kept: the caller decides what a rejection means for its task.
+  Status<ControlCode> setFlightSetpoint(const FlightSetpoint& setpoint);
   // Velocities: the reference's joint rates when following a joint trajectory.
-  ControlStatus setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities = Vector3::Zero());
+  Status<ControlCode> setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities = Vector3::Zero());
   void freezeVelocityIntegralAlong(const Vector3& direction) { velocity_controller_.freezeIntegralAlong(direction); }
   void arm();
   void disarm();  // rotors stop; joint servos keep holding

@@ -29,7 +29,7 @@ class ForceMeasurementChain {
   // force_tool: raw reading in the tool frame (N), offset not yet removed;
   // tool_orientation: rotates tool-frame vectors into the world frame (any
   // non-zero norm, it is normalised); dt: time since the previous sample (s).
-  StepResult<FilteredForce> update(const Vector3& force_tool, const Quaternion& tool_orientation, double dt);
+  Result<FilteredForce, ControlCode> update(const Vector3& force_tool, const Quaternion& tool_orientation, double dt);
 
   // Takes the current filtered tool-frame reading as sensor offset (added to
   // any earlier one) and shifts the filter stages' history by it, so the

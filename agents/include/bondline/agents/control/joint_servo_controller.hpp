@@ -10,7 +10,7 @@ namespace bondline::control {
 class JointServoController {
  public:
   JointServoController(const JointServoParameters& parameters, const Vector3& torque_limits);
-  StepResult<Vector3> update(const Vector3& position, const Vector3& velocity, const Vector3& position_setpoint,
+  Result<Vector3, ControlCode> update(const Vector3& position, const Vector3& velocity, const Vector3& position_setpoint,
                              double dt, const Vector3& velocity_setpoint = Vector3::Zero());
   void reset();
 

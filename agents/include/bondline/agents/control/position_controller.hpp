@@ -21,7 +21,7 @@ class PositionController {
  public:
   explicit PositionController(const PositionControlParameters& parameters) : parameters_(parameters) {}
   // Returns the velocity setpoint (feed-forward plus correction), within the speed limits.
-  StepResult<Vector3> update(const TranslationalState& state, const TranslationalSetpoint& setpoint) const;
+  Result<Vector3, ControlCode> update(const TranslationalState& state, const TranslationalSetpoint& setpoint) const;
 
  private:
   PositionControlParameters parameters_;
@@ -31,7 +31,7 @@ class VelocityController {
  public:
   explicit VelocityController(const PositionControlParameters& parameters) : parameters_(parameters) {}
   // Returns the acceleration setpoint, within the acceleration limits.
-  StepResult<Vector3> update(const Vector3& velocity, const Vector3& velocity_setpoint,
+  Result<Vector3, ControlCode> update(const Vector3& velocity, const Vector3& velocity_setpoint,
                              const Vector3& acceleration_feedforward, double dt);
   void reset();
   const Vector3& integral() const { return integral_; }

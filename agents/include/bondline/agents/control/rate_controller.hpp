@@ -10,7 +10,7 @@ namespace bondline::control {
 class RateController {
  public:
   RateController(const AttitudeControlParameters& parameters, const Vector3& inertia_diagonal);
-  StepResult<Vector3> update(const Vector3& rate, const Vector3& rate_setpoint, double dt);
+  Result<Vector3, ControlCode> update(const Vector3& rate, const Vector3& rate_setpoint, double dt);
   void reset();
   const Vector3& integral() const { return integral_; }
 

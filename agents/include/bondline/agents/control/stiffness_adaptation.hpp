@@ -43,7 +43,7 @@ class StiffnessAdaptation {
   // kappa and clears its filters, so re-activation starts clean.
   // Returns x_r = x_e + kappa f_r (m); a rejected update returns the previous
   // x_r and changes nothing.
-  StepResult<Vector3> update(const Vector3& environment_position, const Vector3& force_reference,
+  Result<Vector3, ControlCode> update(const Vector3& environment_position, const Vector3& force_reference,
                              const Vector3& force, double dt);
 
   const Vector3& kappa() const { return kappa_; }  // m/N

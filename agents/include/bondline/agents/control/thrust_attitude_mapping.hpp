@@ -17,7 +17,7 @@ class ThrustAttitudeMapping {
  public:
   // mass: the controller's model of the vehicle; max_thrust: all rotors at full speed.
   ThrustAttitudeMapping(const PositionControlParameters& parameters, double mass, double max_thrust, double gravity);
-  StepResult<ThrustAttitudeSetpoint> update(const Quaternion& attitude, const Vector3& acceleration_setpoint,
+  Result<ThrustAttitudeSetpoint, ControlCode> update(const Quaternion& attitude, const Vector3& acceleration_setpoint,
                                             double yaw_setpoint) const;
 
  private:
