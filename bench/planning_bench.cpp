@@ -30,7 +30,7 @@ Problem randomProblem(int dofs) {
   for (int i = 0; i < kWaypoints; ++i) {
     for (int j = 0; j < dofs; ++j) waypoints(i, j) = random.uniform(-2.0, 2.0);
   }
-  Problem problem{CubicSplinePath::fromWaypoints(waypoints).value, {}};
+  Problem problem{CubicSplinePath::fromWaypoints(waypoints).value(), {}};
   problem.limits.velocity.resize(dofs);
   problem.limits.acceleration.resize(dofs);
   for (int j = 0; j < dofs; ++j) {
@@ -47,12 +47,12 @@ void BM_Parametrise(benchmark::State& state) {
   const ToppraOptions options{static_cast<int>(state.range(1))};
   for (auto _ : state) {
     const auto result = solveToppra(problem.path, problem.limits, options);
-    benchmark::DoNotOptimize(result.value.x.data());
-    if (!result.ok()) state.SkipWithError(result.message.c_str());
+    benchmark::DoNotOptimize(result.value().x.data());
+    if (!result.ok()) state.SkipWithError(result.message().c_str());
   }
   const auto result = solveToppra(problem.path, problem.limits, options);
-  state.counters["duration_s"] = gridpointTimes(result.value).back();
-  state.counters["slowdown"] = result.value.slowdown;
+  state.counters["duration_s"] = gridpointTimes(result.value()).back();
+  state.counters["slowdown"] = result.value().slowdown;
 }
 BENCHMARK(BM_Parametrise)
     ->Args({6, 100})
@@ -67,9 +67,9 @@ void BM_Sample(benchmark::State& state) {
   const auto solution = solveToppra(problem.path, problem.limits, {static_cast<int>(state.range(1))});
   std::size_t samples = 0;
   for (auto _ : state) {
-    const auto trajectory = sampleTrajectory(problem.path, solution.value);
-    benchmark::DoNotOptimize(trajectory.value.position.data());
-    samples = trajectory.value.time.size();
+    const auto trajectory = sampleTrajectory(problem.path, solution.value());
+    benchmark::DoNotOptimize(trajectory.value().position.data());
+    samples = trajectory.value().time.size();
   }
   state.counters["samples"] = static_cast<double>(samples);
   state.counters["samples_per_s"] =

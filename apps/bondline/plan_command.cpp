@@ -272,29 +272,29 @@ int runPlanCommand(const PlanOptions& options) {
   }
   const auto path = CubicSplinePath::fromWaypoints(input.waypoints);
   if (!path.ok()) {
-    std::cerr << "error: " << options.waypoints_path << ": " << path.message << "\n";
+    std::cerr << "error: " << options.waypoints_path << ": " << path.message() << "\n";
     return kExitBadInput;
   }
   // The parametrisation alone is timed: not the files, not the sampling.
   const auto started = std::chrono::steady_clock::now();
-  const auto solution = solveToppra(path.value, input.limits, {options.gridpoints});
+  const auto solution = solveToppra(path.value(), input.limits, {options.gridpoints});
   const double solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   if (!solution.ok()) {
-    std::cerr << "error: no trajectory: " << solution.message << "\n";
-    return solution.status == PlanningStatus::invalid_input ? kExitBadInput : kExitNoPlan;
+    std::cerr << "error: no trajectory: " << solution.message() << "\n";
+    return solution.code() == PlanningCode::invalid_input ? kExitBadInput : kExitNoPlan;
   }
   const auto trajectory = sampleTrajectory(
-      path.value, solution.value, {options.sample_time, kDefaultStepRate, dofsWithRole(input.roles, DofRole::step)});
+      path.value(), solution.value(), {options.sample_time, kDefaultStepRate, dofsWithRole(input.roles, DofRole::step)});
   if (!trajectory.ok()) {
-    std::cerr << "error: " << trajectory.message << "\n";
-    return trajectory.status == PlanningStatus::invalid_input ? kExitBadInput : kExitNoPlan;
+    std::cerr << "error: " << trajectory.message() << "\n";
+    return trajectory.code() == PlanningCode::invalid_input ? kExitBadInput : kExitNoPlan;
   }
   std::optional<ModelCorrection> correction;
   if (options.model_correction) {
     const ModelCorrectionOptions& model = *options.model_correction;
     const auto columns = manipulatorDofColumns(input.names);
     if (!columns.ok()) {
-      std::cerr << "error: --model-correct: " << options.waypoints_path << ": " << columns.message << "\n";
+      std::cerr << "error: --model-correct: " << options.waypoints_path << ": " << columns.message() << "\n";
       return kExitBadInput;
     }
     const sim::SimulatedVehicleCopyFactory copies(model.step_s, model.gravity, model.seed);
@@ -302,29 +302,29 @@ int runPlanCommand(const PlanOptions& options) {
     rehearsal.passes = model.passes;
     const auto corrected =
         ModelInTheLoopCorrector(model.vehicle, model.controller, model.gravity, copies, rehearsal)
-            .correct(trajectory.value, columns.value);
+            .correct(trajectory.value(), columns.value());
     if (!corrected.ok()) {
-      std::cerr << "error: --model-correct: " << corrected.message << "\n";
-      return corrected.status == PlanningStatus::invalid_input ? kExitBadInput : kExitNoPlan;
+      std::cerr << "error: --model-correct: " << corrected.message() << "\n";
+      return corrected.code() == PlanningCode::invalid_input ? kExitBadInput : kExitNoPlan;
     }
-    correction = corrected.value;
+    correction = corrected.value();
   }
-  const SampledTrajectory& written = correction ? correction->corrected : trajectory.value;
+  const SampledTrajectory& written = correction ? correction->corrected : trajectory.value();
   if (!options.output_path.empty() && !writeTrajectory(options.output_path, input.names, written)) {
     std::cerr << "error: --out " << options.output_path << ": cannot write the file\n";
     return kExitBadInput;
   }
-  const LimitRatios ratios = maxLimitRatios(trajectory.value, input.limits);
+  const LimitRatios ratios = maxLimitRatios(trajectory.value(), input.limits);
   nlohmann::ordered_json report;
-  report["duration_s"] = trajectory.value.duration;
-  report["path_duration_s"] = trajectory.value.path_duration;
-  report["gridpoints"] = solution.value.gridpointCount();
+  report["duration_s"] = trajectory.value().duration;
+  report["path_duration_s"] = trajectory.value().path_duration;
+  report["gridpoints"] = solution.value().gridpointCount();
   report["solve_time_ms"] = solve_ms;
-  report["samples"] = trajectory.value.time.size();
+  report["samples"] = trajectory.value().time.size();
   report["sample_time_s"] = options.sample_time;
   report["max_velocity_ratio"] = ratios.velocity;
   report["max_acceleration_ratio"] = ratios.acceleration;
-  report["slowdown"] = solution.value.slowdown;
+  report["slowdown"] = solution.value().slowdown;
   report["dofs"] = input.names;
   report["planned_dofs"] = namesWithRole(input, DofRole::planned);
   report["carried_dofs"] = namesWithRole(input, DofRole::carried);

@@ -152,7 +152,7 @@ TEST_P(ImpedanceContactLoopTest, GivenFixedReferenceAtSurfaceWhenPressingThenSet
   for (int n = 0; n < 3000; ++n) {  // 30 s; the slowest case (1e3 N/m, lagged) is within 1e-4 N by 10 s
     const double force = surface_stiffness * std::max(0.0, position);
     const Result<Vector3, ControlCode> command = filter.update(Vector3::Zero(), Vector3(force_reference, 0.0, 0.0),
-                                                      Vector3(force, 0.0, 0.0), kDt);
+                                                               Vector3(force, 0.0, 0.0), kDt);
     ASSERT_TRUE(command.ok());
     position = lag > 0.0 ? position + (1.0 - std::exp(-kDt / lag)) * (command.value().x() - position)
                          : command.value().x();

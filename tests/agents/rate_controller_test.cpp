@@ -135,7 +135,7 @@ TEST_F(RateControllerTest, GivenNonFiniteInputWhenUpdatedThenRejectedAndStateUnc
   // The derivative memory is untouched too: the next good step matches a controller that never saw NaN.
   const Vector3 rate(0.3, 0.0, -0.1);
   EXPECT_TRUE(controller_.update(rate, Vector3::Zero(), kDt).value().isApprox(twin.update(rate, Vector3::Zero(), kDt).value(),
-                                                                             1e-12));
+                                                                              1e-12));
 }
 
 TEST_F(RateControllerTest, GivenNonPositiveDtWhenUpdatedThenRejectedAndIntegratorUnchanged) {

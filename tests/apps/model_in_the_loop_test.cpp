@@ -37,18 +37,18 @@ SampledTrajectory dash(const ArmParameters& arm, double distance, double speed, 
   waypoints.row(1) << distance / 2, 0.0, 2.0, 0.0, 0.0, 0.0, joints.x(), joints.y(), joints.z();
   waypoints.row(2) << distance, 0.0, 2.0, 0.0, 0.0, 0.0, joints.x(), joints.y(), joints.z();
   const auto path = CubicSplinePath::fromWaypoints(waypoints);
-  EXPECT_TRUE(path.ok()) << path.message;
+  EXPECT_TRUE(path.ok()) << path.message();
   ToppraLimits given;
   given.velocity.resize(9);
   given.acceleration.resize(9);
   given.velocity << speed, speed, 0.35, 1.0, 1.0, 0.5, 0.5, 0.5, 0.5;
   given.acceleration << acceleration, acceleration, 0.4, 1.0, 1.0, 0.3, 0.5, 0.5, 0.5;
   const ToppraLimits limits = plannedLimits(given, dofRoles(kNames, {}));
-  const auto solution = solveToppra(path.value, limits);
-  EXPECT_TRUE(solution.ok()) << solution.message;
-  const auto trajectory = sampleTrajectory(path.value, solution.value);
-  EXPECT_TRUE(trajectory.ok()) << trajectory.message;
-  return trajectory.value;
+  const auto solution = solveToppra(path.value(), limits);
+  EXPECT_TRUE(solution.ok()) << solution.message();
+  const auto trajectory = sampleTrajectory(path.value(), solution.value());
+  EXPECT_TRUE(trajectory.ok()) << trajectory.message();
+  return trajectory.value();
 }
 
 TEST(ModelInTheLoop, GivenAnAggressiveDashWhenCorrectedThenTheEndEffectorTracksItsPlanBetter) {
@@ -60,9 +60,9 @@ TEST(ModelInTheLoop, GivenAnAggressiveDashWhenCorrectedThenTheEndEffectorTracksI
   // 1.5 m/s^2 forward: the body pitches by up to ~0.26 rad.
   const SampledTrajectory plan = dash(*fixture.vehicle.arm, 4.0, 1.5, 1.5);
 
-  const auto result = corrector.correct(plan, columns.value);
-  ASSERT_TRUE(result.ok()) << result.message;
-  const ModelCorrection& correction = result.value;
+  const auto result = corrector.correct(plan, columns.value());
+  ASSERT_TRUE(result.ok()) << result.message();
+  const ModelCorrection& correction = result.value();
   const RehearsalTrace& before = correction.initial_flight;
   const RehearsalTrace& after = correction.corrected_flight;
   double max_pitch = 0.0;
@@ -85,9 +85,9 @@ TEST(ModelInTheLoop, GivenAnAggressiveDashWhenCorrectedThenTheEndEffectorTracksI
   // AND its position as well (measured: rms 0.091 -> 0.041 m)
   EXPECT_LT(after.error.rms_position_m, 0.6 * before.error.rms_position_m);
   // AND the corrected plan carries the recorded attitude and changed joints
-  const int pitch_column = columns.value.pitch;
+  const int pitch_column = columns.value().pitch;
   EXPECT_GT(correction.corrected.position.col(pitch_column).cwiseAbs().maxCoeff(), 0.15);
-  EXPECT_GT((correction.corrected.position.col(columns.value.q1) - plan.position.col(columns.value.q1))
+  EXPECT_GT((correction.corrected.position.col(columns.value().q1) - plan.position.col(columns.value().q1))
                 .cwiseAbs()
                 .maxCoeff(),
             0.05);
@@ -96,7 +96,7 @@ TEST(ModelInTheLoop, GivenAnAggressiveDashWhenCorrectedThenTheEndEffectorTracksI
 TEST(ModelInTheLoop, GivenASecondPassWhenCorrectedThenTheAttitudeUnderTheCorrectionIsUsedAndTheErrorShrinks) {
   const Fixture fixture = manipulator();
   const sim::SimulatedVehicleCopyFactory copies(0.001, 9.80665, 7);
-  const auto columns = manipulatorDofColumns(kNames).value;
+  const auto columns = manipulatorDofColumns(kNames).value();
   const SampledTrajectory plan = dash(*fixture.vehicle.arm, 4.0, 1.5, 1.5);
   RehearsalOptions one_pass;
   RehearsalOptions two_passes;
@@ -105,16 +105,16 @@ TEST(ModelInTheLoop, GivenASecondPassWhenCorrectedThenTheAttitudeUnderTheCorrect
   const auto twice =
       ModelInTheLoopCorrector(fixture.vehicle, fixture.controller, 9.80665, copies, two_passes).correct(plan, columns);
   ASSERT_TRUE(once.ok() && twice.ok());
-  EXPECT_DOUBLE_EQ(once.value.initial_flight.error.rms_orientation_rad,
-                   twice.value.initial_flight.error.rms_orientation_rad);  // the copies replay exactly
-  EXPECT_LT(twice.value.corrected_flight.error.rms_orientation_rad,
-            once.value.corrected_flight.error.rms_orientation_rad);
+  EXPECT_DOUBLE_EQ(once.value().initial_flight.error.rms_orientation_rad,
+                   twice.value().initial_flight.error.rms_orientation_rad);  // the copies replay exactly
+  EXPECT_LT(twice.value().corrected_flight.error.rms_orientation_rad,
+            once.value().corrected_flight.error.rms_orientation_rad);
 }
 
 TEST(ModelInTheLoop, GivenAPlanWithoutJointsWhenColumnsAreResolvedThenTheMissingDofsAreNamed) {
   const auto columns = manipulatorDofColumns({"x", "y", "z", "yaw"});
   ASSERT_FALSE(columns.ok());
-  EXPECT_NE(columns.message.find("q1, q2, q3"), std::string::npos) << columns.message;
+  EXPECT_NE(columns.message().find("q1, q2, q3"), std::string::npos) << columns.message();
 }
 
 TEST(ModelInTheLoop, GivenAPlanStartingOnTheGroundWhenRehearsedThenItIsRejected) {
@@ -123,8 +123,8 @@ TEST(ModelInTheLoop, GivenAPlanStartingOnTheGroundWhenRehearsedThenItIsRejected)
   const ModelInTheLoopCorrector corrector(fixture.vehicle, fixture.controller, 9.80665, copies);
   SampledTrajectory plan = dash(*fixture.vehicle.arm, 1.0, 0.5, 0.5);
   plan.position.col(2).setConstant(0.1);
-  const auto result = corrector.rehearse(plan, manipulatorDofColumns(kNames).value);
-  EXPECT_EQ(result.status, PlanningStatus::invalid_input);
+  const auto result = corrector.rehearse(plan, manipulatorDofColumns(kNames).value());
+  EXPECT_EQ(result.code(), PlanningCode::invalid_input);
 }
 
 }  // namespace

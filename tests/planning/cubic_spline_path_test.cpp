@@ -14,14 +14,14 @@ TEST(CubicSplinePathTest, GivenTwoWaypointsThenItIsTheClampedCubic) {
   Eigen::MatrixXd waypoints(2, 2);
   waypoints << 1.0, -2.0, 4.0, 0.5;
   const auto path = CubicSplinePath::fromWaypoints(waypoints);
-  ASSERT_TRUE(path.ok()) << path.message;
+  ASSERT_TRUE(path.ok()) << path.message();
   for (const double s : {0.0, 0.1, 0.37, 0.5, 0.9, 1.0}) {
     for (int j = 0; j < 2; ++j) {
       const double q0 = waypoints(0, j);
       const double d = waypoints(1, j) - q0;
-      EXPECT_NEAR(path.value.position(s)[j], q0 + d * (3 * s * s - 2 * s * s * s), 1e-12) << "s " << s;
-      EXPECT_NEAR(path.value.firstDerivative(s)[j], 6 * d * s * (1 - s), 1e-12) << "s " << s;
-      EXPECT_NEAR(path.value.secondDerivative(s)[j], d * (6 - 12 * s), 1e-12) << "s " << s;
+      EXPECT_NEAR(path.value().position(s)[j], q0 + d * (3 * s * s - 2 * s * s * s), 1e-12) << "s " << s;
+      EXPECT_NEAR(path.value().firstDerivative(s)[j], 6 * d * s * (1 - s), 1e-12) << "s " << s;
+      EXPECT_NEAR(path.value().secondDerivative(s)[j], d * (6 - 12 * s), 1e-12) << "s " << s;
     }
   }
 }
@@ -87,13 +87,13 @@ TEST(CubicSplinePathTest, GivenAConstantDofThenItsDerivativesAreExactlyZero) {
 }
 
 TEST(CubicSplinePathTest, GivenFewerThanTwoWaypointsOrNonFiniteValuesThenInvalidInput) {
-  EXPECT_EQ(CubicSplinePath::fromWaypoints(Eigen::MatrixXd::Zero(1, 3)).status, PlanningStatus::invalid_input);
-  EXPECT_EQ(CubicSplinePath::fromWaypoints(Eigen::MatrixXd::Zero(3, 0)).status, PlanningStatus::invalid_input);
+  EXPECT_EQ(CubicSplinePath::fromWaypoints(Eigen::MatrixXd::Zero(1, 3)).code(), PlanningCode::invalid_input);
+  EXPECT_EQ(CubicSplinePath::fromWaypoints(Eigen::MatrixXd::Zero(3, 0)).code(), PlanningCode::invalid_input);
   Eigen::MatrixXd waypoints = Eigen::MatrixXd::Zero(3, 2);
   waypoints(1, 1) = std::numeric_limits<double>::quiet_NaN();
   const auto result = CubicSplinePath::fromWaypoints(waypoints);
-  EXPECT_EQ(result.status, PlanningStatus::invalid_input);
-  EXPECT_NE(result.message.find("waypoint 1, DoF 1"), std::string::npos) << result.message;
+  EXPECT_EQ(result.code(), PlanningCode::invalid_input);
+  EXPECT_NE(result.message().find("waypoint 1, DoF 1"), std::string::npos) << result.message();
 }
 
 }  // namespace

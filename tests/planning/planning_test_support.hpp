@@ -33,7 +33,7 @@ inline RandomProblem randomProblem(RandomStream& random, int dofs, int waypoints
 }
 
 inline CubicSplinePath splineOf(const Eigen::MatrixXd& waypoints) {
-  return CubicSplinePath::fromWaypoints(waypoints).value;
+  return CubicSplinePath::fromWaypoints(waypoints).value();
 }
 
 // Largest |q'' x + q' u| / a_max over the limited DoFs at s, and |q'| sqrt(x) / v_max.

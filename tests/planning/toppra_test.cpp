@@ -21,8 +21,8 @@ ToppraLimits limitsOf(double velocity, double acceleration, int dofs = 1) {
 
 double durationOf(const CubicSplinePath& path, const ToppraLimits& limits, int gridpoints = 0) {
   const auto solution = solveToppra(path, limits, {gridpoints});
-  EXPECT_TRUE(solution.ok()) << solution.message;
-  return gridpointTimes(solution.value).back();
+  EXPECT_TRUE(solution.ok()) << solution.message();
+  return gridpointTimes(solution.value()).back();
 }
 
 // Known answers. With one DoF and two waypoints the clamped cubic
@@ -60,12 +60,12 @@ TEST(ToppraTest, GivenAPathThatTurnsBackThenTheDofStopsAtTheTurnAndTheDurationIs
   waypoints << 0.0, 1.0, 0.0;
   const CubicSplinePath path = testing::splineOf(waypoints);
   const auto solution = solveToppra(path, limitsOf(1.0, 0.5), {1001});
-  ASSERT_TRUE(solution.ok()) << solution.message;
+  ASSERT_TRUE(solution.ok()) << solution.message();
   const double optimum = 4.0 * std::sqrt(2.0);
-  const double duration = gridpointTimes(solution.value).back();
+  const double duration = gridpointTimes(solution.value()).back();
   EXPECT_GE(duration, optimum * (1.0 - 1e-9));
   EXPECT_LE(duration, optimum * (1.0 + 1e-3));
-  EXPECT_GT(solution.value.x[500], 0.0) << "s_dot need not vanish where q' does";
+  EXPECT_GT(solution.value().x[500], 0.0) << "s_dot need not vanish where q' does";
 }
 
 // Optimality certificate, checked from the spline, not through the planner's
@@ -84,8 +84,8 @@ TEST(ToppraTest, GivenRandomPathsThenEveryStageHasAnActiveConstraintAndTheBounds
     const auto problem = testing::randomProblem(random, dofs, count);
     const CubicSplinePath path = testing::splineOf(problem.waypoints);
     const auto result = solveToppra(path, problem.limits);
-    ASSERT_TRUE(result.ok()) << result.message;
-    const ToppraSolution& solution = result.value;
+    ASSERT_TRUE(result.ok()) << result.message();
+    const ToppraSolution& solution = result.value();
     const auto& s = solution.s;
     const auto& x = solution.x;
     const auto& k = solution.controllable_upper;
@@ -150,16 +150,16 @@ TEST(ToppraTest, GivenRandomPathsThenItNeverFailsAndTheLimitsHoldAtEverySample) 
     const auto problem = testing::randomProblem(random, dofs, count);
     const CubicSplinePath path = testing::splineOf(problem.waypoints);
     const auto solution = solveToppra(path, problem.limits);
-    ASSERT_TRUE(solution.ok()) << "trial " << trial << ": " << solution.message;
-    ASSERT_EQ(solution.value.gridpointCount(), defaultGridpoints(count));
-    for (const double x : solution.value.x) ASSERT_TRUE(std::isfinite(x) && x >= 0.0) << "trial " << trial;
-    EXPECT_LE(solution.value.slowdown, 1.0 + 1e-6) << "trial " << trial;
-    const auto trajectory = sampleTrajectory(path, solution.value);
-    ASSERT_TRUE(trajectory.ok()) << trajectory.message;
-    EXPECT_GT(trajectory.value.duration, 0.0);
-    EXPECT_TRUE(trajectory.value.position.allFinite() && trajectory.value.velocity.allFinite() &&
-                trajectory.value.acceleration.allFinite());
-    const LimitRatios ratios = maxLimitRatios(trajectory.value, problem.limits);
+    ASSERT_TRUE(solution.ok()) << "trial " << trial << ": " << solution.message();
+    ASSERT_EQ(solution.value().gridpointCount(), defaultGridpoints(count));
+    for (const double x : solution.value().x) ASSERT_TRUE(std::isfinite(x) && x >= 0.0) << "trial " << trial;
+    EXPECT_LE(solution.value().slowdown, 1.0 + 1e-6) << "trial " << trial;
+    const auto trajectory = sampleTrajectory(path, solution.value());
+    ASSERT_TRUE(trajectory.ok()) << trajectory.message();
+    EXPECT_GT(trajectory.value().duration, 0.0);
+    EXPECT_TRUE(trajectory.value().position.allFinite() && trajectory.value().velocity.allFinite() &&
+                trajectory.value().acceleration.allFinite());
+    const LimitRatios ratios = maxLimitRatios(trajectory.value(), problem.limits);
     EXPECT_LE(ratios.velocity, 1.0 + 1e-3) << "trial " << trial;
     EXPECT_LE(ratios.acceleration, 1.0 + 1e-3) << "trial " << trial;
   }
@@ -205,29 +205,29 @@ TEST(ToppraTest, GivenRepeatedWaypointsThenTheLimitsHoldAndTheDurationIsFinite) 
   const CubicSplinePath path = testing::splineOf(waypoints);
   const ToppraLimits limits = limitsOf(0.5, 0.6, 3);
   const auto solution = solveToppra(path, limits);
-  ASSERT_TRUE(solution.ok()) << solution.message;
-  const auto trajectory = sampleTrajectory(path, solution.value);
+  ASSERT_TRUE(solution.ok()) << solution.message();
+  const auto trajectory = sampleTrajectory(path, solution.value());
   ASSERT_TRUE(trajectory.ok());
-  EXPECT_TRUE(std::isfinite(trajectory.value.duration));
-  EXPECT_GT(trajectory.value.duration, 0.0);
-  const LimitRatios ratios = maxLimitRatios(trajectory.value, limits);
+  EXPECT_TRUE(std::isfinite(trajectory.value().duration));
+  EXPECT_GT(trajectory.value().duration, 0.0);
+  const LimitRatios ratios = maxLimitRatios(trajectory.value(), limits);
   EXPECT_LE(ratios.velocity, 1.0 + 1e-3);
   EXPECT_LE(ratios.acceleration, 1.0 + 1e-3);
-  EXPECT_NEAR((trajectory.value.position.bottomRows(1).transpose() - waypoints.bottomRows(1).transpose()).norm(), 0.0,
+  EXPECT_NEAR((trajectory.value().position.bottomRows(1).transpose() - waypoints.bottomRows(1).transpose()).norm(), 0.0,
               1e-12);
 }
 
 TEST(ToppraTest, GivenAPathThatDoesNotMoveThenItTakesNoTimeAndNothingIsNotANumber) {
   const CubicSplinePath path = testing::splineOf(Eigen::MatrixXd::Constant(4, 2, 1.5));
   const auto solution = solveToppra(path, limitsOf(0.5, 0.5, 2));
-  ASSERT_TRUE(solution.ok()) << solution.message;
-  for (const double x : solution.value.x) EXPECT_FALSE(std::isnan(x));
-  EXPECT_EQ(gridpointTimes(solution.value).back(), 0.0);
-  const auto trajectory = sampleTrajectory(path, solution.value);
+  ASSERT_TRUE(solution.ok()) << solution.message();
+  for (const double x : solution.value().x) EXPECT_FALSE(std::isnan(x));
+  EXPECT_EQ(gridpointTimes(solution.value()).back(), 0.0);
+  const auto trajectory = sampleTrajectory(path, solution.value());
   ASSERT_TRUE(trajectory.ok());
-  ASSERT_EQ(trajectory.value.time.size(), 1u);
-  EXPECT_EQ(trajectory.value.position(0, 0), 1.5);
-  EXPECT_EQ(trajectory.value.velocity(0, 1), 0.0);
+  ASSERT_EQ(trajectory.value().time.size(), 1u);
+  EXPECT_EQ(trajectory.value().position(0, 0), 1.5);
+  EXPECT_EQ(trajectory.value().velocity(0, 1), 0.0);
 }
 
 TEST(ToppraTest, GivenADofWithoutLimitsThenItChangesNothing) {
@@ -241,22 +241,22 @@ TEST(ToppraTest, GivenADofWithoutLimitsThenItChangesNothing) {
   const auto alone = solveToppra(testing::splineOf(problem.waypoints), problem.limits);
   const auto together = solveToppra(testing::splineOf(with_free), limits);
   ASSERT_TRUE(alone.ok() && together.ok());
-  EXPECT_EQ(alone.value.x, together.value.x);
+  EXPECT_EQ(alone.value().x, together.value().x);
 }
 
 TEST(ToppraTest, GivenInvalidInputThenItSaysWhat) {
   const CubicSplinePath path = testing::splineOf(Eigen::MatrixXd::Identity(3, 2));
   const auto expectInvalid = [&](const ToppraLimits& limits, int gridpoints, const std::string& words) {
     const auto result = solveToppra(path, limits, {gridpoints});
-    EXPECT_EQ(result.status, PlanningStatus::invalid_input);
-    EXPECT_NE(result.message.find(words), std::string::npos) << result.message;
+    EXPECT_EQ(result.code(), PlanningCode::invalid_input);
+    EXPECT_NE(result.message().find(words), std::string::npos) << result.message();
   };
   expectInvalid(limitsOf(1.0, 1.0, 3), 0, "the path has 2");
   expectInvalid(limitsOf(0.0, 1.0, 2), 0, "must be > 0");
   expectInvalid(limitsOf(1.0, -1.0, 2), 0, "must be > 0");
   expectInvalid(limitsOf(std::numeric_limits<double>::quiet_NaN(), 1.0, 2), 0, "must be > 0");
   expectInvalid(limitsOf(1.0, 1.0, 2), 2, "gridpoints must be in [3");
-  EXPECT_EQ(solveToppra(CubicSplinePath{}, limitsOf(1.0, 1.0, 0)).status, PlanningStatus::invalid_input);
+  EXPECT_EQ(solveToppra(CubicSplinePath{}, limitsOf(1.0, 1.0, 0)).code(), PlanningCode::invalid_input);
 }
 
 }  // namespace

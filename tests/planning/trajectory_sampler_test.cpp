@@ -21,8 +21,8 @@ struct Planned {
 Planned plan(const Eigen::MatrixXd& waypoints, const ToppraLimits& limits, int gridpoints = 0) {
   Planned planned{testing::splineOf(waypoints), limits, {}};
   const auto solution = solveToppra(planned.path, limits, {gridpoints});
-  EXPECT_TRUE(solution.ok()) << solution.message;
-  planned.solution = solution.value;
+  EXPECT_TRUE(solution.ok()) << solution.message();
+  planned.solution = solution.value();
   return planned;
 }
 
@@ -35,8 +35,8 @@ TEST(TrajectorySamplerTest, GivenAParametrisationThenSamplesComeEveryTsAndEndAtT
   const auto problem = testing::randomProblem(random, 4, 5);
   const Planned planned = plan(problem.waypoints, problem.limits);
   const auto trajectory = sampleTrajectory(planned.path, planned.solution, {0.02, kDefaultStepRate, {}});
-  ASSERT_TRUE(trajectory.ok()) << trajectory.message;
-  const SampledTrajectory& t = trajectory.value;
+  ASSERT_TRUE(trajectory.ok()) << trajectory.message();
+  const SampledTrajectory& t = trajectory.value();
   const double duration = gridpointTimes(planned.solution).back();
   EXPECT_DOUBLE_EQ(t.duration, duration);
   ASSERT_EQ(t.time.size(), static_cast<std::size_t>(std::ceil(duration / 0.02 - 1e-9)) + 1);
@@ -57,7 +57,7 @@ TEST(TrajectorySamplerTest, GivenSamplesThenVelocityIsTheRateOfChangeOfPosition)
     const Planned planned = plan(problem.waypoints, problem.limits);
     const auto trajectory = sampleTrajectory(planned.path, planned.solution, {0.005, kDefaultStepRate, {}});
     ASSERT_TRUE(trajectory.ok());
-    const SampledTrajectory& t = trajectory.value;
+    const SampledTrajectory& t = trajectory.value();
     // The mean of v over [t - Ts, t + Ts] is off v(t) by at most Ts a_max / 2.
     for (Eigen::Index j = 0; j < t.position.cols(); ++j) {
       const double tolerance = 0.005 * problem.limits.acceleration[j] * (1.0 + 1e-3) / 2.0 + 1e-12;
@@ -78,7 +78,7 @@ TEST(TrajectorySamplerTest, GivenAStraightMoveThenTheSamplesFollowTheBangBangPro
   const Planned planned = plan(waypoints, uniformLimits(1, 1.0, 0.5), 2000);
   const auto trajectory = sampleTrajectory(planned.path, planned.solution);
   ASSERT_TRUE(trajectory.ok());
-  const SampledTrajectory& t = trajectory.value;
+  const SampledTrajectory& t = trajectory.value();
   const double end = t.path_duration;  // ~5 s: 2 s up, 1 s at 1 m/s, 2 s down
   int off_profile = 0;
   for (std::size_t k = 0; k < t.time.size(); ++k) {
@@ -114,8 +114,8 @@ TEST(TrajectorySamplerTest, GivenThePathStoppingMidwayThenTimeStaysFiniteAndTheS
   solution.s = {0.0, 0.25, 0.5, 0.75, 1.0};
   solution.x = {0.0, 0.04, 0.0, 0.04, 0.0};  // s_dot -> 0 at s = 0.5
   const auto trajectory = sampleTrajectory(path, solution, {0.01, kDefaultStepRate, {}});
-  ASSERT_TRUE(trajectory.ok()) << trajectory.message;
-  const SampledTrajectory& t = trajectory.value;
+  ASSERT_TRUE(trajectory.ok()) << trajectory.message();
+  const SampledTrajectory& t = trajectory.value();
   EXPECT_DOUBLE_EQ(t.path_duration, 4.0 * 2.0 * 0.25 / 0.2);
   const auto stop = static_cast<Eigen::Index>(std::lround(t.path_duration / 2.0 / 0.01));
   EXPECT_NEAR(t.position(stop, 0), 1.0, 1e-9);
@@ -140,8 +140,8 @@ TEST(TrajectorySamplerTest, GivenStepDofsThenTheyOnlyMoveOnTheFinalSegmentAtTheR
     problem.limits.acceleration.tail(2).setConstant(kInfinity);
     const Planned planned = plan(problem.waypoints, problem.limits);
     const auto result = sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {3, 4}});
-    ASSERT_TRUE(result.ok()) << result.message;
-    const SampledTrajectory& t = result.value;
+    ASSERT_TRUE(result.ok()) << result.message();
+    const SampledTrajectory& t = result.value();
     const std::vector<double> times = gridpointTimes(planned.solution);
     const double final_segment = timeAtPathParameter(planned.solution, times, planned.path.knot(count - 2));
     for (Eigen::Index k = 0; k < t.position.rows(); ++k) {
@@ -172,8 +172,8 @@ TEST(TrajectorySamplerTest, GivenOnlyAStepLeftThenTheTrajectoryIsExtendedForTheR
   const ToppraLimits limits{Eigen::Vector2d(0.5, kInfinity), Eigen::Vector2d(0.5, kInfinity)};
   const Planned planned = plan(waypoints, limits);
   const auto result = sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {1}});
-  ASSERT_TRUE(result.ok()) << result.message;
-  const SampledTrajectory& t = result.value;
+  ASSERT_TRUE(result.ok()) << result.message();
+  const SampledTrajectory& t = result.value();
   EXPECT_EQ(t.path_duration, 0.0);
   EXPECT_NEAR(t.duration, 0.05, 1e-12);
   ASSERT_EQ(t.time.size(), 6u);
@@ -189,15 +189,15 @@ TEST(TrajectorySamplerTest, GivenAStepDofThatChangesEarlyOrBadOptionsThenInvalid
   const ToppraLimits limits{Eigen::Vector2d(0.5, kInfinity), Eigen::Vector2d(0.5, kInfinity)};
   const Planned planned = plan(waypoints, limits);
   const auto early = sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {1}});
-  EXPECT_EQ(early.status, PlanningStatus::invalid_input);
-  EXPECT_NE(early.message.find("changes at waypoint 1"), std::string::npos) << early.message;
-  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {2}}).status,
-            PlanningStatus::invalid_input);
-  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {0, 0}}).status,
-            PlanningStatus::invalid_input);
-  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.0, kDefaultStepRate, {}}).status,
-            PlanningStatus::invalid_input);
-  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.01, -1.0, {0}}).status, PlanningStatus::invalid_input);
+  EXPECT_EQ(early.code(), PlanningCode::invalid_input);
+  EXPECT_NE(early.message().find("changes at waypoint 1"), std::string::npos) << early.message();
+  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {2}}).code(),
+            PlanningCode::invalid_input);
+  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.01, kDefaultStepRate, {0, 0}}).code(),
+            PlanningCode::invalid_input);
+  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.0, kDefaultStepRate, {}}).code(),
+            PlanningCode::invalid_input);
+  EXPECT_EQ(sampleTrajectory(planned.path, planned.solution, {0.01, -1.0, {0}}).code(), PlanningCode::invalid_input);
 }
 
 // Roll and pitch are carried: not limited, sampled on the spline at the same s
@@ -212,11 +212,11 @@ TEST(TrajectorySamplerTest, GivenACarriedDofThenItFollowsTheSplineAtTheSamePathP
   const Planned planned = plan(waypoints, limits);
   const auto result = sampleTrajectory(planned.path, planned.solution);
   ASSERT_TRUE(result.ok());
-  EXPECT_EQ(result.value.position.col(2), result.value.position.col(0));
-  EXPECT_EQ(result.value.velocity.col(2), result.value.velocity.col(0));
-  EXPECT_EQ(result.value.acceleration.col(2), result.value.acceleration.col(0));
+  EXPECT_EQ(result.value().position.col(2), result.value().position.col(0));
+  EXPECT_EQ(result.value().velocity.col(2), result.value().velocity.col(0));
+  EXPECT_EQ(result.value().acceleration.col(2), result.value().acceleration.col(0));
   // The ratios count limited DoFs only.
-  const LimitRatios ratios = maxLimitRatios(result.value, limits);
+  const LimitRatios ratios = maxLimitRatios(result.value(), limits);
   EXPECT_GT(ratios.velocity, 0.0);
   EXPECT_LE(ratios.velocity, 1.0 + 1e-3);
 }

@@ -44,10 +44,10 @@ void ContactController::resetForceControl() {
 }
 
 Result<ContactControlOutput, ControlCode> ContactController::update(const Vector3& planned_end_effector,
-                                                           const Vector3& force_reference, double beta,
-                                                           const Vector3& planned_uav_position,
-                                                           const Vector3& planned_joints, const Quaternion& attitude,
-                                                           double dt) {
+                                                                    const Vector3& force_reference, double beta,
+                                                                    const Vector3& planned_uav_position,
+                                                                    const Vector3& planned_joints, const Quaternion& attitude,
+                                                                    double dt) {
   // Impedance and adaptation run per axis of the contact frame (see the header):
   // rotate in, filter, rotate the commanded point back out.
   const Quaternion to_contact = contact_frame_.conjugate();

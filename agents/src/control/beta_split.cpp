@@ -31,8 +31,8 @@ double headingOf(const Quaternion& attitude) {
 BetaSplit::BetaSplit(const ArmParameters& arm, double limit_margin) : kinematics_(withMargin(arm, limit_margin)) {}
 
 Result<BetaSplitOutput, ControlCode> BetaSplit::update(const Vector3& planned_uav_position, const Quaternion& attitude,
-                                              const Vector3& planned_joints, double approach_angle,
-                                              const Vector3& displacement_world, double beta) const {
+                                                       const Vector3& planned_joints, double approach_angle,
+                                                       const Vector3& displacement_world, double beta) const {
   if (!planned_uav_position.allFinite() || !attitude.coeffs().allFinite() || attitude.norm() < 1e-6 ||
       !planned_joints.allFinite() || !std::isfinite(approach_angle) || !displacement_world.allFinite() ||
       !std::isfinite(beta)) {
@@ -71,8 +71,8 @@ Result<BetaSplitOutput, ControlCode> BetaSplit::update(const Vector3& planned_ua
 }
 
 Result<BetaSplitOutput, ControlCode> BetaSplit::update(const Vector3& planned_uav_position, double yaw,
-                                              const Vector3& planned_joints, const Vector3& displacement_world,
-                                              double beta) const {
+                                                       const Vector3& planned_joints, const Vector3& displacement_world,
+                                                       double beta) const {
   if (!std::isfinite(yaw)) return failure(ControlCode::non_finite_input);
   return update(planned_uav_position, Quaternion(Eigen::AngleAxisd(yaw, Vector3::UnitZ())), planned_joints,
                 ArmKinematics::approachAngle(planned_joints), displacement_world, beta);

@@ -66,7 +66,7 @@ Vector3 ForceMeasurementChain::average() const {
 }
 
 Result<FilteredForce, ControlCode> ForceMeasurementChain::update(const Vector3& force_tool, const Quaternion& tool_orientation,
-                                                        double dt) {
+                                                                 double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), latest_};
   const double norm = tool_orientation.norm();
   if (!force_tool.allFinite() || !std::isfinite(norm) || norm < kMinQuaternionNorm) {

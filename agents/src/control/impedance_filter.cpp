@@ -16,7 +16,7 @@ ImpedanceFilter::ImpedanceFilter(const ImpedanceParameters& parameters)
     : axes_{axisFilter(parameters, 0), axisFilter(parameters, 1), axisFilter(parameters, 2)} {}
 
 Result<Vector3, ControlCode> ImpedanceFilter::update(const Vector3& position_reference, const Vector3& force_reference,
-                                            const Vector3& force, double dt, const Vector3& error_gain) {
+                                                     const Vector3& force, double dt, const Vector3& error_gain) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), command_};
   if (!position_reference.allFinite() || !force_reference.allFinite() || !force.allFinite() ||
       !error_gain.allFinite()) {

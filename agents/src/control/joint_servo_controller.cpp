@@ -9,8 +9,8 @@ JointServoController::JointServoController(const JointServoParameters& parameter
     : parameters_(parameters), torque_limits_(torque_limits) {}
 
 Result<Vector3, ControlCode> JointServoController::update(const Vector3& position, const Vector3& velocity,
-                                                 const Vector3& position_setpoint, double dt,
-                                                 const Vector3& velocity_setpoint) {
+                                                          const Vector3& position_setpoint, double dt,
+                                                          const Vector3& velocity_setpoint) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), Vector3::Zero()};
   if (!position.allFinite() || !velocity.allFinite() || !position_setpoint.allFinite() ||
       !velocity_setpoint.allFinite()) {

@@ -17,7 +17,7 @@ Vector3 limitHorizontalVertical(Vector3 vector, double horizontal_max, double up
 }  // namespace
 
 Result<Vector3, ControlCode> PositionController::update(const TranslationalState& state,
-                                               const TranslationalSetpoint& setpoint) const {
+                                                        const TranslationalSetpoint& setpoint) const {
   if (!state.position.allFinite() || !state.velocity.allFinite() || !setpoint.position.allFinite() ||
       !setpoint.velocity.allFinite()) {
     return {failure(ControlCode::non_finite_input), Vector3::Zero()};
@@ -29,7 +29,7 @@ Result<Vector3, ControlCode> PositionController::update(const TranslationalState
 }
 
 Result<Vector3, ControlCode> VelocityController::update(const Vector3& velocity, const Vector3& velocity_setpoint,
-                                               const Vector3& acceleration_feedforward, double dt) {
+                                                        const Vector3& acceleration_feedforward, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), Vector3::Zero()};
   if (!velocity.allFinite() || !velocity_setpoint.allFinite() || !acceleration_feedforward.allFinite()) {
     return {failure(ControlCode::non_finite_input), Vector3::Zero()};

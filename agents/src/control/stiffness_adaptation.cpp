@@ -47,7 +47,7 @@ double StiffnessAdaptation::scaleFor(double kappa, double dt) const {
 }
 
 Result<Vector3, ControlCode> StiffnessAdaptation::update(const Vector3& environment_position, const Vector3& force_reference,
-                                                const Vector3& force, double dt) {
+                                                         const Vector3& force, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return {failure(ControlCode::non_positive_dt), reference_};
   if (!environment_position.allFinite() || !force_reference.allFinite() || !force.allFinite()) {
     return {failure(ControlCode::non_finite_input), reference_};

@@ -10,8 +10,8 @@ ThrustAttitudeMapping::ThrustAttitudeMapping(const PositionControlParameters& pa
     : parameters_(parameters), mass_(mass), max_thrust_(max_thrust), gravity_(gravity) {}
 
 Result<ThrustAttitudeSetpoint, ControlCode> ThrustAttitudeMapping::update(const Quaternion& attitude,
-                                                                 const Vector3& acceleration_setpoint,
-                                                                 double yaw_setpoint) const {
+                                                                          const Vector3& acceleration_setpoint,
+                                                                          double yaw_setpoint) const {
   if (!attitude.coeffs().allFinite() || !acceleration_setpoint.allFinite() || !std::isfinite(yaw_setpoint)) {
     return failure(ControlCode::non_finite_input);
   }

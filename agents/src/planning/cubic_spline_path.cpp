@@ -6,18 +6,17 @@
 
 namespace bondline::planning {
 
-PlanningResult<CubicSplinePath> CubicSplinePath::fromWaypoints(const Eigen::MatrixXd& waypoints) {
-  using Result = PlanningResult<CubicSplinePath>;
+Result<CubicSplinePath, PlanningCode> CubicSplinePath::fromWaypoints(const Eigen::MatrixXd& waypoints) {
   if (waypoints.rows() < 2) {
-    return Result::failure(PlanningStatus::invalid_input,
-                           "a path needs at least 2 waypoints, got " + std::to_string(waypoints.rows()));
+    return failure(PlanningCode::invalid_input,
+                   "a path needs at least 2 waypoints, got " + std::to_string(waypoints.rows()));
   }
-  if (waypoints.cols() < 1) return Result::failure(PlanningStatus::invalid_input, "a path needs at least 1 DoF");
+  if (waypoints.cols() < 1) return failure(PlanningCode::invalid_input, "a path needs at least 1 DoF");
   for (Eigen::Index row = 0; row < waypoints.rows(); ++row) {
     for (Eigen::Index col = 0; col < waypoints.cols(); ++col) {
       if (!std::isfinite(waypoints(row, col))) {
-        return Result::failure(PlanningStatus::invalid_input,
-                               "waypoint " + std::to_string(row) + ", DoF " + std::to_string(col) + " is not finite");
+        return failure(PlanningCode::invalid_input,
+                       "waypoint " + std::to_string(row) + ", DoF " + std::to_string(col) + " is not finite");
       }
     }
   }
@@ -60,7 +59,7 @@ PlanningResult<CubicSplinePath> CubicSplinePath::fromWaypoints(const Eigen::Matr
       }
     }
   }
-  return Result::success(std::move(path));
+  return path;
 }
 
 int CubicSplinePath::segmentAt(double s) const {

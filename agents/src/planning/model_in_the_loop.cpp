@@ -68,7 +68,7 @@ void differentiate(const TrajectoryMatrix& position, int column, double dt, Traj
 
 }  // namespace
 
-PlanningResult<ManipulatorDofColumns> manipulatorDofColumns(const std::vector<std::string>& names) {
+Result<ManipulatorDofColumns, PlanningCode> manipulatorDofColumns(const std::vector<std::string>& names) {
   ManipulatorDofColumns columns;
   const std::pair<const char*, int*> wanted[] = {
       {"x", &columns.x},         {"y", &columns.y},         {"z", &columns.z},
@@ -84,10 +84,10 @@ PlanningResult<ManipulatorDofColumns> manipulatorDofColumns(const std::vector<st
     if (*column < 0 && !optional) missing += std::string(missing.empty() ? "" : ", ") + name;
   }
   if (!missing.empty()) {
-    return PlanningResult<ManipulatorDofColumns>::failure(
-        PlanningStatus::invalid_input, "model-in-the-loop correction needs the DoFs x, y, z, yaw, q1, q2, q3; missing: " + missing);
+    return failure(PlanningCode::invalid_input,
+                   "model-in-the-loop correction needs the DoFs x, y, z, yaw, q1, q2, q3; missing: " + missing);
   }
-  return PlanningResult<ManipulatorDofColumns>::success(columns);
+  return columns;
 }
 
 ModelInTheLoopCorrector::ModelInTheLoopCorrector(const VehicleParameters& vehicle,
@@ -95,20 +95,19 @@ ModelInTheLoopCorrector::ModelInTheLoopCorrector(const VehicleParameters& vehicl
                                                  const VehicleSimulationFactory& copies, RehearsalOptions options)
     : vehicle_(vehicle), controller_(controller), gravity_(gravity), copies_(copies), options_(options) {}
 
-PlanningResult<RehearsalTrace> ModelInTheLoopCorrector::rehearse(const SampledTrajectory& plan,
-                                                                 const ManipulatorDofColumns& columns) const {
+Result<RehearsalTrace, PlanningCode> ModelInTheLoopCorrector::rehearse(const SampledTrajectory& plan,
+                                                                       const ManipulatorDofColumns& columns) const {
   return fly(plan, plan, columns);
 }
 
-PlanningResult<RehearsalTrace> ModelInTheLoopCorrector::fly(const SampledTrajectory& plan,
-                                                            const SampledTrajectory& intent,
-                                                            const ManipulatorDofColumns& columns) const {
-  using Result = PlanningResult<RehearsalTrace>;
-  if (!vehicle_.arm) return Result::failure(PlanningStatus::invalid_input, "the vehicle has no arm to correct");
+Result<RehearsalTrace, PlanningCode> ModelInTheLoopCorrector::fly(const SampledTrajectory& plan,
+                                                                  const SampledTrajectory& intent,
+                                                                  const ManipulatorDofColumns& columns) const {
+  if (!vehicle_.arm) return failure(PlanningCode::invalid_input, "the vehicle has no arm to correct");
   const int samples = static_cast<int>(plan.time.size());
-  if (samples < 2) return Result::failure(PlanningStatus::invalid_input, "the plan has fewer than 2 samples");
+  if (samples < 2) return failure(PlanningCode::invalid_input, "the plan has fewer than 2 samples");
   if (intent.time.size() != plan.time.size()) {
-    return Result::failure(PlanningStatus::invalid_input, "the intended and the flown plans differ in length");
+    return failure(PlanningCode::invalid_input, "the intended and the flown plans differ in length");
   }
   const double sample_time = plan.time[1] - plan.time[0];
   const ArmKinematics kinematics(*vehicle_.arm);
@@ -117,7 +116,7 @@ PlanningResult<RehearsalTrace> ModelInTheLoopCorrector::fly(const SampledTraject
   const double start_yaw = plan.position(0, columns.yaw);
   const double gear = vehicle_.airframe.landing_gear_height;
   if (start.z() < gear + 0.2) {
-    return Result::failure(PlanningStatus::invalid_input, "the plan starts less than 0.2 m above the ground clearance");
+    return failure(PlanningCode::invalid_input, "the plan starts less than 0.2 m above the ground clearance");
   }
   std::unique_ptr<VehicleSimulation> copy = copies_.create(vehicle_, Vector3(start.x(), start.y(), 0.0), start_yaw);
   control::FlightControlStack stack(vehicle_, controller_, gravity_);
@@ -133,7 +132,7 @@ PlanningResult<RehearsalTrace> ModelInTheLoopCorrector::fly(const SampledTraject
   while (true) {
     const double now = copy->timeSeconds();
     if (now - climb_start > options_.max_start_s) {
-      return Result::failure(PlanningStatus::infeasible, "the simulated copy did not settle at the plan's start");
+      return failure(PlanningCode::infeasible, "the simulated copy did not settle at the plan's start");
     }
     control::absorbReadings(estimate, copy->hardware().read());
     const double progress = std::clamp((now - climb_start) / climb_duration, 0.0, 1.0);
@@ -220,7 +219,7 @@ PlanningResult<RehearsalTrace> ModelInTheLoopCorrector::fly(const SampledTraject
     }
   }
   trace.error = summarise(trace.end_effector_position_error, trace.end_effector_orientation_error);
-  return Result::success(std::move(trace));
+  return trace;
 }
 
 SampledTrajectory ModelInTheLoopCorrector::correctedFor(const SampledTrajectory& plan, const RehearsalTrace& flown,
@@ -259,24 +258,23 @@ SampledTrajectory ModelInTheLoopCorrector::correctedFor(const SampledTrajectory&
   return corrected;
 }
 
-PlanningResult<ModelCorrection> ModelInTheLoopCorrector::correct(const SampledTrajectory& plan,
-                                                                 const ManipulatorDofColumns& columns) const {
-  using Result = PlanningResult<ModelCorrection>;
-  PlanningResult<RehearsalTrace> flown = rehearse(plan, columns);
-  if (!flown.ok()) return Result::failure(flown.status, flown.message);
+Result<ModelCorrection, PlanningCode> ModelInTheLoopCorrector::correct(const SampledTrajectory& plan,
+                                                                       const ManipulatorDofColumns& columns) const {
+  Result<RehearsalTrace, PlanningCode> flown = rehearse(plan, columns);
+  if (!flown.ok()) return flown.status();
   ModelCorrection correction;
-  correction.initial_flight = flown.value;
+  correction.initial_flight = flown.value();
   // Moving the arm moves the vehicle's centre of mass and reacts on the body,
   // so the corrected plan tilts a little differently from the one recorded:
   // each further pass records the attitude under the previous correction.
   for (int pass = 0; pass < std::max(1, options_.passes); ++pass) {
-    correction.corrected = correctedFor(plan, flown.value, columns, correction.closest_solutions);
+    correction.corrected = correctedFor(plan, flown.value(), columns, correction.closest_solutions);
     // Judged against the original intent, not against its own joint columns.
     flown = fly(correction.corrected, plan, columns);
-    if (!flown.ok()) return Result::failure(flown.status, flown.message);
+    if (!flown.ok()) return flown.status();
   }
-  correction.corrected_flight = std::move(flown.value);
-  return Result::success(std::move(correction));
+  correction.corrected_flight = std::move(flown.value());
+  return correction;
 }
 
 }  // namespace bondline::planning

@@ -2,11 +2,11 @@
 
 namespace bondline::planning {
 
-const char* toString(PlanningStatus status) {
-  switch (status) {
-    case PlanningStatus::ok: return "ok";
-    case PlanningStatus::infeasible: return "infeasible";
-    case PlanningStatus::invalid_input: return "invalid input";
+const char* toString(PlanningCode code) {
+  switch (code) {
+    case PlanningCode::ok: return "ok";
+    case PlanningCode::infeasible: return "infeasible";
+    case PlanningCode::invalid_input: return "invalid input";
   }
   return "unknown";
 }

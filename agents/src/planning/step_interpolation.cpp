@@ -20,17 +20,16 @@ double StepRamp::velocity(double time) const {
   return (to - from) / (end_time - start_time);
 }
 
-PlanningResult<StepRamp> planStepRamp(double from, double to, double segment_start, double arrival, double rate) {
-  using Result = PlanningResult<StepRamp>;
+Result<StepRamp, PlanningCode> planStepRamp(double from, double to, double segment_start, double arrival, double rate) {
   if (!std::isfinite(from) || !std::isfinite(to)) {
-    return Result::failure(PlanningStatus::invalid_input, "step values must be finite");
+    return failure(PlanningCode::invalid_input, "step values must be finite");
   }
   if (!(rate > 0.0) || !std::isfinite(rate)) {
-    return Result::failure(PlanningStatus::invalid_input,
-                           "step rate must be > 0 and finite, got " + std::to_string(rate));
+    return failure(PlanningCode::invalid_input,
+                   "step rate must be > 0 and finite, got " + std::to_string(rate));
   }
   if (!std::isfinite(segment_start) || !std::isfinite(arrival) || arrival < segment_start) {
-    return Result::failure(PlanningStatus::invalid_input, "the final segment must start before it ends");
+    return failure(PlanningCode::invalid_input, "the final segment must start before it ends");
   }
   const double duration = std::fabs(to - from) / rate;
   StepRamp ramp;
@@ -38,7 +37,7 @@ PlanningResult<StepRamp> planStepRamp(double from, double to, double segment_sta
   ramp.to = to;
   ramp.end_time = std::max(arrival, segment_start + duration);
   ramp.start_time = std::max(segment_start, ramp.end_time - duration);
-  return Result::success(ramp);
+  return ramp;
 }
 
 }  // namespace bondline::planning

@@ -313,30 +313,29 @@ int Workspace::forward(const std::vector<double>& k, std::vector<double>& x, Wor
 
 int defaultGridpoints(int waypoints) { return std::max(100, 2 * waypoints); }
 
-PlanningResult<ToppraSolution> solveToppra(const CubicSplinePath& path, const ToppraLimits& limits,
-                                           const ToppraOptions& options) {
-  using Result = PlanningResult<ToppraSolution>;
+Result<ToppraSolution, PlanningCode> solveToppra(const CubicSplinePath& path, const ToppraLimits& limits,
+                                                 const ToppraOptions& options) {
   const int dofs = path.dofCount();
-  if (dofs < 1 || path.waypointCount() < 2) return Result::failure(PlanningStatus::invalid_input, "empty path");
+  if (dofs < 1 || path.waypointCount() < 2) return failure(PlanningCode::invalid_input, "empty path");
   if (limits.velocity.size() != dofs || limits.acceleration.size() != dofs) {
-    return Result::failure(PlanningStatus::invalid_input, "limits for " + std::to_string(limits.velocity.size()) +
-                                                              " and " + std::to_string(limits.acceleration.size()) +
-                                                              " DoFs, the path has " + std::to_string(dofs));
+    return failure(PlanningCode::invalid_input, "limits for " + std::to_string(limits.velocity.size()) +
+                                                      " and " + std::to_string(limits.acceleration.size()) +
+                                                      " DoFs, the path has " + std::to_string(dofs));
   }
   for (int j = 0; j < dofs; ++j) {
     // +infinity is allowed (not limited); NaN fails the comparison.
     if (!(limits.velocity[j] > 0.0) || !(limits.acceleration[j] > 0.0)) {
-      return Result::failure(PlanningStatus::invalid_input, "DoF " + std::to_string(j) +
-                                                                ": limits must be > 0, got velocity " +
-                                                                std::to_string(limits.velocity[j]) + ", acceleration " +
-                                                                std::to_string(limits.acceleration[j]));
+      return failure(PlanningCode::invalid_input, "DoF " + std::to_string(j) +
+                                                        ": limits must be > 0, got velocity " +
+                                                        std::to_string(limits.velocity[j]) + ", acceleration " +
+                                                        std::to_string(limits.acceleration[j]));
     }
   }
   const int gridpoints = options.gridpoints == 0 ? defaultGridpoints(path.waypointCount()) : options.gridpoints;
   // Two gridpoints leave one stage that must start and end at rest: no motion at all.
   if (gridpoints < 3 || gridpoints > kMaxGridpoints) {
-    return Result::failure(
-        PlanningStatus::invalid_input,
+    return failure(
+        PlanningCode::invalid_input,
         "gridpoints must be in [3, " + std::to_string(kMaxGridpoints) + "], got " + std::to_string(gridpoints));
   }
 
@@ -352,13 +351,13 @@ PlanningResult<ToppraSolution> solveToppra(const CubicSplinePath& path, const To
 
   Workspace workspace(path, limits, s);
   if (const int failed = workspace.backward(k); failed >= 0) {
-    return Result::failure(PlanningStatus::infeasible, "no controllable velocity at gridpoint " + where(s, failed));
+    return failure(PlanningCode::infeasible, "no controllable velocity at gridpoint " + where(s, failed));
   }
   // From the fastest resting start that is controllable.
   x.front() = std::min(k.front(), restingEndUpper(path, limits, 0.0));
   WorstRatios worst;
   if (const int failed = workspace.forward(k, x, worst); failed >= 0) {
-    return Result::failure(PlanningStatus::infeasible, "no admissible acceleration on stage " + where(s, failed));
+    return failure(PlanningCode::infeasible, "no admissible acceleration on stage " + where(s, failed));
   }
   // What the peak rounds left above the limits (at most kPeakTolerance, unless
   // a stage ran out of rounds) goes by slowing the whole trajectory down:
@@ -368,7 +367,7 @@ PlanningResult<ToppraSolution> solveToppra(const CubicSplinePath& path, const To
     for (double& value : x) value /= slowdown_squared;
     solution.slowdown = std::sqrt(slowdown_squared);
   }
-  return Result::success(std::move(solution));
+  return solution;
 }
 
 }  // namespace bondline::planning

@@ -80,24 +80,23 @@ double timeAtPathParameter(const ToppraSolution& solution, const std::vector<dou
   return times[i] + stageDuration(ds, x0, x_at_s);
 }
 
-PlanningResult<SampledTrajectory> sampleTrajectory(const CubicSplinePath& path, const ToppraSolution& solution,
-                                                   const SamplerOptions& options) {
-  using Result = PlanningResult<SampledTrajectory>;
-  if (path.dofCount() < 1) return Result::failure(PlanningStatus::invalid_input, "empty path");
+Result<SampledTrajectory, PlanningCode> sampleTrajectory(const CubicSplinePath& path, const ToppraSolution& solution,
+                                                         const SamplerOptions& options) {
+  if (path.dofCount() < 1) return failure(PlanningCode::invalid_input, "empty path");
   if (solution.s.size() < 2 || solution.x.size() != solution.s.size()) {
-    return Result::failure(PlanningStatus::invalid_input, "no parametrisation to sample");
+    return failure(PlanningCode::invalid_input, "no parametrisation to sample");
   }
   if (!(options.sample_time > 0.0) || !std::isfinite(options.sample_time)) {
-    return Result::failure(PlanningStatus::invalid_input,
-                           "sample time must be > 0 and finite, got " + std::to_string(options.sample_time));
+    return failure(PlanningCode::invalid_input,
+                   "sample time must be > 0 and finite, got " + std::to_string(options.sample_time));
   }
   if (const std::string problem = checkStepDofs(path, options.step_dofs); !problem.empty()) {
-    return Result::failure(PlanningStatus::invalid_input, problem);
+    return failure(PlanningCode::invalid_input, problem);
   }
   const std::vector<double> times = gridpointTimes(solution);
   const double path_duration = times.back();
   if (!std::isfinite(path_duration)) {
-    return Result::failure(PlanningStatus::infeasible, "the parametrisation stops the path before its end");
+    return failure(PlanningCode::infeasible, "the parametrisation stops the path before its end");
   }
 
   const int last = path.waypointCount() - 1;
@@ -107,15 +106,15 @@ PlanningResult<SampledTrajectory> sampleTrajectory(const CubicSplinePath& path, 
   for (const int dof : options.step_dofs) {
     const auto ramp = planStepRamp(path.waypoint(last - 1, dof), path.waypoint(last, dof), segment_start, path_duration,
                                    options.step_rate);
-    if (!ramp.ok()) return Result::failure(ramp.status, ramp.message);
-    ramps.push_back(ramp.value);
-    duration = std::max(duration, ramp.value.end_time);
+    if (!ramp.ok()) return ramp.status();
+    ramps.push_back(ramp.value());
+    duration = std::max(duration, ramp.value().end_time);
   }
   const double intervals = std::ceil(duration / options.sample_time - 1e-9);
   if (intervals + 1.0 > kMaxSamples) {
-    return Result::failure(PlanningStatus::invalid_input, "a " + std::to_string(duration) + " s trajectory at Ts = " +
-                                                              std::to_string(options.sample_time) + " s would exceed " +
-                                                              std::to_string(kMaxSamples) + " samples");
+    return failure(PlanningCode::invalid_input, "a " + std::to_string(duration) + " s trajectory at Ts = " +
+                                                      std::to_string(options.sample_time) + " s would exceed " +
+                                                      std::to_string(kMaxSamples) + " samples");
   }
   const int last_sample = static_cast<int>(std::max(intervals, 0.0));
   const int dofs = path.dofCount();
@@ -153,7 +152,7 @@ PlanningResult<SampledTrajectory> sampleTrajectory(const CubicSplinePath& path, 
       trajectory.acceleration(k, j) = 0.0;
     }
   }
-  return Result::success(std::move(trajectory));
+  return trajectory;
 }
 
 LimitRatios maxLimitRatios(const SampledTrajectory& trajectory, const ToppraLimits& limits) {

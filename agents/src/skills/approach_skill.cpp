@@ -47,7 +47,7 @@ ApproachPlan planApproach(const ApproachProblem& problem) {
   row(1, 0.5 * (start + body_end), 0.5 * (start_yaw + end_yaw), geometry.joints);
   row(2, body_end, end_yaw, geometry.joints);
   const auto path = planning::CubicSplinePath::fromWaypoints(waypoints);
-  if (!path.ok()) return fail("approach path: " + path.message);
+  if (!path.ok()) return fail("approach path: " + path.message());
   const ApproachSkillParameters& limits = problem.parameters.approach;
   planning::ToppraLimits given;
   given.velocity.resize(kColumns);
@@ -56,23 +56,23 @@ ApproachPlan planApproach(const ApproachProblem& problem) {
       limits.joint_rate, limits.joint_rate, limits.joint_rate;
   given.acceleration << limits.linear_acceleration, limits.linear_acceleration, limits.vertical_acceleration, 1.0, 1.0,
       limits.yaw_acceleration, limits.joint_acceleration, limits.joint_acceleration, limits.joint_acceleration;
-  const auto solution = planning::solveToppra(path.value, planning::plannedLimits(given, planning::dofRoles(kNames, {})));
-  if (!solution.ok()) return fail("approach time parametrisation: " + solution.message);
-  auto sampled = planning::sampleTrajectory(path.value, solution.value);
-  if (!sampled.ok()) return fail("approach sampling: " + sampled.message);
-  plan.trajectory = std::move(sampled.value);
+  const auto solution = planning::solveToppra(path.value(), planning::plannedLimits(given, planning::dofRoles(kNames, {})));
+  if (!solution.ok()) return fail("approach time parametrisation: " + solution.message());
+  auto sampled = planning::sampleTrajectory(path.value(), solution.value());
+  if (!sampled.ok()) return fail("approach sampling: " + sampled.message());
+  plan.trajectory = std::move(sampled.value());
   if (problem.copies && limits.model_correction) {
     const planning::ModelInTheLoopCorrector corrector(problem.vehicle, problem.controller, problem.gravity,
                                                       *problem.copies);
     const auto columns = planning::manipulatorDofColumns(kNames);
-    const auto correction = corrector.correct(*plan.trajectory, columns.value);
-    if (!correction.ok()) return fail("model-in-the-loop correction: " + correction.message);
-    plan.trajectory = correction.value.corrected;
+    const auto correction = corrector.correct(*plan.trajectory, columns.value());
+    if (!correction.ok()) return fail("model-in-the-loop correction: " + correction.message());
+    plan.trajectory = correction.value().corrected;
     plan.report.corrected = true;
-    plan.report.initial_rms_orientation_rad = correction.value.initial_flight.error.rms_orientation_rad;
-    plan.report.corrected_rms_orientation_rad = correction.value.corrected_flight.error.rms_orientation_rad;
-    plan.report.initial_rms_position_m = correction.value.initial_flight.error.rms_position_m;
-    plan.report.corrected_rms_position_m = correction.value.corrected_flight.error.rms_position_m;
+    plan.report.initial_rms_orientation_rad = correction.value().initial_flight.error.rms_orientation_rad;
+    plan.report.corrected_rms_orientation_rad = correction.value().corrected_flight.error.rms_orientation_rad;
+    plan.report.initial_rms_position_m = correction.value().initial_flight.error.rms_position_m;
+    plan.report.corrected_rms_position_m = correction.value().corrected_flight.error.rms_position_m;
   }
   plan.report.duration_s = plan.trajectory->duration;
   return plan;

@@ -49,8 +49,8 @@ class ContactController {
   // estimated attitude corrects the arm's approach angle for the body's pitch:
   // pressing needs the vehicle tilted, and the tool must stay on the normal.
   Result<ContactControlOutput, ControlCode> update(const Vector3& planned_end_effector, const Vector3& force_reference,
-                                          double beta, const Vector3& planned_uav_position,
-                                          const Vector3& planned_joints, const Quaternion& attitude, double dt);
+                                                   double beta, const Vector3& planned_uav_position,
+                                                   const Vector3& planned_joints, const Quaternion& attitude, double dt);
 
   const Vector3& measuredForce() const { return measured_force_world_; }
   // The sensor's offset that zeroForceSensor took (tool frame, N): raw readings less this read zero then.

@@ -34,11 +34,11 @@ class BetaSplit {
   // planned point; approach_angle: the tool's wanted elevation in the world,
   // in the vertical plane of the heading; attitude: the vehicle's estimate.
   Result<BetaSplitOutput, ControlCode> update(const Vector3& planned_uav_position, const Quaternion& attitude,
-                                     const Vector3& planned_joints, double approach_angle,
-                                     const Vector3& displacement_world, double beta) const;
+                                              const Vector3& planned_joints, double approach_angle,
+                                              const Vector3& displacement_world, double beta) const;
   // Under the hover assumption: a level vehicle at heading `yaw`, approach angle of the planned joints.
   Result<BetaSplitOutput, ControlCode> update(const Vector3& planned_uav_position, double yaw, const Vector3& planned_joints,
-                                     const Vector3& displacement_world, double beta) const;
+                                              const Vector3& displacement_world, double beta) const;
   const ArmKinematics& kinematics() const { return kinematics_; }
 
  private:

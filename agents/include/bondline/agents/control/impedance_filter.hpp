@@ -24,7 +24,7 @@ class ImpedanceFilter {
   // Returns the commanded position x_c (m); a rejected update returns the
   // previous command and leaves the filter as it was.
   Result<Vector3, ControlCode> update(const Vector3& position_reference, const Vector3& force_reference,
-                             const Vector3& force, double dt, const Vector3& error_gain = Vector3::Ones());
+                                      const Vector3& force, double dt, const Vector3& error_gain = Vector3::Ones());
 
   const Vector3& forceError() const { return force_error_; }  // e = f_r - f of the last accepted update, N
   void reset();

@@ -11,7 +11,7 @@ class JointServoController {
  public:
   JointServoController(const JointServoParameters& parameters, const Vector3& torque_limits);
   Result<Vector3, ControlCode> update(const Vector3& position, const Vector3& velocity, const Vector3& position_setpoint,
-                             double dt, const Vector3& velocity_setpoint = Vector3::Zero());
+                                      double dt, const Vector3& velocity_setpoint = Vector3::Zero());
   void reset();
 
  private:

@@ -32,7 +32,7 @@ class VelocityController {
   explicit VelocityController(const PositionControlParameters& parameters) : parameters_(parameters) {}
   // Returns the acceleration setpoint, within the acceleration limits.
   Result<Vector3, ControlCode> update(const Vector3& velocity, const Vector3& velocity_setpoint,
-                             const Vector3& acceleration_feedforward, double dt);
+                                      const Vector3& acceleration_feedforward, double dt);
   void reset();
   const Vector3& integral() const { return integral_; }
   // In contact the surface holds the vehicle back along its normal: a position

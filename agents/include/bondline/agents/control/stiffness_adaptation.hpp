@@ -44,7 +44,7 @@ class StiffnessAdaptation {
   // Returns x_r = x_e + kappa f_r (m); a rejected update returns the previous
   // x_r and changes nothing.
   Result<Vector3, ControlCode> update(const Vector3& environment_position, const Vector3& force_reference,
-                             const Vector3& force, double dt);
+                                      const Vector3& force, double dt);
 
   const Vector3& kappa() const { return kappa_; }  // m/N
   // 1/kappa (N/m); +infinity where kappa <= 0, i.e. no positive compliance

@@ -18,7 +18,7 @@ class ThrustAttitudeMapping {
   // mass: the controller's model of the vehicle; max_thrust: all rotors at full speed.
   ThrustAttitudeMapping(const PositionControlParameters& parameters, double mass, double max_thrust, double gravity);
   Result<ThrustAttitudeSetpoint, ControlCode> update(const Quaternion& attitude, const Vector3& acceleration_setpoint,
-                                            double yaw_setpoint) const;
+                                                     double yaw_setpoint) const;
 
  private:
   PositionControlParameters parameters_;

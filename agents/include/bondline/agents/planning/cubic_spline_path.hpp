@@ -26,7 +26,7 @@ class CubicSplinePath {
 
   // waypoints: one row per waypoint, one column per DoF. Needs at least two
   // rows, one column and finite values.
-  static PlanningResult<CubicSplinePath> fromWaypoints(const Eigen::MatrixXd& waypoints);
+  static Result<CubicSplinePath, PlanningCode> fromWaypoints(const Eigen::MatrixXd& waypoints);
 
   int dofCount() const { return dofs_; }
   int waypointCount() const { return waypoints_; }

@@ -47,7 +47,7 @@ struct RehearsalOptions {
 struct ManipulatorDofColumns {
   int x = -1, y = -1, z = -1, roll = -1, pitch = -1, yaw = -1, q1 = -1, q2 = -1, q3 = -1;
 };
-PlanningResult<ManipulatorDofColumns> manipulatorDofColumns(const std::vector<std::string>& names);
+Result<ManipulatorDofColumns, PlanningCode> manipulatorDofColumns(const std::vector<std::string>& names);
 
 // Measured in a rehearsal: the true end-effector against the planned one.
 struct EndEffectorError {
@@ -82,14 +82,14 @@ class ModelInTheLoopCorrector {
                           const VehicleSimulationFactory& copies, RehearsalOptions options = {});
 
   // Flies `plan` on a copy and records what happened (no correction).
-  PlanningResult<RehearsalTrace> rehearse(const SampledTrajectory& plan, const ManipulatorDofColumns& columns) const;
+  Result<RehearsalTrace, PlanningCode> rehearse(const SampledTrajectory& plan, const ManipulatorDofColumns& columns) const;
   // Rehearses, corrects by eq. (21), and rehearses the corrected plan.
-  PlanningResult<ModelCorrection> correct(const SampledTrajectory& plan, const ManipulatorDofColumns& columns) const;
+  Result<ModelCorrection, PlanningCode> correct(const SampledTrajectory& plan, const ManipulatorDofColumns& columns) const;
 
  private:
   // Flies `plan`, measuring the end-effector against the one `intent` plans.
-  PlanningResult<RehearsalTrace> fly(const SampledTrajectory& plan, const SampledTrajectory& intent,
-                                     const ManipulatorDofColumns& columns) const;
+  Result<RehearsalTrace, PlanningCode> fly(const SampledTrajectory& plan, const SampledTrajectory& intent,
+                                           const ManipulatorDofColumns& columns) const;
 
   // Eq. (21) at every sample with the attitude `flown` recorded.
   SampledTrajectory correctedFor(const SampledTrajectory& plan, const RehearsalTrace& flown,

@@ -31,7 +31,7 @@ struct StepRamp {
 
 // segment_start: when the path reaches the second-to-last waypoint; arrival:
 // when it reaches the last one (>= segment_start). rate > 0, finite.
-PlanningResult<StepRamp> planStepRamp(double from, double to, double segment_start, double arrival,
-                                      double rate = kDefaultStepRate);
+Result<StepRamp, PlanningCode> planStepRamp(double from, double to, double segment_start, double arrival,
+                                            double rate = kDefaultStepRate);
 
 }  // namespace bondline::planning

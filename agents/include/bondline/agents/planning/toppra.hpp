@@ -67,7 +67,7 @@ struct ToppraSolution {
   double delta() const { return 1.0 / (static_cast<double>(s.size()) - 1.0); }
 };
 
-PlanningResult<ToppraSolution> solveToppra(const CubicSplinePath& path, const ToppraLimits& limits,
-                                           const ToppraOptions& options = {});
+Result<ToppraSolution, PlanningCode> solveToppra(const CubicSplinePath& path, const ToppraLimits& limits,
+                                                 const ToppraOptions& options = {});
 
 }  // namespace bondline::planning

@@ -52,8 +52,8 @@ std::vector<double> gridpointTimes(const ToppraSolution& solution);
 // When the path passes s, given gridpointTimes(solution).
 double timeAtPathParameter(const ToppraSolution& solution, const std::vector<double>& times, double s);
 
-PlanningResult<SampledTrajectory> sampleTrajectory(const CubicSplinePath& path, const ToppraSolution& solution,
-                                                   const SamplerOptions& options = {});
+Result<SampledTrajectory, PlanningCode> sampleTrajectory(const CubicSplinePath& path, const ToppraSolution& solution,
+                                                         const SamplerOptions& options = {});
 
 // The largest |v| / v_max and |a| / a_max over all samples and the DoFs with
 // finite limits (TOPP-RA's DoFs); 0 when there are none.
