@@ -32,11 +32,11 @@ void BM_PerceptionFrame(benchmark::State& state) {
   BlobPipeline pipeline{PerceptionParameters{}};
   for (auto _ : state) {
     auto result = pipeline.process(frame.color, frame.depth, frame.intrinsics);
-    if (!result.ok() || result.value.blobs.empty()) state.SkipWithError("no blob");
-    benchmark::DoNotOptimize(result.value.blobs.data());
+    if (!result.ok() || result.value().blobs.empty()) state.SkipWithError("no blob");
+    benchmark::DoNotOptimize(result.value().blobs.data());
   }
   const auto result = pipeline.process(frame.color, frame.depth, frame.intrinsics);
-  state.counters["points"] = result.value.blobs.empty() ? 0 : result.value.blobs.front().points;
+  state.counters["points"] = result.value().blobs.empty() ? 0 : result.value().blobs.front().points;
 }
 BENCHMARK(BM_PerceptionFrame)->Arg(100)->Arg(150)->Arg(200)->Unit(benchmark::kMicrosecond);
 
@@ -58,7 +58,7 @@ void BM_BlobDetection(benchmark::State& state) {
   parameters.method = state.range(1) == 0 ? BlobDetectionMethod::contours : BlobDetectionMethod::simple_blob_detector;
   BlobDetector detector{parameters};
   MaskImage mask;
-  detector.computeMask(frame.color, mask);
+  if (const auto masked = detector.computeMask(frame.color, mask); !masked) state.SkipWithError(masked.message().c_str());
   for (auto _ : state) {
     auto blobs = detector.findBlobs(mask);
     if (blobs.empty()) state.SkipWithError("no blob");
@@ -72,7 +72,7 @@ void BM_PlaneFit(benchmark::State& state) {
   BlobDetector detector{BlobDetectorParameters{}};
   MaskImage mask;
   const auto blobs = detector.detect(frame.color, mask);
-  if (blobs.value.empty()) {
+  if (blobs.value().empty()) {
     state.SkipWithError("no blob");
     return;
   }
@@ -80,9 +80,9 @@ void BM_PlaneFit(benchmark::State& state) {
   if (state.range(1) > 0) plane.ransac_iterations = static_cast<int>(state.range(1));
   Blob3dEstimator estimator{plane};
   for (auto _ : state) {
-    auto blob = estimator.estimate(blobs.value.front(), mask, frame.depth, frame.intrinsics);
-    if (!blob.ok()) state.SkipWithError(blob.message.c_str());
-    benchmark::DoNotOptimize(blob.value.position_m.data());
+    auto blob = estimator.estimate(blobs.value().front(), mask, frame.depth, frame.intrinsics);
+    if (!blob.ok()) state.SkipWithError(blob.message().c_str());
+    benchmark::DoNotOptimize(blob.value().position_m.data());
   }
 }
 // arg 1: RANSAC iterations (0 = the default, 100); 1 shows the cost without RANSAC's search.
@@ -113,11 +113,11 @@ void BM_DetectionAccuracy(benchmark::State& state) {
             const RgbdFrame frame = testing::renderSyntheticFrame(scene);
             BlobPipeline pipeline(parameters);
             const auto result = pipeline.process(frame.color, frame.depth, frame.intrinsics);
-            if (!result.ok() || result.value.blobs.empty()) {
+            if (!result.ok() || result.value().blobs.empty()) {
               ++missed;
               continue;
             }
-            const Blob3d& blob = result.value.blobs.front();
+            const Blob3d& blob = result.value().blobs.front();
             const double error = (blob.position_m - testing::discCenterOnPlane(scene, 0)).norm();
             const double normal = radiansToDegrees(std::acos(std::min(1.0, blob.normal.dot(scene.plane_normal))));
             squared_error += error * error;

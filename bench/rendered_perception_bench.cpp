@@ -87,8 +87,8 @@ void BM_PipelineOnRenderedFrame(benchmark::State& state) {
   perception::BlobPipeline pipeline{PerceptionParameters{}};
   for (auto _ : state) {
     auto result = pipeline.process(color, depth, scene.camera().intrinsics);
-    if (!result.ok() || result.value.blobs.empty()) state.SkipWithError("no blob");
-    benchmark::DoNotOptimize(result.value.blobs.data());
+    if (!result.ok() || result.value().blobs.empty()) state.SkipWithError("no blob");
+    benchmark::DoNotOptimize(result.value().blobs.data());
   }
 }
 BENCHMARK(BM_PipelineOnRenderedFrame)->Arg(150)->Unit(benchmark::kMicrosecond);

@@ -83,13 +83,13 @@ std::string sizeText(const image_io::PngImage& image) {
 image_io::PngImage readImage(const std::string& flag, const std::string& path) {
   if (path.empty()) throw InputError{flag + ": required"};
   if (!std::filesystem::exists(path)) throw InputError{flag + " " + path + ": no such file"};
-  image_io::ImageIoResult<image_io::PngImage> image = image_io::readPng(path);
+  Result<image_io::PngImage, image_io::ImageIoCode> image = image_io::readPng(path);
   if (!image.ok()) {
     // The library's message is "<path>: <problem>".
-    const std::string problem = image.message.substr(std::min(image.message.size(), path.size() + 2));
+    const std::string problem = image.message().substr(std::min(image.message().size(), path.size() + 2));
     throw InputError{flag + " " + path + ": cannot read the file as an image (" + problem + ")"};
   }
-  return std::move(image.value);
+  return std::move(image.value());
 }
 
 nlohmann::ordered_json blobJson(const perception::Blob3d& blob) {
@@ -126,20 +126,20 @@ int detect(const DetectOptions& options) {
     throw InputError{"--depth " + options.depth_path + " is " + sizeText(depth_file) + " but --color " +
                      options.color_path + " is " + sizeText(color_file) + ": they must be aligned pixel for pixel"};
   }
-  image_io::ImageIoResult<ColorImage> color = image_io::toColorImage(options.color_path, color_file);
-  if (!color.ok()) throw InputError{"--color " + color.message};
-  image_io::ImageIoResult<DepthImage> depth = image_io::toDepthImage(options.depth_path, depth_file, depth_scale);
-  if (!depth.ok()) throw InputError{"--depth " + depth.message};
-  intrinsics.width = color.value.width;
-  intrinsics.height = color.value.height;
+  Result<ColorImage, image_io::ImageIoCode> color = image_io::toColorImage(options.color_path, color_file);
+  if (!color.ok()) throw InputError{"--color " + color.message()};
+  Result<DepthImage, image_io::ImageIoCode> depth = image_io::toDepthImage(options.depth_path, depth_file, depth_scale);
+  if (!depth.ok()) throw InputError{"--depth " + depth.message()};
+  intrinsics.width = color.value().width;
+  intrinsics.height = color.value().height;
 
   perception::BlobPipeline pipeline(parameters);
-  const auto result = pipeline.process(color.value, depth.value, intrinsics);
-  if (!result.ok()) throw InputError{result.message};
+  const auto result = pipeline.process(color.value(), depth.value(), intrinsics);
+  if (!result.ok()) throw InputError{result.message()};
   nlohmann::ordered_json output;
   output["blobs"] = nlohmann::ordered_json::array();
-  for (const perception::Blob3d& blob : result.value.blobs) output["blobs"].push_back(blobJson(blob));
-  output["time_ms"] = result.value.times.total_ms;
+  for (const perception::Blob3d& blob : result.value().blobs) output["blobs"].push_back(blobJson(blob));
+  output["time_ms"] = result.value().times.total_ms;
   std::cout << output.dump() << "\n";
   return kExitDone;
 }

@@ -66,15 +66,15 @@ void expectTheFiles(const RunReport& report) {
   const std::vector<std::string>& files = report.files;
   ASSERT_NE(std::find(files.begin(), files.end(), "detection_manipulator.csv"), files.end());
   ASSERT_NE(std::find(files.begin(), files.end(), "detection_frame_manipulator.png"), files.end());
-  const image_io::ImageIoResult<ColorImage> frame =
+  const Result<ColorImage, image_io::ImageIoCode> frame =
       image_io::readColorPng(runDirectory() + "/detection_frame_manipulator.png");
-  ASSERT_TRUE(frame.ok()) << frame.message;
-  EXPECT_EQ(frame.value.width, 640);
-  EXPECT_EQ(frame.value.height, 480);
+  ASSERT_TRUE(frame.ok()) << frame.message();
+  EXPECT_EQ(frame.value().width, 640);
+  EXPECT_EQ(frame.value().height, 480);
   int green = 0;
   int orange = 0;
-  for (std::size_t i = 0; i + 2 < frame.value.rgb.size(); i += 3) {
-    const std::uint8_t* p = &frame.value.rgb[i];
+  for (std::size_t i = 0; i + 2 < frame.value().rgb.size(); i += 3) {
+    const std::uint8_t* p = &frame.value().rgb[i];
     if (p[0] == 0 && p[1] == 255 && p[2] == 0) ++green;  // the drawn circle and cross
     if (p[0] > 180 && p[1] < 140 && p[2] < 60) ++orange;   // the resin
   }

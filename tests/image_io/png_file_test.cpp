@@ -77,33 +77,33 @@ TEST_F(PngFileTest, GivenEveryLayoutThenAWriteAndReadRoundTripIsExact) {
     for (const int channels : {1, 2, 3, 4}) {
       const PngImage written = randomImage(37, 23, channels, bit_depth, seed++);
       const std::string file = path("image.png");
-      const ImageIoResult<bool> write = writePng(file, written);
-      ASSERT_TRUE(write.ok()) << write.message;
-      const ImageIoResult<PngImage> read = readPng(file);
-      ASSERT_TRUE(read.ok()) << read.message;
-      EXPECT_EQ(read.value.width, 37);
-      EXPECT_EQ(read.value.height, 23);
-      EXPECT_EQ(read.value.channels, channels);
-      EXPECT_EQ(read.value.bit_depth, bit_depth);
-      EXPECT_EQ(read.value.samples8, written.samples8) << channels << " channels, " << bit_depth << " bit";
-      EXPECT_EQ(read.value.samples16, written.samples16) << channels << " channels, " << bit_depth << " bit";
+      const Status<ImageIoCode> write = writePng(file, written);
+      ASSERT_TRUE(write.ok()) << write.message();
+      const Result<PngImage, ImageIoCode> read = readPng(file);
+      ASSERT_TRUE(read.ok()) << read.message();
+      EXPECT_EQ(read.value().width, 37);
+      EXPECT_EQ(read.value().height, 23);
+      EXPECT_EQ(read.value().channels, channels);
+      EXPECT_EQ(read.value().bit_depth, bit_depth);
+      EXPECT_EQ(read.value().samples8, written.samples8) << channels << " channels, " << bit_depth << " bit";
+      EXPECT_EQ(read.value().samples16, written.samples16) << channels << " channels, " << bit_depth << " bit";
     }
   }
 }
 
 TEST_F(PngFileTest, GivenFilesOfAnotherEncoderThenPaletteExpandsAndSixteenBitsAreInHostOrder) {
   writeBytes("palette.png", kPalettePng);
-  const ImageIoResult<ColorImage> color = readColorPng(path("palette.png"));
-  ASSERT_TRUE(color.ok()) << color.message;
-  EXPECT_EQ(color.value.width, 3);
-  EXPECT_EQ(color.value.height, 2);
+  const Result<ColorImage, ImageIoCode> color = readColorPng(path("palette.png"));
+  ASSERT_TRUE(color.ok()) << color.message();
+  EXPECT_EQ(color.value().width, 3);
+  EXPECT_EQ(color.value().height, 2);
   const std::vector<std::uint8_t> expected = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255, 0, 0, 255, 0, 255, 0};
-  EXPECT_EQ(color.value.rgb, expected);
+  EXPECT_EQ(color.value().rgb, expected);
   writeBytes("grey16.png", kGrey16Png);
-  const ImageIoResult<PngImage> grey = readPng(path("grey16.png"));
-  ASSERT_TRUE(grey.ok()) << grey.message;
-  EXPECT_EQ(grey.value.bit_depth, 16);
-  EXPECT_EQ(grey.value.samples16, (std::vector<std::uint16_t>{0x0102, 0xfffe}));
+  const Result<PngImage, ImageIoCode> grey = readPng(path("grey16.png"));
+  ASSERT_TRUE(grey.ok()) << grey.message();
+  EXPECT_EQ(grey.value().bit_depth, 16);
+  EXPECT_EQ(grey.value().samples16, (std::vector<std::uint16_t>{0x0102, 0xfffe}));
 }
 
 TEST_F(PngFileTest, GivenADepthImageThenMillimetresRoundTripAndNoDataStaysZero) {
@@ -112,86 +112,86 @@ TEST_F(PngFileTest, GivenADepthImageThenMillimetresRoundTripAndNoDataStaysZero) 
   depth.height = 1;
   depth.depth_m = {1.2344F, 0.0F, std::numeric_limits<float>::quiet_NaN(), 70.0F};
   ASSERT_TRUE(writeDepthPng(path("d.png"), depth, 0.001).ok());
-  const ImageIoResult<PngImage> raw = readPng(path("d.png"));
+  const Result<PngImage, ImageIoCode> raw = readPng(path("d.png"));
   ASSERT_TRUE(raw.ok());
-  EXPECT_EQ(raw.value.samples16, (std::vector<std::uint16_t>{1234, 0, 0, 65535})) << "rounded, no data, clamped";
-  const ImageIoResult<DepthImage> read = readDepthPng(path("d.png"), 0.001);
-  ASSERT_TRUE(read.ok()) << read.message;
-  EXPECT_FLOAT_EQ(read.value.depth_m[0], 1.234F);
-  EXPECT_EQ(read.value.depth_m[1], 0.0F);
-  EXPECT_EQ(read.value.depth_m[2], 0.0F);
+  EXPECT_EQ(raw.value().samples16, (std::vector<std::uint16_t>{1234, 0, 0, 65535})) << "rounded, no data, clamped";
+  const Result<DepthImage, ImageIoCode> read = readDepthPng(path("d.png"), 0.001);
+  ASSERT_TRUE(read.ok()) << read.message();
+  EXPECT_FLOAT_EQ(read.value().depth_m[0], 1.234F);
+  EXPECT_EQ(read.value().depth_m[1], 0.0F);
+  EXPECT_EQ(read.value().depth_m[2], 0.0F);
 }
 
 TEST_F(PngFileTest, GivenAColourImageThenRgbRoundTripsAndAlphaIsDropped) {
   const PngImage rgba = randomImage(5, 4, 4, 8, 9);
   ASSERT_TRUE(writePng(path("rgba.png"), rgba).ok());
-  const ImageIoResult<ColorImage> color = readColorPng(path("rgba.png"));
-  ASSERT_TRUE(color.ok()) << color.message;
+  const Result<ColorImage, ImageIoCode> color = readColorPng(path("rgba.png"));
+  ASSERT_TRUE(color.ok()) << color.message();
   for (std::size_t pixel = 0; pixel < 20; ++pixel) {
     for (std::size_t channel = 0; channel < 3; ++channel) {
-      ASSERT_EQ(color.value.rgb[3 * pixel + channel], rgba.samples8[4 * pixel + channel]);
+      ASSERT_EQ(color.value().rgb[3 * pixel + channel], rgba.samples8[4 * pixel + channel]);
     }
   }
-  ASSERT_TRUE(writeColorPng(path("rgb.png"), color.value).ok());
-  const ImageIoResult<ColorImage> again = readColorPng(path("rgb.png"));
+  ASSERT_TRUE(writeColorPng(path("rgb.png"), color.value()).ok());
+  const Result<ColorImage, ImageIoCode> again = readColorPng(path("rgb.png"));
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(again.value.rgb, color.value.rgb);
+  EXPECT_EQ(again.value().rgb, color.value().rgb);
 }
 
 TEST_F(PngFileTest, GivenUnreadableFilesThenTheErrorNamesTheFileAndTheProblem) {
-  const ImageIoResult<PngImage> missing = readPng(path("missing.png"));
-  EXPECT_EQ(missing.status, ImageIoStatus::cannot_open);
-  EXPECT_THAT(missing.message, StartsWith(path("missing.png") + ": cannot open the file"));
+  const Result<PngImage, ImageIoCode> missing = readPng(path("missing.png"));
+  EXPECT_EQ(missing.code(), ImageIoCode::cannot_open);
+  EXPECT_THAT(missing.message(), StartsWith(path("missing.png") + ": cannot open the file"));
   writeBytes("text.png", {'h', 'e', 'l', 'l', 'o'});
-  const ImageIoResult<PngImage> text = readPng(path("text.png"));
-  EXPECT_EQ(text.status, ImageIoStatus::not_png);
-  EXPECT_EQ(text.message, path("text.png") + ": not a PNG file");
+  const Result<PngImage, ImageIoCode> text = readPng(path("text.png"));
+  EXPECT_EQ(text.code(), ImageIoCode::not_png);
+  EXPECT_EQ(text.message(), path("text.png") + ": not a PNG file");
   // A good file cut short in its image data.
   std::vector<std::uint8_t> truncated(kPalettePng.begin(), kPalettePng.begin() + 70);
   writeBytes("cut.png", truncated);
-  const ImageIoResult<PngImage> cut = readPng(path("cut.png"));
-  EXPECT_EQ(cut.status, ImageIoStatus::corrupt);
-  EXPECT_THAT(cut.message, StartsWith(path("cut.png") + ": corrupt PNG ("));
+  const Result<PngImage, ImageIoCode> cut = readPng(path("cut.png"));
+  EXPECT_EQ(cut.code(), ImageIoCode::corrupt);
+  EXPECT_THAT(cut.message(), StartsWith(path("cut.png") + ": corrupt PNG ("));
   // A flipped byte in the header: the CRC check fails.
   std::vector<std::uint8_t> flipped = kPalettePng;
   flipped[20] ^= 0x01;
   writeBytes("crc.png", flipped);
-  EXPECT_EQ(readPng(path("crc.png")).status, ImageIoStatus::corrupt);
+  EXPECT_EQ(readPng(path("crc.png")).code(), ImageIoCode::corrupt);
 }
 
 TEST_F(PngFileTest, GivenTheWrongLayoutThenColourAndDepthSayWhatWasExpected) {
   ASSERT_TRUE(writePng(path("grey8.png"), randomImage(4, 4, 1, 8, 2)).ok());
   ASSERT_TRUE(writePng(path("rgb16.png"), randomImage(4, 4, 3, 16, 3)).ok());
-  const ImageIoResult<ColorImage> grey_colour = readColorPng(path("grey8.png"));
-  EXPECT_EQ(grey_colour.status, ImageIoStatus::unsupported_format);
-  EXPECT_EQ(grey_colour.message, path("grey8.png") + ": 1 channel(s); expected 3 (colour) or 4 (colour with alpha)");
-  EXPECT_EQ(readColorPng(path("rgb16.png")).message, path("rgb16.png") + ": 16-bit colour; expected 8-bit");
-  EXPECT_EQ(readDepthPng(path("rgb16.png"), 0.001).message, path("rgb16.png") + ": 3 channels; expected 1");
-  EXPECT_EQ(readDepthPng(path("grey8.png"), 0.001).message,
+  const Result<ColorImage, ImageIoCode> grey_colour = readColorPng(path("grey8.png"));
+  EXPECT_EQ(grey_colour.code(), ImageIoCode::unsupported_format);
+  EXPECT_EQ(grey_colour.message(), path("grey8.png") + ": 1 channel(s); expected 3 (colour) or 4 (colour with alpha)");
+  EXPECT_EQ(readColorPng(path("rgb16.png")).message(), path("rgb16.png") + ": 16-bit colour; expected 8-bit");
+  EXPECT_EQ(readDepthPng(path("rgb16.png"), 0.001).message(), path("rgb16.png") + ": 3 channels; expected 1");
+  EXPECT_EQ(readDepthPng(path("grey8.png"), 0.001).message(),
             path("grey8.png") + ": 8-bit depth; expected 16-bit unsigned");
 }
 
 TEST_F(PngFileTest, GivenAnInconsistentImageOrAnUnwritablePathThenNothingIsWritten) {
   PngImage image = randomImage(4, 4, 3, 8, 4);
   image.samples8.pop_back();
-  const ImageIoResult<bool> short_buffer = writePng(path("short.png"), image);
-  EXPECT_EQ(short_buffer.status, ImageIoStatus::invalid_image);
-  EXPECT_THAT(short_buffer.message, HasSubstr("47 samples for 48"));
+  const Status<ImageIoCode> short_buffer = writePng(path("short.png"), image);
+  EXPECT_EQ(short_buffer.code(), ImageIoCode::invalid_image);
+  EXPECT_THAT(short_buffer.message(), HasSubstr("47 samples for 48"));
   EXPECT_FALSE(std::filesystem::exists(path("short.png")));
   image = randomImage(4, 4, 5, 8, 5);
-  EXPECT_EQ(writePng(path("five.png"), image).status, ImageIoStatus::invalid_image);
+  EXPECT_EQ(writePng(path("five.png"), image).code(), ImageIoCode::invalid_image);
   image = randomImage(4, 4, 1, 8, 6);
   image.bit_depth = 12;
-  EXPECT_THAT(writePng(path("twelve.png"), image).message, HasSubstr("12-bit samples; expected 8 or 16"));
-  const ImageIoResult<bool> nowhere = writePng(path("no/such/folder/x.png"), randomImage(2, 2, 1, 8, 7));
-  EXPECT_EQ(nowhere.status, ImageIoStatus::cannot_write);
-  EXPECT_THAT(nowhere.message, HasSubstr("x.png: cannot create the file"));
+  EXPECT_THAT(writePng(path("twelve.png"), image).message(), HasSubstr("12-bit samples; expected 8 or 16"));
+  const Status<ImageIoCode> nowhere = writePng(path("no/such/folder/x.png"), randomImage(2, 2, 1, 8, 7));
+  EXPECT_EQ(nowhere.code(), ImageIoCode::cannot_write);
+  EXPECT_THAT(nowhere.message(), HasSubstr("x.png: cannot create the file"));
   DepthImage depth;
   depth.width = 2;
   depth.height = 2;
   depth.depth_m = {1.0F};
-  EXPECT_EQ(writeDepthPng(path("depth.png"), depth, 0.001).status, ImageIoStatus::invalid_image);
-  EXPECT_EQ(writeDepthPng(path("depth.png"), DepthImage{}, 0.0).status, ImageIoStatus::invalid_image);
+  EXPECT_EQ(writeDepthPng(path("depth.png"), depth, 0.001).code(), ImageIoCode::invalid_image);
+  EXPECT_EQ(writeDepthPng(path("depth.png"), DepthImage{}, 0.0).code(), ImageIoCode::invalid_image);
 }
 
 }  // namespace

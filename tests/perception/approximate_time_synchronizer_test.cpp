@@ -38,8 +38,8 @@ TEST(ApproximateTimeSynchronizerTest, GivenDepthThreeMillisecondsAfterColourThen
   std::vector<Pair> pairs;
   for (int k = 0; k < 10; ++k) {
     const double t = k / 30.0;
-    synchronizer.pushFirst(Message{t, k});
-    synchronizer.pushSecond(Message{t + 0.003, k});
+    ASSERT_TRUE(synchronizer.pushFirst(Message{t, k}).ok());
+    ASSERT_TRUE(synchronizer.pushSecond(Message{t + 0.003, k}).ok());
     for (const Pair& pair : drain(synchronizer)) pairs.push_back(pair);
   }
   // Without a known frame period the last pair waits for the next colour frame.
@@ -55,9 +55,9 @@ TEST(ApproximateTimeSynchronizerTest, GivenDepthThreeMillisecondsAfterColourThen
 
 TEST(ApproximateTimeSynchronizerTest, GivenAMinimumFramePeriodThenAPairGoesOutAtOnce) {
   Synchronizer synchronizer(parameters(0.015, 5, 0.025));
-  synchronizer.pushFirst(Message{1.0, 7});
+  ASSERT_TRUE(synchronizer.pushFirst(Message{1.0, 7}).ok());
   EXPECT_FALSE(synchronizer.takePair().has_value());
-  synchronizer.pushSecond(Message{1.004, 7});
+  ASSERT_TRUE(synchronizer.pushSecond(Message{1.004, 7}).ok());
   const auto pair = synchronizer.takePair();
   ASSERT_TRUE(pair.has_value());
   EXPECT_EQ(pair->first.id, 7);
@@ -69,8 +69,10 @@ TEST(ApproximateTimeSynchronizerTest, GivenALostDepthFrameThenItsColourFrameIsDr
   std::vector<Pair> pairs;
   for (int k = 0; k < 6; ++k) {
     const double t = k / 30.0;
-    synchronizer.pushFirst(Message{t, k});
-    if (k != 2) synchronizer.pushSecond(Message{t + 0.002, k});
+    ASSERT_TRUE(synchronizer.pushFirst(Message{t, k}).ok());
+    if (k != 2) {
+      ASSERT_TRUE(synchronizer.pushSecond(Message{t + 0.002, k}).ok());
+    }
     for (const Pair& pair : drain(synchronizer)) pairs.push_back(pair);
   }
   ASSERT_EQ(pairs.size(), 4u);  // 0, 1, 3, 4; 5 waits
@@ -85,10 +87,10 @@ TEST(ApproximateTimeSynchronizerTest, GivenALostDepthFrameThenItsColourFrameIsDr
 
 TEST(ApproximateTimeSynchronizerTest, GivenTwoDepthFramesNearOneColourFrameThenTheCloserIsPaired) {
   Synchronizer synchronizer(parameters(0.015));
-  synchronizer.pushSecond(Message{0.990, 1});  // 10 ms early
-  synchronizer.pushFirst(Message{1.000, 1});
-  synchronizer.pushSecond(Message{1.002, 2});  // 2 ms late: closer
-  synchronizer.pushFirst(Message{1.033, 2});
+  ASSERT_TRUE(synchronizer.pushSecond(Message{0.990, 1}).ok());  // 10 ms early
+  ASSERT_TRUE(synchronizer.pushFirst(Message{1.000, 1}).ok());
+  ASSERT_TRUE(synchronizer.pushSecond(Message{1.002, 2}).ok());  // 2 ms late: closer
+  ASSERT_TRUE(synchronizer.pushFirst(Message{1.033, 2}).ok());
   const auto pair = synchronizer.takePair();
   ASSERT_TRUE(pair.has_value());
   EXPECT_EQ(pair->first.id, 1);
@@ -99,8 +101,8 @@ TEST(ApproximateTimeSynchronizerTest, GivenTwoDepthFramesNearOneColourFrameThenT
 TEST(ApproximateTimeSynchronizerTest, GivenFramesFartherApartThanTheIntervalThenNothingIsPaired) {
   Synchronizer synchronizer(parameters(0.010));
   for (int k = 0; k < 5; ++k) {
-    synchronizer.pushFirst(Message{k * 0.1, k});
-    synchronizer.pushSecond(Message{k * 0.1 + 0.05, k});
+    ASSERT_TRUE(synchronizer.pushFirst(Message{k * 0.1, k}).ok());
+    ASSERT_TRUE(synchronizer.pushSecond(Message{k * 0.1 + 0.05, k}).ok());
   }
   EXPECT_FALSE(synchronizer.takePair().has_value());
   EXPECT_EQ(synchronizer.counters().pairs, 0u);
@@ -109,18 +111,18 @@ TEST(ApproximateTimeSynchronizerTest, GivenFramesFartherApartThanTheIntervalThen
 
 TEST(ApproximateTimeSynchronizerTest, GivenOnlyColourFramesThenTheQueueStaysBoundedAndCountsDrops) {
   Synchronizer synchronizer(parameters(0.015, 3));
-  for (int k = 0; k < 10; ++k) synchronizer.pushFirst(Message{k / 30.0, k});
+  for (int k = 0; k < 10; ++k) ASSERT_TRUE(synchronizer.pushFirst(Message{k / 30.0, k}).ok());
   EXPECT_EQ(synchronizer.queuedFirst(), 3u);
   EXPECT_EQ(synchronizer.counters().dropped_first, 7u);
 }
 
 TEST(ApproximateTimeSynchronizerTest, GivenOutOfOrderOrNonFiniteStampsThenTheyAreRejectedAndNothingChanges) {
   Synchronizer synchronizer(parameters());
-  EXPECT_EQ(synchronizer.pushFirst(Message{1.0, 1}), SynchronizerPushStatus::accepted);
-  EXPECT_EQ(synchronizer.pushFirst(Message{0.9, 2}), SynchronizerPushStatus::out_of_order);
-  EXPECT_EQ(synchronizer.pushFirst(Message{1.0, 3}), SynchronizerPushStatus::out_of_order);
-  EXPECT_EQ(synchronizer.pushSecond(Message{std::numeric_limits<double>::quiet_NaN(), 4}),
-            SynchronizerPushStatus::non_finite_stamp);
+  EXPECT_EQ(synchronizer.pushFirst(Message{1.0, 1}).code(), PerceptionCode::ok);
+  EXPECT_EQ(synchronizer.pushFirst(Message{0.9, 2}).code(), PerceptionCode::out_of_order);
+  EXPECT_EQ(synchronizer.pushFirst(Message{1.0, 3}).code(), PerceptionCode::out_of_order);
+  EXPECT_EQ(synchronizer.pushSecond(Message{std::numeric_limits<double>::quiet_NaN(), 4}).code(),
+            PerceptionCode::invalid_input);
   EXPECT_EQ(synchronizer.queuedFirst(), 1u);
   EXPECT_EQ(synchronizer.queuedSecond(), 0u);
 }
@@ -140,9 +142,9 @@ TEST(ApproximateTimeSynchronizerTest, GivenRandomJitterAndLossesThenThePairingIn
       const bool color_first = random.uniform(0.0, 1.0) < 0.5;
       const bool lose_color = random.uniform(0.0, 1.0) < 0.1;
       const bool lose_depth = random.uniform(0.0, 1.0) < 0.1;
-      if (color_first && !lose_color) pushed_first += synchronizer.pushFirst(Message{t, k}) == SynchronizerPushStatus::accepted;
-      if (!lose_depth) pushed_second += synchronizer.pushSecond(Message{depth_t, k}) == SynchronizerPushStatus::accepted;
-      if (!color_first && !lose_color) pushed_first += synchronizer.pushFirst(Message{t, k}) == SynchronizerPushStatus::accepted;
+      if (color_first && !lose_color) pushed_first += synchronizer.pushFirst(Message{t, k}).ok();
+      if (!lose_depth) pushed_second += synchronizer.pushSecond(Message{depth_t, k}).ok();
+      if (!color_first && !lose_color) pushed_first += synchronizer.pushFirst(Message{t, k}).ok();
       for (const Pair& pair : drain(synchronizer)) pairs.push_back(pair);
     }
     ASSERT_GT(pairs.size(), 200u) << "seed " << seed;

@@ -128,11 +128,11 @@ TEST(Blob3dTest, GivenNoDepthAroundTheBlobThenItReportsInsufficientDepth) {
   BlobDetector detector{BlobDetectorParameters{}};
   MaskImage mask;
   const auto blobs = detector.detect(frame.color, mask);
-  ASSERT_EQ(blobs.value.size(), 1u);
+  ASSERT_EQ(blobs.value().size(), 1u);
   Blob3dEstimator estimator{BlobPlaneParameters{}};
-  const auto result = estimator.estimate(blobs.value[0], mask, frame.depth, frame.intrinsics);
-  EXPECT_EQ(result.status, PerceptionStatus::insufficient_depth);
-  EXPECT_NE(result.message.find("0 points with depth"), std::string::npos);
+  const auto result = estimator.estimate(blobs.value()[0], mask, frame.depth, frame.intrinsics);
+  EXPECT_EQ(result.code(), PerceptionCode::insufficient_depth);
+  EXPECT_NE(result.message().find("0 points with depth"), std::string::npos);
 }
 
 TEST(Blob3dTest, GivenMismatchedImagesOrBadIntrinsicsThenTheInputIsRejected) {
@@ -140,19 +140,19 @@ TEST(Blob3dTest, GivenMismatchedImagesOrBadIntrinsicsThenTheInputIsRejected) {
   BlobDetector detector{BlobDetectorParameters{}};
   MaskImage mask;
   const auto blobs = detector.detect(frame.color, mask);
-  ASSERT_EQ(blobs.value.size(), 1u);
+  ASSERT_EQ(blobs.value().size(), 1u);
   Blob3dEstimator estimator{BlobPlaneParameters{}};
   CameraIntrinsics bad = frame.intrinsics;
   bad.fx = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(estimator.estimate(blobs.value[0], mask, frame.depth, bad).status, PerceptionStatus::invalid_input);
+  EXPECT_EQ(estimator.estimate(blobs.value()[0], mask, frame.depth, bad).code(), PerceptionCode::invalid_input);
   DepthImage small = frame.depth;
   small.width = 320;
   small.height = 240;
   small.depth_m.resize(320 * 240);
-  EXPECT_EQ(estimator.estimate(blobs.value[0], mask, small, frame.intrinsics).status, PerceptionStatus::invalid_input);
-  ImageBlob nan_blob = blobs.value[0];
+  EXPECT_EQ(estimator.estimate(blobs.value()[0], mask, small, frame.intrinsics).code(), PerceptionCode::invalid_input);
+  ImageBlob nan_blob = blobs.value()[0];
   nan_blob.u = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(estimator.estimate(nan_blob, mask, frame.depth, frame.intrinsics).status, PerceptionStatus::invalid_input);
+  EXPECT_EQ(estimator.estimate(nan_blob, mask, frame.depth, frame.intrinsics).code(), PerceptionCode::invalid_input);
 }
 
 }  // namespace

@@ -27,8 +27,8 @@ std::vector<ImageBlob> detect(const SyntheticScene& scene, const BlobDetectorPar
   MaskImage mask;
   const RgbdFrame frame = renderSyntheticFrame(scene);
   auto result = detector.detect(frame.color, mask);
-  EXPECT_TRUE(result.ok()) << result.message;
-  return result.value;
+  EXPECT_TRUE(result.ok()) << result.message();
+  return result.value();
 }
 
 TEST(BlobDetectorTest, GivenAFaceOnDiscThenCentreAndRadiusMatchItsProjection) {
@@ -170,8 +170,8 @@ TEST(BlobDetectorTest, GivenAColourBufferOfTheWrongSizeThenTheFrameIsRejected) {
   BlobDetector detector{BlobDetectorParameters{}};
   MaskImage mask;
   const auto result = detector.detect(image, mask);
-  EXPECT_EQ(result.status, PerceptionStatus::invalid_input);
-  EXPECT_NE(result.message.find("expected 3 per pixel"), std::string::npos);
+  EXPECT_EQ(result.code(), PerceptionCode::invalid_input);
+  EXPECT_NE(result.message().find("expected 3 per pixel"), std::string::npos);
 }
 
 }  // namespace

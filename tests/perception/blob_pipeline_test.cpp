@@ -19,12 +19,12 @@ TEST(BlobPipelineTest, GivenAFrameThenItReportsBlobsTheTrackedOneAndItsStageTime
   BlobPipeline pipeline{PerceptionParameters{}};
   const RgbdFrame frame = renderSyntheticFrame(SyntheticScene{});
   const auto result = pipeline.process(frame.color, frame.depth, frame.intrinsics);
-  ASSERT_TRUE(result.ok()) << result.message;
-  ASSERT_EQ(result.value.image_blobs.size(), 1u);
-  ASSERT_EQ(result.value.blobs.size(), 1u);
-  ASSERT_TRUE(result.value.tracked.has_value());
-  EXPECT_TRUE(result.value.tracked->seen());
-  const StageTimes& times = result.value.times;
+  ASSERT_TRUE(result.ok()) << result.message();
+  ASSERT_EQ(result.value().image_blobs.size(), 1u);
+  ASSERT_EQ(result.value().blobs.size(), 1u);
+  ASSERT_TRUE(result.value().tracked.has_value());
+  EXPECT_TRUE(result.value().tracked->seen());
+  const StageTimes& times = result.value().times;
   EXPECT_GT(times.mask_ms, 0.0);
   EXPECT_GE(times.blobs_ms, 0.0);
   EXPECT_GT(times.plane_ms, 0.0);
@@ -40,12 +40,12 @@ TEST(BlobPipelineTest, GivenImagesOfDifferentSizesThenTheFrameIsRejectedBeforeAn
   small.height = 240;
   small.depth_m.assign(320 * 240, 1.0f);
   const auto result = pipeline.process(frame.color, small, frame.intrinsics);
-  EXPECT_EQ(result.status, PerceptionStatus::invalid_input);
-  EXPECT_NE(result.message.find("640x480"), std::string::npos);
+  EXPECT_EQ(result.code(), PerceptionCode::invalid_input);
+  EXPECT_NE(result.message().find("640x480"), std::string::npos);
   EXPECT_EQ(pipeline.tracker().tracks().front().unseen_frames, 0);  // the bad frame did not count
   CameraIntrinsics other = frame.intrinsics;
   other.width = 1280;
-  EXPECT_EQ(pipeline.process(frame.color, frame.depth, other).status, PerceptionStatus::invalid_input);
+  EXPECT_EQ(pipeline.process(frame.color, frame.depth, other).code(), PerceptionCode::invalid_input);
 }
 
 // The paper's experiment in miniature (Figures 7-8): a vehicle flies past a
@@ -81,24 +81,24 @@ TEST(BlobPipelineTest, GivenAMovingVehicleThenTheFilteredWorldEstimateMeetsTheGo
     scene.stamp_s = t;
     RgbdFrame frame = renderSyntheticFrame(scene);
     frame.depth.stamp_s = t + 0.003;
-    synchronizer.pushFirst(std::move(frame.color));
-    synchronizer.pushSecond(std::move(frame.depth));
+    ASSERT_TRUE(synchronizer.pushFirst(std::move(frame.color)).ok());
+    ASSERT_TRUE(synchronizer.pushSecond(std::move(frame.depth)).ok());
     while (auto pair = synchronizer.takePair()) {
       const double frame_time = pair->first.stamp_s;
       std::optional<TrackedBlob> tracked;
       if (k < 20 || k >= 30) {  // frames 20-29: the detector sees nothing (motion blur, say)
         const auto detections = pipeline.process(pair->first, pair->second, frame.intrinsics);
-        ASSERT_TRUE(detections.ok()) << detections.message;
-        tracked = detections.value.tracked;
+        ASSERT_TRUE(detections.ok()) << detections.message();
+        tracked = detections.value().tracked;
         if (tracked && tracked->seen()) ++detected;
       }
       // Odometry at the colour frame's time (exact here).
       const auto estimate = estimator.update(frame_time, tracked, bodyAt(frame_time));
-      ASSERT_TRUE(estimate.ok()) << estimate.message;
-      ASSERT_TRUE(estimate.value.valid);
+      ASSERT_TRUE(estimate.ok()) << estimate.message();
+      ASSERT_TRUE(estimate.value().valid);
       if (frame_time > 0.15) {
-        squared_error += (estimate.value.position - blob_world).squaredNorm();
-        worst_normal_deg = std::max(worst_normal_deg, angleDegrees(estimate.value.normal, outward));
+        squared_error += (estimate.value().position - blob_world).squaredNorm();
+        worst_normal_deg = std::max(worst_normal_deg, angleDegrees(estimate.value().normal, outward));
         ++compared;
       }
     }

@@ -31,50 +31,56 @@ TEST(BlobWorldEstimatorTest, GivenASeenBlobThenTheEstimateStartsAtItsWorldPositi
   const Pose body{Vector3(4.0, 0.0, 3.0), Quaternion::Identity()};
   const auto result = estimator.update(0.0, tracked(1, Vector3(0.0, 0.0, 1.8), -Vector3::UnitZ()), body);
   ASSERT_TRUE(result.ok());
-  EXPECT_TRUE(result.value.valid);
-  EXPECT_TRUE(result.value.measured);
-  EXPECT_TRUE(result.value.position.isApprox(Vector3(6.0, 0.0, 3.0), 1e-12));
-  EXPECT_TRUE(result.value.normal.isApprox(-Vector3::UnitX(), 1e-12));
+  EXPECT_TRUE(result.value().valid);
+  EXPECT_TRUE(result.value().measured);
+  EXPECT_TRUE(result.value().position.isApprox(Vector3(6.0, 0.0, 3.0), 1e-12));
+  EXPECT_TRUE(result.value().normal.isApprox(-Vector3::UnitX(), 1e-12));
 }
 
 // The tracker's remembered pose is in the camera frame of an older frame:
 // feeding it with today's odometry would move the blob with the vehicle.
 TEST(BlobWorldEstimatorTest, GivenARememberedBlobThenItIsNotAMeasurementAndTheFilterPredicts) {
   BlobWorldEstimator estimator(BlobKalmanParameters{}, forwardCamera());
-  estimator.update(0.0, tracked(1, Vector3(0.0, 0.0, 1.8), -Vector3::UnitZ()), Pose{Vector3(4.0, 0, 3), Quaternion::Identity()});
+  ASSERT_TRUE(estimator
+                  .update(0.0, tracked(1, Vector3(0.0, 0.0, 1.8), -Vector3::UnitZ()),
+                          Pose{Vector3(4.0, 0, 3), Quaternion::Identity()})
+                  .ok());
   const auto result =
       estimator.update(0.1, tracked(1, Vector3(0.0, 0.0, 1.8), -Vector3::UnitZ(), 3), Pose{Vector3(4.5, 0, 3), Quaternion::Identity()});
-  ASSERT_TRUE(result.value.valid);
-  EXPECT_FALSE(result.value.measured);
-  EXPECT_NEAR(result.value.position.x(), 6.0, 1e-9);  // not 6.5
+  ASSERT_TRUE(result.value().valid);
+  EXPECT_FALSE(result.value().measured);
+  EXPECT_NEAR(result.value().position.x(), 6.0, 1e-9);  // not 6.5
 }
 
 TEST(BlobWorldEstimatorTest, GivenAChangeOfTrackThenTheFilterStartsAfreshAtTheNewBlob) {
   BlobWorldEstimator estimator(BlobKalmanParameters{}, forwardCamera());
   const Pose body{Vector3(4.0, 0.0, 3.0), Quaternion::Identity()};
-  for (int k = 0; k < 10; ++k) estimator.update(0.033 * k, tracked(1, Vector3(0.0, 0.0, 1.8), -Vector3::UnitZ()), body);
+  for (int k = 0; k < 10; ++k) {
+    ASSERT_TRUE(estimator.update(0.033 * k, tracked(1, Vector3(0.0, 0.0, 1.8), -Vector3::UnitZ()), body).ok());
+  }
   const auto result = estimator.update(0.4, tracked(2, Vector3(0.5, 0.0, 1.8), -Vector3::UnitZ()), body);
-  EXPECT_EQ(result.value.track_id, 2);
-  EXPECT_TRUE(result.value.position.isApprox(Vector3(6.0, -0.5, 3.0), 1e-12));
+  EXPECT_EQ(result.value().track_id, 2);
+  EXPECT_TRUE(result.value().position.isApprox(Vector3(6.0, -0.5, 3.0), 1e-12));
 }
 
 TEST(BlobWorldEstimatorTest, GivenNoisyNormalsThenTheEstimateIsTheirMean) {
   BlobWorldEstimator estimator(BlobKalmanParameters{}, forwardCamera());
   const Pose body{Vector3(4.0, 0.0, 3.0), Quaternion::Identity()};
   const double tilt = degreesToRadians(2.0);
-  estimator.update(0.0, tracked(1, Vector3(0, 0, 1.8), Vector3(std::sin(tilt), 0.0, -std::cos(tilt))), body);
+  ASSERT_TRUE(
+      estimator.update(0.0, tracked(1, Vector3(0, 0, 1.8), Vector3(std::sin(tilt), 0.0, -std::cos(tilt))), body).ok());
   const auto result =
       estimator.update(0.033, tracked(1, Vector3(0, 0, 1.8), Vector3(-std::sin(tilt), 0.0, -std::cos(tilt))), body);
-  EXPECT_TRUE(result.value.normal.isApprox(-Vector3::UnitX(), 1e-12));
-  EXPECT_NEAR(result.value.latest_measurement.normal.y(), std::sin(tilt), 1e-12);  // optical x is body -y
+  EXPECT_TRUE(result.value().normal.isApprox(-Vector3::UnitX(), 1e-12));
+  EXPECT_NEAR(result.value().latest_measurement.normal.y(), std::sin(tilt), 1e-12);  // optical x is body -y
 }
 
 TEST(BlobWorldEstimatorTest, GivenNothingForLongerThanTheSilenceThenTheEstimateIsInvalid) {
   BlobWorldEstimator estimator(BlobKalmanParameters{}, forwardCamera());
   const Pose body{Vector3(4.0, 0.0, 3.0), Quaternion::Identity()};
-  estimator.update(0.0, tracked(1, Vector3(0, 0, 1.8), -Vector3::UnitZ()), body);
-  EXPECT_TRUE(estimator.update(1.0, std::nullopt, body).value.valid);
-  EXPECT_FALSE(estimator.update(2.5, std::nullopt, body).value.valid);
+  ASSERT_TRUE(estimator.update(0.0, tracked(1, Vector3(0, 0, 1.8), -Vector3::UnitZ()), body).ok());
+  EXPECT_TRUE(estimator.update(1.0, std::nullopt, body).value().valid);
+  EXPECT_FALSE(estimator.update(2.5, std::nullopt, body).value().valid);
 }
 
 }  // namespace

@@ -34,9 +34,9 @@ class DetectCommandTest : public ::testing::Test {
   // 8-bit RGB colour; depth in millimetres, 16-bit.
   void writeFrame(const RgbdFrame& frame, const std::string& color_name, const std::string& depth_name) const {
     const auto color = image_io::writeColorPng(path(color_name), frame.color);
-    ASSERT_TRUE(color.ok()) << color.message;
+    ASSERT_TRUE(color.ok()) << color.message();
     const auto depth = image_io::writeDepthPng(path(depth_name), frame.depth, 0.001);
-    ASSERT_TRUE(depth.ok()) << depth.message;
+    ASSERT_TRUE(depth.ok()) << depth.message();
   }
 
   // A uniform image of any channel count and bit depth (the bad-input cases).
@@ -52,7 +52,7 @@ class DetectCommandTest : public ::testing::Test {
       image.samples16.assign(image.sampleCount(), static_cast<std::uint16_t>(value));
     }
     const auto written = image_io::writePng(path(name), image);
-    ASSERT_TRUE(written.ok()) << written.message;
+    ASSERT_TRUE(written.ok()) << written.message();
   }
 
   CommandResult detect(const std::string& color, const std::string& depth, const std::string& extra = "",

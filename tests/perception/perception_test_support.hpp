@@ -18,7 +18,7 @@ inline perception::FrameDetections detectOnce(const RgbdFrame& frame,
                                               const PerceptionParameters& parameters = PerceptionParameters{}) {
   perception::BlobPipeline pipeline(parameters);
   auto result = pipeline.process(frame.color, frame.depth, frame.intrinsics);
-  return result.ok() ? result.value : perception::FrameDetections{};
+  return result.ok() ? result.value() : perception::FrameDetections{};
 }
 
 }  // namespace bondline::testing

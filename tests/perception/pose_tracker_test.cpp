@@ -31,10 +31,10 @@ TEST(PoseTrackerTest, GivenASecondBlobAppearsThenTheFirstStaysTracked) {
   for (int k = 0; k < 5; ++k) {
     const auto result = tracker.update({blobAt(0.6, 0.1, 1.2), blobAt(0.0, 0.0, 1.45 - 0.01 * k)});
     ASSERT_TRUE(result.ok());
-    ASSERT_TRUE(result.value.has_value());
-    EXPECT_EQ(result.value->track_id, first->track_id);
-    EXPECT_TRUE(result.value->seen());
-    EXPECT_NEAR(result.value->blob.position_m.z(), 1.45 - 0.01 * k, 1e-12);
+    ASSERT_TRUE(result.value().has_value());
+    EXPECT_EQ(result.value()->track_id, first->track_id);
+    EXPECT_TRUE(result.value()->seen());
+    EXPECT_NEAR(result.value()->blob.position_m.z(), 1.45 - 0.01 * k, 1e-12);
   }
   EXPECT_EQ(tracker.tracks().size(), 2u);
 }
@@ -46,12 +46,12 @@ TEST(PoseTrackerTest, GivenTheTrackedBlobUnseenThenItIsRememberedForNFramesThenD
   const int first_id = tracker.current()->track_id;
   for (int k = 1; k <= unseen_limit; ++k) {
     const auto result = tracker.update({});
-    ASSERT_TRUE(result.value.has_value()) << "unseen frame " << k;
-    EXPECT_EQ(result.value->track_id, first_id);
-    EXPECT_EQ(result.value->unseen_frames, k);
-    EXPECT_FALSE(result.value->seen());
+    ASSERT_TRUE(result.value().has_value()) << "unseen frame " << k;
+    EXPECT_EQ(result.value()->track_id, first_id);
+    EXPECT_EQ(result.value()->unseen_frames, k);
+    EXPECT_FALSE(result.value()->seen());
   }
-  EXPECT_FALSE(tracker.update({}).value.has_value());  // unseen frame 51: dropped
+  EXPECT_FALSE(tracker.update({}).value().has_value());  // unseen frame 51: dropped
   EXPECT_TRUE(tracker.tracks().empty());
 }
 
@@ -59,20 +59,20 @@ TEST(PoseTrackerTest, GivenTheFirstBlobIsDroppedThenTheSecondTakesOver) {
   PoseTracker tracker(parameters(0.3, 3));
   ASSERT_TRUE(tracker.update({blobAt(0.0, 0.0, 1.5)}).ok());
   const int first_id = tracker.current()->track_id;
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(tracker.update({blobAt(0.8, 0.0, 1.5)}).value->track_id, first_id);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(tracker.update({blobAt(0.8, 0.0, 1.5)}).value()->track_id, first_id);
   const auto result = tracker.update({blobAt(0.8, 0.0, 1.5)});  // the first's fourth unseen frame
-  ASSERT_TRUE(result.value.has_value());
-  EXPECT_NE(result.value->track_id, first_id);
-  EXPECT_NEAR(result.value->blob.position_m.x(), 0.8, 1e-12);
+  ASSERT_TRUE(result.value().has_value());
+  EXPECT_NE(result.value()->track_id, first_id);
+  EXPECT_NEAR(result.value()->blob.position_m.x(), 0.8, 1e-12);
 }
 
 TEST(PoseTrackerTest, GivenADetectionBeyondTheGateThenItStartsANewTrackInsteadOfMovingTheOld) {
   PoseTracker tracker(parameters(0.2));
   ASSERT_TRUE(tracker.update({blobAt(0.0, 0.0, 1.5)}).ok());
   const auto result = tracker.update({blobAt(0.25, 0.0, 1.5)});
-  ASSERT_TRUE(result.value.has_value());
-  EXPECT_NEAR(result.value->blob.position_m.x(), 0.0, 1e-12);  // the remembered pose
-  EXPECT_EQ(result.value->unseen_frames, 1);
+  ASSERT_TRUE(result.value().has_value());
+  EXPECT_NEAR(result.value()->blob.position_m.x(), 0.0, 1e-12);  // the remembered pose
+  EXPECT_EQ(result.value()->unseen_frames, 1);
   EXPECT_EQ(tracker.tracks().size(), 2u);
 }
 
@@ -90,7 +90,7 @@ TEST(PoseTrackerTest, GivenANonFiniteDetectionThenTheFrameIsRejectedAndTheTracks
   PoseTracker tracker(parameters());
   ASSERT_TRUE(tracker.update({blobAt(0.0, 0.0, 1.5)}).ok());
   const auto result = tracker.update({blobAt(std::numeric_limits<double>::quiet_NaN(), 0.0, 1.5)});
-  EXPECT_EQ(result.status, PerceptionStatus::invalid_input);
+  EXPECT_EQ(result.code(), PerceptionCode::invalid_input);
   ASSERT_EQ(tracker.tracks().size(), 1u);
   EXPECT_EQ(tracker.tracks()[0].unseen_frames, 0);
 }
@@ -112,8 +112,8 @@ TEST(PoseTrackerTest, GivenJitterDistractorsAndShortMissesThenTheTrackNeverChang
       if (random.uniform(0.0, 1.0) < 0.5) detections.push_back(blobAt(random.uniform(0.5, 1.0), 0.3, 1.5));
       if (!miss) detections.push_back(blobAt(0.001 * k + random.gaussian(0.01), random.gaussian(0.01), 1.5));
       const auto result = tracker.update(detections);
-      ASSERT_TRUE(result.value.has_value());
-      EXPECT_EQ(result.value->track_id, id) << "seed " << seed << " frame " << k;
+      ASSERT_TRUE(result.value().has_value());
+      EXPECT_EQ(result.value()->track_id, id) << "seed " << seed << " frame " << k;
     }
   }
 }

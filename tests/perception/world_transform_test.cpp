@@ -27,12 +27,12 @@ TEST(WorldTransformTest, GivenMountAndOdometryThenACameraPointLandsWhereTheChain
   // 1.5 m straight ahead of the camera, facing it.
   const auto result = transform.toWorld(Vector3(0.0, 0.0, 1.5), Vector3(0.0, 0.0, -1.0), body);
   ASSERT_TRUE(result.ok());
-  EXPECT_TRUE(result.value.position.isApprox(Vector3(4.5, 1.0 + 0.2 + 1.5, 3.05), 1e-12));
-  EXPECT_TRUE(result.value.normal.isApprox(Vector3(0.0, -1.0, 0.0), 1e-12));
-  EXPECT_FALSE(result.value.flipped);
+  EXPECT_TRUE(result.value().position.isApprox(Vector3(4.5, 1.0 + 0.2 + 1.5, 3.05), 1e-12));
+  EXPECT_TRUE(result.value().normal.isApprox(Vector3(0.0, -1.0, 0.0), 1e-12));
+  EXPECT_FALSE(result.value().flipped);
   // A point 0.1 m right of and 0.1 m below the optical centre.
   const auto offset = transform.toWorld(Vector3(0.1, 0.1, 1.5), Vector3(0.0, 0.0, -1.0), body);
-  EXPECT_TRUE(offset.value.position.isApprox(Vector3(4.5 + 0.1, 2.7, 2.95), 1e-12));
+  EXPECT_TRUE(offset.value().position.isApprox(Vector3(4.5 + 0.1, 2.7, 2.95), 1e-12));
 }
 
 TEST(WorldTransformTest, GivenANormalFacingAwayFromTheVehicleThenEquation22FlipsIt) {
@@ -40,13 +40,13 @@ TEST(WorldTransformTest, GivenANormalFacingAwayFromTheVehicleThenEquation22Flips
   const Pose body{Vector3(5.0, 0.0, 3.0), Quaternion::Identity()};  // facing the pier wall at x = 6
   const auto away = transform.toWorld(Vector3(0.0, 0.0, 0.8), Vector3(0.0, 0.0, 1.0), body);  // +x: into the wall
   ASSERT_TRUE(away.ok());
-  EXPECT_TRUE(away.value.flipped);
-  EXPECT_TRUE(away.value.normal.isApprox(-Vector3::UnitX(), 1e-12));
-  EXPECT_GE(away.value.orientation.col(0).dot(Vector3::UnitX()), 0.0);  // r1_B . r1_blob >= 0
-  EXPECT_NEAR(away.value.orientation.determinant(), 1.0, 1e-12);
+  EXPECT_TRUE(away.value().flipped);
+  EXPECT_TRUE(away.value().normal.isApprox(-Vector3::UnitX(), 1e-12));
+  EXPECT_GE(away.value().orientation.col(0).dot(Vector3::UnitX()), 0.0);  // r1_B . r1_blob >= 0
+  EXPECT_NEAR(away.value().orientation.determinant(), 1.0, 1e-12);
   const auto toward = transform.toWorld(Vector3(0.0, 0.0, 0.8), Vector3(0.0, 0.0, -1.0), body);
-  EXPECT_FALSE(toward.value.flipped);
-  EXPECT_TRUE(toward.value.normal.isApprox(-Vector3::UnitX(), 1e-12));
+  EXPECT_FALSE(toward.value().flipped);
+  EXPECT_TRUE(toward.value().normal.isApprox(-Vector3::UnitX(), 1e-12));
 }
 
 TEST(WorldTransformTest, GivenEquation22ThenTheTurnIsRBlobTimesDiag) {
@@ -84,11 +84,11 @@ TEST(WorldTransformTest, GivenNonFiniteOrZeroInputThenItIsRejected) {
   const WorldTransform transform(forwardCamera());
   const Pose body;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(transform.toWorld(Vector3(nan, 0, 1), -Vector3::UnitZ(), body).status, PerceptionStatus::invalid_input);
-  EXPECT_EQ(transform.toWorld(Vector3(0, 0, 1), Vector3::Zero(), body).status, PerceptionStatus::invalid_input);
+  EXPECT_EQ(transform.toWorld(Vector3(nan, 0, 1), -Vector3::UnitZ(), body).code(), PerceptionCode::invalid_input);
+  EXPECT_EQ(transform.toWorld(Vector3(0, 0, 1), Vector3::Zero(), body).code(), PerceptionCode::invalid_input);
   Pose bad_body;
   bad_body.position.x() = nan;
-  EXPECT_EQ(transform.toWorld(Vector3(0, 0, 1), -Vector3::UnitZ(), bad_body).status, PerceptionStatus::invalid_input);
+  EXPECT_EQ(transform.toWorld(Vector3(0, 0, 1), -Vector3::UnitZ(), bad_body).code(), PerceptionCode::invalid_input);
 }
 
 }  // namespace

@@ -149,11 +149,10 @@ Blob3dEstimator::~Blob3dEstimator() = default;
 Blob3dEstimator::Blob3dEstimator(Blob3dEstimator&&) noexcept = default;
 Blob3dEstimator& Blob3dEstimator::operator=(Blob3dEstimator&&) noexcept = default;
 
-PerceptionResult<Blob3d> Blob3dEstimator::estimate(const ImageBlob& blob, const MaskImage& mask,
-                                                   const DepthImage& depth, const CameraIntrinsics& intrinsics) {
-  using Result = PerceptionResult<Blob3d>;
+Result<Blob3d, PerceptionCode> Blob3dEstimator::estimate(const ImageBlob& blob, const MaskImage& mask,
+                                                         const DepthImage& depth, const CameraIntrinsics& intrinsics) {
   if (std::string problem = validate(blob, mask, depth, intrinsics); !problem.empty()) {
-    return Result::failure(PerceptionStatus::invalid_input, std::move(problem));
+    return failure(PerceptionCode::invalid_input, std::move(problem));
   }
   Workspace& work = *workspace_;
   const Ellipse ellipse(blob);
@@ -180,10 +179,10 @@ PerceptionResult<Blob3d> Blob3dEstimator::estimate(const ImageBlob& blob, const 
   }
   const int point_count = static_cast<int>(work.points.size());
   if (point_count < std::max(3, parameters_.min_points)) {
-    return Result::failure(PerceptionStatus::insufficient_depth,
-                           std::to_string(point_count) + " points with depth around the blob at (" +
-                               std::to_string(blob.u) + ", " + std::to_string(blob.v) + "), need " +
-                               std::to_string(parameters_.min_points));
+    return failure(PerceptionCode::insufficient_depth,
+                   std::to_string(point_count) + " points with depth around the blob at (" +
+                       std::to_string(blob.u) + ", " + std::to_string(blob.v) + "), need " +
+                       std::to_string(parameters_.min_points));
   }
 
   // 2a. RANSAC on an even subsample.
@@ -202,12 +201,12 @@ PerceptionResult<Blob3d> Blob3dEstimator::estimate(const ImageBlob& blob, const 
   work.segmentation.setInputCloud(work.cloud);
   work.segmentation.segment(work.inliers, work.coefficients);
   if (work.inliers.indices.empty() || work.coefficients.values.size() != 4) {
-    return Result::failure(PerceptionStatus::no_plane, "RANSAC found no plane among " +
-                                                           std::to_string(work.subsample.size()) + " points");
+    return failure(PerceptionCode::no_plane, "RANSAC found no plane among " +
+                                                   std::to_string(work.subsample.size()) + " points");
   }
   Vector3 normal(work.coefficients.values[0], work.coefficients.values[1], work.coefficients.values[2]);
   const double normal_length = normal.norm();
-  if (!(normal_length > 0.0)) return Result::failure(PerceptionStatus::no_plane, "RANSAC returned a null normal");
+  if (!(normal_length > 0.0)) return failure(PerceptionCode::no_plane, "RANSAC returned a null normal");
   Plane plane{normal / normal_length, work.coefficients.values[3] / normal_length};
 
   // 2b. Least squares in inverse depth on the points consistent with the plane.
@@ -237,14 +236,14 @@ PerceptionResult<Blob3d> Blob3dEstimator::estimate(const ImageBlob& blob, const 
       sw += w;
       ++kept;
     }
-    if (kept < 3) return Result::failure(PerceptionStatus::no_plane, "too few points near the RANSAC plane");
+    if (kept < 3) return failure(PerceptionCode::no_plane, "too few points near the RANSAC plane");
     Eigen::Matrix3d normal_matrix;
     normal_matrix << sxx, sxy, sx, sxy, syy, sy, sx, sy, static_cast<double>(kept);
     const Vector3 right_side(sxw, syw, sw);
     inverse_depth_plane = normal_matrix.ldlt().solve(right_side);
     const double length = inverse_depth_plane.norm();
     if (!(length > 0.0) || !allFinite(inverse_depth_plane)) {
-      return Result::failure(PerceptionStatus::no_plane, "degenerate refit (points on a line?)");
+      return failure(PerceptionCode::no_plane, "degenerate refit (points on a line?)");
     }
     // n . p + d = 0 with d = 1/|m| > 0 and n = -m/|m|, which faces the camera.
     plane = Plane{-inverse_depth_plane / length, 1.0 / length};
@@ -279,7 +278,7 @@ PerceptionResult<Blob3d> Blob3dEstimator::estimate(const ImageBlob& blob, const 
     // No mask pixel (a blob not from this mask): the ray through its centre.
     const Vector3 ray((blob.u - intrinsics.cx) * inverse_fx, (blob.v - intrinsics.cy) * inverse_fy, 1.0);
     const double inverse_depth = inverse_depth_plane.dot(ray);
-    if (!(inverse_depth > 0.0)) return Result::failure(PerceptionStatus::no_plane, "the blob's ray misses the plane");
+    if (!(inverse_depth > 0.0)) return failure(PerceptionCode::no_plane, "the blob's ray misses the plane");
     result.position_m = ray / inverse_depth;
   }
   result.normal = plane.normal;
@@ -288,7 +287,7 @@ PerceptionResult<Blob3d> Blob3dEstimator::estimate(const ImageBlob& blob, const 
   result.paint_pixels = paint_pixels;
   result.inlier_ratio = static_cast<double>(kept) / point_count;
   result.ransac_inlier_ratio = static_cast<double>(work.inliers.indices.size()) / work.subsample.size();
-  return Result::success(result);
+  return result;
 }
 
 }  // namespace bondline::perception

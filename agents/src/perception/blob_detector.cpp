@@ -96,13 +96,12 @@ BlobDetector::~BlobDetector() = default;
 BlobDetector::BlobDetector(BlobDetector&&) noexcept = default;
 BlobDetector& BlobDetector::operator=(BlobDetector&&) noexcept = default;
 
-PerceptionResult<bool> BlobDetector::computeMask(const ColorImage& image, MaskImage& mask) {
+Status<PerceptionCode> BlobDetector::computeMask(const ColorImage& image, MaskImage& mask) {
   const std::size_t pixels = static_cast<std::size_t>(std::max(image.width, 0)) * std::max(image.height, 0);
   if (image.width <= 0 || image.height <= 0 || image.rgb.size() != 3 * pixels) {
-    return PerceptionResult<bool>::failure(
-        PerceptionStatus::invalid_input, "colour image " + std::to_string(image.width) + "x" +
-                                             std::to_string(image.height) + " holds " +
-                                             std::to_string(image.rgb.size()) + " bytes, expected 3 per pixel");
+    return failure(PerceptionCode::invalid_input, "colour image " + std::to_string(image.width) + "x" +
+                                                      std::to_string(image.height) + " holds " +
+                                                      std::to_string(image.rgb.size()) + " bytes, expected 3 per pixel");
   }
   OpenCvState& cv_state = *opencv_;
   mask.width = image.width;
@@ -144,7 +143,7 @@ PerceptionResult<bool> BlobDetector::computeMask(const ColorImage& image, MaskIm
   for (const cv::Rect& region : cv_state.regions) {
     hsvRange(rgb(region), parameters_, cv_state.hsv(region), cv_state.wrapped(region), mask_view(region));
   }
-  return PerceptionResult<bool>::success(true);
+  return {};
 }
 
 std::vector<ImageBlob> BlobDetector::findBlobs(const MaskImage& mask) {
@@ -193,10 +192,9 @@ std::vector<ImageBlob> BlobDetector::findBlobs(const MaskImage& mask) {
   return blobs;
 }
 
-PerceptionResult<std::vector<ImageBlob>> BlobDetector::detect(const ColorImage& image, MaskImage& mask) {
-  const PerceptionResult<bool> masked = computeMask(image, mask);
-  if (!masked.ok()) return PerceptionResult<std::vector<ImageBlob>>::failure(masked.status, masked.message);
-  return PerceptionResult<std::vector<ImageBlob>>::success(findBlobs(mask));
+Result<std::vector<ImageBlob>, PerceptionCode> BlobDetector::detect(const ColorImage& image, MaskImage& mask) {
+  if (Status<PerceptionCode> masked = computeMask(image, mask); !masked) return masked;
+  return findBlobs(mask);
 }
 
 }  // namespace bondline::perception

@@ -26,17 +26,16 @@ void BlobKalmanFilter::predictStep() {
   ++estimate_.steps_since_measurement;
 }
 
-PerceptionResult<BlobEstimate> BlobKalmanFilter::update(double time_s, const std::optional<Vector3>& measurement) {
-  using Result = PerceptionResult<BlobEstimate>;
+Result<BlobEstimate, PerceptionCode> BlobKalmanFilter::update(double time_s, const std::optional<Vector3>& measurement) {
   if (!std::isfinite(time_s) || (measurement && !allFinite(*measurement))) {
-    return Result::failure(PerceptionStatus::invalid_input, "non-finite time or measurement");
+    return failure(PerceptionCode::invalid_input, "non-finite time or measurement");
   }
   // Half a step of slack: a measurement stamped just before the last step
   // belongs to it.
   if (estimate_.valid && time_s < estimate_.time_s - 0.5 * step_s_) {
-    return Result::failure(PerceptionStatus::invalid_input,
-                           "time " + std::to_string(time_s) + " s is before the filter's " +
-                               std::to_string(estimate_.time_s) + " s");
+    return failure(PerceptionCode::invalid_input,
+                   "time " + std::to_string(time_s) + " s is before the filter's " +
+                       std::to_string(estimate_.time_s) + " s");
   }
   if (estimate_.valid && time_s - estimate_.last_measurement_s > parameters_.reset_silence_s) reset();
   if (!estimate_.valid) {
@@ -50,7 +49,7 @@ PerceptionResult<BlobEstimate> BlobKalmanFilter::update(double time_s, const std
           parameters_.initial_velocity_std * parameters_.initial_velocity_std;
       estimate_.position_std = std::sqrt(covariance_(0, 0));
     }
-    return Result::success(estimate_);
+    return estimate_;
   }
   // Whole steps only: the rate is the filter's, not the camera's.
   while (estimate_.time_s + step_s_ <= time_s + 1e-9 * step_s_) predictStep();
@@ -67,7 +66,7 @@ PerceptionResult<BlobEstimate> BlobKalmanFilter::update(double time_s, const std
     estimate_.steps_since_measurement = 0;
   }
   estimate_.position_std = std::sqrt(std::max(covariance_(0, 0), 0.0));
-  return Result::success(estimate_);
+  return estimate_;
 }
 
 }  // namespace bondline::perception

@@ -98,11 +98,11 @@ std::vector<PerceptionFrameReport> BlobPerception::absorb(const SensorReadings& 
   if (readings.odometry) recordPose(*readings.odometry, estimate);
   if (readings.color_image) {
     ++counters_.color_frames;
-    if (synchronizer_.pushFirst(*readings.color_image) != SynchronizerPushStatus::accepted) ++counters_.rejected_frames;
+    if (!synchronizer_.pushFirst(*readings.color_image)) ++counters_.rejected_frames;
   }
   if (readings.depth_image) {
     ++counters_.depth_frames;
-    if (synchronizer_.pushSecond(*readings.depth_image) != SynchronizerPushStatus::accepted) ++counters_.rejected_frames;
+    if (!synchronizer_.pushSecond(*readings.depth_image)) ++counters_.rejected_frames;
   }
   std::vector<PerceptionFrameReport> reports;
   while (auto pair = synchronizer_.takePair()) reports.push_back(process(std::move(pair->first), pair->second));
@@ -134,34 +134,32 @@ PerceptionFrameReport BlobPerception::process(ColorImage color, const DepthImage
   }
   report.has_pose = true;
   report.body_in_world = *body_in_world;
-  const PerceptionResult<FrameDetections> detections = pipeline_.process(color, depth, intrinsics_);
+  const Result<FrameDetections, PerceptionCode> detections = pipeline_.process(color, depth, intrinsics_);
   if (!detections.ok()) {
     ++counters_.failed_frames;
-    report.status = detections.status;
-    report.message = detections.message;
+    report.status = detections.status();
     report.estimate = estimate_;
     last_color_ = std::move(color);
     return report;
   }
-  report.pipeline_times = detections.value.times;
-  report.blobs = static_cast<int>(detections.value.blobs.size());
+  report.pipeline_times = detections.value().times;
+  report.blobs = static_cast<int>(detections.value().blobs.size());
   const WallClock::time_point world_start = WallClock::now();
-  const std::optional<TrackedBlob>& tracked = detections.value.tracked;
-  const PerceptionResult<WorldBlobEstimate> world = world_.update(color.stamp_s, tracked, *body_in_world);
+  const std::optional<TrackedBlob>& tracked = detections.value().tracked;
+  const Result<WorldBlobEstimate, PerceptionCode> world = world_.update(color.stamp_s, tracked, *body_in_world);
   if (!world.ok()) {
     ++counters_.failed_frames;
-    report.status = world.status;
-    report.message = world.message;
+    report.status = world.status();
     report.estimate = estimate_;
     last_color_ = std::move(color);
     return report;
   }
-  report.detected = world.value.measured;
+  report.detected = world.value().measured;
   if (report.detected) {
     ++counters_.detected_frames;
     report.measured_blob = tracked->blob.image;
   }
-  updateEstimate(world.value, tracked, report.detected, color.stamp_s);
+  updateEstimate(world.value(), tracked, report.detected, color.stamp_s);
   estimate_.frame_stamp_s = color.stamp_s;
   report.world_ms = millisecondsSince(world_start);
   report.estimate = estimate_;

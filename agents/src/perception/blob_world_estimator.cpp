@@ -11,17 +11,16 @@ void BlobWorldEstimator::reset() {
   estimate_ = WorldBlobEstimate{};
 }
 
-PerceptionResult<WorldBlobEstimate> BlobWorldEstimator::update(double time_s, const std::optional<TrackedBlob>& tracked,
-                                                               const Pose& body_in_world) {
-  using Result = PerceptionResult<WorldBlobEstimate>;
+Result<WorldBlobEstimate, PerceptionCode> BlobWorldEstimator::update(double time_s, const std::optional<TrackedBlob>& tracked,
+                                                                     const Pose& body_in_world) {
   std::optional<WorldBlob> measured;
   if (tracked && tracked->seen()) {
-    const PerceptionResult<WorldBlob> world =
+    const Result<WorldBlob, PerceptionCode> world =
         transform_.toWorld(tracked->blob.position_m, tracked->blob.normal, body_in_world);
-    if (!world.ok()) return Result::failure(world.status, world.message);
-    measured = world.value;
+    if (!world.ok()) return world.status();
+    measured = world.value();
   } else if (!allFinite(body_in_world.position) || !allFinite(body_in_world.orientation)) {
-    return Result::failure(PerceptionStatus::invalid_input, "non-finite odometry");
+    return failure(PerceptionCode::invalid_input, "non-finite odometry");
   }
   // Another blob took over the track: what was learnt is about the old one.
   const bool new_track = measured && estimate_.valid && tracked->track_id != estimate_.track_id;
@@ -29,26 +28,26 @@ PerceptionResult<WorldBlobEstimate> BlobWorldEstimator::update(double time_s, co
     filter_.reset();
     normal_sum_.setZero();
   }
-  const PerceptionResult<BlobEstimate> filtered =
+  const Result<BlobEstimate, PerceptionCode> filtered =
       filter_.update(time_s, measured ? std::optional<Vector3>(measured->position) : std::nullopt);
-  if (!filtered.ok()) return Result::failure(filtered.status, filtered.message);
-  if (!filtered.value.valid) {
+  if (!filtered.ok()) return filtered.status();
+  if (!filtered.value().valid) {
     normal_sum_.setZero();
     estimate_ = WorldBlobEstimate{};
-    return Result::success(estimate_);
+    return estimate_;
   }
   if (measured) {
     // The filter has just (re)started, after a silence perhaps: so does the mean.
-    if (filtered.value.started_s == time_s) normal_sum_.setZero();
+    if (filtered.value().started_s == time_s) normal_sum_.setZero();
     normal_sum_ += measured->normal;
     estimate_.track_id = tracked->track_id;
     estimate_.latest_measurement = *measured;
   }
   estimate_.valid = true;
   estimate_.measured = measured.has_value();
-  estimate_.position = filtered.value.position;
-  estimate_.velocity = filtered.value.velocity;
-  estimate_.position_std = filtered.value.position_std;
+  estimate_.position = filtered.value().position;
+  estimate_.velocity = filtered.value().velocity;
+  estimate_.position_std = filtered.value().position_std;
   if (normal_sum_.norm() > 1e-9) {
     Pose body = body_in_world;
     body.orientation.normalize();
@@ -57,7 +56,7 @@ PerceptionResult<WorldBlobEstimate> BlobWorldEstimator::update(double time_s, co
     estimate_.orientation = orientation;
     estimate_.normal = -orientation.col(0);
   }
-  return Result::success(estimate_);
+  return estimate_;
 }
 
 }  // namespace bondline::perception

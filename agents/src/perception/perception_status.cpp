@@ -2,12 +2,13 @@
 
 namespace bondline::perception {
 
-const char* toString(PerceptionStatus status) {
-  switch (status) {
-    case PerceptionStatus::ok: return "ok";
-    case PerceptionStatus::invalid_input: return "invalid input";
-    case PerceptionStatus::insufficient_depth: return "insufficient depth";
-    case PerceptionStatus::no_plane: return "no plane";
+const char* toString(PerceptionCode code) {
+  switch (code) {
+    case PerceptionCode::ok: return "ok";
+    case PerceptionCode::invalid_input: return "invalid input";
+    case PerceptionCode::insufficient_depth: return "insufficient depth";
+    case PerceptionCode::no_plane: return "no plane";
+    case PerceptionCode::out_of_order: return "out of order";
   }
   return "unknown";
 }

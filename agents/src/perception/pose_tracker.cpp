@@ -20,11 +20,10 @@ std::optional<TrackedBlob> PoseTracker::current() const {
   return std::nullopt;
 }
 
-PerceptionResult<std::optional<TrackedBlob>> PoseTracker::update(const std::vector<Blob3d>& detections) {
-  using Result = PerceptionResult<std::optional<TrackedBlob>>;
+Result<std::optional<TrackedBlob>, PerceptionCode> PoseTracker::update(const std::vector<Blob3d>& detections) {
   for (const Blob3d& detection : detections) {
     if (!allFinite(detection.position_m)) {
-      return Result::failure(PerceptionStatus::invalid_input, "a detection's position is not finite");
+      return failure(PerceptionCode::invalid_input, "a detection's position is not finite");
     }
   }
   // Greedy nearest-neighbour: the closest (track, detection) pair within the
@@ -68,7 +67,7 @@ PerceptionResult<std::optional<TrackedBlob>> PoseTracker::update(const std::vect
       if (current_id_ != 0) break;
     }
   }
-  return Result::success(current());
+  return current();
 }
 
 }  // namespace bondline::perception

@@ -25,15 +25,14 @@ WorldTransform::WorldTransform(const Pose& camera_in_body) : camera_in_body_(cam
   camera_in_body_.orientation.normalize();
 }
 
-PerceptionResult<WorldBlob> WorldTransform::toWorld(const Vector3& position_camera, const Vector3& normal_camera,
-                                                    const Pose& body_in_world) const {
-  using Result = PerceptionResult<WorldBlob>;
+Result<WorldBlob, PerceptionCode> WorldTransform::toWorld(const Vector3& position_camera, const Vector3& normal_camera,
+                                                          const Pose& body_in_world) const {
   if (!allFinite(position_camera) || !allFinite(normal_camera) || !allFinite(body_in_world.position) ||
       !allFinite(body_in_world.orientation)) {
-    return Result::failure(PerceptionStatus::invalid_input, "non-finite blob pose or odometry");
+    return failure(PerceptionCode::invalid_input, "non-finite blob pose or odometry");
   }
   if (!(normal_camera.norm() > 1e-9) || !(body_in_world.orientation.norm() > 1e-9)) {
-    return Result::failure(PerceptionStatus::invalid_input, "zero-length normal or odometry quaternion");
+    return failure(PerceptionCode::invalid_input, "zero-length normal or odometry quaternion");
   }
   Pose body = body_in_world;
   body.orientation.normalize();
@@ -46,7 +45,7 @@ PerceptionResult<WorldBlob> WorldTransform::toWorld(const Vector3& position_came
   blob.orientation = disambiguateBlobOrientation(measured, body_orientation);
   blob.flipped = body_orientation.col(0).dot(measured.col(0)) < 0.0;
   blob.normal = -blob.orientation.col(0);
-  return Result::success(blob);
+  return blob;
 }
 
 }  // namespace bondline::perception

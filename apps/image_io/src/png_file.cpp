@@ -116,57 +116,55 @@ class WriteHandles {
 
 std::string channelText(int channels) { return std::to_string(channels) + (channels == 1 ? " channel" : " channels"); }
 
-template <class Value>
-ImageIoResult<Value> failure(ImageIoStatus status, const std::string& path, const std::string& problem) {
-  return ImageIoResult<Value>::failure(status, path + ": " + problem);
+Status<ImageIoCode> fileFailure(ImageIoCode code, const std::string& path, const std::string& problem) {
+  return failure(code, path + ": " + problem);
 }
 
-ImageIoResult<bool> writeFailure(const std::string& path, ImageIoStatus status, const std::string& problem) {
+Status<ImageIoCode> writeFailure(const std::string& path, ImageIoCode code, const std::string& problem) {
   std::error_code ignored;
   std::filesystem::remove(path, ignored);  // no half-written file is left behind
-  return failure<bool>(status, path, problem);
+  return fileFailure(code, path, problem);
 }
 
 }  // namespace
 
-const char* toString(ImageIoStatus status) {
-  switch (status) {
-    case ImageIoStatus::ok: return "ok";
-    case ImageIoStatus::cannot_open: return "cannot_open";
-    case ImageIoStatus::not_png: return "not_png";
-    case ImageIoStatus::corrupt: return "corrupt";
-    case ImageIoStatus::unsupported_format: return "unsupported_format";
-    case ImageIoStatus::invalid_image: return "invalid_image";
-    case ImageIoStatus::cannot_write: return "cannot_write";
+const char* toString(ImageIoCode code) {
+  switch (code) {
+    case ImageIoCode::ok: return "ok";
+    case ImageIoCode::cannot_open: return "cannot_open";
+    case ImageIoCode::not_png: return "not_png";
+    case ImageIoCode::corrupt: return "corrupt";
+    case ImageIoCode::unsupported_format: return "unsupported_format";
+    case ImageIoCode::invalid_image: return "invalid_image";
+    case ImageIoCode::cannot_write: return "cannot_write";
   }
   return "unknown";
 }
 
-ImageIoResult<PngImage> readPng(const std::string& path) {
-  using Result = ImageIoResult<PngImage>;
+Result<PngImage, ImageIoCode> readPng(const std::string& path) {
   ReadHandles handles;
   handles.file = std::fopen(path.c_str(), "rb");
   if (handles.file == nullptr) {
-    return failure<PngImage>(ImageIoStatus::cannot_open, path, std::string("cannot open the file (") + std::strerror(errno) + ")");
+    return fileFailure(ImageIoCode::cannot_open, path, std::string("cannot open the file (") + std::strerror(errno) + ")");
   }
   png_byte signature[8] = {};
   if (std::fread(signature, 1, sizeof signature, handles.file) != sizeof signature ||
       png_sig_cmp(signature, 0, sizeof signature) != 0) {
-    return failure<PngImage>(ImageIoStatus::not_png, path, "not a PNG file");
+    return fileFailure(ImageIoCode::not_png, path, "not a PNG file");
   }
   handles.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &handles.error, onPngError, onPngWarning);
   if (handles.png != nullptr) handles.info = png_create_info_struct(handles.png);
   if (handles.png == nullptr || handles.info == nullptr) {
-    return failure<PngImage>(ImageIoStatus::corrupt, path, "libpng could not start (out of memory)");
+    return fileFailure(ImageIoCode::corrupt, path, "libpng could not start (out of memory)");
   }
   Header header{};
   if (!readHeader(handles.png, handles.info, handles.file, &header)) {
-    return failure<PngImage>(ImageIoStatus::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
+    return fileFailure(ImageIoCode::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
   }
   if (header.width == 0 || header.height == 0 ||
       static_cast<std::size_t>(header.width) * header.height > kMaxPixels) {
-    return failure<PngImage>(ImageIoStatus::unsupported_format, path,
-                             std::to_string(header.width) + "x" + std::to_string(header.height) + " is too large");
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(header.width) + "x" + std::to_string(header.height) + " is too large");
   }
   PngImage image;
   image.width = static_cast<int>(header.width);
@@ -174,13 +172,13 @@ ImageIoResult<PngImage> readPng(const std::string& path) {
   image.channels = header.channels;
   image.bit_depth = header.bit_depth;
   if (image.bit_depth != 8 && image.bit_depth != 16) {
-    return failure<PngImage>(ImageIoStatus::unsupported_format, path,
-                             std::to_string(image.bit_depth) + "-bit samples after expansion");
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(image.bit_depth) + "-bit samples after expansion");
   }
   const std::size_t expected_row_bytes =
       static_cast<std::size_t>(image.width) * image.channels * (image.bit_depth / 8);
   if (header.row_bytes != expected_row_bytes) {
-    return failure<PngImage>(ImageIoStatus::corrupt, path, "unexpected row size");
+    return fileFailure(ImageIoCode::corrupt, path, "unexpected row size");
   }
   png_bytep data = nullptr;
   if (image.bit_depth == 8) {
@@ -193,28 +191,27 @@ ImageIoResult<PngImage> readPng(const std::string& path) {
   std::vector<png_bytep> rows(header.height);
   for (png_uint_32 row = 0; row < header.height; ++row) rows[row] = data + row * expected_row_bytes;
   if (!readRows(handles.png, rows.data())) {
-    return failure<PngImage>(ImageIoStatus::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
+    return fileFailure(ImageIoCode::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
   }
-  return Result::success(std::move(image));
+  return image;
 }
 
-ImageIoResult<bool> writePng(const std::string& path, const PngImage& image) {
-  using Result = ImageIoResult<bool>;
+Status<ImageIoCode> writePng(const std::string& path, const PngImage& image) {
   if (image.width <= 0 || image.height <= 0) {
-    return failure<bool>(ImageIoStatus::invalid_image, path, "image size must be positive");
+    return fileFailure(ImageIoCode::invalid_image, path, "image size must be positive");
   }
   if (image.channels < 1 || image.channels > 4) {
-    return failure<bool>(ImageIoStatus::invalid_image, path, channelText(image.channels) + "; expected 1 to 4");
+    return fileFailure(ImageIoCode::invalid_image, path, channelText(image.channels) + "; expected 1 to 4");
   }
   if (image.bit_depth != 8 && image.bit_depth != 16) {
-    return failure<bool>(ImageIoStatus::invalid_image, path,
-                         std::to_string(image.bit_depth) + "-bit samples; expected 8 or 16");
+    return fileFailure(ImageIoCode::invalid_image, path,
+                       std::to_string(image.bit_depth) + "-bit samples; expected 8 or 16");
   }
   const std::size_t samples = image.sampleCount();
   const std::size_t held = image.bit_depth == 8 ? image.samples8.size() : image.samples16.size();
   if (held != samples) {
-    return failure<bool>(ImageIoStatus::invalid_image, path,
-                         std::to_string(held) + " samples for " + std::to_string(samples));
+    return fileFailure(ImageIoCode::invalid_image, path,
+                       std::to_string(held) + " samples for " + std::to_string(samples));
   }
   static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                         PNG_COLOR_TYPE_RGB_ALPHA};
@@ -232,37 +229,36 @@ ImageIoResult<bool> writePng(const std::string& path, const PngImage& image) {
     WriteHandles handles;
     handles.file = std::fopen(path.c_str(), "wb");
     if (handles.file == nullptr) {
-      return failure<bool>(ImageIoStatus::cannot_write, path,
-                           std::string("cannot create the file (") + std::strerror(errno) + ")");
+      return fileFailure(ImageIoCode::cannot_write, path,
+                         std::string("cannot create the file (") + std::strerror(errno) + ")");
     }
     handles.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &handles.error, onPngError, onPngWarning);
     if (handles.png != nullptr) handles.info = png_create_info_struct(handles.png);
     if (handles.png == nullptr || handles.info == nullptr) {
-      return writeFailure(path, ImageIoStatus::cannot_write, "libpng could not start (out of memory)");
+      return writeFailure(path, ImageIoCode::cannot_write, "libpng could not start (out of memory)");
     }
     if (!writeAll(handles.png, handles.info, handles.file, &spec, rows.data())) {
       std::string problem = std::string("cannot encode the PNG (") + handles.error.message + ")";
-      return writeFailure(path, ImageIoStatus::cannot_write, problem);
+      return writeFailure(path, ImageIoCode::cannot_write, problem);
     }
     const bool flushed = std::fflush(handles.file) == 0 && std::ferror(handles.file) == 0;
     const int close_status = std::fclose(handles.file);
     handles.file = nullptr;
     if (!flushed || close_status != 0) {
-      return writeFailure(path, ImageIoStatus::cannot_write, std::string("cannot write the file (") + std::strerror(errno) + ")");
+      return writeFailure(path, ImageIoCode::cannot_write, std::string("cannot write the file (") + std::strerror(errno) + ")");
     }
   }
-  return Result::success(true);
+  return {};
 }
 
-ImageIoResult<ColorImage> toColorImage(const std::string& path, const PngImage& image) {
-  using Result = ImageIoResult<ColorImage>;
+Result<ColorImage, ImageIoCode> toColorImage(const std::string& path, const PngImage& image) {
   if (image.bit_depth != 8) {
-    return failure<ColorImage>(ImageIoStatus::unsupported_format, path,
-                               std::to_string(image.bit_depth) + "-bit colour; expected 8-bit");
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(image.bit_depth) + "-bit colour; expected 8-bit");
   }
   if (image.channels != 3 && image.channels != 4) {
-    return failure<ColorImage>(ImageIoStatus::unsupported_format, path,
-                               std::to_string(image.channels) + " channel(s); expected 3 (colour) or 4 (colour with alpha)");
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(image.channels) + " channel(s); expected 3 (colour) or 4 (colour with alpha)");
   }
   ColorImage color;
   color.width = image.width;
@@ -276,20 +272,19 @@ ImageIoResult<ColorImage> toColorImage(const std::string& path, const PngImage& 
       std::memcpy(&color.rgb[3 * pixel], &image.samples8[4 * pixel], 3);
     }
   }
-  return Result::success(std::move(color));
+  return color;
 }
 
-ImageIoResult<DepthImage> toDepthImage(const std::string& path, const PngImage& image, double depth_scale) {
-  using Result = ImageIoResult<DepthImage>;
+Result<DepthImage, ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale) {
   if (image.channels != 1) {
-    return failure<DepthImage>(ImageIoStatus::unsupported_format, path, channelText(image.channels) + "; expected 1");
+    return fileFailure(ImageIoCode::unsupported_format, path, channelText(image.channels) + "; expected 1");
   }
   if (image.bit_depth != 16) {
-    return failure<DepthImage>(ImageIoStatus::unsupported_format, path,
-                               std::to_string(image.bit_depth) + "-bit depth; expected 16-bit unsigned");
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(image.bit_depth) + "-bit depth; expected 16-bit unsigned");
   }
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale)) {
-    return failure<DepthImage>(ImageIoStatus::unsupported_format, path, "depth scale must be a positive number");
+    return fileFailure(ImageIoCode::unsupported_format, path, "depth scale must be a positive number");
   }
   DepthImage depth;
   depth.width = image.width;
@@ -298,24 +293,24 @@ ImageIoResult<DepthImage> toDepthImage(const std::string& path, const PngImage& 
   for (std::size_t i = 0; i < image.samples16.size(); ++i) {
     depth.depth_m[i] = static_cast<float>(image.samples16[i] * depth_scale);  // 0 stays 0: no data
   }
-  return Result::success(std::move(depth));
+  return depth;
 }
 
-ImageIoResult<ColorImage> readColorPng(const std::string& path) {
-  ImageIoResult<PngImage> file = readPng(path);
-  if (!file.ok()) return ImageIoResult<ColorImage>::failure(file.status, std::move(file.message));
-  return toColorImage(path, file.value);
+Result<ColorImage, ImageIoCode> readColorPng(const std::string& path) {
+  Result<PngImage, ImageIoCode> file = readPng(path);
+  if (!file.ok()) return std::move(file).status();
+  return toColorImage(path, file.value());
 }
 
-ImageIoResult<DepthImage> readDepthPng(const std::string& path, double depth_scale) {
-  ImageIoResult<PngImage> file = readPng(path);
-  if (!file.ok()) return ImageIoResult<DepthImage>::failure(file.status, std::move(file.message));
-  return toDepthImage(path, file.value, depth_scale);
+Result<DepthImage, ImageIoCode> readDepthPng(const std::string& path, double depth_scale) {
+  Result<PngImage, ImageIoCode> file = readPng(path);
+  if (!file.ok()) return std::move(file).status();
+  return toDepthImage(path, file.value(), depth_scale);
 }
 
-ImageIoResult<bool> writeColorPng(const std::string& path, const ColorImage& image) {
+Status<ImageIoCode> writeColorPng(const std::string& path, const ColorImage& image) {
   if (image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3) {
-    return failure<bool>(ImageIoStatus::invalid_image, path, "colour buffer does not match its size");
+    return fileFailure(ImageIoCode::invalid_image, path, "colour buffer does not match its size");
   }
   PngImage file;
   file.width = image.width;
@@ -326,12 +321,12 @@ ImageIoResult<bool> writeColorPng(const std::string& path, const ColorImage& ima
   return writePng(path, file);
 }
 
-ImageIoResult<bool> writeDepthPng(const std::string& path, const DepthImage& image, double depth_scale) {
+Status<ImageIoCode> writeDepthPng(const std::string& path, const DepthImage& image, double depth_scale) {
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale)) {
-    return failure<bool>(ImageIoStatus::invalid_image, path, "depth scale must be a positive number");
+    return fileFailure(ImageIoCode::invalid_image, path, "depth scale must be a positive number");
   }
   if (image.depth_m.size() != static_cast<std::size_t>(image.width) * image.height) {
-    return failure<bool>(ImageIoStatus::invalid_image, path, "depth buffer does not match its size");
+    return fileFailure(ImageIoCode::invalid_image, path, "depth buffer does not match its size");
   }
   PngImage file;
   file.width = image.width;

@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "bondline/agents/perception/perception_parameters.hpp"
+#include "bondline/agents/perception/perception_status.hpp"
 
 namespace bondline::perception {
 
@@ -29,8 +30,6 @@ template <class Message>
 concept Stamped = requires(const Message& message) {
   { message.stamp_s } -> std::convertible_to<double>;
 };
-
-enum class SynchronizerPushStatus { accepted, non_finite_stamp, out_of_order };
 
 struct SynchronizerCounters {
   std::uint64_t pairs = 0;           // pairs formed
@@ -58,10 +57,10 @@ class ApproximateTimeSynchronizer {
 
   // Stamps must be finite and strictly increasing within a stream; a rejected
   // message changes nothing.
-  SynchronizerPushStatus pushFirst(First message) {
+  Status<PerceptionCode> pushFirst(First message) {
     return push(first_, last_first_stamp_, counters_.dropped_first, std::move(message));
   }
-  SynchronizerPushStatus pushSecond(Second message) {
+  Status<PerceptionCode> pushSecond(Second message) {
     return push(second_, last_second_stamp_, counters_.dropped_second, std::move(message));
   }
 
@@ -87,11 +86,11 @@ class ApproximateTimeSynchronizer {
 
  private:
   template <class Message>
-  SynchronizerPushStatus push(std::deque<Message>& queue, double& last_stamp, std::uint64_t& dropped,
+  Status<PerceptionCode> push(std::deque<Message>& queue, double& last_stamp, std::uint64_t& dropped,
                               Message message) {
     const double stamp = message.stamp_s;
-    if (!std::isfinite(stamp)) return SynchronizerPushStatus::non_finite_stamp;
-    if (stamp <= last_stamp) return SynchronizerPushStatus::out_of_order;
+    if (!std::isfinite(stamp)) return failure(PerceptionCode::invalid_input, "non-finite stamp");
+    if (stamp <= last_stamp) return failure(PerceptionCode::out_of_order);
     last_stamp = stamp;
     if (queue.size() >= queue_size_) {
       queue.pop_front();
@@ -99,7 +98,7 @@ class ApproximateTimeSynchronizer {
     }
     queue.push_back(std::move(message));
     match();
-    return SynchronizerPushStatus::accepted;
+    return {};
   }
 
   enum class Decision { pair, drop_earlier, wait };

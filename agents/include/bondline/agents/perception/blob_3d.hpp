@@ -48,8 +48,8 @@ class Blob3dEstimator {
   Blob3dEstimator& operator=(Blob3dEstimator&&) noexcept;
 
   // `mask` is the detector's mask of the same frame; depth is aligned to it.
-  PerceptionResult<Blob3d> estimate(const ImageBlob& blob, const MaskImage& mask, const DepthImage& depth,
-                                    const CameraIntrinsics& intrinsics);
+  Result<Blob3d, PerceptionCode> estimate(const ImageBlob& blob, const MaskImage& mask, const DepthImage& depth,
+                                          const CameraIntrinsics& intrinsics);
 
   const BlobPlaneParameters& parameters() const { return parameters_; }
 

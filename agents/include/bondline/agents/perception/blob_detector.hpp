@@ -58,10 +58,10 @@ class BlobDetector {
   BlobDetector& operator=(BlobDetector&&) noexcept;
 
   // Both steps; `mask` is reused between frames (no allocation once sized).
-  PerceptionResult<std::vector<ImageBlob>> detect(const ColorImage& image, MaskImage& mask);
+  Result<std::vector<ImageBlob>, PerceptionCode> detect(const ColorImage& image, MaskImage& mask);
 
   // The steps on their own (the benchmark times them apart).
-  PerceptionResult<bool> computeMask(const ColorImage& image, MaskImage& mask);
+  Status<PerceptionCode> computeMask(const ColorImage& image, MaskImage& mask);
   std::vector<ImageBlob> findBlobs(const MaskImage& mask);
 
   const BlobDetectorParameters& parameters() const { return parameters_; }

@@ -36,7 +36,7 @@ class BlobKalmanFilter {
   // measurement if there is one (applied at the last step not after it, at
   // most one step early). A non-finite time or measurement, or a time before
   // the filter's, is rejected and nothing changes.
-  PerceptionResult<BlobEstimate> update(double time_s, const std::optional<Vector3>& measurement);
+  Result<BlobEstimate, PerceptionCode> update(double time_s, const std::optional<Vector3>& measurement);
 
   const BlobEstimate& estimate() const { return estimate_; }
   double stepSeconds() const { return step_s_; }

@@ -59,8 +59,7 @@ struct PerceptionFrameReport {
   double depth_stamp_s = 0.0;
   bool has_pose = false;          // odometry covered the exposure
   bool detected = false;          // the tracked blob was measured in this frame
-  PerceptionStatus status = PerceptionStatus::ok;  // a stage's failure (the frame then changes nothing)
-  std::string message;
+  Status<PerceptionCode> status;  // a stage's failure (the frame then changes nothing)
   int blobs = 0;                  // 3-D blobs found
   std::optional<ImageBlob> measured_blob;  // the tracked blob in this frame's image, when detected
   Pose body_in_world;             // the interpolated pose used (valid when has_pose)

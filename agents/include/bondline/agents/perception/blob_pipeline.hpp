@@ -36,8 +36,8 @@ class BlobPipeline {
 
   // Colour, depth and intrinsics must agree in size; a mismatch is rejected
   // before any stage runs, and the tracker does not count the frame.
-  PerceptionResult<FrameDetections> process(const ColorImage& color, const DepthImage& depth,
-                                            const CameraIntrinsics& intrinsics);
+  Result<FrameDetections, PerceptionCode> process(const ColorImage& color, const DepthImage& depth,
+                                                  const CameraIntrinsics& intrinsics);
 
   const MaskImage& mask() const { return mask_; }
   const PoseTracker& tracker() const { return tracker_; }

@@ -31,8 +31,8 @@ class BlobWorldEstimator {
  public:
   BlobWorldEstimator(const BlobKalmanParameters& kalman, const Pose& camera_in_body);
 
-  PerceptionResult<WorldBlobEstimate> update(double time_s, const std::optional<TrackedBlob>& tracked,
-                                             const Pose& body_in_world);
+  Result<WorldBlobEstimate, PerceptionCode> update(double time_s, const std::optional<TrackedBlob>& tracked,
+                                                   const Pose& body_in_world);
 
   const WorldBlobEstimate& estimate() const { return estimate_; }
   void reset();

@@ -1,32 +1,19 @@
 #pragma once
-// Perception stages return errors as values with a message, like the planner:
-// a frame that cannot be used says why (which size, which value), and the
-// stage's state is left as it was.
-#include <string>
-#include <utility>
+// What a perception stage can fail with (core/result.hpp holds the shape). A
+// failure carries a message, like the planner's: a frame that cannot be used
+// says why (which size, which value), and the stage's state is left as it was.
+#include "bondline/core/result.hpp"
 
 namespace bondline::perception {
 
-enum class PerceptionStatus {
+enum class PerceptionCode {
   ok,
-  invalid_input,        // sizes disagree, a non-finite number, bad intrinsics
+  invalid_input,        // sizes disagree, a non-finite number or stamp, bad intrinsics
   insufficient_depth,   // too few depth points inside the blob
   no_plane,             // RANSAC found no plane among the points
+  out_of_order,         // a stamp not after the stream's previous one
 };
 
-template <class Value>
-struct PerceptionResult {
-  PerceptionStatus status = PerceptionStatus::ok;
-  std::string message;  // empty when ok
-  Value value{};
-  bool ok() const { return status == PerceptionStatus::ok; }
-
-  static PerceptionResult success(Value value) { return {PerceptionStatus::ok, {}, std::move(value)}; }
-  static PerceptionResult failure(PerceptionStatus status, std::string message) {
-    return {status, std::move(message), Value{}};
-  }
-};
-
-const char* toString(PerceptionStatus status);
+const char* toString(PerceptionCode code);
 
 }  // namespace bondline::perception

@@ -36,7 +36,7 @@ class PoseTracker {
   // usually the camera's). A track unseen for more than max_unseen_frames
   // consecutive frames is dropped. A non-finite position rejects the whole
   // frame and leaves the tracks unchanged.
-  PerceptionResult<std::optional<TrackedBlob>> update(const std::vector<Blob3d>& detections);
+  Result<std::optional<TrackedBlob>, PerceptionCode> update(const std::vector<Blob3d>& detections);
 
   std::optional<TrackedBlob> current() const;
   const std::vector<Track>& tracks() const { return tracks_; }

@@ -37,8 +37,8 @@ class WorldTransform {
 
   // position and normal in the camera optical frame (any non-zero normal
   // length; it is normalised). Non-finite input is rejected.
-  PerceptionResult<WorldBlob> toWorld(const Vector3& position_camera, const Vector3& normal_camera,
-                                      const Pose& body_in_world) const;
+  Result<WorldBlob, PerceptionCode> toWorld(const Vector3& position_camera, const Vector3& normal_camera,
+                                            const Pose& body_in_world) const;
 
   const Pose& cameraInBody() const { return camera_in_body_; }
 

@@ -7,18 +7,20 @@
 // Read: any PNG; palette images become RGB (RGBA with transparency), grey
 // below 8 bits becomes 8-bit; 8 and 16 bits stay as stored (16-bit samples in
 // host order). Write: 8 or 16 bits, 1 (grey), 2 (grey + alpha), 3 (RGB) or
-// 4 (RGBA) channels. Errors are values: the message names the file and the
-// problem (cannot open, not a PNG, corrupt, bit depth, channels).
+// 4 (RGBA) channels. Errors are values (core/result.hpp): the message starts
+// with the file's path and names the problem (cannot open, not a PNG, corrupt,
+// bit depth, channels).
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "bondline/core/result.hpp"
 #include "bondline/core/rgbd_image.hpp"
 
 namespace bondline::image_io {
 
-enum class ImageIoStatus {
+enum class ImageIoCode {
   ok,
   cannot_open,         // the file cannot be opened (missing, permissions)
   not_png,             // no PNG signature
@@ -28,20 +30,7 @@ enum class ImageIoStatus {
   cannot_write,        // the file cannot be created or written
 };
 
-const char* toString(ImageIoStatus status);
-
-template <class Value>
-struct ImageIoResult {
-  ImageIoStatus status = ImageIoStatus::ok;
-  std::string message;  // empty when ok; starts with the file's path otherwise
-  Value value{};
-  bool ok() const { return status == ImageIoStatus::ok; }
-
-  static ImageIoResult success(Value value) { return {ImageIoStatus::ok, {}, std::move(value)}; }
-  static ImageIoResult failure(ImageIoStatus status, std::string message) {
-    return {status, std::move(message), Value{}};
-  }
-};
+const char* toString(ImageIoCode code);
 
 // Samples row-major, interleaved in channel order: grey; grey, alpha; R, G, B;
 // R, G, B, A. `samples8` holds them when bit_depth is 8, `samples16` when 16.
@@ -58,24 +47,24 @@ struct PngImage {
   }
 };
 
-ImageIoResult<PngImage> readPng(const std::string& path);
-ImageIoResult<bool> writePng(const std::string& path, const PngImage& image);
+Result<PngImage, ImageIoCode> readPng(const std::string& path);
+Status<ImageIoCode> writePng(const std::string& path, const PngImage& image);
 
 // 8-bit RGB or RGBA (the alpha is dropped) as a colour image. Otherwise
 // unsupported_format: "<path>: 16-bit colour; expected 8-bit" or
 // "<path>: 1 channel(s); expected 3 (colour) or 4 (colour with alpha)".
-ImageIoResult<ColorImage> toColorImage(const std::string& path, const PngImage& image);
+Result<ColorImage, ImageIoCode> toColorImage(const std::string& path, const PngImage& image);
 // 16-bit grey as depth: metres = value * depth_scale, 0 = no data. Otherwise
 // "<path>: 3 channels; expected 1" or "<path>: 8-bit depth; expected 16-bit unsigned".
-ImageIoResult<DepthImage> toDepthImage(const std::string& path, const PngImage& image, double depth_scale);
+Result<DepthImage, ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale);
 
-ImageIoResult<ColorImage> readColorPng(const std::string& path);
-ImageIoResult<DepthImage> readDepthPng(const std::string& path, double depth_scale);
+Result<ColorImage, ImageIoCode> readColorPng(const std::string& path);
+Result<DepthImage, ImageIoCode> readDepthPng(const std::string& path, double depth_scale);
 
 // 8-bit RGB.
-ImageIoResult<bool> writeColorPng(const std::string& path, const ColorImage& image);
+Status<ImageIoCode> writeColorPng(const std::string& path, const ColorImage& image);
 // 16-bit grey, value = round(metres / depth_scale) clamped to 1..65535; 0 where
 // the depth is 0 or not finite (no data).
-ImageIoResult<bool> writeDepthPng(const std::string& path, const DepthImage& image, double depth_scale);
+Status<ImageIoCode> writeDepthPng(const std::string& path, const DepthImage& image, double depth_scale);
 
 }  // namespace bondline::image_io
