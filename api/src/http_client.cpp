@@ -72,9 +72,9 @@ void connect(tcp::resolver& resolver, beast::tcp_stream& stream, const ClientOpt
 
 }  // namespace
 
-behaviors::BehaviorStatus parseServerAddress(const std::string& text, ClientOptions& options) {
+Status<ApiCode> parseServerAddress(const std::string& text, ClientOptions& options) {
   std::string rest = text;
-  if (rest.rfind("https://", 0) == 0) return behaviors::BehaviorStatus::failure("--server: https is not supported");
+  if (rest.rfind("https://", 0) == 0) return failure(ApiCode::invalid_option, "--server: https is not supported");
   if (rest.rfind("http://", 0) == 0) rest = rest.substr(7);
   while (!rest.empty() && rest.back() == '/') rest.pop_back();
   const std::size_t colon = rest.rfind(':');
@@ -83,11 +83,11 @@ behaviors::BehaviorStatus parseServerAddress(const std::string& text, ClientOpti
   if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
   if (host.empty() || port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
       std::stoul(port) == 0 || std::stoul(port) > 65535) {
-    return behaviors::BehaviorStatus::failure("--server '" + text + "': expected http://HOST:PORT");
+    return failure(ApiCode::invalid_option, "--server '" + text + "': expected http://HOST:PORT");
   }
   options.host = host;
   options.port = static_cast<std::uint16_t>(std::stoul(port));
-  return behaviors::BehaviorStatus::success();
+  return {};
 }
 
 std::string ClientResponse::header(const std::string& name) const {

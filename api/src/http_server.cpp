@@ -309,22 +309,20 @@ HttpServer::HttpServer(std::unique_ptr<Implementation> implementation) : impleme
 
 HttpServer::~HttpServer() { stop(); }
 
-behaviors::BehaviorResult<std::unique_ptr<HttpServer>> HttpServer::start(MissionService& service,
-                                                                         const ServerOptions& options) {
-  using Result = behaviors::BehaviorResult<std::unique_ptr<HttpServer>>;
-  if (options.threads < 1 || options.threads > 64) return Result::failure("threads: must be within [1, 64]");
-  if (options.max_connections < 1) return Result::failure("max_connections: must be >= 1");
+Result<std::unique_ptr<HttpServer>, ApiCode> HttpServer::start(MissionService& service, const ServerOptions& options) {
+  if (options.threads < 1 || options.threads > 64) return failure(ApiCode::invalid_option, "threads: must be within [1, 64]");
+  if (options.max_connections < 1) return failure(ApiCode::invalid_option, "max_connections: must be >= 1");
   if (options.max_body_bytes < 1 || options.max_header_bytes < 256) {
-    return Result::failure("max_body_bytes must be >= 1 and max_header_bytes >= 256");
+    return failure(ApiCode::invalid_option, "max_body_bytes must be >= 1 and max_header_bytes >= 256");
   }
   using std::chrono::milliseconds;
   for (const milliseconds timeout : {options.read_timeout, options.idle_timeout, options.write_timeout,
                                      options.event_poll_interval, options.heartbeat_interval}) {
-    if (timeout <= milliseconds(0)) return Result::failure("timeouts and intervals must be > 0");
+    if (timeout <= milliseconds(0)) return failure(ApiCode::invalid_option, "timeouts and intervals must be > 0");
   }
   beast::error_code error;
   const asio::ip::address address = asio::ip::make_address(options.address, error);
-  if (error) return Result::failure("listen address '" + options.address + "': " + error.message());
+  if (error) return failure(ApiCode::invalid_option, "listen address '" + options.address + "': " + error.message());
   auto implementation = std::make_unique<Implementation>(service, options);
   tcp::acceptor& acceptor = implementation->acceptor;
   const tcp::endpoint endpoint(address, options.port);
@@ -333,8 +331,8 @@ behaviors::BehaviorResult<std::unique_ptr<HttpServer>> HttpServer::start(Mission
   if (!error) acceptor.bind(endpoint, error);
   if (!error) acceptor.listen(asio::socket_base::max_listen_connections, error);
   if (error) {
-    return Result::failure("cannot listen on " + options.address + ":" + std::to_string(options.port) + ": " +
-                           error.message());
+    return failure(ApiCode::cannot_listen, "cannot listen on " + options.address + ":" + std::to_string(options.port) +
+                                               ": " + error.message());
   }
   implementation->accept();
   for (int i = 0; i < options.threads; ++i) {
@@ -350,7 +348,7 @@ behaviors::BehaviorResult<std::unique_ptr<HttpServer>> HttpServer::start(Mission
       }
     });
   }
-  return Result::success(std::unique_ptr<HttpServer>(new HttpServer(std::move(implementation))));
+  return std::unique_ptr<HttpServer>(new HttpServer(std::move(implementation)));
 }
 
 std::uint16_t HttpServer::port() const {
@@ -395,8 +393,7 @@ int runService(MissionService& service, const ServerOptions& options,
   return 0;
 }
 
-behaviors::BehaviorStatus parseListenAddress(const std::string& text, ServerOptions& options) {
-  using behaviors::BehaviorStatus;
+Status<ApiCode> parseListenAddress(const std::string& text, ServerOptions& options) {
   std::string host = "127.0.0.1";
   std::string port_text = text;
   if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
@@ -407,14 +404,14 @@ behaviors::BehaviorStatus parseListenAddress(const std::string& text, ServerOpti
   }
   if (port_text.empty() || port_text.size() > 5 ||
       port_text.find_first_not_of("0123456789") != std::string::npos || std::stoul(port_text) > 65535) {
-    return BehaviorStatus::failure("--listen '" + text + "': the port must be a number within [0, 65535]");
+    return failure(ApiCode::invalid_option, "--listen '" + text + "': the port must be a number within [0, 65535]");
   }
   beast::error_code error;
   asio::ip::make_address(host, error);
-  if (error) return BehaviorStatus::failure("--listen '" + text + "': '" + host + "' is not an IP address");
+  if (error) return failure(ApiCode::invalid_option, "--listen '" + text + "': '" + host + "' is not an IP address");
   options.address = host;
   options.port = static_cast<std::uint16_t>(std::stoul(port_text));
-  return BehaviorStatus::success();
+  return {};
 }
 
 std::string openApiDocument() { return std::string(embedded::embeddedFile("openapi")); }

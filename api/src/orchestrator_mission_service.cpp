@@ -6,29 +6,28 @@ namespace bondline::api {
 namespace {
 
 using nlohmann::json;
-using orchestrator::DeskResult;
-using orchestrator::DeskStatus;
+using orchestrator::DeskChange;
+using orchestrator::DeskCode;
 
-ServiceReply failureOf(const DeskResult& result) {
-  switch (result.status) {
-    case DeskStatus::invalid: return ServiceReply::failure(ServiceStatus::invalid, result.message, result.issues);
-    case DeskStatus::not_found: return ServiceReply::failure(ServiceStatus::not_found, result.message);
-    case DeskStatus::conflict: return ServiceReply::failure(ServiceStatus::conflict, result.message);
-    case DeskStatus::unavailable:
-    case DeskStatus::done: break;
+ServiceReply failureOf(const Status<DeskCode>& result) {
+  switch (result.code()) {
+    case DeskCode::invalid: return ServiceReply::failure(ServiceStatus::invalid, result.message(), result.issues());
+    case DeskCode::not_found: return ServiceReply::failure(ServiceStatus::not_found, result.message());
+    case DeskCode::conflict: return ServiceReply::failure(ServiceStatus::conflict, result.message());
+    case DeskCode::unavailable:
+    case DeskCode::ok: break;
   }
-  return ServiceReply::failure(ServiceStatus::unavailable, result.message);
+  return ServiceReply::failure(ServiceStatus::unavailable, result.message());
 }
 
 }  // namespace
 
-behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> OrchestratorMissionService::create(
+Result<std::unique_ptr<OrchestratorMissionService>, ApiCode> OrchestratorMissionService::create(
     orchestrator::MissionDesk& desk, OrchestratorServiceOptions options) {
-  using Result = behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>>;
   if (const std::vector<FieldIssue> issues = options.requests.sites.validate(); !issues.empty()) {
-    return Result::failure("mission service: " + joinFieldIssues(issues));
+    return failure(ApiCode::invalid_option, "mission service: " + joinFieldIssues(issues), issues);
   }
-  return Result::success(std::unique_ptr<OrchestratorMissionService>(new OrchestratorMissionService(desk, std::move(options))));
+  return std::unique_ptr<OrchestratorMissionService>(new OrchestratorMissionService(desk, std::move(options)));
 }
 
 OrchestratorMissionService::OrchestratorMissionService(orchestrator::MissionDesk& desk, OrchestratorServiceOptions options)
@@ -43,9 +42,9 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   if (!parsed.errors.empty()) {
     return ServiceReply::failure(ServiceStatus::invalid, "the mission request has invalid fields", parsed.errors);
   }
-  const DeskResult submitted = desk_.submit(parsed.spec, parsed.site_name);
-  if (!submitted.ok()) return failureOf(submitted);
-  return ServiceReply::success(missionView(*submitted.mission), ServiceStatus::created);
+  const Result<DeskChange, DeskCode> submitted = desk_.submit(parsed.spec, parsed.site_name);
+  if (!submitted.ok()) return failureOf(submitted.status());
+  return ServiceReply::success(missionView(*submitted.value().mission), ServiceStatus::created);
 }
 
 ServiceReply OrchestratorMissionService::list(const std::string& state_filter) {
@@ -80,9 +79,9 @@ ServiceReply OrchestratorMissionService::get(const std::string& mission_id) {
 }
 
 ServiceReply OrchestratorMissionService::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
-  const DeskResult done = desk_.command(mission_id, command);
-  if (!done.ok()) return failureOf(done);
-  return ServiceReply::success(missionView(*done.mission));
+  const Result<DeskChange, DeskCode> done = desk_.command(mission_id, command);
+  if (!done.ok()) return failureOf(done.status());
+  return ServiceReply::success(missionView(*done.value().mission));
 }
 
 EventPage OrchestratorMissionService::events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) {

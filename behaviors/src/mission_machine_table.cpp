@@ -24,16 +24,19 @@ MissionMachine::MissionMachine(MissionSpec spec, MissionPolicy policy, SkillDisp
   context_.cure.remaining_s = spec_.cure_s;
   buildTable();
   engine_.setContextCodec(ContextCodec{[this] { return toJson(context_); },
-                                       [this](const nlohmann::json& json) {
+                                       [this](const nlohmann::json& json) -> Status<BehaviorCode> {
                                          MissionContext loaded;
                                          const std::vector<FieldIssue> errors = missionContextFromJson(json, loaded);
-                                         if (!errors.empty()) return BehaviorStatus::failure(joinFieldIssues(errors));
+                                         if (!errors.empty()) {
+                                           return failure(BehaviorCode::invalid_input, joinFieldIssues(errors));
+                                         }
                                          if (loaded.sprayer.id != spec_.sprayer_id ||
                                              loaded.manipulator.id != spec_.manipulator_id) {
-                                           return BehaviorStatus::failure("vehicle ids differ from the spec's");
+                                           return failure(BehaviorCode::invalid_input,
+                                                          "vehicle ids differ from the spec's");
                                          }
                                          context_ = std::move(loaded);
-                                         return BehaviorStatus::success();
+                                         return {};
                                        }});
 }
 

@@ -25,24 +25,24 @@ SensorMountMission::SensorMountMission(std::unique_ptr<detail::MissionMachine> m
 
 SensorMountMission::~SensorMountMission() = default;
 
-BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::create(MissionSpec spec, MissionPolicy policy,
-                                                                               SkillDispatcher& dispatcher) {
+Result<std::unique_ptr<SensorMountMission>, BehaviorCode> SensorMountMission::create(MissionSpec spec,
+                                                                                     MissionPolicy policy,
+                                                                                     SkillDispatcher& dispatcher) {
   std::vector<FieldIssue> errors = validateMissionSpec(spec);
   for (FieldIssue& error : validateMissionPolicy(policy)) {
     error.field = "policy." + error.field;
     errors.push_back(std::move(error));
   }
-  if (!errors.empty()) return BehaviorResult<std::unique_ptr<SensorMountMission>>::failure(joinFieldIssues(errors));
+  if (!errors.empty()) return failure(BehaviorCode::invalid_input, joinFieldIssues(errors), errors);
   auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
-  return BehaviorResult<std::unique_ptr<SensorMountMission>>::success(
-      std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine))));
+  return std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine)));
 }
 
-BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(const nlohmann::json& snapshot,
-                                                                                SkillDispatcher& dispatcher) {
-  using Result = BehaviorResult<std::unique_ptr<SensorMountMission>>;
+Result<std::unique_ptr<SensorMountMission>, BehaviorCode> SensorMountMission::restore(const nlohmann::json& snapshot,
+                                                                                      SkillDispatcher& dispatcher) {
   if (!snapshot.is_object() || !snapshot.contains("format") || snapshot["format"] != kMissionSnapshotFormat) {
-    return Result::failure(std::string("mission snapshot: format must be \"") + kMissionSnapshotFormat + "\"");
+    return failure(BehaviorCode::invalid_input,
+                   std::string("mission snapshot: format must be \"") + kMissionSnapshotFormat + "\"");
   }
   MissionSpec spec;
   std::vector<FieldIssue> errors;
@@ -60,23 +60,23 @@ BehaviorResult<std::unique_ptr<SensorMountMission>> SensorMountMission::restore(
   } else {
     errors.push_back({"policy", "is required"});
   }
-  if (!errors.empty()) return Result::failure("mission snapshot: " + joinFieldIssues(errors));
+  if (!errors.empty()) return failure(BehaviorCode::invalid_input, "mission snapshot: " + joinFieldIssues(errors), errors);
   auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
-  const BehaviorStatus restored = machine->engine().restore(snapshot.value("machine", nlohmann::json()));
-  if (!restored.ok()) return Result::failure("mission snapshot: " + restored.message());
-  return Result::success(std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine))));
+  const Status<BehaviorCode> restored = machine->engine().restore(snapshot.value("machine", nlohmann::json()));
+  if (!restored.ok()) return failure(restored.code(), "mission snapshot: " + restored.message());
+  return std::unique_ptr<SensorMountMission>(new SensorMountMission(std::move(machine)));
 }
 
-BehaviorResult<MissionReport> SensorMountMission::reportFromSnapshot(const nlohmann::json& snapshot) {
+Result<MissionReport, BehaviorCode> SensorMountMission::reportFromSnapshot(const nlohmann::json& snapshot) {
   ReadOnlyDispatcher dispatcher;
   auto restored = restore(snapshot, dispatcher);
-  if (!restored) return BehaviorResult<MissionReport>::failure(restored.message());
-  return BehaviorResult<MissionReport>::success(restored.value()->report());
+  if (!restored) return std::move(restored).status();
+  return restored.value()->report();
 }
 
-BehaviorStatus SensorMountMission::start(double now_s) { return machine_->engine().start(now_s); }
+Status<BehaviorCode> SensorMountMission::start(double now_s) { return machine_->engine().start(now_s); }
 
-BehaviorStatus SensorMountMission::advance(double now_s) { return machine_->engine().advance(now_s); }
+Status<BehaviorCode> SensorMountMission::advance(double now_s) { return machine_->engine().advance(now_s); }
 
 void SensorMountMission::onSkillStatus(const SkillStatus& status) { machine_->onSkillStatus(status); }
 
@@ -86,16 +86,18 @@ void SensorMountMission::onDetection(const DetectionMessage& detection) { machin
 
 void SensorMountMission::onVehicleLost(const std::string& vehicle_id) { machine_->onVehicleLost(vehicle_id); }
 
-BehaviorStatus SensorMountMission::command(const MissionCommand& command) {
-  if (!machine_->started()) return BehaviorStatus::failure("mission has not started");
-  if (finished()) return BehaviorStatus::failure(std::string("mission already ") + missionOutcomeName(outcome()));
+Status<BehaviorCode> SensorMountMission::command(const MissionCommand& command) {
+  if (!machine_->started()) return failure(BehaviorCode::wrong_state, "mission has not started");
+  if (finished()) {
+    return failure(BehaviorCode::wrong_state, std::string("mission already ") + missionOutcomeName(outcome()));
+  }
   switch (command.kind) {
     case MissionCommandKind::pause:
-      if (paused()) return BehaviorStatus::failure("mission is already paused");
+      if (paused()) return failure(BehaviorCode::wrong_state, "mission is already paused");
       machine_->engine().dispatch(Event(detail::kPauseEvent));
       break;
     case MissionCommandKind::resume:
-      if (!paused()) return BehaviorStatus::failure("mission is not paused");
+      if (!paused()) return failure(BehaviorCode::wrong_state, "mission is not paused");
       machine_->engine().dispatch(Event(detail::kResumeEvent));
       break;
     case MissionCommandKind::abort: {
@@ -104,7 +106,7 @@ BehaviorStatus SensorMountMission::command(const MissionCommand& command) {
       break;
     }
   }
-  return BehaviorStatus::success();
+  return {};
 }
 
 const MissionSpec& SensorMountMission::spec() const { return machine_->spec(); }

@@ -127,15 +127,15 @@ void StateMachine::setTransitionObserver(std::function<void(const TransitionReco
   observer_ = std::move(observer);
 }
 
-BehaviorStatus StateMachine::start(double now_s) {
-  if (running()) return BehaviorStatus::failure("state machine: already started");
-  if (!std::isfinite(now_s)) return BehaviorStatus::failure("state machine: start time is not finite");
+Status<BehaviorCode> StateMachine::start(double now_s) {
+  if (running()) return failure(BehaviorCode::wrong_state, "state machine: already started");
+  if (!std::isfinite(now_s)) return failure(BehaviorCode::invalid_input, "state machine: start time is not finite");
   for (const Node& node : states_) {
     for (const Transition& transition : node.transitions) {
       if (transition.target.via_history && states_[transition.target.state].history == HistoryKind::none) {
-        return BehaviorStatus::failure("state machine: " + node.name + " on " + transition.event +
-                                       " targets the history of " + pathOf(transition.target.state) +
-                                       ", which has none");
+        return failure(BehaviorCode::invalid_table, "state machine: " + node.name + " on " + transition.event +
+                                                    " targets the history of " + pathOf(transition.target.state) +
+                                                    ", which has none");
       }
     }
   }
@@ -145,23 +145,24 @@ BehaviorStatus StateMachine::start(double now_s) {
   enterDownTo(kNoState, root(), cause);
   descend(root(), false, cause);
   drainQueue();
-  return BehaviorStatus::success();
+  return {};
 }
 
-BehaviorStatus StateMachine::advance(double now_s) {
-  if (!running()) return BehaviorStatus::failure("state machine: advance before start");
-  if (busy_) return BehaviorStatus::failure("state machine: advance from inside an action");
-  if (!std::isfinite(now_s)) return BehaviorStatus::failure("state machine: time is not finite");
+Status<BehaviorCode> StateMachine::advance(double now_s) {
+  if (!running()) return failure(BehaviorCode::wrong_state, "state machine: advance before start");
+  if (busy_) return failure(BehaviorCode::wrong_state, "state machine: advance from inside an action");
+  if (!std::isfinite(now_s)) return failure(BehaviorCode::invalid_input, "state machine: time is not finite");
   if (now_s < now_) {
-    return BehaviorStatus::failure("state machine: time went backwards (" + std::to_string(now_s) + " s < " +
-                                   std::to_string(now_) + " s)");
+    return failure(BehaviorCode::invalid_input, "state machine: time went backwards (" + std::to_string(now_s) +
+                                                " s < " + std::to_string(now_) + " s)");
   }
   BusyScope busy(busy_, queue_);
   for (int firings = 0;; ++firings) {
     const auto due = earliestTimer();
     if (due == timers_.end() || due->deadline_s > now_s) break;
     if (firings == kMaxTimerFiringsPerAdvance) {
-      return BehaviorStatus::failure("state machine: timer " + due->name + " keeps re-arming at the current time");
+      return failure(BehaviorCode::invalid_table,
+                     "state machine: timer " + due->name + " keeps re-arming at the current time");
     }
     const Timer timer = *due;
     timers_.erase(due);
@@ -170,7 +171,7 @@ BehaviorStatus StateMachine::advance(double now_s) {
     drainQueue();
   }
   now_ = now_s;
-  return BehaviorStatus::success();
+  return {};
 }
 
 DispatchResult StateMachine::dispatch(Event event) {

@@ -36,8 +36,8 @@ nlohmann::json StateMachine::snapshot() const {
   return result;
 }
 
-BehaviorStatus StateMachine::restore(const nlohmann::json& snapshot) {
-  const auto fail = [](const std::string& message) { return BehaviorStatus::failure("snapshot: " + message); };
+Status<BehaviorCode> StateMachine::restore(const nlohmann::json& snapshot) {
+  const auto fail = [](const std::string& message) { return failure(BehaviorCode::invalid_input, "snapshot: " + message); };
   if (running()) return fail("restore into a machine that has already started");
   if (!snapshot.is_object()) return fail("not a JSON object");
   if (!snapshot.contains("format") || !snapshot["format"].is_string() ||
@@ -109,7 +109,7 @@ BehaviorStatus StateMachine::restore(const nlohmann::json& snapshot) {
   const nlohmann::json context = snapshot.value("context", nlohmann::json());
   if (codec_.load) {
     if (context.is_null()) return fail("context is missing");
-    const BehaviorStatus loaded = codec_.load(context);
+    const Status<BehaviorCode> loaded = codec_.load(context);
     if (!loaded.ok()) return fail("context: " + loaded.message());
   } else if (!context.is_null()) {
     return fail("context given but the machine has no context codec");
@@ -120,7 +120,7 @@ BehaviorStatus StateMachine::restore(const nlohmann::json& snapshot) {
   history_records_ = std::move(records);
   timers_ = std::move(timers);
   next_timer_sequence_ = next_sequence;
-  return BehaviorStatus::success();
+  return {};
 }
 
 }  // namespace bondline::behaviors

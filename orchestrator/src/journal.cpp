@@ -8,8 +8,6 @@
 namespace bondline::orchestrator {
 namespace {
 
-using behaviors::BehaviorResult;
-using behaviors::BehaviorStatus;
 using detail::SqliteStatement;
 
 // Journal text was written by us; if it cannot be read back it shows as null
@@ -45,17 +43,16 @@ JournalMission readMission(const SqliteStatement& row) {
 
 }  // namespace
 
-BehaviorResult<std::vector<std::uint64_t>> Journal::commit(const JournalWrite& write) {
-  using Result = BehaviorResult<std::vector<std::uint64_t>>;
+Result<std::vector<std::uint64_t>, JournalCode> Journal::commit(const JournalWrite& write) {
   std::lock_guard lock(mutex_);
-  if (write.empty()) return Result::success({});
+  if (write.empty()) return std::vector<std::uint64_t>{};
   const auto failed = [&](const std::string& what) {
     const std::string message = "journal " + path_ + ": " + what + ": " + sqlite3_errmsg(database_);
     detail::execute(database_, "ROLLBACK");
-    return Result::failure(message);
+    return failure(JournalCode::io_error, message);
   };
   if (const std::string error = detail::execute(database_, "BEGIN IMMEDIATE"); !error.empty()) {
-    return Result::failure("journal " + path_ + ": cannot begin a write: " + error);
+    return failure(JournalCode::io_error, "journal " + path_ + ": cannot begin a write: " + error);
   }
   std::int64_t sequence = last_mission_sequence_;
   {
@@ -98,7 +95,7 @@ BehaviorResult<std::vector<std::uint64_t>> Journal::commit(const JournalWrite& w
       if (update.step() != SQLITE_DONE) return failed("cannot update mission '" + change.id + "'");
       if (sqlite3_changes(database_) != 1) {
         detail::execute(database_, "ROLLBACK");
-        return Result::failure("journal " + path_ + ": no mission '" + change.id + "' to update");
+        return failure(JournalCode::invalid_write, "journal " + path_ + ": no mission '" + change.id + "' to update");
       }
       update.reset();
     }
@@ -138,12 +135,12 @@ BehaviorResult<std::vector<std::uint64_t>> Journal::commit(const JournalWrite& w
   }
   if (const std::string error = detail::execute(database_, "COMMIT"); !error.empty()) {
     detail::execute(database_, "ROLLBACK");
-    return Result::failure("journal " + path_ + ": the write did not commit: " + error);
+    return failure(JournalCode::io_error, "journal " + path_ + ": the write did not commit: " + error);
   }
   last_event_id_ = event_id;
   last_goal_id_ = goal_id;
   last_mission_sequence_ = sequence;
-  return Result::success(std::move(ids));
+  return ids;
 }
 
 std::vector<JournalMission> Journal::missions() const {

@@ -18,8 +18,6 @@
 namespace bondline::orchestrator {
 namespace {
 
-using behaviors::BehaviorResult;
-using behaviors::BehaviorStatus;
 using detail::SqliteStatement;
 
 constexpr const char* kSchema = R"sql(
@@ -62,39 +60,39 @@ std::uint32_t bigEndian32(const unsigned char* bytes) {
 }
 
 // The SQLite header says whose file this is without SQLite touching it.
-BehaviorStatus checkHeader(const std::string& path) {
+Status<JournalCode> checkHeader(const std::string& path) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return BehaviorStatus::failure(refused(path, std::string("cannot read it: ") + std::strerror(errno)));
+  if (!file) return failure(JournalCode::refused, refused(path, std::string("cannot read it: ") + std::strerror(errno)));
   std::array<unsigned char, 100> header{};
   const std::size_t read = std::fread(header.data(), 1, header.size(), file);
   std::fclose(file);
   if (read < header.size()) {
-    return BehaviorStatus::failure(refused(path, "not a Bondline journal (" + std::to_string(read) +
-                                                     " bytes: too short for an SQLite database)"));
+    return failure(JournalCode::refused, refused(path, "not a Bondline journal (" + std::to_string(read) +
+                                                           " bytes: too short for an SQLite database)"));
   }
   static constexpr char kMagic[] = "SQLite format 3";  // and its terminating NUL
   if (std::memcmp(header.data(), kMagic, sizeof kMagic) != 0) {
-    return BehaviorStatus::failure(refused(path, "not a Bondline journal (not an SQLite database)"));
+    return failure(JournalCode::refused, refused(path, "not a Bondline journal (not an SQLite database)"));
   }
   const std::uint32_t application_id = bigEndian32(header.data() + 68);
   if (application_id != kJournalApplicationId) {
     char text[96];
     std::snprintf(text, sizeof text, "an SQLite database of another application (application_id 0x%08X)",
                   application_id);
-    return BehaviorStatus::failure(refused(path, text));
+    return failure(JournalCode::refused, refused(path, text));
   }
   const std::uint32_t version = bigEndian32(header.data() + 60);
   if (version != kJournalFormatVersion) {
-    return BehaviorStatus::failure(refused(path, "journal format version " + std::to_string(version) +
-                                                     ", this build reads version " +
-                                                     std::to_string(kJournalFormatVersion)));
+    return failure(JournalCode::refused, refused(path, "journal format version " + std::to_string(version) +
+                                                           ", this build reads version " +
+                                                           std::to_string(kJournalFormatVersion)));
   }
-  return BehaviorStatus::success();
+  return {};
 }
 
 // Integrity and schema on a read-only connection: a read-only connection never
 // checkpoints or rewrites the file when it closes.
-BehaviorStatus checkContents(const std::string& path) {
+Status<JournalCode> checkContents(const std::string& path) {
   sqlite3* database = nullptr;
   const int opened = sqlite3_open_v2(path.c_str(), &database, SQLITE_OPEN_READONLY, nullptr);
   struct Closer {
@@ -102,41 +100,41 @@ BehaviorStatus checkContents(const std::string& path) {
     ~Closer() { sqlite3_close(database); }
   } closer{database};
   if (opened != SQLITE_OK) {
-    return BehaviorStatus::failure(refused(path, std::string("SQLite cannot open it: ") + sqlite3_errmsg(database)));
+    return failure(JournalCode::refused, refused(path, std::string("SQLite cannot open it: ") + sqlite3_errmsg(database)));
   }
   {
     SqliteStatement check(database, "PRAGMA quick_check");
-    if (!check.prepared()) return BehaviorStatus::failure(refused(path, "corrupt: " + check.error()));
+    if (!check.prepared()) return failure(JournalCode::refused, refused(path, "corrupt: " + check.error()));
     std::string verdict;
     int rows = 0;
     int step = SQLITE_ROW;
     while ((step = check.step()) == SQLITE_ROW) {
       if (rows++ < 3) verdict += (verdict.empty() ? "" : "; ") + check.text(0);
     }
-    if (step != SQLITE_DONE) return BehaviorStatus::failure(refused(path, "corrupt: " + check.error()));
-    if (rows != 1 || verdict != "ok") return BehaviorStatus::failure(refused(path, "corrupt: " + verdict));
+    if (step != SQLITE_DONE) return failure(JournalCode::refused, refused(path, "corrupt: " + check.error()));
+    if (rows != 1 || verdict != "ok") return failure(JournalCode::refused, refused(path, "corrupt: " + verdict));
   }
   for (const TableShape& table : expectedTables()) {
     SqliteStatement columns(database, std::string("PRAGMA table_info(") + table.name + ")");
-    if (!columns.prepared()) return BehaviorStatus::failure(refused(path, "corrupt: " + columns.error()));
+    if (!columns.prepared()) return failure(JournalCode::refused, refused(path, "corrupt: " + columns.error()));
     std::set<std::string> found;
     while (columns.step() == SQLITE_ROW) found.insert(columns.text(1));
     if (found != table.columns) {
-      return BehaviorStatus::failure(refused(
+      return failure(JournalCode::refused, refused(
           path, std::string("its schema is not a Bondline journal's (table '") + table.name +
                     (found.empty() ? "' is missing)" : "' has other columns)")));
     }
   }
   SqliteStatement format(database, "SELECT value FROM meta WHERE key = 'format'");
   if (!format.prepared() || format.step() != SQLITE_ROW || format.text(0) != "bondline.journal/1") {
-    return BehaviorStatus::failure(refused(path, "its format record is missing or unknown"));
+    return failure(JournalCode::refused, refused(path, "its format record is missing or unknown"));
   }
-  return BehaviorStatus::success();
+  return {};
 }
 
 // Builds a fresh journal beside `path` and links it into place: link() fails
 // when the name exists, so a file that appeared meanwhile is never replaced.
-BehaviorStatus createJournal(const std::string& path) {
+Status<JournalCode> createJournal(const std::string& path) {
   const std::string building = path + ".creating." + std::to_string(::getpid());
   ::unlink(building.c_str());
   sqlite3* database = nullptr;
@@ -144,7 +142,7 @@ BehaviorStatus createJournal(const std::string& path) {
       SQLITE_OK) {
     const std::string message = sqlite3_errmsg(database);
     sqlite3_close(database);
-    return BehaviorStatus::failure("journal " + path + ": cannot create it: " + message);
+    return failure(JournalCode::io_error, "journal " + path + ": cannot create it: " + message);
   }
   const std::string settings = "PRAGMA application_id = " + std::to_string(kJournalApplicationId) +
                                "; PRAGMA user_version = " + std::to_string(kJournalFormatVersion) + ";";
@@ -167,8 +165,8 @@ BehaviorStatus createJournal(const std::string& path) {
   ::unlink(building.c_str());
   ::unlink((building + "-wal").c_str());
   ::unlink((building + "-shm").c_str());
-  if (!error.empty()) return BehaviorStatus::failure("journal " + path + ": cannot create it: " + error);
-  return BehaviorStatus::success();
+  if (!error.empty()) return failure(JournalCode::io_error, "journal " + path + ": cannot create it: " + error);
+  return {};
 }
 
 }  // namespace
@@ -183,44 +181,43 @@ Journal::~Journal() {
   if (lock_descriptor_ >= 0) ::close(lock_descriptor_);
 }
 
-BehaviorResult<std::unique_ptr<Journal>> Journal::open(const std::string& path) {
-  using Result = BehaviorResult<std::unique_ptr<Journal>>;
-  if (path.empty()) return Result::failure("journal: no path given");
+Result<std::unique_ptr<Journal>, JournalCode> Journal::open(const std::string& path) {
+  if (path.empty()) return failure(JournalCode::refused, "journal: no path given");
   struct stat status {};
   if (::stat(path.c_str(), &status) != 0) {
-    if (errno != ENOENT) return Result::failure("journal " + path + ": " + std::strerror(errno));
-    if (const BehaviorStatus created = createJournal(path); !created) return Result::failure(created.message());
+    if (errno != ENOENT) return failure(JournalCode::io_error, "journal " + path + ": " + std::strerror(errno));
+    if (Status<JournalCode> created = createJournal(path); !created) return created;
   } else if (!S_ISREG(status.st_mode)) {
-    return Result::failure(refused(path, "not a regular file"));
+    return failure(JournalCode::refused, refused(path, "not a regular file"));
   }
   // One process at a time: a second service on the same journal would
   // interleave ids. flock is separate from SQLite's own fcntl locks.
   const int lock_descriptor = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (lock_descriptor < 0) return Result::failure(refused(path, std::string("cannot open it: ") + std::strerror(errno)));
+  if (lock_descriptor < 0) return failure(JournalCode::refused, refused(path, std::string("cannot open it: ") + std::strerror(errno)));
   if (::flock(lock_descriptor, LOCK_EX | LOCK_NB) != 0) {
     ::close(lock_descriptor);
-    return Result::failure("journal " + path + " refused: another process has it open");
+    return failure(JournalCode::refused, "journal " + path + " refused: another process has it open");
   }
-  BehaviorStatus checked = checkHeader(path);
+  Status<JournalCode> checked = checkHeader(path);
   if (checked) checked = checkContents(path);
   if (!checked) {
     ::close(lock_descriptor);
-    return Result::failure(checked.message());
+    return checked;
   }
   sqlite3* database = nullptr;
   if (sqlite3_open_v2(path.c_str(), &database, SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
     const std::string message = sqlite3_errmsg(database);
     sqlite3_close(database);
     ::close(lock_descriptor);
-    return Result::failure("journal " + path + ": cannot open it for writing: " + message);
+    return failure(JournalCode::io_error, "journal " + path + ": cannot open it for writing: " + message);
   }
   std::unique_ptr<Journal> journal(new Journal(path, database, lock_descriptor));
   std::string error = detail::execute(database, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
   if (error.empty() && journal->journalMode() != "wal") error = "the file system does not support WAL mode";
   if (error.empty() && journal->synchronousLevel() != 2) error = "synchronous = FULL could not be set";
-  if (!error.empty()) return Result::failure("journal " + path + ": " + error);
-  if (const BehaviorStatus loaded = journal->loadCounters(); !loaded) return Result::failure(loaded.message());
-  return Result::success(std::move(journal));
+  if (!error.empty()) return failure(JournalCode::io_error, "journal " + path + ": " + error);
+  if (Status<JournalCode> loaded = journal->loadCounters(); !loaded) return loaded;
+  return journal;
 }
 
 std::string Journal::journalMode() const {
@@ -235,7 +232,7 @@ int Journal::synchronousLevel() const {
   return level.prepared() && level.step() == SQLITE_ROW ? static_cast<int>(level.integer(0)) : -1;
 }
 
-BehaviorStatus Journal::loadCounters() {
+Status<JournalCode> Journal::loadCounters() {
   std::lock_guard lock(mutex_);
   const auto maximum = [&](const char* sql, std::int64_t& out) {
     SqliteStatement query(database_, sql);
@@ -249,12 +246,12 @@ BehaviorStatus Journal::loadCounters() {
   if (!maximum("SELECT COALESCE(MAX(id), 0) FROM events", events) ||
       !maximum("SELECT COALESCE(MAX(goal_id), 0) FROM goals", goals) ||
       !maximum("SELECT COALESCE(MAX(sequence), 0) FROM missions", sequence)) {
-    return BehaviorStatus::failure("journal " + path_ + ": cannot read it: " + sqlite3_errmsg(database_));
+    return failure(JournalCode::io_error, "journal " + path_ + ": cannot read it: " + sqlite3_errmsg(database_));
   }
   last_event_id_ = static_cast<std::uint64_t>(events);
   last_goal_id_ = static_cast<std::uint64_t>(goals);
   last_mission_sequence_ = sequence;
-  return BehaviorStatus::success();
+  return {};
 }
 
 }  // namespace bondline::orchestrator

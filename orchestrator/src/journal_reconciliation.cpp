@@ -4,10 +4,9 @@
 
 namespace bondline::orchestrator {
 
-behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
+Result<ReconciliationOutcome, JournalCode> reconcileInFlightMissions(
     Journal& journal, const std::function<bool(const JournalMission&)>& agents_confirm, double now_s,
     const std::string& reason) {
-  using Result = behaviors::BehaviorResult<ReconciliationOutcome>;
   ReconciliationOutcome outcome;
   JournalWrite write;
   for (const JournalMission& mission : journal.missions()) {
@@ -29,8 +28,8 @@ behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
                             {{"mission_id", mission.id}, {"from", mission.state}, {"reason", reason}}});
     outcome.interrupted.push_back(mission.id);
   }
-  if (const auto committed = journal.commit(write); !committed) return Result::failure(committed.message());
-  return Result::success(std::move(outcome));
+  if (auto committed = journal.commit(write); !committed) return std::move(committed).status();
+  return outcome;
 }
 
 bool agentsStillRunJournaledGoals(const JournalMission& mission,

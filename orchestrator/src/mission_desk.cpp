@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace bondline::orchestrator {
 namespace {
@@ -98,15 +99,14 @@ struct MissionDesk::Tracked {
   }
 };
 
-behaviors::BehaviorResult<std::unique_ptr<MissionDesk>> MissionDesk::create(Orchestrator& orchestrator, Journal& journal,
-                                                                             MissionDeskOptions options) {
-  using Result = behaviors::BehaviorResult<std::unique_ptr<MissionDesk>>;
+Result<std::unique_ptr<MissionDesk>, DeskCode> MissionDesk::create(Orchestrator& orchestrator, Journal& journal,
+                                                                   MissionDeskOptions options) {
   std::vector<FieldIssue> issues = prefixFieldIssues(behaviors::validateMissionPolicy(options.policy), "policy");
   if (!(options.progress_interval_s > 0.0)) issues.push_back({"progress_interval_s", "must be > 0"});
-  if (!issues.empty()) return Result::failure("mission service: " + joinFieldIssues(issues));
+  if (!issues.empty()) return failure(DeskCode::invalid, "mission service: " + joinFieldIssues(issues), issues);
   std::unique_ptr<MissionDesk> desk(new MissionDesk(orchestrator, journal, std::move(options)));
-  if (const behaviors::BehaviorStatus loaded = desk->load(); !loaded) return Result::failure(loaded.message());
-  return Result::success(std::move(desk));
+  if (Status<DeskCode> loaded = desk->load(); !loaded) return loaded;
+  return desk;
 }
 
 MissionDesk::MissionDesk(Orchestrator& orchestrator, Journal& journal, MissionDeskOptions options)
@@ -118,7 +118,7 @@ MissionDesk::MissionDesk(Orchestrator& orchestrator, Journal& journal, MissionDe
 
 MissionDesk::~MissionDesk() { orchestrator_.setTransitionListener({}); }
 
-behaviors::BehaviorStatus MissionDesk::load() {
+Status<DeskCode> MissionDesk::load() {
   std::lock_guard lock(mutex_);
   for (const JournalMission& stored : journal_.missions()) {
     auto tracked = std::make_unique<Tracked>();
@@ -131,9 +131,9 @@ behaviors::BehaviorStatus MissionDesk::load() {
     const auto state = MissionStatePath::fromText(stored.state);
     const auto outcome = behaviors::missionOutcomeFromName(stored.outcome);
     if (!state || !outcome) {
-      return behaviors::BehaviorStatus::failure("journal " + journal_.path() + ": mission '" + stored.id +
-                                                "' has a state or outcome this version does not know ('" +
-                                                stored.state + "', '" + stored.outcome + "')");
+      return failure(DeskCode::unavailable, "journal " + journal_.path() + ": mission '" + stored.id +
+                                            "' has a state or outcome this version does not know ('" +
+                                            stored.state + "', '" + stored.outcome + "')");
     }
     tracked->journaled_state = *state;
     tracked->journaled_outcome = *outcome;
@@ -143,8 +143,8 @@ behaviors::BehaviorStatus MissionDesk::load() {
   }
   for (const JournalEvent& stored : journal_.events(0, SIZE_MAX)) {
     if (!missionEventTypeFromName(stored.type)) {
-      return behaviors::BehaviorStatus::failure("journal " + journal_.path() + ": event " + std::to_string(stored.id) +
-                                                " has a type this version does not know ('" + stored.type + "')");
+      return failure(DeskCode::unavailable, "journal " + journal_.path() + ": event " + std::to_string(stored.id) +
+                                            " has a type this version does not know ('" + stored.type + "')");
     }
     publish(stored, stored.id);
     // The latest result of a mission is its result.
@@ -153,7 +153,7 @@ behaviors::BehaviorStatus MissionDesk::load() {
       found->second->result = stored.data;
     }
   }
-  return behaviors::BehaviorStatus::success();
+  return {};
 }
 
 void MissionDesk::publish(const JournalEvent& stored, std::uint64_t id) {
@@ -262,11 +262,11 @@ bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std:
   return true;
 }
 
-void MissionDesk::step(double now_s) {
+Status<OrchestratorCode> MissionDesk::step(double now_s) {
   std::lock_guard lock(mutex_);
   now_s_ = now_s;
   ++version_;
-  orchestrator_.update(now_s);
+  Status<OrchestratorCode> updated = orchestrator_.update(now_s);
   std::vector<JournalEvent> progress;
   std::vector<std::string> touched;
   for (auto& [id, tracked] : missions_) {
@@ -293,7 +293,7 @@ void MissionDesk::step(double now_s) {
       touched.push_back(id);
     }
   }
-  if (pending_transitions_.empty() && touched.empty()) return;
+  if (pending_transitions_.empty() && touched.empty()) return updated;
   // Transitions first, then the progress they led to.
   std::vector<JournalEvent> ordered;
   for (const MissionTransitionEvent& transition : pending_transitions_) {
@@ -302,7 +302,9 @@ void MissionDesk::step(double now_s) {
   }
   pending_transitions_.clear();
   ordered.insert(ordered.end(), progress.begin(), progress.end());
-  flush(std::move(ordered), touched);
+  // A failed write is kept in journal_error_: health() shows it and every later change is refused with it.
+  std::ignore = flush(std::move(ordered), touched);
+  return updated;
 }
 
 std::vector<FieldIssue> MissionDesk::fleetIssues(const MissionSpec& spec) const {
@@ -326,18 +328,15 @@ std::vector<FieldIssue> MissionDesk::fleetIssues(const MissionSpec& spec) const 
   return issues;
 }
 
-DeskResult MissionDesk::submit(MissionSpec spec, const std::optional<std::string>& site_name) {
+Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::optional<std::string>& site_name) {
   std::lock_guard lock(mutex_);
-  const auto failure = [](DeskStatus status, std::string message, std::vector<FieldIssue> issues = {}) {
-    return DeskResult{status, std::move(message), std::move(issues), {}, std::nullopt};
-  };
-  if (!journal_error_.empty()) return failure(DeskStatus::unavailable, "the journal cannot be written: " + journal_error_);
+  if (!journal_error_.empty()) return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   if (spec.id.empty()) spec.id = nextMissionId();
   std::vector<FieldIssue> issues = validateMissionSpec(spec);
   if (issues.empty()) issues = fleetIssues(spec);
-  if (!issues.empty()) return failure(DeskStatus::invalid, "the mission request has invalid fields", std::move(issues));
+  if (!issues.empty()) return failure(DeskCode::invalid, "the mission request has invalid fields", std::move(issues));
   const std::string id = spec.id;
-  if (missions_.contains(id)) return failure(DeskStatus::conflict, "a mission '" + id + "' exists already");
+  if (missions_.contains(id)) return failure(DeskCode::conflict, "a mission '" + id + "' exists already");
 
   auto owned = std::make_unique<Tracked>();
   Tracked& tracked = *owned;
@@ -372,7 +371,7 @@ DeskResult MissionDesk::submit(MissionSpec spec, const std::optional<std::string
   const auto committed = journal_.commit(write);
   if (!committed) {
     journal_error_ = committed.message();
-    return failure(DeskStatus::unavailable, "the journal cannot be written: " + journal_error_);
+    return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   }
   publish(write.events[0], committed.value()[0]);
   ++version_;
@@ -395,54 +394,55 @@ DeskResult MissionDesk::submit(MissionSpec spec, const std::optional<std::string
     failure_write.updates.push_back({id, "failed", "failed", reason, false, tracked.stored_view, nullptr, now_s_});
     failure_write.events.push_back(journalEvent(id, MissionEventType::finished, now_s_,
                                                 {{"outcome", "failed"}, {"reason", reason}}));
-    if (const auto done = journal_.commit(failure_write)) publish(failure_write.events[0], done.value()[0]);
-    return failure(DeskStatus::invalid, reason, refused);
+    if (const auto done = journal_.commit(failure_write)) {
+      publish(failure_write.events[0], done.value()[0]);
+    } else {
+      journal_error_ = done.message();  // as any failed write: the health endpoint and later changes see it
+    }
+    return failure(DeskCode::invalid, reason, refused);
   }
   tracked.live = true;
   if (!flush({}, {id})) {
-    return failure(DeskStatus::unavailable, "the mission was accepted but the journal failed afterwards: " + journal_error_);
+    return failure(DeskCode::unavailable, "the mission was accepted but the journal failed afterwards: " + journal_error_);
   }
-  return DeskResult{DeskStatus::done, {}, {}, id, recordOf(id, tracked)};
+  return DeskChange{id, recordOf(id, tracked)};
 }
 
-DeskResult MissionDesk::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
+Result<DeskChange, DeskCode> MissionDesk::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
   std::lock_guard lock(mutex_);
   const auto found = missions_.find(mission_id);
-  if (found == missions_.end()) return {DeskStatus::not_found, "no mission '" + mission_id + "'", {}, mission_id, {}};
+  if (found == missions_.end()) return failure(DeskCode::not_found, "no mission '" + mission_id + "'");
   Tracked& tracked = *found->second;
   if (!tracked.live) {
     const std::string state = tracked.journaled_state.text();
-    return {DeskStatus::conflict,
-            "mission '" + mission_id + "' is " + (state.empty() ? behaviors::missionOutcomeName(tracked.journaled_outcome) : state) +
-                " and no longer run by this service",
-            {},
-            mission_id,
-            {}};
+    return failure(DeskCode::conflict, "mission '" + mission_id + "' is " +
+                                           (state.empty() ? behaviors::missionOutcomeName(tracked.journaled_outcome) : state) +
+                                           " and no longer run by this service");
   }
   if (!journal_error_.empty()) {
-    return {DeskStatus::unavailable, "the journal cannot be written: " + journal_error_, {}, mission_id, {}};
+    return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  const behaviors::BehaviorStatus done = orchestrator_.command(mission_id, command);
-  if (!done) return {DeskStatus::conflict, done.message(), {}, mission_id, {}};
+  // Whatever the orchestrator refuses (the mission exists: checked above) is a conflict with its state.
+  const Status<OrchestratorCode> done = orchestrator_.command(mission_id, command);
+  if (!done) return failure(DeskCode::conflict, done.message());
   const std::string name = behaviors::missionCommandName(command.kind);
   json data = {{"command", name}};
   if (command.kind == behaviors::MissionCommandKind::abort) data["reason"] = command.reason;
   if (!flush({journalEvent(mission_id, MissionEventType::command, now_s_, data)}, {mission_id})) {
-    return {DeskStatus::unavailable, "the " + name + " was carried out but the journal failed: " + journal_error_, {},
-            mission_id, {}};
+    return failure(DeskCode::unavailable, "the " + name + " was carried out but the journal failed: " + journal_error_);
   }
-  return {DeskStatus::done, {}, {}, mission_id, recordOf(mission_id, tracked)};
+  return DeskChange{mission_id, recordOf(mission_id, tracked)};
 }
 
-DeskResult MissionDesk::setResult(const std::string& mission_id, json result) {
+Result<DeskChange, DeskCode> MissionDesk::setResult(const std::string& mission_id, json result) {
   std::lock_guard lock(mutex_);
   const auto found = missions_.find(mission_id);
-  if (found == missions_.end()) return {DeskStatus::not_found, "no mission '" + mission_id + "'", {}, mission_id, {}};
+  if (found == missions_.end()) return failure(DeskCode::not_found, "no mission '" + mission_id + "'");
   found->second->result = result;
   if (!flush({journalEvent(mission_id, MissionEventType::result, now_s_, std::move(result))}, {mission_id})) {
-    return {DeskStatus::unavailable, "the journal cannot be written: " + journal_error_, {}, mission_id, {}};
+    return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  return {DeskStatus::done, {}, {}, mission_id, recordOf(mission_id, *found->second)};
+  return DeskChange{mission_id, recordOf(mission_id, *found->second)};
 }
 
 std::optional<MissionRecord> MissionDesk::record(const std::string& mission_id) const {

@@ -55,21 +55,21 @@ std::vector<FieldIssue> Orchestrator::submit(const MissionSpec& spec, double now
   return {};
 }
 
-behaviors::BehaviorStatus Orchestrator::adopt(const nlohmann::json& snapshot, double submitted_s) {
+Status<OrchestratorCode> Orchestrator::adopt(const nlohmann::json& snapshot, double submitted_s) {
   auto restored = behaviors::SensorMountMission::restore(snapshot, *dispatcher_);
-  if (!restored) return behaviors::BehaviorStatus::failure("the snapshot does not restore: " + restored.message());
+  if (!restored) return failure(OrchestratorCode::invalid_input, "the snapshot does not restore: " + restored.message());
   auto slot = std::make_unique<MissionSlot>();
   slot->spec = restored.value()->spec();
   slot->mission = std::move(restored.value());
   slot->started = true;
   slot->submitted_s = submitted_s;
   const std::string id = slot->spec.id;
-  if (find(id)) return behaviors::BehaviorStatus::failure("a mission '" + id + "' exists already");
+  if (find(id)) return failure(OrchestratorCode::conflict, "a mission '" + id + "' exists already");
   const std::vector<std::string> held = {slot->spec.sprayer_id, slot->spec.manipulator_id};
   for (const std::string& vehicle : held) {
     if (slot->mission->holdsVehicle(vehicle) && !fleet_.isFree(vehicle)) {
-      return behaviors::BehaviorStatus::failure("vehicle '" + vehicle + "' is allocated to mission '" +
-                                                fleet_.find(vehicle)->allocated_to + "'");
+      return failure(OrchestratorCode::conflict, "vehicle '" + vehicle + "' is allocated to mission '" +
+                                                 fleet_.find(vehicle)->allocated_to + "'");
     }
   }
   for (const std::string& vehicle : held) {
@@ -79,7 +79,7 @@ behaviors::BehaviorStatus Orchestrator::adopt(const nlohmann::json& snapshot, do
     if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
   missions_.push_back(std::move(slot));
-  return behaviors::BehaviorStatus::success();
+  return {};
 }
 
 void Orchestrator::startQueued(double now_s) {
@@ -90,11 +90,13 @@ void Orchestrator::startQueued(double now_s) {
     fleet_.allocate(slot->spec.sprayer_id, slot->spec.id);
     fleet_.allocate(slot->spec.manipulator_id, slot->spec.id);
     slot->started = true;
-    slot->mission->start(now_s);
+    if (const auto started = slot->mission->start(now_s); !started) {
+      refusals_.push_back("mission '" + slot->spec.id + "' did not start: " + started.message());
+    }
   }
 }
 
-void Orchestrator::update(double now_s) {
+Status<OrchestratorCode> Orchestrator::update(double now_s) {
   now_s_ = now_s;
   const LinkInbox inbox = link_.poll();
   for (const VehicleStateMessage& state : inbox.states) fleet_.onState(state, now_s);
@@ -104,7 +106,9 @@ void Orchestrator::update(double now_s) {
     // A finished mission still flies its vehicles home: it is fed until it lets go of both.
     if (!slot->started || slot->released) continue;
     behaviors::SensorMountMission& mission = *slot->mission;
-    mission.advance(now_s);
+    if (const auto advanced = mission.advance(now_s); !advanced) {
+      refusals_.push_back("mission '" + slot->spec.id + "' did not advance: " + advanced.message());
+    }
     for (const std::string& id : inbox.lost_vehicles) mission.onVehicleLost(id);
     for (const VehicleStateMessage& state : inbox.states) mission.onVehicleState(state);
     for (const DetectionMessage& detection : inbox.detections) mission.onDetection(detection);
@@ -127,20 +131,31 @@ void Orchestrator::update(double now_s) {
     }
   }
   startQueued(now_s);
+  if (refusals_.empty()) return {};
+  std::string message;
+  for (const std::string& refusal : refusals_) message += (message.empty() ? "" : "; ") + refusal;
+  refusals_.clear();
+  return failure(OrchestratorCode::machine_refused, message);
 }
 
-behaviors::BehaviorStatus Orchestrator::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
+Status<OrchestratorCode> Orchestrator::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
   MissionSlot* slot = find(mission_id);
-  if (!slot) return behaviors::BehaviorStatus::failure("no mission '" + mission_id + "'");
-  if (slot->started) return slot->mission->command(command);
+  if (!slot) return failure(OrchestratorCode::not_found, "no mission '" + mission_id + "'");
+  if (slot->started) {
+    // The machine's refusal (a resume while running, an abort after the end)
+    // is a conflict with the mission's state.
+    const Status<behaviors::BehaviorCode> done = slot->mission->command(command);
+    if (!done) return failure(OrchestratorCode::conflict, done.message());
+    return {};
+  }
   if (command.kind != behaviors::MissionCommandKind::abort) {
-    return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' has not started");
+    return failure(OrchestratorCode::conflict, "mission '" + mission_id + "' has not started");
   }
   if (!slot->cancelled_reason.empty()) {
-    return behaviors::BehaviorStatus::failure("mission '" + mission_id + "' is aborted already");
+    return failure(OrchestratorCode::conflict, "mission '" + mission_id + "' is aborted already");
   }
   slot->cancelled_reason = command.reason.empty() ? "aborted while queued" : command.reason;
-  return behaviors::BehaviorStatus::success();
+  return {};
 }
 
 std::vector<std::string> Orchestrator::missionIds() const {

@@ -48,7 +48,7 @@ struct Harness {
     if (reconcile) {
       // Hear from the fleet first, then keep what the agents still run.
       scripted.setTime(now);
-      orchestrator->update(now);
+      if (const auto updated = orchestrator->update(now); !updated) throw std::runtime_error(updated.message());
       std::map<std::string, VehicleStateMessage> states;
       for (const auto& entry : orchestrator->fleet().entries()) {
         if (entry.state) states[entry.vehicle_id] = *entry.state;
@@ -65,7 +65,7 @@ struct Harness {
       reattached = reconciled.value().reattach;
       for (const std::string& id : reattached) {
         const auto stored = journal->mission(id);
-        const behaviors::BehaviorStatus adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
+        const Status<orchestrator::OrchestratorCode> adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
         if (!adopted) throw std::runtime_error(adopted.message());
       }
     }
@@ -85,7 +85,7 @@ struct Harness {
     now += 0.1;
     scripted.setTime(now);
     link->setTime(now);
-    desk->step(now);
+    if (const auto stepped = desk->step(now); !stepped) throw std::runtime_error(stepped.message());
   }
   bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
     const double end = now + max_s;

@@ -184,7 +184,7 @@ MissionHarness::MissionHarness(MissionSpec spec, MissionPolicy policy, bool star
   mission = std::move(created.value());
   listen();
   if (start) {
-    const BehaviorStatus started = mission->start(0.0);
+    const Status<BehaviorCode> started = mission->start(0.0);
     if (!started.ok()) throw std::runtime_error(started.message());
   }
 }
@@ -210,7 +210,7 @@ void MissionHarness::listen() {
 void MissionHarness::step() {
   ++tick;
   now = static_cast<double>(tick) * kStep;
-  const BehaviorStatus advanced = mission->advance(now);
+  const Status<BehaviorCode> advanced = mission->advance(now);
   if (!advanced.ok()) throw std::runtime_error(advanced.message());
   fleet.step(*mission, dispatcher, now);
 }

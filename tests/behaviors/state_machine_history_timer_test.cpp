@@ -198,7 +198,7 @@ TEST(StateMachineTimerTest, GivenATimerThatRearmsAtTheCurrentTimeThenAdvanceRepo
   });
   ASSERT_TRUE(table.machine.start(0.0).ok());
   table.machine.startTimer("spin", 1.0, table.machine.root());
-  const BehaviorStatus status = table.machine.advance(2.0);
+  const Status<BehaviorCode> status = table.machine.advance(2.0);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("spin"), std::string::npos);
 }

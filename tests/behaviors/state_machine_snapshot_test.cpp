@@ -49,10 +49,10 @@ struct RichMachine {
                                    [this](const nlohmann::json& context) {
                                      if (!context.is_object() || !context.contains("counter") ||
                                          !context["counter"].is_number_integer()) {
-                                       return BehaviorStatus::failure("counter must be an integer");
+                                       return failure(BehaviorCode::invalid_input, "counter must be an integer");
                                      }
                                      counter = context["counter"].get<int>();
-                                     return BehaviorStatus::success();
+                                     return Status<BehaviorCode>::success();
                                    }});
   }
 };
@@ -95,7 +95,7 @@ TEST(StateMachineSnapshotTest, GivenAMidRunSnapshotThenAFreshMachineRestoredFrom
     const nlohmann::json parsed = nlohmann::json::parse(text);
     if (!parsed["timers"].empty() && !parsed["history"].empty()) ++snapshots_with_timers_and_history;
     RichMachine restored(history);
-    const BehaviorStatus status = restored.table.machine.restore(nlohmann::json::parse(text));
+    const Status<BehaviorCode> status = restored.table.machine.restore(nlohmann::json::parse(text));
     ASSERT_TRUE(status.ok()) << status.message();
     EXPECT_TRUE(restored.table.log.empty()) << "restore must not run entry actions";
     EXPECT_EQ(restored.table.machine.activePath(), original.table.machine.activePath());
@@ -154,7 +154,7 @@ TEST_P(StateMachineRestoreErrorTest, GivenABrokenSnapshotThenRestoreFailsNamingT
   }
 
   RichMachine target;
-  const BehaviorStatus status = target.table.machine.restore(snapshot);
+  const Status<BehaviorCode> status = target.table.machine.restore(snapshot);
   ASSERT_FALSE(status.ok());
   EXPECT_NE(status.message().find(expected_text), std::string::npos) << status.message();
   EXPECT_FALSE(target.table.machine.running());
@@ -195,7 +195,7 @@ TEST(StateMachineSnapshotTest, GivenAShallowSnapshotThenARecordBelowTheDirectChi
   ASSERT_EQ(snapshot["history"][0]["recorded"], "top/a/a1");
   snapshot["history"][0]["recorded"] = "top/a/a1/a11";
   RichMachine target(HistoryKind::shallow);
-  const BehaviorStatus status = target.table.machine.restore(snapshot);
+  const Status<BehaviorCode> status = target.table.machine.restore(snapshot);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("not a direct child"), std::string::npos);
 }
@@ -204,7 +204,7 @@ TEST(StateMachineSnapshotTest, GivenAMachineWithoutCodecThenAContextInTheSnapsho
   RichMachine source;
   ASSERT_TRUE(source.table.machine.start(0.0).ok());
   LoggedTable plain;
-  const BehaviorStatus status = plain.machine.restore(source.table.machine.snapshot());
+  const Status<BehaviorCode> status = plain.machine.restore(source.table.machine.snapshot());
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("no context codec"), std::string::npos);
 }

@@ -239,7 +239,7 @@ TEST(StateMachineTest, GivenBadRunCallsThenTheyAreRefusedAsValues) {
   EXPECT_FALSE(table.machine.running());
   ASSERT_TRUE(table.machine.start(3.0).ok());
   EXPECT_FALSE(table.machine.start(3.0).ok());
-  const BehaviorStatus backwards = table.machine.advance(2.0);
+  const Status<BehaviorCode> backwards = table.machine.advance(2.0);
   EXPECT_FALSE(backwards.ok());
   EXPECT_NE(backwards.message().find("backwards"), std::string::npos);
   EXPECT_FALSE(table.machine.advance(std::nan("")).ok());
@@ -250,7 +250,7 @@ TEST(StateMachineTest, GivenBadRunCallsThenTheyAreRefusedAsValues) {
 TEST(StateMachineTest, GivenAHistoryTargetOnAStateWithoutHistoryThenStartFails) {
   LoggedTable table(HistoryKind::none);
   table.machine.addTransition(table.c, "back", TransitionTarget::historyOf(table.a));
-  const BehaviorStatus status = table.machine.start(0.0);
+  const Status<BehaviorCode> status = table.machine.start(0.0);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("history"), std::string::npos);
 }

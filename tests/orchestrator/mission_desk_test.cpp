@@ -22,7 +22,8 @@ using behaviors::MissionCommand;
 using behaviors::MissionOutcome;
 using behaviors::MissionState;
 using behaviors::MissionStatePath;
-using orchestrator::DeskStatus;
+using orchestrator::DeskChange;
+using orchestrator::DeskCode;
 using orchestrator::MissionEventType;
 namespace fs = std::filesystem;
 
@@ -58,7 +59,7 @@ struct DeskHarness {
                                                                 journal->lastGoalId() + 1);
     if (reconcile) {
       agents.setTime(now);
-      orchestrator->update(now);
+      if (const auto updated = orchestrator->update(now); !updated) throw std::runtime_error(updated.message());
       std::map<std::string, VehicleStateMessage> states;
       for (const auto& entry : orchestrator->fleet().entries()) {
         if (entry.state) states[entry.vehicle_id] = *entry.state;
@@ -86,7 +87,7 @@ struct DeskHarness {
     now += 0.1;
     agents.setTime(now);
     link->setTime(now);
-    desk->step(now);
+    if (const auto stepped = desk->step(now); !stepped) throw std::runtime_error(stepped.message());
   }
   bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
     const double end = now + max_s;
@@ -172,11 +173,11 @@ TEST(CureFitsFlightTime, GivenTheManipulatorsRemainingFlightTimeThenALongerCureI
 TEST_F(MissionDeskTest, GivenATypedMissionThenItRunsToTheEndAndEverythingShownIsJournaledFirst) {
   DeskHarness harness(journalPath());
   harness.step();  // the fleet reports in
-  const orchestrator::DeskResult submitted = harness.desk->submit(mission());
-  ASSERT_TRUE(submitted.ok()) << submitted.message << joinFieldIssues(submitted.issues);
-  EXPECT_EQ(submitted.mission_id, "m-1");
-  ASSERT_TRUE(submitted.mission);
-  EXPECT_EQ(submitted.mission->report.state_path, MissionState::preflight);
+  const Result<DeskChange, DeskCode> submitted = harness.desk->submit(mission());
+  ASSERT_TRUE(submitted.ok()) << submitted.message() << joinFieldIssues(submitted.issues());
+  EXPECT_EQ(submitted.value().mission_id, "m-1");
+  ASSERT_TRUE(submitted.value().mission);
+  EXPECT_EQ(submitted.value().mission->report.state_path, MissionState::preflight);
   expectLogIsJournaled(harness);
   // At every step: what a caller can see of the mission is what the journal holds.
   while (harness.desk->record("m-1")->report.outcome == MissionOutcome::in_progress && harness.now < 600.0) {
@@ -221,11 +222,11 @@ TEST_F(MissionDeskTest, GivenAJournalThatCannotBeWrittenThenNothingNewIsShownAnd
     expectLogIsJournaled(harness);
     EXPECT_EQ(harness.events().size(), shown_before);
     EXPECT_THAT(harness.desk->health().journal_error, HasSubstr("journal"));
-    const orchestrator::DeskResult refused = harness.desk->submit(mission("second"));
-    EXPECT_EQ(refused.status, DeskStatus::unavailable);
+    const Result<DeskChange, DeskCode> refused = harness.desk->submit(mission("second"));
+    EXPECT_EQ(refused.code(), DeskCode::unavailable);
     EXPECT_FALSE(harness.desk->record("second"));
-    const orchestrator::DeskResult command = harness.desk->command("first", MissionCommand::pause());
-    EXPECT_EQ(command.status, DeskStatus::unavailable);
+    const Result<DeskChange, DeskCode> command = harness.desk->command("first", MissionCommand::pause());
+    EXPECT_EQ(command.code(), DeskCode::unavailable);
   }
   EXPECT_FALSE(harness.journal->mission("second"));
   EXPECT_EQ(harness.desk->records().size(), 1u);
@@ -237,26 +238,26 @@ TEST_F(MissionDeskTest, GivenTypedCommandsThenTheMachineCarriesThemOutAndTheLogN
   ASSERT_TRUE(harness.desk->submit(mission("m", 30.0)).ok());
   ASSERT_TRUE(harness.desk->submit(mission("waiting")).ok());
   ASSERT_TRUE(harness.reaches("m", MissionState::cure_hold));
-  EXPECT_EQ(harness.desk->command("m", MissionCommand::resume()).status, DeskStatus::conflict);
-  const orchestrator::DeskResult paused = harness.desk->command("m", MissionCommand::pause());
-  ASSERT_TRUE(paused.ok()) << paused.message;
-  EXPECT_EQ(paused.mission->report.state_path, MissionState::paused);
-  EXPECT_EQ(paused.mission->report.paused_in, MissionStatePath(MissionState::cure_hold));
-  const orchestrator::DeskResult resumed = harness.desk->command("m", MissionCommand::resume());
-  ASSERT_TRUE(resumed.ok()) << resumed.message;
-  EXPECT_EQ(resumed.mission->report.state_path, MissionState::cure_hold);
+  EXPECT_EQ(harness.desk->command("m", MissionCommand::resume()).code(), DeskCode::conflict);
+  const Result<DeskChange, DeskCode> paused = harness.desk->command("m", MissionCommand::pause());
+  ASSERT_TRUE(paused.ok()) << paused.message();
+  EXPECT_EQ(paused.value().mission->report.state_path, MissionState::paused);
+  EXPECT_EQ(paused.value().mission->report.paused_in, MissionStatePath(MissionState::cure_hold));
+  const Result<DeskChange, DeskCode> resumed = harness.desk->command("m", MissionCommand::resume());
+  ASSERT_TRUE(resumed.ok()) << resumed.message();
+  EXPECT_EQ(resumed.value().mission->report.state_path, MissionState::cure_hold);
   // A queued mission can only be aborted; its reason is kept.
-  EXPECT_EQ(harness.desk->command("waiting", MissionCommand::pause()).status, DeskStatus::conflict);
-  const orchestrator::DeskResult cancelled = harness.desk->command("waiting", MissionCommand::abort("site closed"));
-  ASSERT_TRUE(cancelled.ok()) << cancelled.message;
-  EXPECT_EQ(cancelled.mission->report.outcome, MissionOutcome::aborted);
-  EXPECT_EQ(cancelled.mission->report.reason, "site closed");
-  const orchestrator::DeskResult aborted = harness.desk->command("m", MissionCommand::abort("gusts over 8 m/s"));
-  ASSERT_TRUE(aborted.ok()) << aborted.message;
-  EXPECT_EQ(aborted.mission->report.outcome, MissionOutcome::aborted);
-  EXPECT_EQ(aborted.mission->report.reason, "gusts over 8 m/s");
-  EXPECT_EQ(harness.desk->command("m", MissionCommand::abort("twice")).status, DeskStatus::conflict);
-  EXPECT_EQ(harness.desk->command("nope", MissionCommand::pause()).status, DeskStatus::not_found);
+  EXPECT_EQ(harness.desk->command("waiting", MissionCommand::pause()).code(), DeskCode::conflict);
+  const Result<DeskChange, DeskCode> cancelled = harness.desk->command("waiting", MissionCommand::abort("site closed"));
+  ASSERT_TRUE(cancelled.ok()) << cancelled.message();
+  EXPECT_EQ(cancelled.value().mission->report.outcome, MissionOutcome::aborted);
+  EXPECT_EQ(cancelled.value().mission->report.reason, "site closed");
+  const Result<DeskChange, DeskCode> aborted = harness.desk->command("m", MissionCommand::abort("gusts over 8 m/s"));
+  ASSERT_TRUE(aborted.ok()) << aborted.message();
+  EXPECT_EQ(aborted.value().mission->report.outcome, MissionOutcome::aborted);
+  EXPECT_EQ(aborted.value().mission->report.reason, "gusts over 8 m/s");
+  EXPECT_EQ(harness.desk->command("m", MissionCommand::abort("twice")).code(), DeskCode::conflict);
+  EXPECT_EQ(harness.desk->command("nope", MissionCommand::pause()).code(), DeskCode::not_found);
 
   std::vector<nlohmann::json> commands;
   for (const orchestrator::MissionLogEvent& event : harness.events("m")) {
@@ -275,20 +276,20 @@ TEST_F(MissionDeskTest, GivenABadMissionThenEveryProblemIsNamedAndNothingIsJourn
   MissionSpec bad = mission("bad");
   bad.force_n = 80.0;
   bad.sprayer_id = "sprayer-9";
-  const orchestrator::DeskResult invalid = harness.desk->submit(bad);
-  EXPECT_EQ(invalid.status, DeskStatus::invalid);
-  EXPECT_EQ(joinFieldIssues(invalid.issues), "force_n: must be within [0.1, 50] N, got 80");
+  const Result<DeskChange, DeskCode> invalid = harness.desk->submit(bad);
+  EXPECT_EQ(invalid.code(), DeskCode::invalid);
+  EXPECT_EQ(joinFieldIssues(invalid.issues()), "force_n: must be within [0.1, 50] N, got 80");
   bad.force_n = 5.0;
-  const orchestrator::DeskResult unknown = harness.desk->submit(bad);
-  EXPECT_EQ(unknown.status, DeskStatus::invalid);
-  EXPECT_THAT(joinFieldIssues(unknown.issues), HasSubstr("sprayer: no vehicle 'sprayer-9' in the fleet"));
-  const orchestrator::DeskResult too_long = harness.desk->submit(mission("long", 1500.0));
-  EXPECT_THAT(joinFieldIssues(too_long.issues), HasSubstr("cure_s: a cure of 1500 s"));
+  const Result<DeskChange, DeskCode> unknown = harness.desk->submit(bad);
+  EXPECT_EQ(unknown.code(), DeskCode::invalid);
+  EXPECT_THAT(joinFieldIssues(unknown.issues()), HasSubstr("sprayer: no vehicle 'sprayer-9' in the fleet"));
+  const Result<DeskChange, DeskCode> too_long = harness.desk->submit(mission("long", 1500.0));
+  EXPECT_THAT(joinFieldIssues(too_long.issues()), HasSubstr("cure_s: a cure of 1500 s"));
   EXPECT_TRUE(harness.journal->missions().empty());
   EXPECT_EQ(harness.journal->lastEventId(), 0u);
   EXPECT_TRUE(harness.desk->records().empty());
   ASSERT_TRUE(harness.desk->submit(mission("once")).ok());
-  EXPECT_EQ(harness.desk->submit(mission("once")).status, DeskStatus::conflict);
+  EXPECT_EQ(harness.desk->submit(mission("once")).code(), DeskCode::conflict);
 }
 
 TEST_F(MissionDeskTest, GivenAReloadThenTheLogComesBackTypedAndIdsAndNamesContinue) {
@@ -325,12 +326,12 @@ TEST_F(MissionDeskTest, GivenAReloadThenTheLogComesBackTypedAndIdsAndNamesContin
   const orchestrator::MissionRecord second = *reloaded.desk->record("m-2");
   EXPECT_EQ(second.report.state_path, MissionState::interrupted);
   EXPECT_EQ(second.report.outcome, MissionOutcome::interrupted);
-  EXPECT_EQ(reloaded.desk->command("m-2", MissionCommand::pause()).status, DeskStatus::conflict);
+  EXPECT_EQ(reloaded.desk->command("m-2", MissionCommand::pause()).code(), DeskCode::conflict);
 
   reloaded.step();
-  const orchestrator::DeskResult third = reloaded.desk->submit(mission());
-  ASSERT_TRUE(third.ok()) << third.message;
-  EXPECT_EQ(third.mission_id, "m-3");
+  const Result<DeskChange, DeskCode> third = reloaded.desk->submit(mission());
+  ASSERT_TRUE(third.ok()) << third.message();
+  EXPECT_EQ(third.value().mission_id, "m-3");
   EXPECT_GT(reloaded.events().back().id, last_event + 1);
   expectLogIsJournaled(reloaded);
 }

@@ -202,7 +202,7 @@ Result<Blob3d, PerceptionCode> Blob3dEstimator::estimate(const ImageBlob& blob, 
   work.segmentation.segment(work.inliers, work.coefficients);
   if (work.inliers.indices.empty() || work.coefficients.values.size() != 4) {
     return failure(PerceptionCode::no_plane, "RANSAC found no plane among " +
-                                                   std::to_string(work.subsample.size()) + " points");
+                                                 std::to_string(work.subsample.size()) + " points");
   }
   Vector3 normal(work.coefficients.values[0], work.coefficients.values[1], work.coefficients.values[2]);
   const double normal_length = normal.norm();

@@ -24,8 +24,8 @@ Result<FrameDetections, PerceptionCode> BlobPipeline::process(const ColorImage& 
                                                               const CameraIntrinsics& intrinsics) {
   if (color.width != depth.width || color.height != depth.height) {
     return failure(PerceptionCode::invalid_input, "colour " + sizeText(color.width, color.height) +
-                                                        " and depth " + sizeText(depth.width, depth.height) +
-                                                        " differ in size");
+                                                      " and depth " + sizeText(depth.width, depth.height) +
+                                                      " differ in size");
   }
   if (intrinsics.width != color.width || intrinsics.height != color.height) {
     return failure(PerceptionCode::invalid_input,

@@ -319,16 +319,16 @@ Result<ToppraSolution, PlanningCode> solveToppra(const CubicSplinePath& path, co
   if (dofs < 1 || path.waypointCount() < 2) return failure(PlanningCode::invalid_input, "empty path");
   if (limits.velocity.size() != dofs || limits.acceleration.size() != dofs) {
     return failure(PlanningCode::invalid_input, "limits for " + std::to_string(limits.velocity.size()) +
-                                                      " and " + std::to_string(limits.acceleration.size()) +
-                                                      " DoFs, the path has " + std::to_string(dofs));
+                                                    " and " + std::to_string(limits.acceleration.size()) +
+                                                    " DoFs, the path has " + std::to_string(dofs));
   }
   for (int j = 0; j < dofs; ++j) {
     // +infinity is allowed (not limited); NaN fails the comparison.
     if (!(limits.velocity[j] > 0.0) || !(limits.acceleration[j] > 0.0)) {
       return failure(PlanningCode::invalid_input, "DoF " + std::to_string(j) +
-                                                        ": limits must be > 0, got velocity " +
-                                                        std::to_string(limits.velocity[j]) + ", acceleration " +
-                                                        std::to_string(limits.acceleration[j]));
+                                                      ": limits must be > 0, got velocity " +
+                                                      std::to_string(limits.velocity[j]) + ", acceleration " +
+                                                      std::to_string(limits.acceleration[j]));
     }
   }
   const int gridpoints = options.gridpoints == 0 ? defaultGridpoints(path.waypointCount()) : options.gridpoints;

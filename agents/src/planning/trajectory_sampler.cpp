@@ -113,8 +113,8 @@ Result<SampledTrajectory, PlanningCode> sampleTrajectory(const CubicSplinePath& 
   const double intervals = std::ceil(duration / options.sample_time - 1e-9);
   if (intervals + 1.0 > kMaxSamples) {
     return failure(PlanningCode::invalid_input, "a " + std::to_string(duration) + " s trajectory at Ts = " +
-                                                      std::to_string(options.sample_time) + " s would exceed " +
-                                                      std::to_string(kMaxSamples) + " samples");
+                                                    std::to_string(options.sample_time) + " s would exceed " +
+                                                    std::to_string(kMaxSamples) + " samples");
   }
   const int last_sample = static_cast<int>(std::max(intervals, 0.0));
   const int dofs = path.dofCount();

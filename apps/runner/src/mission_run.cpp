@@ -61,6 +61,9 @@ struct MissionDriver::Implementation {
   std::vector<CureForceStatistics> cures;
   std::vector<bool> submitted;
   std::vector<std::string> submit_problems;
+  // What the missions' machines refused (each distinct message once): in a
+  // run on one clock nothing should be, so the run fails with it.
+  std::vector<std::string> refusals;
   std::optional<double> ended_at_s;
 };
 
@@ -91,7 +94,11 @@ void MissionDriver::exchange(double now_s) {
     }
   }
   self.link.setTime(now_s);
-  self.orchestrator.update(now_s);
+  if (const auto updated = self.orchestrator.update(now_s); !updated) {
+    if (std::find(self.refusals.begin(), self.refusals.end(), updated.message()) == self.refusals.end()) {
+      self.refusals.push_back(updated.message());
+    }
+  }
   for (std::size_t i = 0; i < self.specs.size(); ++i) {
     const auto mission = self.orchestrator.report(self.specs[i].id);
     if (!mission || mission->state_path != behaviors::MissionState::cure_hold) continue;
@@ -126,6 +133,7 @@ std::string MissionDriver::progress() const {
 std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<std::string>& problems) const {
   const Implementation& self = *implementation_;
   problems.insert(problems.end(), self.submit_problems.begin(), self.submit_problems.end());
+  problems.insert(problems.end(), self.refusals.begin(), self.refusals.end());
   std::vector<MissionRunReport> entries;
   for (std::size_t i = 0; i < self.specs.size(); ++i) {
     MissionRunReport entry;

@@ -77,10 +77,10 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
     result["placement_error_m"] = nullptr;
     result["orientation_dot"] = nullptr;
   }
-  const orchestrator::DeskResult recorded = desk_.setResult(mission_id, std::move(result));
+  const auto recorded = desk_.setResult(mission_id, std::move(result));
   if (!recorded.ok()) {
     std::fprintf(stderr, "bondline serve: the result of %s was not recorded: %s\n", mission_id.c_str(),
-                 recorded.message.c_str());
+                 recorded.message().c_str());
     return;
   }
   ++posted_;

@@ -111,10 +111,14 @@ struct ServeSession::Implementation {
   std::optional<bus::BusConfiguration> configuration;
   void connectBus(const std::function<bool()>& cancelled);
   void waitForExternalAgents(const std::function<bool()>& cancelled);
-  behaviors::BehaviorStatus reconcile();
+  Status<orchestrator::JournalCode> reconcile();
   void runEmbedded();
   void runExternal();
   void stepService(double now_s);
+  // A mission whose machine refuses the mission time waits where it is; the
+  // operator is told once per change of what is refused, not at every step.
+  void noteRefusals(const Status<orchestrator::OrchestratorCode>& updated);
+  std::string shown_refusals;
   void showProgress(const SteadyClock& wall, double& next_progress_wall);
   void fail(const std::string& reason) {
     {
@@ -125,10 +129,19 @@ struct ServeSession::Implementation {
   }
 };
 
+void ServeSession::Implementation::noteRefusals(const Status<orchestrator::OrchestratorCode>& updated) {
+  const std::string& refused = updated.message();
+  if (refused == shown_refusals) return;
+  shown_refusals = refused;
+  if (refused.empty()) return;
+  const bool progress_line = options.show_progress && isatty(STDERR_FILENO);
+  std::fprintf(stderr, "%sbondline serve: %s\n", progress_line ? "\r\033[K" : "", refused.c_str());
+}
+
 void ServeSession::Implementation::stepService(double now_s) {
   clock_link->setMissionTime(now_s);
   mission_time_s.store(now_s);
-  desk->step(now_s);
+  noteRefusals(desk->step(now_s));
   if (gate->isOpen()) return;
   const auto matched = static_cast<std::size_t>(std::max(0, bus_link->matchedAgents()));
   if (gate->update(expected_vehicles, desk->fleet(), matched)) {
@@ -245,7 +258,7 @@ void ServeSession::Implementation::waitForExternalAgents(const std::function<boo
   const SteadyClock wall;
   while (wall.nowSeconds() < options.reattach_wait_s && !(cancelled && cancelled())) {
     clock_link->setMissionTime(clock.now());
-    orchestrator->update(clock.now());
+    noteRefusals(orchestrator->update(clock.now()));
     if (const auto agent = clock_link->latestAgentTime()) clock.onAgentTime(*agent);
     const bool heard = std::all_of(needed.begin(), needed.end(), [&](const std::string& id) {
       const orchestrator::FleetEntry* entry = orchestrator->fleet().find(id);
@@ -258,7 +271,7 @@ void ServeSession::Implementation::waitForExternalAgents(const std::function<boo
                              " s from the vehicles of the in-flight missions");
 }
 
-behaviors::BehaviorStatus ServeSession::Implementation::reconcile() {
+Status<orchestrator::JournalCode> ServeSession::Implementation::reconcile() {
   std::map<std::string, VehicleStateMessage> states;
   for (const orchestrator::FleetEntry& entry : orchestrator->fleet().entries()) {
     if (entry.state) states[entry.vehicle_id] = *entry.state;
@@ -271,11 +284,13 @@ behaviors::BehaviorStatus ServeSession::Implementation::reconcile() {
         return !world_is_new && orchestrator::agentsStillRunJournaledGoals(mission, goals, states);
       },
       clock.now(), world_is_new ? kEmbeddedRestartReason : kExternalRestartReason);
-  if (!reconciled) return behaviors::BehaviorStatus::failure("the journal could not be reconciled: " + reconciled.message());
+  if (!reconciled) {
+    return bondline::failure(reconciled.code(), "the journal could not be reconciled: " + reconciled.message());
+  }
   summary.interrupted = reconciled.value().interrupted;
   for (const std::string& id : reconciled.value().reattach) {
     const auto stored = journal->mission(id);
-    const behaviors::BehaviorStatus adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
+    const Status<orchestrator::OrchestratorCode> adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
     if (adopted) {
       summary.reattached.push_back(id);
     } else {
@@ -293,7 +308,7 @@ behaviors::BehaviorStatus ServeSession::Implementation::reconcile() {
       summary.warnings.push_back("mission " + id + " could not be queued again: " + joinFieldIssues(errors));
     }
   }
-  return behaviors::BehaviorStatus::success();
+  return {};
 }
 
 ServeSession::Start ServeSession::start(const ServeOptions& options, const std::function<bool()>& cancelled) {
@@ -338,7 +353,7 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
     return failed(1, error.what());
   }
   if (options.external_agents) self.waitForExternalAgents(cancelled);
-  if (const behaviors::BehaviorStatus reconciled = self.reconcile(); !reconciled) return failed(1, reconciled.message());
+  if (const auto reconciled = self.reconcile(); !reconciled) return failed(1, reconciled.message());
   self.summary.mission_time_s = self.clock.now();
   self.mission_time_s.store(self.clock.now());
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "bondline/behaviors/behavior_result.hpp"
+#include "bondline/api/api_status.hpp"
 
 namespace bondline::api {
 
@@ -22,7 +22,7 @@ struct ClientOptions {
 };
 
 // "http://127.0.0.1:8080", "127.0.0.1:8080", "localhost:9000" (https is not supported).
-behaviors::BehaviorStatus parseServerAddress(const std::string& text, ClientOptions& options);
+Status<ApiCode> parseServerAddress(const std::string& text, ClientOptions& options);
 
 struct ClientResponse {
   int status = 0;  // 0: no answer (see error)

@@ -17,7 +17,7 @@
 #include <string>
 
 #include "bondline/api/mission_service.hpp"
-#include "bondline/behaviors/behavior_result.hpp"
+#include "bondline/api/api_status.hpp"
 
 namespace bondline::api {
 
@@ -42,8 +42,7 @@ class HttpServer {
  public:
   // Binds and starts serving on its own threads. Fails (with the reason) when
   // the address cannot be bound or the options make no sense.
-  static behaviors::BehaviorResult<std::unique_ptr<HttpServer>> start(MissionService& service,
-                                                                      const ServerOptions& options);
+  static Result<std::unique_ptr<HttpServer>, ApiCode> start(MissionService& service, const ServerOptions& options);
   ~HttpServer();  // stop()
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
@@ -70,7 +69,7 @@ int runService(MissionService& service, const ServerOptions& options,
                const std::function<bool()>& keep_running = {});
 
 // "127.0.0.1:8080", "0.0.0.0:80", "[::1]:8080", ":8080" (= 127.0.0.1), "8080".
-behaviors::BehaviorStatus parseListenAddress(const std::string& text, ServerOptions& options);
+Status<ApiCode> parseListenAddress(const std::string& text, ServerOptions& options);
 
 // The OpenAPI document (docs/openapi.json) built into the library.
 std::string openApiDocument();

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <string>
 
+#include "bondline/api/api_status.hpp"
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_service.hpp"
 #include "bondline/orchestrator/mission_desk.hpp"
@@ -26,8 +27,8 @@ struct OrchestratorServiceOptions {
 class OrchestratorMissionService final : public MissionService {
  public:
   // Fails when the site catalog is not valid.
-  [[nodiscard]] static behaviors::BehaviorResult<std::unique_ptr<OrchestratorMissionService>> create(orchestrator::MissionDesk& desk,
-                                                                                       OrchestratorServiceOptions options);
+  static Result<std::unique_ptr<OrchestratorMissionService>, ApiCode> create(orchestrator::MissionDesk& desk,
+                                                                           OrchestratorServiceOptions options);
 
   ServiceReply submit(const nlohmann::json& request) override;
   ServiceReply list(const std::string& state_filter) override;

@@ -123,23 +123,23 @@ struct MissionTransition {
 class SensorMountMission {
  public:
   // Refuses an invalid spec or policy, naming every bad field.
-  static BehaviorResult<std::unique_ptr<SensorMountMission>> create(MissionSpec spec, MissionPolicy policy,
-                                                                    SkillDispatcher& dispatcher);
+  static Result<std::unique_ptr<SensorMountMission>, BehaviorCode> create(MissionSpec spec, MissionPolicy policy,
+                                                                          SkillDispatcher& dispatcher);
   // A mission exactly as it was when snapshot() was taken; it continues from
   // there (do not call start). The dispatcher's ids must continue above the ids
   // in the snapshot.
-  static BehaviorResult<std::unique_ptr<SensorMountMission>> restore(const nlohmann::json& snapshot,
-                                                                     SkillDispatcher& dispatcher);
+  static Result<std::unique_ptr<SensorMountMission>, BehaviorCode> restore(const nlohmann::json& snapshot,
+                                                                           SkillDispatcher& dispatcher);
   // The report of the mission a snapshot holds, without running it (e.g. which
   // vehicles a journaled mission still works with).
-  [[nodiscard]] static BehaviorResult<MissionReport> reportFromSnapshot(const nlohmann::json& snapshot);
+  static Result<MissionReport, BehaviorCode> reportFromSnapshot(const nlohmann::json& snapshot);
   ~SensorMountMission();
   SensorMountMission(const SensorMountMission&) = delete;
   SensorMountMission& operator=(const SensorMountMission&) = delete;
 
-  BehaviorStatus start(double now_s);
+  Status<BehaviorCode> start(double now_s);
   // Fires due deadlines; call it with the mission time before feeding messages.
-  BehaviorStatus advance(double now_s);
+  Status<BehaviorCode> advance(double now_s);
   void onSkillStatus(const SkillStatus& status);
   void onVehicleState(const VehicleStateMessage& state);
   void onDetection(const DetectionMessage& detection);
@@ -148,7 +148,7 @@ class SensorMountMission {
   // An operator's command; refused (with the reason) when illegal, e.g.
   // resume while running or abort after the end. An abort without a reason
   // says "aborted by the operator".
-  [[nodiscard]] BehaviorStatus command(const MissionCommand& command);
+  Status<BehaviorCode> command(const MissionCommand& command);
 
   const MissionSpec& spec() const;
   const MissionPolicy& policy() const;

@@ -81,7 +81,7 @@ struct TimerInfo {
 // accept the whole context or leave it unchanged.
 struct ContextCodec {
   std::function<nlohmann::json()> save;
-  std::function<BehaviorStatus(const nlohmann::json&)> load;
+  std::function<Status<BehaviorCode>(const nlohmann::json&)> load;
 };
 
 class StateMachine {
@@ -108,10 +108,10 @@ class StateMachine {
   // Enters the root and its initial children at mission time `now_s`. Fails on
   // a non-finite time, a second start, or a table that cannot run (a history
   // target on a state without history).
-  BehaviorStatus start(double now_s);
+  Status<BehaviorCode> start(double now_s);
   // Fires the due timers, then sets now() = now_s. Time must be finite and must
   // not go backwards; not callable from inside an action.
-  BehaviorStatus advance(double now_s);
+  Status<BehaviorCode> advance(double now_s);
   DispatchResult dispatch(Event event);
 
   // Starting a timer under a name already pending replaces it. The owner must be
@@ -140,7 +140,7 @@ class StateMachine {
   // Into a machine with the same table that has not started. Checks everything
   // (format, every state path, history kinds, timer owners active, finite
   // times, the context) before changing anything; no entry action runs.
-  BehaviorStatus restore(const nlohmann::json& snapshot);
+  Status<BehaviorCode> restore(const nlohmann::json& snapshot);
 
  private:
   struct Transition {

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "bondline/behaviors/behavior_result.hpp"
+#include "bondline/core/result.hpp"
 
 struct sqlite3;
 
@@ -86,19 +86,27 @@ struct JournalWrite {
   bool empty() const { return new_missions.empty() && updates.empty() && events.empty() && goals.empty(); }
 };
 
+// Why a journal call failed (core/result.hpp); the message names the file.
+enum class JournalCode {
+  ok,
+  refused,        // not a journal this build can trust, or another process holds it; the file was not changed
+  io_error,       // creating, opening, reading or writing the file failed
+  invalid_write,  // the write updates a mission the journal does not hold; nothing was stored
+};
+
 class Journal {
  public:
   // Creates the file when it does not exist (atomically: built beside it and
   // linked into place, so a crash never leaves half a journal under the name),
   // otherwise checks it and opens it. Refuses anything it cannot trust.
-  static behaviors::BehaviorResult<std::unique_ptr<Journal>> open(const std::string& path);
+  static Result<std::unique_ptr<Journal>, JournalCode> open(const std::string& path);
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
   // Durable when it returns success (the WAL is synced). Returns the ids given
   // to write.events, in order. On failure nothing was stored and no id is used.
-  behaviors::BehaviorResult<std::vector<std::uint64_t>> commit(const JournalWrite& write);
+  Result<std::vector<std::uint64_t>, JournalCode> commit(const JournalWrite& write);
 
   std::vector<JournalMission> missions() const;  // in submission order
   std::optional<JournalMission> mission(const std::string& id) const;
@@ -116,7 +124,7 @@ class Journal {
 
  private:
   Journal(std::string path, sqlite3* database, int lock_descriptor);
-  behaviors::BehaviorStatus loadCounters();
+  Status<JournalCode> loadCounters();
 
   std::string path_;
   sqlite3* database_ = nullptr;

@@ -24,7 +24,7 @@ struct ReconciliationOutcome {
 // does not confirm get state and outcome "interrupted", the reason, and a
 // "mission.interrupted" event, in one journal commit. Nothing changes when the
 // commit fails (the failure is returned).
-behaviors::BehaviorResult<ReconciliationOutcome> reconcileInFlightMissions(
+Result<ReconciliationOutcome, JournalCode> reconcileInFlightMissions(
     Journal& journal, const std::function<bool(const JournalMission&)>& agents_confirm, double now_s,
     const std::string& reason = "the service restarted and no agent confirmed the mission's goals");
 

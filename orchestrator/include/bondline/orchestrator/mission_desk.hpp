@@ -114,21 +114,19 @@ struct MissionDeskOptions {
   const MissionPresenter* presenter = nullptr;
 };
 
-enum class DeskStatus {
-  done,
-  invalid,      // `issues` lists each offending field; nothing changed
+// Why the desk refused a change (core/result.hpp); the message says why.
+enum class DeskCode {
+  ok,
+  invalid,      // the failure's issues() list each offending field; nothing changed
   not_found,
-  conflict,     // an illegal transition or a duplicate id; `message` says why
+  conflict,     // an illegal transition or a duplicate id
   unavailable,  // the journal cannot be written
 };
 
-struct DeskResult {
-  DeskStatus status = DeskStatus::done;
-  std::string message;
-  std::vector<FieldIssue> issues;
+// What a change the desk carried out did.
+struct DeskChange {
   std::string mission_id;  // the mission it concerns (submit: the id it was given)
-  std::optional<MissionRecord> mission;  // done: the mission right after the change
-  bool ok() const { return status == DeskStatus::done; }
+  std::optional<MissionRecord> mission;  // the mission right after the change
 };
 
 struct DeskHealth {
@@ -150,23 +148,25 @@ class MissionDesk {
   // Loads the journal's missions and events (a caller re-attaches or requeues
   // in-flight missions on the orchestrator first). Fails when the options are
   // not valid or the journal holds what this version cannot read.
-  [[nodiscard]] static behaviors::BehaviorResult<std::unique_ptr<MissionDesk>> create(Orchestrator& orchestrator, Journal& journal,
-                                                                         MissionDeskOptions options);
+  static Result<std::unique_ptr<MissionDesk>, DeskCode> create(Orchestrator& orchestrator, Journal& journal,
+                                                               MissionDeskOptions options);
   ~MissionDesk();
   MissionDesk(const MissionDesk&) = delete;
   MissionDesk& operator=(const MissionDesk&) = delete;
 
   // The run loop: Orchestrator::update(now_s), then journals what changed.
-  void step(double now_s);
+  // Answers what the orchestrator answered (a machine that refused the time);
+  // a failed journal write is kept for health() and refuses later changes.
+  Status<OrchestratorCode> step(double now_s);
   // Checks the mission (its rules, then the fleet: the vehicles exist once
   // the fleet has reported, the cure fits the manipulator's flight time),
   // journals it and queues it. An empty id is named "m-<n>". `site_name` is
   // the named site the request gave, for the request as shown.
-  [[nodiscard]] DeskResult submit(MissionSpec spec, const std::optional<std::string>& site_name = std::nullopt);
-  [[nodiscard]] DeskResult command(const std::string& mission_id, const behaviors::MissionCommand& command);
+  Result<DeskChange, DeskCode> submit(MissionSpec spec, const std::optional<std::string>& site_name = std::nullopt);
+  Result<DeskChange, DeskCode> command(const std::string& mission_id, const behaviors::MissionCommand& command);
   // Measured details the run loop adds to a mission (placement_error_m, bond,
   // cure statistics...): kept in its record, journaled as a "mission.result" event.
-  [[nodiscard]] DeskResult setResult(const std::string& mission_id, nlohmann::json result);
+  Result<DeskChange, DeskCode> setResult(const std::string& mission_id, nlohmann::json result);
 
   std::optional<MissionRecord> record(const std::string& mission_id) const;
   std::vector<MissionRecord> records() const;  // in submission order
@@ -181,11 +181,11 @@ class MissionDesk {
  private:
   struct Tracked;
   MissionDesk(Orchestrator& orchestrator, Journal& journal, MissionDeskOptions options);
-  behaviors::BehaviorStatus load();
+  Status<DeskCode> load();
   MissionRecord recordOf(const std::string& id, const Tracked& tracked) const;
   // Journals the pending transitions, `events` and the touched missions, then
   // publishes the events. False (and the journal error kept) when it failed.
-  bool flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched);
+  [[nodiscard]] bool flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched);
   void publish(const JournalEvent& stored, std::uint64_t id);  // after it is journaled
   std::vector<FieldIssue> fleetIssues(const MissionSpec& spec) const;
   std::string nextMissionId() const;

@@ -20,6 +20,15 @@
 
 namespace bondline::orchestrator {
 
+// Why the orchestrator refused a mission or a command (core/result.hpp).
+enum class OrchestratorCode {
+  ok,
+  invalid_input,  // a snapshot that does not restore
+  not_found,      // no mission of that id
+  conflict,       // the id exists, a vehicle is taken, or the mission's state refuses the command
+  machine_refused,  // a mission's machine refused to start or advance at this time (e.g. before its own)
+};
+
 struct MissionTransitionEvent {
   std::string mission_id;
   double time_s = 0.0;
@@ -42,13 +51,18 @@ class Orchestrator {
   // again. Refused when the snapshot does not restore, the id exists, or a
   // vehicle it holds is allocated to another mission. Mission time must go on
   // from the snapshot's (update() with an earlier time is refused by the machine).
-  [[nodiscard]] behaviors::BehaviorStatus adopt(const nlohmann::json& snapshot, double submitted_s);
-  // Polls the link, feeds the running missions, starts queued ones.
-  void update(double now_s);
+  Status<OrchestratorCode> adopt(const nlohmann::json& snapshot, double submitted_s);
+  // Polls the link, feeds the running missions, starts queued ones. A mission
+  // whose machine refuses the time (not finite, before the machine's own: an
+  // adopted mission's clock is its snapshot's) stays where it is and still
+  // takes the messages; the update goes on for the others and then answers
+  // machine_refused, naming each such mission and the machine's reason (a
+  // refused start during submit() is reported by the next update()).
+  Status<OrchestratorCode> update(double now_s);
 
   // An operator's command. A queued mission can only be aborted (it never
   // starts then); the machine decides for a started one.
-  [[nodiscard]] behaviors::BehaviorStatus command(const std::string& mission_id, const behaviors::MissionCommand& command);
+  Status<OrchestratorCode> command(const std::string& mission_id, const behaviors::MissionCommand& command);
 
   std::vector<std::string> missionIds() const;
   bool queued(const std::string& mission_id) const;
@@ -76,7 +90,7 @@ class Orchestrator {
   };
   MissionSlot* find(const std::string& mission_id);
   const MissionSlot* find(const std::string& mission_id) const;
-  void startQueued(double now_s);
+  void startQueued(double now_s);  // a refused start goes to refusals_
   behaviors::MissionReport waitingReport(const MissionSlot& slot) const;
 
   VehicleLink& link_;
@@ -86,6 +100,7 @@ class Orchestrator {
   FleetRegistry fleet_;
   std::vector<std::unique_ptr<MissionSlot>> missions_;
   std::function<void(const MissionTransitionEvent&)> transition_listener_;
+  std::vector<std::string> refusals_;  // what the machines refused since the last update() answered
   double now_s_ = 0.0;
 };
 
