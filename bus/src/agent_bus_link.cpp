@@ -25,9 +25,9 @@ AgentBusLink::AgentBusLink(const BusDomain& domain, const std::string& vehicle_i
 AgentBusLink::~AgentBusLink() = default;
 
 std::vector<SkillGoal> AgentBusLink::takeGoals() { return implementation_->goals.takeAll(); }
-PublishResult AgentBusLink::publish(const SkillStatus& status) { return implementation_->statuses.publish(status); }
-PublishResult AgentBusLink::publish(const VehicleStateMessage& state) { return implementation_->states.publish(state); }
-PublishResult AgentBusLink::publish(const DetectionMessage& detection) {
+Status<BusCode> AgentBusLink::publish(const SkillStatus& status) { return implementation_->statuses.publish(status); }
+Status<BusCode> AgentBusLink::publish(const VehicleStateMessage& state) { return implementation_->states.publish(state); }
+Status<BusCode> AgentBusLink::publish(const DetectionMessage& detection) {
   return implementation_->detections.publish(detection);
 }
 

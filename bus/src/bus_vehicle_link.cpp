@@ -24,11 +24,11 @@ BusVehicleLink::BusVehicleLink(const BusParticipant& participant)
 BusVehicleLink::~BusVehicleLink() = default;
 
 void BusVehicleLink::send(const SkillGoal& goal) {
-  const PublishResult result = implementation_->goals.publish(goal);
+  const Status<BusCode> result = implementation_->goals.publish(goal);
   if (!result.ok()) {
     ++rejected_goals_;
     std::fprintf(stderr, "bondline: goal %llu to %s not sent: %s\n", static_cast<unsigned long long>(goal.goal_id),
-                 goal.vehicle_id.c_str(), result.message.c_str());
+                 goal.vehicle_id.c_str(), result.message().c_str());
   }
 }
 
@@ -38,8 +38,14 @@ LinkInbox BusVehicleLink::poll() {
   LinkInbox inbox;
   inbox.statuses = implementation_->statuses.takeAll();
   inbox.detections = implementation_->detections.takeAll();
-  const HealthUpdate update = implementation_->health.update(now_s_);
-  for (const VehicleHealthChange& change : update.changes) {
+  const Result<HealthUpdate, BusCode> update = implementation_->health.update(now_s_);
+  if (!update) {
+    // The states wait in the reader for a poll with a good time; said once per run of bad ones.
+    ++refused_health_updates_;
+    if (!health_refused_) std::fprintf(stderr, "bondline: %s\n", update.message().c_str());
+  }
+  health_refused_ = !update.ok();
+  for (const VehicleHealthChange& change : update.value().changes) {
     if (change.health == VehicleHealth::alive) {
       inbox.alive_vehicles.push_back(change.vehicle_id);
     } else {

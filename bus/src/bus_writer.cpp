@@ -57,18 +57,18 @@ template <typename Message>
 BusWriter<Message>& BusWriter<Message>::operator=(BusWriter&&) noexcept = default;
 
 template <typename Message>
-PublishResult BusWriter<Message>::publish(const Message& message) {
+Status<BusCode> BusWriter<Message>::publish(const Message& message) {
   using Traits = detail::TopicTraits<Message>;
-  if (!implementation_) return {PublishResult::Code::dds_error, "the writer was moved from"};
+  if (!implementation_) return failure(BusCode::dds_error, "the writer was moved from");
   typename Traits::Wire wire{};
   if (const auto problem = detail::toWire(message, wire)) {
-    return {PublishResult::Code::invalid_message,
-            std::string(Traits::kName) + " for '" + message.vehicle_id + "' not sent: " + *problem};
+    return failure(BusCode::invalid_message,
+                   std::string(Traits::kName) + " for '" + message.vehicle_id + "' not sent: " + *problem);
   }
   const dds_return_t result = dds_write(implementation_->writer->entity, &wire);
   if (result < 0) {
-    return {PublishResult::Code::dds_error, std::string("dds_write on ") + Traits::kName + " failed with " +
-                                                dds_strretcode(result) + " (" + std::to_string(result) + ")"};
+    return failure(BusCode::dds_error, std::string("dds_write on ") + Traits::kName + " failed with " +
+                                           dds_strretcode(result) + " (" + std::to_string(result) + ")");
   }
   implementation_->written_vehicle_ids.insert(message.vehicle_id);
   return {};

@@ -28,12 +28,9 @@ const char* vehicleHealthName(VehicleHealth health) {
 
 VehicleHealthMonitor::VehicleHealthMonitor(const BusParticipant& participant) : reader_(participant) {}
 
-HealthUpdate VehicleHealthMonitor::update(double now_s) {
+Result<HealthUpdate, BusCode> VehicleHealthMonitor::update(double now_s) {
+  if (!std::isfinite(now_s)) return failure(BusCode::invalid_time, "vehicle health: the time is not finite");
   HealthUpdate result;
-  if (!std::isfinite(now_s)) {
-    result.status = HealthUpdate::Status::invalid_time;
-    return result;
-  }
   // Every sample of one take reports its instance's current state, so the
   // last one per vehicle decides; a state taken together with a lost instance
   // (the writer died right after it) still counts as the last state.

@@ -52,17 +52,17 @@ int run(const std::uint32_t domain_id, const std::string& vehicle_id, double lea
     for (const SkillGoal& goal : goals.takeAll()) {
       SkillStatus status{vehicle_id, goal.goal_id, goal.kind, SkillState::accepted, 0.0, goal.duration_s,
                          clock.nowSeconds(), SkillFailure::none, ""};
-      const PublishResult accepted = statuses.publish(status);
+      const Status<BusCode> accepted = statuses.publish(status);
       status.state = SkillState::succeeded;
       status.progress = 1.0;
       status.reason = "echo " + std::string(skillKindName(goal.kind)) + (goal.cancel ? " cancel" : "");
-      const PublishResult succeeded = statuses.publish(status);
+      const Status<BusCode> succeeded = statuses.publish(status);
       DetectionMessage echo{vehicle_id, clock.nowSeconds(), goal.target, goal.normal, goal.force_n,
                             static_cast<int>(goal.goal_id), goal.cancel};
-      const PublishResult detected = detections.publish(echo);
+      const Status<BusCode> detected = detections.publish(echo);
       if (!accepted.ok() || !succeeded.ok() || !detected.ok()) {
-        std::fprintf(stderr, "bus_peer: publish failed: %s%s%s\n", accepted.message.c_str(),
-                     succeeded.message.c_str(), detected.message.c_str());
+        std::fprintf(stderr, "bus_peer: publish failed: %s%s%s\n", accepted.message().c_str(),
+                     succeeded.message().c_str(), detected.message().c_str());
         return 1;
       }
       active = goal.kind;
@@ -73,8 +73,8 @@ int run(const std::uint32_t domain_id, const std::string& vehicle_id, double lea
     VehicleStateMessage state = peerState(vehicle_id, count, clock.nowSeconds());
     state.active_skill = active;
     state.active_goal_id = active_goal;
-    if (const PublishResult result = states.publish(state); !result.ok()) {
-      std::fprintf(stderr, "bus_peer: %s\n", result.message.c_str());
+    if (const Status<BusCode> result = states.publish(state); !result.ok()) {
+      std::fprintf(stderr, "bus_peer: %s\n", result.message().c_str());
       return 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -290,31 +290,31 @@ TEST_F(BusRoundTripTest, GivenAnInvalidMessageThenItIsNotSentAndTheResultSaysWhy
   SkillGoal goal;
   goal.vehicle_id = "manipulator";
   goal.target.y() = std::numeric_limits<double>::quiet_NaN();
-  PublishResult result = goal_writer.publish(goal);
-  EXPECT_EQ(result.code, PublishResult::Code::invalid_message);
-  EXPECT_THAT(result.message, HasSubstr("target is not finite"));
+  Status<BusCode> result = goal_writer.publish(goal);
+  EXPECT_EQ(result.code(), BusCode::invalid_message);
+  EXPECT_THAT(result.message(), HasSubstr("target is not finite"));
 
   goal.target.y() = 0.0;
   goal.vehicle_id = std::string(64, 'v');
   result = goal_writer.publish(goal);
-  EXPECT_EQ(result.code, PublishResult::Code::invalid_message);
-  EXPECT_THAT(result.message, HasSubstr("vehicle_id is 64 characters, at most 63 fit"));
+  EXPECT_EQ(result.code(), BusCode::invalid_message);
+  EXPECT_THAT(result.message(), HasSubstr("vehicle_id is 64 characters, at most 63 fit"));
 
   goal.vehicle_id.clear();
-  EXPECT_THAT(goal_writer.publish(goal).message, HasSubstr("vehicle_id is empty"));
+  EXPECT_THAT(goal_writer.publish(goal).message(), HasSubstr("vehicle_id is empty"));
 
   goal.vehicle_id = "manipulator";
   goal.kind = static_cast<SkillKind>(200);
-  EXPECT_THAT(goal_writer.publish(goal).message, HasSubstr("not a known SkillKind"));
+  EXPECT_THAT(goal_writer.publish(goal).message(), HasSubstr("not a known SkillKind"));
 
   SkillStatus status{"manipulator", 1, SkillKind::hold, SkillState::failed, 0.0, 0.0, 0.0, SkillFailure::contact_lost, std::string(256, 'r')};
-  EXPECT_THAT(status_writer.publish(status).message, HasSubstr("reason is 256 characters, at most 255 fit"));
+  EXPECT_THAT(status_writer.publish(status).message(), HasSubstr("reason is 256 characters, at most 255 fit"));
   status.reason = std::string(255, 'r');
   EXPECT_TRUE(status_writer.publish(status).ok());
 
   VehicleStateMessage state = stateOf("sprayer", 0.0);
   state.pose.orientation.w() = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(state_writer.publish(state).message, HasSubstr("pose.orientation is not finite"));
+  EXPECT_THAT(state_writer.publish(state).message(), HasSubstr("pose.orientation is not finite"));
 }
 
 TEST_F(BusRoundTripTest, GivenAnInvalidLivelinessLeaseThenTheWriterIsRefused) {

@@ -38,7 +38,7 @@ class BusTwoProcessTest : public ::testing::Test {
     const auto start = SteadyTime::now();
     const bool reached = pollUntil(
         [&] {
-          monitor_.update(secondsSince(start));
+          EXPECT_TRUE(monitor_.update(secondsSince(start)).ok());
           const auto record = monitor_.record(vehicle);
           return record && record->health == health;
         },
@@ -110,7 +110,7 @@ TEST_F(BusTwoProcessTest, GivenAPeerProcessThenGoalsStatusesDetectionsAndStatesM
     EXPECT_EQ(echo->normal, goal.normal);
     EXPECT_EQ(echo->radius_m, goal.force_n);
   }
-  monitor_.update(0.0);
+  ASSERT_TRUE(monitor_.update(0.0).ok());
   const auto record = monitor_.record(vehicle);
   ASSERT_TRUE(record && record->last_state);
   const VehicleStateMessage& state = *record->last_state;

@@ -38,9 +38,9 @@ class VehicleHealthMonitorTest : public ::testing::Test {
         [&] {
           now_s_ += 0.01;
           EXPECT_TRUE(writer.publish(state(published, now_s_)).ok());
-          const HealthUpdate update = monitor_.update(now_s_);
-          EXPECT_EQ(update.status, HealthUpdate::Status::ok);
-          for (const VehicleHealthChange& change : update.changes) changes_.push_back(change);
+          const Result<HealthUpdate, BusCode> update = monitor_.update(now_s_);
+          EXPECT_EQ(update.code(), BusCode::ok);
+          for (const VehicleHealthChange& change : update.value().changes) changes_.push_back(change);
           const auto record = monitor_.record(watched);
           return record && record->health == health;
         },
@@ -107,13 +107,13 @@ TEST_F(VehicleHealthMonitorTest, GivenANonFiniteTimeThenRejectedAndNothingTaken)
   ASSERT_TRUE(pollUntil([&] { return writer.matchedReaderCount() > 0; }, kTimeout_s));
   ASSERT_TRUE(writer.publish(state("sprayer", 1.0)).ok());
   ASSERT_TRUE(monitor_.waitForData(std::chrono::seconds(5)));
-  const HealthUpdate rejected = monitor_.update(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_EQ(rejected.status, HealthUpdate::Status::invalid_time);
-  EXPECT_TRUE(rejected.changes.empty());
+  const Result<HealthUpdate, BusCode> rejected = monitor_.update(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(rejected.code(), BusCode::invalid_time);
+  EXPECT_TRUE(rejected.value().changes.empty());
   EXPECT_FALSE(monitor_.record("sprayer").has_value());
-  const HealthUpdate accepted = monitor_.update(5.0);
-  ASSERT_EQ(accepted.changes.size(), 1u) << "the sample waited for a valid update";
-  EXPECT_EQ(accepted.changes[0].time_s, 5.0);
+  const Result<HealthUpdate, BusCode> accepted = monitor_.update(5.0);
+  ASSERT_EQ(accepted.value().changes.size(), 1u) << "the sample waited for a valid update";
+  EXPECT_EQ(accepted.value().changes[0].time_s, 5.0);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ class SimProcessTest : public ::testing::Test {
     const auto start = std::chrono::steady_clock::now();
     const bool reached = pollFor(
         [&] {
-          monitor_.update(secondsSince(start_));
+          EXPECT_TRUE(monitor_.update(secondsSince(start_)).ok());
           for (const std::string& vehicle : vehicles) {
             const auto record = monitor_.record(vehicle);
             if (!record || record->health != health) return false;
@@ -56,7 +56,7 @@ class SimProcessTest : public ::testing::Test {
   bool waitUntilGone(double timeout_s) {
     return pollFor(
         [&] {
-          monitor_.update(secondsSince(start_));
+          EXPECT_TRUE(monitor_.update(secondsSince(start_)).ok());
           for (const std::string& vehicle : vehicles_) {
             const auto record = monitor_.record(vehicle);
             if (!record || (record->health != VehicleHealth::departed && record->health != VehicleHealth::lost)) {
@@ -92,7 +92,7 @@ TEST_F(SimProcessTest, GivenTheMissionScenarioThenBothVehiclesAreOnTheDomainAndS
   // Paced at wall time: the states' simulation time advances at about 1 s per s.
   const double first = monitor_.record("manipulator")->last_state->time_s;
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  monitor_.update(secondsSince(start_));
+  ASSERT_TRUE(monitor_.update(secondsSince(start_)).ok());
   const double advanced = monitor_.record("manipulator")->last_state->time_s - first;
   EXPECT_GT(advanced, 0.6);
   EXPECT_LT(advanced, 1.4);

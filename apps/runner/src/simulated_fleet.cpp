@@ -19,9 +19,9 @@
 namespace bondline::runner {
 namespace {
 
-void report(const bus::PublishResult& result, const std::string& vehicle_id, const char* what) {
+void report(const Status<bus::BusCode>& result, const std::string& vehicle_id, const char* what) {
   if (!result.ok()) std::fprintf(stderr, "bondline: %s of %s not published: %s\n", what, vehicle_id.c_str(),
-                                 result.message.c_str());
+                                 result.message().c_str());
 }
 
 }  // namespace

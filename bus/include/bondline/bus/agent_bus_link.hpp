@@ -25,9 +25,9 @@ class AgentBusLink {
 
   // The goals for this vehicle that arrived since the last call, oldest first.
   std::vector<SkillGoal> takeGoals();
-  [[nodiscard]] PublishResult publish(const SkillStatus& status);
-  [[nodiscard]] PublishResult publish(const VehicleStateMessage& state);
-  [[nodiscard]] PublishResult publish(const DetectionMessage& detection);
+  Status<BusCode> publish(const SkillStatus& status);
+  Status<BusCode> publish(const VehicleStateMessage& state);
+  Status<BusCode> publish(const DetectionMessage& detection);
   // Discovery is asynchronous: true once an orchestrator's goal writer and its
   // status, state and detection readers are matched.
   bool connected() const;

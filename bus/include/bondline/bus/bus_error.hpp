@@ -1,11 +1,14 @@
 #pragma once
 // How the bus reports failure. Setting up (domain, participant, writer, reader)
 // throws BusError: nothing can run without them, and the message names the DDS
-// call and its return code. Publishing returns a PublishResult value: a message
-// that fails validation, or a write that fails, is the caller's to handle.
+// call and its return code. Publishing and the health monitor's update return
+// a Status/Result with a BusCode (core/result.hpp): a message that fails
+// validation, a write that fails or a bad time is the caller's to handle.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+
+#include "bondline/core/result.hpp"
 
 namespace bondline::bus {
 
@@ -23,16 +26,11 @@ class BusError : public std::runtime_error {
   std::int32_t return_code_;
 };
 
-struct PublishResult {
-  enum class Code : std::uint8_t {
-    ok = 0,
-    invalid_message,  // not sent: a non-finite number, an empty or too long string, an unknown enum
-    dds_error,        // dds_write failed; `message` names the return code
-  };
-  Code code = Code::ok;
-  std::string message;
-
-  bool ok() const { return code == Code::ok; }
+enum class BusCode : std::uint8_t {
+  ok = 0,
+  invalid_message,  // not sent: a non-finite number, an empty or too long string, an unknown enum
+  dds_error,        // dds_write failed; the message names the return code
+  invalid_time,     // a time that is not finite; nothing was taken
 };
 
 }  // namespace bondline::bus

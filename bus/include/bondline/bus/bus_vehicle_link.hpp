@@ -23,6 +23,8 @@ class BusVehicleLink final : public VehicleLink {
   LinkInbox poll() override;
   // Goals that failed validation or the DDS write (never silently dropped).
   int rejectedGoals() const { return rejected_goals_; }
+  // Polls whose time (setTime) the health monitor refused: nothing was taken then.
+  int refusedHealthUpdates() const { return refused_health_updates_; }
   // Agents whose goal readers are matched (discovery is asynchronous).
   int matchedAgents() const;
 
@@ -31,6 +33,8 @@ class BusVehicleLink final : public VehicleLink {
   std::unique_ptr<Implementation> implementation_;
   double now_s_ = 0.0;
   int rejected_goals_ = 0;
+  int refused_health_updates_ = 0;
+  bool health_refused_ = false;  // the last poll's time was refused
 };
 
 }  // namespace bondline::bus

@@ -42,7 +42,7 @@ class BusWriter {
   BusWriter(const BusWriter&) = delete;
   BusWriter& operator=(const BusWriter&) = delete;
 
-  [[nodiscard]] PublishResult publish(const Message& message);
+  Status<BusCode> publish(const Message& message);
 
   // Readers currently matched (discovery is asynchronous: right after
   // construction this is usually 0). Throws BusError when DDS fails.

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bondline/bus/bus_error.hpp"
 #include "bondline/bus/bus_reader.hpp"
 #include "bondline/core/mission_messages.hpp"
 
@@ -44,8 +45,6 @@ struct VehicleHealthRecord {
 };
 
 struct HealthUpdate {
-  enum class Status : std::uint8_t { ok = 0, invalid_time };
-  Status status = Status::ok;
   std::vector<VehicleHealthChange> changes;  // in the order they were seen
 };
 
@@ -56,7 +55,7 @@ class VehicleHealthMonitor {
 
   // Takes every state and instance change received since the last call. A
   // non-finite `now_s` is rejected (invalid_time) and nothing is taken.
-  HealthUpdate update(double now_s);
+  Result<HealthUpdate, BusCode> update(double now_s);
 
   std::optional<VehicleHealthRecord> record(const std::string& vehicle_id) const;
   std::vector<VehicleHealthRecord> records() const;  // sorted by vehicle id
