@@ -47,7 +47,7 @@ void BM_ControlStackStep(benchmark::State& state) {
   // the integrators up until the allocator saturates, and the benchmark would
   // measure its saturation search instead of the nominal path.
   setpoint.translation.position = bondline::Vector3(0.0, 0.0, 2.0);
-  stack.setFlightSetpoint(setpoint);
+  if (!stack.setFlightSetpoint(setpoint)) state.SkipWithError("the hover setpoint was rejected");
   bondline::control::VehicleEstimate estimate;
   estimate.valid = true;
   estimate.pose.position = bondline::Vector3(0.0, 0.0, 2.0);

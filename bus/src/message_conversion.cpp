@@ -114,6 +114,7 @@ std::optional<bondline_bus_SkillFailure> toWire(SkillFailure failure) {
     case SkillFailure::no_contact: return bondline_bus_FAILURE_NO_CONTACT;
     case SkillFailure::not_in_contact: return bondline_bus_FAILURE_NOT_IN_CONTACT;
     case SkillFailure::contact_lost: return bondline_bus_FAILURE_CONTACT_LOST;
+    case SkillFailure::invalid_setpoint: return bondline_bus_FAILURE_INVALID_SETPOINT;
   }
   return std::nullopt;
 }
@@ -129,6 +130,7 @@ std::optional<SkillFailure> fromWire(bondline_bus_SkillFailure failure) {
     case bondline_bus_FAILURE_NO_CONTACT: return SkillFailure::no_contact;
     case bondline_bus_FAILURE_NOT_IN_CONTACT: return SkillFailure::not_in_contact;
     case bondline_bus_FAILURE_CONTACT_LOST: return SkillFailure::contact_lost;
+    case bondline_bus_FAILURE_INVALID_SETPOINT: return SkillFailure::invalid_setpoint;
   }
   return std::nullopt;
 }

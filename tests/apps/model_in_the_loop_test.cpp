@@ -3,6 +3,8 @@
 // the end-effector where the plan put it.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "bondline/agents/planning/cubic_spline_path.hpp"
 #include "bondline/agents/planning/dof_roles.hpp"
 #include "bondline/agents/planning/model_in_the_loop.hpp"
@@ -125,6 +127,20 @@ TEST(ModelInTheLoop, GivenAPlanStartingOnTheGroundWhenRehearsedThenItIsRejected)
   plan.position.col(2).setConstant(0.1);
   const auto result = corrector.rehearse(plan, manipulatorDofColumns(kNames).value());
   EXPECT_EQ(result.code(), PlanningCode::invalid_input);
+}
+
+// A sample the control stack refuses (not finite) is a plan that cannot be
+// flown: the rehearsal says which sample instead of flying the one before it.
+TEST(ModelInTheLoop, GivenAPlanWithANonFiniteSampleWhenRehearsedThenItIsRejectedNamingTheSample) {
+  const Fixture fixture = manipulator();
+  const sim::SimulatedVehicleCopyFactory copies(0.001, 9.80665, 7);
+  const ModelInTheLoopCorrector corrector(fixture.vehicle, fixture.controller, 9.80665, copies);
+  SampledTrajectory plan = dash(*fixture.vehicle.arm, 1.0, 0.5, 0.5);
+  const auto columns = manipulatorDofColumns(kNames).value();
+  plan.position(3, columns.x) = std::numeric_limits<double>::quiet_NaN();
+  const auto result = corrector.rehearse(plan, columns);
+  EXPECT_EQ(result.code(), PlanningCode::invalid_input);
+  EXPECT_NE(result.message().find("sample 3 is not finite"), std::string::npos) << result.message();
 }
 
 }  // namespace

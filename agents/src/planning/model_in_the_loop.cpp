@@ -121,7 +121,10 @@ Result<RehearsalTrace, PlanningCode> ModelInTheLoopCorrector::fly(const SampledT
   std::unique_ptr<VehicleSimulation> copy = copies_.create(vehicle_, Vector3(start.x(), start.y(), 0.0), start_yaw);
   control::FlightControlStack stack(vehicle_, controller_, gravity_);
   control::VehicleEstimate estimate;
-  stack.setJointSetpoint(plannedJoints(plan, columns, 0));
+  // A setpoint the stack refuses (not finite) means a plan that cannot be flown: no rehearsal of it.
+  if (!stack.setJointSetpoint(plannedJoints(plan, columns, 0))) {
+    return failure(PlanningCode::invalid_input, "the plan's first joint positions are not finite");
+  }
   stack.resetIntegrators();
   stack.arm();
 
@@ -140,7 +143,9 @@ Result<RehearsalTrace, PlanningCode> ModelInTheLoopCorrector::fly(const SampledT
     setpoint.translation.position = Vector3(start.x(), start.y(), gear + progress * (start.z() - gear));
     setpoint.translation.velocity = Vector3(0.0, 0.0, progress < 1.0 ? options_.climb_speed : 0.0);
     setpoint.yaw = start_yaw;
-    stack.setFlightSetpoint(setpoint);
+    if (!stack.setFlightSetpoint(setpoint)) {
+      return failure(PlanningCode::invalid_input, "the plan's start pose is not finite");
+    }
     copy->hardware().write(stack.update(now, estimate));
     copy->step();
     const Pose body = copy->trueBodyPose();
@@ -191,9 +196,12 @@ Result<RehearsalTrace, PlanningCode> ModelInTheLoopCorrector::fly(const SampledT
       setpoint.translation.acceleration = rowVector(plan.acceleration, row, columns.x, columns.y, columns.z);
     }
     setpoint.yaw = plan.position(row, columns.yaw);
-    stack.setFlightSetpoint(setpoint);
-    stack.setJointSetpoint(plannedJoints(plan, columns, row),
-                           ended ? Vector3::Zero() : rowVector(plan.velocity, row, columns.q1, columns.q2, columns.q3));
+    const bool flyable =
+        stack.setFlightSetpoint(setpoint).ok() &&
+        stack.setJointSetpoint(plannedJoints(plan, columns, row),
+                               ended ? Vector3::Zero() : rowVector(plan.velocity, row, columns.q1, columns.q2, columns.q3))
+            .ok();
+    if (!flyable) return failure(PlanningCode::invalid_input, "the plan's sample " + std::to_string(row) + " is not finite");
     copy->hardware().write(stack.update(now, estimate));
     copy->step();
 

@@ -1,5 +1,7 @@
 #include "bondline/agents/skills/skill_agent.hpp"
 
+#include <tuple>
+
 namespace bondline::skills {
 
 namespace {
@@ -55,9 +57,18 @@ void SkillAgent::update(double time_s) {
 
   last_tick_ = executor_.update(time_s, estimate_);
   const flight::FlightCommand& command = last_tick_.command;
-  if (command.joints) stack_.setJointSetpoint(*command.joints, last_tick_.joint_rates);
+  const bool armed_this_tick = command.armed && !stack_.armed();
+  // A setpoint the stack refuses is never flown: it keeps the previous one,
+  // the refusal is counted, and the skill that gave it fails (below).
+  std::string rejected;
+  if (command.joints) {
+    if (const auto joints = stack_.setJointSetpoint(*command.joints, last_tick_.joint_rates); !joints) {
+      ++rejected_setpoints_.joint;
+      rejected = std::string("joint setpoint (") + control::toString(joints.code()) + ")";
+    }
+  }
   stack_.freezeVelocityIntegralAlong(command.contact_normal);
-  if (command.armed && !stack_.armed()) {
+  if (armed_this_tick) {
     stack_.resetIntegrators();
     stack_.arm();
     // A new flight: the gripper holds whatever sensor is on the rod now (the
@@ -66,7 +77,17 @@ void SkillAgent::update(double time_s) {
   } else if (!command.armed && stack_.armed()) {
     stack_.disarm();
   }
-  stack_.setFlightSetpoint(command.setpoint);
+  if (const auto flight = stack_.setFlightSetpoint(command.setpoint); !flight) {
+    ++rejected_setpoints_.flight;
+    rejected += (rejected.empty() ? "" : " and ") + std::string("flight setpoint (") +
+                control::toString(flight.code()) + ")";
+    if (armed_this_tick) holdWhereItIs();
+  }
+  if (!rejected.empty()) {
+    executor_.setpointRejected(
+        time_s, "the control stack rejected the skill's " + rejected + "; the vehicle kept the previous one",
+        stack_.flightSetpoint(), estimate_);
+  }
   ActuatorCommand actuators = stack_.update(time_s, estimate_);
   actuators.spray_on = last_tick_.spray_on;
   actuators.camera_enabled = last_tick_.camera_enabled;
@@ -74,6 +95,16 @@ void SkillAgent::update(double time_s) {
   payload_released_ = payload_released_ || last_tick_.release_payload;
   actuators.release_payload = payload_released_;
   hardware_.write(actuators);
+}
+
+void SkillAgent::holdWhereItIs() {
+  // The setpoint the stack kept on the tick a flight starts is the last
+  // flight's (or none): hold where the vehicle is instead.
+  control::FlightSetpoint hold;
+  hold.translation.position = estimate_.pose.position;
+  hold.yaw = eulerFromQuaternion(estimate_.pose.orientation).yaw;
+  // std::ignore: the estimate takes finite samples only, so the stack cannot refuse it.
+  std::ignore = stack_.setFlightSetpoint(hold);
 }
 
 VehicleStateMessage SkillAgent::state(double time_s) const {

@@ -188,6 +188,15 @@ void SkillExecutor::absorbForce(const ForceTorqueSample& sample, const control::
   if (session_) session_->absorbForce(sample, estimate);
 }
 
+void SkillExecutor::setpointRejected(double time_s, const std::string& reason, const control::FlightSetpoint& flown,
+                                     const control::VehicleEstimate& estimate) {
+  last_command_.setpoint = flown;
+  if (!active_ || active_->final_reported) return;  // the safe behaviour itself: the agent's counter shows it
+  emit(*active_, SkillState::failed, time_s, SkillFailure::invalid_setpoint, reason);
+  active_->final_reported = true;
+  skill_ = safeBehaviour(estimate);
+}
+
 SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& estimate) {
   if (pending_ && estimate.valid) startPending(estimate);
   if (!skill_) {

@@ -376,5 +376,36 @@ TEST(SkillAgent, GivenANonFiniteForceSampleDuringTheHoldThenTheStiffnessEstimate
   EXPECT_NEAR(estimate->stiffness_n_per_m, 1000.0, 20.0);
 }
 
+// A skill that commands what cannot be flown: a survey whose hint is finite
+// but whose first leg's length is not (1e308 on two axes) samples that leg as
+// NaN after its first tick. The stack refuses those setpoints; the agent must
+// keep the vehicle on the setpoint it had, count the refusal, and fail the goal.
+TEST(SkillAgent, GivenASkillWhoseSetpointIsNotFiniteThenTheStackKeepsThePreviousOneTheAgentCountsItAndTheGoalFails) {
+  SkillRig rig;
+  rig.submit(goalOf(SkillKind::hover));
+  rig.run(0.5);
+  const Vector3 held = rig.agent.controlStack().flightSetpoint().translation.position;
+  ASSERT_EQ(rig.agent.rejectedSetpoints().total(), 0u);
+  SkillGoal absurd = goalOf(SkillKind::survey);
+  absurd.target = Vector3(1e308, 1e308, 3.0);
+  const std::uint64_t id = rig.submit(absurd);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.finalStatus(id).has_value(); }, 1.0));
+  const SkillStatus failed = *rig.finalStatus(id);
+  EXPECT_EQ(failed.state, SkillState::failed);
+  EXPECT_EQ(failed.failure, SkillFailure::invalid_setpoint);
+  EXPECT_NE(failed.reason.find("flight setpoint (non-finite input)"), std::string::npos) << failed.reason;
+  EXPECT_EQ(rig.agent.rejectedSetpoints().flight, 1u);
+  EXPECT_EQ(rig.agent.rejectedSetpoints().joint, 0u);
+  EXPECT_TRUE(rig.agent.controlStack().flightSetpoint().translation.position.isApprox(held, 1e-12));
+  EXPECT_TRUE(finite(rig.hardware.lastCommand()));
+  // The safe hover takes over where the vehicle is: armed, finite, nothing more refused.
+  rig.run(1.0);
+  EXPECT_EQ(rig.agent.rejectedSetpoints().total(), 1u);
+  EXPECT_TRUE(rig.hardware.lastCommand().armed);
+  EXPECT_TRUE(finite(rig.hardware.lastCommand()));
+  EXPECT_TRUE(rig.agent.controlStack().flightSetpoint().translation.position.isApprox(held, 1e-9));
+  EXPECT_EQ(rig.statusesOf(id).back().state, SkillState::failed);  // one final status, nothing after it
+}
+
 }  // namespace
 }  // namespace bondline::skills

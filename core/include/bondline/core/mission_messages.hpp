@@ -63,6 +63,7 @@ enum class SkillFailure : std::uint8_t {
   no_contact,      // the approach met no surface within its reach
   not_in_contact,  // a hold asked for while the tool is not on the surface
   contact_lost,    // the surface was lost during a hold
+  invalid_setpoint,  // the control stack rejected the skill's setpoint (not finite); the vehicle kept the previous one
 };
 
 const char* skillFailureName(SkillFailure failure);

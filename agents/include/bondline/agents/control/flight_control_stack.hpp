@@ -68,6 +68,7 @@ class FlightControlStack {
   void resetIntegrators();
 
   const FlightSetpoint& flightSetpoint() const { return setpoint_; }
+  const Vector3& jointSetpoint() const { return joint_setpoint_; }
   const ThrustAttitudeSetpoint& thrustAttitude() const { return thrust_attitude_; }
   const Vector3& rateSetpoint() const { return rate_setpoint_; }
   const Vector3& torqueSetpoint() const { return torque_setpoint_; }

@@ -5,7 +5,9 @@
 // interface; goals come in and statuses and state go out as the plain
 // messages of core/mission_messages.hpp, from an orchestrator over the bus
 // (bus/) or from a scripted sequence in the same process (GoalSequence).
+#include <cstdint>
 #include <memory>
+#include <string>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/perception/blob_perception.hpp"
@@ -13,6 +15,15 @@
 #include "bondline/core/vehicle_hardware.hpp"
 
 namespace bondline::skills {
+
+// Setpoints the control stack refused (not finite) since the agent started.
+// The vehicle kept flying the previous setpoint each time, and the goal
+// whose skill gave it failed with SkillFailure::invalid_setpoint.
+struct RejectedSetpoints {
+  std::uint64_t flight = 0;
+  std::uint64_t joint = 0;
+  std::uint64_t total() const { return flight + joint; }
+};
 
 // What the agent is given besides its parameters; both may be null.
 struct AgentServices {
@@ -47,6 +58,7 @@ class SkillAgent {
   const SkillTick& lastTick() const { return last_tick_; }
   const SkillExecutor& executor() const { return executor_; }
   const control::FlightControlStack& controlStack() const { return stack_; }
+  const RejectedSetpoints& rejectedSetpoints() const { return rejected_setpoints_; }
   const std::string& id() const { return hardware_.parameters().id; }
 
  private:
@@ -62,6 +74,9 @@ class SkillAgent {
   std::vector<perception::PerceptionFrameReport> perception_reports_;
   bool payload_released_ = false;
   bool battery_received_ = false;
+  RejectedSetpoints rejected_setpoints_;
+
+  void holdWhereItIs();
 };
 
 }  // namespace bondline::skills

@@ -32,6 +32,13 @@ class SkillExecutor {
   void submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate);
   SkillTick update(double time_s, const control::VehicleEstimate& estimate);
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
+  // The control stack rejected this tick's setpoint and flies `flown`, the
+  // one it kept: a skill that commands what cannot be flown has failed. The
+  // active goal fails (invalid_setpoint, `reason`) and the safe behaviour
+  // takes over; the next tick's skill starts from `flown`, not from the
+  // rejected setpoint.
+  void setpointRejected(double time_s, const std::string& reason, const control::FlightSetpoint& flown,
+                        const control::VehicleEstimate& estimate);
 
   // Status changes since the last call, oldest first: accepted, running
   // (at most `running_report_period_s` apart), then one final state.
