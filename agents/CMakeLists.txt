@@ -17,7 +17,7 @@ add_library(bondline_agents
   src/contact/force_controlled_motion.cpp
   src/contact/surface_stiffness_estimator.cpp
   src/planning/model_in_the_loop.cpp
-  src/planning/planning_worker.cpp
+  src/compute_worker.cpp
   src/skills/flight_skills.cpp
   src/skills/contact_skills.cpp
   src/skills/approach_skill.cpp
@@ -59,6 +59,7 @@ add_library(bondline_perception
   src/perception/blob_world_estimator.cpp
   src/perception/blob_pipeline.cpp
   src/perception/blob_perception.cpp
+  src/perception/off_tick_perception.cpp
   src/perception/perception_parameters.cpp)
 target_include_directories(bondline_perception PUBLIC include)
 target_link_libraries(bondline_perception

@@ -17,7 +17,7 @@ target_link_libraries(bondline_journal PUBLIC bondline_core bondline_behaviors n
 
 # The mission service without HTTP (issue 13): typed missions and commands over
 # the orchestrator, the event log, the journal's write-ahead order, the fleet checks.
-add_library(bondline_mission_desk src/mission_desk.cpp)
+add_library(bondline_mission_desk src/mission_desk.cpp src/journal_resume.cpp)
 target_include_directories(bondline_mission_desk PUBLIC include)
 target_link_libraries(bondline_mission_desk
   PUBLIC bondline_core bondline_behaviors bondline_orchestrator bondline_journal nlohmann_json::nlohmann_json

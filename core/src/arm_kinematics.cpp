@@ -33,8 +33,7 @@ Pose ArmKinematics::baseInBody() const {
 Pose ArmKinematics::endEffectorInBody(const Vector3& q) const {
   const Vector2 p = endEffectorPosition(q);
   // The tool frame turns about body -y by the approach angle (x forward at 0).
-  return Pose{baseInBody().transformPoint(Vector3(p.x(), p.y(), 0.0)),
-              Quaternion(Eigen::AngleAxisd(approachAngle(q), -Vector3::UnitY()))};
+  return Pose{baseInBody().transformPoint(Vector3(p.x(), p.y(), 0.0)), endEffectorOrientationInBody(q)};
 }
 
 Pose ArmKinematics::endEffectorInWorld(const Pose& body_in_world, const Vector3& q) const {

@@ -12,7 +12,7 @@
 #include "support/api_test_support.hpp"
 #include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
-#include "bondline/orchestrator/journal_reconciliation.hpp"
+#include "bondline/orchestrator/journal_resume.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
 #include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
@@ -50,25 +50,11 @@ struct Harness {
       // Hear from the fleet first, then keep what the agents still run.
       scripted.setTime(now);
       if (const auto updated = orchestrator->update(now); !updated) throw std::runtime_error(updated.message());
-      std::map<std::string, VehicleStateMessage> states;
-      for (const auto& entry : orchestrator->fleet().entries()) {
-        if (entry.state) states[entry.vehicle_id] = *entry.state;
-      }
-      const auto goals = journal->lastGoalPerVehicle();
-      auto reconciled = orchestrator::reconcileInFlightMissions(
-          *journal,
-          [&](const orchestrator::JournalMission& mission) {
-            return orchestrator::agentsStillRunJournaledGoals(mission, goals, states);
-          },
-          now);
-      if (!reconciled) throw std::runtime_error(reconciled.message());
-      interrupted = reconciled.value().interrupted;
-      reattached = reconciled.value().reattach;
-      for (const std::string& id : reattached) {
-        const auto stored = journal->mission(id);
-        const Status<orchestrator::OrchestratorCode> adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
-        if (!adopted) throw std::runtime_error(adopted.message());
-      }
+      auto resumed = orchestrator::resumeFromJournal(*orchestrator, *journal, {}, now);
+      if (!resumed) throw std::runtime_error(resumed.message());
+      if (!resumed.value().warnings.empty()) throw std::runtime_error(resumed.value().warnings.front());
+      interrupted = resumed.value().interrupted;
+      reattached = resumed.value().reattached;
     }
     orchestrator::MissionDeskOptions desk_options;
     desk_options.presenter = &api::missionPresenter();

@@ -10,7 +10,7 @@
 
 #include <filesystem>
 
-#include "bondline/orchestrator/journal_reconciliation.hpp"
+#include "bondline/orchestrator/journal_resume.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
 #include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
@@ -59,25 +59,12 @@ struct DeskHarness {
     orchestrator = std::make_unique<orchestrator::Orchestrator>(*link, behaviors::MissionPolicy{},
                                                                 journal->lastGoalId() + 1);
     if (reconcile) {
+      // Hear from the fleet first, then keep what the agents still run.
       agents.setTime(now);
       if (const auto updated = orchestrator->update(now); !updated) throw std::runtime_error(updated.message());
-      std::map<std::string, VehicleStateMessage> states;
-      for (const auto& entry : orchestrator->fleet().entries()) {
-        if (entry.state) states[entry.vehicle_id] = *entry.state;
-      }
-      const auto goals = journal->lastGoalPerVehicle();
-      auto reconciled = orchestrator::reconcileInFlightMissions(
-          *journal, [&](const orchestrator::JournalMission& stored) {
-            return orchestrator::agentsStillRunJournaledGoals(stored, goals, states);
-          },
-          now);
-      if (!reconciled) throw std::runtime_error(reconciled.message());
-      for (const std::string& id : reconciled.value().reattach) {
-        const auto stored = journal->mission(id);
-        if (const auto adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s); !adopted) {
-          throw std::runtime_error(adopted.message());
-        }
-      }
+      auto resumed = orchestrator::resumeFromJournal(*orchestrator, *journal, {}, now);
+      if (!resumed) throw std::runtime_error(resumed.message());
+      if (!resumed.value().warnings.empty()) throw std::runtime_error(resumed.value().warnings.front());
     }
     auto made = orchestrator::MissionDesk::create(*orchestrator, *journal, orchestrator::MissionDeskOptions{});
     if (!made) throw std::runtime_error(made.message());

@@ -29,7 +29,7 @@ void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
 }
 
 Quaternion ForceControlledMotion::toolOrientation(const control::VehicleEstimate& estimate) const {
-  return estimate.pose.orientation * kinematics_->endEffectorInBody(estimate.joint_positions).orientation;
+  return estimate.pose.orientation * ArmKinematics::endEffectorOrientationInBody(estimate.joint_positions);
 }
 
 void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {

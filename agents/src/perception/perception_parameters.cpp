@@ -116,7 +116,12 @@ FramePoseParameters readFramePose(ParameterReader reader) {
 }  // namespace
 
 PerceptionParameters readPerceptionParameters(ParameterReader& reader) {
+  const PerceptionParameters d;
   PerceptionParameters p;
+  p.processing_latency_s = reader.number(
+      "processing_latency_s",
+      between("s", d.processing_latency_s, 0.0, 1.0,
+              "simulated computing time of the perception; detections are used this long after their frames"));
   p.detector = readDetector(reader.section("detector", false, "colour segmentation and blob detection"));
   p.plane = readPlane(reader.section("plane", false, "3-D blob: RANSAC plane and centroid"));
   p.tracker = readTracker(reader.section("tracker", false, "pose tracker"));

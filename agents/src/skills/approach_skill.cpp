@@ -81,7 +81,7 @@ ApproachPlan planApproach(const ApproachProblem& problem) {
 ApproachSkill::ApproachSkill(const VehicleParameters& vehicle, std::shared_ptr<const ArmKinematics> kinematics,
                              const ControllerParameters& controller, double gravity,
                              const VehicleSimulationFactory* copies, const Vector3& target, const Vector3& normal,
-                             const SkillParameters& parameters, planning::PlanningWorker& worker)
+                             const SkillParameters& parameters, ComputeWorker& worker)
     : vehicle_(vehicle), kinematics_(std::move(kinematics)), controller_(controller), gravity_(gravity), copies_(copies), target_(target),
       normal_(normal.normalized()), parameters_(parameters), worker_(worker) {}
 

@@ -6,11 +6,11 @@ namespace bondline::skills {
 
 namespace {
 
-planning::PlanningWorker& plannerOf(AgentServices services,
-                                    std::unique_ptr<planning::InlinePlanningWorker>& inline_planner,
+ComputeWorker& plannerOf(AgentServices services,
+                                    std::unique_ptr<InlineComputeWorker>& inline_planner,
                                     double latency_s) {
   if (services.planner) return *services.planner;
-  inline_planner = std::make_unique<planning::InlinePlanningWorker>(latency_s);
+  inline_planner = std::make_unique<InlineComputeWorker>(latency_s);
   return *inline_planner;
 }
 
@@ -24,35 +24,42 @@ SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& co
       executor_(hardware.parameters(), controller, gravity, parameters, services.copies,
                 plannerOf(services, inline_planner_, parameters.approach.planning_latency_s)) {
   if (hardware.parameters().camera) {
-    perception_ = std::make_unique<perception::BlobPerception>(perception, *hardware.parameters().camera,
-                                                               hardware.parameters().id);
+    ComputeWorker* worker = services.perception;
+    if (!worker) {
+      inline_perception_worker_ = std::make_unique<InlineComputeWorker>(perception.processing_latency_s);
+      worker = inline_perception_worker_.get();
+    }
+    perception_ = std::make_unique<perception::OffTickPerception>(perception, *hardware.parameters().camera,
+                                                                  hardware.parameters().id, *worker);
   }
 }
 
 void SkillAgent::submit(const SkillGoal& goal, double time_s) {
   // A new search starts from nothing: no stale track, no old estimate.
-  if (perception_ && goal.kind == SkillKind::survey && !goal.cancel) perception_->reset();
+  if (perception_ && goal.kind == SkillKind::survey && !goal.cancel) perception_->reset(time_s);
   executor_.submit(goal, time_s, estimate_);
 }
 
 std::vector<DetectionMessage> SkillAgent::takeDetections() {
-  std::vector<DetectionMessage> detections;
-  detections.swap(detections_);
-  return detections;
+  return perception_ ? perception_->takeDetections() : std::vector<DetectionMessage>{};
+}
+
+const std::vector<perception::PerceptionFrameReport>& SkillAgent::perceptionReports() const {
+  static const std::vector<perception::PerceptionFrameReport> none;
+  return perception_ ? perception_->reports() : none;
 }
 
 void SkillAgent::update(double time_s) {
-  const SensorReadings readings = hardware_.read();
+  SensorReadings readings = hardware_.read();
   control::absorbReadings(estimate_, readings);
   if (readings.battery) {
     battery_ = *readings.battery;
     battery_received_ = true;
   }
   if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
-  perception_reports_.clear();
-  if (perception_ && (readings.odometry || readings.color_image || readings.depth_image)) {
-    perception_reports_ = perception_->absorb(readings, estimate_);
-    if (auto detection = perception_->takeDetection(time_s)) detections_.push_back(std::move(*detection));
+  if (perception_) {
+    perception_->absorb(std::move(readings), estimate_, time_s);  // the frames are not read below
+    perception_->deliver(time_s);
   }
 
   last_tick_ = executor_.update(time_s, estimate_);

@@ -16,7 +16,7 @@ bool finite(const Vector3& vector) { return vector.allFinite(); }
 
 SkillExecutor::SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
                              const SkillParameters& parameters, const VehicleSimulationFactory* copies,
-                             planning::PlanningWorker& planner)
+                             ComputeWorker& planner)
     : vehicle_(vehicle), controller_(controller), gravity_(gravity), parameters_(parameters), copies_(copies),
       planner_(planner) {
   if (vehicle.arm) {

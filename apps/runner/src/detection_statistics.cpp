@@ -70,7 +70,7 @@ void drawDetection(ColorImage& image, const perception::ImageBlob& blob) {
 DetectionStatistics::DetectionStatistics(std::string vehicle_id) : vehicle_id_(std::move(vehicle_id)) {}
 
 void DetectionStatistics::observe(const std::vector<perception::PerceptionFrameReport>& reports,
-                                  const perception::BlobPerception& perception, const sim::PaintMap& paint) {
+                                  const ColorImage* latest_detected_image, const sim::PaintMap& paint) {
   for (std::size_t i = 0; i < reports.size(); ++i) {
     const perception::PerceptionFrameReport& report = reports[i];
     frames_.push_back(Frame{report.color_stamp_s, report.detected, report.estimate, paint.centroid()});
@@ -79,8 +79,8 @@ void DetectionStatistics::observe(const std::vector<perception::PerceptionFrameR
       ++timed_frames_;
     }
     // Only the latest pair's image is still there to copy.
-    if (!report.detected || !report.measured_blob || i + 1 != reports.size()) continue;
-    const ColorImage& image = perception.lastColorImage();
+    if (!report.detected || !report.measured_blob || i + 1 != reports.size() || !latest_detected_image) continue;
+    const ColorImage& image = *latest_detected_image;
     const double offset = std::hypot(report.measured_blob->u - 0.5 * image.width,
                                      report.measured_blob->v - 0.5 * image.height);
     // A locked frame beats any before the lock; then the blob nearest the centre.

@@ -18,9 +18,10 @@ class DetectionStatistics {
  public:
   explicit DetectionStatistics(std::string vehicle_id);
 
-  // The reports of one agent update, with the perception that made them.
-  void observe(const std::vector<perception::PerceptionFrameReport>& reports,
-               const perception::BlobPerception& perception, const sim::PaintMap& paint);
+  // The reports the agent's perception delivered at one update, with the
+  // colour image of the latest pair when it measured the blob.
+  void observe(const std::vector<perception::PerceptionFrameReport>& reports, const ColorImage* latest_detected_image,
+               const sim::PaintMap& paint);
   DetectionReport finish(const sim::PaintMap& paint) const;
 
   // Files in `directory`: detection_<id>.csv always, detection_<id>.gp and

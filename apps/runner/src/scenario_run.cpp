@@ -123,7 +123,9 @@ class RunObservers {
     for (std::size_t i = 0; i < fleet_.agentCount(); ++i) {
       const skills::SkillAgent& agent = fleet_.agent(i);
       if (contact_[i]) contact_[i]->observe(now, world.vehicle(i).truth(), agent);
-      if (detection_[i]) detection_[i]->observe(agent.perceptionReports(), *agent.perception(), world.paint());
+      if (detection_[i]) {
+        detection_[i]->observe(agent.perceptionReports(), agent.perception()->latestDetectedImage(), world.paint());
+      }
     }
     if (world.clock().nowNanoseconds() < next_telemetry_ns_) return;
     next_telemetry_ns_ += telemetry_period_ns_;

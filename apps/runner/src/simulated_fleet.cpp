@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "bondline/agents/planning/planning_worker.hpp"
+#include "bondline/agents/compute_worker.hpp"
 #include "bondline/agents/skills/goal_sequence.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/bus/agent_bus_link.hpp"
@@ -28,7 +28,8 @@ void report(const Status<bus::BusCode>& result, const std::string& vehicle_id, c
 
 // One vehicle's on-board side and what drives it.
 struct FleetMember {
-  std::unique_ptr<planning::ThreadPlanningWorker> planner;
+  std::unique_ptr<ThreadComputeWorker> planner;
+  std::unique_ptr<ThreadComputeWorker> perceiver;  // with a camera only
   std::unique_ptr<skills::SkillAgent> agent;
   std::unique_ptr<bus::AgentBusLink> link;     // on the bus, or
   std::optional<skills::GoalSequence> script;  // scripted
@@ -60,10 +61,12 @@ struct SimulatedFleet::Implementation {
     for (const VehicleSetup& setup : scenario.vehicles) {
       sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
       FleetMember member;
-      member.planner = std::make_unique<planning::ThreadPlanningWorker>(setup.skills.approach.planning_latency_s);
-      member.agent = std::make_unique<skills::SkillAgent>(vehicle, setup.controller, scenario.world.gravity,
-                                                          setup.skills, setup.perceptionParameters(),
-                                                          skills::AgentServices{&copies, member.planner.get()});
+      member.planner = std::make_unique<ThreadComputeWorker>(setup.skills.approach.planning_latency_s);
+      const PerceptionParameters& perception = setup.perceptionParameters();
+      if (setup.vehicle.camera) member.perceiver = std::make_unique<ThreadComputeWorker>(perception.processing_latency_s);
+      member.agent = std::make_unique<skills::SkillAgent>(
+          vehicle, setup.controller, scenario.world.gravity, setup.skills, perception,
+          skills::AgentServices{&copies, member.planner.get(), member.perceiver.get()});
       if (domain) {
         member.link = std::make_unique<bus::AgentBusLink>(*domain, setup.vehicle.id);
       } else {
@@ -102,13 +105,18 @@ SimulatedFleet::~SimulatedFleet() = default;
 bool SimulatedFleet::step() {
   Implementation& self = *implementation_;
   const double time_s = self.world.timeSeconds();
+  // A plan or a frame due now that its worker has not finished holds the world, not the tick.
   for (FleetMember& member : self.members) {
-    // A plan due now that the worker has not finished holds the world, not the tick.
     member.planner->awaitDue(time_s);
-    const auto start = std::chrono::steady_clock::now();
+    if (member.perceiver) member.perceiver->awaitDue(time_s);
+  }
+  // One clock reading ends a tick and starts the next agent's.
+  auto start = std::chrono::steady_clock::now();
+  for (FleetMember& member : self.members) {
     member.agent->update(time_s);
-    member.ticks.add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
-                         .count());
+    const auto end = std::chrono::steady_clock::now();
+    member.ticks.add(std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count());
+    start = end;
   }
   self.world.step();
   if (++step_count_ % exchange_steps_ != 0) return false;

@@ -18,7 +18,7 @@
 #include "bondline/core/clock.hpp"
 #include "bondline/bus/bus_vehicle_link.hpp"
 #include "bondline/orchestrator/journal.hpp"
-#include "bondline/orchestrator/journal_reconciliation.hpp"
+#include "bondline/orchestrator/journal_resume.hpp"
 #include "bondline/orchestrator/journaling_vehicle_link.hpp"
 #include "bondline/orchestrator/mission_desk.hpp"
 #include "bondline/orchestrator/orchestrator.hpp"
@@ -272,42 +272,15 @@ void ServeSession::Implementation::waitForExternalAgents(const std::function<boo
 }
 
 Status<orchestrator::JournalCode> ServeSession::Implementation::reconcile() {
-  std::map<std::string, VehicleStateMessage> states;
-  for (const orchestrator::FleetEntry& entry : orchestrator->fleet().entries()) {
-    if (entry.state) states[entry.vehicle_id] = *entry.state;
-  }
-  const auto goals = journal->lastGoalPerVehicle();
-  const bool world_is_new = !options.external_agents;
-  auto reconciled = orchestrator::reconcileInFlightMissions(
-      *journal,
-      [&](const orchestrator::JournalMission& mission) {
-        return !world_is_new && orchestrator::agentsStillRunJournaledGoals(mission, goals, states);
-      },
-      clock.now(), world_is_new ? kEmbeddedRestartReason : kExternalRestartReason);
-  if (!reconciled) {
-    return bondline::failure(reconciled.code(), "the journal could not be reconciled: " + reconciled.message());
-  }
-  summary.interrupted = reconciled.value().interrupted;
-  for (const std::string& id : reconciled.value().reattach) {
-    const auto stored = journal->mission(id);
-    const Status<orchestrator::OrchestratorCode> adopted = orchestrator->adopt(stored->snapshot, stored->submitted_s);
-    if (adopted) {
-      summary.reattached.push_back(id);
-    } else {
-      summary.warnings.push_back("mission " + id + " could not be re-attached: " + adopted.message());
-    }
-  }
-  for (const std::string& id : reconciled.value().requeue) {
-    const auto stored = journal->mission(id);
-    MissionSpec spec;
-    std::vector<FieldIssue> errors = missionSpecFromJson(stored->spec, spec);
-    if (errors.empty()) errors = orchestrator->submit(spec, clock.now());
-    if (errors.empty()) {
-      summary.requeued.push_back(id);
-    } else {
-      summary.warnings.push_back("mission " + id + " could not be queued again: " + joinFieldIssues(errors));
-    }
-  }
+  orchestrator::JournalResumeOptions resume;
+  resume.agents_may_still_run = options.external_agents;  // an embedded world starts afresh
+  resume.interrupted_reason = options.external_agents ? kExternalRestartReason : kEmbeddedRestartReason;
+  auto resumed = orchestrator::resumeFromJournal(*orchestrator, *journal, resume, clock.now());
+  if (!resumed) return std::move(resumed).status();
+  summary.reattached = std::move(resumed.value().reattached);
+  summary.interrupted = std::move(resumed.value().interrupted);
+  summary.requeued = std::move(resumed.value().requeued);
+  for (std::string& warning : resumed.value().warnings) summary.warnings.push_back(std::move(warning));
   return {};
 }
 

@@ -28,22 +28,22 @@ const Vector3 kStart(3.0, 0.5, 2.8);
 constexpr double kStartYaw = 0.3;
 
 // Runs every job at once and never lets the skill use it.
-class NeverReadyWorker final : public planning::PlanningWorker {
+class NeverReadyWorker final : public ComputeWorker {
  public:
-  [[nodiscard]] planning::PlanningTicket start(double time_s, std::function<void()> job) override {
+  [[nodiscard]] ComputeTicket start(double time_s, std::function<void()> job) override {
     ++started;
     return inline_.start(time_s, std::move(job));
   }
-  [[nodiscard]] bool ready(const planning::PlanningTicket&, double) const override { return false; }
+  [[nodiscard]] bool ready(const ComputeTicket&, double) const override { return false; }
   int started = 0;
 
  private:
-  planning::InlinePlanningWorker inline_;
+  InlineComputeWorker inline_;
 };
 
 const Vector3& homePose() { return testing::referenceSetup(VehicleType::manipulator).vehicle.arm->home_pose; }
 
-RigOptions withPlanner(planning::PlanningWorker& planner) {
+RigOptions withPlanner(ComputeWorker& planner) {
   RigOptions options;
   options.planner = &planner;
   options.start = hoveringAt(kStart, kStartYaw, homePose());
@@ -101,7 +101,7 @@ ApproachPlan expectedPlan(const SkillRig& rig, const Vector3& target) {
 }
 
 TEST(ApproachSkill, GivenAnInlinePlannerWithLatencyThenTheVehicleHoldsItsStartPoseUntilThePlanMayBeUsed) {
-  planning::InlinePlanningWorker planner(kLatency);
+  InlineComputeWorker planner(kLatency);
   SkillRig rig(withPlanner(planner));
   rig.step();  // the first odometry: the approach starts where the vehicle is
   const double t0 = rig.time();
@@ -125,7 +125,7 @@ TEST(ApproachSkill, GivenAnInlinePlannerWithLatencyThenTheVehicleHoldsItsStartPo
 }
 
 TEST(ApproachSkill, GivenThePlanThenTheVehicleFliesItToTheStandoffWithTheArmAtTheOptimalPoseAndSucceedsAfterSettling) {
-  planning::InlinePlanningWorker planner(kLatency);
+  InlineComputeWorker planner(kLatency);
   SkillRig rig(withPlanner(planner));
   rig.step();
   const double t0 = rig.time();
@@ -184,7 +184,7 @@ TEST(ApproachSkill, GivenThePlanThenTheVehicleFliesItToTheStandoffWithTheArmAtTh
 }
 
 TEST(ApproachSkill, GivenAnUnreachableTargetThenThePlanningFailsTheSkillAndTheVehicleHoversWhereItIs) {
-  planning::InlinePlanningWorker planner(kLatency);
+  InlineComputeWorker planner(kLatency);
   SkillRig rig(withPlanner(planner));
   rig.step();
   const double t0 = rig.time();
@@ -209,7 +209,7 @@ TEST(ApproachSkill, GivenANonFiniteTargetPassedToTheSkillThenItFailsPlanningAndK
   // the skill itself must still fail cleanly.
   const VehicleSetup& setup = testing::referenceSetup(VehicleType::manipulator);
   const SkillParameters parameters;
-  planning::InlinePlanningWorker planner(kLatency);
+  InlineComputeWorker planner(kLatency);
   ApproachSkill skill(setup.vehicle, std::make_shared<const ArmKinematics>(*setup.vehicle.arm), setup.controller, 9.81,
                       nullptr, Vector3(std::numeric_limits<double>::quiet_NaN(), 0.0, 3.0), kNormal, parameters,
                       planner);
@@ -257,7 +257,7 @@ TEST(ApproachSkill, GivenAWorkerThatNeverGetsReadyThenTheVehicleKeepsHoldingItsS
 TEST(ApproachSkill, GivenAVehicleWithoutAnArmThenTheSkillFailsRejectedAtOnce) {
   const VehicleSetup& setup = testing::referenceSetup(VehicleType::sprayer);
   const SkillParameters parameters;
-  planning::InlinePlanningWorker planner(kLatency);
+  InlineComputeWorker planner(kLatency);
   ApproachSkill skill(setup.vehicle, nullptr, setup.controller, 9.81, nullptr, kTarget, kNormal, parameters, planner);
   control::VehicleEstimate estimate;
   estimate.pose = hoveringAt(kStart, kStartYaw).pose;

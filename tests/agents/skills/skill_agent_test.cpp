@@ -190,51 +190,92 @@ TEST(SkillAgent, GivenOnlyOdometryOrOnlyTheBatteryThenItIsNotReady) {
   EXPECT_FALSE(battery_only.agent.ready());
 }
 
-TEST(SkillAgent, GivenCameraFramesOfABlobAheadThenTheAgentsPerceptionLocksOnItInTheWorld) {
-  SkillRig rig;  // the manipulator: it has a camera
-  rig.hardware.setState(hoveringAt(Vector3(4.0, 0.0, 3.0), 0.0, rig.setup.vehicle.arm->home_pose));
-  rig.step();
-  const CameraParameters& camera = *rig.setup.vehicle.camera;
-  const Pose optical = hoveringAt(Vector3(4.0, 0.0, 3.0)).pose.compose(camera.opticalInBody());
-  // A 12.5 cm disc of resin on the wall at x = 6 m, straight ahead.
-  const Vector3 blob(6.0, 0.0, 3.0);
-  testing::SyntheticScene scene;
-  scene.intrinsics = camera.intrinsics;
-  scene.discs = {testing::SyntheticDisc{optical.inverse().transformPoint(blob), 0.0625, 0.0}};
-  scene.plane_normal = optical.orientation.conjugate() * Vector3(-1.0, 0.0, 0.0);
-  std::vector<DetectionMessage> detections;
-  int reports = 0;
-  int detected = 0;
-  for (int frame = 0; frame < 15; ++frame) {
-    // Colour on the 30 Hz grid, its depth 3 ms later (as the reference camera).
-    while (rig.time() < frame / camera.rate_hz - 0.5 * kTick) rig.step();
+// Fifteen synthetic colour-depth pairs of a disc on the wall at 30 Hz, the
+// depth 3 ms after its colour, handed to the agent as its hardware would.
+struct BlobFrames {
+  explicit BlobFrames(SkillRig& rig_in) : rig(rig_in) {
+    rig.hardware.setState(hoveringAt(Vector3(4.0, 0.0, 3.0), 0.0, rig.setup.vehicle.arm->home_pose));
+    step();
+    const CameraParameters& camera = *rig.setup.vehicle.camera;
+    const Pose optical = hoveringAt(Vector3(4.0, 0.0, 3.0)).pose.compose(camera.opticalInBody());
+    scene.intrinsics = camera.intrinsics;
+    scene.discs = {testing::SyntheticDisc{optical.inverse().transformPoint(blob), 0.0625, 0.0}};
+    scene.plane_normal = optical.orientation.conjugate() * Vector3(-1.0, 0.0, 0.0);
+  }
+  // One agent update; keeps what the perception delivered and when.
+  void step() {
+    const double update_s = rig.time();
+    rig.step();
+    for (const perception::PerceptionFrameReport& report : rig.agent.perceptionReports()) {
+      reports.push_back(report);
+      delivered_at_s.push_back(update_s);
+    }
+    for (DetectionMessage& detection : rig.agent.takeDetections()) detections.push_back(std::move(detection));
+  }
+  void sendFrame(int frame) {
+    const CameraParameters& camera = *rig.setup.vehicle.camera;
+    while (rig.time() < frame / camera.rate_hz - 0.5 * kTick) step();
     scene.stamp_s = rig.time();
     scene.seed = static_cast<std::uint64_t>(frame + 1);
     const RgbdFrame rendered = testing::renderSyntheticFrame(scene);
     rig.hardware.next().color_image = rendered.color;
-    rig.step();
-    while (rig.time() < scene.stamp_s + camera.depth_time_offset_s - 0.5 * kTick) rig.step();
+    step();
+    while (rig.time() < scene.stamp_s + camera.depth_time_offset_s - 0.5 * kTick) step();
     DepthImage depth = rendered.depth;
     depth.stamp_s = rig.time();
+    depth_sent_at_s.push_back(depth.stamp_s);
     rig.hardware.next().depth_image = depth;
-    rig.step();
-    for (const perception::PerceptionFrameReport& report : rig.agent.perceptionReports()) {
-      ++reports;
-      EXPECT_TRUE(report.has_pose) << "odometry covers the exposure";
-      detected += report.detected;
-    }
-    for (DetectionMessage& detection : rig.agent.takeDetections()) detections.push_back(std::move(detection));
+    step();
   }
-  EXPECT_EQ(reports, 15);
+
+  SkillRig& rig;
+  const Vector3 blob{6.0, 0.0, 3.0};  // a 12.5 cm disc of resin on the wall at x = 6 m, straight ahead
+  testing::SyntheticScene scene;
+  std::vector<perception::PerceptionFrameReport> reports;
+  std::vector<double> delivered_at_s;
+  std::vector<double> depth_sent_at_s;
+  std::vector<DetectionMessage> detections;
+};
+
+TEST(SkillAgent, GivenCameraFramesOfABlobAheadThenTheAgentsPerceptionLocksOnItInTheWorld) {
+  SkillRig rig;  // the manipulator: it has a camera
+  BlobFrames frames(rig);
+  for (int frame = 0; frame < 15; ++frame) frames.sendFrame(frame);
+  for (int i = 0; i < 100; ++i) frames.step();  // the last pair's results come after the perception's latency
+  ASSERT_EQ(frames.reports.size(), 15u);
+  int detected = 0;
+  for (const perception::PerceptionFrameReport& report : frames.reports) {
+    EXPECT_TRUE(report.has_pose) << "odometry covers the exposure";
+    detected += report.detected;
+  }
   EXPECT_EQ(detected, 15);
-  ASSERT_EQ(detections.size(), 15u);
-  const DetectionMessage& last = detections.back();
+  ASSERT_EQ(frames.detections.size(), 15u);
+  const DetectionMessage& last = frames.detections.back();
   EXPECT_EQ(last.vehicle_id, rig.setup.vehicle.id);
   EXPECT_TRUE(last.locked);
-  EXPECT_LT((last.position - blob).norm(), 0.01) << last.position.transpose();
+  EXPECT_LT((last.position - frames.blob).norm(), 0.01) << last.position.transpose();
   EXPECT_GT(last.normal.dot(Vector3(-1.0, 0.0, 0.0)), 0.99);
   EXPECT_NEAR(last.radius_m, 0.0625, 0.01);
-  EXPECT_FALSE(detections.front().locked) << "ten frames in a row before a lock";
+  EXPECT_FALSE(frames.detections.front().locked) << "ten frames in a row before a lock";
+}
+
+TEST(SkillAgent, GivenCameraFramesThenThePerceptionDeliversThemItsLatencyLaterAndNotBefore) {
+  // GIVEN a perception that takes 30 ms of agent time per job (the default)
+  SkillRig rig;
+  const double latency_s = rig.setup.perceptionParameters().processing_latency_s;
+  ASSERT_DOUBLE_EQ(latency_s, 0.03);
+  BlobFrames frames(rig);
+  // WHEN three pairs come in
+  for (int frame = 0; frame < 3; ++frame) frames.sendFrame(frame);
+  for (int i = 0; i < 100; ++i) frames.step();
+  // THEN each pair's report comes on the first tick at or after its depth frame + the latency
+  ASSERT_EQ(frames.reports.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GE(frames.delivered_at_s[i], frames.depth_sent_at_s[i] + latency_s - 1e-9);
+    EXPECT_LT(frames.delivered_at_s[i], frames.depth_sent_at_s[i] + latency_s + kTick + 1e-9);
+  }
+  // AND each pair gave its detection
+  EXPECT_EQ(frames.detections.size(), 3u);
 }
 
 

@@ -50,7 +50,7 @@ inline SkillGoal goalOf(SkillKind kind) {
 struct RigOptions {
   VehicleType type = VehicleType::manipulator;
   SkillParameters skills;                      // the defaults unless a test changes them
-  planning::PlanningWorker* planner = nullptr;  // null: the agent's inline worker
+  ComputeWorker* planner = nullptr;  // null: the agent's inline worker
   std::optional<KinematicState> start;         // hovering at 3 m (arm at home) unless given
   MirrorOptions mirror;
   bool battery = true;  // a battery sample with the first read

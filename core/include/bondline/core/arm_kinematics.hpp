@@ -53,6 +53,10 @@ class ArmKinematics {
   // Eq. (2): world -> body -> L0 -> end-effector. The end-effector frame is the
   // tool frame: x along the approach axis (the paper's z_ee), z in the arm plane.
   Pose endEffectorInBody(const Vector3& joints) const;
+  // Its orientation alone (the F/T chain needs only that, at 500 Hz).
+  static Quaternion endEffectorOrientationInBody(const Vector3& joints) {
+    return Quaternion(Eigen::AngleAxisd(approachAngle(joints), -Vector3::UnitY()));
+  }
   Pose endEffectorInWorld(const Pose& body_in_world, const Vector3& joints) const;
 
   // Reduced Jacobian under the approach constraint q3 = delta - q1 - q2 (eq. 5):

@@ -110,6 +110,11 @@ struct FramePoseParameters {
 };
 
 struct PerceptionParameters {
+  // The perception runs off the control tick (off_tick_perception.hpp). In
+  // simulation its results are used this long after the frames came in: one
+  // frame period at 30 Hz, several times what a pair costs on a desktop core
+  // (2-4 ms), about what it costs on a vehicle's companion computer.
+  double processing_latency_s = 0.03;
   BlobDetectorParameters detector;
   BlobPlaneParameters plane;
   PoseTrackerParameters tracker;

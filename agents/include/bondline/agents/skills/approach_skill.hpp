@@ -4,13 +4,13 @@
 // arm pose q*. Planned by TOPP-RA over x, y, z, roll, pitch, yaw, q1..q3,
 // corrected by the model in the loop when a simulated copy is available, then
 // flown sample by sample. The plan is a function of the state at the first
-// update; it is computed off the control tick by the agent's PlanningWorker,
+// update; it is computed off the control tick by the agent's ComputeWorker,
 // and until the worker says it may be used the vehicle holds where it was.
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "bondline/agents/planning/planning_worker.hpp"
+#include "bondline/agents/compute_worker.hpp"
 #include "bondline/agents/planning/trajectory_sampler.hpp"
 #include "bondline/agents/skills/skill.hpp"
 #include "bondline/core/arm_kinematics.hpp"
@@ -60,7 +60,7 @@ class ApproachSkill final : public Skill {
   ApproachSkill(const VehicleParameters& vehicle, std::shared_ptr<const ArmKinematics> kinematics,
                 const ControllerParameters& controller, double gravity, const VehicleSimulationFactory* copies,
                 const Vector3& target, const Vector3& normal, const SkillParameters& parameters,
-                planning::PlanningWorker& worker);
+                ComputeWorker& worker);
   SkillTick update(const SkillInputs& inputs) override;
   const ApproachReport& approachReport() const { return report_; }
   // The plan has been taken from the worker (or failed).
@@ -77,8 +77,8 @@ class ApproachSkill final : public Skill {
   Vector3 target_;
   Vector3 normal_;
   SkillParameters parameters_;
-  planning::PlanningWorker& worker_;
-  planning::PlanningTicket ticket_;
+  ComputeWorker& worker_;
+  ComputeTicket ticket_;
   std::shared_ptr<ApproachPlan> result_;  // written by the job, read once the worker says it is ready
   Pose hold_pose_;                        // where the vehicle waits for the plan
   Vector3 hold_joints_ = Vector3::Zero();

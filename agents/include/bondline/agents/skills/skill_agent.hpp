@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
-#include "bondline/agents/perception/blob_perception.hpp"
+#include "bondline/agents/perception/off_tick_perception.hpp"
 #include "bondline/agents/skills/skill_executor.hpp"
 #include "bondline/core/vehicle_hardware.hpp"
 
@@ -30,7 +30,10 @@ struct AgentServices {
   const VehicleSimulationFactory* copies = nullptr;  // model-in-the-loop rehearsals (none: plans flown uncorrected)
   // Plans off the control tick. Null: the agent runs each plan inline at the
   // first tick, usable after skills.approach.planning_latency_s (unit tests, tools).
-  planning::PlanningWorker* planner = nullptr;
+  ComputeWorker* planner = nullptr;
+  // Runs the camera's perception off the control tick. Null: each job runs
+  // inline, usable after perception.processing_latency_s.
+  ComputeWorker* perception = nullptr;
 };
 
 class SkillAgent {
@@ -46,9 +49,11 @@ class SkillAgent {
   std::vector<SkillStatus> takeStatusUpdates() { return executor_.takeStatusUpdates(); }
   // The blob perception's estimates since the last call (vehicles with a camera).
   std::vector<DetectionMessage> takeDetections();
-  const perception::BlobPerception* perception() const { return perception_.get(); }
-  // What the perception made of the frames of the latest update (oldest first; usually none or one).
-  const std::vector<perception::PerceptionFrameReport>& perceptionReports() const { return perception_reports_; }
+  // The perception off the tick (vehicles with a camera; null otherwise): what
+  // it delivered at the latest update, its estimate and counters.
+  const perception::OffTickPerception* perception() const { return perception_.get(); }
+  // What the perception delivered at the latest update (oldest first; usually none or one).
+  const std::vector<perception::PerceptionFrameReport>& perceptionReports() const;
   VehicleStateMessage state(double time_s) const;
   // The estimate and the battery have both been heard from: a state before
   // that would report an empty battery at the origin.
@@ -64,14 +69,13 @@ class SkillAgent {
  private:
   VehicleHardware& hardware_;
   control::FlightControlStack stack_;
-  std::unique_ptr<planning::InlinePlanningWorker> inline_planner_;  // when no worker was given
+  std::unique_ptr<InlineComputeWorker> inline_planner_;  // when no worker was given
   SkillExecutor executor_;
   control::VehicleEstimate estimate_;
   BatterySample battery_;
   SkillTick last_tick_;
-  std::unique_ptr<perception::BlobPerception> perception_;  // with a camera only
-  std::vector<DetectionMessage> detections_;
-  std::vector<perception::PerceptionFrameReport> perception_reports_;
+  std::unique_ptr<InlineComputeWorker> inline_perception_worker_;  // when no worker was given
+  std::unique_ptr<perception::OffTickPerception> perception_;  // with a camera only
   bool payload_released_ = false;
   bool battery_received_ = false;
   RejectedSetpoints rejected_setpoints_;

@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-#include "bondline/agents/planning/planning_worker.hpp"
+#include "bondline/agents/compute_worker.hpp"
 #include "bondline/agents/skills/contact_skills.hpp"
 #include "bondline/agents/skills/skill.hpp"
 #include "bondline/agents/control/controller_parameters.hpp"
@@ -27,7 +27,7 @@ class SkillExecutor {
   // and the factory must outlive the executor.
   SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
                 const SkillParameters& parameters, const VehicleSimulationFactory* copies,
-                planning::PlanningWorker& planner);
+                ComputeWorker& planner);
 
   void submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate);
   SkillTick update(double time_s, const control::VehicleEstimate& estimate);
@@ -76,7 +76,7 @@ class SkillExecutor {
   double gravity_;
   SkillParameters parameters_;
   const VehicleSimulationFactory* copies_;
-  planning::PlanningWorker& planner_;
+  ComputeWorker& planner_;
   std::shared_ptr<const ArmKinematics> kinematics_;  // with an arm: shared by the contact session and the plans
   std::optional<ContactSession> session_;
   std::unique_ptr<Skill> skill_;

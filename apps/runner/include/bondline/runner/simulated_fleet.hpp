@@ -13,7 +13,7 @@
 // clock is the run loop's business (run_loop.hpp).
 //
 // Planning runs off the agents' control ticks on a worker per agent; the
-// fleet waits before a tick for any plan due by then (planning_worker.hpp),
+// fleet waits before a tick for any plan due by then (compute_worker.hpp),
 // so runs replay exactly. Each tick's wall time is measured for the report.
 #include <cstddef>
 #include <cstdint>
