@@ -69,7 +69,7 @@ void OffTickPerception::start(bool reset_after) {
 }
 
 void OffTickPerception::deliver(double time_s) {
-  if (in_flight_.empty() && reports_.empty()) return;  // the usual tick: nothing in flight
+  if (idle()) return;
   reports_.clear();
   latest_image_.reset();
   // Jobs finish in the order they were started: the first one not ready holds the rest.

@@ -58,8 +58,11 @@ void SkillAgent::update(double time_s) {
   }
   if (readings.force_torque) executor_.absorbForce(*readings.force_torque, estimate_);
   if (perception_) {
-    perception_->absorb(std::move(readings), estimate_, time_s);  // the frames are not read below
-    perception_->deliver(time_s);
+    // Most ticks carry nothing for the perception and have nothing in flight: two tests, no calls.
+    if (readings.odometry || readings.color_image || readings.depth_image) {
+      perception_->absorb(std::move(readings), estimate_, time_s);  // the frames are not read below
+    }
+    if (!perception_->idle()) perception_->deliver(time_s);
   }
 
   last_tick_ = executor_.update(time_s, estimate_);
@@ -95,13 +98,14 @@ void SkillAgent::update(double time_s) {
         time_s, "the control stack rejected the skill's " + rejected + "; the vehicle kept the previous one",
         stack_.flightSetpoint(), estimate_);
   }
-  ActuatorCommand actuators = stack_.update(time_s, estimate_);
-  actuators.spray_on = last_tick_.spray_on;
-  actuators.camera_enabled = last_tick_.camera_enabled;
+  // Assigned into the member, whose rotor vector keeps its storage: no allocation per tick.
+  actuators_ = stack_.update(time_s, estimate_);
+  actuators_.spray_on = last_tick_.spray_on;
+  actuators_.camera_enabled = last_tick_.camera_enabled;
   // Once let go, the gripper stays open for the rest of the flight.
   payload_released_ = payload_released_ || last_tick_.release_payload;
-  actuators.release_payload = payload_released_;
-  hardware_.write(actuators);
+  actuators_.release_payload = payload_released_;
+  hardware_.write(actuators_);
 }
 
 void SkillAgent::holdWhereItIs() {

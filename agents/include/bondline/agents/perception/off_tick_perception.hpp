@@ -40,6 +40,8 @@ class OffTickPerception {
   void reset(double time_s);
   // Takes the results that may be used at `time_s`, oldest first.
   void deliver(double time_s);
+  // Nothing in flight and nothing delivered last time: deliver() would do nothing.
+  bool idle() const noexcept { return in_flight_.empty() && reports_.empty(); }
 
   // What the latest deliver() took (usually none or one report).
   const std::vector<PerceptionFrameReport>& reports() const { return reports_; }

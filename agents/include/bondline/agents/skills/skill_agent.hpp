@@ -74,6 +74,7 @@ class SkillAgent {
   control::VehicleEstimate estimate_;
   BatterySample battery_;
   SkillTick last_tick_;
+  ActuatorCommand actuators_;
   std::unique_ptr<InlineComputeWorker> inline_perception_worker_;  // when no worker was given
   std::unique_ptr<perception::OffTickPerception> perception_;  // with a camera only
   bool payload_released_ = false;
