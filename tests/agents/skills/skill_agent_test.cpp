@@ -278,6 +278,28 @@ TEST(SkillAgent, GivenCameraFramesThenThePerceptionDeliversThemItsLatencyLaterAn
   EXPECT_EQ(frames.detections.size(), 3u);
 }
 
+TEST(SkillAgent, GivenFramesInFlightWhenANewSearchStartsThenTheirDetectionsAreNotDelivered) {
+  // GIVEN a pair handed to the perception, its result not due yet
+  SkillRig rig;
+  BlobFrames frames(rig);
+  frames.sendFrame(0);
+  ASSERT_TRUE(frames.detections.empty()) << "within the latency: nothing delivered yet";
+  // WHEN a survey starts a new search
+  SkillGoal survey = goalOf(SkillKind::survey);
+  survey.target = frames.blob;
+  survey.normal = Vector3(-1.0, 0.0, 0.0);
+  rig.submit(survey);
+  for (int i = 0; i < 100; ++i) frames.step();
+  // THEN the old frames' reports still come (the record of what was seen) but no
+  // detection from before the search reaches the orchestrator
+  EXPECT_EQ(frames.reports.size(), 1u);
+  EXPECT_TRUE(frames.detections.empty());
+  // AND the search's own frames are detected again
+  for (int frame = 6; frame < 8; ++frame) frames.sendFrame(frame);
+  for (int i = 0; i < 100; ++i) frames.step();
+  EXPECT_EQ(frames.detections.size(), 2u);
+}
+
 
 // Garbage from the sensors: every kind of non-finite or degenerate sample.
 struct Garbage {
