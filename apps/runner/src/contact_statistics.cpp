@@ -44,7 +44,8 @@ ContactStatistics::ContactStatistics(const VehicleSetup& setup, const WorldParam
       world_(world),
       tool_weight_n_(toolWeightNewtons(*setup.vehicle.arm, world.gravity)),
       inward_(-setup.contact->normal.normalized()),
-      face_half_width_(0.5 * setup.vehicle.arm->payload_width) {}
+      face_half_width_(0.5 * setup.vehicle.arm->payload_width),
+      hold_force_(kAveragingSteps) {}
 
 void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const skills::SkillAgent& agent) {
   const skills::SkillExecutor& executor = agent.executor();
@@ -74,6 +75,9 @@ void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, c
     window_sum_ = 0.0;
     window_count_ = 0;
   }
+  // The hold's force figures: the 10 ms mean at every step, whatever the
+  // millisecond of the first touch (see MovingMeanStatistics).
+  hold_force_.add(pressing, hold_start_s_ && time_s >= *hold_start_s_ + kStatisticsDelay);
   if (!hold_start_s_) return;
   if (!body_at_contact_) body_at_contact_ = truth.pose.position;
   // kappa as the hold leaves it: the retract ramps the reference down (sigma
@@ -144,10 +148,6 @@ ContactReport ContactStatistics::finish(const skills::SkillAgent& agent, const s
   // Settling: the last time the (100 ms) force was outside the band, from the first touch.
   double last_outside = *first_touch_s_;
   double peak = -std::numeric_limits<double>::infinity();
-  double sum = 0.0, sum_squares = 0.0;
-  double minimum = std::numeric_limits<double>::infinity();
-  double maximum = -minimum;
-  int count = 0;
   std::vector<double> response(samples_.size());
   double running = 0.0;
   for (std::size_t i = 0; i < samples_.size(); ++i) {
@@ -160,26 +160,18 @@ ContactReport ContactStatistics::finish(const skills::SkillAgent& agent, const s
     if (sample.time_s <= hold_end && std::abs(response[i] - reference) > kSettlingBand * reference) {
       last_outside = sample.time_s;
     }
-    if (sample.time_s >= *hold_start_s_ + kStatisticsDelay && sample.time_s <= hold_end) {
-      sum += sample.force_n;
-      sum_squares += sample.force_n * sample.force_n;
-      minimum = std::min(minimum, sample.force_n);
-      maximum = std::max(maximum, sample.force_n);
-      ++count;
-    }
   }
   report.settling_time_s = last_outside - *first_touch_s_;
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     if (samples_[i].time_s <= last_outside + 1.0) peak = std::max(peak, response[i]);
   }
   report.overshoot_pct = std::max(0.0, (peak - reference) / reference * 100.0);
-  if (count > 0) {
-    const double mean = sum / count;
-    report.force_mean_n = mean;
-    report.force_mean_error_pct = std::abs(mean - reference) / reference * 100.0;
-    report.force_std_n = std::sqrt(std::max(0.0, sum_squares / count - mean * mean));
-    report.force_min_n = minimum;
-    report.force_max_n = maximum;
+  if (const MovingMeanSummary hold = hold_force_.summary(); hold.count > 0) {
+    report.force_mean_n = hold.mean;
+    report.force_mean_error_pct = std::abs(hold.mean - reference) / reference * 100.0;
+    report.force_std_n = hold.std;
+    report.force_min_n = hold.min;
+    report.force_max_n = hold.max;
   }
   report.contact_lost_count = contact_lost_count_;
   report.orientation_dot = face_count_ > 0 ? min_orientation_dot_ : 0.0;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/runner/moving_mean_statistics.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
@@ -23,6 +24,7 @@ class ContactStatistics {
  private:
   double pressedDepth(const Pose& face) const;
 
+  // For the settling and the overshoot (which average ten of them).
   struct Sample {
     double time_s;
     double force_n;  // pressing force along the inward normal, averaged over 10 ms
@@ -56,6 +58,7 @@ class ContactStatistics {
   int end_count_ = 0;
   std::optional<Vector3> body_at_contact_;
   std::optional<Vector3> joints_before_touch_;
+  MovingMeanStatistics hold_force_;  // the hold's force: mean, std, range
   double body_travel_sum_ = 0.0;
   double joint_travel_sum_ = 0.0;
 };
