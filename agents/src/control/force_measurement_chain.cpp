@@ -13,8 +13,9 @@ constexpr double kMinQuaternionNorm = 1e-9;
 template <int Capacity>
 void ForceMeasurementChain::SampleWindow<Capacity>::push(const Vector3& sample) {
   samples[static_cast<std::size_t>(next)] = sample;
-  next = (next + 1) % length;
-  count = std::min(count + 1, length);
+  // A compare, not `%`: an integer division per sample on the F/T path.
+  next = next + 1 == length ? 0 : next + 1;
+  if (count < length) ++count;
 }
 
 ForceMeasurementChain::ForceMeasurementChain(const ForceFilterParameters& parameters)
@@ -29,17 +30,31 @@ void ForceMeasurementChain::pushMedianSample(const Vector3& sample) {
   const Vector3 outgoing = window.samples[static_cast<std::size_t>(window.next)];
   for (int axis = 0; axis < 3; ++axis) {
     std::array<double, kMaxMedianWindow>& sorted = sorted_[static_cast<std::size_t>(axis)];
-    const auto begin = sorted.begin();
-    auto end = begin + window.count;
-    if (full) {
-      // The same double went into both copies: it is found exactly.
-      const auto gone = std::lower_bound(begin, end, outgoing[axis]);
-      std::move(gone + 1, end, gone);
-      --end;
+    double* const begin = sorted.data();
+    double* const end = begin + window.count;
+    const double value = sample[axis];
+    // Where the new value goes among the samples held (after the equal ones).
+    double* const place = std::upper_bound(begin, end, value);
+    if (!full) {
+      std::move_backward(place, end, end + 1);
+      *place = value;
+      continue;
     }
-    const auto place = std::upper_bound(begin, end, sample[axis]);
-    std::move_backward(place, end, end + 1);
-    *place = sample[axis];
+    // The oldest leaves as the new one comes in: one shift of the samples
+    // between the two places, not a shift out and a shift back in. The same
+    // double went into both copies, so lower_bound finds it exactly; the
+    // result is element for element what removing, then inserting, gives.
+    // (A walk of the hole instead of the second search and the shift costs
+    // as much: the window's values trend, the two places are far apart.)
+    double* const gone = std::lower_bound(begin, end, outgoing[axis]);
+    if (place > gone) {
+      // Without the leaving sample the new one goes one place further down.
+      std::move(gone + 1, place, gone);
+      *(place - 1) = value;
+    } else {
+      std::move_backward(place, gone, gone + 1);
+      *place = value;
+    }
   }
   window.push(sample);
 }
@@ -79,8 +94,14 @@ Result<FilteredForce, ControlCode> ForceMeasurementChain::update(const Vector3& 
     lag_state_ = median_output;  // start on the first value, not from zero
   } else {
     // Exact discretisation of the first-order lag for a sample held over dt.
-    const double alpha = 1.0 - std::exp(-dt / lag_time_constant_);
-    lag_state_ += alpha * (median_output - lag_state_);
+    // The factor is recomputed only when dt changes (the same expression, so
+    // the same bits): the stamps' differences repeat on about a third of the
+    // samples at the F/T rate, an exp saved each time.
+    if (dt != lag_dt_) {
+      lag_dt_ = dt;
+      lag_alpha_ = 1.0 - std::exp(-dt / lag_time_constant_);
+    }
+    lag_state_ += lag_alpha_ * (median_output - lag_state_);
   }
   has_sample_ = true;
   average_window_.push(lag_state_);

@@ -65,6 +65,8 @@ class ForceMeasurementChain {
   Vector3 average() const;
 
   double lag_time_constant_;
+  double lag_dt_ = 0.0;     // the dt `lag_alpha_` was computed for (0: none yet)
+  double lag_alpha_ = 0.0;  // 1 - exp(-lag_dt_ / lag_time_constant_)
   SampleWindow<kMaxMedianWindow> median_window_;
   SampleWindow<kMaxAverageWindow> average_window_;
   Vector3 lag_state_ = Vector3::Zero();
