@@ -61,6 +61,12 @@ double ControlAllocator::maxThrust() const { return matrix_.row(3).sum() * max_s
 
 AllocationResult ControlAllocator::allocate(const Vector3& torque, double thrust) const {
   AllocationResult result;
+  allocate(torque, thrust, result);
+  return result;
+}
+
+void ControlAllocator::allocate(const Vector3& torque, double thrust, AllocationResult& result) const {
+  result.saturated = false;
   const Eigen::Index rotor_count = matrix_.cols();
   RotorVector w = RotorVector::Constant(rotor_count, min_speed_squared_);
   if (torque.allFinite() && std::isfinite(thrust)) {
@@ -110,7 +116,6 @@ AllocationResult ControlAllocator::allocate(const Vector3& torque, double thrust
   result.rotor_speeds.resize(static_cast<std::size_t>(rotor_count));
   for (Eigen::Index i = 0; i < rotor_count; ++i) result.rotor_speeds[static_cast<std::size_t>(i)] = std::sqrt(w[i]);
   result.achieved = matrix_ * w;
-  return result;
 }
 
 }  // namespace bondline::control

@@ -125,8 +125,8 @@ const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEs
   if (rate_schedule_.due(time_s, dt)) {
     const auto torque = rate_controller_.update(estimate.angular_velocity, rate_setpoint_, dt);
     if (torque.ok()) torque_setpoint_ = torque.value();
-    const AllocationResult allocation = allocator_.allocate(torque_setpoint_, thrust_attitude_.thrust);
-    command_.rotor_speeds = allocation.rotor_speeds;
+    allocator_.allocate(torque_setpoint_, thrust_attitude_.thrust, allocation_);
+    command_.rotor_speeds = allocation_.rotor_speeds;  // same size: a copy, no allocation
   }
   return command_;
 }

@@ -26,6 +26,10 @@ class ControlAllocator {
   explicit ControlAllocator(const AirframeParameters& airframe);
   // torque: N m, body frame; thrust: N. Non-finite inputs give all rotors at minimum speed.
   AllocationResult allocate(const Vector3& torque, double thrust) const;
+  // The same into `result`, whose rotor vector keeps its storage: the control
+  // stack allocates at the rate loop's 500 Hz, and a fresh vector each time
+  // was a heap allocation and a free per call.
+  void allocate(const Vector3& torque, double thrust, AllocationResult& result) const;
   const AllocationMatrix& matrix() const { return matrix_; }
   double maxThrust() const;
 

@@ -96,6 +96,7 @@ class FlightControlStack {
   ThrustAttitudeSetpoint thrust_attitude_;
   Vector3 rate_setpoint_ = Vector3::Zero();
   Vector3 torque_setpoint_ = Vector3::Zero();
+  AllocationResult allocation_;  // the rate loop's, kept: its rotor vector is reused
   ActuatorCommand command_;
   bool armed_ = false;
 };
