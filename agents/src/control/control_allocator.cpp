@@ -70,9 +70,12 @@ void ControlAllocator::allocate(const Vector3& torque, double thrust, Allocation
   const Eigen::Index rotor_count = matrix_.cols();
   RotorVector w = RotorVector::Constant(rotor_count, min_speed_squared_);
   if (torque.allFinite() && std::isfinite(thrust)) {
-    const RotorVector roll_pitch = inverse_ * Eigen::Vector4d(torque.x(), torque.y(), 0.0, 0.0);
-    const RotorVector collective = inverse_ * Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
-    const RotorVector yaw = inverse_ * Eigen::Vector4d(0.0, 0.0, torque.z(), 0.0);
+    // The pseudo-inverse's columns, scaled, rather than three full products
+    // with vectors that are mostly zeros: the zero terms add nothing (no FMA
+    // here), so each entry is the same sum of the same one or two products.
+    const RotorVector roll_pitch = inverse_.col(0) * torque.x() + inverse_.col(1) * torque.y();
+    const RotorVector collective = inverse_.col(3);
+    const RotorVector yaw = inverse_.col(2) * torque.z();
     const double low = min_speed_squared_;
     const double high = max_speed_squared_;
 
