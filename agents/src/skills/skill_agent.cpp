@@ -1,5 +1,7 @@
 #include "bondline/agents/skills/skill_agent.hpp"
 
+#include <optional>
+#include <string>
 #include <tuple>
 
 namespace bondline::skills {
@@ -12,6 +14,17 @@ ComputeWorker& plannerOf(AgentServices services,
   if (services.planner) return *services.planner;
   inline_planner = std::make_unique<InlineComputeWorker>(latency_s);
   return *inline_planner;
+}
+
+// Why the skill fails when the stack refused its setpoint(s); built only then
+// (a string per tick otherwise, for the rare refusal).
+std::string rejectionReason(std::optional<control::ControlCode> joint, std::optional<control::ControlCode> flight) {
+  std::string rejected;
+  if (joint) rejected = std::string("joint setpoint (") + control::toString(*joint) + ")";
+  if (flight) {
+    rejected += (rejected.empty() ? "" : " and ") + std::string("flight setpoint (") + control::toString(*flight) + ")";
+  }
+  return "the control stack rejected the skill's " + rejected + "; the vehicle kept the previous one";
 }
 
 }  // namespace
@@ -65,16 +78,17 @@ void SkillAgent::update(double time_s) {
     if (!perception_->idle()) perception_->deliver(time_s);
   }
 
-  last_tick_ = executor_.update(time_s, estimate_);
-  const flight::FlightCommand& command = last_tick_.command;
+  // A reference to the executor's tick: no copy of it here.
+  const SkillTick& tick = executor_.update(time_s, estimate_);
+  const flight::FlightCommand& command = tick.command;
   const bool armed_this_tick = command.armed && !stack_.armed();
   // A setpoint the stack refuses is never flown: it keeps the previous one,
   // the refusal is counted, and the skill that gave it fails (below).
-  std::string rejected;
+  std::optional<control::ControlCode> joint_refusal;
   if (command.joints) {
-    if (const auto joints = stack_.setJointSetpoint(*command.joints, last_tick_.joint_rates); !joints) {
+    if (const auto joints = stack_.setJointSetpoint(*command.joints, tick.joint_rates); !joints) {
       ++rejected_setpoints_.joint;
-      rejected = std::string("joint setpoint (") + control::toString(joints.code()) + ")";
+      joint_refusal = joints.code();
     }
   }
   stack_.freezeVelocityIntegralAlong(command.contact_normal);
@@ -87,23 +101,22 @@ void SkillAgent::update(double time_s) {
   } else if (!command.armed && stack_.armed()) {
     stack_.disarm();
   }
+  std::optional<control::ControlCode> flight_refusal;
   if (const auto flight = stack_.setFlightSetpoint(command.setpoint); !flight) {
     ++rejected_setpoints_.flight;
-    rejected += (rejected.empty() ? "" : " and ") + std::string("flight setpoint (") +
-                control::toString(flight.code()) + ")";
+    flight_refusal = flight.code();
     if (armed_this_tick) holdWhereItIs();
   }
-  if (!rejected.empty()) {
-    executor_.setpointRejected(
-        time_s, "the control stack rejected the skill's " + rejected + "; the vehicle kept the previous one",
-        stack_.flightSetpoint(), estimate_);
+  if (joint_refusal || flight_refusal) {
+    executor_.setpointRejected(time_s, rejectionReason(joint_refusal, flight_refusal), stack_.flightSetpoint(),
+                               estimate_);
   }
   // Assigned into the member, whose rotor vector keeps its storage: no allocation per tick.
   actuators_ = stack_.update(time_s, estimate_);
-  actuators_.spray_on = last_tick_.spray_on;
-  actuators_.camera_enabled = last_tick_.camera_enabled;
+  actuators_.spray_on = tick.spray_on;
+  actuators_.camera_enabled = tick.camera_enabled;
   // Once let go, the gripper stays open for the rest of the flight.
-  payload_released_ = payload_released_ || last_tick_.release_payload;
+  payload_released_ = payload_released_ || tick.release_payload;
   actuators_.release_payload = payload_released_;
   hardware_.write(actuators_);
 }

@@ -163,7 +163,7 @@ void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::
     // Only a flying vehicle needs the safe behaviour. Landed, or before the
     // first odometry, "hover where it is" would spin the rotors up on the pad
     // (or fly to the origin of an unknown pose): it stays idle instead.
-    if (last_command_.armed) {
+    if (tick_.command.armed) {
       skill_ = safeBehaviour(estimate);
     } else {
       skill_.reset();
@@ -190,31 +190,32 @@ void SkillExecutor::absorbForce(const ForceTorqueSample& sample, const control::
 
 void SkillExecutor::setpointRejected(double time_s, const std::string& reason, const control::FlightSetpoint& flown,
                                      const control::VehicleEstimate& estimate) {
-  last_command_.setpoint = flown;
+  kept_setpoint_ = flown;
   if (!active_ || active_->final_reported) return;  // the safe behaviour itself: the agent's counter shows it
   emit(*active_, SkillState::failed, time_s, SkillFailure::invalid_setpoint, reason);
   active_->final_reported = true;
   skill_ = safeBehaviour(estimate);
 }
 
-SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& estimate) {
+const SkillTick& SkillExecutor::update(double time_s, const control::VehicleEstimate& estimate) {
   if (pending_ && estimate.valid) startPending(estimate);
   if (!skill_) {
-    SkillTick idle;  // disarmed where it stands, the arm folded
-    if (vehicle_.arm) idle.command.joints = vehicle_.arm->home_pose;
-    last_command_ = idle.command;
-    return idle;
+    tick_ = SkillTick{};  // disarmed where it stands, the arm folded
+    if (vehicle_.arm) tick_.command.joints = vehicle_.arm->home_pose;
+    kept_setpoint_.reset();
+    return tick_;
   }
   if (session_) session_->absorbPose(estimate);
-  std::optional<control::FlightSetpoint> flown;
-  if (last_command_.armed) flown = last_command_.setpoint;
-  SkillTick tick = skill_->update(SkillInputs{time_s, estimate, flown});
-  last_command_ = tick.command;
+  const control::FlightSetpoint* flown = nullptr;
+  if (tick_.command.armed) flown = kept_setpoint_ ? &*kept_setpoint_ : &tick_.command.setpoint;
+  // `flown` may point into tick_: the skill has returned before tick_ is overwritten.
+  tick_ = skill_->update(SkillInputs{time_s, estimate, flown});
+  kept_setpoint_.reset();
   // The goal's equipment runs with its skill, and stops when the skill ends
   // (a hover that has held its time keeps hovering, not spraying).
   if (active_ && !active_->final_reported && skill_->phase() == SkillPhase::running) {
-    tick.camera_enabled = tick.camera_enabled || active_->camera_on;
-    tick.spray_on = tick.spray_on || active_->spray_on;
+    tick_.camera_enabled = tick_.camera_enabled || active_->camera_on;
+    tick_.spray_on = tick_.spray_on || active_->spray_on;
   }
   if (active_ && !active_->final_reported) {
     switch (skill_->phase()) {
@@ -235,7 +236,7 @@ SkillTick SkillExecutor::update(double time_s, const control::VehicleEstimate& e
         break;
     }
   }
-  return tick;
+  return tick_;
 }
 
 std::vector<SkillStatus> SkillExecutor::takeStatusUpdates() {

@@ -291,7 +291,7 @@ TEST(HoldSkill, GivenAnEstablishedContactWhenTheForceVanishesThenTheHoldFailsWit
     sample.time_s = time;
     sample.force_tool = Vector3(time < 0.5 ? 5.0 : 0.0, 0.0, 0.0);  // pressing, then nothing
     session.motion.absorbForce(sample, estimate);
-    hold.update(SkillInputs{time, estimate, std::nullopt});
+    hold.update(SkillInputs{time, estimate, nullptr});
     if (hold.phase() == SkillPhase::failed) failed_at = time;
   }
   ASSERT_GT(failed_at, 0.0);

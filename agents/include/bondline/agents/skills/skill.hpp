@@ -20,8 +20,9 @@ struct SkillInputs {
   // The setpoint the vehicle is flying now (the last tick's, while armed):
   // a skill that starts in the air holds or leaves from it, not from the
   // estimate, so handing over from one skill to the next is no step in the
-  // reference. None on the ground.
-  std::optional<control::FlightSetpoint> flown = std::nullopt;
+  // reference. Null on the ground. A pointer to the executor's copy, valid
+  // for the call: no 80-byte copy per tick.
+  const control::FlightSetpoint* flown = nullptr;
 };
 
 // What the agent writes this tick besides the flight setpoint.

@@ -60,7 +60,7 @@ class SkillAgent {
   bool ready() const { return estimate_.valid && battery_received_; }
 
   const control::VehicleEstimate& estimate() const { return estimate_; }
-  const SkillTick& lastTick() const { return last_tick_; }
+  const SkillTick& lastTick() const { return executor_.lastTick(); }
   const SkillExecutor& executor() const { return executor_; }
   const control::FlightControlStack& controlStack() const { return stack_; }
   const RejectedSetpoints& rejectedSetpoints() const { return rejected_setpoints_; }
@@ -73,7 +73,6 @@ class SkillAgent {
   SkillExecutor executor_;
   control::VehicleEstimate estimate_;
   BatterySample battery_;
-  SkillTick last_tick_;
   ActuatorCommand actuators_;
   std::unique_ptr<InlineComputeWorker> inline_perception_worker_;  // when no worker was given
   std::unique_ptr<perception::OffTickPerception> perception_;  // with a camera only

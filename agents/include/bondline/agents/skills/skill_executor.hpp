@@ -30,7 +30,8 @@ class SkillExecutor {
                 ComputeWorker& planner);
 
   void submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate);
-  SkillTick update(double time_s, const control::VehicleEstimate& estimate);
+  // This tick's, kept until the next update (lastTick()).
+  const SkillTick& update(double time_s, const control::VehicleEstimate& estimate);
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
   // The control stack rejected this tick's setpoint and flies `flown`, the
   // one it kept: a skill that commands what cannot be flown has failed. The
@@ -44,6 +45,8 @@ class SkillExecutor {
   // (at most `running_report_period_s` apart), then one final state.
   std::vector<SkillStatus> takeStatusUpdates();
 
+  // What the latest update returned (default before the first).
+  const SkillTick& lastTick() const { return tick_; }
   SkillKind activeKind() const { return active_ ? active_->kind : SkillKind::none; }
   std::uint64_t activeGoalId() const { return active_ ? active_->goal_id : 0; }
   // The running skill's own account of its timed part (a hold: the cure still to go).
@@ -82,7 +85,12 @@ class SkillExecutor {
   std::unique_ptr<Skill> skill_;
   std::optional<ActiveGoal> active_;
   std::optional<SkillGoal> pending_;  // accepted, waiting for a valid estimate
-  flight::FlightCommand last_command_;  // the last tick's: what the vehicle is flying
+  // The last tick's, the one place it is kept (the agent reads it here): its
+  // command is what the vehicle flies, unless the stack refused the setpoint.
+  SkillTick tick_;
+  // The setpoint the stack kept when it refused tick_'s (setpointRejected):
+  // what the vehicle flies until the next update.
+  std::optional<control::FlightSetpoint> kept_setpoint_;
   std::vector<SkillStatus> statuses_;
 };
 
