@@ -68,8 +68,7 @@ bool ThreadComputeWorker::ready(const ComputeTicket& ticket, double time_s) cons
   return ticket.state_ && ticket.state_->done.load() && time_s >= ticket.state_->due_s;
 }
 
-void ThreadComputeWorker::awaitDue(double time_s) {
-  if (time_s < earliest_due_s_.load()) return;  // nothing due yet: no lock
+void ThreadComputeWorker::awaitDueLocked(double time_s) {
   std::unique_lock lock(mutex_);
   finished_.wait(lock, [&] {
     return std::none_of(pending_.begin(), pending_.end(), [&](const auto& state) { return state->due_s <= time_s; });

@@ -6,15 +6,6 @@ namespace bondline {
 
 DurationHistogram::DurationHistogram(std::uint32_t range_us) : bins_(std::max<std::uint32_t>(range_us, 1) + 1, 0) {}
 
-void DurationHistogram::add(std::int64_t duration_ns) {
-  const std::int64_t clamped = std::max<std::int64_t>(duration_ns, 0);
-  const auto bin = std::min<std::size_t>(static_cast<std::size_t>(clamped / 1000), bins_.size() - 1);
-  ++bins_[bin];
-  ++count_;
-  max_ns_ = std::max(max_ns_, clamped);
-  sum_ns_ += static_cast<long double>(clamped);
-}
-
 double DurationHistogram::percentileMicroseconds(double fraction) const {
   if (count_ == 0) return 0.0;
   // The smallest bin whose cumulative count reaches the fraction; a bin of
@@ -37,7 +28,7 @@ DurationSummary DurationHistogram::summary() const {
   summary.p50_us = percentileMicroseconds(0.50);
   summary.p99_us = percentileMicroseconds(0.99);
   summary.max_us = static_cast<double>(max_ns_) / 1000.0;
-  summary.mean_us = static_cast<double>(sum_ns_ / static_cast<long double>(count_)) / 1000.0;
+  summary.mean_us = static_cast<double>(sum_ns_) / static_cast<double>(count_) / 1000.0;
   return summary;
 }
 

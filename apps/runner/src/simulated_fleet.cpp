@@ -98,6 +98,9 @@ SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, const bus::Bu
   }
   implementation_ = std::make_unique<Implementation>(scenario, domain);
   exchange_steps_ = std::max<std::int64_t>(1, std::llround(options_.exchange_period_s / scenario.world.step_s));
+  steps_to_exchange_ = exchange_steps_;
+  world_ = &implementation_->world;
+  for (const FleetMember& member : implementation_->members) agents_.push_back(member.agent.get());
 }
 
 SimulatedFleet::~SimulatedFleet() = default;
@@ -119,7 +122,8 @@ bool SimulatedFleet::step() {
     start = end;
   }
   self.world.step();
-  if (++step_count_ % exchange_steps_ != 0) return false;
+  if (--steps_to_exchange_ > 0) return false;
+  steps_to_exchange_ = exchange_steps_;
   const double now = self.world.timeSeconds();
   for (std::size_t i = 0; i < self.members.size(); ++i) {
     if (!options_.reload_sensor_when_landed) break;
@@ -145,13 +149,6 @@ bool SimulatedFleet::scriptsFinished() const {
                      [](const FleetMember& member) { return member.script && member.script->finished(); });
 }
 
-sim::World& SimulatedFleet::world() { return implementation_->world; }
-const sim::World& SimulatedFleet::world() const { return implementation_->world; }
-std::size_t SimulatedFleet::agentCount() const { return implementation_->members.size(); }
-skills::SkillAgent& SimulatedFleet::agent(std::size_t index) { return *implementation_->members.at(index).agent; }
-const skills::SkillAgent& SimulatedFleet::agent(std::size_t index) const {
-  return *implementation_->members.at(index).agent;
-}
 const skills::GoalSequence* SimulatedFleet::script(std::size_t index) const {
   const auto& script = implementation_->members.at(index).script;
   return script ? &*script : nullptr;

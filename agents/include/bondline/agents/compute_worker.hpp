@@ -74,11 +74,15 @@ class ThreadComputeWorker final : public ComputeWorker {
   [[nodiscard]] ComputeTicket start(double time_s, std::function<void()> job) override;
   [[nodiscard]] bool ready(const ComputeTicket& ticket, double time_s) const override;
   // Simulation only: returns once every job due at or before `time_s` is done.
-  void awaitDue(double time_s);
+  // The usual case, nothing due yet, is one atomic load here, no call.
+  void awaitDue(double time_s) {
+    if (time_s >= earliest_due_s_.load()) awaitDueLocked(time_s);
+  }
   std::uint64_t jobsStarted() const;
 
  private:
   void run();
+  void awaitDueLocked(double time_s);
   void refreshEarliestDue();  // under the lock
 
   std::optional<double> latency_s_;

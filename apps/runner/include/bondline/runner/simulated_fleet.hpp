@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bondline/core/duration_histogram.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
@@ -71,11 +72,12 @@ class SimulatedFleet {
   // Scripted: every sequence has ended. Bus: false (the orchestrator decides).
   bool scriptsFinished() const;
 
-  sim::World& world();
-  const sim::World& world() const;
-  std::size_t agentCount() const;
-  skills::SkillAgent& agent(std::size_t index);
-  const skills::SkillAgent& agent(std::size_t index) const;
+  // Inline: the run's observers call these for every vehicle after every step.
+  sim::World& world() { return *world_; }
+  const sim::World& world() const { return *world_; }
+  std::size_t agentCount() const { return agents_.size(); }
+  skills::SkillAgent& agent(std::size_t index) { return *agents_.at(index); }
+  const skills::SkillAgent& agent(std::size_t index) const { return *agents_.at(index); }
   // The agent's scripted sequence; null on the bus.
   const skills::GoalSequence* script(std::size_t index) const;
   // Wall time of each of the agent's control ticks so far.
@@ -88,8 +90,12 @@ class SimulatedFleet {
   SimulatedFleet(const ScenarioParameters& scenario, const bus::BusDomain* domain, SimulatedFleetOptions options);
   std::unique_ptr<Implementation> implementation_;
   SimulatedFleetOptions options_;
+  // Owned by implementation_, reachable without it for the inline accessors.
+  sim::World* world_ = nullptr;
+  std::vector<skills::SkillAgent*> agents_;
   std::int64_t exchange_steps_ = 1;
-  std::int64_t step_count_ = 0;
+  // Counts down to the next exchange: a compare per step, not a 64-bit division.
+  std::int64_t steps_to_exchange_ = 1;
 };
 
 }  // namespace bondline::runner
