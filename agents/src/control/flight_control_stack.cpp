@@ -62,22 +62,6 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
   if (vehicle.arm) joint_setpoint_ = vehicle.arm->home_pose;
 }
 
-Status<ControlCode> FlightControlStack::setFlightSetpoint(const FlightSetpoint& setpoint) {
-  if (!setpoint.translation.position.allFinite() || !setpoint.translation.velocity.allFinite() ||
-      !setpoint.translation.acceleration.allFinite() || !std::isfinite(setpoint.yaw)) {
-    return failure(ControlCode::non_finite_input);
-  }
-  setpoint_ = setpoint;
-  return {};
-}
-
-Status<ControlCode> FlightControlStack::setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities) {
-  if (!joint_positions.allFinite() || !joint_velocities.allFinite()) return failure(ControlCode::non_finite_input);
-  joint_setpoint_ = joint_positions;
-  joint_velocity_setpoint_ = joint_velocities;
-  return {};
-}
-
 void FlightControlStack::arm() { armed_ = true; }
 
 void FlightControlStack::disarm() {

@@ -65,7 +65,8 @@ Result<Vector3, ControlCode> VelocityController::update(const Vector3& velocity,
   return limited;
 }
 
-void VelocityController::freezeIntegralAlong(const Vector3& direction) {
+void VelocityController::setFrozenDirection(const Vector3& direction) {
+  frozen_input_ = direction;
   frozen_direction_ = direction.allFinite() && direction.norm() > 1e-9 ? Vector3(direction.normalized()) : Vector3::Zero();
 }
 

@@ -3,6 +3,7 @@
 // the vehicle's clock: position and velocity (100 Hz) -> thrust and attitude ->
 // attitude (250 Hz) -> body rates (500 Hz) -> allocation -> rotor speeds, plus
 // the arm's joint servos. Time comes in as an argument; the stack never reads a clock.
+#include <cmath>
 #include <optional>
 
 #include "bondline/agents/control/attitude_controller.hpp"
@@ -56,9 +57,23 @@ class FlightControlStack {
 
   // Non-finite setpoints are rejected (non_finite_input) and the previous one
   // is kept: the caller decides what a rejection means for its task.
-  Status<ControlCode> setFlightSetpoint(const FlightSetpoint& setpoint);
+  // Inline, as the two setters below: the agent calls them every tick, and
+  // the call and the Status it returned through memory cost more than the checks.
+  Status<ControlCode> setFlightSetpoint(const FlightSetpoint& setpoint) {
+    if (!setpoint.translation.position.allFinite() || !setpoint.translation.velocity.allFinite() ||
+        !setpoint.translation.acceleration.allFinite() || !std::isfinite(setpoint.yaw)) {
+      return failure(ControlCode::non_finite_input);
+    }
+    setpoint_ = setpoint;
+    return {};
+  }
   // Velocities: the reference's joint rates when following a joint trajectory.
-  Status<ControlCode> setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities = Vector3::Zero());
+  Status<ControlCode> setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities = Vector3::Zero()) {
+    if (!joint_positions.allFinite() || !joint_velocities.allFinite()) return failure(ControlCode::non_finite_input);
+    joint_setpoint_ = joint_positions;
+    joint_velocity_setpoint_ = joint_velocities;
+    return {};
+  }
   void freezeVelocityIntegralAlong(const Vector3& direction) { velocity_controller_.freezeIntegralAlong(direction); }
   void arm();
   void disarm();  // rotors stop; joint servos keep holding

@@ -1,6 +1,8 @@
 #pragma once
 // Outer loops of the PX4-style cascade: position error to a velocity setpoint,
 // then velocity error (PID) to an acceleration setpoint. World frame throughout.
+#include <cstring>
+
 #include "bondline/agents/control/control_status.hpp"
 #include "bondline/agents/control/controller_parameters.hpp"
 
@@ -38,11 +40,18 @@ class VelocityController {
   // In contact the surface holds the vehicle back along its normal: a position
   // error there is the force, not a disturbance, and integrating it would push
   // ever harder. Zero direction: integrate on every axis (the default).
-  void freezeIntegralAlong(const Vector3& direction);
+  // The agent sets it every tick, nearly always to the last value (zero in
+  // free flight): the same bits give the same direction, so only a change is
+  // validated and normalised again.
+  void freezeIntegralAlong(const Vector3& direction) {
+    if (std::memcmp(direction.data(), frozen_input_.data(), sizeof(double) * 3) != 0) setFrozenDirection(direction);
+  }
 
  private:
   PositionControlParameters parameters_;
   Vector3 integral_ = Vector3::Zero();
+  void setFrozenDirection(const Vector3& direction);
+  Vector3 frozen_input_ = Vector3::Zero();  // what freezeIntegralAlong was last given
   Vector3 frozen_direction_ = Vector3::Zero();
   Vector3 previous_error_ = Vector3::Zero();
   Vector3 filtered_error_rate_ = Vector3::Zero();
