@@ -113,6 +113,8 @@ class RunObservers {
           std::make_unique<TelemetryWriter>(options.output_directory + "/" + name, setup.vehicle, tool_weight));
       files.push_back(name);
     }
+    observe_every_step_ = std::any_of(contact_.begin(), contact_.end(), [](const auto& c) { return c != nullptr; }) ||
+                          std::any_of(detection_.begin(), detection_.end(), [](const auto& d) { return d != nullptr; });
   }
 
   // After every world step: the contact and detection statistics; at the
@@ -120,7 +122,8 @@ class RunObservers {
   void afterStep() {
     sim::World& world = fleet_.world();
     const double now = world.timeSeconds();
-    for (std::size_t i = 0; i < fleet_.agentCount(); ++i) {
+    // A route flight has no statistics per step: one test, not a pass over the vehicles.
+    for (std::size_t i = 0; observe_every_step_ && i < fleet_.agentCount(); ++i) {
       const skills::SkillAgent& agent = fleet_.agent(i);
       if (contact_[i]) contact_[i]->observe(now, world.vehicle(i).truth(), agent);
       if (detection_[i]) {
@@ -214,6 +217,7 @@ class RunObservers {
   std::vector<std::unique_ptr<TelemetryWriter>> telemetry_;
   std::int64_t telemetry_period_ns_;
   std::int64_t next_telemetry_ns_ = 0;
+  bool observe_every_step_ = false;  // some vehicle has contact or detection statistics
 };
 
 }  // namespace
