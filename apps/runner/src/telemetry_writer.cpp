@@ -1,9 +1,7 @@
 #include "telemetry_writer.hpp"
 
 #include <array>
-#include <bit>
 #include <charconv>
-#include <cstring>
 
 #include "pressing_force.hpp"
 
@@ -37,13 +35,16 @@ namespace {
 // One CSV line built with std::to_chars, which the standard defines to give
 // exactly what printf gives for the same precision and style ("%.5f", "%.4g"),
 // at a fraction of glibc printf's cost (printf was ~7 % of a fly run).
-// A floating-point column whose double has the bits it had in the previous
-// row copies that row's text instead of formatting it again (FormattedField).
 class CsvLine {
  public:
-  explicit CsvLine(std::vector<FormattedField>& previous_row) : previous_row_(previous_row) {}
-  void fixed(double value, int precision) { floating(value, precision, false); }
-  void general(double value, int precision) { floating(value, precision, true); }
+  void fixed(double value, int precision) {
+    separate();
+    end_ = std::to_chars(end_, limit(), value, std::chars_format::fixed, precision).ptr;
+  }
+  void general(double value, int precision) {
+    separate();
+    end_ = std::to_chars(end_, limit(), value, std::chars_format::general, precision).ptr;
+  }
   void integer(int value) {
     separate();
     end_ = std::to_chars(end_, limit(), value).ptr;
@@ -64,39 +65,12 @@ class CsvLine {
   void separate() {
     if (end_ != buffer_.data()) *end_++ = ',';
   }
-  void floating(double value, int precision, bool general) {
-    separate();
-    if (column_ == previous_row_.size()) previous_row_.emplace_back();
-    FormattedField& previous = previous_row_[column_++];
-    const auto bits = std::bit_cast<std::uint64_t>(value);
-    if (previous.precision == precision && previous.general == general && previous.bits == bits &&
-        previous.length < limit() - end_) {
-      std::memcpy(end_, previous.text.data(), previous.length);
-      end_ += previous.length;
-      return;
-    }
-    char* const start = end_;
-    end_ = std::to_chars(end_, limit(), value, general ? std::chars_format::general : std::chars_format::fixed, precision)
-               .ptr;
-    const auto length = static_cast<std::size_t>(end_ - start);
-    if (length > previous.text.size()) {
-      previous.precision = -1;  // too long to keep: formatted every time
-      return;
-    }
-    previous.bits = bits;
-    previous.precision = precision;
-    previous.general = general;
-    previous.length = static_cast<std::uint8_t>(length);
-    std::memcpy(previous.text.data(), start, length);
-  }
   // A field is at most ~330 characters (a huge fixed-point double); a line
   // never comes near this, and to_chars stops at the limit rather than overrun.
   char* limit() { return buffer_.data() + buffer_.size() - 1; }
   // Not zeroed: only what was written, up to end_, is ever read (zeroing was 8 KiB per row).
   std::array<char, 8192> buffer_;
   char* end_ = buffer_.data();
-  std::vector<FormattedField>& previous_row_;
-  std::size_t column_ = 0;  // floating-point columns so far in this row
 };
 
 }  // namespace
@@ -108,7 +82,7 @@ void TelemetryWriter::write(double time_s, const std::string& phase, const skill
   const flight::FlightCommand& command = agent.lastTick().command;
   const auto& setpoint = command.setpoint;
   const Vector3& v = truth.linear_velocity;
-  CsvLine line(previous_row_);
+  CsvLine line;
   line.fixed(time_s, 3);
   line.text(phase.c_str());
   line.integer(command.tracking ? 1 : 0);

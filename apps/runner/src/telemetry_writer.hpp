@@ -4,29 +4,13 @@
 // joints and the wrist sensor; a manipulator's contact columns (force
 // reference, the agent's filtered force, the true pressing force, kappa,
 // contact); a sprayer's nozzle.
-#include <array>
-#include <cstdint>
 #include <cstdio>
 #include <string>
-#include <vector>
 
 #include "bondline/agents/skills/skill_agent.hpp"
 #include "bondline/sim/simulated_vehicle.hpp"
 
 namespace bondline::runner {
-
-// The text a floating-point column was given in the previous row, for the
-// double with these bits in this format: the same bits format to the same
-// text, and about a third of the columns repeat from row to row (zero
-// forces, held setpoints, a full battery), where formatting was most of a
-// row's cost.
-struct FormattedField {
-  std::uint64_t bits = 0;
-  int precision = -1;  // -1: nothing kept
-  bool general = false;
-  std::uint8_t length = 0;
-  std::array<char, 30> text{};
-};
 
 class TelemetryWriter {
  public:
@@ -43,7 +27,6 @@ class TelemetryWriter {
   bool has_arm_;
   bool has_sprayer_;
   double tool_weight_n_;
-  std::vector<FormattedField> previous_row_;  // one per floating-point column, in order
 };
 
 }  // namespace bondline::runner
