@@ -35,9 +35,13 @@ void BondMonitor::update(const BondInputs& inputs, double dt) {
   if (inputs.in_contact) record_.painted_fraction = inputs.painted_fraction;
   if (record_.state == BondState::none) {
     if (!over_paint) {
-      if (inputs.in_contact) {
-        record_.reason = "contact face " + std::to_string(static_cast<int>(100.0 * inputs.painted_fraction)) +
-                         " % over paint, needs " + std::to_string(static_cast<int>(100.0 * parameters_.required_overlap)) + " %";
+      // Rebuilt only when its figure changes: in contact off the paint this
+      // ran at every physics step (two to_string and four appends).
+      const int painted_percent = static_cast<int>(100.0 * inputs.painted_fraction);
+      if (inputs.in_contact && (painted_percent != reason_percent_ || record_.reason.empty())) {
+        record_.reason = "contact face " + std::to_string(painted_percent) + " % over paint, needs " +
+                         std::to_string(static_cast<int>(100.0 * parameters_.required_overlap)) + " %";
+        reason_percent_ = painted_percent;
       }
       return;
     }

@@ -45,6 +45,7 @@ class BondMonitor {
   void failWith(std::string reason);
   BondParameters parameters_;
   BondRecord record_;
+  int reason_percent_ = -1;  // the painted percentage record_.reason was last written for (state none)
 };
 
 }  // namespace bondline::sim
