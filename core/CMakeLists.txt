@@ -7,6 +7,7 @@ add_library(bondline_core
   src/vehicle_parameters.cpp
   src/world_parameters.cpp
   src/clock.cpp
+  src/tick_stopwatch.cpp
   src/arm_kinematics.cpp
   src/mission_messages.cpp
   src/mission_spec.cpp

@@ -21,7 +21,7 @@ endfunction()
 
 # core/
 bondline_test(core_tests
-  SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp
+  SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/tick_stopwatch_test.cpp
           core/mission_spec_test.cpp core/result_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 # sim/

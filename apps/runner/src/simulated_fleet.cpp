@@ -1,7 +1,6 @@
 #include "bondline/runner/simulated_fleet.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -11,6 +10,7 @@
 #include "bondline/agents/compute_worker.hpp"
 #include "bondline/agents/skills/goal_sequence.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/core/tick_stopwatch.hpp"
 #include "bondline/bus/agent_bus_link.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
 #include "bondline/sim/world.hpp"
@@ -81,6 +81,7 @@ struct SimulatedFleet::Implementation {
   // The model-in-the-loop copies the approach skill rehearses on.
   const sim::SimulatedVehicleCopyFactory copies;
   std::vector<FleetMember> members;
+  TickStopwatch stopwatch;  // times the agents' ticks
 };
 
 SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, ScriptedAgents, SimulatedFleetOptions options)
@@ -113,12 +114,12 @@ bool SimulatedFleet::step() {
     member.planner->awaitDue(time_s);
     if (member.perceiver) member.perceiver->awaitDue(time_s);
   }
-  // One clock reading ends a tick and starts the next agent's.
-  auto start = std::chrono::steady_clock::now();
+  // One stamp ends a tick and starts the next agent's.
+  std::uint64_t start = self.stopwatch.stamp();
   for (FleetMember& member : self.members) {
     member.agent->update(time_s);
-    const auto end = std::chrono::steady_clock::now();
-    member.ticks.add(std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count());
+    const std::uint64_t end = self.stopwatch.stamp();
+    member.ticks.add(self.stopwatch.nanoseconds(start, end));
     start = end;
   }
   self.world.step();
