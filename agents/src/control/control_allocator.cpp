@@ -61,12 +61,21 @@ double ControlAllocator::maxThrust() const { return matrix_.row(3).sum() * max_s
 
 AllocationResult ControlAllocator::allocate(const Vector3& torque, double thrust) const {
   AllocationResult result;
+  allocate(torque, thrust, result);
+  return result;
+}
+
+void ControlAllocator::allocate(const Vector3& torque, double thrust, AllocationResult& result) const {
+  result.saturated = false;
   const Eigen::Index rotor_count = matrix_.cols();
   RotorVector w = RotorVector::Constant(rotor_count, min_speed_squared_);
   if (torque.allFinite() && std::isfinite(thrust)) {
-    const RotorVector roll_pitch = inverse_ * Eigen::Vector4d(torque.x(), torque.y(), 0.0, 0.0);
-    const RotorVector collective = inverse_ * Eigen::Vector4d(0.0, 0.0, 0.0, 1.0);
-    const RotorVector yaw = inverse_ * Eigen::Vector4d(0.0, 0.0, torque.z(), 0.0);
+    // The pseudo-inverse's columns, scaled, rather than three full products
+    // with vectors that are mostly zeros: the zero terms add nothing (no FMA
+    // here), so each entry is the same sum of the same one or two products.
+    const RotorVector roll_pitch = inverse_.col(0) * torque.x() + inverse_.col(1) * torque.y();
+    const RotorVector collective = inverse_.col(3);
+    const RotorVector yaw = inverse_.col(2) * torque.z();
     const double low = min_speed_squared_;
     const double high = max_speed_squared_;
 
@@ -110,7 +119,6 @@ AllocationResult ControlAllocator::allocate(const Vector3& torque, double thrust
   result.rotor_speeds.resize(static_cast<std::size_t>(rotor_count));
   for (Eigen::Index i = 0; i < rotor_count; ++i) result.rotor_speeds[static_cast<std::size_t>(i)] = std::sqrt(w[i]);
   result.achieved = matrix_ * w;
-  return result;
 }
 
 }  // namespace bondline::control

@@ -62,22 +62,6 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
   if (vehicle.arm) joint_setpoint_ = vehicle.arm->home_pose;
 }
 
-Status<ControlCode> FlightControlStack::setFlightSetpoint(const FlightSetpoint& setpoint) {
-  if (!setpoint.translation.position.allFinite() || !setpoint.translation.velocity.allFinite() ||
-      !setpoint.translation.acceleration.allFinite() || !std::isfinite(setpoint.yaw)) {
-    return failure(ControlCode::non_finite_input);
-  }
-  setpoint_ = setpoint;
-  return {};
-}
-
-Status<ControlCode> FlightControlStack::setJointSetpoint(const Vector3& joint_positions, const Vector3& joint_velocities) {
-  if (!joint_positions.allFinite() || !joint_velocities.allFinite()) return failure(ControlCode::non_finite_input);
-  joint_setpoint_ = joint_positions;
-  joint_velocity_setpoint_ = joint_velocities;
-  return {};
-}
-
 void FlightControlStack::arm() { armed_ = true; }
 
 void FlightControlStack::disarm() {
@@ -125,8 +109,8 @@ const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEs
   if (rate_schedule_.due(time_s, dt)) {
     const auto torque = rate_controller_.update(estimate.angular_velocity, rate_setpoint_, dt);
     if (torque.ok()) torque_setpoint_ = torque.value();
-    const AllocationResult allocation = allocator_.allocate(torque_setpoint_, thrust_attitude_.thrust);
-    command_.rotor_speeds = allocation.rotor_speeds;
+    allocator_.allocate(torque_setpoint_, thrust_attitude_.thrust, allocation_);
+    command_.rotor_speeds = allocation_.rotor_speeds;  // same size: a copy, no allocation
   }
   return command_;
 }

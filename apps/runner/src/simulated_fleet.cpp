@@ -1,7 +1,6 @@
 #include "bondline/runner/simulated_fleet.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -11,6 +10,7 @@
 #include "bondline/agents/compute_worker.hpp"
 #include "bondline/agents/skills/goal_sequence.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/core/tick_stopwatch.hpp"
 #include "bondline/bus/agent_bus_link.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
 #include "bondline/sim/world.hpp"
@@ -81,6 +81,7 @@ struct SimulatedFleet::Implementation {
   // The model-in-the-loop copies the approach skill rehearses on.
   const sim::SimulatedVehicleCopyFactory copies;
   std::vector<FleetMember> members;
+  TickStopwatch stopwatch;  // times the agents' ticks
 };
 
 SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, ScriptedAgents, SimulatedFleetOptions options)
@@ -98,6 +99,9 @@ SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, const bus::Bu
   }
   implementation_ = std::make_unique<Implementation>(scenario, domain);
   exchange_steps_ = std::max<std::int64_t>(1, std::llround(options_.exchange_period_s / scenario.world.step_s));
+  steps_to_exchange_ = exchange_steps_;
+  world_ = &implementation_->world;
+  for (const FleetMember& member : implementation_->members) agents_.push_back(member.agent.get());
 }
 
 SimulatedFleet::~SimulatedFleet() = default;
@@ -110,16 +114,17 @@ bool SimulatedFleet::step() {
     member.planner->awaitDue(time_s);
     if (member.perceiver) member.perceiver->awaitDue(time_s);
   }
-  // One clock reading ends a tick and starts the next agent's.
-  auto start = std::chrono::steady_clock::now();
+  // One stamp ends a tick and starts the next agent's.
+  std::uint64_t start = self.stopwatch.stamp();
   for (FleetMember& member : self.members) {
     member.agent->update(time_s);
-    const auto end = std::chrono::steady_clock::now();
-    member.ticks.add(std::chrono::duration_cast<std::chrono::nanoseconds>(end - start).count());
+    const std::uint64_t end = self.stopwatch.stamp();
+    member.ticks.add(self.stopwatch.nanoseconds(start, end));
     start = end;
   }
   self.world.step();
-  if (++step_count_ % exchange_steps_ != 0) return false;
+  if (--steps_to_exchange_ > 0) return false;
+  steps_to_exchange_ = exchange_steps_;
   const double now = self.world.timeSeconds();
   for (std::size_t i = 0; i < self.members.size(); ++i) {
     if (!options_.reload_sensor_when_landed) break;
@@ -145,13 +150,6 @@ bool SimulatedFleet::scriptsFinished() const {
                      [](const FleetMember& member) { return member.script && member.script->finished(); });
 }
 
-sim::World& SimulatedFleet::world() { return implementation_->world; }
-const sim::World& SimulatedFleet::world() const { return implementation_->world; }
-std::size_t SimulatedFleet::agentCount() const { return implementation_->members.size(); }
-skills::SkillAgent& SimulatedFleet::agent(std::size_t index) { return *implementation_->members.at(index).agent; }
-const skills::SkillAgent& SimulatedFleet::agent(std::size_t index) const {
-  return *implementation_->members.at(index).agent;
-}
 const skills::GoalSequence* SimulatedFleet::script(std::size_t index) const {
   const auto& script = implementation_->members.at(index).script;
   return script ? &*script : nullptr;

@@ -68,7 +68,8 @@ class CsvLine {
   // A field is at most ~330 characters (a huge fixed-point double); a line
   // never comes near this, and to_chars stops at the limit rather than overrun.
   char* limit() { return buffer_.data() + buffer_.size() - 1; }
-  std::array<char, 8192> buffer_{};
+  // Not zeroed: only what was written, up to end_, is ever read (zeroing was 8 KiB per row).
+  std::array<char, 8192> buffer_;
   char* end_ = buffer_.data();
 };
 
