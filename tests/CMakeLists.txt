@@ -88,13 +88,13 @@ bondline_test(behaviors_tests
 # orchestrator/ (issue 13): the mission desk (the typed mission service over a
 # real orchestrator and journal, without HTTP) and the SQLite journal.
 bondline_test(orchestrator_tests
-  SOURCES support/scripted_vehicle_link.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
+  SOURCES support/scripted_vehicle_link.cpp support/desk_rig.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
   LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # api/ (issue 7): HTTP API on real loopback sockets against the in-memory fake,
 # and the service over a real orchestrator and journal.
 bondline_test(api_tests
   SOURCES support/fake_mission_service.cpp support/api_test_support.cpp support/scripted_vehicle_link.cpp
-          api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
+          support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
           api/orchestrator_mission_service_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # apps/scenario

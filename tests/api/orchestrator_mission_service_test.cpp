@@ -12,8 +12,7 @@
 #include "support/api_test_support.hpp"
 #include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
-#include "bondline/orchestrator/journal_resume.hpp"
-#include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/desk_rig.hpp"
 #include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
 
@@ -26,62 +25,29 @@ using api::ServiceStatus;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-const Vector3 kTarget(6.0, 0.0, 3.0);
+const Vector3 kTarget = kDeskRigTarget;
 
 json request(double cure_s = 20.0) {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", cure_s}, {"worklife_s", 300.0}, {"sensor", "strain"}};
 }
 
-// Journal, scripted agents, journaling link, orchestrator and service, stepped
-// every 0.1 s. A restart passes the agents that kept running and the time.
-struct Harness {
+// The desk rig with the HTTP side's service on top, read through its views.
+struct Harness : DeskRig {
   explicit Harness(const std::string& journal_path, bool reconcile = false, ScriptedVehicleLink* running_agents = nullptr,
                    double start_s = 0.0)
-      : own_agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX()),
-        scripted(running_agents ? *running_agents : own_agents),
-        now(start_s) {
-    auto opened = orchestrator::Journal::open(journal_path);
-    if (!opened) throw std::runtime_error(opened.message());
-    journal = std::move(opened.value());
-    link = std::make_unique<orchestrator::JournalingVehicleLink>(scripted, *journal);
-    orchestrator = std::make_unique<orchestrator::Orchestrator>(*link, behaviors::MissionPolicy{},
-                                                                journal->lastGoalId() + 1);
-    if (reconcile) {
-      // Hear from the fleet first, then keep what the agents still run.
-      scripted.setTime(now);
-      if (const auto updated = orchestrator->update(now); !updated) throw std::runtime_error(updated.message());
-      auto resumed = orchestrator::resumeFromJournal(*orchestrator, *journal, {}, now);
-      if (!resumed) throw std::runtime_error(resumed.message());
-      if (!resumed.value().warnings.empty()) throw std::runtime_error(resumed.value().warnings.front());
-      interrupted = resumed.value().interrupted;
-      reattached = resumed.value().reattached;
-    }
-    orchestrator::MissionDeskOptions desk_options;
-    desk_options.presenter = &api::missionPresenter();
-    auto made = orchestrator::MissionDesk::create(*orchestrator, *journal, desk_options);
-    if (!made) throw std::runtime_error(made.message());
-    desk = std::move(made.value());
+      : DeskRig(journal_path, reconcile, running_agents, start_s, presenting()) {
     api::OrchestratorServiceOptions options;
     options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator"};
     auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());
   }
+  static orchestrator::MissionDeskOptions presenting() {
+    orchestrator::MissionDeskOptions desk_options;
+    desk_options.presenter = &api::missionPresenter();
+    return desk_options;
+  }
 
-  void step() {
-    now += 0.1;
-    scripted.setTime(now);
-    link->setTime(now);
-    if (const auto stepped = desk->step(now); !stepped) throw std::runtime_error(stepped.message());
-  }
-  bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
-    const double end = now + max_s;
-    while (now < end) {
-      step();
-      if (done()) return true;
-    }
-    return false;
-  }
   json view(const std::string& id) { return service->get(id).bodyJson(); }
   std::string state(const std::string& id) { return view(id).value("state", ""); }
   bool reaches(const std::string& id, const std::string& path, double max_s = 600.0) {
@@ -91,16 +57,7 @@ struct Harness {
     return service->events(mission_id, 0, SIZE_MAX).events;
   }
 
-  ScriptedVehicleLink own_agents;
-  ScriptedVehicleLink& scripted;
-  std::unique_ptr<orchestrator::Journal> journal;
-  std::unique_ptr<orchestrator::JournalingVehicleLink> link;
-  std::unique_ptr<orchestrator::Orchestrator> orchestrator;
-  std::unique_ptr<orchestrator::MissionDesk> desk;
   std::unique_ptr<api::OrchestratorMissionService> service;
-  std::vector<std::string> interrupted;
-  std::vector<std::string> reattached;
-  double now = 0.0;
 };
 
 class OrchestratorServiceTest : public ::testing::Test {
@@ -155,7 +112,7 @@ TEST_F(OrchestratorServiceTest, SubmittedMissionRunsToTheEndWithEveryEventJourna
   EXPECT_EQ(mission->snapshot["format"], "bondline.sensor_mount_mission/1");
   EXPECT_EQ(mission->request["site"]["name"], "pier-wall");
   EXPECT_TRUE(harness.service->events("m-1", events.back().id, 10).complete);
-  EXPECT_EQ(harness.journal->lastGoalId(), harness.scripted.received.back().goal_id);
+  EXPECT_EQ(harness.journal->lastGoalId(), harness.agents.received.back().goal_id);
 }
 
 TEST_F(OrchestratorServiceTest, PauseInTheCureHoldsAndResumeReturnsToTheExactStep) {
@@ -272,8 +229,8 @@ TEST_F(OrchestratorServiceTest, RestartShowsEverythingAgainAndMarksTheMissionInF
   ASSERT_EQ(third.status, ServiceStatus::created);
   EXPECT_EQ(third.body["id"], "m-3");
   EXPECT_GT(restarted.events().back().id, last_event + 1);
-  ASSERT_TRUE(restarted.runUntil([&] { return !restarted.scripted.received.empty(); }, 30.0));
-  EXPECT_GT(restarted.scripted.received.front().goal_id, last_goal);
+  ASSERT_TRUE(restarted.runUntil([&] { return !restarted.agents.received.empty(); }, 30.0));
+  EXPECT_GT(restarted.agents.received.front().goal_id, last_goal);
 }
 
 TEST_F(OrchestratorServiceTest, RestartReattachesAMissionWhoseAgentsStillRunItsGoals) {

@@ -10,8 +10,7 @@
 
 #include <filesystem>
 
-#include "bondline/orchestrator/journal_resume.hpp"
-#include "bondline/orchestrator/journaling_vehicle_link.hpp"
+#include "support/desk_rig.hpp"
 #include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
 
@@ -28,7 +27,7 @@ using orchestrator::DeskCode;
 using orchestrator::MissionEventType;
 namespace fs = std::filesystem;
 
-const Vector3 kTarget(6.0, 0.0, 3.0);
+const Vector3 kTarget = kDeskRigTarget;
 
 MissionSpec mission(const std::string& id = {}, double cure_s = 20.0) {
   MissionSpec spec;
@@ -44,47 +43,9 @@ MissionSpec mission(const std::string& id = {}, double cure_s = 20.0) {
   return spec;
 }
 
-// Journal, scripted agents, journaling link, orchestrator and desk, stepped
-// every 0.1 s. A reload keeps the agents that kept running and the time.
-struct DeskHarness {
-  explicit DeskHarness(const std::string& journal_path, bool reconcile = false, ScriptedVehicleLink* running = nullptr,
-                       double start_s = 0.0)
-      : own_agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX()),
-        agents(running ? *running : own_agents),
-        now(start_s) {
-    auto opened = orchestrator::Journal::open(journal_path);
-    if (!opened) throw std::runtime_error(opened.message());
-    journal = std::move(opened.value());
-    link = std::make_unique<orchestrator::JournalingVehicleLink>(agents, *journal);
-    orchestrator = std::make_unique<orchestrator::Orchestrator>(*link, behaviors::MissionPolicy{},
-                                                                journal->lastGoalId() + 1);
-    if (reconcile) {
-      // Hear from the fleet first, then keep what the agents still run.
-      agents.setTime(now);
-      if (const auto updated = orchestrator->update(now); !updated) throw std::runtime_error(updated.message());
-      auto resumed = orchestrator::resumeFromJournal(*orchestrator, *journal, {}, now);
-      if (!resumed) throw std::runtime_error(resumed.message());
-      if (!resumed.value().warnings.empty()) throw std::runtime_error(resumed.value().warnings.front());
-    }
-    auto made = orchestrator::MissionDesk::create(*orchestrator, *journal, orchestrator::MissionDeskOptions{});
-    if (!made) throw std::runtime_error(made.message());
-    desk = std::move(made.value());
-  }
-
-  void step() {
-    now += 0.1;
-    agents.setTime(now);
-    link->setTime(now);
-    if (const auto stepped = desk->step(now); !stepped) throw std::runtime_error(stepped.message());
-  }
-  bool runUntil(const std::function<bool()>& done, double max_s = 600.0) {
-    const double end = now + max_s;
-    while (now < end) {
-      step();
-      if (done()) return true;
-    }
-    return false;
-  }
+// The desk rig with the typed views the desk tests read.
+struct DeskHarness : DeskRig {
+  using DeskRig::DeskRig;
   MissionStatePath state(const std::string& id) const { return desk->record(id)->report.state_path; }
   bool reaches(const std::string& id, MissionStatePath path, double max_s = 600.0) {
     return runUntil([&] { return state(id) == path; }, max_s);
@@ -92,14 +53,6 @@ struct DeskHarness {
   std::vector<orchestrator::MissionLogEvent> events(const std::string& mission_id = {}) const {
     return desk->events(mission_id, 0, SIZE_MAX).events;
   }
-
-  ScriptedVehicleLink own_agents;
-  ScriptedVehicleLink& agents;
-  std::unique_ptr<orchestrator::Journal> journal;
-  std::unique_ptr<orchestrator::JournalingVehicleLink> link;
-  std::unique_ptr<orchestrator::Orchestrator> orchestrator;
-  std::unique_ptr<orchestrator::MissionDesk> desk;
-  double now = 0.0;
 };
 
 // Holds SQLite's write lock on the journal from a second connection, as a
