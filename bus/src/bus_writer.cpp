@@ -21,7 +21,13 @@ struct BusWriter<Message>::Implementation {
       vehicle_id.copy(key.vehicle_id, sizeof(key.vehicle_id) - 1);
       (void)dds_dispose(writer->entity, &key);
     }
+    // A reliable writer deleted at once (the process exiting) may take its
+    // disposes with it: let the readers acknowledge them first, for a bounded
+    // time (a best-effort writer returns at once).
+    if (!written_vehicle_ids.empty()) (void)dds_wait_for_acks(writer->entity, kDisposeAckTimeout);
   }
+
+  static constexpr dds_duration_t kDisposeAckTimeout = DDS_MSECS(300);
 
   std::shared_ptr<detail::EntityNode> topic;
   std::shared_ptr<detail::EntityNode> writer;

@@ -26,7 +26,8 @@ const char* vehicleHealthName(VehicleHealth health) {
   return "unknown";
 }
 
-VehicleHealthMonitor::VehicleHealthMonitor(const BusParticipant& participant) : reader_(participant) {}
+VehicleHealthMonitor::VehicleHealthMonitor(const BusParticipant& participant)
+    : reader_(participant), status_reader_(participant) {}
 
 Result<HealthUpdate, BusCode> VehicleHealthMonitor::update(double now_s) {
   if (!std::isfinite(now_s)) return failure(BusCode::invalid_time, "vehicle health: the time is not finite");
@@ -35,12 +36,20 @@ Result<HealthUpdate, BusCode> VehicleHealthMonitor::update(double now_s) {
   // last one per vehicle decides; a state taken together with a lost instance
   // (the writer died right after it) still counts as the last state.
   for (ReceivedSample<VehicleStateMessage>& sample : reader_.takeSamples()) {
-    apply(sample.vehicle_id, healthOf(sample.instance_state), now_s, result);
+    const VehicleHealth health = healthOf(sample.instance_state);
+    // The state's "no writers" after a departure is the same clean exit, seen
+    // again once the lease ran out (its dispose was lost on the way).
+    const auto known = records_.find(sample.vehicle_id);
+    const bool departed = known != records_.end() && known->second.health == VehicleHealth::departed;
+    if (!(departed && health == VehicleHealth::lost)) apply(sample.vehicle_id, health, now_s, result);
     if (sample.message) {
       VehicleHealthRecord& record = records_.at(sample.vehicle_id);
       record.last_state = std::move(sample.message);
       record.last_state_received_s = now_s;
     }
+  }
+  for (const ReceivedSample<SkillStatus>& sample : status_reader_.takeSamples()) {
+    if (sample.instance_state == InstanceState::disposed) apply(sample.vehicle_id, VehicleHealth::departed, now_s, result);
   }
   return result;
 }

@@ -6,6 +6,13 @@
 // hung: `lost`) or when the writer is deleted (clean exit: `departed`). A
 // vehicle that publishes again is `alive` again.
 //
+// A clean exit disposes the vehicle's instances. The state topic is
+// best-effort, so its dispose can be lost on a busy machine, and the vehicle
+// would then read `lost` once the lease ran out; the monitor therefore also
+// takes the departure from the reliable status topic's dispose (an agent that
+// ever reported a status), and a departed vehicle stays departed when its
+// state instance then reports no writers.
+//
 // It also keeps each vehicle's latest state, since it reads them anyway.
 // update() polls; the time it is given stamps the changes (the caller's clock,
 // never read here).
@@ -69,6 +76,7 @@ class VehicleHealthMonitor {
   void apply(const std::string& vehicle_id, VehicleHealth health, double now_s, HealthUpdate& update);
 
   VehicleStateReader reader_;
+  SkillStatusReader status_reader_;  // instance states only: the departures
   std::map<std::string, VehicleHealthRecord> records_;
 };
 
