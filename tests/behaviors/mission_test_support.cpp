@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "support/pier_wall_mission_spec.hpp"
+
 namespace bondline::behaviors::testing {
 
 std::string describe(const SkillGoal& goal) {
@@ -16,20 +18,7 @@ std::vector<std::string> describe(const std::vector<SkillGoal>& goals, std::size
   return text;
 }
 
-MissionSpec testSpec() {
-  MissionSpec spec;
-  spec.id = "pier-1";
-  spec.target = Vector3(6.0, 0.0, 3.0);
-  spec.normal = Vector3(-1.0, 0.0, 0.0);
-  spec.force_n = 5.0;
-  spec.cure_s = 30.0;
-  spec.worklife_s = 300.0;
-  spec.sensor_type = "accelerometer";
-  spec.spray_duration_s = 4.0;
-  spec.sprayer_id = "sprayer";
-  spec.manipulator_id = "manipulator";
-  return spec;
-}
+MissionSpec testSpec() { return bondline::testing::pierWallMissionSpec(); }
 
 MissionPolicy testPolicy() { return MissionPolicy{}; }
 

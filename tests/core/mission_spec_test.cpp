@@ -7,6 +7,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "support/pier_wall_mission_spec.hpp"
+
 namespace bondline {
 namespace {
 
@@ -17,20 +19,7 @@ bool hasError(const std::vector<FieldIssue>& errors, const std::string& field, c
   return false;
 }
 
-MissionSpec testSpec() {
-  MissionSpec spec;
-  spec.id = "pier-1";
-  spec.target = Vector3(6.0, 0.0, 3.0);
-  spec.normal = Vector3(-1.0, 0.0, 0.0);
-  spec.force_n = 5.0;
-  spec.cure_s = 30.0;
-  spec.worklife_s = 300.0;
-  spec.sensor_type = "accelerometer";
-  spec.spray_duration_s = 4.0;
-  spec.sprayer_id = "sprayer";
-  spec.manipulator_id = "manipulator";
-  return spec;
-}
+MissionSpec testSpec() { return testing::pierWallMissionSpec(); }
 
 TEST(MissionSpec, GivenTheTestSpecThenItIsValidAndSurvivesAJsonRoundTrip) {
   MissionSpec spec = testSpec();
