@@ -58,7 +58,6 @@ ComputeTicket ThreadComputeWorker::start(double time_s, std::function<void()> jo
     queue_.push_back(state);
     pending_.push_back(state);
     refreshEarliestDue();
-    ++started_;
   }
   wake_.notify_one();
   return ComputeTicket(std::move(state));
@@ -73,11 +72,6 @@ void ThreadComputeWorker::awaitDueLocked(double time_s) {
   finished_.wait(lock, [&] {
     return std::none_of(pending_.begin(), pending_.end(), [&](const auto& state) { return state->due_s <= time_s; });
   });
-}
-
-std::uint64_t ThreadComputeWorker::jobsStarted() const {
-  std::lock_guard lock(mutex_);
-  return started_;
 }
 
 void ThreadComputeWorker::run() {

@@ -64,7 +64,6 @@ void OffTickPerception::start(bool reset_after) {
     output->estimate = perception->estimate();
     output->counters = perception->counters();
   });
-  ++jobs_started_;
   in_flight_.push_back(std::move(started));
 }
 

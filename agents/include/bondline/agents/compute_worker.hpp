@@ -78,7 +78,6 @@ class ThreadComputeWorker final : public ComputeWorker {
   void awaitDue(double time_s) {
     if (time_s >= earliest_due_s_.load()) awaitDueLocked(time_s);
   }
-  std::uint64_t jobsStarted() const;
 
  private:
   void run();
@@ -91,7 +90,6 @@ class ThreadComputeWorker final : public ComputeWorker {
   std::condition_variable finished_;
   std::deque<std::shared_ptr<ComputeTicket::State>> queue_;
   std::deque<std::shared_ptr<ComputeTicket::State>> pending_;  // started, not yet done, in start order
-  std::uint64_t started_ = 0;
   // The earliest due time among the pending jobs (+inf: none), read without
   // the lock: awaitDue runs before every agent tick and almost never waits.
   std::atomic<double> earliest_due_s_;

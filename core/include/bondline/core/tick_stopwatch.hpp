@@ -36,9 +36,6 @@ class TickStopwatch {
   std::int64_t nanoseconds(std::uint64_t from, std::uint64_t to) const {
     return to > from ? static_cast<std::int64_t>(static_cast<double>(to - from) * nanoseconds_per_count_) : 0;
   }
-  // False where stamps are steady_clock's (no invariant counter).
-  bool usesCounter() const { return uses_counter_; }
-
  private:
   bool uses_counter_;
   double nanoseconds_per_count_;

@@ -52,7 +52,6 @@ class OffTickPerception {
   // As of the latest delivered job.
   const PerceptionEstimate& estimate() const { return estimate_; }
   const PerceptionCounters& counters() const { return counters_; }
-  std::uint64_t jobsStarted() const { return jobs_started_; }
 
  private:
   struct Slice {
@@ -83,7 +82,6 @@ class OffTickPerception {
   std::deque<Slice> pending_;
   std::deque<InFlight> in_flight_;
   std::uint64_t search_ = 0;
-  std::uint64_t jobs_started_ = 0;
   std::vector<PerceptionFrameReport> reports_;
   std::optional<ColorImage> latest_image_;
   std::vector<DetectionMessage> detections_;
