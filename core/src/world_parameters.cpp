@@ -72,7 +72,8 @@ WorldParameters readWorld(ParameterReader reader) {
     ParameterReader bond = reader.section("bond", false, "when the resin bonds the sensor to the surface");
     const BondParameters d;
     BondParameters& b = world.bond;
-    b.required_overlap = bond.number("required_overlap", between("", d.required_overlap, 0.0, 1.0, "fraction of the contact face over paint"));
+    b.required_overlap = bond.number("required_overlap", between("", d.required_overlap, 0.0, 1.0, "fraction of the contact face over a bondable film"));
+    b.minimum_film_m = bond.number("minimum_film_m", nonNegative("m", d.minimum_film_m, "thinnest resin film that bonds (thinner is overspray)"));
     b.worklife_s = bond.number("worklife_s", positive("s", d.worklife_s, "resin open time: contact must start within it"));
     b.cure_s = bond.number("cure_s", positive("s", d.cure_s, "time under force the bond needs"));
     b.force_min_n = bond.number("force_min_n", nonNegative("N", d.force_min_n, "lowest force that cures"));

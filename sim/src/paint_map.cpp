@@ -157,7 +157,8 @@ std::optional<double> PaintMap::lastDepositTime() const {
   return last_deposit_s_;
 }
 
-PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double angle, double side) const {
+PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double angle, double side,
+                                    double minimum_film_m) const {
   PatchOverlap overlap;
   if (face < 0 || static_cast<std::size_t>(face) >= faces_.size() || !(side > 0.0) || !centre.allFinite() ||
       !std::isfinite(angle) || !hasPaint(face)) {
@@ -173,6 +174,7 @@ PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double an
   const FaceReader face_reader = reader(face);
   int painted = 0;
   double mass_density_sum = 0.0;  // kg/m^2 summed over samples
+  const double minimum_density = minimum_film_m * parameters_.resin_density;  // kg/m^2
   for (int b = 0; b < samples; ++b) {
     const double v = -0.5 * side + (b + 0.5) * spacing;
     for (int a = 0; a < samples; ++a) {
@@ -181,8 +183,10 @@ PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double an
       if (!bounds.contains(point)) continue;
       const PaintCell* found = face_reader.cell(point);
       if (!found) continue;
+      const double density = found->mass_kg / cell_area_;  // kg/m^2
+      mass_density_sum += density;
+      if (density < minimum_density) continue;
       ++painted;
-      mass_density_sum += found->mass_kg / cell_area_;
       if (!overlap.first_deposit_s || found->first_deposit_s < *overlap.first_deposit_s) {
         overlap.first_deposit_s = found->first_deposit_s;
       }

@@ -48,7 +48,8 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
       if (!last_overlap || last_overlap->face != hit->face || last_overlap->paint_revision != paint.revision() ||
           !moved_within_reuse(*last_overlap)) {
         last_overlap = OverlapSample{hit->face, paint.revision(), hit->face_point, angle,
-                                     paint.patchOverlap(hit->face, hit->face_point, angle, arm.payload_width)};
+                                     paint.patchOverlap(hit->face, hit->face_point, angle, arm.payload_width,
+                                                        bond_parameters.minimum_film_m)};
       }
       const PatchOverlap& overlap = last_overlap->overlap;
       inputs.in_contact = true;

@@ -112,6 +112,37 @@ TEST_F(PaintMapTest, GivenPaintedSquareWhenPatchesOverlapItThenFractionIsTheOver
   EXPECT_NEAR(*paint.patchOverlap(testing::kWallFace, FacePoint(0.0, 0.05), 0.0, 0.02).first_deposit_s, 1.0, 1e-12);
 }
 
+TEST_F(PaintMapTest, GivenThickBlobInThinOversprayWhenAMinimumFilmIsSetThenOnlyTheBlobCounts) {
+  PaintMap paint(scene, parameters);
+  // A 4 cm square of 0.5 mm film, [0, 0.04)^2, deposited at t = 2, inside a
+  // 20 cm square of one-droplet overspray (2e-7 kg per 2 mm cell: 43 um)
+  // deposited at t = 1.
+  const double cell_area = 0.002 * 0.002;
+  const double thick_mass = 5e-4 * parameters.resin_density * cell_area;
+  for (int j = -50; j < 50; ++j) {
+    for (int i = -50; i < 50; ++i) {
+      const FacePoint centre((i + 0.5) * 0.002, (j + 0.5) * 0.002);
+      paint.deposit(testing::kWallFace, centre, 2e-7, 1.0);
+      if (i >= 0 && i < 20 && j >= 0 && j < 20) paint.deposit(testing::kWallFace, centre, thick_mass, 2.0);
+    }
+  }
+  // WHEN a 4 cm patch sits half over the blob (centred on its right edge)
+  const FacePoint on_edge(0.04, 0.02);
+  const PatchOverlap any_film = paint.patchOverlap(testing::kWallFace, on_edge, 0.0, 0.04);
+  const PatchOverlap bondable = paint.patchOverlap(testing::kWallFace, on_edge, 0.0, 0.04, 1e-4);
+  // THEN every cell holding resin counts without a minimum, half with 0.1 mm
+  EXPECT_NEAR(any_film.painted_fraction, 1.0, 1e-12);
+  EXPECT_NEAR(bondable.painted_fraction, 0.5, 0.02);
+  EXPECT_NEAR(*any_film.first_deposit_s, 1.0, 1e-12);
+  EXPECT_NEAR(*bondable.first_deposit_s, 1.0, 1e-12);  // the thick cells' first droplet came at t = 1
+  // and the mass under the patch is the same either way
+  EXPECT_NEAR(bondable.mass_kg, any_film.mass_kg, 1e-15);
+  // A patch entirely on overspray is over no bondable film.
+  EXPECT_EQ(paint.patchOverlap(testing::kWallFace, FacePoint(-0.1, -0.1) + FacePoint(0.03, 0.03), 0.0, 0.04, 1e-4)
+                .painted_fraction,
+            0.0);
+}
+
 TEST_F(PaintMapTest, GivenRandomDepositsOnBothSidesOfOriginThenCellsAndTotalsAgree) {
   PaintMap paint(scene, parameters);
   RandomStream random(5, "paint_map_test");

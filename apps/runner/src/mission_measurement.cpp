@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "bondline/agents/skills/skill_agent.hpp"
@@ -31,13 +32,16 @@ void CureForceStatistics::add(double force_n, double dt_s) {
   seconds_ += dt_s;
 }
 
-void CureForceStatistics::writeTo(CureReport& cure) const {
+void CureForceStatistics::writeTo(CureReport& cure, double reference_force_n) const {
+  cure.force_reference_n = reference_force_n;
   if (samples_ > 0) {
     const double mean = sum_ / static_cast<double>(samples_);
     cure.force_mean_n = mean;
     cure.force_std_n = std::sqrt(std::max(0.0, squares_ / static_cast<double>(samples_) - mean * mean));
     cure.force_min_n = minimum_;
     cure.force_max_n = maximum_;
+    cure.force_error_n = mean - reference_force_n;
+    cure.force_error_pct = reference_force_n > 0.0 ? 100.0 * cure.force_error_n / reference_force_n : 0.0;
   }
   cure.cure_s = seconds_;
 }
@@ -50,21 +54,46 @@ std::size_t sensorsReleasedBy(const sim::World& world, const std::string& vehicl
   return count;
 }
 
-// Mass-weighted centre of the cells whose resin first arrived at or after `since_s`.
-std::optional<Vector3> paintCentroidSince(const sim::PaintMap& paint, double since_s) {
+// Mass-weighted centre of the cells whose resin first arrived in [since_s, until_s].
+std::optional<Vector3> paintCentroidBetween(const sim::PaintMap& paint, double since_s, double until_s) {
   Vector3 moment = Vector3::Zero();
   double mass = 0.0;
   for (std::size_t face = 0; face < paint.faces().size(); ++face) {
     if (!paint.hasPaint(static_cast<int>(face))) continue;
     const sim::SceneFace& geometry = paint.faces()[face];
     paint.forEachCell(static_cast<int>(face), [&](const sim::FacePoint& centre, const sim::PaintCell& cell) {
-      if (cell.mass_kg <= 0.0F || cell.first_deposit_s < since_s) return;
+      if (cell.mass_kg <= 0.0F || cell.first_deposit_s < since_s || cell.first_deposit_s > until_s) return;
       moment += static_cast<double>(cell.mass_kg) * geometry.pointAt(centre);
       mass += static_cast<double>(cell.mass_kg);
     });
   }
   if (!(mass > 0.0)) return std::nullopt;
   return Vector3(moment / mass);
+}
+
+// Distance from `point` to the face's rectangle.
+double distanceToFace(const sim::SceneFace& face, const Vector3& point) {
+  const sim::FacePoint on = face.coordinatesOf(point);
+  const double outside_u = std::max(0.0, std::abs(on.x()) - face.half_u);
+  const double outside_v = std::max(0.0, std::abs(on.y()) - face.half_v);
+  const double off_plane = (point - face.center).dot(face.normal);
+  return std::sqrt(outside_u * outside_u + outside_v * outside_v + off_plane * off_plane);
+}
+
+// The face a released sensor is on: the one its bond record names, else the
+// nearest (a sensor that fell or was let go in the air).
+int faceOfSensor(const sim::SceneRaycaster& scene, const sim::ReleasedSensorTruth& sensor, const Vector3& contact_face) {
+  if (sensor.bond.face >= 0 && static_cast<std::size_t>(sensor.bond.face) < scene.faces().size()) return sensor.bond.face;
+  int nearest = -1;
+  double nearest_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t index = 0; index < scene.faces().size(); ++index) {
+    const double distance = distanceToFace(scene.faces()[index], contact_face);
+    if (distance < nearest_distance) {
+      nearest_distance = distance;
+      nearest = static_cast<int>(index);
+    }
+  }
+  return nearest;
 }
 
 }  // namespace
@@ -77,11 +106,18 @@ MissionTruthWindow missionTruthWindowFromNow(SimulatedFleet& fleet, const std::s
   return window;
 }
 
+void closeMissionTruthWindow(SimulatedFleet& fleet, MissionTruthWindow& window) {
+  if (!window.paint_until_s) window.paint_until_s = fleet.world().timeSeconds();
+}
+
 void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario, const std::string& manipulator_id,
                          const Vector3& normal, MissionRunReport& entry, const MissionTruthWindow& window) {
   sim::World& world = fleet.world();
-  const auto paint_centroid =
-      window.paint_since_s ? paintCentroidSince(world.paint(), *window.paint_since_s) : world.paint().centroid();
+  const std::optional<Vector3> paint_centroid =
+      window.paint_since_s || window.paint_until_s
+          ? paintCentroidBetween(world.paint(), window.paint_since_s.value_or(-std::numeric_limits<double>::infinity()),
+                                 window.paint_until_s.value_or(std::numeric_limits<double>::infinity()))
+          : world.paint().centroid();
   entry.paint_centroid_m = paint_centroid;
   entry.bond = "failed";
   const std::size_t manipulator = fleet.indexOf(manipulator_id);
@@ -92,22 +128,39 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
   if (const skills::ContactSession* session = fleet.agent(manipulator).executor().contactSession()) {
     if (const auto estimate = session->stiffness.estimate()) entry.stiffness = stiffnessMeasurement(*estimate);
   }
-  if (sensorsReleasedBy(world, manipulator_id) <= window.sensors_released_before) {
+  // This mission's sensor: the first its manipulator let go of after the
+  // window opened (the ground crew loads a new one once it has landed, so a
+  // later mission's sensor follows it in the list).
+  const std::vector<sim::ReleasedSensorTruth> released = world.releasedSensors();
+  const sim::ReleasedSensorTruth* sensor = nullptr;
+  std::size_t seen = 0;
+  for (const sim::ReleasedSensorTruth& candidate : released) {
+    if (candidate.vehicle_id != manipulator_id) continue;
+    if (seen++ == window.sensors_released_before) {
+      sensor = &candidate;
+      break;
+    }
+  }
+  if (!sensor) {
     entry.bond_reason = "the sensor was never released in this mission";
     return;
   }
-  // The latest sensor this manipulator let go of (the ground crew loads a new
-  // one once it has landed, so the vehicle's own bond record may be fresh).
-  for (const sim::ReleasedSensorTruth& sensor : world.releasedSensors()) {
-    if (sensor.vehicle_id != manipulator_id) continue;
-    entry.bond = sensor.bond.state == sim::BondState::formed ? "formed" : "failed";
-    entry.bond_reason = sensor.bond.reason;
-    const Vector3 axis = sensor.pose.orientation * Vector3::UnitX();
-    const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
-    const Vector3 face_centre = sensor.pose.position + half_thickness * axis;
-    entry.orientation_dot = -axis.dot(normal.normalized());
-    entry.sensor_position_m = face_centre;
-    if (paint_centroid) entry.placement_error_m = (face_centre - *paint_centroid).norm();
+  entry.bond = sensor->bond.state == sim::BondState::formed ? "formed" : "failed";
+  entry.bond_reason = sensor->bond.reason;
+  const Vector3 axis = sensor->pose.orientation * Vector3::UnitX();
+  const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
+  const Vector3 face_centre = sensor->pose.position + half_thickness * axis;
+  entry.sensor_position_m = face_centre;
+  entry.orientation_dot_given_normal = -axis.dot(normal.normalized());
+  entry.face = faceOfSensor(world.scene(), *sensor, face_centre);
+  // Scored against the face the sensor is on; with no face at all (an empty
+  // scene), against the given normal.
+  const Vector3 face_normal = entry.face >= 0 ? world.scene().face(entry.face).normal : Vector3(normal.normalized());
+  entry.orientation_dot = -axis.dot(face_normal);
+  if (entry.face >= 0) entry.placement_depth_m = -(face_centre - world.scene().face(entry.face).center).dot(face_normal);
+  if (paint_centroid) {
+    const Vector3 offset = face_centre - *paint_centroid;
+    entry.placement_error_m = (offset - offset.dot(face_normal) * face_normal).norm();
   }
 }
 
@@ -146,7 +199,10 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
     entry["phases"].push_back({{"name", phase.name}, {"start_s", phase.start_s}, {"end_s", phase.end_s}});
   }
   entry["placement_error_m"] = mission.placement_error_m;
+  entry["placement_depth_m"] = mission.placement_depth_m;
   entry["orientation_dot"] = mission.orientation_dot;
+  entry["orientation_dot_given_normal"] = mission.orientation_dot_given_normal;
+  entry["face"] = mission.face >= 0 ? nlohmann::ordered_json(mission.face) : nlohmann::ordered_json(nullptr);
   entry["bond"] = mission.bond;
   if (!mission.bond_reason.empty()) entry["bond_reason"] = mission.bond_reason;
   const auto point = [](const std::optional<Vector3>& p) {
@@ -158,7 +214,10 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["sensor_position_m"] = point(mission.sensor_position_m);
   entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                    {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
-                   {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s}};
+                   {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s},
+                   {"force_reference_n", mission.cure.force_reference_n},
+                   {"force_error_n", mission.cure.force_error_n},
+                   {"force_error_pct", mission.cure.force_error_pct}};
   // The agent's own measurement of the surface in the cure's hold (null: none).
   entry["stiffness"] = mission.stiffness ? stiffnessJson(*mission.stiffness) : nlohmann::ordered_json(nullptr);
   return entry;

@@ -49,6 +49,7 @@ struct MissionDriver::Implementation {
     std::vector<std::string> problems;
     specs = missionSpecs(scenario, problems);
     cures.resize(specs.size());
+    windows.resize(specs.size());
     submitted.assign(specs.size(), false);
   }
 
@@ -59,6 +60,9 @@ struct MissionDriver::Implementation {
   orchestrator::Orchestrator orchestrator;
   std::vector<MissionSpec> specs;
   std::vector<CureForceStatistics> cures;
+  // What of the world is each mission's: opened when it leaves the queue,
+  // closed when it ends, so queued missions are measured each on its own.
+  std::vector<std::optional<MissionTruthWindow>> windows;
   std::vector<bool> submitted;
   std::vector<std::string> submit_problems;
   // What the missions' machines refused (each distinct message once): in a
@@ -101,7 +105,13 @@ void MissionDriver::exchange(double now_s) {
   }
   for (std::size_t i = 0; i < self.specs.size(); ++i) {
     const auto mission = self.orchestrator.report(self.specs[i].id);
-    if (!mission || mission->state_path != behaviors::MissionState::cure_hold) continue;
+    if (!mission) continue;
+    std::optional<MissionTruthWindow>& window = self.windows[i];
+    if (!window && mission->state_path != behaviors::MissionState::queued) {
+      window = missionTruthWindowFromNow(self.fleet, self.specs[i].manipulator_id);
+    }
+    if (window && mission->outcome != behaviors::MissionOutcome::in_progress) closeMissionTruthWindow(self.fleet, *window);
+    if (mission->state_path != behaviors::MissionState::cure_hold) continue;
     self.cures[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), self.specs[i].normal,
                          self.fleet.exchangePeriodSeconds());
   }
@@ -153,8 +163,9 @@ std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<s
       entry.outcome = "failed";
       entry.reason = "never submitted";
     }
-    self.cures[i].writeTo(entry.cure);
-    measureMissionTruth(self.fleet, self.scenario, self.specs[i].manipulator_id, self.specs[i].normal, entry);
+    self.cures[i].writeTo(entry.cure, self.specs[i].force_n);
+    measureMissionTruth(self.fleet, self.scenario, self.specs[i].manipulator_id, self.specs[i].normal, entry,
+                        self.windows[i].value_or(MissionTruthWindow{}));
     if (entry.outcome != "completed") problems.push_back(entry.id + " " + entry.outcome + ": " + entry.reason);
     if (entry.bond != "formed") problems.push_back(entry.id + ": bond " + entry.bond + " (" + entry.bond_reason + ")");
     entries.push_back(entry);

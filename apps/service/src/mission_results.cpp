@@ -40,6 +40,7 @@ void MissionResults::update(double now_s, double dt_s) {
         Followed& followed = follow(event.mission_id);
         followed.curing = false;
         followed.finished_s = now_s;
+        if (followed.window) runner::closeMissionTruthWindow(fleet_, *followed.window);
       }
     }
     if (page.events.size() < 256) break;
@@ -61,8 +62,9 @@ void MissionResults::update(double now_s, double dt_s) {
 void MissionResults::post(const std::string& mission_id, Followed& followed) {
   runner::MissionRunReport entry;
   entry.id = mission_id;
-  followed.cure.writeTo(entry.cure);
-  if (const std::optional<orchestrator::MissionRecord> record = desk_.record(mission_id)) {
+  const std::optional<orchestrator::MissionRecord> record = desk_.record(mission_id);
+  followed.cure.writeTo(entry.cure, record ? record->spec.force_n : 0.0);
+  if (record) {
     entry.cure.contact_lost_count = record->report.cure.contact_lost_count;
     entry.blob_estimate_m = record->report.results.blob_position;
     entry.blob_normal = record->report.results.blob_normal;
@@ -74,8 +76,9 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
   for (const char* key : {"id", "outcome", "reason", "phases"}) result.erase(key);
   if (!entry.sensor_position_m) {
     // No sensor of this mission to measure: no placement, no orientation.
-    result["placement_error_m"] = nullptr;
-    result["orientation_dot"] = nullptr;
+    for (const char* key : {"placement_error_m", "placement_depth_m", "orientation_dot", "orientation_dot_given_normal"}) {
+      result[key] = nullptr;
+    }
   }
   const auto recorded = desk_.setResult(mission_id, std::move(result));
   if (!recorded.ok()) {

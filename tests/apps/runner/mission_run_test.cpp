@@ -109,6 +109,46 @@ TEST(MissionRun, GivenPerceptionParametersInTheScenarioThenTheMissionsPerception
   EXPECT_GT(patient_detect.end_s - patient_detect.start_s, standard_detect.end_s - standard_detect.start_s + 0.5);
 }
 
+// Two missions queued at once, on the pier wall 1 m apart: each is measured
+// against its own sensor and its own resin (before, both were measured against
+// the last sensor released and all the resin on the wall, so the first
+// mission's figures were the second's).
+TEST(MissionRun, GivenTwoQueuedMissionsThenEachIsMeasuredOnItsOwnSensorAndResin) {
+  ScenarioParameters scenario = shortCure("bridge_mission.yaml");
+  ScheduledMission north = scenario.missions[0];
+  north.mission.id = "pier_wall_north";
+  north.mission.target = Vector3(6.0, 1.0, 3.0);
+  scenario.missions.push_back(north);
+  scenario.max_duration_s = 400.0;
+  const RunReport report = runScenario(scenario, RunOptions{});
+  ASSERT_EQ(report.outcome, "completed") << report.reason;
+  ASSERT_EQ(report.missions.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const MissionRunReport& mission = report.missions[i];
+    const double target_y = i == 0 ? 0.0 : 1.0;
+    SCOPED_TRACE(mission.id);
+    EXPECT_EQ(mission.outcome, "completed") << mission.reason;
+    EXPECT_EQ(mission.bond, "formed") << mission.bond_reason;
+    ASSERT_TRUE(mission.sensor_position_m && mission.paint_centroid_m);
+    // Its own resin and its own sensor: both within 2 cm of its target (11 and
+    // 6 mm measured), 1 m from the other mission's.
+    EXPECT_NEAR(mission.paint_centroid_m->y(), target_y, 0.02);
+    EXPECT_NEAR(mission.sensor_position_m->y(), target_y, 0.02);
+    EXPECT_EQ(mission.face, report.missions[0].face);  // the same pier wall face
+    EXPECT_LT(mission.placement_error_m, 0.01);  // 0.6 and 5.0 mm measured
+    // On a 1e5 N/m wall the sensor sits on the surface: depth within 0.1 mm
+    // (-65 and -28 um measured: the contact solver's margin).
+    EXPECT_NEAR(mission.placement_depth_m, 0.0, 1e-4);
+    // The given normal is the wall's: both orientation figures agree.
+    EXPECT_NEAR(mission.orientation_dot, mission.orientation_dot_given_normal, 1e-9);
+    EXPECT_GE(mission.orientation_dot, 0.9995);
+    // The force error keeps its sign: it is the mean minus the reference.
+    EXPECT_EQ(mission.cure.force_reference_n, 5.0);
+    EXPECT_DOUBLE_EQ(mission.cure.force_error_n, mission.cure.force_mean_n - 5.0);
+    EXPECT_DOUBLE_EQ(mission.cure.force_error_pct, 100.0 * mission.cure.force_error_n / 5.0);
+  }
+}
+
 TEST(MissionRun, GivenAMissionWithAnOutOfRangeForceThenNothingStartsAndTheFieldIsNamed) {
   ScenarioParameters scenario = shortCure("bridge_mission.yaml");
   scenario.missions[0].mission.force_n = 80.0;

@@ -36,7 +36,11 @@ struct WindParameters {
 // force must stay inside a window for the cure time; short interruptions are
 // forgiven up to a total. Properties of the resin, read by the simulation only.
 struct BondParameters {
-  double required_overlap = 0.5;     // fraction of the contact face over paint
+  double required_overlap = 0.5;     // fraction of the contact face over a bondable film
+  // The thinnest film that bonds: thinner cells are overspray (one droplet on a
+  // 2 mm cell is 43 um), which neither fills the gap under the sensor nor
+  // counts toward its overlap.
+  double minimum_film_m = 1e-4;      // m
   double worklife_s = 600.0;         // s from the first deposit under the face to contact
   double cure_s = 300.0;             // s of force inside the window
   double force_min_n = 1.0;          // N along the face normal

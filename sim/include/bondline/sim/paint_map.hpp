@@ -35,7 +35,7 @@ struct PaintCell {
 
 // What a square patch on a face (a sensor's contact face, say) lies on.
 struct PatchOverlap {
-  double painted_fraction = 0.0;  // of the patch area over cells holding resin
+  double painted_fraction = 0.0;  // of the patch area over cells holding at least the minimum film
   double mean_thickness_m = 0.0;  // film thickness averaged over the whole patch
   double mass_kg = 0.0;           // resin under the patch (area-weighted)
   std::optional<double> first_deposit_s;  // earliest first deposit under the patch
@@ -113,8 +113,11 @@ class PaintMap {
 
   // A square of side `side` on a face, centred at `centre`, its edges turned
   // by `angle` (rad) from the face's u axis; sampled on a grid finer than the
-  // cells (at most 256 x 256 points).
-  PatchOverlap patchOverlap(int face, const FacePoint& centre, double angle, double side) const;
+  // cells (at most 256 x 256 points). Only cells holding a film of at least
+  // `minimum_film_m` count as painted (fraction, first deposit); the mass and
+  // mean thickness take every cell.
+  PatchOverlap patchOverlap(int face, const FacePoint& centre, double angle, double side,
+                            double minimum_film_m = 0.0) const;
 
   // Every cell holding resin on a face, with its centre in face coordinates.
   void forEachCell(int face, const std::function<void(const FacePoint&, const PaintCell&)>& visit) const;

@@ -30,9 +30,10 @@ class CureForceStatistics {
   // with outward `surface_normal`, held for `dt_s`.
   void sample(SimulatedFleet& fleet, std::size_t manipulator_index, const Vector3& surface_normal, double dt_s);
   void add(double force_n, double dt_s);
-  // Mean, standard deviation, extremes and the time sampled, into `cure`
-  // (contact_lost_count is the mission's own and left as it is).
-  void writeTo(CureReport& cure) const;
+  // Mean, standard deviation, extremes, the time sampled and the signed error
+  // against `reference_force_n`, into `cure` (contact_lost_count is the
+  // mission's own and left as it is).
+  void writeTo(CureReport& cure, double reference_force_n) const;
   std::size_t samples() const { return samples_; }
 
  private:
@@ -49,20 +50,25 @@ class CureForceStatistics {
 // released before it started, and the resin deposited before it started.
 struct MissionTruthWindow {
   std::size_t sensors_released_before = 0;
-  // Only resin first deposited at or after this simulation time counts; none:
-  // all the resin (the world's own centroid, as `bondline run` reports it).
+  // Only resin first deposited in [paint_since_s, paint_until_s] counts (the
+  // mission's own spray); none: no bound on that side.
   std::optional<double> paint_since_s;
+  std::optional<double> paint_until_s;
 };
 
-// The window of a mission that starts now.
+// The window of a mission that starts now (until: open; closeMissionTruthWindow
+// bounds it when the mission ends).
 MissionTruthWindow missionTruthWindowFromNow(SimulatedFleet& fleet, const std::string& manipulator_id);
+void closeMissionTruthWindow(SimulatedFleet& fleet, MissionTruthWindow& window);
 
 // Fills the truth fields of `entry` (bond, bond_reason, paint_centroid_m,
-// sensor_position_m, orientation_dot, placement_error_m) from the world now,
-// for the mission whose manipulator is `manipulator_id` and whose surface
-// normal is `normal`. A manipulator carries one sensor: a mission that
-// released none (its sensor went in an earlier mission) has a failed bond and
-// no sensor position.
+// sensor_position_m, face, placement_error_m, placement_depth_m,
+// orientation_dot, orientation_dot_given_normal) from the world now, for the
+// mission whose manipulator is `manipulator_id` and whose given surface
+// normal is `normal`. The mission's sensor is the first its manipulator
+// released after the window opened; its resin is what was first deposited
+// inside the window. A mission that released none has a failed bond and no
+// sensor position.
 void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario,
                          const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry,
                          const MissionTruthWindow& window = {});

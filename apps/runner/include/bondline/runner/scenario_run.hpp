@@ -110,6 +110,11 @@ struct CureReport {
   double force_max_n = 0.0;
   int contact_lost_count = 0;
   double cure_s = 0.0;  // simulation time spent in cure/hold
+  double force_reference_n = 0.0;  // what the mission asked for
+  // Mean minus reference, with its sign (negative: pressed too lightly); zero
+  // when nothing was sampled.
+  double force_error_n = 0.0;
+  double force_error_pct = 0.0;  // of the reference
 };
 
 // The surface's stiffness as the manipulator's agent measured it in a hold.
@@ -130,8 +135,15 @@ struct MissionRunReport {
   std::string outcome;  // "completed" | "aborted" | "failed"
   std::string reason;
   std::vector<PhaseSpan> phases;
-  double placement_error_m = 0.0;  // bonded sensor centre to the paint centroid
-  double orientation_dot = 0.0;    // sensor face normal . surface normal
+  // Sensor contact face centre to the paint centroid, in the plane of the
+  // face the sensor is on (the distance an inspector would measure on it).
+  double placement_error_m = 0.0;
+  // How far the contact face centre lies inside that face's plane (pressed
+  // into a soft surface: positive), kept apart from the in-plane error.
+  double placement_depth_m = 0.0;
+  double orientation_dot = 0.0;    // sensor face normal . the true face's inward normal
+  double orientation_dot_given_normal = 0.0;  // the same against the normal the mission was given
+  int face = -1;                   // the scene face the sensor is on (SceneRaycaster index), -1: none found
   std::string bond;                // "formed" | "failed"
   std::string bond_reason;
   std::optional<Vector3> paint_centroid_m;   // truth: the resin's mass-weighted centroid
