@@ -42,6 +42,18 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   if (!parsed.errors.empty()) {
     return ServiceReply::failure(ServiceStatus::invalid, "the mission request has invalid fields", parsed.errors);
   }
+  if (options_.requests.world_issues) {
+    std::vector<FieldIssue> issues = options_.requests.world_issues(parsed.spec);
+    if (!issues.empty()) {
+      // The request gave the place as a site: its name, or its point and normal.
+      for (FieldIssue& issue : issues) {
+        if (issue.field == "target" || issue.field == "normal") {
+          issue.field = parsed.site_name ? "site" : issue.field == "target" ? "site.point" : "site.normal";
+        }
+      }
+      return ServiceReply::failure(ServiceStatus::invalid, "the mission does not fit the world it would run in", issues);
+    }
+  }
   const Result<DeskChange, DeskCode> submitted = desk_.submit(parsed.spec, parsed.site_name);
   if (!submitted.ok()) return failureOf(submitted.status());
   return ServiceReply::success(missionView(*submitted.value().mission), ServiceStatus::created);

@@ -1,5 +1,6 @@
 #include "bondline/sim/scene_raycaster.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -123,6 +124,20 @@ std::optional<RayHit> SceneRaycaster::cast(const Vector3& origin, const Vector3&
     hit = box_hit;
   }
   return hit;
+}
+
+std::optional<NearestFace> SceneRaycaster::nearestFace(const Vector3& point) const {
+  std::optional<NearestFace> nearest;
+  for (std::size_t index = 0; index < faces_.size(); ++index) {
+    const SceneFace& face = faces_[index];
+    const FacePoint on = face.coordinatesOf(point);
+    const double outside_u = std::max(0.0, std::abs(on.x()) - face.half_u);
+    const double outside_v = std::max(0.0, std::abs(on.y()) - face.half_v);
+    const double off_plane = (point - face.center).dot(face.normal);
+    const double distance = std::sqrt(outside_u * outside_u + outside_v * outside_v + off_plane * off_plane);
+    if (!nearest || distance < nearest->distance) nearest = NearestFace{static_cast<int>(index), distance};
+  }
+  return nearest;
 }
 
 }  // namespace bondline::sim

@@ -71,29 +71,12 @@ std::optional<Vector3> paintCentroidBetween(const sim::PaintMap& paint, double s
   return Vector3(moment / mass);
 }
 
-// Distance from `point` to the face's rectangle.
-double distanceToFace(const sim::SceneFace& face, const Vector3& point) {
-  const sim::FacePoint on = face.coordinatesOf(point);
-  const double outside_u = std::max(0.0, std::abs(on.x()) - face.half_u);
-  const double outside_v = std::max(0.0, std::abs(on.y()) - face.half_v);
-  const double off_plane = (point - face.center).dot(face.normal);
-  return std::sqrt(outside_u * outside_u + outside_v * outside_v + off_plane * off_plane);
-}
-
 // The face a released sensor is on: the one its bond record names, else the
 // nearest (a sensor that fell or was let go in the air).
 int faceOfSensor(const sim::SceneRaycaster& scene, const sim::ReleasedSensorTruth& sensor, const Vector3& contact_face) {
   if (sensor.bond.face >= 0 && static_cast<std::size_t>(sensor.bond.face) < scene.faces().size()) return sensor.bond.face;
-  int nearest = -1;
-  double nearest_distance = std::numeric_limits<double>::infinity();
-  for (std::size_t index = 0; index < scene.faces().size(); ++index) {
-    const double distance = distanceToFace(scene.faces()[index], contact_face);
-    if (distance < nearest_distance) {
-      nearest_distance = distance;
-      nearest = static_cast<int>(index);
-    }
-  }
-  return nearest;
+  const std::optional<sim::NearestFace> nearest = scene.nearestFace(contact_face);
+  return nearest ? nearest->face : -1;
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -39,39 +40,102 @@ BoxDistance boxDistance(const BridgeElement& element, const Vector3& point) {
   return {-excess.maxCoeff(), false};
 }
 
-// A site must be where a mission can bond a sensor: on a face of the structure
-// (within kSiteSurfaceTolerance), with the normal leading away from it.
+// The face of a box nearest `point`: its distance and outward normal.
+struct FaceDistance {
+  double distance = std::numeric_limits<double>::infinity();
+  Vector3 normal = Vector3::UnitX();
+};
+
+FaceDistance nearestBoxFace(const BridgeElement& element, const Vector3& point) {
+  const Vector3 local = element.orientation.conjugate() * (point - element.center);
+  const Vector3 half = 0.5 * element.size;
+  FaceDistance nearest;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {-1.0, 1.0}) {
+      double squares = 0.0;
+      for (int other = 0; other < 3; ++other) {
+        const double off = other == axis ? local[other] - side * half[other]
+                                         : std::max(0.0, std::abs(local[other]) - half[other]);
+        squares += off * off;
+      }
+      if (const double distance = std::sqrt(squares); distance < nearest.distance) {
+        nearest.distance = distance;
+        nearest.normal = element.orientation * (side * Vector3::Unit(axis));
+      }
+    }
+  }
+  return nearest;
+}
+
+// A site, or a mission's target, must be where a sensor can be bonded: on a
+// face of the structure (within kSiteSurfaceTolerance), with the normal
+// leading away from it and within kSiteNormalTolerance of the face's own (the
+// approach is flown along the given normal; 5 degrees off, the sensor lands
+// tilted by as much and the pressing force slides along the face).
 constexpr double kSiteSurfaceTolerance = 0.02;  // m
+constexpr double kSiteNormalTolerance = 5.0 * 3.14159265358979323846 / 180.0;  // rad
 constexpr double kSiteNormalProbe = 0.05;       // m along the normal that must be outside every element
 
-void checkSiteOnSurface(ParameterReader& reader, const SiteSetup& site, const std::vector<BridgeElement>& bridge) {
-  if (bridge.empty()) {
-    reader.fail("point", "the world has no bridge element to put a site on");
-    return;
-  }
+std::vector<FieldIssue> surfaceIssues(const std::string& point_field, const std::string& normal_field,
+                                      const Vector3& point, const Vector3& normal,
+                                      const std::vector<BridgeElement>& bridge) {
+  if (bridge.empty()) return {{point_field, "the world has no bridge element to put a sensor on"}};
   const BridgeElement* nearest = nullptr;
-  double nearest_distance = std::numeric_limits<double>::infinity();
+  FaceDistance nearest_face;
   for (const BridgeElement& element : bridge) {
-    const double distance = boxDistance(element, site.point).distance;
-    if (distance < nearest_distance) {
-      nearest_distance = distance;
+    const FaceDistance face = nearestBoxFace(element, point);
+    if (face.distance < nearest_face.distance) {
+      nearest_face = face;
       nearest = &element;
     }
   }
-  if (nearest_distance > kSiteSurfaceTolerance) {
-    char text[160];
-    std::snprintf(text, sizeof text, "not on a bridge element's surface: %.3f m from the nearest, '%s' (tolerance %.2f m)",
-                  nearest_distance, nearest->name.c_str(), kSiteSurfaceTolerance);
-    reader.fail("point", text);
-    return;
+  if (nearest_face.distance > kSiteSurfaceTolerance) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "not on a bridge element's surface: %.3f m from the nearest, '%s' (tolerance %.2f m)",
+                  nearest_face.distance, nearest->name.c_str(), kSiteSurfaceTolerance);
+    return {{point_field, text}};
   }
-  const Vector3 probe = site.point + kSiteNormalProbe * site.normal;
+  const Vector3 probe = point + kSiteNormalProbe * normal;
   for (const BridgeElement& element : bridge) {
     if (!boxDistance(element, probe).outside) {
-      reader.fail("normal", "points into bridge element '" + element.name + "': it must point out of the surface");
-      return;
+      return {{normal_field, "points into bridge element '" + element.name + "': it must point out of the surface"}};
     }
   }
+  const double off_face = std::acos(std::clamp(normal.normalized().dot(nearest_face.normal), -1.0, 1.0));
+  if (off_face > kSiteNormalTolerance) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "%.1f deg off the normal of the face it is on (%.3f, %.3f, %.3f, of '%s'); at most %.0f deg",
+                  off_face * 180.0 / 3.14159265358979323846, nearest_face.normal.x(), nearest_face.normal.y(),
+                  nearest_face.normal.z(), nearest->name.c_str(), kSiteNormalTolerance * 180.0 / 3.14159265358979323846);
+    return {{normal_field, text}};
+  }
+  return {};
+}
+
+// What the mission asks of the resin against what the resin is: a force
+// outside the window it cures under, a cure shorter than it needs or a
+// worklife longer than it has would end in a mission that cannot bond.
+std::vector<FieldIssue> resinIssues(const MissionSpec& mission, const BondParameters& resin) {
+  std::vector<FieldIssue> issues;
+  char text[160];
+  if ((mission.force_n < resin.force_min_n || mission.force_n > resin.force_max_n)) {
+    std::snprintf(text, sizeof text, "%g N is outside the resin's curing window [%g, %g] N (world.bond)",
+                  mission.force_n, resin.force_min_n, resin.force_max_n);
+    issues.push_back({"force_n", text});
+  }
+  if (mission.cure_s < resin.cure_s) {
+    std::snprintf(text, sizeof text, "%g s is shorter than the resin needs under force, %g s (world.bond.cure_s)",
+                  mission.cure_s, resin.cure_s);
+    issues.push_back({"cure_s", text});
+  }
+  if (mission.worklife_s > resin.worklife_s) {
+    std::snprintf(text, sizeof text, "%g s is longer than the resin's worklife, %g s (world.bond.worklife_s)",
+                  mission.worklife_s, resin.worklife_s);
+    issues.push_back({"worklife_s", text});
+  }
+  return issues;
 }
 
 }  // namespace
@@ -97,13 +161,18 @@ std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<Bridge
     } else {
       site.normal /= norm;
     }
-    if (reader.errors().issues().size() == errors_before) checkSiteOnSurface(reader, site, bridge);
+    if (reader.errors().issues().size() == errors_before) {
+      for (const FieldIssue& issue : surfaceIssues("point", "normal", site.point, site.normal, bridge)) {
+        reader.fail(issue.field, issue.reason);
+      }
+    }
     sites.push_back(std::move(site));
   }
   return sites;
 }
 
-std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles) {
+std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles,
+                                          const WorldParameters& world) {
   constexpr const char* kSubmitAt = "submit_at_s";
   std::vector<ScheduledMission> missions;
   const FieldValue section =
@@ -140,7 +209,11 @@ std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vec
     MissionReadOptions options;
     options.id = MissionReadOptions::Id::given;
     options.given_id = id;
-    scheduled.mission = readMission(reader, options).spec;
+    const MissionReading reading = readMission(reader, options);
+    scheduled.mission = reading.spec;
+    if (reading.issues.empty()) {
+      for (FieldIssue& issue : bondline::missionWorldIssues(scheduled.mission, world)) reader.fail(issue.field, std::move(issue.reason));
+    }
     root.errors().add(issues);
     if (!reader.failed("sprayer")) {
       checkRole(root, path + ".sprayer", scheduled.mission.sprayer_id, VehicleType::sprayer, vehicles);
@@ -154,3 +227,13 @@ std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vec
 }
 
 }  // namespace bondline::loaders
+
+namespace bondline {
+
+std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world) {
+  std::vector<FieldIssue> issues = loaders::surfaceIssues("target", "normal", mission.target, mission.normal, world.bridge);
+  for (FieldIssue& issue : loaders::resinIssues(mission, world.bond)) issues.push_back(std::move(issue));
+  return issues;
+}
+
+}  // namespace bondline

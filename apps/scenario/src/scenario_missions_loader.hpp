@@ -11,7 +11,10 @@ namespace bondline::loaders {
 // The `missions` mapping, each entry read by the mission's own declaration
 // (core/mission_spec.hpp) plus its `submit_at_s`, and its vehicles checked
 // against the scenario's.
-std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles);
+// Each mission is also checked against the world: its target on a face, its
+// normal the face's, its force, cure and worklife within the resin's.
+std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles,
+                                          const WorldParameters& world);
 // The `sites` list, checked against the bridge elements of the world.
 std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<BridgeElement>& bridge);
 

@@ -136,7 +136,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       }
       scenario.vehicles.push_back(std::move(setup));
     }
-    scenario.missions = readMissions(root, scenario.vehicles);
+    scenario.missions = readMissions(root, scenario.vehicles, scenario.world);
     // A scripted run streams the camera only on camera_on waypoints; a
     // mission streams it in the search.
     for (const VehicleSetup& setup : scenario.vehicles) {

@@ -128,6 +128,46 @@ TEST(MissionReader, GivenTheSameDocumentThenYamlAndJsonGiveTheSameMissionOrTheSa
   }
 }
 
+// A scenario knows its world and its resin (world.bond: window 1-25 N, cure
+// 300 s, worklife 600 s by default), so its missions are checked against
+// them too: a mission the JSON reader alone accepts may not bond here.
+TEST(MissionReader, GivenAScenarioMissionOffTheFaceOrBeyondTheResinThenTheFieldIsNamedWithTheLimit) {
+  struct Case {
+    const char* what;
+    const char* key;
+    json value;
+    std::string issue;
+  };
+  const std::vector<Case> cases{
+      {"target 3 m in front of the wall", "target", {3.0, 0.0, 3.0},
+       "target: not on a bridge element's surface: 3.000 m from the nearest, 'wall' (tolerance 0.02 m)"},
+      {"target 5 cm inside the wall", "target", {6.05, 0.0, 3.0},
+       "target: not on a bridge element's surface: 0.050 m from the nearest, 'wall' (tolerance 0.02 m)"},
+      {"normal 10 degrees off the face", "normal", {-0.984808, 0.173648, 0.0},
+       "normal: 10.0 deg off the normal of the face it is on (-1.000, 0.000, 0.000, of 'wall'); at most 5 deg"},
+      {"normal into the wall", "normal", {1.0, 0.0, 0.0},
+       "normal: points into bridge element 'wall': it must point out of the surface"},
+      {"force above the resin's window", "force_n", 30.0,
+       "force_n: 30 N is outside the resin's curing window [1, 25] N (world.bond)"},
+      {"force below it", "force_n", 0.5, "force_n: 0.5 N is outside the resin's curing window [1, 25] N (world.bond)"},
+      {"cure shorter than the resin's", "cure_s", 100.0,
+       "cure_s: 100 s is shorter than the resin needs under force, 300 s (world.bond.cure_s)"},
+      {"worklife longer than the resin's", "worklife_s", 900.0,
+       "worklife_s: 900 s is longer than the resin's worklife, 600 s (world.bond.worklife_s)"},
+  };
+  for (const Case& given : cases) {
+    SCOPED_TRACE(given.what);
+    json mission = validMission();
+    mission[given.key] = given.value;
+    EXPECT_EQ(texts(readAsYaml(mission).issues), std::vector<std::string>{given.issue});
+  }
+  // Within the tolerances: 1.5 cm off the face, 4 degrees off its normal.
+  json near = validMission();
+  near["target"] = {5.985, 0.0, 3.0};
+  near["normal"] = {-0.997564, 0.069756, 0.0};
+  EXPECT_TRUE(readAsYaml(near).issues.empty()) << texts(readAsYaml(near).issues).front();
+}
+
 TEST(MissionReader, GivenAScenarioMissionThenItsScheduleAndVehicleRolesAreChecked) {
   json mission = validMission();
   mission.erase("id");

@@ -57,6 +57,7 @@ class ExternalAgentsTest : public ::testing::Test {
   service::ServeOptions options() const {
     service::ServeOptions options;
     options.scenario = loadScenarioFile(BONDLINE_SOURCE_DIR "/configs/scenarios/bridge_mission.yaml");
+    options.scenario.world.bond.cure_s = 5.0;  // the peer's resin: requests are checked against it
     options.external_agents = true;
     options.domain_id = claim_->id();
     options.journal_path = scratch_.path("journal.sqlite");

@@ -4,6 +4,7 @@
 // during the approach, two missions queued. The resin of the test world cures
 // in 5 s (the scenario file the test writes) and the simulation runs at 10x
 // or as fast as it can, so each test takes seconds of wall time.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -166,6 +167,48 @@ TEST_F(ServeEmbeddedTest, GivenAMissionThenItsEventStreamFollowsItToCompletionAn
   EXPECT_TRUE(again.ended_by_server);
   ASSERT_GE(replay.size(), events.size());
   for (std::size_t i = 0; i < events.size(); ++i) EXPECT_EQ(replay[i].id, events[i].id);
+  stopCleanly(serve);
+}
+
+// The service knows its world and its resin (the short-cure scenario: 5 s
+// cure, window 1-25 N, worklife 600 s): a request that passes its own rules
+// but cannot bond there is refused with the field and the limit, and nothing
+// is created.
+TEST_F(ServeEmbeddedTest, GivenRequestsThatDoNotFitTheWorldThenEachIs400NamingTheFieldAndNothingIsCreated) {
+  ServeProcess serve(journal_, arguments());
+  ASSERT_TRUE(serve.ready()) << serve.failure();
+  const auto with = [](const char* key, json value) {
+    json request = missionRequest("unfit", kResinCure_s);
+    request[key] = std::move(value);
+    return request;
+  };
+  struct Case {
+    json request;
+    std::string field;
+    std::string reason_part;
+  };
+  for (const Case& bad : std::vector<Case>{
+           {with("site", {{"point", {3.0, 0.0, 3.0}}, {"normal", {-1.0, 0.0, 0.0}}}), "site.point",
+            "not on a bridge element's surface: 3.000 m from the nearest"},
+           {with("site", {{"point", {6.0, 0.0, -500.0}}, {"normal", {-1.0, 0.0, 0.0}}}), "site.point",
+            "not on a bridge element's surface"},
+           {with("site", {{"point", {6.0, 0.0, 3.0}}, {"normal", {-0.984808, 0.173648, 0.0}}}), "site.normal",
+            "10.0 deg off the normal of the face it is on"},
+           {with("force_n", 30.0), "force_n", "outside the resin's curing window [1, 25] N"},
+           {with("cure_s", 2.0), "cure_s", "shorter than the resin needs under force, 5 s"},
+           {with("worklife_s", 900.0), "worklife_s", "longer than the resin's worklife, 600 s"},
+       }) {
+    const api::ClientResponse refused = serve.post("/v1/missions", bad.request);
+    EXPECT_EQ(refused.status, 400) << bad.request.dump() << "\n" << refused.body;
+    const json body = json::parse(refused.body, nullptr, false);
+    ASSERT_TRUE(body.contains("fields")) << refused.body;
+    ASSERT_EQ(body["fields"].size(), 1u) << refused.body;
+    EXPECT_EQ(body["fields"][0].value("field", ""), bad.field) << refused.body;
+    EXPECT_THAT(body["fields"][0].value("reason", ""), ::testing::HasSubstr(bad.reason_part)) << refused.body;
+  }
+  const json missions = serve.getJson("/v1/missions");
+  ASSERT_TRUE(missions.contains("missions")) << missions.dump();
+  EXPECT_TRUE(missions["missions"].empty()) << missions.dump();
   stopCleanly(serve);
 }
 

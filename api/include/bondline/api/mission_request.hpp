@@ -14,6 +14,7 @@
 //    "sprayer": "sprayer", "manipulator": "manipulator",   optional when the service has a team
 //    "hints": {"spray_standoff_m", "detect_standoff_m", "approach_speed_mps"}}   optional
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ struct MissionRequestContext {
   SiteCatalog sites;
   std::string default_sprayer_id;
   std::string default_manipulator_id;
+  // What the world the missions run in asks of a request that passed its own
+  // rules (the target on a face, the force, cure and worklife within the
+  // resin's), fields as in the mission's JSON form ("target", "normal",
+  // "force_n", ...); none: no world to check against.
+  std::function<std::vector<FieldIssue>(const MissionSpec&)> world_issues;
 };
 
 struct ParsedMissionRequest {

@@ -50,6 +50,11 @@ struct RayHit {
   bool isGround() const { return element < 0; }
 };
 
+struct NearestFace {
+  int face = -1;          // index into SceneRaycaster::faces()
+  double distance = 0.0;  // m from the point to the face's rectangle
+};
+
 class SceneRaycaster {
  public:
   explicit SceneRaycaster(const std::vector<BridgeElement>& bridge);
@@ -59,6 +64,9 @@ class SceneRaycaster {
   // not hit that box (nothing is sprayed or seen from within concrete). The
   // ground is hit from above only.
   std::optional<RayHit> cast(const Vector3& origin, const Vector3& unit_direction, double max_distance) const;
+
+  // The bridge face whose rectangle lies nearest `point` (none: no bridge).
+  std::optional<NearestFace> nearestFace(const Vector3& point) const;
 
   const std::vector<SceneFace>& faces() const { return faces_; }
   const SceneFace& face(int index) const { return faces_[static_cast<std::size_t>(index)]; }

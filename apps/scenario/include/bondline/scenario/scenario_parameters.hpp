@@ -90,6 +90,13 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
                                     SchemaRecorder* schema = nullptr);
 ScenarioParameters loadScenarioFile(const std::string& path);
 
+// What a mission asks of the world it runs in, beyond its own rules
+// (validateMissionSpec): its target on a bridge face (within 2 cm) with its
+// normal within 5 degrees of the face's, and its force, cure and worklife
+// within the resin's (world.bond). Fields as in the mission's JSON form
+// ("target", "normal", "force_n", "cure_s", "worklife_s"); empty when it fits.
+std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world);
+
 // Declarations of every key with unit, default and range.
 std::vector<SchemaEntry> scenarioSchema();
 
