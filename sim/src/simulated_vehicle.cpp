@@ -404,6 +404,7 @@ void SimulatedVehicle::Impl::afterStep(const StepContext& context) {
     measureToolWrench(context.dt, exact);
     exact.force_tool = tool_orientation.conjugate() * exact.force_world;
     exact.torque_tool = tool_orientation.conjugate() * exact.torque_world;
+    truth.peak_tool_force_n = std::max(truth.peak_tool_force_n, exact.force_world.norm());
     if (force_torque_schedule.due(context.time_ns)) {
       ForceTorqueSample measured;
       measured.time_s = time_s;
@@ -443,5 +444,6 @@ void SimulatedVehicle::write(const ActuatorCommand& command) {
 }
 
 const VehicleTruth& SimulatedVehicle::truth() const { return impl_->truth; }
+void SimulatedVehicle::clearPeakToolForce() { impl_->truth.peak_tool_force_n = 0.0; }
 
 }  // namespace bondline::sim

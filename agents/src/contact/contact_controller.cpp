@@ -66,7 +66,11 @@ Result<ContactControlOutput, ControlCode> ContactController::update(const Vector
   }
   const auto command = impedance_.update(reference.value(), reference_contact, measured_contact, dt, error_gain);
   if (!command.ok()) return command.status();
-  const Vector3 commanded = contact_frame_ * command.value();
+  Vector3 commanded = contact_frame_ * command.value();
+  const Vector3 inward = contact_frame_ * Vector3::UnitX();
+  const double past_planned = (commanded - planned_end_effector).dot(inward);
+  const bool press_limited = past_planned > parameters_.max_press_depth_m;
+  if (press_limited) commanded -= (past_planned - parameters_.max_press_depth_m) * inward;
   const auto split = split_.update(planned_uav_position, attitude, planned_joints,
                                    ArmKinematics::approachAngle(planned_joints), commanded - planned_end_effector, beta);
   if (!split.ok()) return split.status();
@@ -75,6 +79,7 @@ Result<ContactControlOutput, ControlCode> ContactController::update(const Vector
   output.joints = split.value().joints;
   output.commanded_end_effector = commanded;
   output.arm_limited = split.value().arm_limited;
+  output.press_limited = press_limited;
   return output;
 }
 

@@ -48,6 +48,7 @@ double ForceControlledMotion::toolDepth(const control::VehicleEstimate& estimate
 void ForceControlledMotion::resetForceControl() {
   controller_.resetForceControl();
   force_trim_ = 0.0;
+  press_limited_ = false;
 }
 
 Vector3 ForceControlledMotion::bodyFor(const Vector3& end_effector) const {
@@ -63,6 +64,7 @@ flight::FlightCommand ForceControlledMotion::update(double time_s, const Vector3
   if (schedule_.due(time_s, dt)) {
     const auto output = controller_.update(planned_end_effector, force_reference, beta, bodyFor(planned_end_effector),
                                            geometry_.joints, attitude, dt);
+    press_limited_ = output.ok() && output.value().press_limited;
     if (output.ok()) {
       // Force feed-forward (not in the paper): the vehicle's thrust provides the
       // reference force directly, so that neither the position loop's integrator

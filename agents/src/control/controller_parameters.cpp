@@ -52,6 +52,7 @@ ControllerParameters readController(ParameterReader reader) {
   {
     ParameterReader contact = reader.section("contact", false, "force measurement, impedance and adaptation");
     const ContactParameters dc;
+    c.contact.max_press_depth_m = contact.number("max_press_depth_m", positive("m", dc.max_press_depth_m, "how far the commanded tool point may go past the planned contact point along the normal"));
     {
       ParameterReader f = contact.section("force_filter", false, "F/T chain: median, lag, moving average");
       c.contact.force_filter.median_window = f.integer("median_window", NumberRule{"samples", 21, {}, 1, 64, {}, "median filter length"});

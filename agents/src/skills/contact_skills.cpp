@@ -2,12 +2,38 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace bondline::skills {
 namespace {
 
 // The force ramp ends, then the hold needs a moment before it counts as steady.
 constexpr double kSteadyHoldDelay_s = 1.0;
+
+// The press has been held at its depth limit (ContactParameters::max_press_depth_m)
+// with the force short of the reference for `patience_s`: the surface is not
+// where the contact point says. `since_s` keeps when that began (-1: not now).
+bool pressRunAway(const ContactSession& session, double now_s, double force_n, double tolerance, double patience_s,
+                  double& since_s) {
+  const bool short_of_force = session.motion.measuredNormalForce() < (1.0 - tolerance) * force_n;
+  if (!session.motion.pressLimited() || !short_of_force) {
+    since_s = -1.0;
+    return false;
+  }
+  if (since_s < 0.0) since_s = now_s;
+  return now_s - since_s >= patience_s;
+}
+
+std::string pressRunAwayReason(const ContactSession& session, double force_n) {
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "pressed %.2f m past the contact point without reaching %.1f N (%.1f N measured): the surface is not "
+                "where the contact was made",
+                session.motion.maxPressDepth(), force_n,
+                session.motion.measuredNormalForce());
+  return text;
+}
 
 }  // namespace
 
@@ -120,6 +146,13 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
       } else if (phase() == SkillPhase::running) {
         within_since_s_ = -1.0;
       }
+      if (phase() == SkillPhase::running &&
+          pressRunAway(session_, now, ramp * force_n_, parameters_.force_tolerance, parameters_.contact_lost_s,
+                       limited_since_s_)) {
+        session_.established = false;
+        session_.window = StiffnessWindow::none;
+        fail(SkillFailure::no_contact, pressRunAwayReason(session_, ramp * force_n_));
+      }
       if (phase() == SkillPhase::running) report(0.7 + 0.3 * ramp * 0.9);
       return forceControlledTick(session_, inputs, session_.contact_point, ramp * force_n_, parameters_.beta, true,
                                  ramped, false);
@@ -164,6 +197,12 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
       }
     } else {
       below_since_s_ = -1.0;
+    }
+    if (phase() == SkillPhase::running &&
+        pressRunAway(session_, now, force, parameters_.force_tolerance, parameters_.contact_lost_s, limited_since_s_)) {
+      session_.established = false;
+      session_.window = StiffnessWindow::none;
+      fail(SkillFailure::contact_lost, "contact lost: " + pressRunAwayReason(session_, force));
     }
     report(duration_s_ > 0.0 ? std::min(1.0, elapsed / duration_s_) : 1.0, std::max(0.0, duration_s_ - elapsed));
     if (elapsed >= duration_s_ && phase() == SkillPhase::running) succeed();

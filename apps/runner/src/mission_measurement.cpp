@@ -46,6 +46,29 @@ void CureForceStatistics::writeTo(CureReport& cure, double reference_force_n) co
   cure.cure_s = seconds_;
 }
 
+void ImpactWatch::sample(SimulatedFleet& fleet, std::size_t manipulator_index, bool at_surface) {
+  // Only the mission at the surface reads and clears the peak (another one of
+  // the same manipulator may be queued); its first read clears what the
+  // flight before left there.
+  if (manipulator_index >= fleet.agentCount() || !at_surface) {
+    was_at_surface_ = false;
+    return;
+  }
+  sim::SimulatedVehicle& vehicle = fleet.world().vehicle(manipulator_index);
+  if (was_at_surface_) maximum_ = std::max(maximum_, vehicle.truth().peak_tool_force_n);
+  vehicle.clearPeakToolForce();
+  was_at_surface_ = true;
+}
+
+bool atSurface(const behaviors::MissionStatePath& path) {
+  using behaviors::MissionPhase;
+  // The detach is left out: a bonded sensor has no collision shape yet, so
+  // once the gripper lets go the bare rod, still pushed by the ramping-down
+  // force, crosses the sensor's thickness and strikes the wall through it
+  // (86 N for 2 ms on the pier wall): the simulation's gap, not the press.
+  return path.in(MissionPhase::approach) || path.in(MissionPhase::contact) || path.in(MissionPhase::cure);
+}
+
 namespace {
 
 std::size_t sensorsReleasedBy(const sim::World& world, const std::string& vehicle_id) {
@@ -195,6 +218,7 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["blob_estimate_m"] = point(mission.blob_estimate_m);
   entry["blob_normal"] = point(mission.blob_normal);
   entry["sensor_position_m"] = point(mission.sensor_position_m);
+  entry["max_impact_n"] = mission.max_impact_n;
   entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                    {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
                    {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s},

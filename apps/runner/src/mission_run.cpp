@@ -49,6 +49,7 @@ struct MissionDriver::Implementation {
     std::vector<std::string> problems;
     specs = missionSpecs(scenario, problems);
     cures.resize(specs.size());
+    impacts.resize(specs.size());
     windows.resize(specs.size());
     submitted.assign(specs.size(), false);
   }
@@ -60,6 +61,7 @@ struct MissionDriver::Implementation {
   orchestrator::Orchestrator orchestrator;
   std::vector<MissionSpec> specs;
   std::vector<CureForceStatistics> cures;
+  std::vector<ImpactWatch> impacts;
   // What of the world is each mission's: opened when it leaves the queue,
   // closed when it ends, so queued missions are measured each on its own.
   std::vector<std::optional<MissionTruthWindow>> windows;
@@ -111,6 +113,7 @@ void MissionDriver::exchange(double now_s) {
       window = missionTruthWindowFromNow(self.fleet, self.specs[i].manipulator_id);
     }
     if (window && mission->outcome != behaviors::MissionOutcome::in_progress) closeMissionTruthWindow(self.fleet, *window);
+    self.impacts[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), atSurface(mission->state_path));
     if (mission->state_path != behaviors::MissionState::cure_hold) continue;
     self.cures[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), self.specs[i].normal,
                          self.fleet.exchangePeriodSeconds());
@@ -164,6 +167,7 @@ std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<s
       entry.reason = "never submitted";
     }
     self.cures[i].writeTo(entry.cure, self.specs[i].force_n);
+    entry.max_impact_n = self.impacts[i].maximum();
     measureMissionTruth(self.fleet, self.scenario, self.specs[i].manipulator_id, self.specs[i].normal, entry,
                         self.windows[i].value_or(MissionTruthWindow{}));
     if (entry.outcome != "completed") problems.push_back(entry.id + " " + entry.outcome + ": " + entry.reason);

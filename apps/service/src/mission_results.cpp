@@ -33,12 +33,14 @@ void MissionResults::update(double now_s, double dt_s) {
       if (event.type == MissionEventType::state) {
         Followed& followed = follow(event.mission_id);
         followed.curing = event.to == behaviors::MissionState::cure_hold;
+        followed.at_surface = runner::atSurface(event.to);
         if (!followed.window && event.to != behaviors::MissionState::queued) {
           followed.window = runner::missionTruthWindowFromNow(fleet_, followed.manipulator_id);
         }
       } else if (event.type == MissionEventType::finished) {
         Followed& followed = follow(event.mission_id);
         followed.curing = false;
+        followed.at_surface = false;
         followed.finished_s = now_s;
         if (followed.window) runner::closeMissionTruthWindow(fleet_, *followed.window);
       }
@@ -46,6 +48,7 @@ void MissionResults::update(double now_s, double dt_s) {
     if (page.events.size() < 256) break;
   }
   for (auto& [id, followed] : missions_) {
+    if (!followed.finished_s) followed.impact.sample(fleet_, fleet_.indexOf(followed.manipulator_id), followed.at_surface);
     if (followed.curing) followed.cure.sample(fleet_, fleet_.indexOf(followed.manipulator_id), followed.normal, dt_s);
   }
   for (auto entry = missions_.begin(); entry != missions_.end();) {
@@ -64,6 +67,7 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
   entry.id = mission_id;
   const std::optional<orchestrator::MissionRecord> record = desk_.record(mission_id);
   followed.cure.writeTo(entry.cure, record ? record->spec.force_n : 0.0);
+  entry.max_impact_n = followed.impact.maximum();
   if (record) {
     entry.cure.contact_lost_count = record->report.cure.contact_lost_count;
     entry.blob_estimate_m = record->report.results.blob_position;

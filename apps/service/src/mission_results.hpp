@@ -42,7 +42,9 @@ class MissionResults {
     std::string manipulator_id;
     Vector3 normal = -Vector3::UnitX();
     bool curing = false;
+    bool at_surface = false;
     runner::CureForceStatistics cure;
+    runner::ImpactWatch impact;
     // Taken when the mission leaves the queue: what of the world is its own.
     std::optional<runner::MissionTruthWindow> window;
     std::optional<double> finished_s;

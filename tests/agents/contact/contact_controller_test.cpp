@@ -61,5 +61,40 @@ TEST(ContactControllerZero, GivenNoSampleYetWhenZeroedThenNothingChanges) {
   EXPECT_EQ(controller.measuredForce(), Vector3::Zero());
 }
 
+// GIVEN a press whose surface is not there (the sensor reads nothing while
+// the reference asks for 5 N) WHEN the impedance keeps driving the tool deeper
+// THEN the commanded point stops max_press_depth_m past the planned one and
+// says so; with no limit it runs on (the runaway the limit exists for).
+TEST(ContactControllerPressLimit, GivenNoForceWhilePressingThenTheCommandStopsAtTheDepthLimit) {
+  const Vector3 inward = Vector3::UnitX();
+  const Vector3 planned(6.0, 0.0, 3.0);
+  const Vector3 reference = 5.0 * inward;
+  const Vector3 joints(0.0, 0.3, -0.3);
+  const Quaternion level = Quaternion::Identity();
+  const auto press = [&](double limit_m, double seconds) {
+    ContactParameters parameters;
+    parameters.max_press_depth_m = limit_m;
+    ContactController controller{ArmParameters{}, parameters};
+    controller.setContactNormal(inward);
+    ContactControlOutput last;
+    double deepest = 0.0;
+    const int updates = static_cast<int>(std::lround(seconds / 0.01));
+    for (int i = 0; i < updates; ++i) {
+      const auto output = controller.update(planned, reference, 0.5, planned - Vector3(0.6, 0.0, 0.0), joints, level, 0.01);
+      EXPECT_TRUE(output.ok()) << output.message();
+      if (!output.ok()) break;
+      last = output.value();
+      deepest = std::max(deepest, (last.commanded_end_effector - planned).dot(inward));
+    }
+    return std::pair{last, deepest};
+  };
+  const auto [limited, limited_deepest] = press(0.25, 20.0);
+  EXPECT_TRUE(limited.press_limited);
+  EXPECT_NEAR(limited_deepest, 0.25, 1e-9);
+  const auto [unlimited, unlimited_deepest] = press(1e6, 20.0);
+  EXPECT_FALSE(unlimited.press_limited);
+  EXPECT_GT(unlimited_deepest, 1.0) << "without the limit the press runs on";
+}
+
 }  // namespace
 }  // namespace bondline::control

@@ -361,6 +361,25 @@ TEST_F(HoldOnScriptedForce, GivenTheForceUnderTheThresholdForContactLostSThenCon
   EXPECT_EQ(session_.window, StiffnessWindow::none);
 }
 
+// GIVEN a hold whose surface gives way under the tool (the sensor keeps
+// reading 2 N of the 5 N asked, above the contact threshold, while the tool
+// goes nowhere) WHEN the impedance drives the command deeper THEN it stops at
+// the press depth limit and, held there short of the force for
+// contact_lost_s, the hold fails contact_lost saying why: no runaway press.
+TEST_F(HoldOnScriptedForce, GivenASurfaceThatGivesWayThenThePressStopsAtTheDepthLimitAndTheHoldFails) {
+  HoldSkill hold(session_, 5.0, 600.0, parameters_);
+  run(hold, 1.0, 5.0);
+  ASSERT_EQ(hold.phase(), SkillPhase::running);
+  EXPECT_FALSE(session_.motion.pressLimited());
+  run(hold, 120.0, 2.0);
+  ASSERT_EQ(hold.phase(), SkillPhase::failed);
+  EXPECT_EQ(hold.failure(), SkillFailure::contact_lost);
+  EXPECT_NE(hold.reason().find("pressed 0.25 m past the contact point without reaching 5.0 N"), std::string::npos)
+      << hold.reason();
+  EXPECT_LT(longest_below_, parameters_.contact_lost_s) << "it failed on the limit, not on the threshold";
+  EXPECT_FALSE(session_.established);
+}
+
 TEST_F(HoldOnScriptedForce, GivenAHoldThenRemainingSecondsCountTheDurationDown) {
   HoldSkill hold(session_, 5.0, 3.0, parameters_);
   run(hold, 1.0, 5.0);

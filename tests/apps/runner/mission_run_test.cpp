@@ -21,8 +21,10 @@ ScenarioParameters shortCure(const std::string& file) {
   return scenario;
 }
 
-// Issue 6's goals for a one-mission scenario with a shortened cure.
-void expectSensorBondedOnTheBlob(const RunReport& report) {
+// Issue 6's goals for a one-mission scenario with a shortened cure; the
+// touch's impact (the largest force on the tool from the approach to the end
+// of the cure) below `max_impact_n`.
+void expectSensorBondedOnTheBlob(const RunReport& report, double max_impact_n) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   ASSERT_EQ(report.missions.size(), 1u);
   const MissionRunReport& mission = report.missions[0];
@@ -34,6 +36,8 @@ void expectSensorBondedOnTheBlob(const RunReport& report) {
   EXPECT_NEAR(mission.cure.force_mean_n, 5.0, 0.25);
   EXPECT_EQ(mission.cure.contact_lost_count, 0);
   EXPECT_GE(mission.cure.cure_s, 20.0);
+  EXPECT_GT(mission.max_impact_n, 5.0) << "the press itself is 5 N";
+  EXPECT_LT(mission.max_impact_n, max_impact_n);
   // The phases in the mission machine's order, each after the one before.
   const std::vector<std::string> expected{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"};
   ASSERT_EQ(mission.phases.size(), expected.size());
@@ -53,14 +57,16 @@ void expectSensorBondedOnTheBlob(const RunReport& report) {
 }
 
 TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
-  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission.yaml"), RunOptions{}));
+  // 8.4 N measured (the 1e5 N/m wall met at the slow approach speed).
+  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission.yaml"), RunOptions{}), 10.0);
 }
 
 // The 68 degree girder underside: the tool's weight lies mostly along the
 // normal, so a contact check that still saw it after the sensor was zeroed
 // pressed into free air and met the girder 12 cm up the slope.
 TEST(MissionRun, GivenTheGirderUndersideMissionThenTheSensorIsBondedOnTheBlob) {
-  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{}));
+  // 14.4 N measured: under the girder the vehicle's weight leans on the touch.
+  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{}), 17.0);
 }
 
 // A mission runs the perception with the scenario's parameters: a colour

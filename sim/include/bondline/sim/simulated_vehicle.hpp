@@ -15,6 +15,10 @@ struct VehicleTruth {
   Vector3 joint_positions = Vector3::Zero();   // rad (manipulator)
   Vector3 joint_velocities = Vector3::Zero();  // rad/s (manipulator)
   ForceTorqueSample force_torque;              // noise-free (manipulator)
+  // N: the largest |force on the tool| (its weight included) at any physics
+  // step since clearPeakToolForce(): impacts last milliseconds, shorter than
+  // any reader's period.
+  double peak_tool_force_n = 0.0;
   Pose contact_face;                           // payload contact face centre, tool orientation (manipulator)
   BatterySample battery;
   double energy_used_j = 0.0;
@@ -45,6 +49,7 @@ class SimulatedVehicle final : public VehicleHardware {
   void write(const ActuatorCommand& command) override;
 
   const VehicleTruth& truth() const;
+  void clearPeakToolForce();
   // The ground crew's part: a new sensor (hardener-coated) on the rod after
   // the last one was released, with its mass back on the tool and a fresh
   // bond record. False (and nothing changes) when a sensor is still carried

@@ -24,6 +24,8 @@ struct ContactControlOutput {
   Vector3 joints = Vector3::Zero();           // arm joint setpoint
   Vector3 commanded_end_effector = Vector3::Zero();  // x_c, world
   bool arm_limited = false;
+  // The commanded point was held at max_press_depth_m past the planned one.
+  bool press_limited = false;
 };
 
 class ContactController {

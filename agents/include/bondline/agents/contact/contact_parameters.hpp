@@ -61,6 +61,12 @@ struct ContactParameters {
   ImpedanceParameters impedance;
   AdaptationParameters adaptation;
   ForceFeedForwardParameters feed_forward;
+  // How far the commanded tool point may run past the planned contact point
+  // along the normal. Where the surface is not where it was expected (it gave
+  // way, the tool slid off an edge) the force error keeps driving the impedance
+  // deeper: unbounded, it once ran 4 m past the wall. 20 N on the softest face
+  // of the envelope (1e2 N/m) needs 0.2 m.
+  double max_press_depth_m = 0.25;
 };
 
 }  // namespace bondline

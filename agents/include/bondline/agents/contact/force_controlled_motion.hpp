@@ -44,6 +44,9 @@ class ForceControlledMotion {
   Vector3 bodyFor(const Vector3& end_effector) const;
   const Vector3& measuredForce() const { return controller_.measuredForce(); }
   double measuredNormalForce() const { return controller_.measuredForce().dot(geometry_.inward); }
+  // The last command was held at the press depth limit (ContactParameters).
+  bool pressLimited() const { return press_limited_; }
+  double maxPressDepth() const { return controller_.parameters().max_press_depth_m; }
   Vector3 kappa() const { return controller_.kappa(); }
   // One F/T sample unfiltered, less the sensor offset, along the inward normal (N):
   // for measurements that must line up in time with the pose, which the
@@ -63,6 +66,7 @@ class ForceControlledMotion {
   Vector3 planned_end_effector_ = Vector3::Zero();
   flight::FlightCommand last_command_;
   double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
+  bool press_limited_ = false;
 };
 
 }  // namespace bondline::contact

@@ -59,6 +59,7 @@ class ContactSkill final : public Skill {
   std::optional<double> stage_start_s_;
   Vector3 standoff_ = Vector3::Zero();
   double within_since_s_ = -1.0;
+  double limited_since_s_ = -1.0;  // held at the press depth limit short of the force since
 };
 
 class HoldSkill final : public Skill {
@@ -74,6 +75,7 @@ class HoldSkill final : public Skill {
   std::optional<double> start_s_;
   double last_s_ = 0.0;
   double below_since_s_ = -1.0;
+  double limited_since_s_ = -1.0;
 };
 
 class DetachSkill final : public Skill {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "bondline/behaviors/mission_state.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/runner/scenario_run.hpp"
 
@@ -44,6 +45,24 @@ class CureForceStatistics {
   std::size_t samples_ = 0;
   double seconds_ = 0.0;
 };
+
+// The largest force on a manipulator's tool while its mission works at the
+// surface (approach, contact, cure), read from the simulation's
+// per-step peak at every exchange.
+class ImpactWatch {
+ public:
+  // Reads (and clears) the peak of the fleet's vehicle `manipulator_index`;
+  // counts it when `at_surface`.
+  void sample(SimulatedFleet& fleet, std::size_t manipulator_index, bool at_surface);
+  double maximum() const { return maximum_; }
+
+ private:
+  double maximum_ = 0.0;
+  bool was_at_surface_ = false;
+};
+
+// Whether a mission in this state path works at the surface (ImpactWatch).
+bool atSurface(const behaviors::MissionStatePath& path);
 
 // What of the world belongs to one mission when several run one after the
 // other in the same world (`bondline serve`): the sensors its manipulator had

@@ -151,6 +151,9 @@ struct MissionRunReport {
   std::optional<Vector3> blob_normal;        // and its surface normal
   std::optional<Vector3> sensor_position_m;  // truth: the released sensor's contact face centre
   CureReport cure;
+  // N: the largest force on the tool (weight included) at any physics step
+  // from the approach to the end of the cure, the touch's impact above all.
+  double max_impact_n = 0.0;
   std::optional<StiffnessMeasurement> stiffness;  // the agent's, from the cure's hold
 };
 
