@@ -37,7 +37,7 @@ struct Harness : DeskRig {
                    double start_s = 0.0)
       : DeskRig(journal_path, reconcile, running_agents, start_s, presenting()) {
     api::OrchestratorServiceOptions options;
-    options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator"};
+    options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator", {}};
     auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());
