@@ -28,6 +28,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# The one logging path (core/logging.hpp); the compiled library, its headers in one .cpp only.
+find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 # Perception (issue 5). PCL's visualisation would pull in VTK and Qt: keep them out.

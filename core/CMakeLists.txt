@@ -14,8 +14,9 @@ add_library(bondline_core
   src/field_reader.cpp
   src/site_catalog.cpp
   src/camera_parameters.cpp
-  src/duration_histogram.cpp)
+  src/duration_histogram.cpp
+  src/logging.cpp)
 target_include_directories(bondline_core PUBLIC include)
 target_link_libraries(bondline_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp bondline_warnings)
+  PRIVATE yaml-cpp spdlog::spdlog bondline_warnings)

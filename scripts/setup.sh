@@ -12,6 +12,8 @@ packages=(
   libopencv-dev libpcl-dev
   libpng-dev
   libboost-dev libsqlite3-dev
+  libspdlog-dev
+  python3 python3-prometheus-client
 )
 
 missing=()

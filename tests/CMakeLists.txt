@@ -22,7 +22,7 @@ endfunction()
 # core/
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/tick_stopwatch_test.cpp
-          core/mission_spec_test.cpp core/result_test.cpp
+          core/mission_spec_test.cpp core/result_test.cpp core/logging_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 # sim/
 bondline_test(sim_tests
@@ -134,7 +134,7 @@ target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
 # plan, detect, mission, serve), against files, a fake API server, a real port.
 bondline_test(cli_tests
   SOURCES apps/bondline/cli_test.cpp apps/bondline/plan_command_test.cpp apps/bondline/detect_command_test.cpp
-          apps/bondline/mission_cli_test.cpp apps/bondline/serve_cli_test.cpp
+          apps/bondline/mission_cli_test.cpp apps/bondline/serve_cli_test.cpp apps/bondline/log_flags_test.cpp
           support/synthetic_rgbd_frame.cpp support/painted_bridge_scene.cpp
           support/fake_mission_service.cpp support/api_test_support.cpp
   LIBRARIES bondline_api bondline_perception bondline_sim bondline_image_io nlohmann_json::nlohmann_json)

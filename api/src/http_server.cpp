@@ -10,12 +10,12 @@
 #include <array>
 #include <atomic>
 #include <csignal>
-#include <iostream>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 #include "bondline/api/router.hpp"
+#include "bondline/core/logging.hpp"
 #include "embedded_documents.hpp"
 
 namespace bondline::api {
@@ -343,7 +343,7 @@ Result<std::unique_ptr<HttpServer>, ApiCode> HttpServer::start(MissionService& s
           return;
         } catch (const std::exception& failure) {
           // A handler must never take the server down; log and keep serving.
-          std::cerr << "bondline api: a connection failed: " << failure.what() << "\n";
+          logging::logger(logging::Component::api).error(std::string("a connection failed: ") + failure.what());
         }
       }
     });
@@ -371,10 +371,15 @@ void HttpServer::stop() {
 }
 
 int runService(MissionService& service, const ServerOptions& options,
-               const std::function<void(std::uint16_t port)>& on_listening, const std::function<bool()>& keep_running) {
+               const std::function<void(std::uint16_t port)>& on_listening, const std::function<bool()>& keep_running,
+               const std::function<void(const std::string& reason)>& on_start_failure) {
   auto started = HttpServer::start(service, options);
   if (!started) {
-    std::cerr << "error: " << started.message() << "\n";
+    if (on_start_failure) {
+      on_start_failure(started.message());
+    } else {
+      logging::logger(logging::Component::api).error("cannot start: " + started.message());
+    }
     return 2;
   }
   std::unique_ptr<HttpServer> server = std::move(started.value());

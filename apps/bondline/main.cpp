@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "bondline/core/arm_kinematics.hpp"
+#include "bondline/core/logging.hpp"
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/units.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
@@ -212,9 +213,65 @@ int armOptimal(double delta_deg, const std::string& scenario_argument, const std
   return 0;
 }
 
+// --log-level, --log-format and --log-file, on every command and subcommand
+// (the same three values whichever level of the command line names them).
+struct LogFlags {
+  std::string level = bondline::logging::levelName(bondline::logging::Settings{}.level);
+  std::string format = bondline::logging::formatName(bondline::logging::Settings{}.format);
+  std::string file;
+};
+
+void addLogFlags(CLI::App& command, LogFlags& flags) {
+  command.add_option("--log-level", flags.level,
+                     "Diagnostic log level: " + bondline::logging::levelNames() + " (default warn)")
+      ->type_name("LEVEL")
+      ->group("Logging");
+  command.add_option("--log-format", flags.format,
+                     "Log lines as text, or json: one object per line (time, level, component, mission, vehicle, "
+                     "message)")
+      ->type_name("FORMAT")
+      ->group("Logging");
+  command.add_option("--log-file", flags.file, "Append the log to this file instead of stderr")
+      ->type_name("PATH")
+      ->group("Logging");
+  for (CLI::App* subcommand : command.get_subcommands([](CLI::App*) { return true; })) addLogFlags(*subcommand, flags);
+}
+
+// Read here rather than by CLI11 so that a bad value is exit 2 with the flag
+// named and the choices listed, before anything starts.
+int applyLogFlags(const LogFlags& flags) {
+  const auto level = bondline::logging::levelFromName(flags.level);
+  if (!level) {
+    std::cerr << "error: --log-level '" << flags.level << "': must be one of " << bondline::logging::levelNames()
+              << "; nothing was started\n";
+    return kExitBadInput;
+  }
+  const auto format = bondline::logging::formatFromName(flags.format);
+  if (!format) {
+    std::cerr << "error: --log-format '" << flags.format << "': must be one of " << bondline::logging::formatNames()
+              << "; nothing was started\n";
+    return kExitBadInput;
+  }
+  if (const auto configured = bondline::logging::configure({*level, *format, flags.file}); !configured) {
+    std::cerr << "error: --log-file " << flags.file << ": " << configured.message() << "; nothing was started\n";
+    return kExitBadInput;
+  }
+  return kExitCompleted;
+}
+
+int runSelected(int argc, char** argv);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const int exit_code = runSelected(argc, argv);
+  bondline::logging::flush();
+  return exit_code;
+}
+
+namespace {
+
+int runSelected(int argc, char** argv) {
   CLI::App app{"Bondline: two drones mount inspection sensors on bridges with a two-component adhesive.\n"
                "Simulation, control and mission tools in one executable."};
   app.require_subcommand(1);
@@ -297,6 +354,8 @@ int main(int argc, char** argv) {
   const bondline::apps::MissionCommands mission_commands(app);
   const bondline::apps::ServeCommand serve_command(app, loadScenarioArgument);
   const bondline::apps::SimCommand sim_command(app, loadScenarioArgument);
+  LogFlags log_flags;
+  addLogFlags(app, log_flags);
 
   try {
     app.parse(argc, argv);
@@ -304,6 +363,9 @@ int main(int argc, char** argv) {
     // CLI11 prints the message naming the flag; --help and --version are not errors.
     return app.exit(error) == 0 ? kExitCompleted : kExitBadInput;
   }
+  if (const int refused = applyLogFlags(log_flags); refused != kExitCompleted) return refused;
+  bondline::logging::logger(bondline::logging::Component::cli)
+      .debug("bondline " + app.get_subcommands().front()->get_name() + ", log level " + log_flags.level);
   try {
     if (*run) return runCommand(scenario_argument, report_path, real_time_factor, output_directory, quiet, no_plots);
     if (*check) return configCheck(check_path);
@@ -351,3 +413,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace

@@ -4,6 +4,7 @@
 // mission's own steps.
 #include <cmath>
 
+#include "bondline/core/logging.hpp"
 #include "mission_machine.hpp"
 
 namespace bondline::behaviors::detail {
@@ -70,6 +71,7 @@ void MissionMachine::advanceReturn(VehicleContext& vehicle, const SkillStatus& s
     context_.warnings.push_back(vehicle.id + " " + dutyStageName(vehicle.duty) + ": " +
                                 skillKindName(vehicle.goal.goal.kind) + " " + skillStateName(status.state) +
                                 (status.reason.empty() ? std::string() : ": " + status.reason));
+    logging::logger(logging::Component::behaviors).warn(context_.warnings.back(), {spec_.id, vehicle.id});
     vehicle.duty = DutyStage::failed;
     return;
   }
@@ -160,6 +162,7 @@ void MissionMachine::onVehicleLost(const std::string& vehicle_id) {
     engine_.dispatch(Event(kVehicleLostEvent, vehicle_id));
   } else if (before == DutyStage::detaching || before == DutyStage::returning || before == DutyStage::landing) {
     context_.warnings.push_back("vehicle " + vehicle_id + " lost while " + dutyStageName(before));
+    logging::logger(logging::Component::behaviors).warn(context_.warnings.back(), {spec_.id, vehicle_id});
   }
 }
 

@@ -1,12 +1,18 @@
 #include "bondline/bus/bus_vehicle_link.hpp"
 
-#include <cstdio>
+#include <string>
 
 #include "bondline/bus/bus_reader.hpp"
 #include "bondline/bus/bus_writer.hpp"
 #include "bondline/bus/vehicle_health_monitor.hpp"
+#include "bondline/core/logging.hpp"
 
 namespace bondline::bus {
+namespace {
+
+const logging::Logger kLog(logging::Component::bus);
+
+}  // namespace
 
 struct BusVehicleLink::Implementation {
   explicit Implementation(const BusParticipant& participant)
@@ -27,8 +33,7 @@ void BusVehicleLink::send(const SkillGoal& goal) {
   const Status<BusCode> result = implementation_->goals.publish(goal);
   if (!result.ok()) {
     ++rejected_goals_;
-    std::fprintf(stderr, "bondline: goal %llu to %s not sent: %s\n", static_cast<unsigned long long>(goal.goal_id),
-                 goal.vehicle_id.c_str(), result.message().c_str());
+    kLog.warn("goal " + std::to_string(goal.goal_id) + " not sent: " + result.message(), {{}, goal.vehicle_id});
   }
 }
 
@@ -42,13 +47,15 @@ LinkInbox BusVehicleLink::poll() {
   if (!update) {
     // The states wait in the reader for a poll with a good time; said once per run of bad ones.
     ++refused_health_updates_;
-    if (!health_refused_) std::fprintf(stderr, "bondline: %s\n", update.message().c_str());
+    if (!health_refused_) kLog.warn(update.message());
   }
   health_refused_ = !update.ok();
   for (const VehicleHealthChange& change : update.value().changes) {
     if (change.health == VehicleHealth::alive) {
+      kLog.info("alive", {{}, change.vehicle_id});
       inbox.alive_vehicles.push_back(change.vehicle_id);
     } else {
+      kLog.warn("lost: its liveliness lapsed", {{}, change.vehicle_id});
       inbox.lost_vehicles.push_back(change.vehicle_id);
     }
   }

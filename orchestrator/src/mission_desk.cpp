@@ -7,8 +7,29 @@
 #include <sstream>
 #include <tuple>
 
+#include "bondline/core/logging.hpp"
+
 namespace bondline::orchestrator {
 namespace {
+
+const logging::Logger kLog(logging::Component::orchestrator);
+
+// A journaled event as the log shows it: an end at info, submissions,
+// commands, progress and results (their data) at debug. Transitions are the
+// orchestrator's lines (it logs every one, with or without a desk).
+void logEvent(const JournalEvent& event, std::uint64_t id) {
+  if (event.type == missionEventTypeName(MissionEventType::state)) return;
+  const logging::Context context{event.mission_id, {}};
+  const std::string prefix = "event " + std::to_string(id) + " " + event.type;
+  if (event.type == missionEventTypeName(MissionEventType::finished) && event.data.is_object()) {
+    const std::string reason = event.data.value("reason", "");
+    kLog.info(prefix + ": " + event.data.value("outcome", "") + (reason.empty() ? "" : " (" + reason + ")"), context);
+  } else if (kLog.enabled(logging::Level::debug)) {
+    kLog.debug(prefix + " " + event.data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), context);
+  }
+}
+
+void logJournalFailure(const std::string& message) { kLog.error("the journal cannot be written: " + message); }
 
 using behaviors::MissionOutcome;
 using behaviors::MissionState;
@@ -247,9 +268,13 @@ bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std:
   const auto committed = journal_.commit(write);
   if (!committed) {
     journal_error_ = committed.message();
+    logJournalFailure(journal_error_);
     return false;
   }
-  for (std::size_t i = 0; i < write.events.size(); ++i) publish(write.events[i], committed.value()[i]);
+  for (std::size_t i = 0; i < write.events.size(); ++i) {
+    publish(write.events[i], committed.value()[i]);
+    logEvent(write.events[i], committed.value()[i]);
+  }
   for (std::size_t i = 0; i < changed.size(); ++i) {
     Tracked& tracked = *changed[i].first;
     const behaviors::MissionReport& report = changed[i].second;
@@ -371,9 +396,11 @@ Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::op
   const auto committed = journal_.commit(write);
   if (!committed) {
     journal_error_ = committed.message();
+    logJournalFailure(journal_error_);
     return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   }
   publish(write.events[0], committed.value()[0]);
+  logEvent(write.events[0], committed.value()[0]);
   ++version_;
   order_.push_back(id);
   missions_[id] = std::move(owned);
@@ -396,8 +423,10 @@ Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::op
                                                 {{"outcome", "failed"}, {"reason", reason}}));
     if (const auto done = journal_.commit(failure_write)) {
       publish(failure_write.events[0], done.value()[0]);
+      logEvent(failure_write.events[0], done.value()[0]);
     } else {
       journal_error_ = done.message();  // as any failed write: the health endpoint and later changes see it
+      logJournalFailure(journal_error_);
     }
     return failure(DeskCode::invalid, reason, refused);
   }

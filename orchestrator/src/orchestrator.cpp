@@ -2,8 +2,21 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
+
+#include "bondline/core/logging.hpp"
 
 namespace bondline::orchestrator {
+namespace {
+
+void logTransition(const std::string& mission_id, const behaviors::MissionTransition& transition) {
+  logging::logger(logging::Component::orchestrator)
+      .info(transition.from.text() + " -> " + transition.to.text() + " at mission time " +
+                std::to_string(transition.time_s) + " s",
+            {mission_id, {}});
+}
+
+}  // namespace
 
 class Orchestrator::Dispatcher final : public behaviors::SkillDispatcher {
  public:
@@ -48,6 +61,7 @@ std::vector<FieldIssue> Orchestrator::submit(const MissionSpec& spec, double now
   slot->submitted_s = now_s;
   const std::string id = spec.id;
   slot->mission->setTransitionListener([this, id](const behaviors::MissionTransition& transition) {
+    logTransition(id, transition);
     if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
   missions_.push_back(std::move(slot));
@@ -76,6 +90,7 @@ Status<OrchestratorCode> Orchestrator::adopt(const nlohmann::json& snapshot, dou
     if (slot->mission->holdsVehicle(vehicle)) fleet_.allocate(vehicle, id);
   }
   slot->mission->setTransitionListener([this, id](const behaviors::MissionTransition& transition) {
+    logTransition(id, transition);
     if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
   missions_.push_back(std::move(slot));

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "bondline/core/logging.hpp"
 #include "bondline/sim/contact_model.hpp"
 #include "bondline/sim/wind_field.hpp"
 #include "world_internals.hpp"
@@ -380,6 +381,10 @@ SimulatedVehicle& World::addVehicle(const VehicleParameters& vehicle, const Vect
   implementation->attachPayloads(impl_->parameters, impl_->seed);
   implementation->pending = SensorReadings{};
   impl_->vehicles.push_back(std::make_unique<SimulatedVehicle>(std::move(implementation)));
+  logging::logger(logging::Component::sim)
+      .debug("vehicle added at (" + std::to_string(feet_position.x()) + ", " + std::to_string(feet_position.y()) + ", " +
+                 std::to_string(feet_position.z()) + ") m",
+             {{}, vehicle.id});
   return *impl_->vehicles.back();
 }
 

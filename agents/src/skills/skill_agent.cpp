@@ -4,6 +4,8 @@
 #include <string>
 #include <tuple>
 
+#include "bondline/core/logging.hpp"
+
 namespace bondline::skills {
 
 namespace {
@@ -48,6 +50,11 @@ SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& co
 }
 
 void SkillAgent::submit(const SkillGoal& goal, double time_s) {
+  if (const logging::Logger log(logging::Component::agents); log.enabled(logging::Level::debug)) {
+    log.debug("goal " + std::to_string(goal.goal_id) + " " + skillKindName(goal.kind) + (goal.cancel ? " (cancel)" : "") +
+                  " at agent time " + std::to_string(time_s) + " s",
+              {{}, hardware_.parameters().id});
+  }
   // A new search starts from nothing: no stale track, no old estimate.
   if (perception_ && goal.kind == SkillKind::survey && !goal.cancel) perception_->reset(time_s);
   executor_.submit(goal, time_s, estimate_);
@@ -108,8 +115,9 @@ void SkillAgent::update(double time_s) {
     if (armed_this_tick) holdWhereItIs();
   }
   if (joint_refusal || flight_refusal) {
-    executor_.setpointRejected(time_s, rejectionReason(joint_refusal, flight_refusal), stack_.flightSetpoint(),
-                               estimate_);
+    const std::string reason = rejectionReason(joint_refusal, flight_refusal);
+    logging::logger(logging::Component::agents).warn(reason, {{}, hardware_.parameters().id});
+    executor_.setpointRejected(time_s, reason, stack_.flightSetpoint(), estimate_);
   }
   // Assigned into the member, whose rotor vector keeps its storage: no allocation per tick.
   actuators_ = stack_.update(time_s, estimate_);

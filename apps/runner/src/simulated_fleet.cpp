@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -10,6 +9,7 @@
 #include "bondline/agents/compute_worker.hpp"
 #include "bondline/agents/skills/goal_sequence.hpp"
 #include "bondline/agents/skills/skill_agent.hpp"
+#include "bondline/core/logging.hpp"
 #include "bondline/core/tick_stopwatch.hpp"
 #include "bondline/bus/agent_bus_link.hpp"
 #include "bondline/sim/vehicle_copy.hpp"
@@ -20,8 +20,10 @@ namespace bondline::runner {
 namespace {
 
 void report(const Status<bus::BusCode>& result, const std::string& vehicle_id, const char* what) {
-  if (!result.ok()) std::fprintf(stderr, "bondline: %s of %s not published: %s\n", what, vehicle_id.c_str(),
-                                 result.message().c_str());
+  if (!result.ok()) {
+    logging::logger(logging::Component::runner)
+        .warn(std::string(what) + " not published: " + result.message(), {{}, vehicle_id});
+  }
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #include "mission_results.hpp"
 
-#include <cstdio>
 
+#include "bondline/core/logging.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 
 namespace bondline::service {
@@ -82,8 +82,8 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
   }
   const auto recorded = desk_.setResult(mission_id, std::move(result));
   if (!recorded.ok()) {
-    std::fprintf(stderr, "bondline serve: the result of %s was not recorded: %s\n", mission_id.c_str(),
-                 recorded.message().c_str());
+    logging::logger(logging::Component::service)
+        .warn("the result was not recorded: " + recorded.message(), {mission_id, {}});
     return;
   }
   ++posted_;

@@ -16,6 +16,7 @@
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/core/clock.hpp"
+#include "bondline/core/logging.hpp"
 #include "bondline/bus/bus_vehicle_link.hpp"
 #include "bondline/orchestrator/journal.hpp"
 #include "bondline/orchestrator/journal_resume.hpp"
@@ -149,6 +150,9 @@ void ServeSession::Implementation::stepService(double now_s) {
     const bool progress_line = options.show_progress && isatty(STDERR_FILENO);
     std::fprintf(stderr, "%sbondline serve: the fleet is connected (%zu vehicles) at t = %.1f s\n",
                  progress_line ? "\r\033[K" : "", expected_vehicles.size(), now_s);
+    logging::logger(logging::Component::service)
+        .info("the fleet is connected (" + std::to_string(expected_vehicles.size()) + " vehicles) at mission time " +
+              std::to_string(now_s) + " s");
   }
 }
 

@@ -63,10 +63,12 @@ class HttpServer {
 // `bondline serve`'s HTTP part: serves until SIGINT or SIGTERM (or until
 // `keep_running` returns false, checked every 100 ms), then stops. Calls
 // `on_listening` with the bound port once it accepts connections. Returns 0
-// after a clean stop, 2 when it could not start (the reason on stderr).
+// after a clean stop, 2 when it could not start (the reason to
+// `on_start_failure`, or to the api log when none is given).
 int runService(MissionService& service, const ServerOptions& options,
                const std::function<void(std::uint16_t port)>& on_listening = {},
-               const std::function<bool()>& keep_running = {});
+               const std::function<bool()>& keep_running = {},
+               const std::function<void(const std::string& reason)>& on_start_failure = {});
 
 // "127.0.0.1:8080", "0.0.0.0:80", "[::1]:8080", ":8080" (= 127.0.0.1), "8080".
 Status<ApiCode> parseListenAddress(const std::string& text, ServerOptions& options);
