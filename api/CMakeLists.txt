@@ -9,7 +9,8 @@ add_library(bondline_api
   src/server_sent_event_parser.cpp
   src/orchestrator_mission_service.cpp
   src/http_server.cpp
-  src/http_client.cpp)
+  src/http_client.cpp
+  src/metrics_registry.cpp)
 bondline_embed_files(bondline_api NAMESPACE bondline::api::embedded
   FILES openapi=${PROJECT_SOURCE_DIR}/docs/openapi.json)
 target_include_directories(bondline_api PUBLIC include PRIVATE src)

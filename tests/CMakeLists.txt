@@ -5,6 +5,10 @@ find_package(SQLite3 REQUIRED)
 add_library(bondline_test_support STATIC support/child_process.cpp support/scratch_directory.cpp)
 target_include_directories(bondline_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bondline_test_support PUBLIC GTest::gtest PRIVATE bondline_warnings)
+# The reference Prometheus parser (support/parse_metrics.py) runs on Debian's
+# python3, where python3-prometheus-client installs (not a python3 that may
+# come first on PATH, such as a pyenv shim).
+find_program(BONDLINE_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 # The tests mirror the source tree; one executable per layer or library keeps
 # link times short and failures easy to place (tests/README.md has the map).
@@ -95,8 +99,9 @@ bondline_test(orchestrator_tests
 bondline_test(api_tests
   SOURCES support/fake_mission_service.cpp support/api_test_support.cpp support/scripted_vehicle_link.cpp
           support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
-          api/orchestrator_mission_service_test.cpp
+          api/orchestrator_mission_service_test.cpp api/metrics_registry_test.cpp support/metrics_parser.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
+target_compile_definitions(api_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
 # apps/scenario
 bondline_test(scenario_tests
   SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp
@@ -130,6 +135,9 @@ add_dependencies(service_tests fleet_peer bondline)
 target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
   apps/service/serve_external_agents_test.cpp)
+# GET /metrics of a real serve, read by the reference Prometheus parser (issue 17).
+target_sources(service_tests PRIVATE apps/service/serve_metrics_test.cpp support/metrics_parser.cpp)
+target_compile_definitions(service_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
 # apps/bondline: the bondline executable as a user runs it (run, config, arm,
 # plan, detect, mission, serve), against files, a fake API server, a real port.
 bondline_test(cli_tests

@@ -45,7 +45,8 @@ struct HttpServer::Implementation {
   Implementation(MissionService& service, const ServerOptions& server_options)
       : service(service),
         options(server_options),
-        router(service, RouterOptions{server_options.bearer_token, openApiDocument()}),
+        router(service, RouterOptions{server_options.bearer_token, openApiDocument(), server_options.metrics_page,
+                                      server_options.on_request}),
         busy_response(busyResponse()),
         acceptor(context),
         retry_timer(context) {}

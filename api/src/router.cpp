@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <chrono>
+#include <iterator>
 #include <map>
 
+#include "bondline/api/metrics_registry.hpp"
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_view.hpp"
 
@@ -190,7 +193,46 @@ std::string serverSentEvent(const MissionEvent& event) {
 
 Router::Router(MissionService& service, RouterOptions options) : service_(service), options_(std::move(options)) {}
 
+std::string routeTemplate(const std::string& target) {
+  const std::vector<std::string> path = parseTarget(target).segments;
+  const auto at = [&](std::size_t i) -> const std::string& { return path[i]; };
+  if (path.size() == 1 && at(0) == "metrics") return "/metrics";
+  if (path.size() < 2 || at(0) != "v1") return "other";
+  if (path.size() == 2) {
+    for (const char* fixed : {"health", "openapi.json", "fleet", "events", "missions"}) {
+      if (at(1) == fixed) return std::string("/v1/") + fixed;
+    }
+    return "other";
+  }
+  if (path.size() == 3 && at(1) == "fleet" && !at(2).empty()) return "/v1/fleet/{vehicle}";
+  if (at(1) != "missions" || at(2).empty()) return "other";
+  if (path.size() == 3) return "/v1/missions/{id}";
+  if (path.size() == 4 && at(3) == "events") return "/v1/missions/{id}/events";
+  if (path.size() == 4 && behaviors::missionCommandFromName(at(3))) return "/v1/missions/{id}/" + at(3);
+  return "other";
+}
+
 HttpResponse Router::handle(const HttpRequest& request) const {
+  if (!options_.on_request) return dispatch(request);
+  const auto start = std::chrono::steady_clock::now();
+  HttpResponse response = dispatch(request);
+  RequestRecord record;
+  static constexpr const char* kMethods[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "PATCH", "OPTIONS"};
+  const bool known = std::any_of(std::begin(kMethods), std::end(kMethods),
+                                 [&](const char* method) { return request.method == method; });
+  record.method = known ? request.method : "other";
+  record.route = routeTemplate(request.target);
+  record.status = response.status;
+  record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  try {
+    options_.on_request(record);
+  } catch (...) {
+    // Counting a request must never cost the client its answer.
+  }
+  return response;
+}
+
+HttpResponse Router::dispatch(const HttpRequest& request) const {
   try {
     const ParsedTarget target = parseTarget(request.target);
     const std::vector<std::string>& path = target.segments;
@@ -287,6 +329,15 @@ HttpResponse Router::handle(const HttpRequest& request) const {
       HttpResponse response;
       response.content_type = "text/event-stream";
       response.stream = stream;
+      return response;
+    }
+    if (is({"metrics"})) {
+      if (!get) return methodNotAllowed("GET");
+      if (auto errors = query({}); !errors.empty()) return badQuery(errors);
+      if (!options_.metrics_page) return errorResponse(404, "not_found", "no metrics in this server");
+      HttpResponse response;
+      response.content_type = kMetricsContentType;
+      response.body = options_.metrics_page();
       return response;
     }
     if (is({"v1", "missions"})) {

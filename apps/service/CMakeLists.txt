@@ -7,7 +7,8 @@ add_library(bondline_service
   src/mission_clock.cpp
   src/mission_clock_link.cpp
   src/fleet_gate.cpp
-  src/mission_results.cpp)
+  src/mission_results.cpp
+  src/service_metrics.cpp)
 target_include_directories(bondline_service PUBLIC include PRIVATE src)
 target_link_libraries(bondline_service
   PUBLIC bondline_core bondline_scenario bondline_api bondline_mission_desk nlohmann_json::nlohmann_json

@@ -43,7 +43,17 @@ JournalMission readMission(const SqliteStatement& row) {
 
 }  // namespace
 
+// The boundary the metrics time (a wrapper, so that how commitWrite stores
+// the write can change without the measurement changing meaning).
 Result<std::vector<std::uint64_t>, JournalCode> Journal::commit(const JournalWrite& write) {
+  if (!commit_observer_ || write.empty()) return commitWrite(write);
+  const auto start = std::chrono::steady_clock::now();
+  auto committed = commitWrite(write);
+  commit_observer_(std::chrono::steady_clock::now() - start, committed.ok());
+  return committed;
+}
+
+Result<std::vector<std::uint64_t>, JournalCode> Journal::commitWrite(const JournalWrite& write) {
   std::lock_guard lock(mutex_);
   if (write.empty()) return std::vector<std::uint64_t>{};
   const auto failed = [&](const std::string& what) {

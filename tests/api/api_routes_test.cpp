@@ -308,7 +308,7 @@ TEST(ApiRoutes, FleetHealthAndOpenApiAreServed) {
   EXPECT_EQ(openapi["openapi"].get<std::string>().substr(0, 2), "3.");
   for (const char* path : {"/v1/missions", "/v1/missions/{id}", "/v1/missions/{id}/pause", "/v1/missions/{id}/resume",
                            "/v1/missions/{id}/abort", "/v1/missions/{id}/events", "/v1/events", "/v1/fleet",
-                           "/v1/fleet/{vehicle}", "/v1/health", "/v1/openapi.json"}) {
+                           "/v1/fleet/{vehicle}", "/v1/health", "/v1/openapi.json", "/metrics"}) {
     EXPECT_TRUE(openapi["paths"].contains(path)) << path;
   }
 }

@@ -99,13 +99,17 @@ int runServe(const ServeOptions& options, const api::ServerOptions& server) {
   }
   ServeSession& session = *started.session;
   describeStart(options, session);
+  api::ServerOptions served_options = server;
+  served_options.metrics_page = [&session] { return session.metricsPage(); };
+  served_options.on_request = [&session](const api::RequestRecord& record) { session.onRequest(record); };
   const int served = api::runService(
-      session.service(), server,
+      session.service(), served_options,
       [&](std::uint16_t port) {
         std::printf("bondline serve: listening on %s:%u\n", server.address.c_str(), static_cast<unsigned>(port));
         std::fflush(stdout);
       },
-      [&] { return g_stop_signal == 0 && session.running(); });
+      [&] { return g_stop_signal == 0 && session.running(); },
+      [](const std::string& reason) { std::fprintf(stderr, "error: %s\n", reason.c_str()); });
   catchStopSignals();
   session.stop();
   if (!session.running()) {

@@ -30,6 +30,7 @@
 #include "bondline/service/serve.hpp"
 #include "bondline/service/mission_clock_link.hpp"
 #include "mission_results.hpp"
+#include "service_metrics.hpp"
 
 namespace bondline::service {
 namespace {
@@ -88,6 +89,7 @@ struct ServeSession::Implementation {
   ServeOptions options;
   std::vector<std::string> expected_vehicles;
   StartupSummary summary;
+  std::unique_ptr<ServiceMetrics> metrics;  // before the journal: its observer outlives it
   std::unique_ptr<orchestrator::Journal> journal;
   std::optional<bus::DomainClaim> claim;
   std::unique_ptr<bus::BusDomain> domain;
@@ -188,6 +190,7 @@ void ServeSession::Implementation::runEmbedded() {
   runner::RunLoopHooks hooks;
   hooks.after_exchange = [&](double agent_time_s) {
     const double now = clock.onAgentTime(agent_time_s);
+    metrics->onSimulationTime(agent_time_s, wall.nowSeconds());
     stepService(now);
     results->update(now, fleet->exchangePeriodSeconds());
     showProgress(wall, next_progress_wall);
@@ -203,7 +206,10 @@ void ServeSession::Implementation::runExternal() {
   double next_progress_wall = 0.0;
   while (!stop_requested.load()) {
     stepService(clock.now());
-    if (const auto agent = clock_link->latestAgentTime()) clock.onAgentTime(*agent);
+    if (const auto agent = clock_link->latestAgentTime()) {
+      clock.onAgentTime(*agent);
+      metrics->onSimulationTime(*agent, wall.nowSeconds());
+    }
     showProgress(wall, next_progress_wall);
     std::this_thread::sleep_for(std::chrono::duration<double>(kExternalPollPeriod));
   }
@@ -322,6 +328,9 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
   self.summary.journaled_missions = self.journal->missions().size();
   self.summary.last_event_id = self.journal->lastEventId();
   self.clock = MissionClock(lastJournaledTime(*self.journal));
+  self.metrics = std::make_unique<ServiceMetrics>(self.clock.now());
+  self.journal->observeCommits(
+      [metrics = self.metrics.get()](std::chrono::nanoseconds waited, bool stored) { metrics->onCommit(waited, stored); });
 
   try {
     self.connectBus(cancelled);
@@ -340,6 +349,7 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
   auto desk = orchestrator::MissionDesk::create(*self.orchestrator, *self.journal, desk_options);
   if (!desk) return failed(2, "--journal " + options.journal_path + ": " + desk.message());
   self.desk = std::move(desk.value());
+  self.metrics->watch(*self.desk);
   auto created = api::OrchestratorMissionService::create(*self.desk, {missionRequests(options.scenario)});
   if (!created) return failed(2, "--scenario: " + created.message());
   self.service = std::move(created.value());
@@ -386,5 +396,7 @@ std::string ServeSession::failure() const {
 }
 double ServeSession::missionTime() const { return implementation_->mission_time_s.load(); }
 const StartupSummary& ServeSession::startup() const { return implementation_->summary; }
+std::string ServeSession::metricsPage() const { return implementation_->metrics->page(); }
+void ServeSession::onRequest(const api::RequestRecord& record) { implementation_->metrics->onRequest(record); }
 
 }  // namespace bondline::service

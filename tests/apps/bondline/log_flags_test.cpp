@@ -50,7 +50,9 @@ std::vector<json> expectJsonLines(const std::vector<std::string>& lines) {
     EXPECT_TRUE(kLevels.contains(line["level"].get<std::string>())) << text;
     EXPECT_TRUE(kComponents.contains(line["component"].get<std::string>())) << text;
     for (const char* optional_field : {"mission", "vehicle"}) {
-      if (line.contains(optional_field)) EXPECT_TRUE(line[optional_field].is_string()) << text;
+      if (line.contains(optional_field)) {
+        EXPECT_TRUE(line[optional_field].is_string()) << text;
+      }
     }
     parsed.push_back(line);
   }

@@ -18,6 +18,7 @@
 
 #include "bondline/api/mission_service.hpp"
 #include "bondline/api/api_status.hpp"
+#include "bondline/api/router.hpp"
 
 namespace bondline::api {
 
@@ -36,6 +37,9 @@ struct ServerOptions {
   // stream sends a comment so that proxies and clients see it alive.
   std::chrono::milliseconds event_poll_interval{50};
   std::chrono::milliseconds heartbeat_interval{15'000};
+  // GET /metrics and the per-request hook (RouterOptions says what they do).
+  std::function<std::string()> metrics_page;
+  std::function<void(const RequestRecord&)> on_request;
 };
 
 class HttpServer {

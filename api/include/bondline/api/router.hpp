@@ -5,6 +5,7 @@
 // moves bytes; everything a client can get wrong is decided here, which is
 // also where it is unit-tested.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -38,11 +39,29 @@ struct HttpResponse {
   std::optional<EventStreamRequest> stream;  // set: answer with an SSE stream instead of `body`
 };
 
+// One answered request, as the metrics count it: the route is the template
+// that matched ("/v1/missions/{id}"), never the raw path, so the label's
+// values stay few; "other" when nothing matched. `seconds` is the router's
+// time on it (an event stream: until the stream is set up).
+struct RequestRecord {
+  std::string method;  // GET, POST, ... or "other"
+  std::string route;
+  int status = 0;
+  double seconds = 0.0;
+};
+
+// The route template of a request target, as RequestRecord names it.
+std::string routeTemplate(const std::string& target);
+
 struct RouterOptions {
   // When set, POST endpoints need "Authorization: Bearer <token>".
   std::string bearer_token;
   // The OpenAPI document served at GET /v1/openapi.json.
   std::string openapi_document;
+  // GET /metrics: the Prometheus page (text format 0.0.4); unset: 404.
+  std::function<std::string()> metrics_page;
+  // Called once for every request the router answers (metrics, logs).
+  std::function<void(const RequestRecord&)> on_request;
 };
 
 class Router {
@@ -52,6 +71,8 @@ class Router {
   HttpResponse handle(const HttpRequest& request) const;
 
  private:
+  HttpResponse dispatch(const HttpRequest& request) const;
+
   MissionService& service_;
   RouterOptions options_;
 };

@@ -13,7 +13,9 @@
 // journal is held by one process at a time (an exclusive flock on the file).
 //
 // Thread-safe: every call takes the journal's own mutex.
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -108,6 +110,13 @@ class Journal {
   // to write.events, in order. On failure nothing was stored and no id is used.
   Result<std::vector<std::uint64_t>, JournalCode> commit(const JournalWrite& write);
 
+  // Told of every non-empty commit: how long the caller waited for it (from
+  // the call to its return, so waiting for the lock, or for a group's sync,
+  // counts) and whether it was stored. For the metrics; set it before the
+  // journal is shared between threads. The observer must not call the journal.
+  using CommitObserver = std::function<void(std::chrono::nanoseconds waited, bool stored)>;
+  void observeCommits(CommitObserver observer) { commit_observer_ = std::move(observer); }
+
   std::vector<JournalMission> missions() const;  // in submission order
   std::optional<JournalMission> mission(const std::string& id) const;
   std::vector<JournalEvent> events(std::uint64_t after_id, std::size_t limit) const;
@@ -125,6 +134,7 @@ class Journal {
  private:
   Journal(std::string path, sqlite3* database, int lock_descriptor);
   Status<JournalCode> loadCounters();
+  Result<std::vector<std::uint64_t>, JournalCode> commitWrite(const JournalWrite& write);
 
   std::string path_;
   sqlite3* database_ = nullptr;
@@ -133,6 +143,7 @@ class Journal {
   std::uint64_t last_event_id_ = 0;
   std::uint64_t last_goal_id_ = 0;
   std::int64_t last_mission_sequence_ = 0;
+  CommitObserver commit_observer_;
 };
 
 }  // namespace bondline::orchestrator

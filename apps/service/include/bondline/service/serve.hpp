@@ -81,6 +81,10 @@ class ServeSession {
   std::string failure() const;
   double missionTime() const;
   const StartupSummary& startup() const;
+  // GET /metrics (text format 0.0.4) and the router's hook that counts
+  // requests: for api::ServerOptions::metrics_page and on_request.
+  std::string metricsPage() const;
+  void onRequest(const api::RequestRecord& record);
   // Stops the run loop and joins it. Idempotent.
   void stop();
 
