@@ -10,6 +10,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <memory>
@@ -208,6 +209,12 @@ void Logger::log(Level level, std::string_view message, const Context& context) 
   t_context = &context;
   loggerOf(component_).log(toSpdlog(level), spdlog::string_view_t(message.data(), message.size()));
   t_context = nullptr;
+}
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
 }
 
 std::string jsonLine(long long unix_time_ns, Level level, std::string_view component, const Context& context,

@@ -12,7 +12,7 @@ namespace {
 void logTransition(const std::string& mission_id, const behaviors::MissionTransition& transition) {
   logging::logger(logging::Component::orchestrator)
       .info(transition.from.text() + " -> " + transition.to.text() + " at mission time " +
-                std::to_string(transition.time_s) + " s",
+                logging::fixed(transition.time_s) + " s",
             {mission_id, {}});
 }
 

@@ -382,8 +382,8 @@ SimulatedVehicle& World::addVehicle(const VehicleParameters& vehicle, const Vect
   implementation->pending = SensorReadings{};
   impl_->vehicles.push_back(std::make_unique<SimulatedVehicle>(std::move(implementation)));
   logging::logger(logging::Component::sim)
-      .debug("vehicle added at (" + std::to_string(feet_position.x()) + ", " + std::to_string(feet_position.y()) + ", " +
-                 std::to_string(feet_position.z()) + ") m",
+      .debug("vehicle added at (" + logging::fixed(feet_position.x()) + ", " + logging::fixed(feet_position.y()) +
+                 ", " + logging::fixed(feet_position.z()) + ") m",
              {{}, vehicle.id});
   return *impl_->vehicles.back();
 }

@@ -78,6 +78,13 @@ TEST_F(LoggingTest, TextLineReadsAsTimeLevelComponentMessageAndContext) {
   EXPECT_EQ(textLine(kChristmasMorning_ns, Level::error, "api", {}, "x"), "2025-12-25T05:30:00.123Z error api: x");
 }
 
+TEST_F(LoggingTest, NumbersInMessagesHaveTheDecimalsAsked) {
+  EXPECT_EQ(fixed(61.2), "61.20");
+  EXPECT_EQ(fixed(-0.004), "-0.00");
+  EXPECT_EQ(fixed(0.12345, 3), "0.123");
+  EXPECT_EQ(fixed(1957.06, 0), "1957");
+}
+
 TEST_F(LoggingTest, LevelAndFormatNamesReadBackAndUnknownNamesAreRefused) {
   for (const Level level : {Level::trace, Level::debug, Level::info, Level::warn, Level::error, Level::off}) {
     EXPECT_EQ(levelFromName(levelName(level)), level);

@@ -52,7 +52,7 @@ SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& co
 void SkillAgent::submit(const SkillGoal& goal, double time_s) {
   if (const logging::Logger log(logging::Component::agents); log.enabled(logging::Level::debug)) {
     log.debug("goal " + std::to_string(goal.goal_id) + " " + skillKindName(goal.kind) + (goal.cancel ? " (cancel)" : "") +
-                  " at agent time " + std::to_string(time_s) + " s",
+                  " at agent time " + logging::fixed(time_s) + " s",
               {{}, hardware_.parameters().id});
   }
   // A new search starts from nothing: no stale track, no old estimate.

@@ -154,7 +154,7 @@ void ServeSession::Implementation::stepService(double now_s) {
                  progress_line ? "\r\033[K" : "", expected_vehicles.size(), now_s);
     logging::logger(logging::Component::service)
         .info("the fleet is connected (" + std::to_string(expected_vehicles.size()) + " vehicles) at mission time " +
-              std::to_string(now_s) + " s");
+              logging::fixed(now_s) + " s");
   }
 }
 

@@ -82,7 +82,7 @@ void ServiceMetrics::onRequest(const api::RequestRecord& record) {
   request_durations_.observe({record.method, record.route}, record.seconds);
   if (kLog.enabled(logging::Level::debug)) {
     kLog.debug(record.method + " " + record.route + " " + std::to_string(record.status) + " in " +
-               std::to_string(record.seconds * 1e3) + " ms");
+               logging::fixed(record.seconds * 1e3, 3) + " ms");
   }
 }
 

@@ -78,6 +78,10 @@ class Logger {
 
 inline Logger logger(Component component) { return Logger(component); }
 
+// A number for a message, with `decimals` places: "61.20" (std::to_string
+// gives six, whatever the quantity).
+std::string fixed(double value, int decimals = 2);
+
 // One line as the JSON format writes it (without the newline): time as
 // ISO-8601 UTC with milliseconds, level, component, mission and vehicle when
 // given, message; every string escaped as JSON requires (invalid UTF-8 is
