@@ -18,6 +18,7 @@
 
 #include "bondline/api/mission_service.hpp"
 #include "bondline/api/api_status.hpp"
+#include "bondline/api/router.hpp"
 
 namespace bondline::api {
 
@@ -36,6 +37,9 @@ struct ServerOptions {
   // stream sends a comment so that proxies and clients see it alive.
   std::chrono::milliseconds event_poll_interval{50};
   std::chrono::milliseconds heartbeat_interval{15'000};
+  // GET /metrics and the per-request hook (RouterOptions says what they do).
+  std::function<std::string()> metrics_page;
+  std::function<void(const RequestRecord&)> on_request;
 };
 
 class HttpServer {
@@ -63,10 +67,12 @@ class HttpServer {
 // `bondline serve`'s HTTP part: serves until SIGINT or SIGTERM (or until
 // `keep_running` returns false, checked every 100 ms), then stops. Calls
 // `on_listening` with the bound port once it accepts connections. Returns 0
-// after a clean stop, 2 when it could not start (the reason on stderr).
+// after a clean stop, 2 when it could not start (the reason to
+// `on_start_failure`, or to the api log when none is given).
 int runService(MissionService& service, const ServerOptions& options,
                const std::function<void(std::uint16_t port)>& on_listening = {},
-               const std::function<bool()>& keep_running = {});
+               const std::function<bool()>& keep_running = {},
+               const std::function<void(const std::string& reason)>& on_start_failure = {});
 
 // "127.0.0.1:8080", "0.0.0.0:80", "[::1]:8080", ":8080" (= 127.0.0.1), "8080".
 Status<ApiCode> parseListenAddress(const std::string& text, ServerOptions& options);
