@@ -41,6 +41,7 @@ add_library(bondline_warnings INTERFACE)
 target_compile_options(bondline_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 include(cmake/EmbedFiles.cmake)
+include(cmake/EmbedWebAssets.cmake)
 
 add_subdirectory(core)
 add_subdirectory(sim)

@@ -12,6 +12,9 @@ packages=(
   libopencv-dev libpcl-dev
   libpng-dev
   libboost-dev libsqlite3-dev
+  # The dashboard's plotting library (built into bondline), and its test's browser.
+  libjs-chart.js
+  chromium chromium-driver python3-selenium
 )
 
 missing=()

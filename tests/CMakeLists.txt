@@ -95,6 +95,7 @@ bondline_test(orchestrator_tests
 bondline_test(api_tests
   SOURCES support/fake_mission_service.cpp support/api_test_support.cpp support/scripted_vehicle_link.cpp
           support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
+          api/api_dashboard_test.cpp
           api/orchestrator_mission_service_test.cpp
   LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # apps/scenario
@@ -139,3 +140,15 @@ bondline_test(cli_tests
           support/fake_mission_service.cpp support/api_test_support.cpp
   LIBRARIES bondline_api bondline_perception bondline_sim bondline_image_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests bondline)
+# The dashboard in a real browser (issue 17): `bondline serve` driven through
+# its page by Debian's headless Chromium (chromium, chromium-driver and
+# python3-selenium, installed by scripts/setup.sh). Debian's own python3: the
+# Selenium package is installed for it, not for another python3 on the PATH.
+find_program(BONDLINE_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BONDLINE_SYSTEM_PYTHON)
+  set(BONDLINE_SYSTEM_PYTHON /usr/bin/python3)  # the test then fails, saying what is missing
+endif()
+add_test(NAME DashboardBrowser.AMissionSubmittedPausedResumedAndCompletedThroughThePage
+  COMMAND ${BONDLINE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api/dashboard_browser_test.py
+          --bondline $<TARGET_FILE:bondline> --source-dir ${PROJECT_SOURCE_DIR})
+set_tests_properties(DashboardBrowser.AMissionSubmittedPausedResumedAndCompletedThroughThePage PROPERTIES TIMEOUT 300)

@@ -150,6 +150,7 @@ class Session : public std::enable_shared_from_this<Session> {
     request.target = std::string(message.target());
     request.content_type = std::string(message[http::field::content_type]);
     request.authorization = std::string(message[http::field::authorization]);
+    request.if_none_match = std::string(message[http::field::if_none_match]);
     if (const auto found = message.find("Last-Event-ID"); found != message.end()) {
       request.last_event_id = std::string(found->value());
     }

@@ -143,4 +143,9 @@ ServiceReply OrchestratorMissionService::health() {
                                   {"error", desk.journal_error}}}});
 }
 
+ServiceReply OrchestratorMissionService::world() {
+  if (options_.world.is_null()) return MissionService::world();
+  return ServiceReply::success(options_.world);
+}
+
 }  // namespace bondline::api

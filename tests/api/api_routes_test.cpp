@@ -141,7 +141,7 @@ TEST(ApiRoutes, BodiesThatAreNotJsonAreRefused) {
 TEST(ApiRoutes, UnknownIdsAndPathsAre404) {
   ServedFake fake;
   for (const char* target : {"/v1/missions/nope", "/v1/missions/nope/events", "/v1/fleet/nope",
-                                    "/v1/nothing", "/", "/v2/missions", "/v1/missions/a/b/c", "/v1/missions/"}) {
+                                    "/v1/nothing", "/index.htm", "/v2/missions", "/v1/missions/a/b/c", "/v1/missions/"}) {
     EXPECT_EQ(fake.get(target).status, 404) << target;
   }
   for (const char* command : {"pause", "resume", "abort"}) {
@@ -308,7 +308,8 @@ TEST(ApiRoutes, FleetHealthAndOpenApiAreServed) {
   EXPECT_EQ(openapi["openapi"].get<std::string>().substr(0, 2), "3.");
   for (const char* path : {"/v1/missions", "/v1/missions/{id}", "/v1/missions/{id}/pause", "/v1/missions/{id}/resume",
                            "/v1/missions/{id}/abort", "/v1/missions/{id}/events", "/v1/events", "/v1/fleet",
-                           "/v1/fleet/{vehicle}", "/v1/health", "/v1/openapi.json"}) {
+                           "/v1/fleet/{vehicle}", "/v1/world", "/v1/health", "/v1/openapi.json", "/",
+                           "/dashboard/{file}"}) {
     EXPECT_TRUE(openapi["paths"].contains(path)) << path;
   }
 }

@@ -12,6 +12,7 @@
 #include "support/api_test_support.hpp"
 #include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
+#include "bondline/api/world_view.hpp"
 #include "support/desk_rig.hpp"
 #include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
@@ -72,6 +73,23 @@ std::vector<std::string> statesEntered(const std::vector<api::MissionEvent>& eve
     if (event.type == "mission.state") states.push_back(event.data["to"]);
   }
   return states;
+}
+
+TEST_F(OrchestratorServiceTest, TheWorldItIsGivenIsServedAsIsAndNoneIs404) {
+  Harness harness(journalPath());
+  EXPECT_EQ(harness.service->world().status, ServiceStatus::not_found);
+  api::WorldDescription world;
+  world.sites.push_back({"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"});
+  world.bond.force_max_n = 12.0;
+  const json shown = api::worldView(world);
+  api::OrchestratorServiceOptions options;
+  options.world = shown;
+  auto created = api::OrchestratorMissionService::create(*harness.desk, options);
+  ASSERT_TRUE(created) << created.message();
+  const api::ServiceReply reply = created.value()->world();
+  ASSERT_EQ(reply.status, ServiceStatus::ok);
+  EXPECT_EQ(reply.bodyJson(), shown);
+  EXPECT_EQ(reply.bodyJson()["bond"]["force_max_n"], 12.0);
 }
 
 TEST_F(OrchestratorServiceTest, SubmittedMissionRunsToTheEndWithEveryEventJournaled) {

@@ -81,6 +81,14 @@ api::MissionRequestContext missionRequests(const ScenarioParameters& scenario) {
   return context;
 }
 
+api::WorldDescription worldDescription(const ScenarioParameters& scenario) {
+  api::WorldDescription world{scenario.world.bridge, scenario.world.bond, scenario.sites, {}};
+  for (const VehicleSetup& setup : scenario.vehicles) {
+    world.vehicles.push_back({setup.vehicle.id, setup.vehicle.type, setup.start_position});
+  }
+  return world;
+}
+
 struct ServeSession::Implementation {
   explicit Implementation(const ServeOptions& given) : options(given), clock(0.0) {}
 
@@ -336,7 +344,8 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
   auto desk = orchestrator::MissionDesk::create(*self.orchestrator, *self.journal, desk_options);
   if (!desk) return failed(2, "--journal " + options.journal_path + ": " + desk.message());
   self.desk = std::move(desk.value());
-  auto created = api::OrchestratorMissionService::create(*self.desk, {missionRequests(options.scenario)});
+  auto created = api::OrchestratorMissionService::create(
+      *self.desk, {missionRequests(options.scenario), api::worldView(worldDescription(options.scenario))});
   if (!created) return failed(2, "--scenario: " + created.message());
   self.service = std::move(created.value());
   self.gate = std::make_unique<FleetGate>(*self.service);

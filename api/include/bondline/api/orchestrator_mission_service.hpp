@@ -22,6 +22,7 @@ namespace bondline::api {
 
 struct OrchestratorServiceOptions {
   MissionRequestContext requests;  // the named sites; the vehicles a request gets when it names none
+  nlohmann::json world;            // GET /v1/world (world_view.hpp); null: 404
 };
 
 class OrchestratorMissionService final : public MissionService {
@@ -38,6 +39,7 @@ class OrchestratorMissionService final : public MissionService {
   ServiceReply fleet() override;
   ServiceReply vehicle(const std::string& vehicle_id) override;
   ServiceReply health() override;
+  ServiceReply world() override;
 
  private:
   OrchestratorMissionService(orchestrator::MissionDesk& desk, OrchestratorServiceOptions options);

@@ -21,6 +21,7 @@ struct HttpRequest {
   std::string authorization;
   std::optional<std::string> last_event_id;
   std::string body;
+  std::string if_none_match = {};  // the dashboard's files answer 304 when it names their ETag
 };
 
 // An event stream the server keeps open: SSE from `after_id`, of one mission

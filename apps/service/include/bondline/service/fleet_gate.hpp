@@ -42,6 +42,7 @@ class FleetGate final : public api::MissionService {
   api::ServiceReply fleet() override { return inner_.fleet(); }
   api::ServiceReply vehicle(const std::string& vehicle_id) override { return inner_.vehicle(vehicle_id); }
   api::ServiceReply health() override;
+  api::ServiceReply world() override { return inner_.world(); }
 
  private:
   api::MissionService& inner_;

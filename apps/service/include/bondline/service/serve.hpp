@@ -24,6 +24,7 @@
 #include "bondline/api/http_server.hpp"
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_service.hpp"
+#include "bondline/api/world_view.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
 
 namespace bondline::service {
@@ -48,6 +49,8 @@ SiteCatalog siteCatalog(const ScenarioParameters& scenario);
 // and the vehicles a request gets when it names none (the scenario's one
 // sprayer and one manipulator; none of a type that has two).
 api::MissionRequestContext missionRequests(const ScenarioParameters& scenario);
+// What GET /v1/world shows of a scenario: its bridge, sites, resin and vehicles.
+api::WorldDescription worldDescription(const ScenarioParameters& scenario);
 
 // What a start found in the journal and did with it.
 struct StartupSummary {
