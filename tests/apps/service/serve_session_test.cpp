@@ -71,6 +71,10 @@ class ServeSessionTest : public ::testing::Test {
 TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMeasuredResult) {
   auto session = start(options());
   ASSERT_TRUE(session);
+  // The scene is there from the start, while the fleet is still connecting.
+  const api::ServiceReply world = session->service().world();
+  ASSERT_EQ(world.status, api::ServiceStatus::ok) << world.message;
+  EXPECT_EQ(world.bodyJson()["bond"]["cure_s"], 5.0) << "the scenario's resin";
   // The fleet may report before the first look; whenever health says ok the
   // fleet must already be connected, and before that it is unavailable.
   const api::ServiceStatus first_health = session->service().health().status;
@@ -210,6 +214,26 @@ TEST(ServeSiteCatalogTest, GivenTheScenarioSitesThenTheCatalogResolvesThem) {
   EXPECT_TRUE(catalog.find("pier-wall")->point.isApprox(Vector3(6.0, 0.0, 3.0)));
   EXPECT_TRUE(catalog.validate().empty());
   EXPECT_EQ(catalog.find("nowhere"), nullptr);
+}
+
+TEST(ServeWorldTest, GivenTheBridgeScenarioThenTheWorldHasItsBridgeSitesResinAndVehicles) {
+  const ScenarioParameters scenario = shortCureScenario();
+  const json world = api::worldView(service::worldDescription(scenario));
+  std::vector<std::string> elements;
+  for (const json& element : world["bridge"]) elements.push_back(element["name"]);
+  EXPECT_THAT(elements, ElementsAre("pier_wall", "deck", "girder"));
+  EXPECT_EQ(world["bridge"][0]["center"], json::array({7.0, 0.0, 4.0}));
+  EXPECT_EQ(world["bridge"][0]["size"], json::array({2.0, 4.0, 8.0}));
+  ASSERT_EQ(world["sites"].size(), 2u);
+  EXPECT_EQ(world["sites"][0]["name"], "pier-wall");
+  EXPECT_EQ(world["sites"][0]["point"], json::array({6.0, 0.0, 3.0}));
+  EXPECT_EQ(world["bond"]["force_min_n"], 1.0);
+  EXPECT_EQ(world["bond"]["force_max_n"], 25.0);
+  EXPECT_EQ(world["bond"]["cure_s"], 5.0);
+  ASSERT_EQ(world["vehicles"].size(), 2u);
+  EXPECT_EQ(world["vehicles"][0],
+            json({{"vehicle_id", "manipulator"}, {"type", "manipulator"}, {"start_position", {0.0, -2.0, 0.0}}}));
+  EXPECT_EQ(world["vehicles"][1]["type"], "sprayer");
 }
 
 }  // namespace
