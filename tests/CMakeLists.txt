@@ -148,7 +148,7 @@ find_program(BONDLINE_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT BONDLINE_SYSTEM_PYTHON)
   set(BONDLINE_SYSTEM_PYTHON /usr/bin/python3)  # the test then fails, saying what is missing
 endif()
-add_test(NAME DashboardBrowser.AMissionSubmittedPausedResumedAndCompletedThroughThePage
+add_test(NAME DashboardBrowser.MissionsSubmittedPausedResumedCompletedAndAbortedThroughThePage
   COMMAND ${BONDLINE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/api/dashboard_browser_test.py
           --bondline $<TARGET_FILE:bondline> --source-dir ${PROJECT_SOURCE_DIR})
-set_tests_properties(DashboardBrowser.AMissionSubmittedPausedResumedAndCompletedThroughThePage PROPERTIES TIMEOUT 300)
+set_tests_properties(DashboardBrowser.MissionsSubmittedPausedResumedCompletedAndAbortedThroughThePage PROPERTIES TIMEOUT 300)

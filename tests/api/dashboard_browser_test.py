@@ -6,7 +6,8 @@ bridge scenario with a short resin cure, a fast real-time factor), loads the
 page in Debian's headless Chromium through chromedriver, and drives it as an
 operator would: types the token, submits a mission with the page's form, sees
 it reach the cure with the manipulator's force in the chart, pauses and
-resumes it with the page's buttons, and sees it complete. Fails on any browser
+resumes it with the page's buttons, and sees it complete; then aborts a
+second mission from the page. Fails on any browser
 console error, on any request the page makes outside its origin, and when a
 step does not happen within its bound (explicit waits, no sleeps).
 
@@ -20,6 +21,7 @@ import argparse
 import json
 import os
 import queue
+import shutil
 import signal
 import statistics
 import subprocess
@@ -155,8 +157,8 @@ def start_browser(directory):
 
 class DashboardInABrowser(unittest.TestCase):
     def setUp(self):
-        self.scratch = tempfile.TemporaryDirectory(prefix="bondline-dashboard-browser-")
-        directory = self.scratch.name
+        self.scratch = tempfile.mkdtemp(prefix="bondline-dashboard-browser-")
+        directory = self.scratch
         scenario = short_cure_scenario(ARGUMENTS.source_dir, os.path.join(directory, "short_cure.yaml"))
         self.serve = ServeProcess(ARGUMENTS.bondline, directory, scenario, ARGUMENTS.rtf)
         self.addCleanup(self.stop_serve)
@@ -167,7 +169,10 @@ class DashboardInABrowser(unittest.TestCase):
 
     def stop_serve(self):
         code = self.serve.stop()
-        self.scratch.cleanup()
+        if os.environ.get("BONDLINE_KEEP_SCRATCH") == "1":
+            print(f"  kept {self.scratch} (serve.log, chromedriver.log, the journal)")
+        else:
+            shutil.rmtree(self.scratch, ignore_errors=True)
         self.assertEqual(code, 0, "bondline serve did not stop cleanly")
 
     # --- the page ---
@@ -217,7 +222,7 @@ class DashboardInABrowser(unittest.TestCase):
 
     # --- the test ---
 
-    def test_a_mission_submitted_paused_resumed_and_completed_through_the_page(self):
+    def test_missions_submitted_paused_resumed_completed_and_aborted_through_the_page(self):
         serve = self.serve
         # The token is enforced: without it the service refuses the submission.
         status, _ = serve.request("POST", "/v1/missions", {"site": "pier-wall"})
@@ -287,6 +292,23 @@ class DashboardInABrowser(unittest.TestCase):
             By.CSS_SELECTOR, f"#mission-table tr[data-id='{MISSION_ID}']").text, UI_TIMEOUT_S)
         status, view = serve.request("GET", f"/v1/missions/{MISSION_ID}")
         self.assertEqual((status, view["outcome"], len(view["pauses"])), (200, "completed", 1))
+
+        # A second mission, aborted from the page with a reason while it flies.
+        self.fill("id", "browser-2")
+        self.driver.find_element(By.ID, "submit-button").click()
+        self.wait_for("the second mission selected", lambda driver: self.text_of("selected-id") == "browser-2",
+                      UI_TIMEOUT_S)
+        self.wait_for("the second mission flies", lambda driver: self.text_of("mission-state").startswith("spray"),
+                      STEP_TIMEOUT_S)
+        self.driver.find_element(By.ID, "abort-reason").send_keys("operator test")
+        self.click("abort-button")
+        self.wait_for("aborted", lambda driver: self.text_of("mission-outcome") == "aborted", UI_TIMEOUT_S)
+        self.assertIn("operator test", self.text_of("mission-reason"))
+        self.wait_for("the abort in the state path",
+                      lambda driver: "command: abort (operator test)" in self.text_of("state-path"), UI_TIMEOUT_S)
+        self.assertTrue(self.driver.find_element(By.ID, "abort-button").get_attribute("disabled"))
+        status, view = serve.request("GET", "/v1/missions/browser-2")
+        self.assertEqual((status, view["outcome"]), (200, "aborted"))
 
         # Everything the page loaded came from its own origin.
         origins = self.script("return performance.getEntriesByType('resource').map(e => new URL(e.name).origin);")
