@@ -26,6 +26,11 @@
     missionStream: null,
     missionEnded: false,  // the selected mission's stream carried its end
     ticks: 0,
+    // Answers can arrive out of order (several connections): each read or
+    // command is numbered when sent, and an answer older than the one shown is dropped.
+    sent: 0,
+    viewShown: 0,
+    listShown: 0,
   };
   let forcePlot = null;
   let phaseTimeline = null;
@@ -118,11 +123,14 @@
 
   async function refreshMissions() {
     state.listDirty = false;
+    const sent = ++state.sent;
     const reply = await callApi('GET', '/v1/missions');
     if (!reply.ok) {
       state.listDirty = true;
       return;
     }
+    if (sent < state.listShown) return;
+    state.listShown = sent;
     state.missions = reply.data.missions || [];
     renderMissions();
     if (state.selectedId === null && state.missions.length > 0) {
@@ -191,8 +199,11 @@
     return bond ? { min: bond.force_min_n, max: bond.force_max_n } : null;
   }
 
-  function renderView(view) {
+  // `sent`: the number of the read or command that answered it.
+  function renderView(view, sent) {
     const firstView = state.view === null || state.view.id !== view.id;
+    if (!firstView && (sent < state.viewShown || view.now_s < state.view.now_s)) return;
+    state.viewShown = sent;
     state.view = view;
     const request = view.request || {};
     if (firstView) forcePlot.reset(view.id, isNumber(request.force_n) ? request.force_n : null, forceWindow(), request.cure_s);
@@ -227,9 +238,10 @@
   async function refreshView() {
     const id = state.selectedId;
     state.viewDirty = false;
+    const sent = ++state.sent;
     const reply = await callApi('GET', `/v1/missions/${encodeURIComponent(id)}`);
     if (id !== state.selectedId) return;
-    if (reply.ok) renderView(reply.data);
+    if (reply.ok) renderView(reply.data, sent);
     else state.viewDirty = true;
   }
 
@@ -364,6 +376,7 @@
     body.sensor = String(fields.get('sensor'));
     const output = byId('submit-result');
     byId('submit-button').disabled = true;
+    const sent = ++state.sent;
     const reply = await callApi('POST', '/v1/missions', body);
     byId('submit-button').disabled = false;
     if (reply.status !== 201) {
@@ -373,7 +386,7 @@
     showResult(output, true, `submitted ${reply.data.id} (${reply.data.state})`);
     state.listDirty = true;
     selectMission(reply.data.id);
-    renderView(reply.data);
+    renderView(reply.data, sent);
   }
 
   async function commandMission(command) {
@@ -385,6 +398,7 @@
       const reason = byId('abort-reason').value.trim();
       if (reason) body = { reason };
     }
+    const sent = ++state.sent;
     const reply = await callApi('POST', `/v1/missions/${encodeURIComponent(id)}/${command}`, body);
     if (!reply.ok) {
       showFailure(output, reply, `${command} refused`);
@@ -392,7 +406,7 @@
     }
     showResult(output, true, `${command}: ${id} is ${reply.data.state}`);
     state.listDirty = true;
-    if (id === state.selectedId) renderView(reply.data);
+    if (id === state.selectedId) renderView(reply.data, sent);
   }
 
   // --- the loop ---

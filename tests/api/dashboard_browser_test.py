@@ -307,6 +307,7 @@ class DashboardInABrowser(unittest.TestCase):
         self.wait_for("the abort in the state path",
                       lambda driver: "command: abort (operator test)" in self.text_of("state-path"), UI_TIMEOUT_S)
         self.assertTrue(self.driver.find_element(By.ID, "abort-button").get_attribute("disabled"))
+        self.assertEqual(self.text_of("mission-outcome"), "aborted", "an older answer shown over the abort's")
         status, view = serve.request("GET", "/v1/missions/browser-2")
         self.assertEqual((status, view["outcome"]), (200, "aborted"))
 
