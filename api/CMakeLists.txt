@@ -10,7 +10,8 @@ add_library(bondline_api
   src/orchestrator_mission_service.cpp
   src/http_server.cpp
   src/http_client.cpp
-  src/world_view.cpp)
+  src/world_view.cpp
+  src/dashboard_route.cpp)
 bondline_embed_files(bondline_api NAMESPACE bondline::api::embedded
   FILES openapi=${PROJECT_SOURCE_DIR}/docs/openapi.json)
 # The dashboard at `/` (issue 17): its own files and Debian's Chart.js

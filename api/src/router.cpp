@@ -7,7 +7,7 @@
 
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_view.hpp"
-#include "web_assets.hpp"
+#include "dashboard_route.hpp"
 
 namespace bondline::api {
 namespace {
@@ -173,44 +173,6 @@ HttpResponse methodNotAllowed(const std::string& allowed) {
   return response;
 }
 
-// The page may load and call only this server: no CDN, no inline script, no frames.
-constexpr const char* kDashboardSecurityPolicy =
-    "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data:; connect-src 'self'; "
-    "frame-ancestors 'none'; base-uri 'none'; form-action 'none'";
-
-// If-None-Match: "*" or a list of (possibly weak) entity tags; weak comparison.
-bool namesEntityTag(std::string_view if_none_match, std::string_view etag) {
-  while (!if_none_match.empty()) {
-    const std::size_t comma = if_none_match.find(',');
-    std::string_view candidate = if_none_match.substr(0, comma);
-    if_none_match = comma == std::string_view::npos ? std::string_view() : if_none_match.substr(comma + 1);
-    while (!candidate.empty() && std::isspace(static_cast<unsigned char>(candidate.front()))) candidate.remove_prefix(1);
-    while (!candidate.empty() && std::isspace(static_cast<unsigned char>(candidate.back()))) candidate.remove_suffix(1);
-    if (candidate.substr(0, 2) == "W/") candidate.remove_prefix(2);
-    if (candidate == "*" || candidate == etag) return true;
-  }
-  return false;
-}
-
-// A dashboard file: revalidated on every load (Cache-Control: no-cache) and
-// answered 304 when the browser already holds this build's version.
-HttpResponse webAssetResponse(const dashboard::WebAsset& asset, const HttpRequest& request) {
-  if (request.method != "GET") return methodNotAllowed("GET");
-  HttpResponse response;
-  response.content_type = std::string(asset.content_type);
-  if (namesEntityTag(request.if_none_match, asset.etag)) {
-    response.status = 304;
-  } else {
-    response.body = std::string(asset.body);
-  }
-  response.headers = {{"ETag", std::string(asset.etag)},
-                      {"Cache-Control", "no-cache"},
-                      {"X-Content-Type-Options", "nosniff"},
-                      {"Referrer-Policy", "no-referrer"},
-                      {"Content-Security-Policy", kDashboardSecurityPolicy}};
-  return response;
-}
-
 }  // namespace
 
 HttpResponse errorResponse(int status, const std::string& code, const std::string& message,
@@ -364,11 +326,7 @@ HttpResponse Router::handle(const HttpRequest& request) const {
       }
       return fromReply(service_.command(path[2], command));
     }
-    // The dashboard: `/` is its page, `/dashboard/<name>` its scripts and styles.
-    const dashboard::WebAsset* asset = nullptr;
-    if (is({""}) || is({"index.html"})) asset = dashboard::findWebAsset("index.html");
-    if (is({"dashboard", "*"})) asset = dashboard::findWebAsset(path[1]);
-    if (asset) return webAssetResponse(*asset, request);
+    if (auto dashboard = dashboardFileResponse(path, request)) return *dashboard;
     return errorResponse(404, "not_found", "no such resource: " + request.target.substr(0, 200));
   } catch (const std::exception& error) {
     return errorResponse(500, "internal", std::string("the service failed: ") + error.what());
