@@ -35,6 +35,7 @@ import urllib.request
 
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
+from selenium.common.exceptions import StaleElementReferenceException
 from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import WebDriverWait
 
@@ -184,7 +185,9 @@ class DashboardInABrowser(unittest.TestCase):
         """Waits for condition(driver) to be truthy; fails naming `what` and the page's state."""
         started = time.monotonic()
         try:
-            value = WebDriverWait(self.driver, timeout, poll_frequency=0.1).until(lambda driver: condition(driver))
+            # The page re-renders its tables: an element read while it is replaced is read again.
+            value = WebDriverWait(self.driver, timeout, poll_frequency=0.1,
+                                  ignored_exceptions=[StaleElementReferenceException]).until(condition)
         except Exception:  # the timeout, or the page gone
             self.fail(f"{what}: not within {timeout} s; page: {self.page_state()}\nserve:\n{self.serve.stderr()}")
         self.collect_console()
@@ -288,8 +291,9 @@ class DashboardInABrowser(unittest.TestCase):
         path = self.text_of("state-path")
         for step in ["submitted", "cure/hold", "command: resume", "finished: completed"]:
             self.assertIn(step, path)
-        self.wait_for("the list shows it completed", lambda driver: "completed" in self.driver.find_element(
-            By.CSS_SELECTOR, f"#mission-table tr[data-id='{MISSION_ID}']").text, UI_TIMEOUT_S)
+        self.wait_for("the list shows it completed", lambda driver: "completed" in self.script(
+            "const row = document.querySelector(`#mission-table tr[data-id='${arguments[0]}']`);"
+            "return row ? row.textContent : '';", MISSION_ID), UI_TIMEOUT_S)
         status, view = serve.request("GET", f"/v1/missions/{MISSION_ID}")
         self.assertEqual((status, view["outcome"], len(view["pauses"])), (200, "completed", 1))
 
