@@ -14,6 +14,9 @@ packages=(
   libboost-dev libsqlite3-dev
   libspdlog-dev
   python3 python3-prometheus-client
+  # The dashboard's plotting library (built into bondline), and its test's browser.
+  libjs-chart.js
+  chromium chromium-driver python3-selenium
 )
 
 missing=()

@@ -10,6 +10,7 @@
 #include "bondline/api/metrics_registry.hpp"
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_view.hpp"
+#include "dashboard_route.hpp"
 
 namespace bondline::api {
 namespace {
@@ -291,7 +292,8 @@ HttpResponse Router::dispatch(const HttpRequest& request) const {
       return std::nullopt;
     };
 
-    if (is({"v1", "health"}) || is({"v1", "openapi.json"}) || is({"v1", "fleet"}) || is({"v1", "fleet", "*"}) ||
+    if (is({"v1", "health"}) || is({"v1", "openapi.json"}) || is({"v1", "world"}) || is({"v1", "fleet"}) ||
+        is({"v1", "fleet", "*"}) ||
         is({"v1", "events"}) || is({"v1", "missions", "*"}) || is({"v1", "missions", "*", "events"})) {
       if (!get) return methodNotAllowed("GET");
       const bool events = is({"v1", "events"}) || is({"v1", "missions", "*", "events"});
@@ -307,6 +309,7 @@ HttpResponse Router::dispatch(const HttpRequest& request) const {
         response.body = options_.openapi_document;
         return response;
       }
+      if (is({"v1", "world"})) return fromReply(service_.world());
       if (is({"v1", "fleet"})) return fromReply(service_.fleet());
       if (is({"v1", "fleet", "*"})) return fromReply(service_.vehicle(path[2]));
       if (!events) return fromReply(service_.get(path[2]));
@@ -374,6 +377,7 @@ HttpResponse Router::dispatch(const HttpRequest& request) const {
       }
       return fromReply(service_.command(path[2], command));
     }
+    if (auto dashboard = dashboardFileResponse(path, request)) return *dashboard;
     return errorResponse(404, "not_found", "no such resource: " + request.target.substr(0, 200));
   } catch (const std::exception& error) {
     return errorResponse(500, "internal", std::string("the service failed: ") + error.what());
