@@ -6,6 +6,8 @@ add_library(bondline_api
   src/mission_request.cpp
   src/mission_view.cpp
   src/router.cpp
+  src/request_framing.cpp
+  src/connection_ledger.cpp
   src/server_sent_event_parser.cpp
   src/orchestrator_mission_service.cpp
   src/http_server.cpp

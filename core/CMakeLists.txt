@@ -13,6 +13,7 @@ add_library(bondline_core
   src/mission_spec.cpp
   src/field_reader.cpp
   src/site_catalog.cpp
+  src/text_rules.cpp
   src/camera_parameters.cpp
   src/duration_histogram.cpp)
 target_include_directories(bondline_core PUBLIC include)

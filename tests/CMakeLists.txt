@@ -22,7 +22,7 @@ endfunction()
 # core/
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/tick_stopwatch_test.cpp
-          core/mission_spec_test.cpp core/result_test.cpp
+          core/mission_spec_test.cpp core/result_test.cpp core/text_rules_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 # sim/
 bondline_test(sim_tests
@@ -95,8 +95,9 @@ bondline_test(orchestrator_tests
 bondline_test(api_tests
   SOURCES support/fake_mission_service.cpp support/api_test_support.cpp support/scripted_vehicle_link.cpp
           support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
-          api/orchestrator_mission_service_test.cpp
-  LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
+          api/orchestrator_mission_service_test.cpp api/api_framing_test.cpp api/api_validation_test.cpp
+          api/api_sharing_test.cpp
+  LIBRARIES bondline_api bondline_scenario bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # apps/scenario
 bondline_test(scenario_tests
   SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp

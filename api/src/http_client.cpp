@@ -30,7 +30,8 @@ http::request<http::string_body> makeRequest(const ClientOptions& options, const
     request.method(verb);
   }
   request.target(target);
-  request.set(http::field::host, options.host + ":" + std::to_string(options.port));
+  const bool ipv6_literal = options.host.find(':') != std::string::npos;
+  request.set(http::field::host, (ipv6_literal ? "[" + options.host + "]" : options.host) + ":" + std::to_string(options.port));
   request.set(http::field::user_agent, "bondline-mission-client");
   if (!options.bearer_token.empty()) request.set(http::field::authorization, "Bearer " + options.bearer_token);
   if (!body.empty() && !content_type.empty()) request.set(http::field::content_type, content_type);

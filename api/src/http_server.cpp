@@ -15,7 +15,9 @@
 #include <optional>
 #include <thread>
 
+#include "bondline/api/request_framing.hpp"
 #include "bondline/api/router.hpp"
+#include "connection_ledger.hpp"
 #include "embedded_documents.hpp"
 
 namespace bondline::api {
@@ -31,12 +33,32 @@ constexpr std::size_t kEventsPerWrite = 64;
 constexpr std::size_t kLingerBytes = 256 * 1024;
 constexpr std::chrono::milliseconds kLingerTime{1000};
 
-// What a connection over the cap gets before it is closed.
+// What a connection over every cap gets before it is closed.
 std::string busyResponse() {
   const std::string body = R"({"error":"unavailable","message":"too many connections, try again later"})";
   return "HTTP/1.1 503 Service Unavailable\r\nServer: bondline\r\nContent-Type: application/json\r\n"
          "Connection: close\r\nRetry-After: 1\r\nContent-Length: " +
          std::to_string(body.size()) + "\r\n\r\n" + body;
+}
+
+LedgerLimits ledgerLimits(const ServerOptions& options) {
+  return {options.max_connections, options.max_connections_per_client, options.reserved_connections,
+          options.max_streams, options.max_streams_per_client};
+}
+
+FramingPolicy framingPolicy(const ServerOptions& options) {
+  return {options.allowed_hosts.empty() ? defaultAllowedHosts(options.address) : options.allowed_hosts};
+}
+
+std::vector<std::string> fieldValues(const http::fields& fields, http::field name) {
+  std::vector<std::string> values;
+  for (auto [at, end] = fields.equal_range(name); at != end; ++at) values.emplace_back(at->value());
+  return values;
+}
+
+HttpResponse withRetryAfter(HttpResponse response) {
+  response.headers.emplace_back("Retry-After", "1");
+  return response;
 }
 
 }  // namespace
@@ -45,7 +67,9 @@ struct HttpServer::Implementation {
   Implementation(MissionService& service, const ServerOptions& server_options)
       : service(service),
         options(server_options),
-        router(service, RouterOptions{server_options.bearer_token, openApiDocument()}),
+        framing(framingPolicy(server_options)),
+        router(service, RouterOptions{server_options.bearer_token, openApiDocument(), server_options.protect_reads}),
+        ledger(ledgerLimits(server_options)),
         busy_response(busyResponse()),
         acceptor(context),
         retry_timer(context) {}
@@ -54,10 +78,12 @@ struct HttpServer::Implementation {
 
   MissionService& service;
   ServerOptions options;
+  FramingPolicy framing;
   Router router;
+  ConnectionLedger ledger;
   std::string busy_response;
   std::atomic<std::size_t> connections{0};
-  asio::io_context context;  // after `connections`: its handlers (sessions) die first
+  asio::io_context context;  // after `connections` and `ledger`: its handlers (sessions) die first
   tcp::acceptor acceptor;
   asio::steady_timer retry_timer;
   std::vector<std::thread> threads;
@@ -67,21 +93,31 @@ namespace {
 
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(HttpServer::Implementation& server, tcp::socket socket)
-      : server_(server), stream_(std::move(socket)), timer_(stream_.get_executor()) {
+  Session(HttpServer::Implementation& server, tcp::socket socket, std::string client, Admission admission)
+      : server_(server),
+        stream_(std::move(socket)),
+        timer_(stream_.get_executor()),
+        client_(std::move(client)),
+        admission_(admission) {
     ++server_.connections;
   }
-  ~Session() { --server_.connections; }
+  ~Session() {
+    if (streaming_) server_.ledger.closeStream(client_);
+    server_.ledger.release(client_, admission_);
+    --server_.connections;
+  }
 
   void start() { awaitRequest(); }
 
  private:
   const ServerOptions& options() const { return server_.options; }
 
-  // Idle until the first byte of a request, then the whole request within read_timeout.
+  // Idle until the first byte of a request, then the whole request within
+  // read_timeout. A new connection gets no idle grace: its first byte must
+  // come within read_timeout too.
   void awaitRequest() {
     if (buffer_.size() > 0) return readHeader();
-    stream_.expires_after(options().idle_timeout);
+    stream_.expires_after(served_ == 0 ? options().read_timeout : options().idle_timeout);
     stream_.async_read_some(buffer_.prepare(4096),
                             [self = shared_from_this()](beast::error_code error, std::size_t bytes) {
                               if (error) return self->close();
@@ -96,15 +132,43 @@ class Session : public std::enable_shared_from_this<Session> {
     parser_->body_limit(options().max_body_bytes);
     deadline_ = Clock::now() + options().read_timeout;
     stream_.expires_at(deadline_);
-    http::async_read_header(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code error, std::size_t) {
-      self->onHeader(error);
-    });
+    http::async_read_header(stream_, buffer_, *parser_,
+                            [self = shared_from_this()](beast::error_code error, std::size_t header_bytes) {
+                              self->onHeader(error, header_bytes);
+                            });
   }
 
-  void onHeader(beast::error_code error) {
+  HttpResponse headerTooLarge() const {
+    return errorResponse(431, "request_header_fields_too_large",
+                         "the request headers exceed " + std::to_string(options().max_header_bytes) + " bytes");
+  }
+
+  void onHeader(beast::error_code error, std::size_t header_bytes) {
+    head_ = !error && parser_->get().method() == http::verb::head;
     if (error) return onReadError(error);
+    // The limit on the whole header by the bytes it took, whatever the
+    // parser's own limit did with the way they arrived (issue 15 saw 12 KiB
+    // pass in one write; Boost 1.74 here refuses every pattern in the tests).
+    if (header_bytes > options().max_header_bytes) return answerAndClose(headerTooLarge());
     const auto& header = parser_->get();
-    if (beast::iequals(header[http::field::expect], "100-continue") && !parser_->is_done()) {
+    RequestFraming framing{header.version(), std::string(header.target()), fieldValues(header, http::field::host),
+                           fieldValues(header, http::field::content_type),
+                           fieldValues(header, http::field::transfer_encoding)};
+    if (auto refused = checkFraming(framing, server_.framing)) return answerAndClose(*refused);
+    request_ = HttpRequest{};
+    request_.method = std::string(header.method_string());
+    request_.target = std::move(framing.target);
+    request_.content_type = framing.content_types.empty() ? std::string() : framing.content_types.front();
+    request_.authorization = std::string(header[http::field::authorization]);
+    if (const auto found = header.find("Last-Event-ID"); found != header.end()) {
+      request_.last_event_id = std::string(found->value());
+    }
+    if (auto refused = refuseReserved()) return answerAndClose(*refused);
+    if (parser_->is_done()) return handle();
+    // A body is coming: a request that fails whatever it holds is answered now,
+    // before it is read (and in place of "100 Continue").
+    if (auto refused = server_.router.refuseBeforeBody(request_)) return answerAndClose(*refused);
+    if (beast::iequals(header[http::field::expect], "100-continue")) {
       stream_.expires_after(options().write_timeout);
       static const char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
       asio::async_write(stream_, asio::buffer(kContinue, sizeof kContinue - 1),
@@ -114,24 +178,32 @@ class Session : public std::enable_shared_from_this<Session> {
                         });
       return;
     }
-    if (parser_->is_done()) return handle();
     readBody();
+  }
+
+  // A connection admitted over a cap serves health and the token holder only.
+  std::optional<HttpResponse> refuseReserved() const {
+    if (admission_ != Admission::reserved) return std::nullopt;
+    const std::string_view path = std::string_view(request_.target).substr(0, request_.target.find('?'));
+    const bool health = path == "/v1/health" && (request_.method == "GET" || request_.method == "HEAD");
+    if (health || server_.router.authorized(request_)) return std::nullopt;
+    return withRetryAfter(errorResponse(
+        503, "unavailable",
+        "too many connections (from your address or in all): only GET /v1/health and the token holder are served "
+        "now; try again later"));
   }
 
   void readBody() {
     stream_.expires_at(deadline_);
     http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code error, std::size_t) {
       if (error) return self->onReadError(error);
+      self->request_.body = std::move(self->parser_->get().body());
       self->handle();
     });
   }
 
   void onReadError(beast::error_code error) {
-    if (error == http::error::header_limit) {
-      return answerAndClose(errorResponse(431, "request_header_fields_too_large",
-                                          "the request headers exceed " + std::to_string(options().max_header_bytes) +
-                                              " bytes"));
-    }
+    if (error == http::error::header_limit) return answerAndClose(headerTooLarge());
     if (error == http::error::body_limit) {
       return answerAndClose(errorResponse(413, "payload_too_large",
                                           "the body exceeds " + std::to_string(options().max_body_bytes) + " bytes"));
@@ -144,19 +216,13 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void handle() {
-    http::request<http::string_body> message = parser_->release();
-    HttpRequest request;
-    request.method = std::string(message.method_string());
-    request.target = std::string(message.target());
-    request.content_type = std::string(message[http::field::content_type]);
-    request.authorization = std::string(message[http::field::authorization]);
-    if (const auto found = message.find("Last-Event-ID"); found != message.end()) {
-      request.last_event_id = std::string(found->value());
-    }
-    request.body = std::move(message.body());
-    HttpResponse response = server_.router.handle(request);
-    if (response.stream) return startStream(*response.stream);
-    write(std::move(response), message.keep_alive());
+    ++served_;
+    if (request_.body.empty()) request_.body = std::move(parser_->get().body());
+    const bool keep_alive = parser_->get().keep_alive();
+    HttpResponse response = server_.router.handle(request_);
+    if (response.stream && !head_) return startStream(*response.stream);
+    response.stream.reset();
+    write(std::move(response), keep_alive);
   }
 
   http::response<http::string_body> toBeast(HttpResponse response, bool keep_alive) const {
@@ -171,28 +237,44 @@ class Session : public std::enable_shared_from_this<Session> {
     return message;
   }
 
-  void write(HttpResponse response, bool keep_alive) {
-    auto message = std::make_shared<http::response<http::string_body>>(toBeast(std::move(response), keep_alive));
+  // The answer to HEAD: the same header, Content-Length included, no body.
+  static http::response<http::empty_body> headerOnly(const http::response<http::string_body>& full) {
+    http::response<http::empty_body> head{full.result(), full.version()};
+    for (const auto& field : full) head.insert(field.name_string(), field.value());
+    return head;
+  }
+
+  template <class Message, class Then>
+  void send(std::shared_ptr<Message> message, Then then) {
     stream_.expires_after(options().write_timeout);
-    http::async_write(stream_, *message,
-                      [self = shared_from_this(), message, keep_alive](beast::error_code error, std::size_t) {
-                        if (error) return self->close();
-                        if (!keep_alive) return self->close();
-                        self->awaitRequest();
-                      });
+    http::async_write(stream_, *message, [self = shared_from_this(), message, then](beast::error_code error, std::size_t) {
+      if (error) return self->close();
+      then(*self);
+    });
+  }
+
+  template <class Then>
+  void sendResponse(const HttpResponse& response, bool keep_alive, Then then) {
+    auto full = std::make_shared<http::response<http::string_body>>(toBeast(response, keep_alive));
+    if (head_) return send(std::make_shared<http::response<http::empty_body>>(headerOnly(*full)), then);
+    send(full, then);
+  }
+
+  void write(HttpResponse response, bool keep_alive) {
+    sendResponse(response, keep_alive, [keep_alive](Session& self) {
+      if (!keep_alive) return self.close();
+      self.awaitRequest();
+    });
   }
 
   // After a refused request the client may still be sending: answer, stop
   // sending, and read what comes (briefly) so the answer is not lost to a reset.
   void answerAndClose(const HttpResponse& response) {
-    auto message = std::make_shared<http::response<http::string_body>>(toBeast(response, false));
-    stream_.expires_after(options().write_timeout);
-    http::async_write(stream_, *message, [self = shared_from_this(), message](beast::error_code error, std::size_t) {
-      if (error) return self->close();
+    sendResponse(response, false, [](Session& self) {
       beast::error_code ignored;
-      self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-      self->stream_.expires_after(kLingerTime);
-      self->linger(0);
+      self.stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+      self.stream_.expires_after(kLingerTime);
+      self.linger(0);
     });
   }
 
@@ -207,8 +289,17 @@ class Session : public std::enable_shared_from_this<Session> {
 
   // --- Server-Sent Events ---
   void startStream(const EventStreamRequest& request) {
+    if (!server_.ledger.openStream(client_)) {
+      return write(withRetryAfter(errorResponse(
+                       429, "too_many_streams",
+                       "too many event streams (at most " + std::to_string(options().max_streams_per_client) +
+                           " per client address, " + std::to_string(options().max_streams) + " in all)")),
+                   false);
+    }
+    streaming_ = true;
     stream_request_ = request;
     after_id_ = request.after_id;
+    stream_ends_ = Clock::now() + options().max_stream_duration;
     text_ =
         "HTTP/1.1 200 OK\r\nServer: bondline\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
         "Connection: close\r\nX-Accel-Buffering: no\r\n\r\nretry: 1000\n\n";
@@ -220,6 +311,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void writeStream() {
+    // A reader that takes nothing for write_timeout (its buffers full) is dropped.
     stream_.expires_after(options().write_timeout);
     asio::async_write(stream_, asio::buffer(text_), [self = shared_from_this()](beast::error_code error, std::size_t) {
       if (error || self->closed_) return self->close();
@@ -231,6 +323,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void pump() {
     if (closed_) return;
     stream_.expires_never();
+    if (Clock::now() >= stream_ends_) return finishStream();  // the client resumes with Last-Event-ID
     const EventPage page = server_.service.events(stream_request_.mission_id, after_id_, kEventsPerWrite);
     if (!page.events.empty()) {
       text_.clear();
@@ -268,14 +361,21 @@ class Session : public std::enable_shared_from_this<Session> {
   HttpServer::Implementation& server_;
   beast::tcp_stream stream_;
   asio::steady_timer timer_;
+  const std::string client_;  // the source address
+  const Admission admission_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
+  HttpRequest request_;
+  bool head_ = false;
+  std::size_t served_ = 0;
   Clock::time_point deadline_;
   std::array<char, 4096> discard_{};
+  bool streaming_ = false;
   EventStreamRequest stream_request_;
   std::uint64_t after_id_ = 0;
   std::string text_;
   Clock::time_point last_write_ = Clock::now();
+  Clock::time_point stream_ends_;
   bool closed_ = false;
 };
 
@@ -292,14 +392,18 @@ void HttpServer::Implementation::accept() {
       });
       return;
     }
-    if (connections.load() >= options.max_connections) {
+    beast::error_code peer_error;
+    const tcp::endpoint peer = socket.remote_endpoint(peer_error);
+    const std::string client = peer_error ? std::string("?") : peer.address().to_string();
+    const Admission admission = ledger.admit(client);
+    if (admission == Admission::refused) {
       beast::error_code ignored;
       socket.non_blocking(true, ignored);
       socket.write_some(asio::buffer(busy_response), ignored);
       socket.shutdown(tcp::socket::shutdown_both, ignored);
       socket.close(ignored);
     } else {
-      std::make_shared<Session>(*this, std::move(socket))->start();
+      std::make_shared<Session>(*this, std::move(socket), client, admission)->start();
     }
     accept();
   });
@@ -312,12 +416,19 @@ HttpServer::~HttpServer() { stop(); }
 Result<std::unique_ptr<HttpServer>, ApiCode> HttpServer::start(MissionService& service, const ServerOptions& options) {
   if (options.threads < 1 || options.threads > 64) return failure(ApiCode::invalid_option, "threads: must be within [1, 64]");
   if (options.max_connections < 1) return failure(ApiCode::invalid_option, "max_connections: must be >= 1");
+  if (options.max_connections_per_client < 1) {
+    return failure(ApiCode::invalid_option, "max_connections_per_client: must be >= 1");
+  }
+  if (options.max_streams < 1 || options.max_streams_per_client < 1) {
+    return failure(ApiCode::invalid_option, "max_streams and max_streams_per_client: must be >= 1");
+  }
   if (options.max_body_bytes < 1 || options.max_header_bytes < 256) {
     return failure(ApiCode::invalid_option, "max_body_bytes must be >= 1 and max_header_bytes >= 256");
   }
   using std::chrono::milliseconds;
   for (const milliseconds timeout : {options.read_timeout, options.idle_timeout, options.write_timeout,
-                                     options.event_poll_interval, options.heartbeat_interval}) {
+                                     options.event_poll_interval, options.heartbeat_interval,
+                                     options.max_stream_duration}) {
     if (timeout <= milliseconds(0)) return failure(ApiCode::invalid_option, "timeouts and intervals must be > 0");
   }
   beast::error_code error;

@@ -1,7 +1,10 @@
 #include "bondline/api/mission_request.hpp"
 
 
+#include <tuple>
+
 #include "bondline/core/field_reader.hpp"
+#include "bondline/core/text_rules.hpp"
 
 namespace bondline::api {
 namespace {
@@ -14,6 +17,18 @@ json vectorJson(const Vector3& vector) { return json::array({vector.x(), vector.
 std::optional<FieldIssue> notAnObject(const json& body, const char* what) {
   if (body.is_object()) return std::nullopt;
   return FieldIssue{"body", std::string(what) + ", got " + describeKind(fieldValueFromJson(body))};
+}
+
+// The vehicles' roles, when the service knows its team (the world's checks
+// are the service's: MissionRequestContext::world_issues).
+void checkRoles(const MissionRequestContext& context, ParsedMissionRequest& parsed) {
+  for (const auto& [field, id, role] : {std::tuple{"sprayer", parsed.spec.sprayer_id, VehicleType::sprayer},
+                                        std::tuple{"manipulator", parsed.spec.manipulator_id, VehicleType::manipulator}}) {
+    // A known id is well formed; its role is worth saying even beside "must differ".
+    const auto known = context.vehicle_types.find(id);
+    if (known == context.vehicle_types.end() || known->second == role) continue;
+    parsed.errors.push_back({field, "vehicle '" + id + "' is a " + toString(known->second) + ", not a " + toString(role)});
+  }
 }
 
 }  // namespace
@@ -35,6 +50,7 @@ ParsedMissionRequest readMissionRequest(const json& request, const MissionReques
   MissionReading reading = readMission(reader, options);
   parsed.spec = std::move(reading.spec);
   parsed.site_name = std::move(reading.site_name);
+  checkRoles(context, parsed);
   return parsed;
 }
 
@@ -64,8 +80,8 @@ std::vector<FieldIssue> parseAbortCommand(const json& body, std::string& reason)
   const FieldValue value = fieldValueFromJson(body);
   FieldReader fields(value, "", errors);
   if (const auto given = fields.text("reason", false)) {
-    if (given->empty() || given->size() > 200) {
-      fields.fail("reason", "must be 1 to 200 characters");
+    if (const auto problem = labelProblem(*given, 200)) {
+      fields.fail("reason", *problem);
     } else {
       reason = *given;
     }

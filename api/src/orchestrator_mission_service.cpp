@@ -1,5 +1,7 @@
 #include "bondline/api/orchestrator_mission_service.hpp"
 
+#include <filesystem>
+
 #include "bondline/api/mission_view.hpp"
 
 namespace bondline::api {
@@ -138,7 +140,8 @@ ServiceReply OrchestratorMissionService::health() {
                                 {"missions", missions},
                                 {"vehicles", vehicles},
                                 {"journal",
-                                 {{"path", desk.journal_path},
+                                 // The file's name only: the directory layout of the host is nobody's business.
+                                 {{"path", std::filesystem::path(desk.journal_path).filename().string()},
                                   {"last_event_id", desk.last_event_id},
                                   {"error", desk.journal_error}}}});
 }

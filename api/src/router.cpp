@@ -4,9 +4,11 @@
 #include <cctype>
 #include <charconv>
 #include <map>
+#include <set>
 
 #include "bondline/api/mission_request.hpp"
 #include "bondline/api/mission_view.hpp"
+#include "bondline/api/request_framing.hpp"
 
 namespace bondline::api {
 namespace {
@@ -14,6 +16,7 @@ namespace {
 using nlohmann::json;
 
 constexpr int kMaximumJsonDepth = 32;
+constexpr int kRetryAfterSeconds = 2;
 
 struct ParsedTarget {
   std::vector<std::string> segments;  // after the leading '/', percent-decoded
@@ -80,17 +83,6 @@ ParsedTarget parseTarget(const std::string& target) {
     if (!parsed.query.emplace(*key, *value).second) parsed.errors.push_back({"query." + *key, "given twice"});
   }
   return parsed;
-}
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
-  return text;
-}
-
-bool isJsonContentType(const std::string& content_type) {
-  std::string media = lowercase(content_type.substr(0, content_type.find(';')));
-  media.erase(std::remove_if(media.begin(), media.end(), [](unsigned char c) { return std::isspace(c); }), media.end());
-  return media == "application/json";
 }
 
 bool constantTimeEquals(const std::string& a, const std::string& b) {
@@ -161,7 +153,12 @@ HttpResponse fromReply(ServiceReply reply) {
                            reply.message.empty() ? "the request has invalid fields" : reply.message, reply.errors);
     case ServiceStatus::not_found: return errorResponse(404, "not_found", reply.message);
     case ServiceStatus::conflict: return errorResponse(409, "conflict", reply.message);
-    case ServiceStatus::unavailable: return errorResponse(503, "unavailable", reply.message);
+    case ServiceStatus::unavailable: {
+      // Starting up or a journal that cannot be written: both pass, so say when to come back.
+      HttpResponse response = errorResponse(503, "unavailable", reply.message);
+      response.headers.emplace_back("Retry-After", std::to_string(kRetryAfterSeconds));
+      return response;
+    }
   }
   return errorResponse(500, "internal", "unknown service status");
 }
@@ -169,6 +166,105 @@ HttpResponse fromReply(ServiceReply reply) {
 HttpResponse methodNotAllowed(const std::string& allowed) {
   HttpResponse response = errorResponse(405, "method_not_allowed", "this resource allows " + allowed);
   response.headers.emplace_back("Allow", allowed);
+  return response;
+}
+
+
+// The token of "Authorization: Bearer <token>": the scheme in any case, then
+// one or more spaces (RFC 9110 section 11.4); nothing for another scheme.
+std::optional<std::string_view> bearerTokenOf(std::string_view authorization) {
+  constexpr std::string_view kScheme = "bearer";
+  if (authorization.size() <= kScheme.size()) return std::nullopt;
+  for (std::size_t i = 0; i < kScheme.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(authorization[i])) != kScheme[i]) return std::nullopt;
+  }
+  std::size_t at = kScheme.size();
+  if (authorization[at] != ' ') return std::nullopt;
+  while (at < authorization.size() && authorization[at] == ' ') ++at;
+  std::string_view token = authorization.substr(at);
+  while (!token.empty() && (token.back() == ' ' || token.back() == '\t')) token.remove_suffix(1);
+  if (token.empty()) return std::nullopt;
+  return token;
+}
+
+// Finds the first key given twice in one JSON object while the body is parsed
+// (nlohmann's parser keeps the last one silently): its dotted path, e.g.
+// "hints.spray_standoff_m", or "items[2].name" inside arrays.
+class DuplicateKeyFinder {
+ public:
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: frames_.push_back({true, {}, childPath(), {}, 0}); break;
+      case json::parse_event_t::array_start: frames_.push_back({false, {}, childPath(), {}, 0}); break;
+      case json::parse_event_t::key: {
+        Frame& frame = frames_.back();
+        frame.current_key = parsed.get<std::string>();
+        if (!frame.keys.insert(frame.current_key).second && !duplicate_) {
+          duplicate_ = join(frame.path, frame.current_key);
+        }
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        countItem();
+        break;
+      case json::parse_event_t::value: countItem(); break;
+    }
+    return true;
+  }
+  const std::optional<std::string>& duplicate() const { return duplicate_; }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string path;
+    std::string current_key;
+    std::size_t index;
+  };
+  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+  std::string childPath() const {
+    if (frames_.empty()) return {};
+    const Frame& top = frames_.back();
+    return top.object ? join(top.path, top.current_key) : top.path + "[" + std::to_string(top.index) + "]";
+  }
+  void countItem() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::vector<Frame> frames_;
+  std::optional<std::string> duplicate_;
+};
+
+// The body as JSON, or the 400 saying why it is not acceptable.
+std::optional<HttpResponse> parseJsonBody(const std::string& text, json& body) {
+  if (!nestingWithin(text, kMaximumJsonDepth)) {
+    return errorResponse(400, "invalid_request", "the body is not acceptable JSON",
+                         {{"body", "nested deeper than " + std::to_string(kMaximumJsonDepth) + " levels"}});
+  }
+  DuplicateKeyFinder duplicates;
+  body = json::parse(text, std::ref(duplicates), false);
+  if (body.is_discarded()) {
+    return errorResponse(400, "invalid_request", "the body is not valid JSON", {{"body", "not valid JSON"}});
+  }
+  if (const auto& duplicate = duplicates.duplicate()) {
+    return errorResponse(400, "invalid_request", "the body gives a key twice",
+                         {{*duplicate, "given twice in one JSON object (duplicate keys are refused)"}});
+  }
+  return std::nullopt;
+}
+
+bool matches(const std::vector<std::string>& pattern, const std::vector<std::string>& path) {
+  if (pattern.size() != path.size()) return false;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] == "*" ? path[i].empty() : pattern[i] != path[i]) return false;
+  }
+  return true;
+}
+
+HttpResponse unauthorized() {
+  HttpResponse response = errorResponse(401, "unauthorized", "this endpoint needs a valid bearer token");
+  response.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"bondline\"");
   return response;
 }
 
@@ -188,147 +284,171 @@ std::string serverSentEvent(const MissionEvent& event) {
          "\ndata: " + eventJson(event).dump(-1, ' ', false, json::error_handler_t::replace) + "\n\n";
 }
 
-Router::Router(MissionService& service, RouterOptions options) : service_(service), options_(std::move(options)) {}
+struct Router::Match {
+  ParsedTarget target;
+  const Route* route = nullptr;  // null: see `allowed`
+  std::string allowed;           // the path exists with these methods; empty: no such path
+};
+
+Router::Router(MissionService& service, RouterOptions options) : service_(service), options_(std::move(options)) {
+  addApiRoutes();
+}
+
+void Router::add(Route route) { routes_.push_back(std::move(route)); }
+
+bool Router::authorized(const HttpRequest& request) const {
+  if (options_.bearer_token.empty()) return false;
+  const std::optional<std::string_view> token = bearerTokenOf(request.authorization);
+  return token && constantTimeEquals(std::string(*token), options_.bearer_token);
+}
+
+Router::Match Router::match(const HttpRequest& request) const {
+  Match found{parseTarget(request.target), nullptr, {}};
+  const std::string method = request.method == "HEAD" ? "GET" : request.method;
+  std::vector<std::string> methods;
+  for (const Route& route : routes_) {
+    if (!matches(route.pattern, found.target.segments)) continue;
+    if (route.method == method) {
+      found.route = &route;
+      return found;
+    }
+    if (std::find(methods.begin(), methods.end(), route.method) == methods.end()) methods.push_back(route.method);
+    if (route.method == "GET" && std::find(methods.begin(), methods.end(), "HEAD") == methods.end()) {
+      methods.push_back("HEAD");
+    }
+  }
+  std::sort(methods.begin(), methods.end());
+  for (const std::string& name : methods) found.allowed += (found.allowed.empty() ? "" : ", ") + name;
+  return found;
+}
+
+std::optional<HttpResponse> Router::refused(const HttpRequest& request, const Match& found, bool body_read) const {
+  if (!found.route) {
+    if (!found.allowed.empty()) return methodNotAllowed(found.allowed);
+    return errorResponse(404, "not_found", "no such resource: " + request.target.substr(0, 200));
+  }
+  const Route& route = *found.route;
+  const bool token_needed = !options_.bearer_token.empty() &&
+                            (route.access == RouteAccess::write ||
+                             (route.access == RouteAccess::read && options_.protect_reads));
+  if (token_needed && !authorized(request)) return unauthorized();
+  std::vector<FieldIssue> errors = found.target.errors;
+  for (const auto& [key, value] : found.target.query) {
+    if (std::find(route.query_keys.begin(), route.query_keys.end(), key) == route.query_keys.end()) {
+      errors.push_back({"query." + key, "unknown query parameter"});
+    }
+  }
+  if (!errors.empty()) return errorResponse(400, "invalid_request", "the query has invalid parameters", errors);
+  if (route.body == RouteBody::none) return std::nullopt;
+  if (body_read && request.body.empty()) {
+    if (route.body == RouteBody::optional) return std::nullopt;
+    return errorResponse(400, "invalid_request", "the request needs a body", {{"body", "is required: a JSON object"}});
+  }
+  if (const std::string problem = jsonContentTypeProblem(request.content_type); !problem.empty()) {
+    return errorResponse(415, "unsupported_media_type", problem, {{"Content-Type", problem}});
+  }
+  return std::nullopt;
+}
+
+std::optional<HttpResponse> Router::refuseBeforeBody(const HttpRequest& header) const {
+  try {
+    return refused(header, match(header), false);
+  } catch (const std::exception& error) {
+    return errorResponse(500, "internal", std::string("the service failed: ") + error.what());
+  }
+}
 
 HttpResponse Router::handle(const HttpRequest& request) const {
   try {
-    const ParsedTarget target = parseTarget(request.target);
-    const std::vector<std::string>& path = target.segments;
-    const auto is = [&](std::initializer_list<const char*> expected) {
-      if (path.size() != expected.size()) return false;
-      std::size_t i = 0;
-      for (const char* part : expected) {
-        if (part[0] != '*' && path[i] != part) return false;
-        if (part[0] == '*' && path[i].empty()) return false;
-        ++i;
-      }
-      return true;
-    };
-    const bool get = request.method == "GET";
-    const bool post = request.method == "POST";
-    const auto query = [&](std::initializer_list<const char*> allowed) {
-      std::vector<FieldIssue> errors = target.errors;
-      for (const auto& [key, value] : target.query) {
-        if (std::none_of(allowed.begin(), allowed.end(), [&](const char* name) { return key == name; })) {
-          errors.push_back({"query." + key, "unknown query parameter"});
-        }
-      }
-      return errors;
-    };
-    const auto badQuery = [](const std::vector<FieldIssue>& errors) {
-      return errorResponse(400, "invalid_request", "the query has invalid parameters", errors);
-    };
-    // POST: auth, then content type, then a JSON body (empty allowed when `body_optional`).
-    const auto readBody = [&](bool body_optional, json& body) -> std::optional<HttpResponse> {
-      if (!options_.bearer_token.empty() &&
-          !constantTimeEquals(request.authorization, "Bearer " + options_.bearer_token)) {
-        HttpResponse response = errorResponse(401, "unauthorized", "this endpoint needs a valid bearer token");
-        response.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"bondline\"");
-        return response;
-      }
-      if (request.body.empty()) {
-        if (body_optional) {
-          body = nullptr;
-          return std::nullopt;
-        }
-        return errorResponse(400, "invalid_request", "the request needs a body",
-                             {{"body", "is required: a JSON object"}});
-      }
-      if (!isJsonContentType(request.content_type)) {
-        return errorResponse(415, "unsupported_media_type",
-                             "the body must be application/json, got '" + request.content_type + "'");
-      }
-      if (!nestingWithin(request.body, kMaximumJsonDepth)) {
-        return errorResponse(400, "invalid_request", "the body is not acceptable JSON",
-                             {{"body", "nested deeper than " + std::to_string(kMaximumJsonDepth) + " levels"}});
-      }
-      body = json::parse(request.body, nullptr, false);
-      if (body.is_discarded()) {
-        return errorResponse(400, "invalid_request", "the body is not valid JSON", {{"body", "not valid JSON"}});
-      }
-      return std::nullopt;
-    };
-
-    if (is({"v1", "health"}) || is({"v1", "openapi.json"}) || is({"v1", "fleet"}) || is({"v1", "fleet", "*"}) ||
-        is({"v1", "events"}) || is({"v1", "missions", "*"}) || is({"v1", "missions", "*", "events"})) {
-      if (!get) return methodNotAllowed("GET");
-      const bool events = is({"v1", "events"}) || is({"v1", "missions", "*", "events"});
-      if (auto errors = query(events ? std::initializer_list<const char*>{"after"}
-                                     : std::initializer_list<const char*>{});
-          !errors.empty()) {
-        return badQuery(errors);
-      }
-      if (is({"v1", "health"})) return fromReply(service_.health());
-      if (is({"v1", "openapi.json"})) {
-        if (options_.openapi_document.empty()) return errorResponse(404, "not_found", "no OpenAPI document built in");
-        HttpResponse response;
-        response.body = options_.openapi_document;
-        return response;
-      }
-      if (is({"v1", "fleet"})) return fromReply(service_.fleet());
-      if (is({"v1", "fleet", "*"})) return fromReply(service_.vehicle(path[2]));
-      if (!events) return fromReply(service_.get(path[2]));
-      std::optional<std::uint64_t> after = 0;
-      std::string after_field = "after";
-      if (request.last_event_id) {
-        after = parseEventId(*request.last_event_id);
-        after_field = "Last-Event-ID";
-      } else if (const auto given = target.query.find("after"); given != target.query.end()) {
-        after = given->second.empty() ? std::nullopt : parseEventId(given->second);
-      }
-      if (!after) {
-        return errorResponse(400, "invalid_request", "the event id to resume after is not valid",
-                             {{after_field, "must be a non-negative integer event id"}});
-      }
-      EventStreamRequest stream{is({"v1", "events"}) ? std::string() : path[2], *after};
-      if (!stream.mission_id.empty() && !service_.events(stream.mission_id, UINT64_MAX, 0).found) {
-        return errorResponse(404, "not_found", "no mission '" + stream.mission_id + "'");
-      }
-      HttpResponse response;
-      response.content_type = "text/event-stream";
-      response.stream = stream;
-      return response;
+    const Match found = match(request);
+    if (auto refusal = refused(request, found, true)) return *refusal;
+    json body;
+    if (found.route->body != RouteBody::none && !request.body.empty()) {
+      if (auto refusal = parseJsonBody(request.body, body)) return *refusal;
     }
-    if (is({"v1", "missions"})) {
-      if (get) {
-        if (auto errors = query({"state"}); !errors.empty()) return badQuery(errors);
-        const auto state = target.query.find("state");
-        const std::string filter = state == target.query.end() ? std::string() : state->second;
-        if (!filter.empty() && !isKnownStateFilter(filter)) {
-          return badQuery({{"query.state", "unknown state '" + filter + "' (known: " + knownStateFilters() + ")"}});
-        }
-        return fromReply(service_.list(filter));
-      }
-      if (!post) return methodNotAllowed("GET, POST");
-      if (auto errors = query({}); !errors.empty()) return badQuery(errors);
-      json body;
-      if (auto refused = readBody(false, body)) return *refused;
-      return fromReply(service_.submit(body));
-    }
-    // POST /v1/missions/{id}/<command>: the path segment is the one place a command is a name.
-    const std::optional<behaviors::MissionCommandKind> command_kind =
-        is({"v1", "missions", "*", "*"}) ? behaviors::missionCommandFromName(path[3]) : std::nullopt;
-    if (command_kind) {
-      if (!post) return methodNotAllowed("POST");
-      if (auto errors = query({}); !errors.empty()) return badQuery(errors);
-      json body;
-      if (auto refused = readBody(true, body)) return *refused;
-      behaviors::MissionCommand command{*command_kind, {}};
-      if (*command_kind == behaviors::MissionCommandKind::abort) {
-        if (auto errors = parseAbortCommand(body, command.reason); !errors.empty()) {
-          return errorResponse(400, "invalid_request", "the abort has invalid fields", errors);
-        }
-      } else if (auto errors = parseEmptyCommand(body); !errors.empty()) {
-        return errorResponse(400, "invalid_request", "the " + path[3] + " takes no fields", errors);
-      }
-      return fromReply(service_.command(path[2], command));
-    }
-    return errorResponse(404, "not_found", "no such resource: " + request.target.substr(0, 200));
+    return found.route->handler(RouteCall{request, found.target.segments, found.target.query, body});
   } catch (const std::exception& error) {
     return errorResponse(500, "internal", std::string("the service failed: ") + error.what());
   } catch (...) {
     return errorResponse(500, "internal", "the service failed");
   }
+}
+
+void Router::addApiRoutes() {
+  const auto reply = [](auto call) {
+    return [call](const RouteCall& route) { return fromReply(call(route)); };
+  };
+  add({"GET", {"v1", "health"}, RouteAccess::open, {}, RouteBody::none,
+       reply([this](const RouteCall&) { return service_.health(); })});
+  add({"GET", {"v1", "openapi.json"}, RouteAccess::read, {}, RouteBody::none, [this](const RouteCall&) {
+         if (options_.openapi_document.empty()) return errorResponse(404, "not_found", "no OpenAPI document built in");
+         HttpResponse response;
+         response.body = options_.openapi_document;
+         return response;
+       }});
+  add({"GET", {"v1", "fleet"}, RouteAccess::read, {}, RouteBody::none,
+       reply([this](const RouteCall&) { return service_.fleet(); })});
+  add({"GET", {"v1", "fleet", "*"}, RouteAccess::read, {}, RouteBody::none,
+       reply([this](const RouteCall& call) { return service_.vehicle(call.path[2]); })});
+  add({"GET", {"v1", "missions"}, RouteAccess::read, {"state"}, RouteBody::none, [this](const RouteCall& call) {
+         const auto state = call.query.find("state");
+         const std::string filter = state == call.query.end() ? std::string() : state->second;
+         if (!filter.empty() && !isKnownStateFilter(filter)) {
+           return errorResponse(400, "invalid_request", "the query has invalid parameters",
+                                {{"query.state", "unknown state '" + filter + "' (known: " + knownStateFilters() + ")"}});
+         }
+         return fromReply(service_.list(filter));
+       }});
+  add({"POST", {"v1", "missions"}, RouteAccess::write, {}, RouteBody::required,
+       reply([this](const RouteCall& call) { return service_.submit(call.body); })});
+  add({"GET", {"v1", "missions", "*"}, RouteAccess::read, {}, RouteBody::none,
+       reply([this](const RouteCall& call) { return service_.get(call.path[2]); })});
+  const auto stream = [this](bool one_mission) {
+    return [this, one_mission](const RouteCall& call) { return eventStream(call, one_mission); };
+  };
+  add({"GET", {"v1", "events"}, RouteAccess::read, {"after"}, RouteBody::none, stream(false)});
+  add({"GET", {"v1", "missions", "*", "events"}, RouteAccess::read, {"after"}, RouteBody::none, stream(true)});
+  for (const behaviors::MissionCommandKind kind :
+       {behaviors::MissionCommandKind::pause, behaviors::MissionCommandKind::resume, behaviors::MissionCommandKind::abort}) {
+    add({"POST", {"v1", "missions", "*", behaviors::missionCommandName(kind)}, RouteAccess::write, {},
+         RouteBody::optional, [this, kind](const RouteCall& call) { return missionCommand(call, kind); }});
+  }
+}
+
+HttpResponse Router::eventStream(const RouteCall& call, bool one_mission) const {
+  std::optional<std::uint64_t> after = 0;
+  std::string after_field = "after";
+  if (call.request.last_event_id) {
+    after = parseEventId(*call.request.last_event_id);
+    after_field = "Last-Event-ID";
+  } else if (const auto given = call.query.find("after"); given != call.query.end()) {
+    after = given->second.empty() ? std::nullopt : parseEventId(given->second);
+  }
+  if (!after) {
+    return errorResponse(400, "invalid_request", "the event id to resume after is not valid",
+                         {{after_field, "must be a non-negative integer event id"}});
+  }
+  EventStreamRequest stream{one_mission ? call.path[2] : std::string(), *after};
+  if (!stream.mission_id.empty() && !service_.events(stream.mission_id, UINT64_MAX, 0).found) {
+    return errorResponse(404, "not_found", "no mission '" + stream.mission_id + "'");
+  }
+  HttpResponse response;
+  response.content_type = "text/event-stream";
+  response.stream = stream;
+  return response;
+}
+
+HttpResponse Router::missionCommand(const RouteCall& call, behaviors::MissionCommandKind kind) const {
+  behaviors::MissionCommand command{kind, {}};
+  if (kind == behaviors::MissionCommandKind::abort) {
+    if (auto errors = parseAbortCommand(call.body, command.reason); !errors.empty()) {
+      return errorResponse(400, "invalid_request", "the abort has invalid fields", errors);
+    }
+  } else if (auto errors = parseEmptyCommand(call.body); !errors.empty()) {
+    return errorResponse(400, "invalid_request", std::string("the ") + behaviors::missionCommandName(kind) +
+                                                     " takes no fields", errors);
+  }
+  return fromReply(service_.command(call.path[2], command));
 }
 
 }  // namespace bondline::api

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bondline/core/text_rules.hpp"
+
 namespace bondline {
 namespace {
 
@@ -47,7 +49,14 @@ struct HintField {  // an optional number under "hints"
   const char* description;
 };
 
-constexpr const char* kIdentifierRule = "must be 1 to 64 characters of letters, digits, '_', '-' or '.'";
+// The worklife counts from the start of spraying; after the spray the sprayer
+// must clear and the manipulator find the paint, approach and touch. No
+// vehicle of this system does that in under kMinimumSprayToContactS (the
+// preflight then checks the mission's own estimate).
+constexpr double kMinimumSprayToContactS = 30.0;
+constexpr std::size_t kLabelCharacters = 64;
+constexpr double kShortestSprayS = 0.1;
+constexpr double kLongestSprayS = 120.0;
 constexpr const char* kPointShape = " in metres, world frame";
 constexpr const char* kNormalShape = ", a unit vector in the world frame";
 
@@ -58,10 +67,11 @@ void visitMissionFields(Spec& spec, Visitor& visit) {
   visit.number(NumberField{"force_n", "N", 0.1, 50.0, std::nullopt, "pressing force during contact and cure"},
                spec.force_n);
   visit.number(NumberField{"cure_s", "s", 1.0, 3600.0, std::nullopt, "time the force is held"}, spec.cure_s);
-  visit.number(NumberField{"worklife_s", "s", 1.0, 86400.0, std::nullopt, "resin open time: contact must begin within it"},
+  visit.number(NumberField{"worklife_s", "s", kMinimumSprayToContactS, 86400.0, std::nullopt,
+                           "resin open time: contact must begin within it (and at least 30 s after spraying ends)"},
                spec.worklife_s);
   visit.text(TextField{"sensor", TextRule::label, "sensor type mounted"}, spec.sensor_type);
-  visit.number(NumberField{"spray_duration_s", "s", 0.1, 120.0, kDefaultSprayDurationS, "time the nozzle sprays"},
+  visit.number(NumberField{"spray_duration_s", "s", kShortestSprayS, kLongestSprayS, kDefaultSprayDurationS, "time the nozzle sprays"},
                spec.spray_duration_s);
   visit.vehicle(TextField{"sprayer", TextRule::identifier, "id of the sprayer vehicle"}, spec.sprayer_id);
   visit.vehicle(TextField{"manipulator", TextRule::identifier, "id of the manipulator vehicle"}, spec.manipulator_id);
@@ -73,16 +83,6 @@ void visitMissionFields(Spec& spec, Visitor& visit) {
              spec.hints.approach_speed_mps);
 }
 
-bool isIdentifier(const std::string& text) {
-  if (text.empty() || text.size() > 64) return false;
-  for (const char c : text) {
-    const bool allowed =
-        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-    if (!allowed) return false;
-  }
-  return true;
-}
-
 std::optional<std::string> rangeProblem(double value, double low, double high, const char* unit) {
   if (std::isfinite(value) && value >= low && value <= high) return std::nullopt;
   return "must be within [" + number(low) + ", " + number(high) + "] " + unit + ", got " + number(value);
@@ -90,8 +90,7 @@ std::optional<std::string> rangeProblem(double value, double low, double high, c
 
 std::optional<std::string> textProblem(const std::string& value, TextRule rule) {
   if (rule == TextRule::identifier) return isIdentifier(value) ? std::nullopt : std::optional<std::string>(kIdentifierRule);
-  if (value.empty() || value.size() > 64) return "must be 1 to 64 characters";
-  return std::nullopt;
+  return labelProblem(value, kLabelCharacters);
 }
 
 // Checks a spec's values against the declaration.
@@ -133,6 +132,13 @@ std::vector<FieldIssue> rulesOf(const MissionSpec& spec, bool vehicles_read = tr
   checkPlace(spec, issues);
   RuleChecker checker(issues);
   visitMissionFields(spec, checker);
+  const double shortest_worklife = spec.spray_duration_s + kMinimumSprayToContactS;
+  const bool spray_valid = spec.spray_duration_s >= kShortestSprayS && spec.spray_duration_s <= kLongestSprayS;
+  if (spray_valid && spec.worklife_s >= kMinimumSprayToContactS && spec.worklife_s < shortest_worklife) {
+    issues.push_back({"worklife_s", "must be at least spray_duration_s + " + number(kMinimumSprayToContactS) + " s = " +
+                                        number(shortest_worklife) +
+                                        " s: it starts with the spray, and reaching contact after it takes longer"});
+  }
   if (vehicles_read && !spec.sprayer_id.empty() && spec.sprayer_id == spec.manipulator_id) {
     issues.push_back({"manipulator", "must differ from the sprayer"});
   }
@@ -245,7 +251,8 @@ class SchemaWriter {
   }
   void text(const TextField& field, const std::string&) {
     entries_.push_back({prefix_ + "." + field.key, "text", "", "required",
-                        field.rule == TextRule::identifier ? "1 to 64 of a-z A-Z 0-9 _ - ." : "1 to 64 characters",
+                        field.rule == TextRule::identifier ? "1 to 64 of a-z A-Z 0-9 _ - ., not . or .."
+                                                           : "1 to 64 characters, no control characters",
                         field.description});
   }
   void vehicle(const TextField& field, const std::string& value) { text(field, value); }

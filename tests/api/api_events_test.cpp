@@ -128,7 +128,7 @@ TEST(ApiEvents, IdleStreamSendsHeartbeatsAndHasEventStreamHeaders) {
   ServedFake fake;
   const int socket = connectLoopback(fake.port);
   ASSERT_GE(socket, 0);
-  ASSERT_TRUE(sendAll(socket, "GET /v1/events HTTP/1.1\r\nHost: x\r\nAccept: text/event-stream\r\n\r\n"));
+  ASSERT_TRUE(sendAll(socket, "GET /v1/events HTTP/1.1\r\nHost: 127.0.0.1\r\nAccept: text/event-stream\r\n\r\n"));
   const std::string received = readUntilClosed(socket, milliseconds(700));
   ::close(socket);
   EXPECT_EQ(statusOf(received), 200);
@@ -142,7 +142,7 @@ TEST(ApiEvents, ClosedStreamsAreNoticedAndLetGo) {
   for (int i = 0; i < 20; ++i) {
     const int socket = connectLoopback(fake.port);
     ASSERT_GE(socket, 0);
-    sendAll(socket, "GET /v1/events HTTP/1.1\r\nHost: x\r\n\r\n");
+    sendAll(socket, "GET /v1/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
     readUntilClosed(socket, milliseconds(20));
     ::close(socket);
   }

@@ -31,7 +31,7 @@ TEST(ApiLimits, SlowClientDoesNotBlockAnotherAndIsCutOffAtTheReadTimeout) {
   ServedFake fake;
   const int slow = connectLoopback(fake.port);
   ASSERT_GE(slow, 0);
-  ASSERT_TRUE(sendAll(slow, "POST /v1/missions HTTP/1.1\r\nHost: x\r\nContent-Le"));
+  ASSERT_TRUE(sendAll(slow, "POST /v1/missions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Le"));
   const Clock::time_point stalled_at = Clock::now();
   // WHEN another client works meanwhile
   double slowest_ms = 0.0;
@@ -58,7 +58,7 @@ TEST(ApiLimits, TrickleOfBytesDoesNotExtendTheReadDeadline) {
   const Clock::time_point start = Clock::now();
   bool alive = true;
   // One header byte every 50 ms would take 4 s; the whole request must come within 400 ms.
-  for (const char c : std::string("GET /v1/health HTTP/1.1\r\nHost: x\r\nX-Slow: aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\r\n\r\n")) {
+  for (const char c : std::string("GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\r\n\r\n")) {
     if (!sendAll(slow, std::string(1, c))) {
       alive = false;
       break;
@@ -79,7 +79,7 @@ TEST(ApiLimits, IdleKeptAliveConnectionIsClosedAfterTheIdleTimeout) {
   ServedFake fake;
   const int socket = connectLoopback(fake.port);
   ASSERT_GE(socket, 0);
-  ASSERT_TRUE(sendAll(socket, "GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\n"));
+  ASSERT_TRUE(sendAll(socket, "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"));
   const Clock::time_point start = Clock::now();
   bool closed = false;
   const std::string answer = readUntilClosed(socket, milliseconds(3000), &closed);
@@ -92,7 +92,7 @@ TEST(ApiLimits, IdleKeptAliveConnectionIsClosedAfterTheIdleTimeout) {
 
 TEST(ApiLimits, PipelinedRequestsAndExpectContinueAreServed) {
   ServedFake fake;
-  const std::string two = "GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\nGET /v1/fleet HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  const std::string two = "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\nGET /v1/fleet HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
   const std::string answers = exchangeRaw(fake.port, two);
   EXPECT_EQ(statusOf(answers), 200);
   EXPECT_THAT(answers.substr(20), HasSubstr("HTTP/1.1 200"));
@@ -100,7 +100,7 @@ TEST(ApiLimits, PipelinedRequestsAndExpectContinueAreServed) {
 
   const int socket = connectLoopback(fake.port);
   const std::string body = validMissionRequest().dump();
-  ASSERT_TRUE(sendAll(socket, "POST /v1/missions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+  ASSERT_TRUE(sendAll(socket, "POST /v1/missions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                               "Expect: 100-continue\r\nConnection: close\r\nContent-Length: " +
                                   std::to_string(body.size()) + "\r\n\r\n"));
   const std::string interim = readUntilClosed(socket, milliseconds(300));
@@ -122,7 +122,7 @@ TEST(ApiLimits, StreamReaderThatStopsReadingIsDroppedAtTheWriteTimeout) {
   address.sin_port = htons(fake.port);
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::connect(stalled, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
-  ASSERT_TRUE(sendAll(stalled, "GET /v1/events HTTP/1.1\r\nHost: x\r\n\r\n"));
+  ASSERT_TRUE(sendAll(stalled, "GET /v1/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"));
   // WHEN far more events arrive than the socket buffers hold
   for (int i = 0; i < 40; ++i) fake.service.emitServiceEvents(2000);
   // THEN other clients are served at once, and the stalled stream is let go
@@ -139,6 +139,8 @@ TEST(ApiLimits, StreamReaderThatStopsReadingIsDroppedAtTheWriteTimeout) {
 TEST(ApiLimits, ConnectionsOverTheCapAre503AndTheCapFreesUp) {
   api::ServerOptions options = testServerOptions();
   options.max_connections = 4;
+  options.reserved_connections = 0;  // no room kept for health (api_sharing_test.cpp has that)
+  options.read_timeout = milliseconds(5000);
   options.idle_timeout = milliseconds(5000);
   ServedFake fake(options);
   std::vector<int> held;
@@ -148,7 +150,7 @@ TEST(ApiLimits, ConnectionsOverTheCapAre503AndTheCapFreesUp) {
   }
   const auto deadline = Clock::now() + milliseconds(2000);
   while (fake.server->openConnections() < 4 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(5));
-  const std::string refused = exchangeRaw(fake.port, "GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
+  const std::string refused = exchangeRaw(fake.port, "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
   EXPECT_EQ(statusOf(refused), 503);
   EXPECT_THAT(refused, HasSubstr("Retry-After: 1"));
   ::close(held.back());
@@ -165,7 +167,7 @@ TEST(ApiLimits, RandomGarbageNeverStopsTheServer) {
   for (int i = 0; i < 60; ++i) {
     std::string bytes;
     const int length = 1 + static_cast<int>(random.uniform(0.0, 3000.0));
-    if (i % 3 == 0) bytes = "POST /v1/missions HTTP/1.1\r\nHost: x\r\n";  // a plausible start, then noise
+    if (i % 3 == 0) bytes = "POST /v1/missions HTTP/1.1\r\nHost: 127.0.0.1\r\n";  // a plausible start, then noise
     for (int k = 0; k < length; ++k) bytes.push_back(static_cast<char>(random.nextRaw() & 0xFF));
     const std::string answer = exchangeRaw(fake.port, bytes, milliseconds(1500), true);
     if (!answer.empty()) {

@@ -159,9 +159,9 @@ TEST(ApiRoutes, WrongMethodsAre405WithTheAllowedOnes) {
     const char* target;
     const char* allowed;
   };
-  for (const Case& given : {Case{"DELETE", "/v1/missions", "GET, POST"}, Case{"PUT", "/v1/missions/m-1", "GET"},
-                            Case{"GET", "/v1/missions/m-1/pause", "POST"}, Case{"POST", "/v1/health", "GET"},
-                            Case{"POST", "/v1/events", "GET"}, Case{"PATCH", "/v1/fleet", "GET"}}) {
+  for (const Case& given : {Case{"DELETE", "/v1/missions", "GET, HEAD, POST"}, Case{"PUT", "/v1/missions/m-1", "GET, HEAD"},
+                            Case{"GET", "/v1/missions/m-1/pause", "POST"}, Case{"POST", "/v1/health", "GET, HEAD"},
+                            Case{"POST", "/v1/events", "GET, HEAD"}, Case{"PATCH", "/v1/fleet", "GET, HEAD"}}) {
     const api::ClientResponse answer = client.request(given.method, given.target, "{}");
     EXPECT_EQ(answer.status, 405) << given.method << " " << given.target;
     EXPECT_EQ(answer.header("Allow"), given.allowed);
@@ -229,13 +229,13 @@ TEST(ApiRoutes, BodyOver64KibIs413AndHeadersOverTheLimitAre431) {
   ServedFake fake;
   const Unchanged before(fake);
   const std::string big(70 * 1024, ' ');
-  const std::string declared = "POST /v1/missions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+  const std::string declared = "POST /v1/missions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                                "Content-Length: " + std::to_string(big.size()) + "\r\n\r\n" + big;
   const std::string reply = exchangeRaw(fake.port, declared);
   EXPECT_EQ(statusOf(reply), 413) << reply.substr(0, 200);
   EXPECT_THAT(reply, HasSubstr("payload_too_large"));
   // Chunked: the size is only known while reading.
-  std::string chunked = "POST /v1/missions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+  std::string chunked = "POST /v1/missions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                         "Transfer-Encoding: chunked\r\n\r\n";
   for (int i = 0; i < 20; ++i) chunked += "1000\r\n" + std::string(4096, ' ') + "\r\n";
   chunked += "0\r\n\r\n";
@@ -243,9 +243,9 @@ TEST(ApiRoutes, BodyOver64KibIs413AndHeadersOverTheLimitAre431) {
   // Through the client as well (it reads the early answer).
   EXPECT_EQ(fake.client().request("POST", "/v1/missions", big).status, 413);
 
-  const std::string headers = "GET /v1/health HTTP/1.1\r\nHost: x\r\nX-Filler: " + std::string(9000, 'a') + "\r\n\r\n";
+  const std::string headers = "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Filler: " + std::string(9000, 'a') + "\r\n\r\n";
   EXPECT_EQ(statusOf(exchangeRaw(fake.port, headers)), 431);
-  const std::string long_target = "GET /v1/missions/" + std::string(9000, 'b') + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string long_target = "GET /v1/missions/" + std::string(9000, 'b') + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   EXPECT_EQ(statusOf(exchangeRaw(fake.port, long_target)), 431);
   before.check();
   EXPECT_EQ(fake.get("/v1/health").status, 200);

@@ -12,6 +12,7 @@
 #include "support/api_test_support.hpp"
 #include "bondline/api/mission_view.hpp"
 #include "bondline/api/orchestrator_mission_service.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "support/desk_rig.hpp"
 #include "support/scratch_directory.hpp"
 #include "support/scripted_vehicle_link.hpp"
@@ -31,13 +32,22 @@ json request(double cure_s = 20.0) {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", cure_s}, {"worklife_s", 300.0}, {"sensor", "strain"}};
 }
 
+// The reference world's checks of a mission (the scenario's, as `bondline serve` wires them).
+std::function<std::vector<FieldIssue>(const MissionSpec&)> worldChecks() {
+  WorldParameters world;
+  world.bridge = defaultBridge();
+  return [world](const MissionSpec& spec) { return missionWorldIssues(spec, world); };
+}
+
 // The desk rig with the HTTP side's service on top, read through its views.
 struct Harness : DeskRig {
   explicit Harness(const std::string& journal_path, bool reconcile = false, ScriptedVehicleLink* running_agents = nullptr,
                    double start_s = 0.0)
       : DeskRig(journal_path, reconcile, running_agents, start_s, presenting()) {
     api::OrchestratorServiceOptions options;
-    options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator"};
+    options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator",
+                        worldChecks(),
+                        {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}};
     auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());
@@ -297,6 +307,50 @@ TEST_F(OrchestratorServiceTest, HttpClientsFollowAMissionWhileTheLoopRunsOnItsOw
   EXPECT_EQ(states.back(), "completed");
   EXPECT_THAT(states, Contains("paused"));
   EXPECT_EQ(json::parse(client.request("GET", "/v1/missions/m-1").body)["outcome"], "completed");
+  started.value()->stop();
+}
+
+TEST_F(OrchestratorServiceTest, OverHttpThePointAndRolesAreCheckedAndHealthShowsNoDirectory) {
+  Harness harness(journalPath());
+  harness.step();
+  auto started = api::HttpServer::start(*harness.service, testServerOptions());
+  ASSERT_TRUE(started) << started.message();
+  api::ClientOptions options;
+  options.port = started.value()->port();
+  const api::HttpClient client(options);
+  struct Off {
+    json point;
+    json normal;
+    std::string field;
+    std::string reason;
+  };
+  for (const Off& given : {Off{{1e308, 0.0, 0.0}, {-1.0, 0.0, 0.0}, "site.point", "1e+308 m from the nearest"},
+                           Off{{6.0, 0.0, -500.0}, {-1.0, 0.0, 0.0}, "site.point", "500.000 m from the nearest"},
+                           Off{{5.95, 0.0, 3.0}, {-1.0, 0.0, 0.0}, "site.point", "(tolerance 0.02 m)"},
+                           Off{{6.0, 0.0, 3.0}, {1.0, 0.0, 0.0}, "site.normal", "points into bridge element"}}) {
+    json off = request();
+    off["site"] = {{"point", given.point}, {"normal", given.normal}};
+    const api::ClientResponse answer = client.request("POST", "/v1/missions", off.dump());
+    EXPECT_EQ(answer.status, 400) << answer.body;
+    const json fields = json::parse(answer.body, nullptr, false).value("fields", json::array());
+    ASSERT_FALSE(fields.empty()) << answer.body;
+    EXPECT_EQ(fields[0]["field"], given.field) << answer.body;
+    EXPECT_THAT(fields[0]["reason"].get<std::string>(), HasSubstr(given.reason));
+  }
+  json swapped = request();
+  swapped["sprayer"] = "manipulator";
+  swapped["manipulator"] = "sprayer";
+  const api::ClientResponse roles = client.request("POST", "/v1/missions", swapped.dump());
+  EXPECT_EQ(roles.status, 400) << roles.body;
+  EXPECT_THAT(roles.body, HasSubstr("is a manipulator, not a sprayer"));
+  EXPECT_TRUE(harness.desk->records().empty());
+  EXPECT_EQ(client.request("GET", "/v1/health").status, 200) << "still serving";
+  json on_the_wall = request();
+  on_the_wall["site"] = {{"point", {6.0, 0.5, 3.0}}, {"normal", {-1.0, 0.0, 0.0}}};
+  EXPECT_EQ(client.request("POST", "/v1/missions", on_the_wall.dump()).status, 201);
+  const json health = json::parse(client.request("GET", "/v1/health").body);
+  EXPECT_EQ(health["journal"]["path"], "journal.db");
+  EXPECT_EQ(health.dump().find(directory_.string()), std::string::npos) << health.dump();
   started.value()->stop();
 }
 

@@ -77,6 +77,27 @@ int connectLoopback(std::uint16_t port) {
   return socket;
 }
 
+int connectLoopbackFrom(std::uint16_t port, const std::string& source_address) {
+  const int socket = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (socket < 0) return -1;
+  sockaddr_in source{};
+  source.sin_family = AF_INET;
+  if (::inet_pton(AF_INET, source_address.c_str(), &source.sin_addr) != 1 ||
+      ::bind(socket, reinterpret_cast<const sockaddr*>(&source), sizeof source) != 0) {
+    ::close(socket);
+    return -1;
+  }
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(port);
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(socket, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
+    ::close(socket);
+    return -1;
+  }
+  return socket;
+}
+
 bool sendAll(int socket, const std::string& bytes) {
   std::size_t sent = 0;
   while (sent < bytes.size()) {

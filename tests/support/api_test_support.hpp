@@ -39,6 +39,9 @@ std::vector<std::string> fieldErrors(const api::ClientResponse& response);
 
 // --- raw sockets on 127.0.0.1 ---
 int connectLoopback(std::uint16_t port);  // -1 on failure
+// To 127.0.0.1 from another loopback source address (e.g. "127.0.0.2"): a
+// second client as the server tells clients apart. -1 on failure.
+int connectLoopbackFrom(std::uint16_t port, const std::string& source_address);
 bool sendAll(int socket, const std::string& bytes);
 // Reads until the peer closes or `timeout` passes; `closed` tells which.
 std::string readUntilClosed(int socket, std::chrono::milliseconds timeout, bool* closed = nullptr);

@@ -17,7 +17,8 @@ FakeMissionService::FakeMissionService()
     : requests_{SiteCatalog({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), "pier wall, 3 m up"},
                              {"girder-underside", Vector3(2.0, 0.0, 7.6), Vector3(0.0, -0.3746, -0.9272),
                               "68 degree face"}}),
-                "sprayer", "manipulator"} {
+                "sprayer", "manipulator", {},
+                {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}} {
   for (const auto& [id, flight_time] : {std::pair{"sprayer", 1500.0}, {"manipulator", 1500.0}}) {
     orchestrator::FleetEntry entry;
     entry.vehicle_id = id;

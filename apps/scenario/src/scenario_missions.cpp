@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "bondline/core/parameter_loaders.hpp"
+#include "bondline/core/text_rules.hpp"
 #include "scenario_missions_loader.hpp"
 
 namespace bondline::loaders {
@@ -52,13 +53,13 @@ FaceDistance nearestBoxFace(const BridgeElement& element, const Vector3& point) 
   FaceDistance nearest;
   for (int axis = 0; axis < 3; ++axis) {
     for (const double side : {-1.0, 1.0}) {
-      double squares = 0.0;
+      Vector3 offset;
       for (int other = 0; other < 3; ++other) {
-        const double off = other == axis ? local[other] - side * half[other]
-                                         : std::max(0.0, std::abs(local[other]) - half[other]);
-        squares += off * off;
+        offset[other] = other == axis ? local[other] - side * half[other]
+                                      : std::max(0.0, std::abs(local[other]) - half[other]);
       }
-      if (const double distance = std::sqrt(squares); distance < nearest.distance) {
+      // stableNorm: a point 1e308 m away is far, not infinitely (its square overflows).
+      if (const double distance = offset.stableNorm(); distance <= nearest.distance) {
         nearest.distance = distance;
         nearest.normal = element.orientation * (side * Vector3::Unit(axis));
       }
@@ -80,20 +81,21 @@ std::vector<FieldIssue> surfaceIssues(const std::string& point_field, const std:
                                       const Vector3& point, const Vector3& normal,
                                       const std::vector<BridgeElement>& bridge) {
   if (bridge.empty()) return {{point_field, "the world has no bridge element to put a sensor on"}};
-  const BridgeElement* nearest = nullptr;
+  const BridgeElement* nearest = &bridge.front();
   FaceDistance nearest_face;
   for (const BridgeElement& element : bridge) {
     const FaceDistance face = nearestBoxFace(element, point);
-    if (face.distance < nearest_face.distance) {
+    if (face.distance <= nearest_face.distance) {
       nearest_face = face;
       nearest = &element;
     }
   }
   if (nearest_face.distance > kSiteSurfaceTolerance) {
     char text[200];
-    std::snprintf(text, sizeof text,
-                  "not on a bridge element's surface: %.3f m from the nearest, '%s' (tolerance %.2f m)",
-                  nearest_face.distance, nearest->name.c_str(), kSiteSurfaceTolerance);
+    char distance[32];
+    std::snprintf(distance, sizeof distance, nearest_face.distance < 1e6 ? "%.3f" : "%.3g", nearest_face.distance);
+    std::snprintf(text, sizeof text, "not on a bridge element's surface: %s m from the nearest, '%s' (tolerance %.2f m)",
+                  distance, nearest->name.c_str(), kSiteSurfaceTolerance);
     return {{point_field, text}};
   }
   const Vector3 probe = point + kSiteNormalProbe * normal;
@@ -149,7 +151,7 @@ std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<Bridge
     site.normal = reader.vector3("normal", NumberRule{"", {}, {}, -1.0, 1.0, {}, "outward surface normal, unit"}, std::nullopt);
     site.description = reader.text("description", std::string(), {}, "what the site is, shown to API clients");
     const std::size_t errors_before = reader.errors().issues().size();
-    if (site.name.empty() || site.name.size() > 64) reader.fail("name", "must be 1 to 64 characters");
+    if (const auto problem = labelProblem(site.name, 64)) reader.fail("name", *problem);
     for (const SiteSetup& other : sites) {
       if (other.name == site.name) reader.fail("name", "duplicate site name '" + site.name + "'");
     }

@@ -68,8 +68,9 @@ ServeSession::Start failed(int exit_code, std::string error) {
 SiteCatalog siteCatalog(const ScenarioParameters& scenario) { return SiteCatalog(scenario.sites); }
 
 api::MissionRequestContext missionRequests(const ScenarioParameters& scenario) {
-  api::MissionRequestContext context{siteCatalog(scenario), {}, {}, {}};
+  api::MissionRequestContext context{siteCatalog(scenario), {}, {}, {}, {}};
   context.world_issues = [world = scenario.world](const MissionSpec& spec) { return missionWorldIssues(spec, world); };
+  for (const VehicleSetup& setup : scenario.vehicles) context.vehicle_types[setup.vehicle.id] = setup.vehicle.type;
   // A request that names no vehicle gets the scenario's one of each type; with
   // two of a type it must say which.
   for (const auto& [type, id] : {std::pair{VehicleType::sprayer, &context.default_sprayer_id},

@@ -3,6 +3,8 @@
 
 #include <gmock/gmock.h>
 
+#include "bondline/api/http_client.hpp"
+#include "bondline/api/http_server.hpp"
 #include "support/fake_mission_service.hpp"
 
 namespace bondline::testing {
@@ -46,6 +48,28 @@ TEST(FleetGateTest, GivenTheFleetHasNotReportedThenHealthAndSubmitAre503AndNothi
   EXPECT_THAT(submitted.message, HasSubstr("the fleet is not connected yet"));
   EXPECT_EQ(inner.mutations(), 0);
   EXPECT_EQ(gate.list("").status, api::ServiceStatus::ok) << "reads pass while starting";
+}
+
+TEST(FleetGateTest, GivenTheGateIsClosedThenTheStartup503sOverHttpCarryRetryAfter) {
+  FakeMissionService inner;
+  service::FleetGate gate(inner);
+  EXPECT_FALSE(gate.update({"sprayer", "manipulator"}, {}, 0));
+  api::ServerOptions options;
+  options.port = 0;
+  auto started = api::HttpServer::start(gate, options);
+  ASSERT_TRUE(started) << started.message();
+  api::ClientOptions client_options;
+  client_options.port = started.value()->port();
+  client_options.timeout = std::chrono::milliseconds(3000);
+  const api::HttpClient client(client_options);
+  for (const auto& [method, body] : {std::pair{"GET /v1/health", std::string()}, {"POST /v1/missions", request().dump()}}) {
+    const std::string text(method);
+    const api::ClientResponse answer = client.request(text.substr(0, text.find(' ')), text.substr(text.find(' ') + 1), body);
+    EXPECT_EQ(answer.status, 503) << method;
+    EXPECT_EQ(answer.header("Retry-After"), "2") << method << ": when to come back";
+  }
+  EXPECT_EQ(inner.mutations(), 0);
+  started.value()->stop();
 }
 
 TEST(FleetGateTest, GivenALostOrSilentVehicleThenTheGateStaysClosedAndSaysWhy) {

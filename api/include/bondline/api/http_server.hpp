@@ -3,18 +3,34 @@
 // only). It reads requests within limits and timeouts, hands them to the
 // Router, writes the answers, and keeps Server-Sent Event streams going.
 //
-// Limits: headers over max_header_bytes -> 431, a body over max_body_bytes ->
-// 413 (both then close the connection); a request must arrive within
-// read_timeout once its first byte has, a kept-alive connection is closed
-// after idle_timeout without one, and a reader that does not take its answer
-// within write_timeout is dropped. Over max_connections a new connection is
-// answered 503 and closed. Each connection's work runs on its own strand, so
+// Limits: headers over max_header_bytes -> 431 (however the bytes arrive), a
+// body over max_body_bytes -> 413 (both then close the connection); a request
+// must arrive within read_timeout once its first byte has (a new connection's
+// first byte too), a kept-alive connection is closed after idle_timeout
+// without one, and a reader that does not take its answer within
+// write_timeout is dropped. Each connection's work runs on its own strand, so
 // one client's input never blocks another's.
+//
+// Sharing (one client must not lock out the others): a source address holds
+// at most max_connections_per_client of the max_connections; beyond either,
+// up to reserved_connections more are admitted for GET /v1/health and for
+// requests carrying the bearer token only (anything else there gets 503 with
+// Retry-After), and beyond those a connection is answered 503 and closed.
+// Event streams: at most max_streams, max_streams_per_client per address
+// (429 beyond), a keep-alive comment after heartbeat_interval without an
+// event, closed after max_stream_duration (clients resume with Last-Event-ID)
+// or when the reader stops taking bytes for write_timeout.
+//
+// Before a route sees a request, request_framing.hpp's rules apply (one Host
+// among allowed_hosts, one Content-Type, chunked as the only transfer coding,
+// absolute-form targets); a request whose header already fails is answered
+// without its body being read, and without "100 Continue".
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bondline/api/mission_service.hpp"
 #include "bondline/api/api_status.hpp"
@@ -26,16 +42,25 @@ struct ServerOptions {
   std::uint16_t port = 8080;          // 0: any free port (see HttpServer::port())
   int threads = 2;
   std::size_t max_connections = 256;
+  std::size_t max_connections_per_client = 32;  // per source address
+  std::size_t reserved_connections = 16;        // beyond the caps: health and the token holder only
   std::size_t max_body_bytes = 64 * 1024;
   std::size_t max_header_bytes = 8 * 1024;
   std::chrono::milliseconds read_timeout{10'000};
   std::chrono::milliseconds idle_timeout{30'000};
   std::chrono::milliseconds write_timeout{10'000};
   std::string bearer_token;  // empty: no auth
+  bool protect_reads = false;  // with a token: every read but GET /v1/health needs it too
+  // Host names the server answers to (see FramingPolicy); empty: the listen
+  // address, localhost, 127.0.0.1 and ::1 (defaultAllowedHosts); "*": any.
+  std::vector<std::string> allowed_hosts;
   // Event streams: how often they look for new events, and how often an idle
   // stream sends a comment so that proxies and clients see it alive.
   std::chrono::milliseconds event_poll_interval{50};
   std::chrono::milliseconds heartbeat_interval{15'000};
+  std::size_t max_streams = 128;
+  std::size_t max_streams_per_client = 8;
+  std::chrono::milliseconds max_stream_duration{3'600'000};
 };
 
 class HttpServer {

@@ -13,6 +13,7 @@
 //    "spray_duration_s": 4,              optional
 //    "sprayer": "sprayer", "manipulator": "manipulator",   optional when the service has a team
 //    "hints": {"spray_standoff_m", "detect_standoff_m", "approach_speed_mps"}}   optional
+#include <map>
 #include <nlohmann/json.hpp>
 #include <functional>
 #include <optional>
@@ -21,6 +22,7 @@
 
 #include "bondline/core/mission_spec.hpp"
 #include "bondline/core/site_setup.hpp"
+#include "bondline/core/vehicle_parameters.hpp"
 
 namespace bondline::api {
 
@@ -35,6 +37,9 @@ struct MissionRequestContext {
   // resin's), fields as in the mission's JSON form ("target", "normal",
   // "force_n", ...); none: no world to check against.
   std::function<std::vector<FieldIssue>(const MissionSpec&)> world_issues;
+  // The role of each vehicle the service knows: a "sprayer" must be a
+  // sprayer (ids it does not know are left to the fleet check).
+  std::map<std::string, VehicleType> vehicle_types;
 };
 
 struct ParsedMissionRequest {
@@ -50,7 +55,7 @@ struct ParsedMissionRequest {
 nlohmann::json missionRequestJson(const MissionSpec& spec, const std::optional<std::string>& site_name);
 
 // Bodies of POST .../pause and .../resume: empty or {}. POST .../abort:
-// empty, {} or {"reason": "text of at most 200 characters"}.
+// empty, {} or {"reason": "1 to 200 characters, no control characters"}.
 [[nodiscard]] std::vector<FieldIssue> parseEmptyCommand(const nlohmann::json& body);
 [[nodiscard]] std::vector<FieldIssue> parseAbortCommand(const nlohmann::json& body, std::string& reason);
 
