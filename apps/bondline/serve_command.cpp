@@ -2,12 +2,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
+#include <tuple>
+#include <vector>
 
+#include "bondline/api/request_framing.hpp"
 #include "bondline/service/serve.hpp"
 
 namespace bondline::apps {
@@ -33,7 +39,110 @@ bool parseNumber(const std::string& flag, const std::string& text, double& value
   return true;
 }
 
+// A whole number of at least 1 (a count).
+bool parseCount(const std::string& flag, const std::string& text, std::size_t& value) {
+  if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoul(text) < 1) {
+    std::cerr << "error: " << flag << " '" << text << "': must be a whole number >= 1; nothing was started\n";
+    return false;
+  }
+  value = std::stoul(text);
+  return true;
+}
+
+// Seconds > 0, kept as milliseconds (at least 1).
+bool parseSeconds(const std::string& flag, const std::string& text, std::chrono::milliseconds& value) {
+  double seconds = 0.0;
+  if (!parseNumber(flag, text, seconds)) return false;
+  if (!(seconds > 0.0) || seconds > 1e6) {
+    std::cerr << "error: " << flag << " '" << text << "': must be within (0, 1000000] s; nothing was started\n";
+    return false;
+  }
+  value = std::chrono::milliseconds(std::max<long long>(1, std::llround(seconds * 1000.0)));
+  return true;
+}
+
 }  // namespace
+
+// The HTTP server's limits as flags, each given as text so that a bad value is
+// refused with the flag named (exit 2). Empty: the ServerOptions default.
+struct ServerLimitFlags {
+  std::string max_connections, max_connections_per_client, reserved_connections, max_streams, max_streams_per_client;
+  std::string read_timeout, idle_timeout, write_timeout, heartbeat, max_stream_duration;
+
+  void add(CLI::App& command) {
+    const api::ServerOptions d;
+    const auto seconds = [](std::chrono::milliseconds value) {
+      std::ostringstream text;
+      text << static_cast<double>(value.count()) / 1000.0;
+      return text.str();
+    };
+    command.add_option("--max-connections", max_connections,
+                       "Connections served at once (default " + std::to_string(d.max_connections) + ")")
+        ->type_name("N");
+    command.add_option("--max-connections-per-client", max_connections_per_client,
+                       "Of those, connections one source address may hold (default " +
+                           std::to_string(d.max_connections_per_client) + ")")
+        ->type_name("N");
+    command.add_option("--reserved-connections", reserved_connections,
+                       "Connections beyond both caps for GET /v1/health and the token holder only (default " +
+                           std::to_string(d.reserved_connections) + ")")
+        ->type_name("N");
+    command.add_option("--max-streams", max_streams,
+                       "Event streams open at once (default " + std::to_string(d.max_streams) + ")")
+        ->type_name("N");
+    command.add_option("--max-streams-per-client", max_streams_per_client,
+                       "Event streams one source address may hold; 429 beyond (default " +
+                           std::to_string(d.max_streams_per_client) + ")")
+        ->type_name("N");
+    command.add_option("--read-timeout", read_timeout,
+                       "Seconds a request (and a new connection's first one) may take to arrive (default " +
+                           seconds(d.read_timeout) + ")")
+        ->type_name("S");
+    command.add_option("--idle-timeout", idle_timeout,
+                       "Seconds a kept-alive connection may wait for its next request (default " +
+                           seconds(d.idle_timeout) + ")")
+        ->type_name("S");
+    command.add_option("--write-timeout", write_timeout,
+                       "Seconds a reader (an event stream's too) may take to accept bytes before it is dropped "
+                       "(default " + seconds(d.write_timeout) + ")")
+        ->type_name("S");
+    command.add_option("--heartbeat", heartbeat,
+                       "Seconds without an event after which a stream sends a keep-alive comment (default " +
+                           seconds(d.heartbeat_interval) + ")")
+        ->type_name("S");
+    command.add_option("--max-stream-duration", max_stream_duration,
+                       "Seconds after which an event stream is closed; clients resume with Last-Event-ID (default " +
+                           seconds(d.max_stream_duration) + ")")
+        ->type_name("S");
+  }
+
+  bool apply(api::ServerOptions& server) const {
+    for (const auto& [flag, text, value] :
+         {std::tuple{"--max-connections", &max_connections, &server.max_connections},
+          {"--max-connections-per-client", &max_connections_per_client, &server.max_connections_per_client},
+          {"--max-streams", &max_streams, &server.max_streams},
+          {"--max-streams-per-client", &max_streams_per_client, &server.max_streams_per_client}}) {
+      if (!text->empty() && !parseCount(flag, *text, *value)) return false;
+    }
+    if (!reserved_connections.empty()) {
+      // 0 is a choice here: no reserve.
+      if (reserved_connections == "0") {
+        server.reserved_connections = 0;
+      } else if (!parseCount("--reserved-connections", reserved_connections, server.reserved_connections)) {
+        return false;
+      }
+    }
+    for (const auto& [flag, text, value] : {std::tuple{"--read-timeout", &read_timeout, &server.read_timeout},
+                                            {"--idle-timeout", &idle_timeout, &server.idle_timeout},
+                                            {"--write-timeout", &write_timeout, &server.write_timeout},
+                                            {"--heartbeat", &heartbeat, &server.heartbeat_interval},
+                                            {"--max-stream-duration", &max_stream_duration, &server.max_stream_duration}}) {
+      if (!text->empty() && !parseSeconds(flag, *text, *value)) return false;
+    }
+    return true;
+  }
+};
 
 struct ServeCommand::State {
   CLI::App* command = nullptr;
@@ -43,6 +152,9 @@ struct ServeCommand::State {
   std::string rtf;
   std::string journal = service::kDefaultJournalPath;
   std::string token = environment("BONDLINE_TOKEN");
+  bool protect_reads = false;
+  std::vector<std::string> allowed_hosts;
+  ServerLimitFlags limits;
   bool external_agents = false;
   std::string domain;
   std::string dds_config;
@@ -77,6 +189,13 @@ ServeCommand::ServeCommand(CLI::App& app, ScenarioLoader load_scenario) : state_
   s.command->add_option("--token", s.token,
                         "Bearer token required by the mutating endpoints (default $BONDLINE_TOKEN; empty: none)")
       ->type_name("T");
+  s.command->add_flag("--protect-reads", s.protect_reads,
+                      "With --token: every GET but /v1/health needs the token too");
+  s.command->add_option("--allowed-host", s.allowed_hosts,
+                        "Host name the API answers to (repeatable; others get 421, against DNS rebinding; "
+                        "default: the --listen address, localhost, 127.0.0.1, ::1; '*': any)")
+      ->type_name("NAME");
+  s.limits.add(*s.command);
   s.command->add_flag("--external-agents", s.external_agents,
                       "No world here: drive the agents of `bondline sim` found over DDS on --domain");
   s.command->add_option("--domain", s.domain,
@@ -101,6 +220,19 @@ int ServeCommand::State::run() const {
   api::ServerOptions server;
   server.bearer_token = token;
   if (const auto listened = api::parseListenAddress(listen, server); !listened) return bad(listened.message());
+  if (protect_reads && token.empty()) return bad("--protect-reads: needs a token (--token or $BONDLINE_TOKEN)");
+  server.protect_reads = protect_reads;
+  for (const std::string& host : allowed_hosts) {
+    if (host.empty() || host.find_first_of(" \t\r\n/[]") != std::string::npos) {
+      return bad("--allowed-host '" + host + "': must be a host name or address without port or brackets");
+    }
+  }
+  server.allowed_hosts = allowed_hosts;
+  if (!allowed_hosts.empty()) {
+    // The defaults stay: the service's own loopback clients must still reach it.
+    for (const std::string& host : api::defaultAllowedHosts(server.address)) server.allowed_hosts.push_back(host);
+  }
+  if (!limits.apply(server)) return kExitBadInput;
 
   service::ServeOptions options;
   options.external_agents = external_agents;

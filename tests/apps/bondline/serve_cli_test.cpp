@@ -7,6 +7,7 @@
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -65,6 +66,57 @@ TEST(ServeCliTest, GivenAFreePortThenItPrintsOneLineServesHealthAndStopsCleanlyO
   EXPECT_TRUE(fs::exists(journal));
 }
 
+// The HTTP flags reach the server: allowed hosts, protected reads, stream caps.
+TEST(ServeCliTest, GivenTheHttpFlagsThenTheServerKeepsThem) {
+  const ScratchDirectory directory("flags");
+  BondlineProcess serve("serve",
+                        {"serve", "--listen", "127.0.0.1:0", "--rtf", "0", "--journal", directory.path("journal.sqlite"),
+                         "--quiet", "--token", "T0k", "--protect-reads", "--allowed-host", "bridge.example",
+                         "--max-streams-per-client", "1"});
+  const std::optional<std::string> line = serve.waitForLine("", kLineTimeout_s);
+  ASSERT_TRUE(line) << "no line on stdout";
+  const auto port = static_cast<std::uint16_t>(std::stoul(line->substr(line->rfind(':') + 1)));
+  const auto raw = [&](const std::string& request) {
+    const int socket = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(port);
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::connect(socket, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    EXPECT_EQ(::send(socket, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
+    std::string answer;
+    char chunk[4096];
+    timeval wait{2, 0};
+    ::setsockopt(socket, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
+    for (ssize_t got; (got = ::recv(socket, chunk, sizeof chunk, 0)) > 0;) answer.append(chunk, static_cast<std::size_t>(got));
+    ::close(socket);
+    return answer.substr(0, 12);
+  };
+  const std::string get = "GET /v1/missions HTTP/1.1\r\nConnection: close\r\n";
+  EXPECT_EQ(raw(get + "Host: bridge.example\r\nAuthorization: Bearer T0k\r\n\r\n"), "HTTP/1.1 200");
+  EXPECT_EQ(raw(get + "Host: 127.0.0.1\r\nAuthorization: bearer T0k\r\n\r\n"), "HTTP/1.1 200");
+  EXPECT_EQ(raw(get + "Host: evil.example\r\nAuthorization: Bearer T0k\r\n\r\n"), "HTTP/1.1 421");
+  EXPECT_EQ(raw(get + "Host: 127.0.0.1\r\n\r\n"), "HTTP/1.1 401");
+  // One stream per client: a held one, then the next is 429.
+  const int held = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(port);
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(held, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string stream = "GET /v1/events HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer T0k\r\n\r\n";
+  ASSERT_EQ(::send(held, stream.data(), stream.size(), MSG_NOSIGNAL), static_cast<ssize_t>(stream.size()));
+  char first[12];
+  ASSERT_EQ(::recv(held, first, sizeof first, MSG_WAITALL), 12);
+  EXPECT_EQ(std::string(first, 12), "HTTP/1.1 200");
+  EXPECT_EQ(raw("GET /v1/events HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer T0k\r\nConnection: close\r\n\r\n"),
+            "HTTP/1.1 429");
+  ::close(held);
+  serve.sendSignal(SIGTERM);
+  ASSERT_TRUE(serve.waitForExit(kExitTimeout_s));
+  EXPECT_EQ(serve.exitCode(), 0);
+}
+
 TEST(ServeCliTest, GivenBadInputThenExit2NamesTheFlagAndNothingIsCreated) {
   const ScratchDirectory directory("bad");
   const std::string journal = " --journal " + (directory / "journal.sqlite").string();
@@ -81,6 +133,12 @@ TEST(ServeCliTest, GivenBadInputThenExit2NamesTheFlagAndNothingIsCreated) {
            {"--listen 127.0.0.1:99999", "--listen '127.0.0.1:99999'"},
            {"--scenario no_such_scenario", "no_such_scenario: no such file, and not an embedded scenario"},
            {"--dds-config /nonexistent.xml --domain 7", "--dds-config"},
+           {"--max-connections 0", "--max-connections '0': must be a whole number >= 1"},
+           {"--max-streams-per-client many", "--max-streams-per-client 'many': must be a whole number >= 1"},
+           {"--read-timeout -1", "--read-timeout '-1': must be within (0, 1000000] s"},
+           {"--heartbeat soon", "--heartbeat 'soon': not a finite number"},
+           {"--protect-reads", "--protect-reads: needs a token"},
+           {"--allowed-host a/b", "--allowed-host 'a/b': must be a host name or address without port or brackets"},
        }) {
     const CommandResult result = runBondline("serve " + bad.arguments + journal);
     EXPECT_EQ(result.exit_code, 2) << bad.arguments << "\n" << result.output;
