@@ -1,5 +1,7 @@
 #include "connection_ledger.hpp"
 
+#include <algorithm>
+
 namespace bondline::api {
 
 Admission ConnectionLedger::admit(const std::string& client) {
@@ -11,8 +13,12 @@ Admission ConnectionLedger::admit(const std::string& client) {
     return Admission::ordinary;
   }
   if (held == 0) connections_per_client_.erase(client);
-  if (reserved_ < limits_.reserved_connections) {
+  const std::size_t reserve_share = std::max<std::size_t>(1, limits_.reserved_connections / 4);
+  const auto found = reserved_per_client_.find(client);
+  const std::size_t reserved_held = found == reserved_per_client_.end() ? 0 : found->second;
+  if (reserved_ < limits_.reserved_connections && reserved_held < reserve_share) {
     ++reserved_;
+    ++reserved_per_client_[client];
     return Admission::reserved;
   }
   return Admission::refused;
@@ -25,6 +31,7 @@ void ConnectionLedger::release(const std::string& client, Admission admission) {
     decrement(connections_per_client_, client);
   } else if (admission == Admission::reserved) {
     --reserved_;
+    decrement(reserved_per_client_, client);
   }
 }
 

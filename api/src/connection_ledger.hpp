@@ -20,7 +20,8 @@ struct LedgerLimits {
 
 enum class Admission {
   ordinary,  // a share of max_connections
-  reserved,  // over a cap: health and the token holder only
+  reserved,  // over a cap: health and the token holder only; an address holds at
+             // most a quarter of the reserve (at least 1), so no one client takes it all
   refused,   // over the reserve too
 };
 
@@ -46,6 +47,7 @@ class ConnectionLedger {
   std::size_t reserved_ = 0;
   std::size_t streams_ = 0;
   std::map<std::string, std::size_t> connections_per_client_;  // ordinary ones
+  std::map<std::string, std::size_t> reserved_per_client_;
   std::map<std::string, std::size_t> streams_per_client_;
 };
 

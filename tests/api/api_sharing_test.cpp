@@ -39,7 +39,8 @@ struct HeldConnections {
 
 void waitForConnections(const ServedFake& fake, std::size_t count) {
   const auto deadline = Clock::now() + milliseconds(3000);
-  while (fake.server->openConnections() < count && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(5));
+  // Exactly: a closed request's session may take a moment to go.
+  while (fake.server->openConnections() != count && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(5));
   ASSERT_EQ(fake.server->openConnections(), count);
 }
 
@@ -67,7 +68,7 @@ api::ServerOptions sharedOptions() {
   api::ServerOptions options = testServerOptions();
   options.max_connections = 8;
   options.max_connections_per_client = 3;
-  options.reserved_connections = 2;
+  options.reserved_connections = 8;  // 2 per address
   options.read_timeout = milliseconds(5000);  // the held connections stay for the test
   options.idle_timeout = milliseconds(5000);
   options.bearer_token = "s3cret";
@@ -103,10 +104,18 @@ TEST(ApiSharing, WhenEveryConnectionIsTakenHealthAndTheTokenHolderStillGetThroug
   EXPECT_EQ(statusOf(requestFrom(fake.port, "127.0.0.1", get("/v1/missions"))), 503);
   EXPECT_EQ(statusOf(requestFrom(fake.port, "127.0.0.1", get("/v1/health"))), 200);
   EXPECT_EQ(statusOf(requestFrom(fake.port, "127.0.0.1", get("/v1/missions", "Authorization: Bearer s3cret\r\n"))), 200);
-  // The reserve (2) taken as well: a plain 503 and close, for everyone.
+  // One address takes at most a quarter of the reserve (2 of 8).
   HeldConnections reserve;
   reserve.open(fake.port, "127.0.0.5", 2);
   waitForConnections(fake, 10);
+  EXPECT_EQ(statusOf(requestFrom(fake.port, "127.0.0.5", get("/v1/health"))), 503);
+  EXPECT_EQ(statusOf(requestFrom(fake.port, "127.0.0.1", get("/v1/health"))), 200);
+  // The reserve taken in full: a plain 503 and close, for everyone.
+  waitForConnections(fake, 10);
+  reserve.open(fake.port, "127.0.0.6", 2);
+  reserve.open(fake.port, "127.0.0.7", 2);
+  reserve.open(fake.port, "127.0.0.8", 2);
+  waitForConnections(fake, 16);
   const std::string full = requestFrom(fake.port, "127.0.0.1", get("/v1/health"));
   EXPECT_EQ(statusOf(full), 503);
   EXPECT_THAT(full, HasSubstr("Retry-After: 1"));

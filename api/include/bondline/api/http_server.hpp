@@ -15,7 +15,8 @@
 // at most max_connections_per_client of the max_connections; beyond either,
 // up to reserved_connections more are admitted for GET /v1/health and for
 // requests carrying the bearer token only (anything else there gets 503 with
-// Retry-After), and beyond those a connection is answered 503 and closed.
+// Retry-After; one address holds at most a quarter of the reserve, at least
+// 1), and beyond those a connection is answered 503 and closed.
 // Event streams: at most max_streams, max_streams_per_client per address
 // (429 beyond), a keep-alive comment after heartbeat_interval without an
 // event, closed after max_stream_duration (clients resume with Last-Event-ID)
