@@ -32,10 +32,12 @@ json request(double cure_s = 20.0) {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", cure_s}, {"worklife_s", 300.0}, {"sensor", "strain"}};
 }
 
-// The reference world's checks of a mission (the scenario's, as `bondline serve` wires them).
+// The reference world's checks of a mission (the scenario's, as `bondline
+// serve` wires them), with a resin that cures within the short test cures.
 std::function<std::vector<FieldIssue>(const MissionSpec&)> worldChecks() {
   WorldParameters world;
   world.bridge = defaultBridge();
+  world.bond.cure_s = 10.0;
   return [world](const MissionSpec& spec) { return missionWorldIssues(spec, world); };
 }
 
@@ -46,7 +48,7 @@ struct Harness : DeskRig {
       : DeskRig(journal_path, reconcile, running_agents, start_s, presenting()) {
     api::OrchestratorServiceOptions options;
     options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator",
-                        worldChecks(),
+                        {},
                         {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}};
     auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
@@ -313,7 +315,12 @@ TEST_F(OrchestratorServiceTest, HttpClientsFollowAMissionWhileTheLoopRunsOnItsOw
 TEST_F(OrchestratorServiceTest, OverHttpThePointAndRolesAreCheckedAndHealthShowsNoDirectory) {
   Harness harness(journalPath());
   harness.step();
-  auto started = api::HttpServer::start(*harness.service, testServerOptions());
+  api::OrchestratorServiceOptions with_world;
+  with_world.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator",
+                         worldChecks(), {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}};
+  auto service = api::OrchestratorMissionService::create(*harness.desk, with_world);
+  ASSERT_TRUE(service) << service.message();
+  auto started = api::HttpServer::start(*service.value(), testServerOptions());
   ASSERT_TRUE(started) << started.message();
   api::ClientOptions options;
   options.port = started.value()->port();
