@@ -26,7 +26,7 @@ endfunction()
 # core/
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/tick_stopwatch_test.cpp
-          core/mission_spec_test.cpp core/result_test.cpp core/logging_test.cpp
+          core/mission_spec_test.cpp core/result_test.cpp core/logging_test.cpp core/text_rules_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 # sim/
 bondline_test(sim_tests
@@ -101,7 +101,8 @@ bondline_test(api_tests
           support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
           api/api_dashboard_test.cpp
           api/orchestrator_mission_service_test.cpp api/metrics_registry_test.cpp support/metrics_parser.cpp
-  LIBRARIES bondline_api bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
+          api/api_framing_test.cpp api/api_validation_test.cpp api/api_sharing_test.cpp
+  LIBRARIES bondline_api bondline_scenario bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 target_compile_definitions(api_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
 # apps/scenario
 bondline_test(scenario_tests

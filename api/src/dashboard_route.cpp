@@ -42,11 +42,6 @@ const dashboard::WebAsset* assetFor(const std::vector<std::string>& path) {
 std::optional<HttpResponse> dashboardFileResponse(const std::vector<std::string>& path, const HttpRequest& request) {
   const dashboard::WebAsset* asset = assetFor(path);
   if (!asset) return std::nullopt;
-  if (request.method != "GET") {
-    HttpResponse refused = errorResponse(405, "method_not_allowed", "this resource allows GET");
-    refused.headers.emplace_back("Allow", "GET");
-    return refused;
-  }
   // Revalidated on every load (no-cache): a new build's page shows at once, an unchanged one costs a 304.
   HttpResponse response;
   response.content_type = std::string(asset->content_type);

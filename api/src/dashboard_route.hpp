@@ -10,7 +10,8 @@
 namespace bondline::api {
 
 // Nullopt when `path` (the target's decoded segments) names no dashboard file.
-// GET only (405 otherwise); 304 when If-None-Match names the file's ETag.
+// For GET and HEAD (the Router's table refuses other methods); 304 when
+// If-None-Match names the file's ETag.
 std::optional<HttpResponse> dashboardFileResponse(const std::vector<std::string>& path, const HttpRequest& request);
 
 }  // namespace bondline::api

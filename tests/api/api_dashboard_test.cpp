@@ -101,7 +101,7 @@ TEST(ApiDashboard, UnknownFilesAre404AndOtherMethods405) {
   EXPECT_EQ(fake.get("/dashboard/dashboard.js/x").status, 404);
   const api::ClientResponse posted = fake.client().request("POST", "/", "{}");
   EXPECT_EQ(posted.status, 405);
-  EXPECT_EQ(posted.header("Allow"), "GET");
+  EXPECT_EQ(posted.header("Allow"), "GET, HEAD");
   EXPECT_EQ(fake.service.mutations(), 0);
 }
 

@@ -126,6 +126,9 @@ TEST(MetricsRegistryTest, TheReferenceParserReadsThePageBackExactly) {
 }
 
 TEST(MetricsRouteTest, RouteTemplatesNameTheRouteNeverThePath) {
+  testing::FakeMissionService service;
+  const Router router(service, RouterOptions{});
+  const auto routeTemplate = [&](const std::string& target) { return router.routeTemplate(target); };
   EXPECT_EQ(routeTemplate("/metrics"), "/metrics");
   EXPECT_EQ(routeTemplate("/v1/health"), "/v1/health");
   EXPECT_EQ(routeTemplate("/v1/missions?state=queued"), "/v1/missions");
@@ -137,6 +140,13 @@ TEST(MetricsRouteTest, RouteTemplatesNameTheRouteNeverThePath) {
   EXPECT_EQ(routeTemplate("/v1/nothing/here"), "other");
   EXPECT_EQ(routeTemplate("/secret/admin.php"), "other");
   EXPECT_EQ(routeTemplate("*"), "other");
+  // The dashboard's and the world's routes are entries of the same table.
+  EXPECT_EQ(routeTemplate("/v1/world"), "/v1/world");
+  EXPECT_EQ(routeTemplate("/"), "/");
+  EXPECT_EQ(routeTemplate("/index.html"), "/index.html");
+  EXPECT_EQ(routeTemplate("/dashboard/dashboard.js"), "/dashboard/{file}");
+  EXPECT_EQ(routeTemplate("/dashboard/no-such-file.js"), "/dashboard/{file}");
+  EXPECT_EQ(routeTemplate("/dashboard/"), "other");
 }
 
 TEST(MetricsRouteTest, GetMetricsAnswersThePageInTheTextFormatAndTheHookSeesEveryRequest) {
@@ -178,6 +188,30 @@ TEST(MetricsRouteTest, GetMetricsAnswersThePageInTheTextFormatAndTheHookSeesEver
   EXPECT_EQ(seen[4].method, "other");
   EXPECT_EQ(seen[4].route, "other");
   EXPECT_EQ(seen[4].status, 404);
+
+  // HEAD is counted as HEAD under the GET route's template (the server drops the body).
+  request.method = "HEAD";
+  request.target = "/dashboard/dashboard.js";
+  EXPECT_EQ(router.handle(request).status, 200);
+  ASSERT_EQ(seen.size(), 6u);
+  EXPECT_EQ(seen[5].method, "HEAD");
+  EXPECT_EQ(seen[5].route, "/dashboard/{file}");
+  // A refusal answered from the header alone (the body never read) is counted once, there.
+  request.method = "PUT";
+  request.target = "/v1/missions/m-1";
+  request.content_type = "application/json";
+  const std::optional<HttpResponse> early = router.refuseBeforeBody(request);
+  ASSERT_TRUE(early.has_value());
+  EXPECT_EQ(early->status, 405);
+  ASSERT_EQ(seen.size(), 7u);
+  EXPECT_EQ(seen[6].method, "PUT");
+  EXPECT_EQ(seen[6].route, "/v1/missions/{id}");
+  EXPECT_EQ(seen[6].status, 405);
+  // One that the body decides is not answered, so not counted, until handle().
+  request.method = "POST";
+  request.target = "/v1/missions";
+  EXPECT_FALSE(router.refuseBeforeBody(request).has_value());
+  EXPECT_EQ(seen.size(), 7u);
 }
 
 TEST(MetricsRouteTest, WithoutAPageMetricsIsNotFound) {
