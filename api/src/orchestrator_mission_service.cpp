@@ -35,7 +35,7 @@ OrchestratorMissionService::OrchestratorMissionService(orchestrator::MissionDesk
 
 ServiceReply OrchestratorMissionService::submit(const json& request) {
   // A service that cannot journal answers so before judging the request.
-  if (const std::string error = desk_.health().journal_error; !error.empty()) {
+  if (const std::string error = desk_.journalError(); !error.empty()) {
     return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + error);
   }
   const ParsedMissionRequest parsed = readMissionRequest(request, options_.requests);

@@ -1,8 +1,17 @@
-// Writing and reading the journal. Each commit is one IMMEDIATE transaction;
-// with WAL and synchronous=FULL the WAL is synced before COMMIT returns.
+// Writing and reading the journal. Each staged write is one IMMEDIATE
+// transaction (WAL, synchronous=NORMAL: COMMIT appends to the WAL without
+// syncing it); waitDurable() syncs the WAL for everyone waiting at the time
+// (group commit, journal.hpp).
 #include <sqlite3.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 
 #include "bondline/orchestrator/journal.hpp"
+#include "journal_statements.hpp"
 #include "sqlite_statement.hpp"
 
 namespace bondline::orchestrator {
@@ -44,103 +53,165 @@ JournalMission readMission(const SqliteStatement& row) {
 }  // namespace
 
 Result<std::vector<std::uint64_t>, JournalCode> Journal::commit(const JournalWrite& write) {
+  auto staged = stage(write);
+  if (!staged) return std::move(staged).status();
+  if (Status<JournalCode> durable = waitDurable(staged.value().ticket); !durable) return durable;
+  return std::move(staged.value().event_ids);
+}
+
+Status<JournalCode> Journal::waitDurable(std::uint64_t ticket) {
+  std::unique_lock lock(sync_mutex_);
+  for (;;) {
+    if (!sync_error_.empty()) return failure(JournalCode::io_error, sync_error_);
+    if (durable_ticket_ >= ticket) return {};
+    if (!sync_in_progress_) break;
+    synced_.wait(lock);  // a leader is syncing: its batch may hold this ticket, else the next one will
+  }
+  // The leader: everything staged by now goes into this fsync.
+  sync_in_progress_ = true;
+  const std::uint64_t target = staged_ticket_.load(std::memory_order_acquire);
+  const std::uint64_t batch = target - durable_ticket_;
+  lock.unlock();
+  const auto started = std::chrono::steady_clock::now();
+  const int synced = ::fdatasync(wal_descriptor_);
+  const int sync_errno = errno;
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  lock.lock();
+  sync_in_progress_ = false;
+  if (synced != 0) {
+    // After a failed fsync the kernel may have dropped the dirty pages: no
+    // later sync can vouch for them, so the journal stays failed.
+    sync_error_ = "journal " + path_ + ": syncing the write-ahead log failed: " + std::strerror(sync_errno);
+  } else {
+    durable_ticket_ = std::max(durable_ticket_, target);
+    ++statistics_.syncs;
+    statistics_.synced_writes += batch;
+    statistics_.largest_batch = std::max(statistics_.largest_batch, batch);
+    statistics_.last_batch = batch;
+    statistics_.total_sync_s += took_s;
+    statistics_.last_sync_s = took_s;
+    statistics_.longest_sync_s = std::max(statistics_.longest_sync_s, took_s);
+  }
+  synced_.notify_all();
+  if (!sync_error_.empty()) return failure(JournalCode::io_error, sync_error_);
+  return {};
+}
+
+std::uint64_t Journal::durableTicket() const {
+  std::lock_guard lock(sync_mutex_);
+  return durable_ticket_;
+}
+
+JournalSyncStatistics Journal::syncStatistics() const {
+  std::lock_guard lock(sync_mutex_);
+  return statistics_;
+}
+
+Result<StagedWrite, JournalCode> Journal::stage(const JournalWrite& write) {
   std::lock_guard lock(mutex_);
-  if (write.empty()) return std::vector<std::uint64_t>{};
+  if (write.empty()) return StagedWrite{{}, 0};
+  {
+    std::lock_guard sync_lock(sync_mutex_);
+    if (!sync_error_.empty()) return failure(JournalCode::io_error, sync_error_);
+  }
+  if (!statements_) {
+    auto prepared = std::make_unique<detail::JournalStatements>(database_);
+    if (!prepared->prepared()) {
+      return failure(JournalCode::io_error, "journal " + path_ + ": cannot prepare its writes: " + sqlite3_errmsg(database_));
+    }
+    statements_ = std::move(prepared);
+  }
+  detail::JournalStatements& sql = *statements_;
   const auto failed = [&](const std::string& what) {
     const std::string message = "journal " + path_ + ": " + what + ": " + sqlite3_errmsg(database_);
     detail::execute(database_, "ROLLBACK");
     return failure(JournalCode::io_error, message);
   };
-  if (const std::string error = detail::execute(database_, "BEGIN IMMEDIATE"); !error.empty()) {
-    return failure(JournalCode::io_error, "journal " + path_ + ": cannot begin a write: " + error);
+  sql.begin.reset();
+  if (sql.begin.step() != SQLITE_DONE) {
+    return failure(JournalCode::io_error, "journal " + path_ + ": cannot begin a write: " + sqlite3_errmsg(database_));
   }
   std::int64_t sequence = last_mission_sequence_;
-  {
-    SqliteStatement insert(database_, std::string("INSERT INTO missions(") + kMissionColumns +
-                                          ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    if (!insert.prepared()) return failed("cannot prepare a mission insert");
-    for (const JournalMission& mission : write.new_missions) {
-      sequence = std::max(sequence + 1, mission.sequence);
-      insert.bind(1, mission.id);
-      insert.bind(2, sequence);
-      insert.bind(3, mission.submitted_s);
-      insert.bind(4, dumpStored(mission.request));
-      insert.bind(5, dumpStored(mission.spec));
-      insert.bind(6, mission.state);
-      insert.bind(7, mission.outcome);
-      insert.bind(8, mission.reason);
-      insert.bind(9, mission.started);
-      insert.bind(10, dumpStored(mission.view));
-      insert.bind(11, dumpStored(mission.snapshot));
-      insert.bind(12, mission.updated_s);
-      if (insert.step() != SQLITE_DONE) return failed("cannot store mission '" + mission.id + "'");
-      insert.reset();
-    }
+  for (const JournalMission& mission : write.new_missions) {
+    detail::SqliteStatement& insert = sql.insert_mission;
+    insert.reset();
+    sequence = std::max(sequence + 1, mission.sequence);
+    insert.bind(1, mission.id);
+    insert.bind(2, sequence);
+    insert.bind(3, mission.submitted_s);
+    insert.bind(4, dumpStored(mission.request));
+    insert.bind(5, dumpStored(mission.spec));
+    insert.bind(6, mission.state);
+    insert.bind(7, mission.outcome);
+    insert.bind(8, mission.reason);
+    insert.bind(9, mission.started);
+    insert.bind(10, dumpStored(mission.view));
+    insert.bind(11, dumpStored(mission.snapshot));
+    insert.bind(12, mission.updated_s);
+    if (insert.step() != SQLITE_DONE) return failed("cannot store mission '" + mission.id + "'");
   }
-  {
-    SqliteStatement update(database_,
-                           "UPDATE missions SET state = ?, outcome = ?, reason = ?, started = ?, view = ?, "
-                           "snapshot = CASE WHEN ? THEN ? ELSE snapshot END, updated_s = ? WHERE id = ?");
-    if (!update.prepared()) return failed("cannot prepare a mission update");
-    for (const JournalMissionUpdate& change : write.updates) {
-      update.bind(1, change.state);
-      update.bind(2, change.outcome);
-      update.bind(3, change.reason);
-      update.bind(4, change.started);
-      update.bind(5, dumpStored(change.view));
-      update.bind(6, !change.snapshot.is_null());
-      update.bind(7, dumpStored(change.snapshot));
-      update.bind(8, change.updated_s);
-      update.bind(9, change.id);
-      if (update.step() != SQLITE_DONE) return failed("cannot update mission '" + change.id + "'");
-      if (sqlite3_changes(database_) != 1) {
-        detail::execute(database_, "ROLLBACK");
-        return failure(JournalCode::invalid_write, "journal " + path_ + ": no mission '" + change.id + "' to update");
-      }
-      update.reset();
+  for (const JournalMissionUpdate& change : write.updates) {
+    detail::SqliteStatement& update = sql.update_mission;
+    update.reset();
+    update.bind(1, change.state);
+    update.bind(2, change.outcome);
+    update.bind(3, change.reason);
+    update.bind(4, change.started);
+    update.bind(5, dumpStored(change.view));
+    update.bind(6, !change.snapshot.is_null());
+    update.bind(7, dumpStored(change.snapshot));
+    update.bind(8, change.updated_s);
+    update.bind(9, change.id);
+    if (update.step() != SQLITE_DONE) return failed("cannot update mission '" + change.id + "'");
+    if (sqlite3_changes(database_) != 1) {
+      detail::execute(database_, "ROLLBACK");
+      return failure(JournalCode::invalid_write, "journal " + path_ + ": no mission '" + change.id + "' to update");
     }
   }
   std::vector<std::uint64_t> ids;
+  ids.reserve(write.events.size());
   std::uint64_t event_id = last_event_id_;
-  {
-    SqliteStatement insert(database_, "INSERT INTO events(id, mission_id, type, time_s, data) VALUES (?, ?, ?, ?, ?)");
-    if (!insert.prepared()) return failed("cannot prepare an event insert");
-    for (const JournalEvent& event : write.events) {
-      insert.bind(1, ++event_id);
-      insert.bind(2, event.mission_id);
-      insert.bind(3, event.type);
-      insert.bind(4, event.time_s);
-      insert.bind(5, dumpStored(event.data));
-      if (insert.step() != SQLITE_DONE) return failed("cannot store an event");
-      insert.reset();
-      ids.push_back(event_id);
-    }
+  for (const JournalEvent& event : write.events) {
+    detail::SqliteStatement& insert = sql.insert_event;
+    insert.reset();
+    insert.bind(1, ++event_id);
+    insert.bind(2, event.mission_id);
+    insert.bind(3, event.type);
+    insert.bind(4, event.time_s);
+    insert.bind(5, dumpStored(event.data));
+    if (insert.step() != SQLITE_DONE) return failed("cannot store an event");
+    ids.push_back(event_id);
   }
   std::uint64_t goal_id = last_goal_id_;
-  {
-    SqliteStatement insert(database_,
-                           "INSERT INTO goals(goal_id, vehicle_id, kind, cancel, time_s, goal) VALUES (?, ?, ?, ?, ?, ?)");
-    if (!insert.prepared()) return failed("cannot prepare a goal insert");
-    for (const JournalGoal& goal : write.goals) {
-      insert.bind(1, goal.goal_id);
-      insert.bind(2, goal.vehicle_id);
-      insert.bind(3, goal.kind);
-      insert.bind(4, goal.cancel);
-      insert.bind(5, goal.time_s);
-      insert.bind(6, dumpStored(goal.goal));
-      if (insert.step() != SQLITE_DONE) return failed("cannot store goal " + std::to_string(goal.goal_id));
-      insert.reset();
-      goal_id = std::max(goal_id, goal.goal_id);
-    }
+  for (const JournalGoal& goal : write.goals) {
+    detail::SqliteStatement& insert = sql.insert_goal;
+    insert.reset();
+    insert.bind(1, goal.goal_id);
+    insert.bind(2, goal.vehicle_id);
+    insert.bind(3, goal.kind);
+    insert.bind(4, goal.cancel);
+    insert.bind(5, goal.time_s);
+    insert.bind(6, dumpStored(goal.goal));
+    if (insert.step() != SQLITE_DONE) return failed("cannot store goal " + std::to_string(goal.goal_id));
+    goal_id = std::max(goal_id, goal.goal_id);
   }
-  if (const std::string error = detail::execute(database_, "COMMIT"); !error.empty()) {
+  sql.commit.reset();
+  if (sql.commit.step() != SQLITE_DONE) {
+    const std::string error = sqlite3_errmsg(database_);
     detail::execute(database_, "ROLLBACK");
     return failure(JournalCode::io_error, "journal " + path_ + ": the write did not commit: " + error);
+  }
+  // Statements keep no row or lock between writes.
+  for (detail::SqliteStatement* statement :
+       {&sql.begin, &sql.commit, &sql.insert_mission, &sql.update_mission, &sql.insert_event, &sql.insert_goal}) {
+    statement->reset();
   }
   last_event_id_ = event_id;
   last_goal_id_ = goal_id;
   last_mission_sequence_ = sequence;
-  return ids;
+  const std::uint64_t ticket = staged_ticket_.load(std::memory_order_relaxed) + 1;
+  staged_ticket_.store(ticket, std::memory_order_release);
+  return StagedWrite{std::move(ids), ticket};
 }
 
 std::vector<JournalMission> Journal::missions() const {

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "bondline/orchestrator/journal.hpp"
+#include "journal_statements.hpp"
 #include "sqlite_statement.hpp"
 
 namespace bondline::orchestrator {
@@ -175,7 +176,9 @@ Journal::Journal(std::string path, sqlite3* database, int lock_descriptor)
     : path_(std::move(path)), database_(database), lock_descriptor_(lock_descriptor) {}
 
 Journal::~Journal() {
+  statements_.reset();  // finalised first: a connection with live statements does not close
   sqlite3_close(database_);
+  if (wal_descriptor_ >= 0) ::close(wal_descriptor_);
   // After SQLite has let go: closing another descriptor of the file earlier
   // would drop SQLite's own POSIX locks.
   if (lock_descriptor_ >= 0) ::close(lock_descriptor_);
@@ -212,12 +215,39 @@ Result<std::unique_ptr<Journal>, JournalCode> Journal::open(const std::string& p
     return failure(JournalCode::io_error, "journal " + path + ": cannot open it for writing: " + message);
   }
   std::unique_ptr<Journal> journal(new Journal(path, database, lock_descriptor));
-  std::string error = detail::execute(database, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
+  // NORMAL: SQLite's COMMIT does not fsync; waitDurable() does, once per batch.
+  std::string error = detail::execute(database, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
   if (error.empty() && journal->journalMode() != "wal") error = "the file system does not support WAL mode";
-  if (error.empty() && journal->synchronousLevel() != 2) error = "synchronous = FULL could not be set";
+  if (error.empty() && journal->synchronousLevel() != 1) error = "synchronous = NORMAL could not be set";
   if (!error.empty()) return failure(JournalCode::io_error, "journal " + path + ": " + error);
   if (Status<JournalCode> loaded = journal->loadCounters(); !loaded) return loaded;
+  if (Status<JournalCode> wal = journal->openWriteAheadLog(); !wal) return wal;
   return journal;
+}
+
+// The WAL exists once the connection has read the database (loadCounters).
+// It stays in place while the connection is open (SQLite restarts it from the
+// top after a checkpoint, never deletes or truncates it then), so one
+// descriptor serves every fdatasync; fsync works on any descriptor of the file.
+Status<JournalCode> Journal::openWriteAheadLog() {
+  const std::string wal_path = path_ + "-wal";
+  wal_descriptor_ = ::open(wal_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (wal_descriptor_ < 0) {
+    return failure(JournalCode::io_error, "journal " + path_ + ": cannot open its write-ahead log " + wal_path +
+                                              ": " + std::strerror(errno));
+  }
+  // The log's name must survive a power cut too: sync it and its directory once.
+  const std::size_t slash = path_.find_last_of('/');
+  const std::string directory = slash == std::string::npos ? "." : (slash == 0 ? "/" : path_.substr(0, slash));
+  const int directory_descriptor = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const bool synced = ::fdatasync(wal_descriptor_) == 0 && directory_descriptor >= 0 && ::fsync(directory_descriptor) == 0;
+  const int sync_errno = errno;
+  if (directory_descriptor >= 0) ::close(directory_descriptor);
+  if (!synced) {
+    return failure(JournalCode::io_error, "journal " + path_ + ": cannot sync its write-ahead log or its folder: " +
+                                              std::strerror(sync_errno));
+  }
+  return {};
 }
 
 std::string Journal::journalMode() const {

@@ -138,6 +138,7 @@ Status<DeskCode> MissionDesk::load() {
     tracked->journaled_state = *state;
     tracked->journaled_outcome = *outcome;
     tracked->live = orchestrator_.report(stored.id).has_value();  // re-attached or requeued by the caller
+    if (tracked->live && tracked->started) started_live_.insert(stored.id);
     order_.push_back(stored.id);
     missions_[stored.id] = std::move(tracked);
   }
@@ -244,12 +245,12 @@ bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std:
                              record.started, viewOf(record), snapshot.value_or(json()), now_s_});
     changed.emplace_back(&tracked, report);
   }
-  const auto committed = journal_.commit(write);
-  if (!committed) {
-    journal_error_ = committed.message();
+  const auto staged = journal_.stage(write);
+  if (!staged) {
+    journal_error_ = staged.message();
     return false;
   }
-  for (std::size_t i = 0; i < write.events.size(); ++i) publish(write.events[i], committed.value()[i]);
+  for (std::size_t i = 0; i < write.events.size(); ++i) publish(write.events[i], staged.value().event_ids[i]);
   for (std::size_t i = 0; i < changed.size(); ++i) {
     Tracked& tracked = *changed[i].first;
     const behaviors::MissionReport& report = changed[i].second;
@@ -258,21 +259,53 @@ bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std:
     tracked.journaled_reason = report.reason;
     tracked.journaled_vehicles = report.vehicles;
     tracked.started = write.updates[i].started;
+    if (tracked.started && tracked.live) started_live_.insert(write.updates[i].id);
   }
   return true;
 }
 
+bool MissionDesk::awaitDurable(std::unique_lock<std::mutex>& lock) const {
+  const std::uint64_t ticket = journal_.stagedTicket();
+  lock.unlock();
+  const Status<JournalCode> durable = journal_.waitDurable(ticket);
+  if (durable) return true;
+  lock.lock();
+  if (journal_error_.empty()) journal_error_ = durable.message();
+  lock.unlock();
+  return false;
+}
+
+template <typename Value>
+Result<Value, DeskCode> MissionDesk::onceDurable(std::unique_lock<std::mutex>& lock, Result<Value, DeskCode> result) {
+  if (awaitDurable(lock)) return result;
+  std::lock_guard relock(mutex_);
+  return failure(DeskCode::unavailable, "the journal could not make the change durable: " + journal_error_);
+}
+
 Status<OrchestratorCode> MissionDesk::step(double now_s) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  const std::uint64_t staged_before = journal_.stagedTicket();  // every write is staged under this lock
+  Status<OrchestratorCode> updated = stepStaged(now_s);
+  // The loop goes on once its own writes are durable, as before group commit;
+  // the HTTP threads are not held up meanwhile (the lock is free).
+  if (journal_.stagedTicket() != staged_before) std::ignore = awaitDurable(lock);
+  return updated;
+}
+
+Status<OrchestratorCode> MissionDesk::stepStaged(double now_s) {
   now_s_ = now_s;
   ++version_;
   Status<OrchestratorCode> updated = orchestrator_.update(now_s);
   std::vector<JournalEvent> progress;
   std::vector<std::string> touched;
-  for (auto& [id, tracked] : missions_) {
-    if (!tracked->live || tracked->settled()) continue;
+  // A mission still queued changes only by leaving the queue: while nothing
+  // left it, the queued ones need no look (thousands may wait).
+  const bool queue_moved = orchestrator_.leftQueueCount() != left_queue_seen_;
+  left_queue_seen_ = orchestrator_.leftQueueCount();
+  const auto look = [&](const std::string& id, Tracked& tracked_mission) {
+    Tracked* tracked = &tracked_mission;
     const std::optional<behaviors::MissionReport> report = orchestrator_.report(id);
-    if (!report) continue;
+    if (!report) return;
     if (report->state_path.in(behaviors::MissionPhase::cure)) {
       const double remaining = behaviors::cureRemaining(*report);
       if (now_s - tracked->last_progress_s >= options_.progress_interval_s &&
@@ -291,6 +324,22 @@ Status<OrchestratorCode> MissionDesk::step(double now_s) {
     // vehicle duties (return flights): keep the journal's record current.
     if (report->state_path != tracked->journaled_state || !sameDuties(report->vehicles, tracked->journaled_vehicles)) {
       touched.push_back(id);
+    }
+  };
+  if (queue_moved) {
+    for (auto& [id, tracked] : missions_) {
+      if (tracked->live && !tracked->settled()) look(id, *tracked);
+    }
+  } else {
+    // Both in id order, so the progress events come in the same order either way.
+    for (auto next = started_live_.begin(); next != started_live_.end();) {
+      Tracked& tracked = *missions_.at(*next);
+      if (tracked.settled()) {
+        next = started_live_.erase(next);  // nothing left to change
+        continue;
+      }
+      look(*next, tracked);
+      ++next;
     }
   }
   if (pending_transitions_.empty() && touched.empty()) return updated;
@@ -329,7 +378,11 @@ std::vector<FieldIssue> MissionDesk::fleetIssues(const MissionSpec& spec) const 
 }
 
 Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::optional<std::string>& site_name) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  return onceDurable(lock, submitStaged(std::move(spec), site_name));
+}
+
+Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const std::optional<std::string>& site_name) {
   if (!journal_error_.empty()) return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   if (spec.id.empty()) spec.id = nextMissionId();
   std::vector<FieldIssue> issues = validateMissionSpec(spec);
@@ -367,13 +420,16 @@ Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::op
   stored.updated_s = now_s_;
   write.new_missions.push_back(stored);
   write.events.push_back(journalEvent(id, MissionEventType::submitted, now_s_, {{"request", tracked.request_view}}));
-  // Write-ahead: the mission is durable before the orchestrator acts on it.
-  const auto committed = journal_.commit(write);
-  if (!committed) {
-    journal_error_ = committed.message();
+  // Write-ahead: the mission is in the journal before the orchestrator acts
+  // on it. It is durable before anything leaves the process: before the answer
+  // (submit waits), before any reader is answered (they wait too), before any
+  // goal is sent (a goal is committed, and the WAL is synced in order).
+  const auto staged = journal_.stage(write);
+  if (!staged) {
+    journal_error_ = staged.message();
     return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   }
-  publish(write.events[0], committed.value()[0]);
+  publish(write.events[0], staged.value().event_ids[0]);
   ++version_;
   order_.push_back(id);
   missions_[id] = std::move(owned);
@@ -394,8 +450,8 @@ Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::op
     failure_write.updates.push_back({id, "failed", "failed", reason, false, tracked.stored_view, nullptr, now_s_});
     failure_write.events.push_back(journalEvent(id, MissionEventType::finished, now_s_,
                                                 {{"outcome", "failed"}, {"reason", reason}}));
-    if (const auto done = journal_.commit(failure_write)) {
-      publish(failure_write.events[0], done.value()[0]);
+    if (const auto done = journal_.stage(failure_write)) {
+      publish(failure_write.events[0], done.value().event_ids[0]);
     } else {
       journal_error_ = done.message();  // as any failed write: the health endpoint and later changes see it
     }
@@ -409,7 +465,12 @@ Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::op
 }
 
 Result<DeskChange, DeskCode> MissionDesk::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  return onceDurable(lock, commandStaged(mission_id, command));
+}
+
+Result<DeskChange, DeskCode> MissionDesk::commandStaged(const std::string& mission_id,
+                                                        const behaviors::MissionCommand& command) {
   const auto found = missions_.find(mission_id);
   if (found == missions_.end()) return failure(DeskCode::not_found, "no mission '" + mission_id + "'");
   Tracked& tracked = *found->second;
@@ -435,7 +496,11 @@ Result<DeskChange, DeskCode> MissionDesk::command(const std::string& mission_id,
 }
 
 Result<DeskChange, DeskCode> MissionDesk::setResult(const std::string& mission_id, json result) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  return onceDurable(lock, setResultStaged(mission_id, std::move(result)));
+}
+
+Result<DeskChange, DeskCode> MissionDesk::setResultStaged(const std::string& mission_id, json result) {
   const auto found = missions_.find(mission_id);
   if (found == missions_.end()) return failure(DeskCode::not_found, "no mission '" + mission_id + "'");
   found->second->result = result;
@@ -446,22 +511,31 @@ Result<DeskChange, DeskCode> MissionDesk::setResult(const std::string& mission_i
 }
 
 std::optional<MissionRecord> MissionDesk::record(const std::string& mission_id) const {
-  std::lock_guard lock(mutex_);
-  const auto found = missions_.find(mission_id);
-  if (found == missions_.end()) return std::nullopt;
-  return recordOf(mission_id, *found->second);
+  std::unique_lock lock(mutex_);
+  std::optional<MissionRecord> record;
+  if (const auto found = missions_.find(mission_id); found != missions_.end()) record = recordOf(mission_id, *found->second);
+  std::ignore = awaitDurable(lock);  // what it shows is durable before anyone sees it (a failure shows in health)
+  return record;
 }
 
 std::vector<MissionRecord> MissionDesk::records() const {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
   std::vector<MissionRecord> records;
   records.reserve(order_.size());
   for (const std::string& id : order_) records.push_back(recordOf(id, *missions_.at(id)));
+  std::ignore = awaitDurable(lock);
   return records;
 }
 
 MissionEventPage MissionDesk::events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) const {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  MissionEventPage page = eventsStaged(mission_id, after_id, limit);
+  std::ignore = awaitDurable(lock);
+  return page;
+}
+
+MissionEventPage MissionDesk::eventsStaged(const std::string& mission_id, std::uint64_t after_id,
+                                           std::size_t limit) const {
   MissionEventPage page;
   if (mission_id.empty()) {
     auto next = std::upper_bound(events_.begin(), events_.end(), after_id,
@@ -498,8 +572,24 @@ std::optional<FleetEntry> MissionDesk::vehicle(const std::string& vehicle_id) co
 }
 
 DeskHealth MissionDesk::health() const {
+  std::unique_lock lock(mutex_);
+  DeskHealth health{now_s_, journal_.path(), journal_error_, events_.empty() ? 0 : events_.back().id};
+  if (!awaitDurable(lock)) {
+    std::lock_guard relock(mutex_);
+    health.journal_error = journal_error_;
+  }
+  return health;
+}
+
+bool MissionDesk::hasWork() const {
   std::lock_guard lock(mutex_);
-  return {now_s_, journal_.path(), journal_error_, events_.empty() ? 0 : events_.back().id};
+  return std::any_of(missions_.begin(), missions_.end(),
+                     [](const auto& entry) { return entry.second->live && !entry.second->settled(); });
+}
+
+std::string MissionDesk::journalError() const {
+  std::lock_guard lock(mutex_);
+  return journal_error_;
 }
 
 }  // namespace bondline::orchestrator

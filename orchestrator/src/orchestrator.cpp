@@ -23,17 +23,13 @@ Orchestrator::Orchestrator(VehicleLink& link, behaviors::MissionPolicy policy, s
 Orchestrator::~Orchestrator() = default;
 
 Orchestrator::MissionSlot* Orchestrator::find(const std::string& mission_id) {
-  for (auto& slot : missions_) {
-    if (slot->spec.id == mission_id) return slot.get();
-  }
-  return nullptr;
+  const auto found = by_id_.find(mission_id);
+  return found == by_id_.end() ? nullptr : found->second;
 }
 
 const Orchestrator::MissionSlot* Orchestrator::find(const std::string& mission_id) const {
-  for (const auto& slot : missions_) {
-    if (slot->spec.id == mission_id) return slot.get();
-  }
-  return nullptr;
+  const auto found = by_id_.find(mission_id);
+  return found == by_id_.end() ? nullptr : found->second;
 }
 
 std::vector<FieldIssue> Orchestrator::submit(const MissionSpec& spec, double now_s) {
@@ -50,6 +46,7 @@ std::vector<FieldIssue> Orchestrator::submit(const MissionSpec& spec, double now
   slot->mission->setTransitionListener([this, id](const behaviors::MissionTransition& transition) {
     if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
+  by_id_[id] = slot.get();
   missions_.push_back(std::move(slot));
   startQueued(now_s);
   return {};
@@ -78,6 +75,7 @@ Status<OrchestratorCode> Orchestrator::adopt(const nlohmann::json& snapshot, dou
   slot->mission->setTransitionListener([this, id](const behaviors::MissionTransition& transition) {
     if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
+  by_id_[id] = slot.get();
   missions_.push_back(std::move(slot));
   return {};
 }
@@ -90,6 +88,7 @@ void Orchestrator::startQueued(double now_s) {
     fleet_.allocate(slot->spec.sprayer_id, slot->spec.id);
     fleet_.allocate(slot->spec.manipulator_id, slot->spec.id);
     slot->started = true;
+    ++left_queue_count_;
     if (const auto started = slot->mission->start(now_s); !started) {
       refusals_.push_back("mission '" + slot->spec.id + "' did not start: " + started.message());
     }
@@ -155,6 +154,7 @@ Status<OrchestratorCode> Orchestrator::command(const std::string& mission_id, co
     return failure(OrchestratorCode::conflict, "mission '" + mission_id + "' is aborted already");
   }
   slot->cancelled_reason = command.reason.empty() ? "aborted while queued" : command.reason;
+  ++left_queue_count_;
   return {};
 }
 

@@ -1,4 +1,4 @@
-// The journal: WAL with synchronous=FULL, everything back after a reopen with
+// The journal: WAL (synced by its group commit), everything back after a reopen with
 // the ids continuing, foreign and corrupt files refused byte for byte
 // untouched, and a writer killed with SIGKILL mid-write leaves a consistent
 // file holding every write it acknowledged.
@@ -86,11 +86,11 @@ JournalEvent event(const std::string& mission_id, const std::string& type, doubl
   return {0, mission_id, type, time_s, {{"note", type}}};
 }
 
-TEST_F(JournalTest, NewJournalRunsInWalModeWithFullSync) {
+TEST_F(JournalTest, NewJournalRunsInWalModeSyncedByItsGroupCommit) {
   auto journal = openOrFail(path());
   ASSERT_TRUE(journal);
   EXPECT_EQ(journal->journalMode(), "wal");
-  EXPECT_EQ(journal->synchronousLevel(), 2);
+  EXPECT_EQ(journal->synchronousLevel(), 1);  // NORMAL; waitDurable fsyncs (journal_group_commit_test.cpp)
   const std::string header = bytes(path()).substr(0, 100);
   EXPECT_EQ(header.substr(0, 15), "SQLite format 3");
   EXPECT_EQ(header.substr(68, 4), "BNDL");  // application_id

@@ -8,7 +8,9 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
+#include <thread>
 
 #include "support/desk_rig.hpp"
 #include "support/scratch_directory.hpp"
@@ -164,6 +166,39 @@ TEST_F(MissionDeskTest, GivenAJournalThatCannotBeWrittenThenNothingNewIsShownAnd
   }
   EXPECT_FALSE(harness.journal->mission("second"));
   EXPECT_EQ(harness.desk->records().size(), 1u);
+}
+
+TEST_F(MissionDeskTest, GivenConcurrentSubmissionsThenEachIsDurableWhenAcceptedAndTheyShareFsyncs) {
+  DeskHarness harness(journalPath());
+  harness.step();
+  constexpr int kClients = 8;
+  constexpr int kEach = 15;
+  std::atomic<int> refused{0};
+  std::atomic<int> answered_before_durable{0};
+  std::vector<std::thread> clients;
+  for (int client = 0; client < kClients; ++client) {
+    clients.emplace_back([&, client] {
+      for (int i = 0; i < kEach; ++i) {
+        const std::uint64_t staged_before = harness.journal->stagedTicket();
+        const auto submitted = harness.desk->submit(mission(std::string("c").append(std::to_string(client)).append("-").append(std::to_string(i))));
+        if (!submitted.ok()) {
+          ++refused;
+          continue;
+        }
+        // Its writes were staged after staged_before: accepted means durable past it.
+        if (harness.journal->durableTicket() <= staged_before) ++answered_before_durable;
+      }
+    });
+  }
+  for (std::thread& client : clients) client.join();
+  EXPECT_EQ(refused.load(), 0);
+  EXPECT_EQ(answered_before_durable.load(), 0);
+  EXPECT_EQ(harness.desk->records().size(), std::size_t{kClients * kEach});
+  EXPECT_EQ(harness.journal->missions().size(), std::size_t{kClients * kEach});
+  EXPECT_EQ(harness.journal->durableTicket(), harness.journal->stagedTicket());
+  const orchestrator::JournalSyncStatistics statistics = harness.journal->syncStatistics();
+  EXPECT_GT(statistics.largest_batch, 1u) << statistics.syncs << " fsyncs for " << statistics.synced_writes << " writes";
+  expectLogIsJournaled(harness);
 }
 
 TEST_F(MissionDeskTest, GivenTypedCommandsThenTheMachineCarriesThemOutAndTheLogNamesThem) {

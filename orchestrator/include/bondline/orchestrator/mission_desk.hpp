@@ -14,14 +14,22 @@
 // stopped). Everything done under the lock is short: the machine's steps,
 // non-blocking link writes and one journal commit.
 //
-// Journal order (write-ahead): a submitted mission is committed before the
-// orchestrator sees it; goals are committed before they leave
+// Journal order (write-ahead): a submitted mission is in the journal before
+// the orchestrator sees it; goals are committed (durable) before they leave
 // (JournalingVehicleLink, which the caller puts between the orchestrator and
-// the bus); transitions, commands and progress are committed, with the
+// the bus); transitions, commands and progress are journaled, with the
 // missions' snapshots, before any caller can see them (in a record, in the
 // event log). If the journal fails, submit and command answer `unavailable`,
 // health carries the error, and the loop keeps stepping so the vehicles stay
 // commanded.
+//
+// Group commit: under the lock a change is only staged in the journal (no
+// fsync); the call then lets go of the lock and waits until the journal has
+// synced it (Journal::waitDurable), so the fsync of one batch serves every
+// request that waits at the same time. Every call that answers a caller --
+// the changes and the reads alike -- waits so before it returns: nothing a
+// caller is shown, no 201, no event, is ever lost by a crash. A read waits
+// only while writes are being synced (otherwise at once).
 //
 // Missions the journal knows but the orchestrator does not run (finished, or
 // `interrupted` before a restart) are kept as the journal last saw them. The
@@ -36,6 +44,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -174,6 +183,12 @@ class MissionDesk {
   std::vector<FleetEntry> fleet() const;
   std::optional<FleetEntry> vehicle(const std::string& vehicle_id) const;
   DeskHealth health() const;
+  // The journal's error (empty: it is written), without waiting for a sync:
+  // for a quick refusal before a request is judged.
+  std::string journalError() const;
+  // A mission it runs is still queued, under way, or has vehicles out (not
+  // yet settled): the world has something to do.
+  bool hasWork() const;
   // Changes with every step and every change of a mission: a view cached under
   // an older version is stale.
   std::uint64_t version() const { return version_.load(); }
@@ -181,6 +196,17 @@ class MissionDesk {
  private:
   struct Tracked;
   MissionDesk(Orchestrator& orchestrator, Journal& journal, MissionDeskOptions options);
+  // The calls' work under the lock; their writes are staged, not yet durable.
+  Status<OrchestratorCode> stepStaged(double now_s);
+  Result<DeskChange, DeskCode> submitStaged(MissionSpec spec, const std::optional<std::string>& site_name);
+  Result<DeskChange, DeskCode> commandStaged(const std::string& mission_id, const behaviors::MissionCommand& command);
+  Result<DeskChange, DeskCode> setResultStaged(const std::string& mission_id, nlohmann::json result);
+  MissionEventPage eventsStaged(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) const;
+  // Lets go of `lock` (held on mutex_) and waits until everything staged so far
+  // is durable; false (the error kept in journal_error_) when the sync failed.
+  [[nodiscard]] bool awaitDurable(std::unique_lock<std::mutex>& lock) const;
+  template <typename Value>
+  Result<Value, DeskCode> onceDurable(std::unique_lock<std::mutex>& lock, Result<Value, DeskCode> result);
   Status<DeskCode> load();
   MissionRecord recordOf(const std::string& id, const Tracked& tracked) const;
   // Journals the pending transitions, `events` and the touched missions, then
@@ -199,9 +225,11 @@ class MissionDesk {
   std::vector<std::string> order_;  // submission order
   std::map<std::string, std::unique_ptr<Tracked>> missions_;
   std::vector<MissionTransitionEvent> pending_transitions_;
+  std::uint64_t left_queue_seen_ = 0;  // Orchestrator::leftQueueCount() at the last step
+  std::set<std::string> started_live_;  // live missions out of the queue, until settled: what a step looks at
   std::deque<MissionLogEvent> events_;                                  // every event, in id order
   std::map<std::string, std::vector<std::size_t>> events_by_mission_;  // positions in events_
-  std::string journal_error_;
+  mutable std::string journal_error_;  // also set by const reads whose sync failed
   std::atomic<std::uint64_t> version_{0};
 };
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "bondline/behaviors/mission_policy.hpp"
@@ -65,6 +66,10 @@ class Orchestrator {
   Status<OrchestratorCode> command(const std::string& mission_id, const behaviors::MissionCommand& command);
 
   std::vector<std::string> missionIds() const;
+  // Counts the missions that left the queue (started, or aborted there): a
+  // caller that sees it unchanged knows every queued mission is still queued
+  // without asking each one (the desk, with thousands queued).
+  std::uint64_t leftQueueCount() const { return left_queue_count_; }
   bool queued(const std::string& mission_id) const;
   std::optional<behaviors::MissionReport> report(const std::string& mission_id) const;
   // The mission machine's snapshot (SensorMountMission::snapshot()) for the
@@ -98,7 +103,9 @@ class Orchestrator {
   std::uint64_t next_goal_id_;
   std::unique_ptr<Dispatcher> dispatcher_;
   FleetRegistry fleet_;
-  std::vector<std::unique_ptr<MissionSlot>> missions_;
+  std::vector<std::unique_ptr<MissionSlot>> missions_;  // in submission order
+  std::unordered_map<std::string, MissionSlot*> by_id_;  // the same slots: a lookup is not a scan
+  std::uint64_t left_queue_count_ = 0;
   std::function<void(const MissionTransitionEvent&)> transition_listener_;
   std::vector<std::string> refusals_;  // what the machines refused since the last update() answered
   double now_s_ = 0.0;
