@@ -56,7 +56,10 @@ ServiceReply OrchestratorMissionService::submit(const json& request) {
   }
   const Result<DeskChange, DeskCode> submitted = desk_.submit(parsed.spec, parsed.site_name);
   if (!submitted.ok()) return failureOf(submitted.status());
-  return ServiceReply::success(missionView(*submitted.value().mission), ServiceStatus::created);
+  // The desk's presenter is missionView: the view it journaled is the answer.
+  const DeskChange& change = submitted.value();
+  return ServiceReply::success(change.view.is_object() ? change.view : missionView(*change.mission),
+                               ServiceStatus::created);
 }
 
 ServiceReply OrchestratorMissionService::list(const std::string& state_filter) {

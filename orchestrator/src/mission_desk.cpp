@@ -207,7 +207,8 @@ std::string MissionDesk::nextMissionId() const {
   return "m-" + std::to_string(number);
 }
 
-bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched) {
+bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched,
+                        json* view_of_first) {
   ++version_;
   JournalWrite write;
   std::set<std::string> ids(touched.begin(), touched.end());
@@ -260,6 +261,9 @@ bool MissionDesk::flush(std::vector<JournalEvent> events, const std::vector<std:
     tracked.journaled_vehicles = report.vehicles;
     tracked.started = write.updates[i].started;
     if (tracked.started && tracked.live) started_live_.insert(write.updates[i].id);
+    if (view_of_first && !touched.empty() && write.updates[i].id == touched.front()) {
+      *view_of_first = std::move(write.updates[i].view);
+    }
   }
   return true;
 }
@@ -418,7 +422,7 @@ Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const s
   stored.spec = missionSpecToJson(spec);
   stored.view = viewOf(queued);
   stored.updated_s = now_s_;
-  write.new_missions.push_back(stored);
+  write.new_missions.push_back(std::move(stored));
   write.events.push_back(journalEvent(id, MissionEventType::submitted, now_s_, {{"request", tracked.request_view}}));
   // Write-ahead: the mission is in the journal before the orchestrator acts
   // on it. It is durable before anything leaves the process: before the answer
@@ -458,10 +462,16 @@ Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const s
     return failure(DeskCode::invalid, reason, refused);
   }
   tracked.live = true;
-  if (!flush({}, {id})) {
+  if (orchestrator_.queued(id) && pending_transitions_.empty()) {
+    // Still waiting in the queue: the journaled row and view are the mission
+    // as it is (the common case under load: no second write, no second view).
+    return DeskChange{id, recordOf(id, tracked), std::move(write.new_missions.front().view)};
+  }
+  json view;
+  if (!flush({}, {id}, &view)) {
     return failure(DeskCode::unavailable, "the mission was accepted but the journal failed afterwards: " + journal_error_);
   }
-  return DeskChange{id, recordOf(id, tracked)};
+  return DeskChange{id, recordOf(id, tracked), std::move(view)};
 }
 
 Result<DeskChange, DeskCode> MissionDesk::command(const std::string& mission_id, const behaviors::MissionCommand& command) {
@@ -489,10 +499,11 @@ Result<DeskChange, DeskCode> MissionDesk::commandStaged(const std::string& missi
   const std::string name = behaviors::missionCommandName(command.kind);
   json data = {{"command", name}};
   if (command.kind == behaviors::MissionCommandKind::abort) data["reason"] = command.reason;
-  if (!flush({journalEvent(mission_id, MissionEventType::command, now_s_, data)}, {mission_id})) {
+  json view;
+  if (!flush({journalEvent(mission_id, MissionEventType::command, now_s_, data)}, {mission_id}, &view)) {
     return failure(DeskCode::unavailable, "the " + name + " was carried out but the journal failed: " + journal_error_);
   }
-  return DeskChange{mission_id, recordOf(mission_id, tracked)};
+  return DeskChange{mission_id, recordOf(mission_id, tracked), std::move(view)};
 }
 
 Result<DeskChange, DeskCode> MissionDesk::setResult(const std::string& mission_id, json result) {

@@ -6,6 +6,9 @@
 // reads each request with the mission's one reader, in the request's form,
 // filling in the team the service is configured with.
 //
+// The desk presents with api::missionPresenter() (or none): a submission is
+// answered with the view the desk journaled with it, not built twice.
+//
 // Thread-safe: the desk has its lock; GET answers come from a serialised view
 // per mission, rebuilt only when the desk's version moved on.
 #include <map>

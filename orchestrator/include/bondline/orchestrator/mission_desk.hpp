@@ -136,6 +136,10 @@ enum class DeskCode {
 struct DeskChange {
   std::string mission_id;  // the mission it concerns (submit: the id it was given)
   std::optional<MissionRecord> mission;  // the mission right after the change
+  // submit and command: the presenter's view of `mission` as the journal
+  // stored it with the change (null without a presenter), so that the answer
+  // need not build it again.
+  nlohmann::json view;
 };
 
 struct DeskHealth {
@@ -211,7 +215,9 @@ class MissionDesk {
   MissionRecord recordOf(const std::string& id, const Tracked& tracked) const;
   // Journals the pending transitions, `events` and the touched missions, then
   // publishes the events. False (and the journal error kept) when it failed.
-  [[nodiscard]] bool flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched);
+  // `view_of_first`: set to the view journaled for touched.front().
+  [[nodiscard]] bool flush(std::vector<JournalEvent> events, const std::vector<std::string>& touched,
+                           nlohmann::json* view_of_first = nullptr);
   void publish(const JournalEvent& stored, std::uint64_t id);  // after it is journaled
   std::vector<FieldIssue> fleetIssues(const MissionSpec& spec) const;
   std::string nextMissionId() const;
