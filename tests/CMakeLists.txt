@@ -89,6 +89,7 @@ bondline_test(behaviors_tests
 # real orchestrator and journal, without HTTP) and the SQLite journal.
 bondline_test(orchestrator_tests
   SOURCES support/scripted_vehicle_link.cpp support/desk_rig.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
+          orchestrator/journal_group_commit_test.cpp
   LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # api/ (issue 7): HTTP API on real loopback sockets against the in-memory fake,
 # and the service over a real orchestrator and journal.
@@ -129,7 +130,7 @@ add_dependencies(service_tests fleet_peer bondline)
 # loopback sockets and a private DDS domain; the tests drive them over HTTP.
 target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
-  apps/service/serve_external_agents_test.cpp)
+  apps/service/serve_external_agents_test.cpp apps/service/serve_kill_burst_test.cpp apps/service/serve_idle_test.cpp)
 # apps/bondline: the bondline executable as a user runs it (run, config, arm,
 # plan, detect, mission, serve), against files, a fake API server, a real port.
 bondline_test(cli_tests

@@ -14,6 +14,10 @@ namespace bondline::apps {
 namespace {
 
 constexpr int kExitBadInput = 2;
+// A submission's thread waits (asleep) for the journal's group commit; one
+// fsync serves every submission waiting at the time, so the threads are what
+// lets a batch grow: with 2, at most 2 submissions could share an fsync.
+constexpr int kHttpThreads = 16;
 
 std::string environment(const char* name) {
   const char* value = std::getenv(name);
@@ -100,6 +104,7 @@ int ServeCommand::run() const { return state_->run(); }
 int ServeCommand::State::run() const {
   api::ServerOptions server;
   server.bearer_token = token;
+  server.threads = kHttpThreads;
   if (const auto listened = api::parseListenAddress(listen, server); !listened) return bad(listened.message());
 
   service::ServeOptions options;

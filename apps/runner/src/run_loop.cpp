@@ -39,9 +39,18 @@ void Pacer::pace(double simulated_s, const std::function<bool()>& stop) {
   }
 }
 
+// Whether idling slows the run down: its own pace is faster (or unbounded).
+bool idlePaceApplies(const RunLoopOptions& options) {
+  return options.idle_real_time_factor > 0.0 &&
+         (!(options.real_time_factor > 0.0) || options.real_time_factor > options.idle_real_time_factor);
+}
+
 RunLoopEnd runFleet(SimulatedFleet& fleet, const RunLoopOptions& options, const RunLoopHooks& hooks) {
   const SteadyClock wall;
   Pacer pacer(options.real_time_factor, wall);
+  Pacer idle_pacer(options.idle_real_time_factor, wall);
+  const bool may_idle = hooks.idle && idlePaceApplies(options);
+  bool idling = false;
   ProgressLine progress(options.show_progress && hooks.progress);
   double next_progress_wall_s = 0.0;
   for (;;) {
@@ -53,7 +62,12 @@ RunLoopEnd runFleet(SimulatedFleet& fleet, const RunLoopOptions& options, const 
     const double now = fleet.timeSeconds();
     if (hooks.after_exchange) hooks.after_exchange(now);
     if (hooks.done && hooks.done(now)) return RunLoopEnd::done;
-    pacer.pace(now, hooks.stop_requested);
+    if (const bool idle = may_idle && hooks.idle(); idle != idling) {
+      // Each pace counts from the switch: idle time is neither made up nor raced through.
+      idling = idle;
+      (idling ? idle_pacer : pacer).restart();
+    }
+    (idling ? idle_pacer : pacer).pace(now, hooks.stop_requested);
     if (progress.enabled() && wall.nowSeconds() >= next_progress_wall_s) {
       next_progress_wall_s = wall.nowSeconds() + options.progress_period_s;
       progress.show(hooks.progress(now));

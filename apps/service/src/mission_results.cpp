@@ -59,6 +59,13 @@ void MissionResults::update(double now_s, double dt_s) {
   }
 }
 
+bool MissionResults::measuring() const {
+  for (const auto& [id, followed] : missions_) {
+    if (followed.curing || followed.finished_s) return true;
+  }
+  return false;
+}
+
 void MissionResults::post(const std::string& mission_id, Followed& followed) {
   runner::MissionRunReport entry;
   entry.id = mission_id;

@@ -36,6 +36,9 @@ class MissionResults {
   // results that are due. `dt_s` is the exchange period.
   void update(double now_s, double dt_s);
   std::size_t posted() const { return posted_; }
+  // A cure is being sampled or a finished mission waits for its measurement:
+  // the world must go on being simulated for it.
+  bool measuring() const;
 
  private:
   struct Followed {

@@ -39,6 +39,8 @@ constexpr double kExchangePeriod = 0.01;   // s of simulation time between bus e
 constexpr double kStateRateHz = 20.0;      // vehicle state on the bus
 constexpr double kExternalPollPeriod = 0.01;  // s of wall time between steps without a world
 constexpr double kProgressPeriod = 0.25;   // s of wall time between status lines
+// The embedded world's pace while idle (worldIdle) when --rtf asks for faster (0: as fast as possible).
+constexpr double kIdleRealTimeFactor = 1.0;
 
 const char* kEmbeddedRestartReason =
     "the service restarted with a new simulated world: the mission's vehicles were reset";
@@ -116,6 +118,10 @@ struct ServeSession::Implementation {
   void runEmbedded();
   void runExternal();
   void stepService(double now_s);
+  // Nothing for the embedded world to do: the fleet is connected, no mission
+  // is queued or under way or being measured, every vehicle is disarmed with
+  // no skill running. An idle world is paced at real time even at --rtf 0.
+  bool worldIdle() const;
   // A mission whose machine refuses the mission time waits where it is; the
   // operator is told once per change of what is refused, not at every step.
   void noteRefusals(const Status<orchestrator::OrchestratorCode>& updated);
@@ -178,6 +184,14 @@ void ServeSession::Implementation::showProgress(const SteadyClock& wall, double&
   std::fprintf(stderr, "\r\033[K%s", text.c_str());
 }
 
+bool ServeSession::Implementation::worldIdle() const {
+  if (!gate->isOpen() || desk->hasWork() || results->measuring()) return false;
+  const std::vector<orchestrator::FleetEntry> vehicles = desk->fleet();
+  return !vehicles.empty() && std::all_of(vehicles.begin(), vehicles.end(), [](const orchestrator::FleetEntry& entry) {
+    return entry.state && !entry.state->armed && entry.state->active_skill == SkillKind::none;
+  });
+}
+
 void ServeSession::Implementation::runEmbedded() {
   const SteadyClock wall;
   double next_progress_wall = 0.0;
@@ -189,8 +203,10 @@ void ServeSession::Implementation::runEmbedded() {
     showProgress(wall, next_progress_wall);
   };
   hooks.stop_requested = [&] { return stop_requested.load(); };
+  hooks.idle = [&] { return worldIdle(); };
   runner::RunLoopOptions loop;
   loop.real_time_factor = options.real_time_factor;
+  loop.idle_real_time_factor = kIdleRealTimeFactor;
   runner::runFleet(*fleet, loop, hooks);
 }
 

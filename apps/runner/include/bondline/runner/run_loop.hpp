@@ -24,6 +24,9 @@ class Pacer {
   // short slices so that `stop` (when given) is acted on promptly.
   void pace(double simulated_s, const std::function<bool()>& stop = {});
   double realTimeFactor() const { return real_time_factor_; }
+  // Forgets the pace so far: the next pace() counts from there (after the run
+  // was paced differently for a while).
+  void restart() { simulated_start_s_.reset(); }
 
  private:
   double real_time_factor_;
@@ -39,6 +42,10 @@ struct RunLoopHooks {
   std::function<bool(double now_s)> done;           // checked after each exchange
   std::function<bool()> stop_requested;             // a signal, a session's stop
   std::function<std::string(double now_s)> progress;  // the status line (on a terminal)
+  // Nothing to simulate (a service with no mission and its vehicles at rest):
+  // while it holds, the run is paced at RunLoopOptions::idle_real_time_factor
+  // when that is slower than its own. Checked after each exchange.
+  std::function<bool()> idle;
 };
 
 enum class RunLoopEnd { done, time_limit, stopped };
@@ -48,6 +55,9 @@ struct RunLoopOptions {
   std::optional<double> until_s;         // simulation time at which the run ends
   bool show_progress = false;            // a live status line on stderr when it is a terminal
   double progress_period_s = 0.25;       // wall time between status lines
+  // The pace while hooks.idle holds, so that an idle world run as fast as
+  // possible does not keep a core busy; <= 0: idle runs at the run's own pace.
+  double idle_real_time_factor = 1.0;
 };
 
 // Runs until `done`, the time limit or a stop request.
