@@ -15,7 +15,7 @@ rounds=${ROUNDS:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 command -v wrk >/dev/null || { echo "serve_post_bench: wrk is not installed (apt-get install wrk)" >&2; exit 1; }
 [ $# -gt 0 ] || set -- build/bondline
-folder=${JOURNAL_DIR:-$(mktemp -d /tmp/bondline-serve-bench.XXXXXX)}
+if [ -n "${JOURNAL_DIR:-}" ]; then folder=$JOURNAL_DIR; own_folder=; else folder=$(mktemp -d /tmp/bondline-serve-bench.XXXXXX); own_folder=$folder; fi
 log="$folder/serve.log"
 server=
 
@@ -30,7 +30,7 @@ serve() {  # serve BINARY JOURNAL: starts serve, waits until health answers 200
   exit 1
 }
 stop() { kill -TERM "$server"; wait "$server" || true; server=; }
-trap '[ -n "$server" ] && kill -TERM "$server"; true' EXIT
+trap '[ -n "$server" ] && kill -TERM "$server"; [ -n "$own_folder" ] && rm -rf "$own_folder"; true' EXIT
 
 for round in $(seq "$rounds"); do
   for c in $connections; do
