@@ -24,6 +24,7 @@ using nlohmann::json;
 constexpr int kClients = 16;
 constexpr std::size_t kAcknowledgedBeforeKill = 300;  // the kill comes once this many got their 201
 constexpr double kBurstTimeout_s = 60.0;
+constexpr double kCure_s = 300.0;  // bridge_mission's resin needs 300 s under force (a shorter cure is refused)
 
 TEST(ServeKillBurst, GivenServeKilledMidBurstThenEveryAcknowledgedMissionIsThereAfterTheRestart) {
   ScratchDirectory directory("serve-kill-burst");
@@ -43,7 +44,7 @@ TEST(ServeKillBurst, GivenServeKilledMidBurstThenEveryAcknowledgedMissionIsThere
         const auto start = std::chrono::steady_clock::now();
         for (int i = 0; secondsSince(start) < kBurstTimeout_s; ++i) {
           const std::string id = "burst-" + std::to_string(client) + "-" + std::to_string(i);
-          const api::ClientResponse response = http.request("POST", "/v1/missions", missionRequest(id, 30.0).dump());
+          const api::ClientResponse response = http.request("POST", "/v1/missions", missionRequest(id, kCure_s).dump());
           if (response.status == 201) {
             std::lock_guard lock(acknowledged_mutex);
             acknowledged.insert(id);
