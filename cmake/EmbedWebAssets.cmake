@@ -7,21 +7,8 @@
 function(bondline_embed_web_assets target)
   cmake_parse_arguments(EMBED "" "NAMESPACE" "FILES" ${ARGN})
   set(output ${CMAKE_CURRENT_BINARY_DIR}/${target}_web_assets.cpp)
-  set(inputs)
-  foreach(entry IN LISTS EMBED_FILES)
-    string(REPLACE "=" ";" pair ${entry})
-    list(GET pair 1 path)
-    list(APPEND inputs ${path})
-  endforeach()
-  string(REPLACE ";" "|" files_argument "${EMBED_FILES}")
-  add_custom_command(
-    OUTPUT ${output}
-    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${output} -DNAMESPACE=${EMBED_NAMESPACE}
-            "-DFILES=${files_argument}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedWebAssetsScript.cmake
-    DEPENDS ${inputs} ${PROJECT_SOURCE_DIR}/cmake/EmbedWebAssetsScript.cmake
-    COMMENT "Embedding web assets into ${target}"
-    VERBATIM)
-  target_sources(${target} PRIVATE ${output})
+  bondline_embed_with_script(${target} ${output} ${PROJECT_SOURCE_DIR}/cmake/EmbedWebAssetsScript.cmake
+    "Embedding web assets into ${target}" "${EMBED_NAMESPACE}" "${EMBED_FILES}")
   # A vendored library is one literal longer than the 64 KiB ISO C++ asks compilers to support; GCC takes it.
   set_source_files_properties(${output} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 endfunction()
