@@ -16,6 +16,7 @@ add_library(bondline_runner
   runner/src/scripted_goals.cpp
   runner/src/run_loop.cpp
   runner/src/run_report_json.cpp
+  runner/src/run_index.cpp
   runner/src/mission_run.cpp
   runner/src/simulated_fleet.cpp
   runner/src/mission_measurement.cpp)

@@ -13,6 +13,7 @@
 #include "bondline/core/schema_entry.hpp"
 #include "bondline/core/units.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
+#include "bondline/runner/run_index.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
 #include "detect_command.hpp"
@@ -163,6 +164,9 @@ int runCommand(const std::string& scenario_argument, const std::string& report_p
     }
   }
   std::printf("  run folder: %s\n", output_directory.c_str());
+  if (const std::string index = bondline::runner::writeRunIndex(output_directory, report); !index.empty()) {
+    std::printf("  run report: %s\n", index.c_str());
+  }
   return report.outcome == "completed" ? kExitCompleted : kExitRunFailed;
 }
 

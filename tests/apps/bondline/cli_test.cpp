@@ -99,6 +99,16 @@ TEST(CliTest, GivenEmbeddedFlyScenarioWhenRunThenReportHasTheContractFields) {
   }
   EXPECT_TRUE(std::filesystem::exists(directory / "run" / "telemetry_sprayer.csv"));
   EXPECT_TRUE(std::filesystem::exists(directory / "run" / "run.json"));
+  // The folder's front page, printed, linking every file the run wrote.
+  const std::filesystem::path index = directory / "run" / "index.html";
+  EXPECT_THAT(run.output, HasSubstr("run report: " + index.string()));
+  std::ifstream page_file(index);
+  const std::string page((std::istreambuf_iterator<char>(page_file)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(page, HasSubstr("<h1>fly: <span class=\"completed\">completed</span></h1>"));
+  ASSERT_FALSE(json["files"].empty());
+  for (const auto& written : json["files"]) {
+    EXPECT_THAT(page, HasSubstr("<a href=\"" + written.get<std::string>() + "\">")) << written;
+  }
 }
 
 TEST(CliTest, ArmOptimalPrintsTheOptimalPoseAndItsMeasures) {

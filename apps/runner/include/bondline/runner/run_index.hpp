@@ -1,0 +1,18 @@
+#pragma once
+// The run folder's front page: `index.html` with the run's summary (outcome,
+// missions, vehicles, contact and detection figures), its plots inline and a
+// link to every file the run wrote, so that a run can be looked at in a
+// browser without reading JSON. Self-contained: no script, no network.
+#include <string>
+
+#include "bondline/runner/scenario_run.hpp"
+
+namespace bondline::runner {
+
+// The page's HTML for `report` (its files are linked relative to the folder).
+std::string runIndexHtml(const RunReport& report);
+
+// Writes `directory`/index.html; returns its path, empty when it could not be written.
+std::string writeRunIndex(const std::string& directory, const RunReport& report);
+
+}  // namespace bondline::runner
