@@ -1,23 +1,35 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Bondline builds with. Idempotent: does nothing
 # when everything is present. Needs root (or sudo) only when something is missing.
+#   scripts/setup.sh            everything: the build, the tests, the benchmarks
+#   scripts/setup.sh main-job   only what `bondline` itself needs (scripts/demo.sh)
+# One line per step; apt's own output goes to a log, shown only if it fails.
 set -euo pipefail
 
-packages=(
+main_job=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libode-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   cyclonedds-dev cyclonedds-tools
   libopencv-dev libpcl-dev
   libpng-dev
   libboost-dev libsqlite3-dev
   libspdlog-dev
-  python3 python3-prometheus-client
-  # The dashboard's plotting library (built into bondline), and its test's browser.
+  # The dashboard's plotting library, built into bondline.
   libjs-chart.js
+)
+tests_and_benchmarks=(
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # The metrics test's reference parser; the dashboard test's browser.
+  python3 python3-prometheus-client
   chromium chromium-driver python3-selenium
 )
+
+case "${1:-all}" in
+  main-job) packages=("${main_job[@]}") ;;
+  all) packages=("${main_job[@]}" "${tests_and_benchmarks[@]}") ;;
+  *) echo "setup: unknown argument '$1' (expected main-job, or nothing for everything)" >&2; exit 2 ;;
+esac
 
 missing=()
 for package in "${packages[@]}"; do
@@ -33,6 +45,19 @@ if [ "$(id -u)" -ne 0 ]; then
   command -v sudo >/dev/null || { echo "setup: run as root to install: ${missing[*]}" >&2; exit 1; }
   as_root=(sudo)
 fi
-echo "setup: installing ${missing[*]}"
-"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
-"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+log="$(mktemp -t bondline-setup-XXXXXX.log)"
+run_logged() {
+  if ! "$@" >>"$log" 2>&1; then
+    echo "setup: failed: $*" >&2
+    tail -n 40 "$log" >&2
+    echo "setup: the whole log is $log" >&2
+    exit 1
+  fi
+}
+started=$SECONDS
+echo "setup: updating the package lists"
+run_logged "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+echo "setup: installing ${#missing[@]} packages (log: $log)"
+run_logged "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup: done in $((SECONDS - started)) s"
+rm -f "$log"

@@ -3,5 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scripts/build.sh
+scripts/build.sh -DBONDLINE_BUILD_TESTS=ON -DBONDLINE_BUILD_BENCHMARKS=ON
 ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900
