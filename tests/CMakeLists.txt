@@ -93,6 +93,7 @@ bondline_test(behaviors_tests
 # real orchestrator and journal, without HTTP) and the SQLite journal.
 bondline_test(orchestrator_tests
   SOURCES support/scripted_vehicle_link.cpp support/desk_rig.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
+          orchestrator/journal_group_commit_test.cpp
   LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # api/ (issue 7): HTTP API on real loopback sockets against the in-memory fake,
 # and the service over a real orchestrator and journal.
@@ -112,7 +113,7 @@ bondline_test(scenario_tests
 # apps/runner: whole scenarios in one process (world, agents, orchestrator).
 bondline_test(runner_tests
   SOURCES apps/runner/scenario_run_test.cpp apps/runner/contact_scenario_test.cpp apps/runner/mission_run_test.cpp
-          apps/runner/moving_mean_statistics_test.cpp
+          apps/runner/moving_mean_statistics_test.cpp apps/runner/run_index_test.cpp
           apps/runner/spray_detect_scenario_test.cpp
   LIBRARIES bondline_runner bondline_image_io nlohmann_json::nlohmann_json)
 # apps/image_io: PNG files.
@@ -136,7 +137,7 @@ add_dependencies(service_tests fleet_peer bondline)
 # loopback sockets and a private DDS domain; the tests drive them over HTTP.
 target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
-  apps/service/serve_external_agents_test.cpp)
+  apps/service/serve_external_agents_test.cpp apps/service/serve_kill_burst_test.cpp apps/service/serve_idle_test.cpp)
 # GET /metrics of a real serve, read by the reference Prometheus parser (issue 17).
 target_sources(service_tests PRIVATE apps/service/serve_metrics_test.cpp support/metrics_parser.cpp)
 target_compile_definitions(service_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
