@@ -4,7 +4,7 @@ add_library(bondline_scenario
   scenario/src/scenario_parameters.cpp
   scenario/src/scenario_missions.cpp)
 target_include_directories(bondline_scenario PUBLIC scenario/include PRIVATE scenario/src)
-target_link_libraries(bondline_scenario PUBLIC bondline_core bondline_agents PRIVATE yaml-cpp bondline_warnings)
+target_link_libraries(bondline_scenario PUBLIC bondline_core bondline_agents bondline_behaviors PRIVATE yaml-cpp bondline_warnings)
 
 add_library(bondline_runner
   runner/src/scenario_run.cpp

@@ -45,7 +45,7 @@ struct MissionDriver::Implementation {
         fleet(simulated),
         participant(domain, bus::ParticipantOptions{"bondline-orchestrator"}),
         link(participant),
-        orchestrator(link, behaviors::MissionPolicy{}) {
+        orchestrator(link, scenario.mission_policy) {
     std::vector<std::string> problems;
     specs = missionSpecs(scenario, problems);
     cures.resize(specs.size());

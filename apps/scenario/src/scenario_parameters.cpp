@@ -74,6 +74,64 @@ ContactTaskParameters readContact(ParameterReader reader, const std::string& veh
 
 }  // namespace
 
+namespace {
+
+// The orchestrator's policy (behaviors/mission_policy.hpp), every figure a key
+// with its unit and default; the cross-field rules are the policy's own.
+behaviors::MissionPolicy readMissionPolicy(ParameterReader reader) {
+  using loaders::nonNegative;
+  using loaders::positive;
+  const behaviors::MissionPolicy d;
+  behaviors::MissionPolicy p;
+  struct Figure {
+    const char* key;
+    double behaviors::MissionPolicy::*member;
+    const char* unit;
+    bool zero_allowed;
+    const char* meaning;
+  };
+  static constexpr Figure kFigures[] = {
+      {"preflight_timeout_s", &behaviors::MissionPolicy::preflight_timeout_s, "s", false, "preflight check deadline"},
+      {"state_freshness_s", &behaviors::MissionPolicy::state_freshness_s, "s", false, "oldest state a healthy vehicle may have"},
+      {"battery_margin", &behaviors::MissionPolicy::battery_margin, "", true, "flight time kept beyond the estimate, fraction"},
+      {"cruise_speed_mps", &behaviors::MissionPolicy::cruise_speed_mps, "m/s", false, "speed the time estimates assume"},
+      {"take_off_estimate_s", &behaviors::MissionPolicy::take_off_estimate_s, "s", true, "estimate of a take-off"},
+      {"land_estimate_s", &behaviors::MissionPolicy::land_estimate_s, "s", true, "estimate of a landing"},
+      {"search_estimate_s", &behaviors::MissionPolicy::search_estimate_s, "s", true, "estimate of the blob search"},
+      {"approach_estimate_s", &behaviors::MissionPolicy::approach_estimate_s, "s", true, "estimate of the approach"},
+      {"contact_estimate_s", &behaviors::MissionPolicy::contact_estimate_s, "s", true, "estimate of the contact"},
+      {"detach_estimate_s", &behaviors::MissionPolicy::detach_estimate_s, "s", true, "estimate of the detach"},
+      {"spray_standoff_m", &behaviors::MissionPolicy::spray_standoff_m, "m", false, "sprayer distance from the face"},
+      {"detect_standoff_m", &behaviors::MissionPolicy::detect_standoff_m, "m", false, "camera distance while searching"},
+      {"clear_distance_m", &behaviors::MissionPolicy::clear_distance_m, "m", true, "how far the sprayer backs off when done"},
+      {"return_altitude_m", &behaviors::MissionPolicy::return_altitude_m, "m", true, "home hover height above the take-off spot"},
+      {"search_timeout_s", &behaviors::MissionPolicy::search_timeout_s, "s", false, "blob search deadline"},
+      {"lock_timeout_s", &behaviors::MissionPolicy::lock_timeout_s, "s", false, "deadline for the detection to lock"},
+      {"lock_tolerance_m", &behaviors::MissionPolicy::lock_tolerance_m, "m", false, "how close the lock's detections must agree"},
+      {"max_blob_offset_m", &behaviors::MissionPolicy::max_blob_offset_m, "m", false, "farthest a locked blob may lie from the target"},
+      {"max_blob_normal_error_rad", &behaviors::MissionPolicy::max_blob_normal_error_rad, "rad", false, "largest angle between the blob's and the site's normal"},
+      {"take_off_timeout_s", &behaviors::MissionPolicy::take_off_timeout_s, "s", false, "take-off skill deadline"},
+      {"transit_timeout_s", &behaviors::MissionPolicy::transit_timeout_s, "s", false, "transit skill deadline"},
+      {"spray_timeout_margin_s", &behaviors::MissionPolicy::spray_timeout_margin_s, "s", true, "spray deadline beyond the spray duration"},
+      {"approach_timeout_s", &behaviors::MissionPolicy::approach_timeout_s, "s", false, "approach skill deadline"},
+      {"contact_timeout_s", &behaviors::MissionPolicy::contact_timeout_s, "s", false, "contact skill deadline"},
+      {"detach_timeout_s", &behaviors::MissionPolicy::detach_timeout_s, "s", false, "detach skill deadline"},
+      {"cure_margin_s", &behaviors::MissionPolicy::cure_margin_s, "s", true, "cure deadline beyond cure_s and the time out of contact"},
+      {"contact_debounce_s", &behaviors::MissionPolicy::contact_debounce_s, "s", false, "time out of contact in the hold that counts as lost"},
+      {"max_out_of_contact_s", &behaviors::MissionPolicy::max_out_of_contact_s, "s", false, "total time out of contact the cure forgives"},
+  };
+  for (const Figure& figure : kFigures) {
+    p.*figure.member = reader.number(figure.key, figure.zero_allowed ? nonNegative(figure.unit, d.*figure.member, figure.meaning)
+                                                                    : positive(figure.unit, d.*figure.member, figure.meaning));
+  }
+  p.lock_detections = reader.integer("lock_detections", NumberRule{"", static_cast<double>(d.lock_detections), {}, 1.0, 100.0, {}, "detections that must agree for the lock"});
+  p.max_recoveries = reader.integer("max_recoveries", NumberRule{"", static_cast<double>(d.max_recoveries), {}, 0.0, 100.0, {}, "re-presses the cure may try after contact is lost"});
+  for (const FieldIssue& issue : behaviors::validateMissionPolicy(p)) reader.fail(issue.field, issue.reason);
+  return p;
+}
+
+}  // namespace
+
 ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view source_name, SchemaRecorder* schema) {
   ConfigErrors errors;
   ScenarioParameters scenario;
@@ -148,6 +206,8 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       }
     }
     scenario.sites = readSites(root, scenario.world.bridge);
+    scenario.mission_policy = readMissionPolicy(root.section("mission_policy", false,
+                                                             "what the orchestrator plans and supervises missions with"));
   }
   if (!errors.empty()) throw ConfigError(errors);
   return scenario;

@@ -262,7 +262,7 @@ void ServeSession::Implementation::connectBus(const std::function<bool()>& cance
     journaling_link->setTime(now_s);
   });
   clock_link->setMissionTime(clock.now());
-  orchestrator = std::make_unique<orchestrator::Orchestrator>(*clock_link, behaviors::MissionPolicy{},
+  orchestrator = std::make_unique<orchestrator::Orchestrator>(*clock_link, options.scenario.mission_policy,
                                                               journal->lastGoalId() + 1);
   if (fleet) {
     // Discovery takes wall time; the world waits for it rather than let the
@@ -370,6 +370,7 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
 
   orchestrator::MissionDeskOptions desk_options;
   desk_options.presenter = &api::missionPresenter();
+  desk_options.policy = options.scenario.mission_policy;
   auto desk = orchestrator::MissionDesk::create(*self.orchestrator, *self.journal, desk_options);
   if (!desk) return failed(2, "--journal " + options.journal_path + ": " + desk.message());
   self.desk = std::move(desk.value());

@@ -155,6 +155,32 @@ TEST(MissionRun, GivenTwoQueuedMissionsThenEachIsMeasuredOnItsOwnSensorAndResin)
   }
 }
 
+// The scenario's mission_policy is the orchestrator's: with a blind camera
+// (blue colour window) the search gives up after the policy's 5 s, not the
+// default 60 s.
+TEST(MissionRun, GivenAMissionPolicyInTheScenarioThenTheOrchestratorUsesIt) {
+  ScenarioParameters blind = shortCure("bridge_mission.yaml");
+  for (VehicleSetup& setup : blind.vehicles) {
+    if (setup.vehicle.type != VehicleType::manipulator) continue;
+    PerceptionParameters blue;
+    blue.detector.hsv_low = {100.0, 150.0, 50.0};
+    blue.detector.hsv_high = {130.0, 255.0, 255.0};
+    setup.perception = blue;
+  }
+  blind.mission_policy.search_timeout_s = 5.0;
+  const RunReport report = runScenario(blind, RunOptions{});
+  ASSERT_EQ(report.missions.size(), 1u);
+  const MissionRunReport& mission = report.missions[0];
+  EXPECT_EQ(mission.outcome, "failed");
+  ASSERT_FALSE(mission.phases.empty());
+  const PhaseSpan& detect = mission.phases.back();
+  EXPECT_EQ(detect.name, "detect") << mission.reason;
+  EXPECT_NE(mission.reason.find("within 5 s of searching"), std::string::npos) << mission.reason;
+  // The flight to the search standoff (about 9 s), then the 5 s search: 14.07 s
+  // measured; with the default 60 s search it would pass a minute.
+  EXPECT_NEAR(detect.end_s - detect.start_s, 14.07, 2.0) << mission.reason;
+}
+
 TEST(MissionRun, GivenAMissionWithAnOutOfRangeForceThenNothingStartsAndTheFieldIsNamed) {
   ScenarioParameters scenario = shortCure("bridge_mission.yaml");
   scenario.missions[0].mission.force_n = 80.0;

@@ -168,6 +168,24 @@ TEST(MissionReader, GivenAScenarioMissionOffTheFaceOrBeyondTheResinThenTheFieldI
   EXPECT_TRUE(readAsYaml(near).issues.empty()) << texts(readAsYaml(near).issues).front();
 }
 
+TEST(MissionReader, GivenAMissionPolicySectionThenItsFiguresAreReadAndBadOnesNamed) {
+  const ScenarioParameters scenario = loadScenarioText(
+      std::string(kScenarioHead) + "mission_policy: {search_timeout_s: 12, lock_detections: 5, cure_margin_s: 0}\n", "p");
+  EXPECT_EQ(scenario.mission_policy.search_timeout_s, 12.0);
+  EXPECT_EQ(scenario.mission_policy.lock_detections, 5);
+  EXPECT_EQ(scenario.mission_policy.cure_margin_s, 0.0);
+  EXPECT_EQ(scenario.mission_policy.lock_timeout_s, behaviors::MissionPolicy{}.lock_timeout_s) << "defaults kept";
+  try {
+    loadScenarioText(std::string(kScenarioHead) + "mission_policy: {lock_timeout_s: 0, serch_timeout_s: 3}\n", "p");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& error) {
+    std::vector<std::string> issues;
+    for (const FieldIssue& issue : error.errors().issues()) issues.push_back(issue.text());
+    EXPECT_EQ(issues, (std::vector<std::string>{"mission_policy.lock_timeout_s: must be > 0, got 0",
+                                                "mission_policy.serch_timeout_s: unknown key (did you mean 'search_timeout_s'?)"}));
+  }
+}
+
 TEST(MissionReader, GivenAScenarioMissionThenItsScheduleAndVehicleRolesAreChecked) {
   json mission = validMission();
   mission.erase("id");

@@ -16,6 +16,7 @@
 #include "bondline/core/site_setup.hpp"
 #include "bondline/agents/skills/skill_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
+#include "bondline/behaviors/mission_policy.hpp"
 
 namespace bondline {
 
@@ -83,6 +84,9 @@ struct ScenarioParameters {
   std::vector<VehicleSetup> vehicles;
   std::vector<ScheduledMission> missions;  // when set: an orchestrator runs them over the bus
   std::vector<SiteSetup> sites;        // named places a mission request may give instead of coordinates
+  // What the orchestrator plans and supervises every mission with (timeouts,
+  // lock, standoffs, margins): `bondline run` and `bondline serve` use it.
+  behaviors::MissionPolicy mission_policy;
 };
 
 // Parses and validates; throws ConfigError listing every problem.
