@@ -63,9 +63,10 @@ std::vector<std::string> fieldErrors(const api::ClientResponse& response) {
   return list;
 }
 
-int connectLoopback(std::uint16_t port) {
-  const int socket = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (socket < 0) return -1;
+namespace {
+
+// Connects `socket` to 127.0.0.1:`port`; closes it and gives -1 when that fails.
+int connectToLoopback(int socket, std::uint16_t port) {
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_port = htons(port);
@@ -75,6 +76,14 @@ int connectLoopback(std::uint16_t port) {
     return -1;
   }
   return socket;
+}
+
+}  // namespace
+
+int connectLoopback(std::uint16_t port) {
+  const int socket = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (socket < 0) return -1;
+  return connectToLoopback(socket, port);
 }
 
 int connectLoopbackFrom(std::uint16_t port, const std::string& source_address) {
@@ -87,15 +96,7 @@ int connectLoopbackFrom(std::uint16_t port, const std::string& source_address) {
     ::close(socket);
     return -1;
   }
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(port);
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(socket, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
-    ::close(socket);
-    return -1;
-  }
-  return socket;
+  return connectToLoopback(socket, port);
 }
 
 bool sendAll(int socket, const std::string& bytes) {
