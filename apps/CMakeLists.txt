@@ -19,7 +19,10 @@ add_library(bondline_runner
   runner/src/run_index.cpp
   runner/src/mission_run.cpp
   runner/src/simulated_fleet.cpp
-  runner/src/mission_measurement.cpp)
+  runner/src/mission_measurement.cpp
+  runner/src/envelope_trials.cpp
+  runner/src/envelope_study.cpp
+  runner/src/envelope_outputs.cpp)
 target_include_directories(bondline_runner PUBLIC runner/include PRIVATE runner/src)
 target_link_libraries(bondline_runner
   PUBLIC bondline_core bondline_scenario
@@ -45,7 +48,8 @@ bondline_embed_files(bondline_embedded_configs NAMESPACE bondline::embedded
 add_subdirectory(service)
 
 # CLI11 is included here only: it costs seconds per translation unit.
-add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp)
+add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp
+  bondline/sweep_command.cpp)
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
   bondline_agents bondline_sim
   nlohmann_json::nlohmann_json CLI11::CLI11 bondline_warnings)

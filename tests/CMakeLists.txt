@@ -114,7 +114,7 @@ bondline_test(scenario_tests
 bondline_test(runner_tests
   SOURCES apps/runner/scenario_run_test.cpp apps/runner/contact_scenario_test.cpp apps/runner/mission_run_test.cpp
           apps/runner/moving_mean_statistics_test.cpp apps/runner/run_index_test.cpp
-          apps/runner/spray_detect_scenario_test.cpp
+          apps/runner/spray_detect_scenario_test.cpp apps/runner/envelope_study_test.cpp
   LIBRARIES bondline_runner bondline_image_io nlohmann_json::nlohmann_json)
 # apps/image_io: PNG files.
 bondline_test(image_io_tests

@@ -16,6 +16,7 @@
 #include "bondline/runner/run_index.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
+#include "sweep_command.hpp"
 #include "detect_command.hpp"
 #include "embedded_configs.hpp"
 #include "mission_command.hpp"
@@ -358,6 +359,7 @@ int runSelected(int argc, char** argv) {
   const bondline::apps::MissionCommands mission_commands(app);
   const bondline::apps::ServeCommand serve_command(app, loadScenarioArgument);
   const bondline::apps::SimCommand sim_command(app, loadScenarioArgument);
+  const bondline::apps::SweepCommand sweep_command(app);
   LogFlags log_flags;
   addLogFlags(app, log_flags);
 
@@ -398,6 +400,7 @@ int runSelected(int argc, char** argv) {
     if (mission_commands.selected()) return mission_commands.run();
     if (serve_command.selected()) return serve_command.run();
     if (sim_command.selected()) return sim_command.run();
+    if (sweep_command.selected()) return sweep_command.run();
     if (*schema) return configSchema();
     if (*show) {
       const std::string_view text = bondline::embedded::embeddedFile(show_name);
