@@ -380,7 +380,13 @@ Vector3 MissionMachine::sprayStandoff() const {
   return spec_.target + normal_ * spec_.hints.spray_standoff_m.value_or(policy_.spray_standoff_m);
 }
 
-Vector3 MissionMachine::clearPoint() const { return sprayStandoff() + normal_ * policy_.clear_distance_m; }
+Vector3 MissionMachine::clearPoint() const {
+  const Vector3 standoff = sprayStandoff();
+  Vector3 clear = standoff + normal_ * policy_.clear_distance_m;
+  // A face that looks down sends the retreat toward the ground: stop above it.
+  clear.z() = std::max(clear.z(), std::min(policy_.min_altitude_m, standoff.z()));
+  return clear;
+}
 
 Vector3 MissionMachine::detectStandoff() const {
   return spec_.target + normal_ * spec_.hints.detect_standoff_m.value_or(policy_.detect_standoff_m);

@@ -56,6 +56,7 @@ std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy) {
                                 {"detach_estimate_s", policy.detach_estimate_s},
                                 {"clear_distance_m", policy.clear_distance_m},
                                 {"return_altitude_m", policy.return_altitude_m},
+                                {"min_altitude_m", policy.min_altitude_m},
                                 {"spray_timeout_margin_s", policy.spray_timeout_margin_s},
                                 {"cure_margin_s", policy.cure_margin_s}};
   for (const auto& [field, value] : non_negative) checkNonNegative(errors, field, value);
@@ -86,6 +87,7 @@ void visitPolicy(MissionPolicy& policy, Visitor&& visit) {
   visit("detect_standoff_m", policy.detect_standoff_m);
   visit("clear_distance_m", policy.clear_distance_m);
   visit("return_altitude_m", policy.return_altitude_m);
+  visit("min_altitude_m", policy.min_altitude_m);
   visit("search_timeout_s", policy.search_timeout_s);
   visit("lock_timeout_s", policy.lock_timeout_s);
   visit("lock_detections", policy.lock_detections);

@@ -96,6 +96,23 @@ TEST(SensorMountMissionTest, GivenWillingAgentsThenEveryPhaseRunsInOrderWithTheE
   EXPECT_TRUE(harness.mission->report().reason.empty());
 }
 
+// Under a deck 4.5 m up, backing the sprayer off 3 m along the downward
+// normal from its 1.5 m standoff would put it in the ground (z = 0): the clear
+// point stops at min_altitude_m, straight below the site.
+TEST(SensorMountMissionTest, GivenALowFaceLookingDownThenTheSprayerClearsNoLowerThanTheMinimumAltitude) {
+  MissionSpec spec = testing::testSpec();
+  spec.target = Vector3(6.0, 0.0, 4.5);
+  spec.normal = Vector3(0.0, 0.0, -1.0);
+  MissionHarness harness(spec);
+  ASSERT_TRUE(harness.runToEnd(400.0));
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
+  const auto& goals = harness.dispatcher.goals;
+  ASSERT_GE(goals.size(), 4u);
+  EXPECT_TRUE(goals[1].target.isApprox(Vector3(6.0, 0.0, 3.0)));  // spray standoff 1.5 m below
+  EXPECT_TRUE(goals[3].target.isApprox(Vector3(6.0, 0.0, 1.0))) << goals[3].target.transpose();
+  EXPECT_EQ(harness.mission->policy().min_altitude_m, 1.0);
+}
+
 TEST(SensorMountMissionTest, GivenTheMissionRunsThenItHoldsEachVehicleUntilThatVehicleHasLanded) {
   MissionHarness harness;
   EXPECT_TRUE(harness.mission->holdsVehicle("sprayer"));

@@ -105,6 +105,7 @@ behaviors::MissionPolicy readMissionPolicy(ParameterReader reader) {
       {"detect_standoff_m", &behaviors::MissionPolicy::detect_standoff_m, "m", false, "camera distance while searching"},
       {"clear_distance_m", &behaviors::MissionPolicy::clear_distance_m, "m", true, "how far the sprayer backs off when done"},
       {"return_altitude_m", &behaviors::MissionPolicy::return_altitude_m, "m", true, "home hover height above the take-off spot"},
+      {"min_altitude_m", &behaviors::MissionPolicy::min_altitude_m, "m", true, "lowest height above the ground the sprayer's clear point may have"},
       {"search_timeout_s", &behaviors::MissionPolicy::search_timeout_s, "s", false, "blob search deadline"},
       {"lock_timeout_s", &behaviors::MissionPolicy::lock_timeout_s, "s", false, "deadline for the detection to lock"},
       {"lock_tolerance_m", &behaviors::MissionPolicy::lock_tolerance_m, "m", false, "how close the lock's detections must agree"},

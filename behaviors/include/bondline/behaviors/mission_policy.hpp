@@ -33,6 +33,10 @@ struct MissionPolicy {
   double detect_standoff_m = 2.0;
   double clear_distance_m = 3.0;   // the sprayer backs off this far along the normal when done
   double return_altitude_m = 3.0;  // home hover: this far above the take-off spot
+  // Lowest height above the ground (z = 0) the sprayer's clear point may have:
+  // under a low face looking down, backing off along the normal would fly it
+  // into the ground, so it stops this high (or at its spray standoff, if lower).
+  double min_altitude_m = 1.0;
 
   // Detection: a locked detection counts when it lies within max_blob_offset_m of
   // the site target and its normal within max_blob_normal_error_rad of the site's;

@@ -36,7 +36,7 @@
 //   spray/spraying  S: spray(target, n, spray_duration_s). The worklife counts
 //                   from the first time this goal is sent (the oldest resin
 //                   cannot be older), and must be met by the contact start.
-//   spray/clear     S: go_to(spray standoff + n * clear_distance_m). When it
+//   spray/clear     S: go_to(spray standoff + n * clear_distance_m, no lower than min_altitude_m). When it
 //                   arrives the sprayer is released: go_to(home hover), then
 //                   land; that runs on while the manipulator works.
 //   detect/transit  M: take_off (if not armed), then go_to(target + n * detect_standoff_m).
