@@ -8,7 +8,11 @@
 namespace bondline::sim {
 namespace {
 
-constexpr double kFaceProbeBack = 0.03;   // m behind the contact face the probe ray starts (outside the wall)
+// m behind the contact face the probe ray starts: outside the wall even when
+// the face is pressed into a soft surface (10 N on 150 N/m sinks it 7 cm; the
+// agent's press stops 0.25 m past its contact point). A ray that starts inside
+// the wall finds no face, and the truth called such a cure out of contact.
+constexpr double kFaceProbeBack = 0.3;
 constexpr double kFaceProbeReach = 0.01;  // m past the face: how far the face may sit from the surface
 // The overlap is sampled on a grid of half a paint cell (1 mm); a patch whose
 // every point lies within this distance of where it was when last sampled

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bondline/runner/envelope_study.hpp"
+#include "bondline/runner/scenario_run.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
 #include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
@@ -204,6 +205,29 @@ TEST(EnvelopeParameters, GivenBadRangesThenEachIsNamed) {
   EXPECT_NE(all.find("force-n"), std::string::npos) << all;
   EXPECT_NE(all.find("trials"), std::string::npos) << all;
   EXPECT_TRUE(envelopeStudyIssues(EnvelopeStudyParameters{}).empty());
+}
+
+// A soft face (150 N/m) under 10 N takes the sensor 7 cm deep; the truth must
+// still see the sensor on its resin. (Found by the study: its probe ray began
+// inside the wall and the cure counted as out of contact, 7 of 200 trials.)
+TEST(EnvelopeScenario, GivenASoftWallPressedDeepThenTheTruthSeesTheSensorInContactAndTheBondForms) {
+  EnvelopeStudyParameters parameters;
+  parameters.cure_s = 20.0;
+  EnvelopeTrial trial;
+  trial.seed = 17;
+  trial.face_angle_deg = 0.0;
+  trial.stiffness_n_per_m = 150.0;
+  trial.damping_n_s_per_m = 500.0;
+  trial.payload_kg = 0.05;
+  trial.force_n = 10.0;
+  const ScenarioParameters scenario = loadScenarioText(trialScenarioYaml(trial, parameters), "soft wall");
+  const RunReport report = runScenario(scenario, RunOptions{});
+  ASSERT_EQ(report.missions.size(), 1u);
+  const MissionRunReport& mission = report.missions.front();
+  EXPECT_EQ(mission.outcome, "completed") << mission.reason;
+  EXPECT_EQ(mission.bond, "formed") << mission.bond_reason;
+  // Into the wall (positive): 43 mm measured, with 10 mm of margin.
+  EXPECT_NEAR(mission.placement_depth_m, 0.043, 0.010);
 }
 
 TEST(SweepCommand, GivenABadRangeFlagThenItIsNamedAndNothingRuns) {
