@@ -15,6 +15,7 @@ add_library(bondline_agents
   src/flight/straight_segment.cpp
   src/contact/contact_controller.cpp
   src/contact/force_controlled_motion.cpp
+  src/contact/reachable_force.cpp
   src/contact/surface_stiffness_estimator.cpp
   src/planning/model_in_the_loop.cpp
   src/compute_worker.cpp

@@ -42,6 +42,7 @@ bondline_test(agents_tests
           agents/control/force_measurement_chain_test.cpp agents/control/impedance_filter_test.cpp
           agents/control/stiffness_adaptation_test.cpp
           agents/contact/contact_controller_test.cpp agents/contact/surface_stiffness_estimator_test.cpp
+          agents/contact/reachable_force_test.cpp
           agents/flight/straight_segment_test.cpp
   LIBRARIES bondline_agents)
 # agents/planning

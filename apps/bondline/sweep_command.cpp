@@ -117,9 +117,10 @@ int SweepCommand::State::run() {
   options.write_plots = !no_plots;
   const runner::EnvelopeStudyReport report = runner::runEnvelopeStudy(parameters, options);
   const runner::EnvelopeSummary& s = report.summary;
-  std::printf("envelope study: %d trials in %.0f s, %d mounted (%.1f %%), verdict against truth: %d false successes, "
-              "%d missed\n",
-              s.trials, report.wall_time_s, s.mounted, 100.0 * s.success_rate, s.false_successes, s.missed_successes);
+  std::printf("envelope study: %d trials in %.0f s, %d refused (force not reachable), %d mounted (%.1f %% of %d "
+              "accepted), verdict against truth: %d false successes, %d missed\n",
+              s.trials, report.wall_time_s, s.refused, s.mounted, 100.0 * s.success_rate, s.accepted,
+              s.false_successes, s.missed_successes);
   std::printf("  mounted: placement median %.2f mm, max %.2f mm; orientation min %.6f; cure force error mean %.2f %%, "
               "max %.2f %%; largest impact %.1f N; real-time factor median %.0fx\n",
               1e3 * s.placement_median_m, 1e3 * s.placement_max_m, s.orientation_min, s.force_error_mean_abs_pct,

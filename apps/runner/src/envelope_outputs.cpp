@@ -64,7 +64,8 @@ void writeTrialTable(const std::string& directory, const EnvelopeStudyReport& re
   csv.precision(9);
   csv << "trial,seed,face_angle_deg,stiffness_n_per_m,damping_n_s_per_m,payload_kg,wind_m_per_s,wind_direction_rad,"
          "gust_m_per_s,force_n,target_along_m,target_across_m,outcome,bond,mounted,verdict_agrees,placement_error_m,"
-         "orientation_dot,force_error_pct,force_mean_n,contact_lost,max_impact_n,real_time_factor,reason\n";
+         "orientation_dot,force_error_pct,force_mean_n,contact_lost,max_impact_n,real_time_factor,reachable_force_n,"
+         "reach_limit,reason\n";
   for (std::size_t k = 0; k < report.trials.size(); ++k) {
     const EnvelopeTrial& t = report.trials[k];
     const EnvelopeTrialResult& r = report.results[k];
@@ -75,7 +76,7 @@ void writeTrialTable(const std::string& directory, const EnvelopeStudyReport& re
         << (r.mounted() ? 1 : 0) << ',' << (r.falseSuccess() || r.missedSuccess() ? 0 : 1) << ','
         << r.placement_error_m << ',' << r.orientation_dot << ',' << r.force_error_pct << ',' << r.force_mean_n
         << ',' << r.contact_lost_count << ',' << r.max_impact_n << ',' << r.real_time_factor << ','
-        << csvCell(r.reason) << '\n';
+        << r.reachable_force_n << ',' << csvCell(r.reach_limit) << ',' << csvCell(r.reason) << '\n';
   }
 }
 
@@ -168,10 +169,12 @@ void writeIndex(const std::string& directory, const EnvelopeStudyParameters& par
       "margin:2em}table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 8px;text-align:right}"
       "img{max-width:100%}</style></head><body><h1>Envelope study</h1>\n";
   std::snprintf(line, sizeof line,
-                "<p>%d trials, seed %llu, %.0f s of cure each, %.0f s of wall time. <b>%d mounted (%.1f %%)</b>; the "
+                "<p>%d trials, seed %llu, %.0f s of cure each, %.0f s of wall time; %d refused before flying (force "
+                "above what the face allows), %d accepted. <b>%d mounted (%.1f %% of the accepted)</b>; the "
                 "mission's verdict contradicted the truth %d times (%d false successes).</p>\n",
                 s.trials, static_cast<unsigned long long>(parameters.seed), parameters.cure_s, report.wall_time_s,
-                s.mounted, 100.0 * s.success_rate, s.false_successes + s.missed_successes, s.false_successes);
+                s.refused, s.accepted, s.mounted, 100.0 * s.success_rate, s.false_successes + s.missed_successes,
+                s.false_successes);
   html += line;
   std::snprintf(line, sizeof line,
                 "<p>Mounted trials: placement median %.2f mm, max %.2f mm; orientation at least %.6f; cure force "
@@ -227,6 +230,8 @@ std::string envelopeSummaryJson(const EnvelopeStudyParameters& parameters, const
         {"gust_standard_deviation_m_per_s", range(parameters.gust_standard_deviation_m_per_s)},
         {"force_n", range(parameters.force_n)},
         {"target_offset_m", parameters.target_offset_m}}},
+      {"refused", s.refused},
+      {"accepted", s.accepted},
       {"mounted", s.mounted},
       {"success_rate", s.success_rate},
       {"false_successes", s.false_successes},

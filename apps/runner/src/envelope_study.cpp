@@ -19,7 +19,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bondline/agents/contact/reachable_force.hpp"
 #include "bondline/runner/envelope_study.hpp"
+#include "bondline/core/config_error.hpp"
+#include "bondline/scenario/scenario_parameters.hpp"
 #include "envelope_outputs.hpp"
 
 extern char** environ;
@@ -111,6 +114,31 @@ EnvelopeTrialResult finishedTrial(const fs::path& directory, int wait_status, bo
   return parseTrialReport(readFile(directory / "report.json"));
 }
 
+// What the static balance allows on the trial's face, for the tables: the
+// same check `bondline run` refuses a mission with.
+void noteReach(const EnvelopeTrial& trial, const EnvelopeStudyParameters& parameters, EnvelopeTrialResult& result) {
+  // The trial's world and vehicles at the lowest force: a force above the
+  // reachable one would be refused by the loader, which is what is asked.
+  EnvelopeTrial gentle = trial;
+  gentle.force_n = parameters.force_n.low;
+  ScenarioParameters scenario;
+  try {
+    scenario = loadScenarioText(trialScenarioYaml(gentle, parameters), "trial");
+  } catch (const ConfigError&) {
+    result.reach_limit = "not reachable at the lowest force";
+    return;
+  }
+  for (const VehicleSetup& setup : scenario.vehicles) {
+    if (!setup.vehicle.arm) continue;
+    const contact::ReachableForce reach = contact::reachablePressingForce(
+        setup.vehicle, setup.controller, scenario.world.gravity, trial.face_angle_deg * M_PI / 180.0,
+        scenario.world.wind);
+    result.reachable_force_n = reach.max_force_n;
+    result.reach_limit = reach.limit;
+    return;
+  }
+}
+
 std::string minutesSeconds(double seconds) {
   char text[32];
   const int whole = static_cast<int>(std::lround(std::max(0.0, seconds)));
@@ -147,7 +175,8 @@ EnvelopeStudyReport runEnvelopeStudy(const EnvelopeStudyParameters& parameters, 
   for (const EnvelopeTrial& trial : report.trials) {
     const fs::path directory = root / "trials" / trialDirectoryName(trial.index);
     fs::create_directories(directory);
-    std::ofstream(directory / "scenario.yaml") << trialScenarioYaml(trial, parameters);
+    const std::string yaml = trialScenarioYaml(trial, parameters);
+    std::ofstream(directory / "scenario.yaml") << yaml;
   }
 
   const int jobs = parameters.jobs > 0 ? parameters.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -172,6 +201,7 @@ EnvelopeStudyReport runEnvelopeStudy(const EnvelopeStudyParameters& parameters, 
       const fs::path directory = root / "trials" / trialDirectoryName(found->index);
       EnvelopeTrialResult& result = report.results[static_cast<std::size_t>(found->index)];
       result = finishedTrial(directory, status, found->killed);
+      noteReach(report.trials[static_cast<std::size_t>(found->index)], parameters, result);
       if (result.mounted()) ++mounted;
       ++done;
       running.erase(found);

@@ -272,6 +272,7 @@ EnvelopeSummary summarizeEnvelope(const std::vector<EnvelopeTrialResult>& result
   for (const EnvelopeTrialResult& result : results) {
     if (result.falseSuccess()) ++summary.false_successes;
     if (result.missedSuccess()) ++summary.missed_successes;
+    if (result.outcome == "refused") ++summary.refused;
     if (result.real_time_factor > 0.0) rates.push_back(result.real_time_factor);
     summary.max_impact_n = std::max(summary.max_impact_n, result.max_impact_n);
     if (!result.mounted()) continue;
@@ -283,7 +284,8 @@ EnvelopeSummary summarizeEnvelope(const std::vector<EnvelopeTrialResult>& result
     summary.force_error_max_abs_pct = std::max(summary.force_error_max_abs_pct, std::abs(result.force_error_pct));
   }
   if (summary.mounted == 0) summary.orientation_min = 0.0;
-  summary.success_rate = summary.trials > 0 ? static_cast<double>(summary.mounted) / summary.trials : 0.0;
+  summary.accepted = summary.trials - summary.refused;
+  summary.success_rate = summary.accepted > 0 ? static_cast<double>(summary.mounted) / summary.accepted : 0.0;
   summary.placement_median_m = median(placements);
   summary.force_error_mean_abs_pct = summary.mounted > 0 ? force_error_sum / summary.mounted : 0.0;
   summary.real_time_factor_median = median(rates);

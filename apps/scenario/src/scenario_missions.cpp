@@ -4,12 +4,12 @@
 #include <limits>
 #include <sstream>
 
+#include "bondline/agents/contact/reachable_force.hpp"
 #include "bondline/core/parameter_loaders.hpp"
 #include "bondline/core/text_rules.hpp"
 #include "scenario_missions_loader.hpp"
 
 namespace bondline::loaders {
-namespace {
 
 const VehicleSetup* vehicleById(const std::vector<VehicleSetup>& vehicles, const std::string& id) {
   for (const VehicleSetup& setup : vehicles) {
@@ -17,6 +17,8 @@ const VehicleSetup* vehicleById(const std::vector<VehicleSetup>& vehicles, const
   }
   return nullptr;
 }
+
+namespace {
 
 void checkRole(ParameterReader& reader, const std::string& field, const std::string& id, VehicleType type,
                const std::vector<VehicleSetup>& vehicles) {
@@ -214,7 +216,9 @@ std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vec
     const MissionReading reading = readMission(reader, options);
     scheduled.mission = reading.spec;
     if (reading.issues.empty()) {
-      for (FieldIssue& issue : bondline::missionWorldIssues(scheduled.mission, world)) reader.fail(issue.field, std::move(issue.reason));
+      for (FieldIssue& issue : bondline::missionWorldIssues(scheduled.mission, world, vehicles)) {
+        reader.fail(issue.field, std::move(issue.reason));
+      }
     }
     root.errors().add(issues);
     if (!reader.failed("sprayer")) {
@@ -235,6 +239,39 @@ namespace bondline {
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world) {
   std::vector<FieldIssue> issues = loaders::surfaceIssues("target", "normal", mission.target, mission.normal, world.bridge);
   for (FieldIssue& issue : loaders::resinIssues(mission, world.bond)) issues.push_back(std::move(issue));
+  return issues;
+}
+
+std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const WorldParameters& world,
+                                            const VehicleSetup& manipulator) {
+  if (!manipulator.vehicle.arm || !(mission.normal.norm() > 0.0)) return std::nullopt;
+  // The outward normal's angle below the horizontal.
+  const double face_angle = std::asin(std::clamp(-mission.normal.normalized().z(), -1.0, 1.0));
+  const contact::ReachableForce reach = contact::reachablePressingForce(
+      manipulator.vehicle, manipulator.controller, world.gravity, face_angle, world.wind);
+  if (mission.force_n <= reach.max_force_n) return std::nullopt;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "%.1f N is more than manipulator '%s' can hold on this face: at most %.1f N (limited by %s; face "
+                "normal %.0f deg below the horizontal, wind %.1f m/s with %.1f m/s gusts)",
+                mission.force_n, manipulator.vehicle.id.c_str(), reach.max_force_n, reach.limit.c_str(),
+                std::abs(face_angle) < 1e-9 ? 0.0 : face_angle * 180.0 / M_PI, world.wind.steady.head<2>().norm(),
+                world.wind.gust_standard_deviation);
+  return FieldIssue{"force_n", text};
+}
+
+std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world,
+                                           const std::vector<VehicleSetup>& vehicles) {
+  std::vector<FieldIssue> issues = missionWorldIssues(mission, world);
+  const bool force_refused = std::any_of(issues.begin(), issues.end(),
+                                         [](const FieldIssue& issue) { return issue.field == "force_n"; });
+  if (!force_refused) {
+    if (const VehicleSetup* manipulator = loaders::vehicleById(vehicles, mission.manipulator_id)) {
+      if (std::optional<FieldIssue> issue = missionReachIssue(mission, world, *manipulator)) {
+        issues.push_back(std::move(*issue));
+      }
+    }
+  }
   return issues;
 }
 

@@ -13,6 +13,9 @@ namespace bondline::loaders {
 // against the scenario's.
 // Each mission is also checked against the world: its target on a face, its
 // normal the face's, its force, cure and worklife within the resin's.
+// The scenario's vehicle with this id, or null.
+const VehicleSetup* vehicleById(const std::vector<VehicleSetup>& vehicles, const std::string& id);
+
 std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles,
                                           const WorldParameters& world);
 // The `sites` list, checked against the bridge elements of the world.

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "bondline/agents/contact/reachable_force.hpp"
+#include "bondline/core/config_error.hpp"
 #include "bondline/runner/envelope_study.hpp"
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
@@ -104,8 +106,29 @@ TEST(EnvelopeScenario, GivenRandomTrialsWhenTheirScenariosLoadThenTheMissionTarg
   trials.push_back(edge);
   edge.face_angle_deg = 90.0;
   trials.push_back(edge);
+  int refused = 0;
   for (const EnvelopeTrial& trial : trials) {
     const std::string yaml = trialScenarioYaml(trial, parameters);
+    // What the manipulator can hold there: the loader refuses more, naming force_n.
+    EnvelopeTrial gentle = trial;
+    gentle.force_n = 1.0;
+    const ScenarioParameters world = loadScenarioText(trialScenarioYaml(gentle, parameters), "gentle");
+    const VehicleSetup& manipulator = world.vehicles.front().vehicle.arm ? world.vehicles.front() : world.vehicles.back();
+    const contact::ReachableForce reach = contact::reachablePressingForce(
+        manipulator.vehicle, manipulator.controller, world.world.gravity, trial.face_angle_deg * M_PI / 180.0,
+        world.world.wind);
+    if (trial.force_n > reach.max_force_n) {
+      ++refused;
+      try {
+        (void)loadScenarioText(yaml, "trial");
+        ADD_FAILURE() << "a force of " << trial.force_n << " N above the reachable " << reach.max_force_n
+                      << " N was accepted";
+      } catch (const ConfigError& error) {
+        EXPECT_NE(std::string(error.what()).find("force_n"), std::string::npos) << error.what();
+        EXPECT_NE(std::string(error.what()).find("can hold"), std::string::npos) << error.what();
+      }
+      continue;
+    }
     const ScenarioParameters scenario = loadScenarioText(yaml, "trial " + std::to_string(trial.index));
     ASSERT_EQ(scenario.missions.size(), 1u);
     const MissionSpec& mission = scenario.missions.front().mission;
@@ -121,6 +144,9 @@ TEST(EnvelopeScenario, GivenRandomTrialsWhenTheirScenariosLoadThenTheMissionTarg
       EXPECT_NEAR(mission.normal[axis], face.outward_normal[axis], 1e-6);
     }
   }
+  // Forces of 1-20 N over the whole envelope: some are out of reach, most are not.
+  EXPECT_GT(refused, 0);
+  EXPECT_LT(refused, static_cast<int>(trials.size()) / 2);
 }
 
 TEST(EnvelopeReport, GivenAChildsRunReportThenTheMissionsVerdictAndTheTruthAreReadBack) {
@@ -157,13 +183,15 @@ TEST(EnvelopeSummary, GivenMixedTrialsThenOnlyMountedOnesAreScoredAndContradicti
       result("completed", "formed", 0.002, 1.0), result("completed", "formed", 0.004, -3.0),
       result("completed", "formed", 0.010, 0.5), result("completed", "failed", 0.300, 0.0),  // false success
       result("failed", "formed", 0.001, 0.0),                                                 // missed
-      result("failed", "none", 0.0, 0.0)};
+      result("failed", "none", 0.0, 0.0), result("refused", "", 0.0, 0.0)};
   const EnvelopeSummary summary = summarizeEnvelope(results);
-  EXPECT_EQ(summary.trials, 6);
+  EXPECT_EQ(summary.trials, 7);
+  EXPECT_EQ(summary.refused, 1);
+  EXPECT_EQ(summary.accepted, 6);
   EXPECT_EQ(summary.mounted, 3);
   EXPECT_EQ(summary.false_successes, 1);
   EXPECT_EQ(summary.missed_successes, 1);
-  EXPECT_DOUBLE_EQ(summary.success_rate, 0.5);
+  EXPECT_DOUBLE_EQ(summary.success_rate, 0.5);  // of the accepted
   EXPECT_DOUBLE_EQ(summary.placement_median_m, 0.004);
   EXPECT_DOUBLE_EQ(summary.placement_max_m, 0.010);
   EXPECT_DOUBLE_EQ(summary.force_error_mean_abs_pct, 1.5);

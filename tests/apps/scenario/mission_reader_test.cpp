@@ -170,6 +170,21 @@ TEST(MissionReader, GivenAScenarioMissionOffTheFaceOrBeyondTheResinThenTheFieldI
     mission[given.key] = given.value;
     EXPECT_EQ(texts(readAsYaml(mission).issues), std::vector<std::string>{given.issue});
   }
+  // Inside the resin's window but beyond what the manipulator can hold on a
+  // wall (agents/contact/reachable_force.hpp: here the tilt binds, at
+  // m g tan(0.85 max_tilt) = 12.9 N for the 2.34 kg vehicle in still air).
+  json strong = validMission();
+  strong["force_n"] = 20.0;
+  const std::vector<std::string> refused = texts(readAsYaml(strong).issues);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused.front().rfind("force_n: 20.0 N is more than manipulator 'manipulator' can hold on this face: at "
+                                  "most 12.9 N (limited by tilt",
+                                  0),
+            0u)
+      << refused.front();
+  json reachable = validMission();
+  reachable["force_n"] = 12.0;
+  EXPECT_TRUE(readAsYaml(reachable).issues.empty());
   // Within the tolerances: 1.5 cm off the face, 4 degrees off its normal.
   json near = validMission();
   near["target"] = {5.985, 0.0, 3.0};

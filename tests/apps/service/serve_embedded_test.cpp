@@ -195,6 +195,7 @@ TEST_F(ServeEmbeddedTest, GivenRequestsThatDoNotFitTheWorldThenEachIs400NamingTh
            {with("site", {{"point", {6.0, 0.0, 3.0}}, {"normal", {-0.984808, 0.173648, 0.0}}}), "site.normal",
             "10.0 deg off the normal of the face it is on"},
            {with("force_n", 30.0), "force_n", "outside the resin's curing window [1, 25] N"},
+           {with("force_n", 20.0), "force_n", "more than manipulator 'manipulator' can hold on this face: at most"},
            {with("cure_s", 2.0), "cure_s", "shorter than the resin needs under force, 5 s"},
            {with("worklife_s", 900.0), "worklife_s", "longer than the resin's worklife, 600 s"},
        }) {

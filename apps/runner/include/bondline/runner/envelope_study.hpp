@@ -92,6 +92,10 @@ struct EnvelopeTrialResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
+  // What the static balance (agents/contact/reachable_force.hpp) says the
+  // manipulator can hold on this trial's face in its wind, and what binds.
+  double reachable_force_n = 0.0;
+  std::string reach_limit;
 
   // Mounted: the mission says completed and the truth has a formed bond.
   bool mounted() const { return outcome == "completed" && bond == "formed"; }
@@ -106,10 +110,12 @@ EnvelopeTrialResult parseTrialReport(const std::string& report_json);
 // The study's figures against issue 14's goals.
 struct EnvelopeSummary {
   int trials = 0;
+  int refused = 0;   // refused before flying (e.g. a force above what is reachable)
+  int accepted = 0;  // trials - refused
   int mounted = 0;
   int false_successes = 0;
   int missed_successes = 0;
-  double success_rate = 0.0;
+  double success_rate = 0.0;  // mounted / accepted
   // Over the mounted trials:
   double placement_median_m = 0.0;
   double placement_max_m = 0.0;

@@ -100,6 +100,14 @@ ScenarioParameters loadScenarioFile(const std::string& path);
 // within the resin's (world.bond). Fields as in the mission's JSON form
 // ("target", "normal", "force_n", "cure_s", "worklife_s"); empty when it fits.
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world);
+// The same, and the force against what the mission's manipulator can hold on
+// that face in the world's wind (agents/contact/reachable_force.hpp): a force
+// above it is refused on "force_n", naming the maximum and what binds.
+std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world,
+                                           const std::vector<VehicleSetup>& vehicles);
+// The reach check alone, for one manipulator; empty when the force fits.
+std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const WorldParameters& world,
+                                            const VehicleSetup& manipulator);
 
 // Declarations of every key with unit, default and range.
 std::vector<SchemaEntry> scenarioSchema();
