@@ -186,7 +186,8 @@ json toJson(const MissionResults& results) {
           {"worklife_deadline_s", optionalToJson(results.worklife_deadline_s)},
           {"blob_position", optionalToJson(results.blob_position)},
           {"blob_normal", optionalToJson(results.blob_normal)},
-          {"contact_start_s", optionalToJson(results.contact_start_s)}};
+          {"contact_start_s", optionalToJson(results.contact_start_s)},
+          {"retries", results.retries}};
 }
 
 json toJson(const MissionContext& context) {
@@ -268,6 +269,16 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
     result_fields.optionalVector3("blob_position", parsed.results.blob_position);
     result_fields.optionalVector3("blob_normal", parsed.results.blob_normal);
     result_fields.optionalNumber("contact_start_s", parsed.results.contact_start_s);
+    // Absent in snapshots journaled before retries existed.
+    if (const json* retries = result_fields.array("retries", false)) {
+      for (const json& retry : *retries) {
+        if (!retry.is_string()) {
+          result_fields.error("retries", "must be strings");
+          break;
+        }
+        parsed.results.retries.push_back(retry.get<std::string>());
+      }
+    }
     result_fields.rejectUnknown();
   }
   if (const json* warnings = fields.array("warnings")) {

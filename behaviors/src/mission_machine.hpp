@@ -98,6 +98,7 @@ class MissionMachine {
   bool stepStatusIs(const Event& event, SkillState state) const;
   MissionStatePath lastStepPath() const;
   std::string stepFailureReason(const Event& event) const;
+  std::string stepFailureReason(const Event& event, const MissionStatePath& step) const;
   PreflightVerdict preflightVerdict() const;
   bool usableDetection(const Event& event) const;
   void addLockSample(const DetectionMessage& detection);
@@ -106,6 +107,9 @@ class MissionMachine {
   void restartCureDeadline();
   void startRecoverDeadline();
   void beginRecovery();
+  // A failed approach or contact that may be tried again from the detect standoff.
+  bool retryable(const Event& event) const;
+  void beginRetry(const Event& event);
   void endRecovery();
   void updateContactDebounce();
   bool tooManyRecoveries() const { return context_.cure.contact_lost_count + 1 > policy_.max_recoveries; }

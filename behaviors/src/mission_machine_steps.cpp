@@ -210,9 +210,13 @@ MissionStatePath MissionMachine::lastStepPath() const {
 }
 
 std::string MissionMachine::stepFailureReason(const Event& event) const {
+  return stepFailureReason(event, lastStepPath());
+}
+
+std::string MissionMachine::stepFailureReason(const Event& event, const MissionStatePath& step) const {
   const auto* status = event.payloadAs<SkillStatus>();
   const char* what = status->state == SkillState::failed ? " failed" : " was cancelled by its agent";
-  return lastStepPath().text() + ": " + skillKindName(status->kind) + " on " + status->vehicle_id + what +
+  return step.text() + ": " + skillKindName(status->kind) + " on " + status->vehicle_id + what +
          (status->reason.empty() ? std::string() : ": " + status->reason);
 }
 
@@ -322,6 +326,23 @@ void MissionMachine::startRecoverDeadline() {
   const double lost_at = context_.contact_lost_at_s.value_or(engine_.now());
   const double budget = policy_.max_out_of_contact_s - context_.cure.out_of_contact_s;
   engine_.startTimer(kRecoverDeadline, lost_at + budget, recover_);
+}
+
+bool MissionMachine::retryable(const Event& event) const {
+  if (!stepStatusIs(event, SkillState::failed)) return false;
+  if (static_cast<int>(context_.results.retries.size()) >= policy_.contact_retries) return false;
+  const SkillFailure failure = event.payloadAs<SkillStatus>()->failure;
+  return failure == SkillFailure::no_contact || failure == SkillFailure::planning ||
+         failure == SkillFailure::not_settled;
+}
+
+void MissionMachine::beginRetry(const Event& event) {
+  // Mid-transition the step left is known by the skill that failed in it.
+  const bool approach = event.payloadAs<SkillStatus>()->kind == SkillKind::approach;
+  context_.results.retries.push_back(stepFailureReason(event, pathOf(approach ? approach_ : contact_)));
+  context_.lock_samples.clear();
+  context_.results.blob_position.reset();
+  context_.results.blob_normal.reset();
 }
 
 void MissionMachine::beginRecovery() {

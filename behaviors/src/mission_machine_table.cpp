@@ -218,6 +218,11 @@ void MissionMachine::buildTable() {
       [this](const Event&) { markContactStart(); });
   m.addTransition(contact_, kSkillStatusEvent, TransitionTarget::to(cure_), succeeded,
                   [this](const Event&) { markContactStart(); });
+  // Back off, find the blob again, try again (bounded; the worklife still runs).
+  for (const StateId step : {approach_, contact_}) {
+    m.addTransition(step, kSkillStatusEvent, TransitionTarget::to(detect_),
+                    [this](const Event& e) { return retryable(e); }, [this](const Event& e) { beginRetry(e); });
+  }
   addCureTransitions();
   m.addTransition(detach_, kSkillStatusEvent, TransitionTarget::to(completed_), succeeded);
 }

@@ -65,6 +65,7 @@ std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy) {
   }
   if (policy.lock_detections < 1) errors.push_back({"lock_detections", "must be >= 1"});
   if (policy.max_recoveries < 0) errors.push_back({"max_recoveries", "must be >= 0"});
+  if (policy.contact_retries < 0) errors.push_back({"contact_retries", "must be >= 0"});
   return errors;
 }
 
@@ -103,6 +104,7 @@ void visitPolicy(MissionPolicy& policy, Visitor&& visit) {
   visit("cure_margin_s", policy.cure_margin_s);
   visit("contact_debounce_s", policy.contact_debounce_s);
   visit("max_recoveries", policy.max_recoveries);
+  visit("contact_retries", policy.contact_retries);
   visit("max_out_of_contact_s", policy.max_out_of_contact_s);
 }
 

@@ -136,8 +136,12 @@ void ScriptedFleet::execute(SensorMountMission& mission, FakeVehicle& vehicle, d
     default:
       break;
   }
+  const auto transient = transient_failures.find(goal.kind);
   const auto failure = failures.find(goal.kind);
-  if (failure != failures.end()) {
+  if (transient != transient_failures.end() && transient->second.times > 0) {
+    --transient->second.times;
+    report(mission, vehicle, SkillState::failed, now, 0.0, transient->second.failure, transient->second.reason);
+  } else if (failure != failures.end()) {
     report(mission, vehicle, SkillState::failed, now, 0.0, SkillFailure::not_settled, failure->second);
   } else {
     report(mission, vehicle, SkillState::succeeded, now);

@@ -65,6 +65,13 @@ class ScriptedFleet {
 
   std::map<SkillKind, double> durations;      // spray and hold use the goal's duration
   std::map<SkillKind, std::string> failures;  // the skill fails at its end with this reason
+  // The skill fails at its end this many times with this failure, then works.
+  struct TransientFailure {
+    SkillFailure failure = SkillFailure::no_contact;
+    std::string reason;
+    int times = 1;
+  };
+  std::map<SkillKind, TransientFailure> transient_failures;
   std::set<SkillKind> stuck;                  // the skill runs forever
   bool detections = true;
   double detection_delay_s = 3.0;  // after a survey starts

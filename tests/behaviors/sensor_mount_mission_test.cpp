@@ -191,6 +191,43 @@ TEST(SensorMountMissionTest, GivenASkillFailureThenTheMissionFailsWithTheAgentsR
   EXPECT_EQ(harness.mission->reason(), "approach: approach on manipulator failed: planner: no feasible trajectory");
 }
 
+// Issue 14, item 3: no contact where the blob was is not the end. The
+// manipulator backs off to the detect standoff, locks the blob again,
+// re-plans and presses again, contact_retries times (2) while the worklife
+// lasts; each retry's reason is in the results.
+TEST(SensorMountMissionTest, GivenNoContactWhereTheBlobWasThenTheManipulatorReDetectsAndTriesAgain) {
+  MissionHarness harness;
+  harness.fleet.transient_failures[SkillKind::contact] = {SkillFailure::no_contact,
+                                                          "no contact within 0.15 m of the standoff", 2};
+  ASSERT_TRUE(harness.runToEnd(600.0));
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
+  const MissionReport report = harness.mission->report();
+  ASSERT_EQ(report.results.retries.size(), 2u);
+  EXPECT_EQ(report.results.retries[0], "contact: contact on manipulator failed: no contact within 0.15 m of the standoff");
+  int surveys = 0, contacts = 0;
+  for (const SkillGoal& goal : harness.dispatcher.goals) {
+    if (goal.vehicle_id != "manipulator" || goal.cancel) continue;
+    surveys += goal.kind == SkillKind::survey;
+    contacts += goal.kind == SkillKind::contact;
+  }
+  EXPECT_EQ(contacts, 3);
+  EXPECT_GE(surveys, 3) << "the blob is found again before each retry";
+  int detect_phases = 0;
+  for (const PhaseRecord& phase : report.phases) detect_phases += phase.phase == MissionPhase::detect;
+  EXPECT_EQ(detect_phases, 3);
+}
+
+TEST(SensorMountMissionTest, GivenContactFailingMoreOftenThanTheRetriesThenTheMissionFailsWithTheLastReason) {
+  MissionPolicy policy = testing::testPolicy();
+  policy.contact_retries = 1;
+  MissionHarness harness(testing::testSpec(), policy);
+  harness.fleet.transient_failures[SkillKind::contact] = {SkillFailure::no_contact, "pressed 0.25 m past the contact point", 5};
+  ASSERT_TRUE(harness.runToEnd(600.0));
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_EQ(harness.mission->reason(), "contact: contact on manipulator failed: pressed 0.25 m past the contact point");
+  EXPECT_EQ(harness.mission->report().results.retries.size(), 1u);
+}
+
 TEST(SensorMountMissionTest, GivenASkillThatNeverFinishesThenItsDeadlineFailsTheMission) {
   MissionHarness harness;
   harness.fleet.stuck.insert(SkillKind::go_to);

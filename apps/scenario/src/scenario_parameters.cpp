@@ -127,6 +127,7 @@ behaviors::MissionPolicy readMissionPolicy(ParameterReader reader) {
   }
   p.lock_detections = reader.integer("lock_detections", NumberRule{"", static_cast<double>(d.lock_detections), {}, 1.0, 100.0, {}, "detections that must agree for the lock"});
   p.max_recoveries = reader.integer("max_recoveries", NumberRule{"", static_cast<double>(d.max_recoveries), {}, 0.0, 100.0, {}, "re-presses the cure may try after contact is lost"});
+  p.contact_retries = reader.integer("contact_retries", NumberRule{"", static_cast<double>(d.contact_retries), {}, 0.0, 10.0, {}, "times a failed approach or contact backs off, re-detects and tries again"});
   for (const FieldIssue& issue : behaviors::validateMissionPolicy(p)) reader.fail(issue.field, issue.reason);
   return p;
 }

@@ -60,6 +60,11 @@ struct MissionPolicy {
   double cure_margin_s = 30.0;      // deadline = cure start + cure_s + margin + time out of contact
   double contact_debounce_s = 0.5;  // in_contact false this long during the hold = contact lost
   int max_recoveries = 3;
+  // An approach that could not be planned or flown, or a contact that found no
+  // surface where the blob was (or pressed its whole depth limit without the
+  // force): the manipulator backs off to the detect standoff, finds the blob
+  // again and tries once more, this many times, while the resin's worklife lasts.
+  int contact_retries = 2;
   double max_out_of_contact_s = 30.0;  // in total over the cure
 };
 

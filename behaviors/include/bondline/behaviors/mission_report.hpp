@@ -56,6 +56,8 @@ struct MissionResults {
   std::optional<Vector3> blob_position;
   std::optional<Vector3> blob_normal;
   std::optional<double> contact_start_s;
+  // Why each retry of the approach and contact was made (mission_policy.contact_retries).
+  std::vector<std::string> retries;
 };
 
 // Where a vehicle is in its own duty: in_mission (working for this mission),

@@ -49,6 +49,12 @@
 //   contact         M: contact(blob, blob normal, force_n). Contact begins at the
 //                   first manipulator state with in_contact (or the skill's
 //                   success): that stops the worklife deadline.
+//                   An approach that fails (planning, not settled) or a contact
+//                   that finds no surface (no_contact: nothing within its
+//                   overshoot, or the press at its depth limit short of the
+//                   force) goes back to detect (transit to the detect standoff,
+//                   search, lock) and tries again, up to contact_retries times;
+//                   each retry's reason is kept in results.retries.
 //   cure/hold       M: hold(force_n, duration = cure time still to go). The agent
 //                   times the hold; the machine supervises with a deadline
 //                   (cure start + cure_s + cure_margin_s + time out of contact).
