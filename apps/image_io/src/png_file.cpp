@@ -126,6 +126,39 @@ Status<ImageIoCode> writeFailure(const std::string& path, ImageIoCode code, cons
   return fileFailure(code, path, problem);
 }
 
+PngInfo infoOf(const PngImage& image) { return PngInfo{image.width, image.height, image.channels, image.bit_depth}; }
+
+// Opens the file and reads up to the image data: the header after expansion.
+Status<ImageIoCode> openForReading(const std::string& path, ReadHandles& handles, Header& header) {
+  handles.file = std::fopen(path.c_str(), "rb");
+  if (handles.file == nullptr) {
+    return fileFailure(ImageIoCode::cannot_open, path, std::string("cannot open the file (") + std::strerror(errno) + ")");
+  }
+  png_byte signature[8] = {};
+  if (std::fread(signature, 1, sizeof signature, handles.file) != sizeof signature ||
+      png_sig_cmp(signature, 0, sizeof signature) != 0) {
+    return fileFailure(ImageIoCode::not_png, path, "not a PNG file");
+  }
+  handles.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &handles.error, onPngError, onPngWarning);
+  if (handles.png != nullptr) handles.info = png_create_info_struct(handles.png);
+  if (handles.png == nullptr || handles.info == nullptr) {
+    return fileFailure(ImageIoCode::corrupt, path, "libpng could not start (out of memory)");
+  }
+  if (!readHeader(handles.png, handles.info, handles.file, &header)) {
+    return fileFailure(ImageIoCode::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
+  }
+  if (header.width == 0 || header.height == 0 ||
+      static_cast<std::size_t>(header.width) * header.height > kMaxPixels) {
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(header.width) + "x" + std::to_string(header.height) + " is too large");
+  }
+  if (header.bit_depth != 8 && header.bit_depth != 16) {
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(header.bit_depth) + "-bit samples after expansion");
+  }
+  return {};
+}
+
 }  // namespace
 
 const char* toString(ImageIoCode code) {
@@ -141,40 +174,14 @@ const char* toString(ImageIoCode code) {
   return "unknown";
 }
 
-Result<PngImage, ImageIoCode> readPng(const std::string& path) {
+Status<ImageIoCode> readPng(const std::string& path, PngImage& image) {
   ReadHandles handles;
-  handles.file = std::fopen(path.c_str(), "rb");
-  if (handles.file == nullptr) {
-    return fileFailure(ImageIoCode::cannot_open, path, std::string("cannot open the file (") + std::strerror(errno) + ")");
-  }
-  png_byte signature[8] = {};
-  if (std::fread(signature, 1, sizeof signature, handles.file) != sizeof signature ||
-      png_sig_cmp(signature, 0, sizeof signature) != 0) {
-    return fileFailure(ImageIoCode::not_png, path, "not a PNG file");
-  }
-  handles.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &handles.error, onPngError, onPngWarning);
-  if (handles.png != nullptr) handles.info = png_create_info_struct(handles.png);
-  if (handles.png == nullptr || handles.info == nullptr) {
-    return fileFailure(ImageIoCode::corrupt, path, "libpng could not start (out of memory)");
-  }
   Header header{};
-  if (!readHeader(handles.png, handles.info, handles.file, &header)) {
-    return fileFailure(ImageIoCode::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
-  }
-  if (header.width == 0 || header.height == 0 ||
-      static_cast<std::size_t>(header.width) * header.height > kMaxPixels) {
-    return fileFailure(ImageIoCode::unsupported_format, path,
-                       std::to_string(header.width) + "x" + std::to_string(header.height) + " is too large");
-  }
-  PngImage image;
+  if (Status<ImageIoCode> opened = openForReading(path, handles, header); !opened) return opened;
   image.width = static_cast<int>(header.width);
   image.height = static_cast<int>(header.height);
   image.channels = header.channels;
   image.bit_depth = header.bit_depth;
-  if (image.bit_depth != 8 && image.bit_depth != 16) {
-    return fileFailure(ImageIoCode::unsupported_format, path,
-                       std::to_string(image.bit_depth) + "-bit samples after expansion");
-  }
   const std::size_t expected_row_bytes =
       static_cast<std::size_t>(image.width) * image.channels * (image.bit_depth / 8);
   if (header.row_bytes != expected_row_bytes) {
@@ -183,9 +190,11 @@ Result<PngImage, ImageIoCode> readPng(const std::string& path) {
   png_bytep data = nullptr;
   if (image.bit_depth == 8) {
     image.samples8.resize(image.sampleCount());
+    image.samples16.clear();
     data = image.samples8.data();
   } else {
     image.samples16.resize(image.sampleCount());
+    image.samples8.clear();
     data = reinterpret_cast<png_bytep>(image.samples16.data());
   }
   std::vector<png_bytep> rows(header.height);
@@ -193,7 +202,20 @@ Result<PngImage, ImageIoCode> readPng(const std::string& path) {
   if (!readRows(handles.png, rows.data())) {
     return fileFailure(ImageIoCode::corrupt, path, std::string("corrupt PNG (") + handles.error.message + ")");
   }
+  return {};
+}
+
+Result<PngImage, ImageIoCode> readPng(const std::string& path) {
+  PngImage image;
+  if (Status<ImageIoCode> read = readPng(path, image); !read) return read;
   return image;
+}
+
+Result<PngInfo, ImageIoCode> readPngInfo(const std::string& path) {
+  ReadHandles handles;
+  Header header{};
+  if (Status<ImageIoCode> opened = openForReading(path, handles, header); !opened) return opened;
+  return PngInfo{static_cast<int>(header.width), static_cast<int>(header.height), header.channels, header.bit_depth};
 }
 
 Status<ImageIoCode> writePng(const std::string& path, const PngImage& image) {
@@ -251,48 +273,68 @@ Status<ImageIoCode> writePng(const std::string& path, const PngImage& image) {
   return {};
 }
 
-Result<ColorImage, ImageIoCode> toColorImage(const std::string& path, const PngImage& image) {
-  if (image.bit_depth != 8) {
+Status<ImageIoCode> checkColorFormat(const std::string& path, const PngInfo& info) {
+  if (info.bit_depth != 8) {
     return fileFailure(ImageIoCode::unsupported_format, path,
-                       std::to_string(image.bit_depth) + "-bit colour; expected 8-bit");
+                       std::to_string(info.bit_depth) + "-bit colour; expected 8-bit");
   }
-  if (image.channels != 3 && image.channels != 4) {
+  if (info.channels != 3 && info.channels != 4) {
     return fileFailure(ImageIoCode::unsupported_format, path,
-                       std::to_string(image.channels) + " channel(s); expected 3 (colour) or 4 (colour with alpha)");
+                       std::to_string(info.channels) + " channel(s); expected 3 (colour) or 4 (colour with alpha)");
   }
-  ColorImage color;
+  return {};
+}
+
+Status<ImageIoCode> checkDepthFormat(const std::string& path, const PngInfo& info) {
+  if (info.channels != 1) {
+    return fileFailure(ImageIoCode::unsupported_format, path, channelText(info.channels) + "; expected 1");
+  }
+  if (info.bit_depth != 16) {
+    return fileFailure(ImageIoCode::unsupported_format, path,
+                       std::to_string(info.bit_depth) + "-bit depth; expected 16-bit unsigned");
+  }
+  return {};
+}
+
+Status<ImageIoCode> toColorImage(const std::string& path, const PngImage& image, ColorImage& color) {
+  if (Status<ImageIoCode> format = checkColorFormat(path, infoOf(image)); !format) return format;
   color.width = image.width;
   color.height = image.height;
   const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
-  color.rgb.resize(pixels * 3);
   if (image.channels == 3) {
-    color.rgb = image.samples8;
+    color.rgb.assign(image.samples8.begin(), image.samples8.end());
   } else {
+    color.rgb.resize(pixels * 3);
     for (std::size_t pixel = 0; pixel < pixels; ++pixel) {
       std::memcpy(&color.rgb[3 * pixel], &image.samples8[4 * pixel], 3);
     }
   }
+  return {};
+}
+
+Result<ColorImage, ImageIoCode> toColorImage(const std::string& path, const PngImage& image) {
+  ColorImage color;
+  if (Status<ImageIoCode> converted = toColorImage(path, image, color); !converted) return converted;
   return color;
 }
 
-Result<DepthImage, ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale) {
-  if (image.channels != 1) {
-    return fileFailure(ImageIoCode::unsupported_format, path, channelText(image.channels) + "; expected 1");
-  }
-  if (image.bit_depth != 16) {
-    return fileFailure(ImageIoCode::unsupported_format, path,
-                       std::to_string(image.bit_depth) + "-bit depth; expected 16-bit unsigned");
-  }
+Status<ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale, DepthImage& depth) {
+  if (Status<ImageIoCode> format = checkDepthFormat(path, infoOf(image)); !format) return format;
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale)) {
     return fileFailure(ImageIoCode::unsupported_format, path, "depth scale must be a positive number");
   }
-  DepthImage depth;
   depth.width = image.width;
   depth.height = image.height;
   depth.depth_m.resize(image.samples16.size());
   for (std::size_t i = 0; i < image.samples16.size(); ++i) {
     depth.depth_m[i] = static_cast<float>(image.samples16[i] * depth_scale);  // 0 stays 0: no data
   }
+  return {};
+}
+
+Result<DepthImage, ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale) {
+  DepthImage depth;
+  if (Status<ImageIoCode> converted = toDepthImage(path, image, depth_scale, depth); !converted) return converted;
   return depth;
 }
 

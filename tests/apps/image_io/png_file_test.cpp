@@ -99,6 +99,46 @@ TEST_F(PngFileTest, GivenFilesOfAnotherEncoderThenPaletteExpandsAndSixteenBitsAr
   EXPECT_EQ(grey.value().samples16, (std::vector<std::uint16_t>{0x0102, 0xfffe}));
 }
 
+// What a recording's check reads before any frame is decoded, and a reader
+// that keeps its buffers from one file to the next.
+TEST_F(PngFileTest, GivenAFileThenItsHeaderAloneGivesWhatReadingWouldAndBuffersAreReused) {
+  writeBytes("palette.png", kPalettePng);
+  const Result<PngInfo, ImageIoCode> palette = readPngInfo(path("palette.png"));
+  ASSERT_TRUE(palette.ok()) << palette.message();
+  EXPECT_EQ(palette.value().width, 3);
+  EXPECT_EQ(palette.value().height, 2);
+  EXPECT_EQ(palette.value().channels, 3) << "palette expanded to RGB, as readPng gives it";
+  EXPECT_EQ(palette.value().bit_depth, 8);
+  EXPECT_TRUE(checkColorFormat(path("palette.png"), palette.value()).ok());
+  const Status<ImageIoCode> not_depth = checkDepthFormat(path("palette.png"), palette.value());
+  EXPECT_EQ(not_depth.code(), ImageIoCode::unsupported_format);
+  EXPECT_EQ(not_depth.message(), path("palette.png") + ": 3 channels; expected 1");
+  writeBytes("grey16.png", kGrey16Png);
+  const Result<PngInfo, ImageIoCode> grey = readPngInfo(path("grey16.png"));
+  ASSERT_TRUE(grey.ok());
+  EXPECT_TRUE(checkDepthFormat(path("grey16.png"), grey.value()).ok());
+  EXPECT_EQ(checkColorFormat(path("grey16.png"), grey.value()).message(),
+            path("grey16.png") + ": 16-bit colour; expected 8-bit");
+  EXPECT_EQ(readPngInfo(path("missing.png")).code(), ImageIoCode::cannot_open);
+
+  // Reading into one PngImage: the second, smaller file leaves nothing of the first.
+  const PngImage big = randomImage(40, 30, 3, 8, 5);
+  ASSERT_TRUE(writePng(path("big.png"), big).ok());
+  PngImage reused;
+  ASSERT_TRUE(readPng(path("big.png"), reused).ok());
+  EXPECT_EQ(reused.samples8, big.samples8);
+  const std::uint8_t* const buffer = reused.samples8.data();
+  const PngImage small = randomImage(10, 5, 3, 8, 6);
+  ASSERT_TRUE(writePng(path("small.png"), small).ok());
+  ASSERT_TRUE(readPng(path("small.png"), reused).ok());
+  EXPECT_EQ(reused.width, 10);
+  EXPECT_EQ(reused.samples8, small.samples8);
+  EXPECT_EQ(reused.samples8.data(), buffer) << "the buffer was kept";
+  ASSERT_TRUE(readPng(path("grey16.png"), reused).ok());
+  EXPECT_TRUE(reused.samples8.empty());
+  EXPECT_EQ(reused.samples16, (std::vector<std::uint16_t>{0x0102, 0xfffe}));
+}
+
 TEST_F(PngFileTest, GivenADepthImageThenMillimetresRoundTripAndNoDataStaysZero) {
   DepthImage depth;
   depth.width = 4;

@@ -48,15 +48,36 @@ struct PngImage {
 };
 
 Result<PngImage, ImageIoCode> readPng(const std::string& path);
+// The same into `image`, whose buffers are reused (a recording read frame by
+// frame allocates once); on failure `image` holds nothing usable.
+Status<ImageIoCode> readPng(const std::string& path, PngImage& image);
+
+// What readPng would give, from the header alone (nothing decoded): the size,
+// and channels and bit depth after the same expansion. For checking a whole
+// recording before the first frame is processed.
+struct PngInfo {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  int bit_depth = 0;
+};
+Result<PngInfo, ImageIoCode> readPngInfo(const std::string& path);
+
 Status<ImageIoCode> writePng(const std::string& path, const PngImage& image);
 
 // 8-bit RGB or RGBA (the alpha is dropped) as a colour image. Otherwise
 // unsupported_format: "<path>: 16-bit colour; expected 8-bit" or
 // "<path>: 1 channel(s); expected 3 (colour) or 4 (colour with alpha)".
 Result<ColorImage, ImageIoCode> toColorImage(const std::string& path, const PngImage& image);
+Status<ImageIoCode> toColorImage(const std::string& path, const PngImage& image, ColorImage& color);
 // 16-bit grey as depth: metres = value * depth_scale, 0 = no data. Otherwise
 // "<path>: 3 channels; expected 1" or "<path>: 8-bit depth; expected 16-bit unsigned".
 Result<DepthImage, ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale);
+Status<ImageIoCode> toDepthImage(const std::string& path, const PngImage& image, double depth_scale, DepthImage& depth);
+// The conversions' format checks on a header alone, with the same messages:
+// ok when toColorImage (toDepthImage) would take the file.
+Status<ImageIoCode> checkColorFormat(const std::string& path, const PngInfo& info);
+Status<ImageIoCode> checkDepthFormat(const std::string& path, const PngInfo& info);
 
 Result<ColorImage, ImageIoCode> readColorPng(const std::string& path);
 Result<DepthImage, ImageIoCode> readDepthPng(const std::string& path, double depth_scale);
