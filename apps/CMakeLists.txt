@@ -49,7 +49,8 @@ add_subdirectory(service)
 
 # CLI11 is included here only: it costs seconds per translation unit.
 add_executable(bondline bondline/main.cpp bondline/plan_command.cpp bondline/detect_command.cpp
-  bondline/sweep_command.cpp)
+  bondline/sweep_command.cpp
+  bondline/detect_frames.cpp bondline/detect_sequence.cpp bondline/camera_intrinsics_file.cpp)
 target_link_libraries(bondline PRIVATE bondline_runner bondline_core bondline_embedded_configs bondline_planning
   bondline_agents bondline_sim
   nlohmann_json::nlohmann_json CLI11::CLI11 bondline_warnings)

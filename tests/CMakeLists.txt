@@ -146,6 +146,7 @@ target_compile_definitions(service_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BOND
 # plan, detect, mission, serve), against files, a fake API server, a real port.
 bondline_test(cli_tests
   SOURCES apps/bondline/cli_test.cpp apps/bondline/plan_command_test.cpp apps/bondline/detect_command_test.cpp
+          apps/bondline/detect_sequence_test.cpp
           apps/bondline/mission_cli_test.cpp apps/bondline/serve_cli_test.cpp apps/bondline/log_flags_test.cpp
           support/synthetic_rgbd_frame.cpp support/painted_bridge_scene.cpp
           support/fake_mission_service.cpp support/api_test_support.cpp

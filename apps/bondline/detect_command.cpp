@@ -1,22 +1,27 @@
 #include "detect_command.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
-#include <algorithm>
-#include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "bondline/agents/perception/blob_pipeline.hpp"
 #include "bondline/agents/perception/perception_parameters.hpp"
 #include "bondline/image_io/png_file.hpp"
+#include "camera_intrinsics_file.hpp"
+#include "detect_frames.hpp"
+#include "detect_sequence.hpp"
 
 namespace bondline::apps {
 
 const char* const kDetectHelpFooter =
-    "Output (stdout), camera optical frame (x right, y down, z forward), largest blob first:\n"
+    "One frame (--color, --depth): one JSON object on stdout, camera optical frame (x right, y down,\n"
+    "z forward), largest blob first:\n"
     "  {\"blobs\": [{\"u\", \"v\", \"radius_px\", \"position_m\": [x, y, z], \"normal\": [nx, ny, nz],\n"
     "              \"points\", \"inlier_ratio\"}], \"time_ms\"}\n"
     "  u, v: blob centroid in pixels (pixel centres at integers); radius_px: radius of the disc of\n"
@@ -24,16 +29,36 @@ const char* const kDetectHelpFooter =
     "  toward the camera; points: depth points the plane was fitted to; inlier_ratio: share of them\n"
     "  consistent with the plane; time_ms: the detection itself (not reading the files).\n"
     "  Blobs with too few depth points are left out. No blob: \"blobs\": [] and exit status 0.\n"
+    "A recording (--frames DIR or --frame-list FILE): one pipeline for all frames, one JSON line per\n"
+    "frame, in order, then a summary line:\n"
+    "  {\"frame\", \"color\", \"depth\", \"blobs\": [...as above...], \"time_ms\",\n"
+    "   \"stages_ms\": {\"mask\", \"blobs\", \"plane\", \"tracker\"}, \"read_ms\", \"warm\"}\n"
+    "  {\"summary\": {\"frames\", \"frames_with_blobs\", \"cold_ms\", \"warm_frames\", \"warm_median_ms\",\n"
+    "               \"warm_p90_ms\", \"warm_mean_ms\", \"warm_max_ms\", \"read_median_ms\", \"read_total_ms\"}}\n"
+    "  read_ms: reading and decoding both PNGs (off the detection clock); warm: not the run's first\n"
+    "  frame (the pipeline's buffers and OpenCV's and PCL's state exist); cold_ms: the first frame.\n"
+    "  Frames are read --read-ahead at a time (default 8), then detected back to back.\n"
+    "  DIR holds <stem>_color.png with <stem>_depth.png, or subfolders color/ and depth/ with the same\n"
+    "  file names; frames sorted by name, digit runs by value (frame_2 before frame_10). FILE: one\n"
+    "  pair per line, colour path then depth path (relative to FILE's folder; \"quoted\" if a path has\n"
+    "  spaces; '#' comments); frames in the file's order. Every file's header is checked first.\n"
+    "Intrinsics: --fx --fy --cx --cy (the size is the images'), or --intrinsics FILE, a JSON object\n"
+    "  {\"width\": 640, \"height\": 480, \"fx\": 615, \"fy\": 615, \"cx\": 320, \"cy\": 240}\n"
+    "  (exactly these keys; the images must be of its size; every bad key is named).\n"
     "HSV thresholds use OpenCV's 8-bit convention: h 0-180 (degrees / 2), s and v 0-255; the defaults\n"
     "(5,150,50 to 22,255,255) match safety orange, sRGB (255, 103, 0), from bright to dim light.\n"
     "A hue range with h-lo > h-hi wraps through 0 (reds).\n"
-    "Exit status: 0 done, 2 bad input (unreadable file, size mismatch, wrong channels or bit depth,\n"
-    "bad flag value), with the problem on stderr.";
+    "--output FILE: the same lines into FILE, which is replaced only when the run completes.\n"
+    "Exit status: 0 done, 2 bad input (missing or unreadable file, missing pair half, size mismatch,\n"
+    "wrong channels or bit depth, empty folder, bad flag or intrinsics value), with the problem on\n"
+    "stderr and nothing on stdout for it (a recording: nothing at all when the headers show it; a frame\n"
+    "whose data turns out corrupt stops the run after the lines before it, without a summary).";
 
 namespace {
 
 constexpr int kExitDone = 0;
 constexpr int kExitBadInput = 2;
+constexpr int kMostReadAhead = 64;  // 64 frames of 640x480 held: 135 MB
 
 struct InputError {
   std::string message;
@@ -92,25 +117,81 @@ image_io::PngImage readImage(const std::string& flag, const std::string& path) {
   return std::move(image.value());
 }
 
-nlohmann::ordered_json blobJson(const perception::Blob3d& blob) {
-  nlohmann::ordered_json json;
-  json["u"] = blob.image.u;
-  json["v"] = blob.image.v;
-  json["radius_px"] = blob.image.radius_px;
-  json["position_m"] = {blob.position_m.x(), blob.position_m.y(), blob.position_m.z()};
-  json["normal"] = {blob.normal.x(), blob.normal.y(), blob.normal.z()};
-  json["points"] = blob.points;
-  json["inlier_ratio"] = blob.inlier_ratio;
-  return json;
+// The output lines: stdout, or a file that replaces FILE only once the run
+// has completed (a run that stops on bad input leaves FILE as it was).
+class OutputTarget {
+ public:
+  explicit OutputTarget(const std::string& path) : path_(path) {
+    if (path_.empty()) return;
+    partial_path_ = path_ + ".partial";
+    file_.open(partial_path_, std::ios::trunc);
+    if (!file_) throw InputError{"--output " + path_ + ": cannot create " + partial_path_};
+  }
+  ~OutputTarget() {
+    if (partial_path_.empty() || committed_) return;
+    file_.close();
+    std::error_code ignored;
+    std::filesystem::remove(partial_path_, ignored);
+  }
+  OutputTarget(const OutputTarget&) = delete;
+  OutputTarget& operator=(const OutputTarget&) = delete;
+
+  std::ostream& stream() { return path_.empty() ? std::cout : file_; }
+
+  void commit() {
+    if (path_.empty()) {
+      std::cout.flush();
+      return;
+    }
+    file_.close();
+    if (!file_) throw InputError{"--output " + path_ + ": cannot write " + partial_path_};
+    std::error_code error;
+    std::filesystem::rename(partial_path_, path_, error);
+    if (error) throw InputError{"--output " + path_ + ": cannot replace the file (" + error.message() + ")"};
+    committed_ = true;
+  }
+
+ private:
+  std::string path_;
+  std::string partial_path_;
+  std::ofstream file_;
+  bool committed_ = false;
+};
+
+// Either the four flags (the size then comes from the images) or the file.
+struct IntrinsicsChoice {
+  CameraIntrinsics intrinsics;
+  bool size_known = false;  // from --intrinsics
+};
+
+IntrinsicsChoice chooseIntrinsics(const DetectOptions& options) {
+  IntrinsicsChoice choice;
+  if (!options.intrinsics_path.empty()) {
+    for (const auto& [flag, value] : {std::pair{"--fx", &options.fx}, std::pair{"--fy", &options.fy},
+                                      std::pair{"--cx", &options.cx}, std::pair{"--cy", &options.cy}}) {
+      if (!value->empty()) throw InputError{std::string(flag) + ": not with --intrinsics (give one or the other)"};
+    }
+    Result<CameraIntrinsics, IntrinsicsFileCode> file = readIntrinsicsFile(options.intrinsics_path);
+    if (!file.ok()) {
+      std::string message = "--intrinsics " + file.message();
+      if (file.issues().size() > 1) {
+        message = "--intrinsics " + options.intrinsics_path + ":";
+        for (const FieldIssue& issue : file.issues()) message += "\n  " + issue.text();
+      }
+      throw InputError{message};
+    }
+    choice.intrinsics = file.value();
+    choice.size_known = true;
+    return choice;
+  }
+  choice.intrinsics.fx = requireNumber("--fx", options.fx, true);
+  choice.intrinsics.fy = requireNumber("--fy", options.fy, true);
+  choice.intrinsics.cx = requireNumber("--cx", options.cx, false);
+  choice.intrinsics.cy = requireNumber("--cy", options.cy, false);
+  return choice;
 }
 
-int detect(const DetectOptions& options) {
-  CameraIntrinsics intrinsics;
-  intrinsics.fx = requireNumber("--fx", options.fx, true);
-  intrinsics.fy = requireNumber("--fy", options.fy, true);
-  intrinsics.cx = requireNumber("--cx", options.cx, false);
-  intrinsics.cy = requireNumber("--cy", options.cy, false);
-  const double depth_scale = requireNumber("--depth-scale", options.depth_scale, true);
+PerceptionParameters chooseParameters(const DetectOptions& options) {
   PerceptionParameters parameters;
   if (!options.hsv_low.empty()) parameters.detector.hsv_low = parseHsv("--hsv-lo", options.hsv_low);
   if (!options.hsv_high.empty()) parameters.detector.hsv_high = parseHsv("--hsv-hi", options.hsv_high);
@@ -119,7 +200,11 @@ int detect(const DetectOptions& options) {
   if (low.saturation > high.saturation || low.value > high.value) {
     throw InputError{"--hsv-lo: saturation and value must not exceed --hsv-hi's"};
   }
+  return parameters;
+}
 
+void detectOneFrame(const DetectOptions& options, const PerceptionParameters& parameters, IntrinsicsChoice choice,
+                    double depth_scale, OutputTarget& output) {
   const image_io::PngImage color_file = readImage("--color", options.color_path);
   const image_io::PngImage depth_file = readImage("--depth", options.depth_path);
   if (color_file.width != depth_file.width || color_file.height != depth_file.height) {
@@ -130,17 +215,69 @@ int detect(const DetectOptions& options) {
   if (!color.ok()) throw InputError{"--color " + color.message()};
   Result<DepthImage, image_io::ImageIoCode> depth = image_io::toDepthImage(options.depth_path, depth_file, depth_scale);
   if (!depth.ok()) throw InputError{"--depth " + depth.message()};
+  CameraIntrinsics& intrinsics = choice.intrinsics;
+  if (choice.size_known && (intrinsics.width != color.value().width || intrinsics.height != color.value().height)) {
+    throw InputError{"--color " + options.color_path + " is " + sizeText(color_file) + " but --intrinsics " +
+                     options.intrinsics_path + " is for " + std::to_string(intrinsics.width) + "x" +
+                     std::to_string(intrinsics.height)};
+  }
   intrinsics.width = color.value().width;
   intrinsics.height = color.value().height;
 
   perception::BlobPipeline pipeline(parameters);
   const auto result = pipeline.process(color.value(), depth.value(), intrinsics);
   if (!result.ok()) throw InputError{result.message()};
-  nlohmann::ordered_json output;
-  output["blobs"] = nlohmann::ordered_json::array();
-  for (const perception::Blob3d& blob : result.value().blobs) output["blobs"].push_back(blobJson(blob));
-  output["time_ms"] = result.value().times.total_ms;
-  std::cout << output.dump() << "\n";
+  output.stream() << singleFrameJson(result.value()) << "\n";
+}
+
+void detectRecording(const DetectOptions& options, const PerceptionParameters& parameters, IntrinsicsChoice choice,
+                     double depth_scale, OutputTarget& output) {
+  const double read_ahead_value = requireNumber("--read-ahead", options.read_ahead, true);
+  if (read_ahead_value != std::floor(read_ahead_value) || read_ahead_value > kMostReadAhead) {
+    throw InputError{"--read-ahead: must be a whole number of frames in 1.." + std::to_string(kMostReadAhead) + ", got " +
+                     options.read_ahead};
+  }
+  const int read_ahead = static_cast<int>(read_ahead_value);
+  const bool from_folder = !options.frames_folder.empty();
+  Result<FrameListing, FrameInputCode> listing =
+      from_folder ? listFrameFolder(options.frames_folder) : readFrameList(options.frame_list);
+  const std::string flag = from_folder ? "--frames " : "--frame-list ";
+  if (!listing.ok()) throw InputError{flag + listing.message()};
+  const FrameSize expected{choice.intrinsics.width, choice.intrinsics.height};
+  const Result<FrameSize, FrameInputCode> size =
+      checkFrameHeaders(listing.value().pairs, choice.size_known ? &expected : nullptr);
+  if (!size.ok()) throw InputError{flag + (from_folder ? options.frames_folder : options.frame_list) + ":\n" + size.message()};
+  choice.intrinsics.width = size.value().width;
+  choice.intrinsics.height = size.value().height;
+  if (listing.value().ignored_files > 0) {
+    std::cerr << "note: " << options.frames_folder << ": " << listing.value().ignored_files
+              << " file(s) not part of a colour/depth pair left out (the first: " << listing.value().first_ignored_file
+              << ")\n";
+  }
+  SequenceOptions sequence;
+  sequence.parameters = parameters;
+  sequence.intrinsics = choice.intrinsics;
+  sequence.depth_scale = depth_scale;
+  sequence.read_ahead = read_ahead;
+  const Status<FrameInputCode> run = detectSequence(listing.value().pairs, sequence, output.stream());
+  if (!run.ok()) throw InputError{run.message()};
+}
+
+int detect(const DetectOptions& options) {
+  const bool one_frame = !options.color_path.empty() || !options.depth_path.empty();
+  const int sources = int{one_frame} + int{!options.frames_folder.empty()} + int{!options.frame_list.empty()};
+  if (sources == 0) throw InputError{"--color and --depth, --frames or --frame-list: one is required"};
+  if (sources > 1) throw InputError{"--color/--depth, --frames and --frame-list: give only one of them"};
+  const IntrinsicsChoice intrinsics = chooseIntrinsics(options);
+  const double depth_scale = requireNumber("--depth-scale", options.depth_scale, true);
+  const PerceptionParameters parameters = chooseParameters(options);
+  OutputTarget output(options.output_path);
+  if (one_frame) {
+    detectOneFrame(options, parameters, intrinsics, depth_scale, output);
+  } else {
+    detectRecording(options, parameters, intrinsics, depth_scale, output);
+  }
+  output.commit();
   return kExitDone;
 }
 

@@ -343,14 +343,23 @@ int runSelected(int argc, char** argv) {
       ->check(CLI::Range(1, 5))
       ->capture_default_str();
 
-  auto* detect = app.add_subcommand("detect", "Find paint blobs in one RGB-D frame (colour PNG + 16-bit depth PNG); JSON on stdout");
+  auto* detect = app.add_subcommand(
+      "detect", "Find paint blobs in RGB-D frames (colour PNG + 16-bit depth PNG): one frame or a recording; JSON on stdout");
   bondline::apps::DetectOptions detect_options;
-  detect->add_option("--color", detect_options.color_path, "8-bit colour PNG (required)");
-  detect->add_option("--depth", detect_options.depth_path, "16-bit single-channel depth PNG, same size, aligned (required)");
-  detect->add_option("--fx", detect_options.fx, "Focal length x, px (required)");
-  detect->add_option("--fy", detect_options.fy, "Focal length y, px (required)");
-  detect->add_option("--cx", detect_options.cx, "Principal point x, px (required)");
-  detect->add_option("--cy", detect_options.cy, "Principal point y, px (required)");
+  detect->add_option("--color", detect_options.color_path, "One frame: 8-bit colour PNG");
+  detect->add_option("--depth", detect_options.depth_path, "One frame: 16-bit single-channel depth PNG, same size, aligned");
+  detect->add_option("--frames", detect_options.frames_folder,
+                     "A recording: folder of <stem>_color.png + <stem>_depth.png, or color/ + depth/ subfolders");
+  detect->add_option("--frame-list", detect_options.frame_list, "A recording: file of 'colour-path depth-path' lines");
+  detect->add_option("--intrinsics", detect_options.intrinsics_path,
+                     "JSON file with fx, fy, cx, cy, width, height (instead of --fx --fy --cx --cy)");
+  detect->add_option("--fx", detect_options.fx, "Focal length x, px (required without --intrinsics)");
+  detect->add_option("--fy", detect_options.fy, "Focal length y, px (required without --intrinsics)");
+  detect->add_option("--cx", detect_options.cx, "Principal point x, px (required without --intrinsics)");
+  detect->add_option("--cy", detect_options.cy, "Principal point y, px (required without --intrinsics)");
+  detect->add_option("--output", detect_options.output_path, "Write the JSON lines to this file instead of stdout");
+  detect->add_option("--read-ahead", detect_options.read_ahead,
+                     "A recording: frames read before they are detected back to back (default 8, 1..64)");
   detect->add_option("--depth-scale", detect_options.depth_scale, "Metres per depth unit (default 0.001: millimetres)");
   detect->add_option("--hsv-lo", detect_options.hsv_low, "Lower HSV bound h,s,v (default 5,150,50)");
   detect->add_option("--hsv-hi", detect_options.hsv_high, "Upper HSV bound h,s,v (default 22,255,255)");
