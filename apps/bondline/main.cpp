@@ -91,6 +91,9 @@ int runSweep(const bondline::ScenarioParameters& scenario, const bondline::runne
     }
   }
   std::printf("  run folder: %s\n", options.output_directory.c_str());
+  if (const std::string index = bondline::runner::writeSweepIndex(options.output_directory, sweep); !index.empty()) {
+    std::printf("  run report: %s\n", index.c_str());
+  }
   return sweep.outcome == "completed" ? kExitCompleted : kExitRunFailed;
 }
 

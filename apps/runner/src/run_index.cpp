@@ -107,38 +107,106 @@ std::string detectionSection(const RunReport& report) {
                  detection.normal_error_deg ? number(*detection.normal_error_deg, "%.2f") : "&ndash;"}});
 }
 
-}  // namespace
+// The point's contact: the first vehicle that made one.
+const ContactReport* contactOf(const RunReport& report) {
+  for (const VehicleReport& vehicle : report.vehicles) {
+    if (vehicle.contact && vehicle.contact->contact_made) return &*vehicle.contact;
+  }
+  return nullptr;
+}
 
-std::string runIndexHtml(const RunReport& report) {
-  std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escaped(report.scenario) +
-      " run</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;"
-      "margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:0.25em 0.6em;text-align:left;vertical-align:top}"
-      "th{background:#eee}td:last-child{white-space:nowrap}.completed{color:#176d1c}.failed{color:#a01010}img{max-width:100%;border:1px solid #ddd}"
-      "</style></head><body>\n";
-  html += "<h1>" + escaped(report.scenario) + ": <span class=\"" + escaped(report.outcome) + "\">" +
-          escaped(report.outcome) + "</span></h1>\n";
-  if (!report.reason.empty()) html += "<p>" + escaped(report.reason) + "</p>\n";
-  html += "<p>" + number(report.sim_time_s, "%.1f") + " s simulated in " + number(report.wall_time_s, "%.2f") +
-          " s of wall time (" + number(report.real_time_factor, "%.0f") + "&times; real time).</p>\n";
-  html += missionsSection(report) + vehiclesSection(report) + detectionSection(report);
+// "1.02e+04 (true 1e+04)", "at least 3.1e+04 (true 1e+05)", or a dash.
+std::string stiffnessText(const ContactReport& contact) {
+  if (contact.stiffness_estimate_kind.empty()) return "&ndash;";
+  const bool bound = contact.stiffness_estimate_kind == "lower_bound";
+  return (bound ? "at least " : "") +
+         number(bound ? contact.stiffness_lower_bound_n_per_m : contact.stiffness_estimate_n_per_m, "%.3g") +
+         " (true " + number(contact.stiffness_true_n_per_m, "%.3g") + ")";
+}
+
+std::string writePage(const std::string& directory, const std::string& html) {
+  const std::string path = directory + "/index.html";
+  std::ofstream file(path);
+  file << html;
+  file.close();
+  return file ? path : std::string();
+}
+
+// The page up to the heading: title, the one style sheet, "<scenario>: <outcome>".
+std::string pageStart(const std::string& title, const std::string& heading, const std::string& outcome) {
+  return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escaped(title) +
+         "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;"
+         "margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:0.25em 0.6em;text-align:left;vertical-align:top}"
+         "th{background:#eee}td:last-child{white-space:nowrap}.completed{color:#176d1c}.failed{color:#a01010}img{max-width:100%;border:1px solid #ddd}"
+         "</style></head><body>\n<h1>" +
+         escaped(heading) + ": <span class=\"" + escaped(outcome) + "\">" + escaped(outcome) + "</span></h1>\n";
+}
+
+// Every PNG inline, then a link to `summary_json` and to every file.
+std::string plotsAndData(const std::vector<std::string>& files, const std::string& summary_json) {
   std::string plots;
   std::string links;
-  for (const std::string& file : report.files) {
+  for (const std::string& file : files) {
     const std::string name = escaped(file);
     if (endsWith(file, ".png")) plots += "<figure><img src=\"" + name + "\" alt=\"" + name + "\"><figcaption>" + name + "</figcaption></figure>\n";
     links += "<li><a href=\"" + name + "\">" + name + "</a></li>\n";
   }
-  if (!plots.empty()) html += "<h2>Plots</h2>\n" + plots;
-  html += "<h2>Data</h2>\n<ul>\n<li><a href=\"run.json\">run.json</a> (this summary as JSON)</li>\n" + links + "</ul>\n";
-  return html + "</body></html>\n";
+  std::string html = plots.empty() ? std::string() : "<h2>Plots</h2>\n" + plots;
+  return html + "<h2>Data</h2>\n<ul>\n<li><a href=\"" + escaped(summary_json) + "\">" + escaped(summary_json) +
+         "</a> (this summary as JSON)</li>\n" + links + "</ul>\n";
+}
+
+}  // namespace
+
+std::string runIndexHtml(const RunReport& report) {
+  std::string html = pageStart(report.scenario + " run", report.scenario, report.outcome);
+  if (!report.reason.empty()) html += "<p>" + escaped(report.reason) + "</p>\n";
+  html += "<p>" + number(report.sim_time_s, "%.1f") + " s simulated in " + number(report.wall_time_s, "%.2f") +
+          " s of wall time (" + number(report.real_time_factor, "%.0f") + "&times; real time).</p>\n";
+  html += missionsSection(report) + vehiclesSection(report) + detectionSection(report);
+  return html + plotsAndData(report.files, "run.json") + "</body></html>\n";
 }
 
 std::string writeRunIndex(const std::string& directory, const RunReport& report) {
-  const std::string path = directory + "/index.html";
-  std::ofstream file(path);
-  file << runIndexHtml(report);
-  return file ? path : std::string();
+  return writePage(directory, runIndexHtml(report));
+}
+
+std::string sweepIndexHtml(const SweepReport& sweep) {
+  std::string html = pageStart(sweep.scenario + " sweep", sweep.scenario, sweep.outcome);
+  html += "<p>" + std::to_string(sweep.runs.size()) + " runs sweeping " + escaped(sweep.parameter) +
+          "; each point's own page has its plots, vehicles and files.</p>\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const SweepRun& run : sweep.runs) {
+    const std::string folder = escaped(run.folder);
+    std::string links = "<a href=\"" + folder + "/index.html\">report</a> &middot; <a href=\"" + folder +
+                        "/run.json\">run.json</a>";
+    for (const std::string& file : run.report.files) {
+      if (endsWith(file, ".csv")) links += " &middot; <a href=\"" + folder + "/" + escaped(file) + "\">" + escaped(file) + "</a>";
+    }
+    std::vector<std::string> row = {number(run.value, "%g"),
+                                    "<span class=\"" + escaped(run.report.outcome) + "\">" + escaped(run.report.outcome) +
+                                        "</span>" + (run.report.reason.empty() ? "" : ": " + escaped(run.report.reason))};
+    const ContactReport* contact = contactOf(run.report);
+    if (contact != nullptr) {
+      row.insert(row.end(), {number(contact->force_mean_error_pct, "%+.2f"), number(contact->force_std_n, "%.3f"),
+                             number(contact->settling_time_s, "%.2f"), number(contact->overshoot_pct, "%.1f"),
+                             std::to_string(contact->contact_lost_count), number(contact->orientation_dot, "%.5f"),
+                             number(1e3 * contact->contact_point_error_m, "%.1f"), stiffnessText(*contact)});
+    } else {
+      row.insert(row.end(), 8, "&ndash;");
+    }
+    row.push_back(links);
+    rows.push_back(std::move(row));
+  }
+  html += "<h2>Points</h2>\n" + table({sweep.parameter, "outcome", "force error %", "force std N", "settling s",
+                                        "overshoot %", "contact lost", "orientation", "placement mm",
+                                        "stiffness measured N/m", "data"},
+                                       rows);
+  return html + plotsAndData(sweep.files, "sweep.json") + "</body></html>\n";
+}
+
+std::string writeSweepIndex(const std::string& directory, const SweepReport& sweep) {
+  return writePage(directory, sweepIndexHtml(sweep));
 }
 
 }  // namespace bondline::runner

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "bondline/runner/run_index.hpp"
 #include "plot_writer.hpp"
 
 namespace bondline::runner {
@@ -62,10 +63,11 @@ SweepReport runSweep(const ScenarioParameters& scenario, const RunOptions& optio
     RunOptions run_options = options;
     const std::string folder = parameter.name + "_" + value_label;
     if (!options.output_directory.empty()) run_options.output_directory = options.output_directory + "/" + folder;
-    SweepRun run{value, runScenario(variant, run_options)};
+    SweepRun run{value, runScenario(variant, run_options), folder};
     if (run.report.outcome != "completed") sweep.outcome = "failed";
     if (!options.output_directory.empty()) {
       std::ofstream(run_options.output_directory + "/run.json") << toJson(run.report) << "\n";
+      writeRunIndex(run_options.output_directory, run.report);
       for (const VehicleReport& vehicle : run.report.vehicles) {
         if (vehicle.contact && vehicle.contact->contact_made) {
           series.push_back(folder + "/telemetry_" + vehicle.id + ".csv");

@@ -111,6 +111,38 @@ TEST(CliTest, GivenEmbeddedFlyScenarioWhenRunThenReportHasTheContractFields) {
   }
 }
 
+// A sweep's run folder gets its front page too (issue 17, item 7): printed,
+// a row per point linking the point's own page, which exists.
+TEST(CliTest, GivenASweepWhenRunThenItsFolderHasAnIndexLinkingEveryPointsReport) {
+  const ScratchDirectory directory;
+  std::ifstream source(BONDLINE_SOURCE_DIR "/configs/scenarios/beta_sweep.yaml");
+  std::string text((std::istreambuf_iterator<char>(source)), std::istreambuf_iterator<char>());
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("beta_sweep: [0.0, 0.25, 0.5, 0.75, 1.0]", "beta_sweep: [0.0, 1.0]");
+  replace("hold_s: 20", "hold_s: 2");
+  std::ofstream(directory / "short_sweep.yaml") << text;
+  const std::filesystem::path folder = directory / "run";
+  const CommandResult run =
+      runBondline("run " + (directory / "short_sweep.yaml").string() + " --quiet --no-plots --out " + folder.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::filesystem::path index = folder / "index.html";
+  EXPECT_THAT(run.output, HasSubstr("run report: " + index.string()));
+  std::ifstream page_file(index);
+  const std::string page((std::istreambuf_iterator<char>(page_file)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(page, HasSubstr("<h1>beta_sweep: <span class=\"completed\">completed</span></h1>"));
+  EXPECT_THAT(page, HasSubstr("<a href=\"sweep.json\">"));
+  for (const char* point : {"beta_0.00", "beta_1.00"}) {
+    const std::string name = point;
+    EXPECT_THAT(page, HasSubstr("<a href=\"" + name + "/index.html\">report</a>")) << name;
+    EXPECT_TRUE(std::filesystem::exists(folder / name / "index.html")) << name;
+    EXPECT_TRUE(std::filesystem::exists(folder / name / "telemetry_manipulator.csv")) << name;
+  }
+}
+
 TEST(CliTest, ArmOptimalPrintsTheOptimalPoseAndItsMeasures) {
   const CommandResult result = runBondline("arm optimal --delta-deg 0");
   EXPECT_EQ(result.exit_code, 0);

@@ -109,6 +109,8 @@ TEST(ContactScenarioTest, GivenTheStiffnessSweepThenTheSameControllerHoldsTheFor
   EXPECT_EQ(rows, 4);
   EXPECT_TRUE(std::filesystem::exists(folder / "sweep_stiffness.gp"));
   EXPECT_TRUE(std::filesystem::exists(folder / "stiffness_1000" / "run.json"));
+  EXPECT_TRUE(std::filesystem::exists(folder / "stiffness_1000" / "index.html"));
+  EXPECT_EQ(sweep.runs[1].folder, "stiffness_1000");
 }
 
 class NoiseSeedTest : public ::testing::TestWithParam<int> {};

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bondline/runner/scenario_run.hpp"
+#include "bondline/runner/scenario_sweep.hpp"
 
 namespace bondline::runner {
 
@@ -14,5 +15,11 @@ std::string runIndexHtml(const RunReport& report);
 
 // Writes `directory`/index.html; returns its path, empty when it could not be written.
 std::string writeRunIndex(const std::string& directory, const RunReport& report);
+
+// A sweep's front page: one row per point (the swept value, outcome and the
+// contact figures the study compares) linking that point's own index.html,
+// run.json and telemetry; the sweep's plots inline; a link to every file.
+std::string sweepIndexHtml(const SweepReport& sweep);
+std::string writeSweepIndex(const std::string& directory, const SweepReport& sweep);
 
 }  // namespace bondline::runner

@@ -13,6 +13,7 @@ namespace bondline::runner {
 struct SweepRun {
   double value = 0.0;
   RunReport report;
+  std::string folder;  // <parameter>_<value>, relative to the sweep's run folder
 };
 
 struct SweepReport {
@@ -24,7 +25,8 @@ struct SweepReport {
 };
 
 bool hasSweep(const ScenarioParameters& scenario);
-// Each run writes into <output_directory>/<parameter>_<value>/.
+// Each run writes into <output_directory>/<parameter>_<value>/ its files,
+// run.json and index.html (runner/run_index.hpp).
 SweepReport runSweep(const ScenarioParameters& scenario, const RunOptions& options);
 std::string toJson(const SweepReport& report);
 
