@@ -37,3 +37,11 @@ add_executable(bondline_api_bench_server api_bench_server.cpp ${PROJECT_SOURCE_D
 target_include_directories(bondline_api_bench_server PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bondline_api_bench_server PRIVATE bondline_api bondline_warnings)
 set_target_properties(bondline_api_bench_server PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# A recording for `bondline detect --frames` (issue 17): PNG pairs of known
+# truth from the synthetic frame or the simulated camera; detect_sequence_bench.py
+# times the command on it against the pipeline benchmarks.
+add_executable(bondline_detect_frames detect_frames_writer.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/synthetic_rgbd_frame.cpp ${PROJECT_SOURCE_DIR}/tests/support/painted_bridge_scene.cpp)
+target_include_directories(bondline_detect_frames PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bondline_detect_frames PRIVATE bondline_sim bondline_image_io bondline_warnings)
+set_target_properties(bondline_detect_frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

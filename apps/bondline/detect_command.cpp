@@ -31,10 +31,12 @@ const char* const kDetectHelpFooter =
     "  Blobs with too few depth points are left out. No blob: \"blobs\": [] and exit status 0.\n"
     "A recording (--frames DIR or --frame-list FILE): one pipeline for all frames, one JSON line per\n"
     "frame, in order, then a summary line:\n"
-    "  {\"frame\", \"color\", \"depth\", \"blobs\": [...as above...], \"time_ms\",\n"
+    "  {\"frame\", \"color\", \"depth\", \"blobs\": [...as above...], \"time_ms\", \"cpu_ms\",\n"
     "   \"stages_ms\": {\"mask\", \"blobs\", \"plane\", \"tracker\"}, \"read_ms\", \"warm\"}\n"
-    "  {\"summary\": {\"frames\", \"frames_with_blobs\", \"cold_ms\", \"warm_frames\", \"warm_median_ms\",\n"
-    "               \"warm_p90_ms\", \"warm_mean_ms\", \"warm_max_ms\", \"read_median_ms\", \"read_total_ms\"}}\n"
+    "  {\"summary\": {\"frames\", \"frames_with_blobs\", \"cold_ms\", \"cold_cpu_ms\", \"warm_frames\",\n"
+    "               \"warm_median_ms\", \"warm_p90_ms\", \"warm_mean_ms\", \"warm_max_ms\",\n"
+    "               \"warm_cpu_median_ms\", \"warm_cpu_p90_ms\", \"read_median_ms\", \"read_total_ms\"}}\n"
+    "  time_ms: the detection's wall time; cpu_ms: its CPU time (without waits for the core);\n"
     "  read_ms: reading and decoding both PNGs (off the detection clock); warm: not the run's first\n"
     "  frame (the pipeline's buffers and OpenCV's and PCL's state exist); cold_ms: the first frame.\n"
     "  Frames are read --read-ahead at a time (default 8), then detected back to back.\n"
@@ -58,7 +60,7 @@ namespace {
 
 constexpr int kExitDone = 0;
 constexpr int kExitBadInput = 2;
-constexpr int kMostReadAhead = 64;  // 64 frames of 640x480 held: 135 MB
+constexpr int kMostReadAhead = 64;  // 64 frames of 640x480 held: 140 MB
 
 struct InputError {
   std::string message;

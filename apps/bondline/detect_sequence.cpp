@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numeric>
 
 #include "bondline/image_io/png_file.hpp"
@@ -81,13 +82,22 @@ struct ReadFrame {
   double read_ms = 0.0;
 };
 
-std::string frameLine(const FramePair& pair, const perception::FrameDetections& detections, double read_ms, bool warm) {
+// This thread's CPU time, ms.
+double threadCpuMilliseconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
+}
+
+std::string frameLine(const FramePair& pair, const perception::FrameDetections& detections, double cpu_ms,
+                      double read_ms, bool warm) {
   nlohmann::ordered_json line;
   line["frame"] = pair.name;
   line["color"] = pair.color_path;
   line["depth"] = pair.depth_path;
   line["blobs"] = blobsJson(detections);
   line["time_ms"] = detections.times.total_ms;
+  line["cpu_ms"] = cpu_ms;
   line["stages_ms"] = {{"mask", detections.times.mask_ms}, {"blobs", detections.times.blobs_ms},
                        {"plane", detections.times.plane_ms}, {"tracker", detections.times.tracker_ms}};
   line["read_ms"] = read_ms;
@@ -105,12 +115,19 @@ std::string singleFrameJson(const perception::FrameDetections& detections) {
 }
 
 std::string summaryJson(const SequenceTimes& times) {
-  const std::vector<double> warm(times.detect_ms.begin() + std::min<std::size_t>(1, times.detect_ms.size()),
-                                 times.detect_ms.end());
+  const auto warmPart = [](const std::vector<double>& all) {
+    return std::vector<double>(all.begin() + std::min<std::size_t>(1, all.size()), all.end());
+  };
+  const std::vector<double> warm = warmPart(times.detect_ms);
+  const std::vector<double> warm_cpu = warmPart(times.cpu_ms);
+  const auto first = [](const std::vector<double>& all) {
+    return all.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(all.front());
+  };
   nlohmann::ordered_json summary;
   summary["frames"] = times.detect_ms.size();
   summary["frames_with_blobs"] = times.frames_with_blobs;
-  summary["cold_ms"] = times.detect_ms.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(times.detect_ms[0]);
+  summary["cold_ms"] = first(times.detect_ms);
+  summary["cold_cpu_ms"] = first(times.cpu_ms);
   summary["warm_frames"] = warm.size();
   summary["warm_median_ms"] = orNull(warm, [](const std::vector<double>& v) { return nearestRank(v, 0.5); });
   summary["warm_p90_ms"] = orNull(warm, [](const std::vector<double>& v) { return nearestRank(v, 0.9); });
@@ -118,6 +135,8 @@ std::string summaryJson(const SequenceTimes& times) {
     return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
   });
   summary["warm_max_ms"] = orNull(warm, [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); });
+  summary["warm_cpu_median_ms"] = orNull(warm_cpu, [](const std::vector<double>& v) { return nearestRank(v, 0.5); });
+  summary["warm_cpu_p90_ms"] = orNull(warm_cpu, [](const std::vector<double>& v) { return nearestRank(v, 0.9); });
   summary["read_median_ms"] = orNull(times.read_ms, [](const std::vector<double>& v) { return nearestRank(v, 0.5); });
   summary["read_total_ms"] = std::accumulate(times.read_ms.begin(), times.read_ms.end(), 0.0);
   nlohmann::ordered_json line;
@@ -131,6 +150,7 @@ Status<FrameInputCode> detectSequence(const std::vector<FramePair>& pairs, const
   SequenceTimes times;
   times.detect_ms.reserve(pairs.size());
   times.read_ms.reserve(pairs.size());
+  times.cpu_ms.reserve(pairs.size());
   const std::size_t read_ahead = static_cast<std::size_t>(std::max(1, options.read_ahead));
   std::vector<ReadFrame> batch(std::min(read_ahead, pairs.size()));
   DecodeBuffers buffers;
@@ -150,11 +170,14 @@ Status<FrameInputCode> detectSequence(const std::vector<FramePair>& pairs, const
     }
     for (std::size_t j = 0; j < readable; ++j) {
       const FramePair& pair = pairs[start + j];
+      const double cpu_start = threadCpuMilliseconds();
       const auto detected = pipeline.process(batch[j].color, batch[j].depth, options.intrinsics);
+      const double cpu_ms = threadCpuMilliseconds() - cpu_start;
       if (!detected.ok()) return badInput(pair.color_path + ": " + detected.message());
       const perception::FrameDetections& detections = detected.value();
-      out << frameLine(pair, detections, batch[j].read_ms, !times.detect_ms.empty()) << '\n';
+      out << frameLine(pair, detections, cpu_ms, batch[j].read_ms, !times.detect_ms.empty()) << '\n';
       times.detect_ms.push_back(detections.times.total_ms);
+      times.cpu_ms.push_back(cpu_ms);
       times.read_ms.push_back(batch[j].read_ms);
       if (!detections.blobs.empty()) ++times.frames_with_blobs;
     }

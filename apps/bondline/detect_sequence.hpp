@@ -7,12 +7,18 @@
 //
 // Output, one JSON object per line: a line per frame in order,
 //   {"frame", "color", "depth", "blobs": [...as the single-frame form...],
-//    "time_ms", "stages_ms": {"mask", "blobs", "plane", "tracker"}, "read_ms", "warm"}
+//    "time_ms", "cpu_ms", "stages_ms": {"mask", "blobs", "plane", "tracker"},
+//    "read_ms", "warm"}
 // then one summary line,
-//   {"summary": {"frames", "frames_with_blobs", "cold_ms", "warm_frames",
-//    "warm_median_ms", "warm_p90_ms", "warm_mean_ms", "warm_max_ms",
-//    "read_median_ms", "read_total_ms"}}
-// (warm figures null when there is one frame; p90 is the nearest rank).
+//   {"summary": {"frames", "frames_with_blobs", "cold_ms", "cold_cpu_ms",
+//    "warm_frames", "warm_median_ms", "warm_p90_ms", "warm_mean_ms",
+//    "warm_max_ms", "warm_cpu_median_ms", "warm_cpu_p90_ms", "read_median_ms",
+//    "read_total_ms"}}
+// time_ms is the pipeline's wall time (as its benchmark's wall column);
+// cpu_ms this thread's CPU time over the same call (as the benchmark's CPU
+// column: on a shared machine the cost, without the time the process waited
+// for the core). Warm figures are null when there is one frame; p90 is the
+// nearest rank.
 #include <ostream>
 #include <string>
 #include <vector>
@@ -30,6 +36,7 @@ std::string singleFrameJson(const perception::FrameDetections& detections);
 
 struct SequenceTimes {
   std::vector<double> detect_ms;  // per frame, in order: [0] is the cold frame
+  std::vector<double> cpu_ms;
   std::vector<double> read_ms;
   int frames_with_blobs = 0;
 };

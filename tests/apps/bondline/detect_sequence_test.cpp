@@ -122,6 +122,7 @@ TEST_F(DetectSequenceTest, GivenAFolderOfThreePairsThenOneLinePerFrameInNaturalO
   ASSERT_EQ(lines.size(), 4u) << run.out;
   const std::vector<std::string> order = {"frame_1", "frame_2", "frame_10"};
   std::vector<double> warm_times;
+  std::vector<double> warm_cpu;
   for (std::size_t i = 0; i < order.size(); ++i) {
     const nlohmann::json& frame = lines[i];
     SCOPED_TRACE(order[i]);
@@ -134,15 +135,24 @@ TEST_F(DetectSequenceTest, GivenAFolderOfThreePairsThenOneLinePerFrameInNaturalO
       EXPECT_TRUE(frame["blobs"][0].contains(key)) << key;
     }
     EXPECT_GT(frame["time_ms"].get<double>(), 0.0);
+    EXPECT_GT(frame["cpu_ms"].get<double>(), 0.0);
     EXPECT_GT(frame["read_ms"].get<double>(), 0.0);
+    const nlohmann::json& stages = frame["stages_ms"];
+    EXPECT_LE(stages["mask"].get<double>() + stages["blobs"].get<double>() + stages["plane"].get<double>() +
+                  stages["tracker"].get<double>(),
+              frame["time_ms"].get<double>() + 1e-9);
     EXPECT_EQ(frame["warm"].get<bool>(), i > 0);
     if (i > 0) warm_times.push_back(frame["time_ms"]);
+    if (i > 0) warm_cpu.push_back(frame["cpu_ms"]);
   }
   const nlohmann::json& summary = lines[3]["summary"];
   EXPECT_EQ(summary["frames"], 3);
   EXPECT_EQ(summary["frames_with_blobs"], 3);
   EXPECT_EQ(summary["warm_frames"], 2);
   EXPECT_DOUBLE_EQ(summary["cold_ms"].get<double>(), lines[0]["time_ms"].get<double>());
+  EXPECT_DOUBLE_EQ(summary["cold_cpu_ms"].get<double>(), lines[0]["cpu_ms"].get<double>());
+  EXPECT_DOUBLE_EQ(summary["warm_cpu_median_ms"].get<double>(), std::min(warm_cpu[0], warm_cpu[1]));
+  EXPECT_DOUBLE_EQ(summary["warm_cpu_p90_ms"].get<double>(), std::max(warm_cpu[0], warm_cpu[1]));
   // Nearest rank of two: the median is the smaller, p90 the larger.
   EXPECT_DOUBLE_EQ(summary["warm_median_ms"].get<double>(), std::min(warm_times[0], warm_times[1]));
   EXPECT_DOUBLE_EQ(summary["warm_p90_ms"].get<double>(), std::max(warm_times[0], warm_times[1]));

@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""`bondline detect` over a recording against the pipeline benchmarks, in one run.
+
+Writes two recordings with bondline_detect_frames (synthetic: the frame of
+perception_bench, the wall from 1 to 2 m; bridge: the simulated camera passing
+the pier-wall blob at 1.5 m, the frames of rendered_perception_bench), runs
+`bondline detect --frames` on each (--repeat times, each a new process: a cold
+first frame, then warm ones), then the two benchmarks of the same pipeline on
+the same kind of frame, and prints one table. Everything runs under
+`taskset -c CPU` (one core, as docs/BENCHMARKS.md's perception figures).
+
+  python3 bench/detect_sequence_bench.py [--build build] [--frames 100] [--repeat 3] [--cpu 0] [--read-ahead 1,8]
+
+--read-ahead: the command's values compared (1: each frame decoded right
+before its detection; 8, the default: eight decoded, then detected back to back).
+
+Also checks every frame's blob against the recording's truth (the largest
+blob's position_m; the worst error is printed) so that a fast wrong answer
+does not pass for a figure.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+
+def run(command, **kwargs):
+    return subprocess.run(command, check=True, capture_output=True, text=True, **kwargs)
+
+
+def pinned(cpu, command):
+    return ["taskset", "-c", str(cpu)] + command
+
+
+def detect_recording(build, cpu, folder, read_ahead):
+    out = os.path.join(folder, "detections.jsonl")
+    run(pinned(cpu, [os.path.join(build, "bondline"), "detect", "--frames", folder,
+                     "--intrinsics", os.path.join(folder, "intrinsics.json"), "--output", out,
+                     "--read-ahead", str(read_ahead)]))
+    with open(out) as lines:
+        records = [json.loads(line) for line in lines]
+    return records[:-1], records[-1]["summary"]
+
+
+def worst_error_mm(folder, frames):
+    truth = {}
+    with open(os.path.join(folder, "truth.csv")) as table:
+        for row in csv.DictReader(table):
+            truth[row["frame"]] = (float(row["x_m"]), float(row["y_m"]), float(row["z_m"]))
+    worst = 0.0
+    missed = 0
+    for frame in frames:
+        if not frame["blobs"]:
+            missed += 1
+            continue
+        position = frame["blobs"][0]["position_m"]
+        worst = max(worst, 1e3 * math.dist(position, truth[frame["frame"]]))
+    return worst, missed
+
+
+def benchmark(build, cpu, binary, name_filter, repetitions):
+    result = run(pinned(cpu, [os.path.join(build, binary), "--benchmark_filter=" + name_filter,
+                              "--benchmark_repetitions=%d" % repetitions, "--benchmark_format=json"]))
+    rows = json.loads(result.stdout)["benchmarks"]
+    runs = [row for row in rows if row.get("run_type") == "iteration"]
+    scale = {"us": 1e-3, "ms": 1.0, "ns": 1e-6}[runs[0]["time_unit"]]
+    return {
+        "name": runs[0]["run_name"],
+        "real_ms": statistics.median(row["real_time"] * scale for row in runs),
+        "cpu_ms": statistics.median(row["cpu_time"] * scale for row in runs),
+    }
+
+
+def single_frame_ms(build, cpu, folder, repeat):
+    """The one-frame form on the recording's first pair: what a frame cost before (cold, every time)."""
+    with open(os.path.join(folder, "intrinsics.json")) as file:
+        k = json.load(file)
+    times = []
+    for _ in range(repeat):
+        result = run(pinned(cpu, [os.path.join(build, "bondline"), "detect",
+                                  "--color", os.path.join(folder, "000000_color.png"),
+                                  "--depth", os.path.join(folder, "000000_depth.png"),
+                                  "--fx", str(k["fx"]), "--fy", str(k["fy"]), "--cx", str(k["cx"]), "--cy", str(k["cy"])]))
+        times.append(json.loads(result.stdout)["time_ms"])
+    return statistics.median(times)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--frames", type=int, default=100)
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--cpu", type=int, default=0)
+    parser.add_argument("--read-ahead", default="1,8", help="the command's --read-ahead values to compare")
+    options = parser.parse_args()
+    read_aheads = [int(value) for value in options.read_ahead.split(",")]
+
+    scenes = {
+        "synthetic": ("bondline_perception_bench", "BM_PerceptionFrame/150$"),
+        "bridge": ("bondline_rendered_perception_bench", "BM_PipelineOnRenderedFrame/150$"),
+    }
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="detect-sequence-") as work:
+        for scene, (binary, name_filter) in scenes.items():
+            folder = os.path.join(work, scene)
+            run([os.path.join(options.build, "bondline_detect_frames"), "--out", folder,
+                 "--frames", str(options.frames), "--scene", scene])
+            # Interleaved, so that a change in the machine's load falls on every configuration alike.
+            summaries = {read_ahead: [] for read_ahead in read_aheads}
+            worst = 0.0
+            missed = 0
+            for _ in range(options.repeat):
+                for read_ahead in read_aheads:
+                    frames, summary = detect_recording(options.build, options.cpu, folder, read_ahead)
+                    summaries[read_ahead].append(summary)
+                    error, misses = worst_error_mm(folder, frames)
+                    worst = max(worst, error)
+                    missed += misses
+            bench = benchmark(options.build, options.cpu, binary, name_filter, options.repeat)
+            single = single_frame_ms(options.build, options.cpu, folder, options.repeat)
+            for read_ahead in read_aheads:
+                rows.append((scene, read_ahead, summaries[read_ahead], bench, single, worst, missed))
+
+    print("frames per recording: %d, runs per configuration: %d, pinned to CPU %d" % (options.frames, options.repeat, options.cpu))
+    print("| recording | read-ahead | cold first frame ms (CPU) | warm median ms | warm p90 ms | warm median CPU ms "
+          "| warm p90 CPU ms | read median ms | benchmark wall / CPU ms | warm median / benchmark, wall | CPU "
+          "| one-frame command ms | worst position error mm | frames without blob |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for scene, read_ahead, summaries, bench, single, worst, missed in rows:
+        def spread(key):
+            values = sorted(summary[key] for summary in summaries)
+            if len(values) == 1:
+                return "%.3f" % values[0]
+            return "%.3f (%.3f–%.3f)" % (statistics.median(values), values[0], values[-1])
+        def middle(key):
+            return statistics.median(summary[key] for summary in summaries)
+        print("| %s | %d | %s (%s) | %s | %s | %s | %s | %s | %s %.3f / %.3f | %.2f | %.2f | %.2f | %.2f | %d |" % (
+            scene, read_ahead, spread("cold_ms"), spread("cold_cpu_ms"), spread("warm_median_ms"),
+            spread("warm_p90_ms"), spread("warm_cpu_median_ms"), spread("warm_cpu_p90_ms"), spread("read_median_ms"),
+            bench["name"], bench["real_ms"], bench["cpu_ms"], middle("warm_median_ms") / bench["real_ms"],
+            middle("warm_cpu_median_ms") / bench["cpu_ms"], single, worst, missed))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
