@@ -9,10 +9,10 @@ first frame, then warm ones), then the two benchmarks of the same pipeline on
 the same kind of frame, and prints one table. Everything runs under
 `taskset -c CPU` (one core, as docs/BENCHMARKS.md's perception figures).
 
-  python3 bench/detect_sequence_bench.py [--build build] [--frames 100] [--repeat 3] [--cpu 0] [--read-ahead 1,8]
+  python3 bench/detect_sequence_bench.py [--build build] [--frames 100] [--repeat 3] [--cpu 0] [--read-ahead 1,16]
 
 --read-ahead: the command's values compared (1: each frame decoded right
-before its detection; 8, the default: eight decoded, then detected back to back).
+before its detection; 16, the default: sixteen decoded, then detected back to back).
 
 Also checks every frame's blob against the recording's truth (the largest
 blob's position_m; the worst error is printed) so that a fast wrong answer
@@ -96,7 +96,7 @@ def main():
     parser.add_argument("--frames", type=int, default=100)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--cpu", type=int, default=0)
-    parser.add_argument("--read-ahead", default="1,8", help="the command's --read-ahead values to compare")
+    parser.add_argument("--read-ahead", default="1,16", help="the command's --read-ahead values to compare")
     options = parser.parse_args()
     read_aheads = [int(value) for value in options.read_ahead.split(",")]
 

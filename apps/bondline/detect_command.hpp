@@ -22,7 +22,7 @@ struct DetectOptions {
   std::string frame_list;     // a recording: a list file of pairs
   std::string intrinsics_path;
   std::string output_path;    // empty: stdout
-  std::string read_ahead = "8";  // a recording: frames decoded before they are detected back to back
+  std::string read_ahead = "16";  // a recording: frames decoded before they are detected back to back
   std::string fx;
   std::string fy;
   std::string cx;

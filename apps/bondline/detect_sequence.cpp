@@ -82,6 +82,17 @@ struct ReadFrame {
   double read_ms = 0.0;
 };
 
+// Copies a decoded frame into the buffers the pipeline reads (their sizes do
+// not change within a recording, so nothing is allocated after the first).
+void stage(const ReadFrame& frame, ColorImage& color, DepthImage& depth) {
+  color.width = frame.color.width;
+  color.height = frame.color.height;
+  color.rgb.assign(frame.color.rgb.begin(), frame.color.rgb.end());
+  depth.width = frame.depth.width;
+  depth.height = frame.depth.height;
+  depth.depth_m.assign(frame.depth.depth_m.begin(), frame.depth.depth_m.end());
+}
+
 // This thread's CPU time, ms.
 double threadCpuMilliseconds() {
   timespec now{};
@@ -154,11 +165,15 @@ Status<FrameInputCode> detectSequence(const std::vector<FramePair>& pairs, const
   const std::size_t read_ahead = static_cast<std::size_t>(std::max(1, options.read_ahead));
   std::vector<ReadFrame> batch(std::min(read_ahead, pairs.size()));
   DecodeBuffers buffers;
+  ColorImage staged_color;  // what the pipeline reads: the same buffers every frame
+  DepthImage staged_depth;
   for (std::size_t start = 0; start < pairs.size(); start += read_ahead) {
     const std::size_t count = std::min(read_ahead, pairs.size() - start);
-    // Read the whole batch first, so that its frames are detected back to back
-    // (as in the benchmark's loop): decoding a PNG right before a frame made
-    // its detection 1.3-1.6x slower (docs/BENCHMARKS.md).
+    // The whole batch is decoded first and then detected back to back, each
+    // frame copied into the staged buffers just before (both off the clock):
+    // decoding a PNG right before a detection made it 1.6-1.8x slower, and a
+    // frame read from where it was decoded rather than from the staged
+    // buffers 1.2-1.4x (docs/BENCHMARKS.md, "Detection over a recording").
     Status<FrameInputCode> read_failure;
     std::size_t readable = 0;
     for (; readable < count; ++readable) {
@@ -170,15 +185,18 @@ Status<FrameInputCode> detectSequence(const std::vector<FramePair>& pairs, const
     }
     for (std::size_t j = 0; j < readable; ++j) {
       const FramePair& pair = pairs[start + j];
+      const WallClock::time_point stage_start = WallClock::now();
+      stage(batch[j], staged_color, staged_depth);
+      const double read_ms = batch[j].read_ms + millisecondsSince(stage_start);
       const double cpu_start = threadCpuMilliseconds();
-      const auto detected = pipeline.process(batch[j].color, batch[j].depth, options.intrinsics);
+      const auto detected = pipeline.process(staged_color, staged_depth, options.intrinsics);
       const double cpu_ms = threadCpuMilliseconds() - cpu_start;
       if (!detected.ok()) return badInput(pair.color_path + ": " + detected.message());
       const perception::FrameDetections& detections = detected.value();
-      out << frameLine(pair, detections, cpu_ms, batch[j].read_ms, !times.detect_ms.empty()) << '\n';
+      out << frameLine(pair, detections, cpu_ms, read_ms, !times.detect_ms.empty()) << '\n';
       times.detect_ms.push_back(detections.times.total_ms);
       times.cpu_ms.push_back(cpu_ms);
-      times.read_ms.push_back(batch[j].read_ms);
+      times.read_ms.push_back(read_ms);
       if (!detections.blobs.empty()) ++times.frames_with_blobs;
     }
     if (!read_failure) return read_failure;

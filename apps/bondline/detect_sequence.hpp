@@ -2,7 +2,8 @@
 // `bondline detect` over a recording: one BlobPipeline for every frame, so its
 // buffers and OpenCV's and PCL's state are made on the first frame (cold) and
 // reused from the second on (warm), as in the pipeline benchmark
-// (bench/perception_bench.cpp). Reading and decoding the PNGs is timed apart,
+// (bench/perception_bench.cpp). Reading and decoding the PNGs, and copying
+// each frame into the buffers the pipeline reads, is timed apart (read_ms),
 // off the detection clock.
 //
 // Output, one JSON object per line: a line per frame in order,
@@ -49,7 +50,7 @@ struct SequenceOptions {
   CameraIntrinsics intrinsics;  // of the frames' size (checked with checkFrameHeaders before)
   double depth_scale = 0.001;
   // Frames read (decoded) before the batch is detected back to back.
-  int read_ahead = 8;
+  int read_ahead = 16;
 };
 
 // Runs every pair through one pipeline and writes a line per frame to `out`,

@@ -362,7 +362,7 @@ int runSelected(int argc, char** argv) {
   detect->add_option("--cy", detect_options.cy, "Principal point y, px (required without --intrinsics)");
   detect->add_option("--output", detect_options.output_path, "Write the JSON lines to this file instead of stdout");
   detect->add_option("--read-ahead", detect_options.read_ahead,
-                     "A recording: frames read before they are detected back to back (default 8, 1..64)");
+                     "A recording: frames read before they are detected back to back (default 16, 1..64)");
   detect->add_option("--depth-scale", detect_options.depth_scale, "Metres per depth unit (default 0.001: millimetres)");
   detect->add_option("--hsv-lo", detect_options.hsv_low, "Lower HSV bound h,s,v (default 5,150,50)");
   detect->add_option("--hsv-hi", detect_options.hsv_high, "Upper HSV bound h,s,v (default 22,255,255)");
