@@ -6,7 +6,8 @@ perception_bench, the wall from 1 to 2 m; bridge: the simulated camera passing
 the pier-wall blob at 1.5 m, the frames of rendered_perception_bench), runs
 `bondline detect --frames` on each (--repeat times, each a new process: a cold
 first frame, then warm ones), then the two benchmarks of the same pipeline on
-the same kind of frame, and prints one table. Everything runs under
+the same kind of frame and bondline_recording_bench (why a frame of a recording
+costs what it does), and prints two tables. Everything runs under
 `taskset -c CPU` (one core, as docs/BENCHMARKS.md's perception figures).
 
   python3 bench/detect_sequence_bench.py [--build build] [--frames 100] [--repeat 3] [--cpu 0] [--read-ahead 1,16]
@@ -27,6 +28,14 @@ import statistics
 import subprocess
 import sys
 import tempfile
+
+
+RECORDING_MODES = {
+    0: "hot: one frame over and over",
+    1: "each frame decoded right before its detection",
+    2: "16 decoded, detected where decoded",
+    3: "16 decoded, each staged just before (the command's default)",
+}
 
 
 def run(command, **kwargs):
@@ -63,17 +72,13 @@ def worst_error_mm(folder, frames):
     return worst, missed
 
 
-def benchmark(build, cpu, binary, name_filter, repetitions):
+def benchmark(build, cpu, binary, name_filter):
+    """One repetition: the benchmark's wall and CPU time per iteration, ms."""
     result = run(pinned(cpu, [os.path.join(build, binary), "--benchmark_filter=" + name_filter,
-                              "--benchmark_repetitions=%d" % repetitions, "--benchmark_format=json"]))
-    rows = json.loads(result.stdout)["benchmarks"]
-    runs = [row for row in rows if row.get("run_type") == "iteration"]
-    scale = {"us": 1e-3, "ms": 1.0, "ns": 1e-6}[runs[0]["time_unit"]]
-    return {
-        "name": runs[0]["run_name"],
-        "real_ms": statistics.median(row["real_time"] * scale for row in runs),
-        "cpu_ms": statistics.median(row["cpu_time"] * scale for row in runs),
-    }
+                              "--benchmark_format=json"]))
+    rows = [row for row in json.loads(result.stdout)["benchmarks"] if row.get("run_type") == "iteration"]
+    scale = {"us": 1e-3, "ms": 1.0, "ns": 1e-6}[rows[0]["time_unit"]]
+    return {"name": rows[0]["run_name"], "real_ms": rows[0]["real_time"] * scale, "cpu_ms": rows[0]["cpu_time"] * scale}
 
 
 def single_frame_ms(build, cpu, folder, repeat):
@@ -105,45 +110,66 @@ def main():
         "bridge": ("bondline_rendered_perception_bench", "BM_PipelineOnRenderedFrame/150$"),
     }
     rows = []
+    why = {mode: [] for mode in RECORDING_MODES}
     with tempfile.TemporaryDirectory(prefix="detect-sequence-") as work:
-        for scene, (binary, name_filter) in scenes.items():
-            folder = os.path.join(work, scene)
-            run([os.path.join(options.build, "bondline_detect_frames"), "--out", folder,
+        for scene in scenes:
+            run([os.path.join(options.build, "bondline_detect_frames"), "--out", os.path.join(work, scene),
                  "--frames", str(options.frames), "--scene", scene])
-            # Interleaved, so that a change in the machine's load falls on every configuration alike.
-            summaries = {read_ahead: [] for read_ahead in read_aheads}
-            worst = 0.0
-            missed = 0
-            for _ in range(options.repeat):
+        # Interleaved: each repeat runs every configuration and the benchmarks
+        # once, so that a change in the machine's load falls on all alike, and
+        # each ratio is taken within one repeat.
+        summaries = {(scene, read_ahead): [] for scene in scenes for read_ahead in read_aheads}
+        benches = {scene: [] for scene in scenes}
+        accuracy = {scene: [0.0, 0] for scene in scenes}
+        for _ in range(options.repeat):
+            for scene, (binary, name_filter) in scenes.items():
+                folder = os.path.join(work, scene)
                 for read_ahead in read_aheads:
                     frames, summary = detect_recording(options.build, options.cpu, folder, read_ahead)
-                    summaries[read_ahead].append(summary)
+                    summaries[(scene, read_ahead)].append(summary)
                     error, misses = worst_error_mm(folder, frames)
-                    worst = max(worst, error)
-                    missed += misses
-            bench = benchmark(options.build, options.cpu, binary, name_filter, options.repeat)
+                    accuracy[scene][0] = max(accuracy[scene][0], error)
+                    accuracy[scene][1] += misses
+                benches[scene].append(benchmark(options.build, options.cpu, binary, name_filter))
+            for mode in RECORDING_MODES:
+                why[mode].append(benchmark(options.build, options.cpu, "bondline_recording_bench",
+                                           "BM_RecordingFrame/%d/" % mode))
+        for scene in scenes:
+            folder = os.path.join(work, scene)
             single = single_frame_ms(options.build, options.cpu, folder, options.repeat)
             for read_ahead in read_aheads:
-                rows.append((scene, read_ahead, summaries[read_ahead], bench, single, worst, missed))
+                rows.append((scene, read_ahead, summaries[(scene, read_ahead)], benches[scene], single,
+                             accuracy[scene][0], accuracy[scene][1]))
 
     print("frames per recording: %d, runs per configuration: %d, pinned to CPU %d" % (options.frames, options.repeat, options.cpu))
+    print("Medians of the repeats (range in brackets); ratios: the command's warm median over the benchmark's, per repeat.")
     print("| recording | read-ahead | cold first frame ms (CPU) | warm median ms | warm p90 ms | warm median CPU ms "
-          "| warm p90 CPU ms | read median ms | benchmark wall / CPU ms | warm median / benchmark, wall | CPU "
+          "| warm p90 CPU ms | read median ms | benchmark wall / CPU ms | warm / benchmark, wall | CPU "
           "| one-frame command ms | worst position error mm | frames without blob |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for scene, read_ahead, summaries, bench, single, worst, missed in rows:
-        def spread(key):
-            values = sorted(summary[key] for summary in summaries)
+        def spread(values):
+            values = sorted(values)
             if len(values) == 1:
                 return "%.3f" % values[0]
             return "%.3f (%.3f–%.3f)" % (statistics.median(values), values[0], values[-1])
-        def middle(key):
-            return statistics.median(summary[key] for summary in summaries)
-        print("| %s | %d | %s (%s) | %s | %s | %s | %s | %s | %s %.3f / %.3f | %.2f | %.2f | %.2f | %.2f | %d |" % (
-            scene, read_ahead, spread("cold_ms"), spread("cold_cpu_ms"), spread("warm_median_ms"),
-            spread("warm_p90_ms"), spread("warm_cpu_median_ms"), spread("warm_cpu_p90_ms"), spread("read_median_ms"),
-            bench["name"], bench["real_ms"], bench["cpu_ms"], middle("warm_median_ms") / bench["real_ms"],
-            middle("warm_cpu_median_ms") / bench["cpu_ms"], single, worst, missed))
+        def column(key):
+            return spread([summary[key] for summary in summaries])
+        wall_ratio = [s["warm_median_ms"] / b["real_ms"] for s, b in zip(summaries, bench)]
+        cpu_ratio = [s["warm_cpu_median_ms"] / b["cpu_ms"] for s, b in zip(summaries, bench)]
+        print("| %s | %d | %s (%s) | %s | %s | %s | %s | %s | %s %s / %s | %s | %s | %.2f | %.2f | %d |" % (
+            scene, read_ahead, column("cold_ms"), column("cold_cpu_ms"), column("warm_median_ms"),
+            column("warm_p90_ms"), column("warm_cpu_median_ms"), column("warm_cpu_p90_ms"), column("read_median_ms"),
+            bench[0]["name"], spread([b["real_ms"] for b in bench]), spread([b["cpu_ms"] for b in bench]),
+            spread(wall_ratio), spread(cpu_ratio), single, worst, missed))
+    print()
+    print("Why (bondline_recording_bench, one repetition per repeat, interleaved; ratio to mode 0 within each repeat):")
+    print("| mode | what | wall ms | CPU ms | CPU / hot |")
+    print("|---|---|---|---|---|")
+    for mode, what in RECORDING_MODES.items():
+        ratios = [row["cpu_ms"] / hot["cpu_ms"] for row, hot in zip(why[mode], why[0])]
+        print("| %d | %s | %s | %s | %s |" % (mode, what, spread([row["real_ms"] for row in why[mode]]),
+                                             spread([row["cpu_ms"] for row in why[mode]]), spread(ratios)))
     return 0
 
 
