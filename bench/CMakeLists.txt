@@ -48,6 +48,6 @@ set_target_properties(bondline_detect_frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 # The detection of a recording's frames as the command reads them, against the hot loop (issue 17).
 add_executable(bondline_recording_bench recording_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/synthetic_rgbd_frame.cpp)
 target_include_directories(bondline_recording_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bondline_recording_bench PRIVATE bondline_perception bondline_image_io benchmark::benchmark
+target_link_libraries(bondline_recording_bench PRIVATE bondline_perception bondline_image_io nlohmann_json::nlohmann_json benchmark::benchmark
   bondline_warnings)
 set_target_properties(bondline_recording_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -3,16 +3,18 @@
 // 16-bit depth in millimetres: depth scale 0.001), with intrinsics.json and
 // truth.csv (the blob's position in the camera optical frame, per frame).
 //
-//   bondline_detect_frames --out DIR [--frames 100] [--scene synthetic|bridge] [--layout suffix|subfolders]
+//   bondline_detect_frames --out DIR [--frames 100] [--scene synthetic|bridge|bridge-pass] [--layout suffix|subfolders]
 //
 // synthetic: the frame of perception_bench (tests/support/synthetic_rgbd_frame.hpp:
 //   a 0.125 m safety-orange disc on a concrete wall tilted 30 deg, depth noise
 //   0.01 z^2, 2 % holes), the wall 1 m away in the first frame and 2 m in the
 //   last, a new noise seed per frame.
 // bridge: the simulated camera (sim::RgbdRenderer, tests/support/painted_bridge_scene.hpp)
-//   flying past a 12.5 cm disc of resin on the pier wall at 1.5 m, yaw 10 deg,
-//   0.4 m from side to side over the recording: the frames of
-//   rendered_perception_bench's BM_PipelineOnRenderedFrame/150, moving.
+//   hovering where rendered_perception_bench's BM_PipelineOnRenderedFrame/150
+//   looks from (a 12.5 cm disc of resin on the pier wall, 1.5 m, yaw 10 deg):
+//   that frame, with the camera's noise new in every exposure.
+// bridge-pass: the same camera flying past the disc, 0.4 m from side to side
+//   over the recording (the blob crosses a third of the image).
 // Layout suffix: DIR/<nnnnnn>_color.png, DIR/<nnnnnn>_depth.png; subfolders:
 // DIR/color/<nnnnnn>.png, DIR/depth/<nnnnnn>.png.
 #include <cstdio>
@@ -40,7 +42,7 @@ struct WriterOptions {
 
 int usage(const char* problem) {
   std::fprintf(stderr,
-               "error: %s\nusage: bondline_detect_frames --out DIR [--frames N] [--scene synthetic|bridge] "
+               "error: %s\nusage: bondline_detect_frames --out DIR [--frames N] [--scene synthetic|bridge|bridge-pass] "
                "[--layout suffix|subfolders]\n",
                problem);
   return 2;
@@ -59,16 +61,16 @@ class FrameSource {
   }
 
   CameraIntrinsics intrinsics() const {
-    return options_.scene == "bridge" ? bridge_.camera().intrinsics : testing::SyntheticScene{}.intrinsics;
+    return options_.scene == "synthetic" ? testing::SyntheticScene{}.intrinsics : bridge_.camera().intrinsics;
   }
 
   Frame frame(int index) {
     const double progress = options_.frames > 1 ? static_cast<double>(index) / (options_.frames - 1) : 0.0;
     Frame frame;
-    if (options_.scene == "bridge") {
-      // The camera (mount 0.15 m ahead of the body) 1.5 m from the wall.
-      const Pose body = testing::PaintedBridgeScene::bodyPose(Vector3(6.0 - 1.5 - 0.15, -0.2 + 0.4 * progress, 3.0),
-                                                              degreesToRadians(10.0));
+    if (options_.scene != "synthetic") {
+      // The camera (mount 0.15 m ahead of the body) 1.5 m from the wall, as rendered_perception_bench's.
+      const double y = options_.scene == "bridge" ? 0.08 : -0.2 + 0.4 * progress;
+      const Pose body = testing::PaintedBridgeScene::bodyPose(Vector3(6.0 - 1.5 - 0.15, y, 3.0), degreesToRadians(10.0));
       bridge_.render(body, body, index / 30.0, frame.color, frame.depth);
       frame.truth_m = bridge_.cameraInWorld(body).inverse().transformPoint(bridge_.paintCentroid());
       return frame;
@@ -140,7 +142,7 @@ int main(int argc, char** argv) {
       const long frames = std::strtol(value.c_str(), &end, 10);
       if (end == value.c_str() || *end != '\0' || frames < 1 || frames > 100000) return usage("--frames: 1..100000");
       options.frames = static_cast<int>(frames);
-    } else if (flag == "--scene" && (value == "synthetic" || value == "bridge")) {
+    } else if (flag == "--scene" && (value == "synthetic" || value == "bridge" || value == "bridge-pass")) {
       options.scene = value;
     } else if (flag == "--layout" && (value == "suffix" || value == "subfolders")) {
       options.layout = value;

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """`bondline detect` over a recording against the pipeline benchmarks, in one run.
 
-Writes two recordings with bondline_detect_frames (synthetic: the frame of
-perception_bench, the wall from 1 to 2 m; bridge: the simulated camera passing
-the pier-wall blob at 1.5 m, the frames of rendered_perception_bench), runs
+Writes three recordings with bondline_detect_frames (synthetic: the frame of
+perception_bench, the wall from 1 to 2 m; bridge: the simulated camera where
+rendered_perception_bench's frame is taken from, new noise every exposure;
+bridge-pass: that camera flying past the blob, so the view changes), runs
 `bondline detect --frames` on each (--repeat times, each a new process: a cold
 first frame, then warm ones), then the two benchmarks of the same pipeline on
-the same kind of frame and bondline_recording_bench (why a frame of a recording
-costs what it does), and prints two tables. Everything runs under
+the same kind of frame, and bondline_recording_bench on the same recording
+(mode 0: the pipeline hot on these very frames, the reference; modes 1-3: why
+the command reads frames as it does), and prints two tables. Everything runs under
 `taskset -c CPU` (one core, as docs/BENCHMARKS.md's perception figures).
 
   python3 bench/detect_sequence_bench.py [--build build] [--frames 100] [--repeat 3] [--cpu 0] [--read-ahead 1,16]
@@ -31,7 +33,7 @@ import tempfile
 
 
 RECORDING_MODES = {
-    0: "hot: one frame over and over",
+    0: "hot: each frame 8 times in a row, the last 7 timed",
     1: "each frame decoded right before its detection",
     2: "16 decoded, detected where decoded",
     3: "16 decoded, each staged just before (the command's default)",
@@ -72,10 +74,10 @@ def worst_error_mm(folder, frames):
     return worst, missed
 
 
-def benchmark(build, cpu, binary, name_filter):
+def benchmark(build, cpu, binary, name_filter, extra=()):
     """One repetition: the benchmark's wall and CPU time per iteration, ms."""
     result = run(pinned(cpu, [os.path.join(build, binary), "--benchmark_filter=" + name_filter,
-                              "--benchmark_format=json"]))
+                              "--benchmark_format=json"] + list(extra)))
     rows = [row for row in json.loads(result.stdout)["benchmarks"] if row.get("run_type") == "iteration"]
     scale = {"us": 1e-3, "ms": 1.0, "ns": 1e-6}[rows[0]["time_unit"]]
     return {"name": rows[0]["run_name"], "real_ms": rows[0]["real_time"] * scale, "cpu_ms": rows[0]["cpu_time"] * scale}
@@ -108,19 +110,21 @@ def main():
     scenes = {
         "synthetic": ("bondline_perception_bench", "BM_PerceptionFrame/150$"),
         "bridge": ("bondline_rendered_perception_bench", "BM_PipelineOnRenderedFrame/150$"),
+        "bridge-pass": ("bondline_rendered_perception_bench", "BM_PipelineOnRenderedFrame/150$"),
     }
-    rows = []
-    why = {mode: [] for mode in RECORDING_MODES}
+    # Per repeat: the command (each --read-ahead), the pipeline benchmark of one
+    # frame of the kind, and bondline_recording_bench's modes on the same recording.
+    summaries = {(scene, read_ahead): [] for scene in scenes for read_ahead in read_aheads}
+    benches = {scene: [] for scene in scenes}
+    modes = {(scene, mode): [] for scene in scenes for mode in RECORDING_MODES}
+    accuracy = {scene: [0.0, 0] for scene in scenes}
+    singles = {}
     with tempfile.TemporaryDirectory(prefix="detect-sequence-") as work:
         for scene in scenes:
             run([os.path.join(options.build, "bondline_detect_frames"), "--out", os.path.join(work, scene),
                  "--frames", str(options.frames), "--scene", scene])
-        # Interleaved: each repeat runs every configuration and the benchmarks
-        # once, so that a change in the machine's load falls on all alike, and
-        # each ratio is taken within one repeat.
-        summaries = {(scene, read_ahead): [] for scene in scenes for read_ahead in read_aheads}
-        benches = {scene: [] for scene in scenes}
-        accuracy = {scene: [0.0, 0] for scene in scenes}
+        # Interleaved, so that a change in the machine's load falls on every
+        # figure alike, and each ratio is taken within one repeat.
         for _ in range(options.repeat):
             for scene, (binary, name_filter) in scenes.items():
                 folder = os.path.join(work, scene)
@@ -131,45 +135,50 @@ def main():
                     accuracy[scene][0] = max(accuracy[scene][0], error)
                     accuracy[scene][1] += misses
                 benches[scene].append(benchmark(options.build, options.cpu, binary, name_filter))
-            for mode in RECORDING_MODES:
-                why[mode].append(benchmark(options.build, options.cpu, "bondline_recording_bench",
-                                           "BM_RecordingFrame/%d/" % mode))
+                for mode in RECORDING_MODES:
+                    modes[(scene, mode)].append(benchmark(options.build, options.cpu, "bondline_recording_bench",
+                                                          "BM_RecordingFrame/%d/" % mode, ["--recording=" + folder]))
         for scene in scenes:
-            folder = os.path.join(work, scene)
-            single = single_frame_ms(options.build, options.cpu, folder, options.repeat)
-            for read_ahead in read_aheads:
-                rows.append((scene, read_ahead, summaries[(scene, read_ahead)], benches[scene], single,
-                             accuracy[scene][0], accuracy[scene][1]))
+            singles[scene] = single_frame_ms(options.build, options.cpu, os.path.join(work, scene), options.repeat)
 
-    print("frames per recording: %d, runs per configuration: %d, pinned to CPU %d" % (options.frames, options.repeat, options.cpu))
-    print("Medians of the repeats (range in brackets); ratios: the command's warm median over the benchmark's, per repeat.")
-    print("| recording | read-ahead | cold first frame ms (CPU) | warm median ms | warm p90 ms | warm median CPU ms "
-          "| warm p90 CPU ms | read median ms | benchmark wall / CPU ms | warm / benchmark, wall | CPU "
-          "| one-frame command ms | worst position error mm | frames without blob |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for scene, read_ahead, summaries, bench, single, worst, missed in rows:
-        def spread(values):
-            values = sorted(values)
-            if len(values) == 1:
-                return "%.3f" % values[0]
-            return "%.3f (%.3f–%.3f)" % (statistics.median(values), values[0], values[-1])
-        def column(key):
-            return spread([summary[key] for summary in summaries])
-        wall_ratio = [s["warm_median_ms"] / b["real_ms"] for s, b in zip(summaries, bench)]
-        cpu_ratio = [s["warm_cpu_median_ms"] / b["cpu_ms"] for s, b in zip(summaries, bench)]
-        print("| %s | %d | %s (%s) | %s | %s | %s | %s | %s | %s %s / %s | %s | %s | %.2f | %.2f | %d |" % (
-            scene, read_ahead, column("cold_ms"), column("cold_cpu_ms"), column("warm_median_ms"),
-            column("warm_p90_ms"), column("warm_cpu_median_ms"), column("warm_cpu_p90_ms"), column("read_median_ms"),
-            bench[0]["name"], spread([b["real_ms"] for b in bench]), spread([b["cpu_ms"] for b in bench]),
-            spread(wall_ratio), spread(cpu_ratio), single, worst, missed))
+    def spread(values):
+        values = sorted(values)
+        if len(values) == 1:
+            return "%.3f" % values[0]
+        return "%.3f (%.3f–%.3f)" % (statistics.median(values), values[0], values[-1])
+
+    print("frames per recording: %d, repeats: %d, pinned to CPU %d; medians of the repeats (range in brackets);"
+          % (options.frames, options.repeat, options.cpu))
+    print("ratios within each repeat. Reference: bondline_recording_bench mode 0, the pipeline hot on the same frames.")
     print()
-    print("Why (bondline_recording_bench, one repetition per repeat, interleaved; ratio to mode 0 within each repeat):")
-    print("| mode | what | wall ms | CPU ms | CPU / hot |")
+    print("| recording | read-ahead | cold first frame ms (CPU ms) | warm median ms | warm p90 ms | warm median CPU ms "
+          "| warm p90 CPU ms | read median ms | reference CPU ms | warm CPU / reference | one-frame benchmark CPU ms "
+          "| warm CPU / it | one-frame command ms | worst position error mm | frames without blob |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for scene in scenes:
+        for read_ahead in read_aheads:
+            runs = summaries[(scene, read_ahead)]
+            column = lambda key: spread([summary[key] for summary in runs])
+            hot = modes[(scene, 0)]
+            bench = benches[scene]
+            print("| %s | %d | %s (%s) | %s | %s | %s | %s | %s | %s | %s | %s %s | %s | %.2f | %.2f | %d |" % (
+                scene, read_ahead, column("cold_ms"), column("cold_cpu_ms"), column("warm_median_ms"),
+                column("warm_p90_ms"), column("warm_cpu_median_ms"), column("warm_cpu_p90_ms"),
+                column("read_median_ms"), spread([row["cpu_ms"] for row in hot]),
+                spread([s["warm_cpu_median_ms"] / h["cpu_ms"] for s, h in zip(runs, hot)]), bench[0]["name"],
+                spread([row["cpu_ms"] for row in bench]),
+                spread([s["warm_cpu_median_ms"] / b["cpu_ms"] for s, b in zip(runs, bench)]),
+                singles[scene], accuracy[scene][0], accuracy[scene][1]))
+    print()
+    print("Why (bondline_recording_bench on each recording; CPU ms per detection, ratio to mode 0 within each repeat):")
+    print("| recording | mode | what | CPU ms | / mode 0 |")
     print("|---|---|---|---|---|")
-    for mode, what in RECORDING_MODES.items():
-        ratios = [row["cpu_ms"] / hot["cpu_ms"] for row, hot in zip(why[mode], why[0])]
-        print("| %d | %s | %s | %s | %s |" % (mode, what, spread([row["real_ms"] for row in why[mode]]),
-                                             spread([row["cpu_ms"] for row in why[mode]]), spread(ratios)))
+    for scene in scenes:
+        for mode, what in RECORDING_MODES.items():
+            rows = modes[(scene, mode)]
+            ratios = [row["cpu_ms"] / hot["cpu_ms"] for row, hot in zip(rows, modes[(scene, 0)])]
+            print("| %s | %d | %s | %s | %s |" % (scene, mode, what, spread([row["cpu_ms"] for row in rows]),
+                                                 spread(ratios)))
     return 0
 
 
