@@ -194,9 +194,11 @@ TEST(SensorMountMissionTest, GivenASkillFailureThenTheMissionFailsWithTheAgentsR
 // Issue 14, item 3: no contact where the blob was is not the end. The
 // manipulator backs off to the detect standoff, locks the blob again,
 // re-plans and presses again, contact_retries times (2) while the worklife
-// lasts; each retry's reason is in the results.
+// lasts; each retry's reason is in the results. (Off by default.)
 TEST(SensorMountMissionTest, GivenNoContactWhereTheBlobWasThenTheManipulatorReDetectsAndTriesAgain) {
-  MissionHarness harness;
+  MissionPolicy policy = testing::testPolicy();
+  policy.contact_retries = 2;
+  MissionHarness harness(testing::testSpec(), policy);
   harness.fleet.transient_failures[SkillKind::contact] = {SkillFailure::no_contact,
                                                           "no contact within 0.15 m of the standoff", 2};
   ASSERT_TRUE(harness.runToEnd(600.0));
@@ -226,6 +228,14 @@ TEST(SensorMountMissionTest, GivenContactFailingMoreOftenThanTheRetriesThenTheMi
   EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
   EXPECT_EQ(harness.mission->reason(), "contact: contact on manipulator failed: pressed 0.25 m past the contact point");
   EXPECT_EQ(harness.mission->report().results.retries.size(), 1u);
+}
+
+TEST(SensorMountMissionTest, GivenTheDefaultPolicyThenAFailedContactFailsTheMissionAtOnce) {
+  MissionHarness harness;
+  harness.fleet.transient_failures[SkillKind::contact] = {SkillFailure::no_contact, "no contact within 0.15 m of the standoff", 1};
+  ASSERT_TRUE(harness.runToEnd(600.0));
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_TRUE(harness.mission->report().results.retries.empty());
 }
 
 TEST(SensorMountMissionTest, GivenASkillThatNeverFinishesThenItsDeadlineFailsTheMission) {

@@ -64,7 +64,11 @@ struct MissionPolicy {
   // surface where the blob was (or pressed its whole depth limit without the
   // force): the manipulator backs off to the detect standoff, finds the blob
   // again and tries once more, this many times, while the resin's worklife lasts.
-  int contact_retries = 2;
+  // Off by default: over the envelope study, 2 retries mounted no more sensors
+  // (the retreat from a failed press did not settle in 41 of 200 trials, the
+  // vehicle jammed against the face) and let 4 more bad bonds end completed
+  // (docs/BENCHMARKS.md, "The envelope study").
+  int contact_retries = 0;
   double max_out_of_contact_s = 30.0;  // in total over the cure
 };
 

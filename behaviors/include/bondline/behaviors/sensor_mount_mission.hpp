@@ -53,7 +53,7 @@
 //                   that finds no surface (no_contact: nothing within its
 //                   overshoot, or the press at its depth limit short of the
 //                   force) goes back to detect (transit to the detect standoff,
-//                   search, lock) and tries again, up to contact_retries times;
+//                   search, lock) and tries again, up to contact_retries times (0 by default);
 //                   each retry's reason is kept in results.retries.
 //   cure/hold       M: hold(force_n, duration = cure time still to go). The agent
 //                   times the hold; the machine supervises with a deadline
