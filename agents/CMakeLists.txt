@@ -6,6 +6,7 @@ add_library(bondline_agents
   src/control/rate_controller.cpp
   src/control/control_allocator.cpp
   src/control/joint_servo_controller.cpp
+  src/control/arm_load_model.cpp
   src/control/flight_control_stack.cpp
   src/control/tustin_biquad.cpp
   src/control/force_measurement_chain.cpp

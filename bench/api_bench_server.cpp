@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     }
     bondline::api::OrchestratorServiceOptions service_options;
     service_options.requests = {bondline::SiteCatalog({{"pier-wall", {6.0, 0.0, 3.0}, {-1.0, 0.0, 0.0}, ""}}), "sprayer",
-                                "manipulator", {}, {}};
+                                "manipulator", {}, {}, std::nullopt};
     auto service = bondline::api::OrchestratorMissionService::create(*desk.value(), service_options);
     if (!service) {
       std::cerr << service.message() << "\n";

@@ -13,6 +13,8 @@ add_library(bondline_core
   src/mission_spec.cpp
   src/field_reader.cpp
   src/site_catalog.cpp
+  src/sensor_catalog.cpp
+  src/sensor_catalog_loader.cpp
   src/text_rules.cpp
   src/camera_parameters.cpp
   src/duration_histogram.cpp

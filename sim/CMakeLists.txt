@@ -12,6 +12,7 @@ add_library(bondline_sim
   src/rgbd_renderer.cpp
   src/vehicle_payloads.cpp
   src/bond_monitor.cpp
-  src/vehicle_bond.cpp)
+  src/vehicle_bond.cpp
+  src/vehicle_tool.cpp)
 target_include_directories(bondline_sim PUBLIC include PRIVATE src)
 target_link_libraries(bondline_sim PUBLIC bondline_core PRIVATE PkgConfig::ODE bondline_warnings)

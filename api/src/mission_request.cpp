@@ -42,6 +42,7 @@ ParsedMissionRequest readMissionRequest(const json& request, const MissionReques
   MissionReadOptions options;
   options.place = MissionReadOptions::Place::site;
   options.sites = &context.sites;
+  if (context.sensors) options.sensors = &*context.sensors;
   options.id = MissionReadOptions::Id::optional;
   options.default_sprayer_id = context.default_sprayer_id;
   options.default_manipulator_id = context.default_manipulator_id;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "bondline/api/mission_view.hpp"
+#include "bondline/api/world_view.hpp"
 
 namespace bondline::api {
 namespace {
@@ -28,6 +29,11 @@ Result<std::unique_ptr<OrchestratorMissionService>, ApiCode> OrchestratorMission
     orchestrator::MissionDesk& desk, OrchestratorServiceOptions options) {
   if (const std::vector<FieldIssue> issues = options.requests.sites.validate(); !issues.empty()) {
     return failure(ApiCode::invalid_option, "mission service: " + joinFieldIssues(issues), issues);
+  }
+  if (options.requests.sensors) {
+    if (const std::vector<FieldIssue> issues = options.requests.sensors->validate(); !issues.empty()) {
+      return failure(ApiCode::invalid_option, "mission service: " + joinFieldIssues(issues), issues);
+    }
   }
   return std::unique_ptr<OrchestratorMissionService>(new OrchestratorMissionService(desk, std::move(options)));
 }
@@ -147,6 +153,11 @@ ServiceReply OrchestratorMissionService::health() {
                                  {{"path", std::filesystem::path(desk.journal_path).filename().string()},
                                   {"last_event_id", desk.last_event_id},
                                   {"error", desk.journal_error}}}});
+}
+
+ServiceReply OrchestratorMissionService::sensors() {
+  if (!options_.requests.sensors) return MissionService::sensors();
+  return ServiceReply::success(sensorCatalogView(*options_.requests.sensors));
 }
 
 ServiceReply OrchestratorMissionService::world() {

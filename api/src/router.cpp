@@ -445,6 +445,8 @@ void Router::addApiRoutes() {
        }});
   add({"GET", {"v1", "world"}, RouteAccess::read, {}, RouteBody::none,
        reply([this](const RouteCall&) { return service_.world(); })});
+  add({"GET", {"v1", "sensors"}, RouteAccess::read, {}, RouteBody::none,
+       reply([this](const RouteCall&) { return service_.sensors(); })});
   add({"GET", {"v1", "fleet"}, RouteAccess::read, {}, RouteBody::none,
        reply([this](const RouteCall&) { return service_.fleet(); })});
   add({"GET", {"v1", "fleet", "{vehicle}"}, RouteAccess::read, {}, RouteBody::none,

@@ -45,4 +45,19 @@ json worldView(const WorldDescription& world) {
           {"vehicles", std::move(vehicles)}};
 }
 
+json sensorCatalogView(const SensorCatalog& catalog) {
+  json sensors = json::array();
+  for (const SensorPayload& sensor : catalog.sensors()) {
+    sensors.push_back({{"name", sensor.name},
+                       {"mass_kg", sensor.mass_kg},
+                       {"size_m", vectorJson(sensor.size_m)},
+                       {"centre_of_mass_m", vectorJson(sensor.centre_of_mass_m)},
+                       {"contact_face", sensorFaceName(sensor.contact_face)},
+                       {"contact_area_m2", sensor.faceArea()},
+                       {"thickness_m", sensor.thickness()},
+                       {"description", sensor.description}});
+  }
+  return {{"sensors", std::move(sensors)}};
+}
+
 }  // namespace bondline::api

@@ -32,7 +32,8 @@ json toJson(const SkillGoal& goal) {
           {"speed", goal.speed},
           {"camera_on", goal.camera_on},
           {"spray_on", goal.spray_on},
-          {"keep_payload", goal.keep_payload}};
+          {"keep_payload", goal.keep_payload},
+          {"payload", goal.payload}};
 }
 
 json toJson(const VehicleContext& vehicle) {
@@ -74,6 +75,7 @@ void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, st
   fields.boolean("camera_on", goal.camera_on, false);
   fields.boolean("spray_on", goal.spray_on, false);
   fields.boolean("keep_payload", goal.keep_payload, false);
+  fields.text("payload", goal.payload, false);  // absent before the sensor catalog
   fields.rejectUnknown();
   if (const auto parsed = skillKindFromName(kind)) {
     goal.kind = *parsed;

@@ -123,6 +123,10 @@ void MissionMachine::issueStepGoal(StateId step) {
       goal.target = step == spray_transit_ ? sprayStandoff() : detectStandoff();
       goal.yaw = facingYaw();
     }
+    // The manipulator's way out names the mission's sensor: on the pad the
+    // crew mounts it and the agent takes it into its model; already flying,
+    // the agent refuses the goal unless it carries that one.
+    if (step == detect_transit_) goal.payload = spec_.sensor_type;
   } else if (step == spraying_) {
     goal = goalFor(vehicle, SkillKind::spray);
     goal.duration_s = context_.spray_remaining_s.value_or(spec_.spray_duration_s);

@@ -153,7 +153,8 @@ std::optional<std::string> toWire(const SkillGoal& message, bondline_bus_SkillGo
                                  requireFinite(message.target, "target"), requireFinite(message.normal, "normal"),
                                  requireFinite(message.yaw, "yaw"), requireFinite(message.force_n, "force_n"),
                                  requireFinite(message.duration_s, "duration_s"),
-                                 requireFinite(message.speed, "speed")})) {
+                                 requireFinite(message.speed, "speed"),
+                                 copyString(message.payload, wire.payload, "payload", false)})) {
     return problem;
   }
   wire.goal_id = message.goal_id;
@@ -173,8 +174,9 @@ std::optional<std::string> toWire(const SkillGoal& message, bondline_bus_SkillGo
 
 std::optional<SkillGoal> fromWire(const bondline_bus_SkillGoal& wire) {
   const auto vehicle_id = readString(wire.vehicle_id);
+  const auto payload = readString(wire.payload);
   const auto kind = fromWire(wire.kind);
-  if (!vehicle_id || !kind || !isFinite(wire.target) || !isFinite(wire.normal) || !std::isfinite(wire.yaw) ||
+  if (!vehicle_id || !payload || !kind || !isFinite(wire.target) || !isFinite(wire.normal) || !std::isfinite(wire.yaw) ||
       !std::isfinite(wire.force_n) || !std::isfinite(wire.duration_s) || !std::isfinite(wire.speed)) {
     return std::nullopt;
   }
@@ -192,6 +194,7 @@ std::optional<SkillGoal> fromWire(const bondline_bus_SkillGoal& wire) {
   message.camera_on = wire.camera_on;
   message.spray_on = wire.spray_on;
   message.keep_payload = wire.keep_payload;
+  message.payload = *payload;
   return message;
 }
 

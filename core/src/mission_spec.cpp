@@ -33,7 +33,7 @@ struct NumberField {
   const char* description;
 };
 
-enum class TextRule { identifier, label };
+enum class TextRule { identifier, label, sensor_name };
 
 struct TextField {
   const char* key;
@@ -70,7 +70,8 @@ void visitMissionFields(Spec& spec, Visitor& visit) {
   visit.number(NumberField{"worklife_s", "s", kMinimumSprayToContactS, 86400.0, std::nullopt,
                            "resin open time: contact must begin within it (and at least 30 s after spraying ends)"},
                spec.worklife_s);
-  visit.text(TextField{"sensor", TextRule::label, "sensor type mounted"}, spec.sensor_type);
+  visit.text(TextField{"sensor", TextRule::sensor_name, "the sensor mounted: a sensor catalog name (`sensors`)"},
+             spec.sensor_type);
   visit.number(NumberField{"spray_duration_s", "s", kShortestSprayS, kLongestSprayS, kDefaultSprayDurationS, "time the nozzle sprays"},
                spec.spray_duration_s);
   visit.vehicle(TextField{"sprayer", TextRule::identifier, "id of the sprayer vehicle"}, spec.sprayer_id);
@@ -251,8 +252,10 @@ class SchemaWriter {
   }
   void text(const TextField& field, const std::string&) {
     entries_.push_back({prefix_ + "." + field.key, "text", "", "required",
-                        field.rule == TextRule::identifier ? "1 to 64 of a-z A-Z 0-9 _ - ., not . or .."
-                                                           : "1 to 64 characters, no control characters",
+                        field.rule == TextRule::identifier    ? "1 to 64 of a-z A-Z 0-9 _ - ., not . or .."
+                        : field.rule == TextRule::sensor_name ? "a name in the sensor catalog (accelerometer, "
+                                                                "strain_gauge, tilt_meter or a sensors.<name>)"
+                                                              : "1 to 64 characters, no control characters",
                         field.description});
   }
   void vehicle(const TextField& field, const std::string& value) { text(field, value); }
@@ -304,6 +307,10 @@ MissionReading readMission(FieldReader& reader, const MissionReadOptions& option
     const std::optional<std::string> field = placeField(issue.field, options, reading.site_name, reader);
     if (!field || reader.failed(*field)) continue;
     reader.fail(*field, std::move(issue.reason));
+  }
+  if (options.sensors && !reader.failed("sensor") && !spec.sensor_type.empty() &&
+      !options.sensors->find(spec.sensor_type)) {
+    reader.fail("sensor", "unknown sensor '" + spec.sensor_type + "' (known: " + options.sensors->names() + ")");
   }
   reading.issues.assign(reader.issues().begin() + static_cast<std::ptrdiff_t>(first_issue), reader.issues().end());
   return reading;

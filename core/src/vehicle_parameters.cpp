@@ -10,7 +10,7 @@ namespace bondline {
 double VehicleParameters::totalMass() const {
   double mass = airframe.mass;
   if (arm) {
-    mass += arm->link1_mass + arm->link2_mass + arm->link3_mass + arm->tool_mass + arm->payload_mass;
+    mass += arm->link1_mass + arm->link2_mass + arm->link3_mass + arm->tool_mass + arm->sensor.mass_kg;
   }
   if (sprayer) mass += sprayer->canister_mass + sprayer->resin_mass;
   return mass;
@@ -36,7 +36,12 @@ Vector3 VehicleParameters::modelInertia() const {
     joint += lengths[i] * direction(angle);
   }
   addPoint(arm->tool_mass, joint + 0.5 * arm->tool_length * direction(angle));
-  addPoint(arm->payload_mass, joint + (arm->tool_length + 0.5 * arm->payload_thickness) * direction(angle));
+  // The sensor's centre of mass, from its glued face at the tip (tool x along
+  // the last link, tool z the arm plane's other axis: the arm turns about -y).
+  const Vector3 from_face = arm->sensor.centreOfMassFromFace();
+  const Vector3 normal_in_plane(-std::sin(angle), 0.0, std::cos(angle));
+  addPoint(arm->sensor.mass_kg, joint + (arm->tool_length + arm->sensor.thickness() + from_face.x()) * direction(angle) +
+                                    from_face.z() * normal_in_plane + Vector3(0.0, from_face.y(), 0.0));
   return inertia;
 }
 
@@ -99,7 +104,7 @@ AirframeParameters readAirframe(ParameterReader reader) {
   return airframe;
 }
 
-ArmParameters readArm(ParameterReader reader) {
+ArmParameters readArm(ParameterReader reader, const SensorCatalog& sensors) {
   ArmParameters defaults;
   ArmParameters arm;
   arm.mount_position = reader.vector3("mount_position",
@@ -115,11 +120,17 @@ ArmParameters readArm(ParameterReader reader) {
   arm.link2_mass = reader.number("link2_mass", positive("kg", defaults.link2_mass, "link 2 with its servo"));
   arm.link3_mass = reader.number("link3_mass", positive("kg", defaults.link3_mass, "link 3 with the F/T sensor"));
   arm.tool_mass = reader.number("tool_mass", positive("kg", defaults.tool_mass, "the rod"));
-  arm.payload_mass = reader.number("payload_mass", positive("kg", defaults.payload_mass, "the inspection sensor"));
-  arm.payload_thickness = reader.number(
-      "payload_thickness", positive("m", defaults.payload_thickness, "sensor depth along the tool axis"));
-  arm.payload_width =
-      reader.number("payload_width", positive("m", defaults.payload_width, "side of the square contact face"));
+  // The sensor is a catalog entry now, with its housing and glued face.
+  for (const char* key : {"payload_mass", "payload_thickness", "payload_width"}) {
+    reader.moved(key, "sensors.<name> (mass_kg, size_m, centre_of_mass_m, contact_face) and arm.sensor: <name>");
+  }
+  const std::string sensor = reader.text("sensor", defaults.sensor.name, {},
+                                         "the sensor on the rod at the start (a sensor catalog name, `sensors`)");
+  if (const SensorPayload* found = sensors.find(sensor)) {
+    arm.sensor = *found;
+  } else {
+    reader.fail("sensor", "unknown sensor '" + sensor + "' (known: " + sensors.names() + ")");
+  }
   const NumberRule limit_rule{"rad", {}, {}, -kPi, kPi, {}, "joint limits"};
   arm.joint_lower_limits = reader.vector3("joint_lower_limits", limit_rule, defaults.joint_lower_limits);
   arm.joint_upper_limits = reader.vector3("joint_upper_limits", limit_rule, defaults.joint_upper_limits);
@@ -223,14 +234,14 @@ SensorParameters readSensors(ParameterReader reader) {
 
 }  // namespace
 
-VehicleParameters readVehicle(ParameterReader& reader, const std::string& id) {
+VehicleParameters readVehicle(ParameterReader& reader, const std::string& id, const SensorCatalog& sensors) {
   VehicleParameters vehicle;
   vehicle.id = id;
   const std::string type = reader.text("type", std::nullopt, {"manipulator", "sprayer"}, "what the vehicle carries");
   vehicle.type = type == "sprayer" ? VehicleType::sprayer : VehicleType::manipulator;
   vehicle.airframe = readAirframe(reader.section("airframe", false, "multirotor airframe"));
   if (vehicle.type == VehicleType::manipulator) {
-    vehicle.arm = readArm(reader.section("arm", false, "3-DoF arm, rod tool and sensor payload (manipulator)"));
+    vehicle.arm = readArm(reader.section("arm", false, "3-DoF arm, rod tool and sensor payload (manipulator)"), sensors);
   } else if (reader.has("arm")) {
     reader.fail("arm", "only a manipulator carries an arm");
   }

@@ -157,17 +157,22 @@ std::optional<double> PaintMap::lastDepositTime() const {
   return last_deposit_s_;
 }
 
-PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double angle, double side,
+PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double angle, double side_u, double side_v,
                                     double minimum_film_m) const {
   PatchOverlap overlap;
-  if (face < 0 || static_cast<std::size_t>(face) >= faces_.size() || !(side > 0.0) || !centre.allFinite() ||
-      !std::isfinite(angle) || !hasPaint(face)) {
+  if (face < 0 || static_cast<std::size_t>(face) >= faces_.size() || !(side_u > 0.0) || !(side_v > 0.0) ||
+      !centre.allFinite() || !std::isfinite(angle) || !hasPaint(face)) {
     return overlap;
   }
   // Two samples per cell along each edge keep the fraction within a few per
   // cent of the exact cell overlap for patches several cells wide.
-  const int samples = std::clamp(static_cast<int>(std::ceil(2.0 * side * inverse_cell_size_)), 2, 256);
-  const double spacing = side / samples;
+  const auto samplesAlong = [this](double side) {
+    return std::clamp(static_cast<int>(std::ceil(2.0 * side * inverse_cell_size_)), 2, 256);
+  };
+  const int samples_u = samplesAlong(side_u);
+  const int samples_v = samplesAlong(side_v);
+  const double spacing_u = side_u / samples_u;
+  const double spacing_v = side_v / samples_v;
   const FacePoint along_u(std::cos(angle), std::sin(angle));
   const FacePoint along_v(-along_u.y(), along_u.x());
   const Bounds& bounds = paintedBounds(face);
@@ -175,10 +180,10 @@ PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double an
   int painted = 0;
   double mass_density_sum = 0.0;  // kg/m^2 summed over samples
   const double minimum_density = minimum_film_m * parameters_.resin_density;  // kg/m^2
-  for (int b = 0; b < samples; ++b) {
-    const double v = -0.5 * side + (b + 0.5) * spacing;
-    for (int a = 0; a < samples; ++a) {
-      const double u = -0.5 * side + (a + 0.5) * spacing;
+  for (int b = 0; b < samples_v; ++b) {
+    const double v = -0.5 * side_v + (b + 0.5) * spacing_v;
+    for (int a = 0; a < samples_u; ++a) {
+      const double u = -0.5 * side_u + (a + 0.5) * spacing_u;
       const FacePoint point = centre + u * along_u + v * along_v;
       if (!bounds.contains(point)) continue;
       const PaintCell* found = face_reader.cell(point);
@@ -192,10 +197,10 @@ PatchOverlap PaintMap::patchOverlap(int face, const FacePoint& centre, double an
       }
     }
   }
-  const double sample_count = static_cast<double>(samples) * samples;
+  const double sample_count = static_cast<double>(samples_u) * samples_v;
   overlap.painted_fraction = painted / sample_count;
   const double mean_density = mass_density_sum / sample_count;
-  overlap.mass_kg = mean_density * side * side;
+  overlap.mass_kg = mean_density * side_u * side_v;
   overlap.mean_thickness_m = mean_density / parameters_.resin_density;
   return overlap;
 }

@@ -22,8 +22,6 @@ Quaternion armPlaneRotation(double angle) { return Quaternion(Eigen::AngleAxisd(
 
 std::int64_t periodNanoseconds(double rate_hz) { return secondsToNanoseconds(1.0 / rate_hz); }
 
-constexpr double kLinkWidth = 0.025;  // m, square section of the arm links
-constexpr double kRodWidth = 0.012;   // m
 constexpr double kFootRadius = 0.015; // m
 constexpr double kReachMargin = 0.05;        // m added to a vehicle's reach for its bounding box
 constexpr double kRestSpeed = 0.005;         // m/s below which a disarmed, standing vehicle may sleep
@@ -137,24 +135,14 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
                  kReachMargin;
   if (!parameters.arm) return;
   const ArmParameters& arm = *parameters.arm;
-  const double arm_reach = arm.mount_position.norm() + arm.base_offset + arm.link1_length + arm.link2_length +
-                           arm.endEffectorReach() + arm.payload_width;
-  reach_radius = std::max(reach_radius, arm_reach + kReachMargin);
+  sensor = arm.sensor;
+  truth.sensor = sensor;
+  // shapeTool adds the sensor's reach to this.
+  arm_reach_radius = arm.mount_position.norm() + arm.base_offset + arm.link1_length + arm.link2_length +
+                     arm.link3_length + arm.tool_length + kReachMargin;
   joint_zero_offsets = arm.home_pose;
   const std::array<double, 3> lengths{arm.link1_length, arm.link2_length, arm.link3_length};
   const std::array<double, 3> masses{arm.link1_mass, arm.link2_mass, arm.link3_mass};
-  // The rod and the payload at its tip, in link 3's frame (origin at link 3's
-  // centre, x along the link): one rigid part carried on the sensor at the rod root.
-  const Vector3 rod_root(0.5 * arm.link3_length, 0.0, 0.0);
-  const Vector3 rod_centre = rod_root + Vector3(0.5 * arm.tool_length, 0.0, 0.0);
-  const Vector3 payload_centre = rod_root + Vector3(arm.tool_length + 0.5 * arm.payload_thickness, 0.0, 0.0);
-  dMass tool_part;
-  dMassSetBoxTotal(&tool_part, arm.tool_mass, arm.tool_length, kRodWidth, kRodWidth);
-  dMassTranslate(&tool_part, rod_centre.x(), rod_centre.y(), rod_centre.z());
-  dMass payload_mass;
-  dMassSetBoxTotal(&payload_mass, arm.payload_mass, arm.payload_thickness, arm.payload_width, arm.payload_width);
-  dMassTranslate(&payload_mass, payload_centre.x(), payload_centre.y(), payload_centre.z());
-  dMassAdd(&tool_part, &payload_mass);
 
   Vector3 joint_position = arm.mount_position + Vector3(arm.base_offset, 0.0, 0.0);  // body frame
   double cumulative_angle = 0.0;
@@ -164,36 +152,31 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     const Quaternion link_rotation = armPlaneRotation(cumulative_angle);
     const Vector3 direction = link_rotation * Vector3::UnitX();
     links[i] = dBodyCreate(world);
-    dMass link_mass;
-    dMassSetBoxTotal(&link_mass, masses[i], lengths[i], kLinkWidth, kLinkWidth);
-    link_mass.I[5] += arm.joint_armature[i];  // about the link's y axis, the hinge axis
-    // Link 3 carries the rod and payload as part of its body: a fixed joint
-    // would add six constraint rows to the arm's island (21 instead of 15) and
-    // a sixth body, for a joint that ODE holds rigid anyway.
-    if (i == 2) dMassAdd(&link_mass, &tool_part);
-    // ODE wants the body origin at the centre of mass; geoms are placed relative to it.
-    const Vector3 centre_of_mass(link_mass.c[0], link_mass.c[1], link_mass.c[2]);
-    dMassTranslate(&link_mass, -centre_of_mass.x(), -centre_of_mass.y(), -centre_of_mass.z());
-    dBodySetMass(links[i], &link_mass);
     const Vector3 link_centre = joint_position + 0.5 * lengths[i] * direction;  // body frame
-    setPose(links[i], body_position + heading * (link_centre + link_rotation * centre_of_mass), heading * link_rotation);
-    addBox(links[i], GeomRole::arm_link, Vector3(lengths[i], kLinkWidth, kLinkWidth), -centre_of_mass);
-    if (i == 2) {
+    const Vector3 link_size(lengths[i], kArmLinkWidth, kArmLinkWidth);
+    if (i < 2) {
+      dMass link_mass;
+      dMassSetBoxTotal(&link_mass, masses[i], lengths[i], kArmLinkWidth, kArmLinkWidth);
+      link_mass.I[5] += arm.joint_armature[i];  // about the link's y axis, the hinge axis
+      dBodySetMass(links[i], &link_mass);
+      setPose(links[i], body_position + heading * link_centre, heading * link_rotation);
+      addBox(links[i], GeomRole::arm_link, link_size, Vector3::Zero());
+    } else {
+      // Link 3 carries the rod and the sensor as part of its body: a fixed
+      // joint would add six constraint rows to the arm's island (21 instead
+      // of 15) and a sixth body, for a joint that ODE holds rigid anyway.
+      // shapeTool sets its mass and the geoms' offsets (ODE wants the body
+      // origin at the centre of mass; geoms are placed relative to it).
       tool = links[i];
-      addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kRodWidth, kRodWidth), rod_centre - centre_of_mass);
-      payload_centre_on_tool = payload_centre - centre_of_mass;
-      payload_geom = addBox(tool, GeomRole::payload,
-                            Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width), payload_centre_on_tool);
-      sensor_point_on_tool = rod_root - centre_of_mass;
-      contact_face_on_tool =
-          rod_root + Vector3(arm.tool_length + arm.payload_thickness, 0.0, 0.0) - centre_of_mass;
-      tool_part_mass = tool_part.mass;
-      const Vector3 part_centre(tool_part.c[0], tool_part.c[1], tool_part.c[2]);
-      tool_part_centre = part_centre - centre_of_mass;
-      dMassTranslate(&tool_part, -part_centre.x(), -part_centre.y(), -part_centre.z());
-      for (int row = 0; row < 3; ++row) {
-        for (int column = 0; column < 3; ++column) tool_part_inertia(row, column) = tool_part.I[4 * row + column];
-      }
+      tool_link_geom = mounted_geoms.size();
+      addBox(tool, GeomRole::arm_link, link_size, Vector3::Zero());
+      rod_geom = mounted_geoms.size();
+      addBox(tool, GeomRole::tool, Vector3(arm.tool_length, kToolRodWidth, kToolRodWidth), Vector3::Zero());
+      sensor_geom = mounted_geoms.size();
+      payload_geom = addBox(tool, GeomRole::payload, sensor.sizeInTool(), Vector3::Zero());
+      shapeTool(true);
+      setPose(tool, body_position + heading * (link_centre + link_rotation * tool_centre_in_link),
+              heading * link_rotation);
     }
 
     hinges[i] = dJointCreateHinge(world, nullptr);
@@ -277,6 +260,7 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
   touching_now.clear();
   tool_touching_now = false;
   tool_touching_element = -1;
+  tool_touching_sensor_now = false;
   feet_touching_now = false;
 }
 
@@ -322,6 +306,13 @@ void SimulatedVehicle::Impl::measureToolWrench(double dt, ForceTorqueSample& exa
 void SimulatedVehicle::Impl::noteContact(GeomRole own_role, int other_key, bool other_is_ground) {
   if (own_role == GeomRole::foot && other_is_ground) {
     feet_touching_now = true;
+    return;
+  }
+  // The rod on a bonded sensor is the tool touching what it mounted (the F/T
+  // feels it, and so does max_impact_n); any other part of the vehicle on it
+  // is a collision like any other.
+  if ((own_role == GeomRole::tool || own_role == GeomRole::payload) && other_key >= bondedSensorKey(0)) {
+    tool_touching_sensor_now = true;
     return;
   }
   if ((own_role == GeomRole::tool || own_role == GeomRole::payload) && other_key < vehicleKey(0) && !other_is_ground) {

@@ -31,7 +31,6 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
   const bool release_now = command.release_payload && !release_command_held;
   release_command_held = command.release_payload;
   if (!parameters.arm || truth.payload_released) return;
-  const ArmParameters& arm = *parameters.arm;
   if (!bond_monitor) bond_monitor.emplace(bond_parameters);
   // Which bridge face the contact face lies on, and where on it.
   BondInputs inputs;
@@ -43,17 +42,19 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
       const SceneFace& face = scene.face(hit->face);
       const Vector3 tool_z = truth.contact_face.orientation * Vector3::UnitZ();
       const double angle = std::atan2(tool_z.dot(face.v_axis), tool_z.dot(face.u_axis));
-      // Any point of the square patch lies within side / sqrt(2) of its centre.
+      // Any point of the face lies within half its diagonal of its centre.
+      const double half_diagonal = 0.5 * std::hypot(sensor.faceWidthY(), sensor.faceWidthZ());
       const auto moved_within_reuse = [&](const OverlapSample& last) {
         const double displacement = (hit->face_point - last.centre).norm() +
-                                    std::abs(std::remainder(angle - last.angle, 2.0 * std::numbers::pi)) * arm.payload_width / std::numbers::sqrt2;
+                                    std::abs(std::remainder(angle - last.angle, 2.0 * std::numbers::pi)) * half_diagonal;
         return displacement <= kOverlapReuseDistance;
       };
       if (!last_overlap || last_overlap->face != hit->face || last_overlap->paint_revision != paint.revision() ||
           !moved_within_reuse(*last_overlap)) {
         last_overlap = OverlapSample{hit->face, paint.revision(), hit->face_point, angle,
-                                     paint.patchOverlap(hit->face, hit->face_point, angle, arm.payload_width,
-                                                        bond_parameters.minimum_film_m)};
+                                     // The angle is the tool's z axis on the face: the face's z extent runs along it.
+                                     paint.patchOverlap(hit->face, hit->face_point, angle, sensor.faceWidthZ(),
+                                                        sensor.faceWidthY(), bond_parameters.minimum_film_m)};
       }
       const PatchOverlap& overlap = last_overlap->overlap;
       inputs.in_contact = true;
@@ -67,55 +68,24 @@ void SimulatedVehicle::Impl::stepBond(const StepContext& context, const SceneRay
   if (release_now) {
     truth.bond = bond_monitor->release(inputs.time_s);
     truth.payload_released = true;
+    const dReal* p = dBodyGetPosition(tool);
     const Quaternion tool_orientation = truth.contact_face.orientation;
-    const Vector3 tool_position = truth.contact_face.position - tool_orientation * contact_face_on_tool;
     SensorRelease release;
-    release.pose = Pose{tool_position + tool_orientation * payload_centre_on_tool, tool_orientation};
-    release.size = Vector3(arm.payload_thickness, arm.payload_width, arm.payload_width);
-    release.mass = arm.payload_mass;
+    release.pose = Pose{Vector3(p[0], p[1], p[2]) + tool_orientation * payload_centre_on_tool, tool_orientation};
+    release.size = sensor.sizeInTool();
+    release.sensor = sensor;
     const dReal* velocity = dBodyGetLinearVel(tool);
     release.linear_velocity = Vector3(velocity[0], velocity[1], velocity[2]);
     release.bonded = truth.bond.state == BondState::formed;
     release.bond = truth.bond;
     pending_release = release;
-    tool_part_with_sensor = CarriedToolPart{tool_part_mass, tool_part_inertia, tool_part_centre};
-    // The tool goes on without it: no payload geom, the payload's mass taken
-    // off link 3's body (its centre of mass is kept where it was: ODE wants
-    // the body origin there, and the 1-2 cm shift is below what the servos
-    // notice), and the F/T's carried part is the rod alone.
+    // The tool goes on without it: no sensor geom, its mass off link 3's
+    // body, and the F/T's carried part is the rod alone.
     dGeomDisable(payload_geom);
-    dMass body_mass;
-    dBodyGetMass(tool, &body_mass);
-    dMassAdjust(&body_mass, body_mass.mass - arm.payload_mass);
-    dBodySetMass(tool, &body_mass);
-    tool_part_mass = arm.tool_mass;
-    tool_part_centre = sensor_point_on_tool + Vector3(0.5 * arm.tool_length, 0.0, 0.0);
-    tool_part_inertia *= arm.tool_mass / (arm.tool_mass + arm.payload_mass);
+    shapeTool(false);
   } else {
     truth.bond = bond_monitor->record();
   }
 }
-
-bool SimulatedVehicle::Impl::loadSensor() {
-  if (!parameters.arm || !truth.payload_released || !tool_part_with_sensor) return false;
-  const ArmParameters& arm = *parameters.arm;
-  dGeomEnable(payload_geom);
-  dMass body_mass;
-  dBodyGetMass(tool, &body_mass);
-  dMassAdjust(&body_mass, body_mass.mass + arm.payload_mass);
-  dBodySetMass(tool, &body_mass);
-  tool_part_mass = tool_part_with_sensor->mass;
-  tool_part_inertia = tool_part_with_sensor->inertia;
-  tool_part_centre = tool_part_with_sensor->centre;
-  tool_part_with_sensor.reset();
-  // A fresh sensor, a fresh bond: nothing of the last one's cure carries over.
-  truth.payload_released = false;
-  truth.bond = BondRecord{};
-  bond_monitor.reset();
-  last_overlap.reset();
-  return true;
-}
-
-bool SimulatedVehicle::loadSensor() { return impl_->loadSensor(); }
 
 }  // namespace bondline::sim

@@ -1,5 +1,6 @@
 #include "bondline/sim/world.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -96,6 +97,7 @@ struct World::Impl {
 
   ~Impl() {
     vehicles.clear();
+    for (dGeomID geom : bonded_geoms) dGeomDestroy(geom);
     dJointGroupDestroy(contact_group);
     dSpaceDestroy(probe_space);
     dSpaceDestroy(debris_space);
@@ -107,6 +109,7 @@ struct World::Impl {
     dThreadingFreeImplementation(threading);
   }
 
+  // A bonded sensor's housing is as hard as the vehicle's parts.
   const SurfaceMaterial& materialOf(const GeomTag& tag) const {
     if (tag.role == GeomRole::ground) return parameters.ground;
     if (tag.role == GeomRole::structure) return parameters.bridge[static_cast<std::size_t>(tag.element)].material;
@@ -118,7 +121,9 @@ struct World::Impl {
     return a[0] <= b[1] && b[0] <= a[1] && a[2] <= b[3] && b[2] <= a[3] && a[4] <= b[5] && b[4] <= a[5];
   }
 
-  static bool isStatic(const GeomTag& tag) { return tag.role == GeomRole::ground || tag.role == GeomRole::structure; }
+  static bool isStatic(const GeomTag& tag) {
+    return tag.role == GeomRole::ground || tag.role == GeomRole::structure || tag.role == GeomRole::bonded_sensor;
+  }
 
   void collidePair(dGeomID a, dGeomID b) {
     std::array<dContact, kMaxContactsPerPair> contacts{};
@@ -169,9 +174,10 @@ struct World::Impl {
 
   void noteContact(const GeomTag& own, const GeomTag& other) {
     if (own.vehicle < 0) return;
-    const int key = other.role == GeomRole::ground ? kGroundKey
-                    : other.role == GeomRole::structure ? structureKey(other.element)
-                                                        : vehicleKey(other.vehicle);
+    const int key = other.role == GeomRole::ground          ? kGroundKey
+                    : other.role == GeomRole::structure     ? structureKey(other.element)
+                    : other.role == GeomRole::bonded_sensor ? bondedSensorKey(other.element)
+                                                            : vehicleKey(other.vehicle);
     vehicles[static_cast<std::size_t>(own.vehicle)]->impl().noteContact(own.role, key,
                                                                        other.role == GeomRole::ground);
   }
@@ -244,6 +250,9 @@ struct World::Impl {
         for (std::size_t k = 0; k < structures.size(); ++k) {
           if (overlap(bounds, structure_bounds[k])) collideWithStatic(i, structures[k], &structure_bounds[k]);
         }
+        for (std::size_t k = 0; k < bonded_geoms.size(); ++k) {
+          if (overlap(bounds, bonded_bounds[k])) collideWithStatic(i, bonded_geoms[k], &bonded_bounds[k]);
+        }
         if (bounds[4] < kGroundTestMargin) collideWithStatic(i, ground, nullptr);
       }
       for (std::size_t j = i + 1; j < vehicle_spaces.size(); ++j) {
@@ -283,6 +292,7 @@ struct World::Impl {
       }
     }
     for (ReleasedSensor& sensor : released_sensors) {
+      if (!sensor.body) continue;  // bonded: it stays where it was let go of
       const dReal* p = dBodyGetPosition(sensor.body);
       const dReal* q = dBodyGetQuaternion(sensor.body);
       sensor.truth.pose = Pose{Vector3(p[0], p[1], p[2]), Quaternion(q[0], q[1], q[2], q[3])};
@@ -305,37 +315,54 @@ struct World::Impl {
     }
   }
 
-  // A released sensor: fixed to the surface when the bond formed, otherwise a
+  // A released sensor: held on the surface when the bond formed, otherwise a
   // free box that falls and lands like a probe.
   struct ReleasedSensor {
-    dBodyID body = nullptr;
+    dBodyID body = nullptr;  // none when bonded
     ReleasedSensorTruth truth;
   };
   void placeReleasedSensor(const std::string& vehicle_id, const SimulatedVehicle::Impl::SensorRelease& release) {
-    dBodyID body = dBodyCreate(world);
-    dMass box_mass;
-    dMassSetBoxTotal(&box_mass, release.mass, release.size.x(), release.size.y(), release.size.z());
-    dBodySetMass(body, &box_mass);
-    dBodySetPosition(body, release.pose.position.x(), release.pose.position.y(), release.pose.position.z());
     const dQuaternion q{release.pose.orientation.w(), release.pose.orientation.x(), release.pose.orientation.y(),
                         release.pose.orientation.z()};
-    dBodySetQuaternion(body, q);
+    const Vector3& size = release.size;
+    ReleasedSensorTruth truth{vehicle_id, release.pose, release.sensor, release.bonded, release.bond};
     if (release.bonded) {
-      dJointID bond = dJointCreateFixed(world, nullptr);
-      dJointAttach(bond, body, nullptr);
-      dJointSetFixed(bond);
-    } else {
-      dBodySetLinearVel(body, release.linear_velocity.x(), release.linear_velocity.y(), release.linear_velocity.z());
-      // It falls onto the structure and the ground, but not onto the vehicle
-      // that just let go of it: it starts touching the rod's tip.
-      dGeomID geom = dCreateBox(debris_space, release.size.x(), release.size.y(), release.size.z());
-      dGeomSetBody(geom, body);
-      probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
-      dGeomSetData(geom, probe_tags.back().get());
-      has_debris = true;
+      // The resin holds it where it was let go of: a static box, which the
+      // vehicles' parts meet like a structure (the rod that just let go of it
+      // included) and the world never steps.
+      dGeomID geom = dCreateBox(nullptr, size.x(), size.y(), size.z());
+      dGeomSetPosition(geom, release.pose.position.x(), release.pose.position.y(), release.pose.position.z());
+      dGeomSetQuaternion(geom, q);
+      bonded_tags.push_back(std::make_unique<GeomTag>(
+          GeomTag{GeomRole::bonded_sensor, -1, static_cast<int>(bonded_geoms.size()), nullptr}));
+      dGeomSetData(geom, bonded_tags.back().get());
+      dReal bounds[6];
+      dGeomGetAABB(geom, bounds);
+      bonded_geoms.push_back(geom);
+      bonded_bounds.push_back(std::to_array(bounds));
+      released_sensors.push_back(ReleasedSensor{nullptr, std::move(truth)});
+      return;
     }
-    released_sensors.push_back(ReleasedSensor{body, ReleasedSensorTruth{vehicle_id, release.pose, release.bonded, release.bond}});
+    dBodyID body = dBodyCreate(world);
+    dMass box_mass;
+    // ODE needs a positive mass: a massless sensor falls as a 1 g one.
+    dMassSetBoxTotal(&box_mass, std::max(release.sensor.mass_kg, 1e-3), size.x(), size.y(), size.z());
+    dBodySetMass(body, &box_mass);
+    dBodySetPosition(body, release.pose.position.x(), release.pose.position.y(), release.pose.position.z());
+    dBodySetQuaternion(body, q);
+    dBodySetLinearVel(body, release.linear_velocity.x(), release.linear_velocity.y(), release.linear_velocity.z());
+    // It falls onto the structure and the ground, but not onto the vehicle
+    // that just let go of it: it starts touching the rod's tip.
+    dGeomID geom = dCreateBox(debris_space, size.x(), size.y(), size.z());
+    dGeomSetBody(geom, body);
+    probe_tags.push_back(std::make_unique<GeomTag>(GeomTag{GeomRole::probe, -1, -1, body}));
+    dGeomSetData(geom, probe_tags.back().get());
+    has_debris = true;
+    released_sensors.push_back(ReleasedSensor{body, std::move(truth)});
   }
+  std::vector<dGeomID> bonded_geoms;
+  std::vector<Bounds> bonded_bounds;
+  std::vector<std::unique_ptr<GeomTag>> bonded_tags;
   std::vector<ReleasedSensor> released_sensors;
 
   WorldParameters parameters;

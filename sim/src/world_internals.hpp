@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bondline/core/random.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/sim/battery_model.hpp"
 #include "bondline/sim/motor_model.hpp"
 #include "bondline/sim/paint_map.hpp"
@@ -19,7 +20,9 @@
 
 namespace bondline::sim {
 
-enum class GeomRole { ground, structure, vehicle_body, rotor_guard, foot, arm_link, tool, payload, probe };
+// `bonded_sensor`: a released sensor the resin holds on the bridge, static
+// like a structure (a vehicle's rod and body hit it, and it is counted).
+enum class GeomRole { ground, structure, vehicle_body, rotor_guard, foot, arm_link, tool, payload, probe, bonded_sensor };
 
 // Attached to every geom through dGeomSetData.
 struct GeomTag {
@@ -32,6 +35,9 @@ struct GeomTag {
   dBodyID body = nullptr;
 };
 
+inline constexpr double kArmLinkWidth = 0.025;  // m, square section of the arm links
+inline constexpr double kToolRodWidth = 0.012;  // m, square section of the rod
+
 struct StepContext {
   double dt = 0.001;
   std::int64_t time_ns = 0;  // after the step
@@ -42,6 +48,7 @@ struct StepContext {
 constexpr int kGroundKey = -1;
 inline int structureKey(int element) { return element; }
 inline int vehicleKey(int vehicle) { return 100000 + vehicle; }
+inline int bondedSensorKey(int sensor) { return 200000 + sensor; }
 
 struct SensorSchedule {
   std::int64_t period_ns = 1;
@@ -71,24 +78,30 @@ struct SimulatedVehicle::Impl {
   // what it needs to place the sensor (vehicle_bond.cpp).
   void stepBond(const StepContext& context, const SceneRaycaster& scene, const PaintMap& paint);
   struct SensorRelease {
-    Pose pose;                 // the payload box, world
-    Vector3 size = Vector3::Zero();
-    double mass = 0.0;
+    Pose pose;                 // the payload box, world (tool axes)
+    Vector3 size = Vector3::Zero();  // along the tool axes
+    SensorPayload sensor;
     Vector3 linear_velocity = Vector3::Zero();
     bool bonded = false;
     BondRecord bond;
   };
   std::optional<SensorRelease> pending_release;
-  // The rod-and-sensor part as it was while the sensor was carried, restored
-  // when a new sensor is loaded (loadSensor).
-  struct CarriedToolPart {
-    double mass = 0.0;
-    Matrix3 inertia = Matrix3::Zero();
-    Vector3 centre = Vector3::Zero();
-  };
-  std::optional<CarriedToolPart> tool_part_with_sensor;
   bool release_command_held = false;  // the last step's release command
   bool loadSensor();
+  bool mountSensor(const SensorPayload& payload);
+  // Link 3, the rod and (when carried) the sensor as one body (vehicle_tool.cpp):
+  // its mass and inertia, its origin moved to their centre of mass, the geoms'
+  // offsets and the sensor box's size, the F/T's carried part, the contact
+  // face. Called when the arm is built, when a sensor is mounted and when it
+  // is released.
+  void shapeTool(bool with_sensor);
+  bool tool_shaped = false;
+  double arm_reach_radius = 0.0;  // the arm's reach to the rod's tip, with the margin (without a sensor)
+  Vector3 tool_centre_in_link = Vector3::Zero();  // the body origin in link 3's own frame (origin at its centre)
+  std::size_t tool_link_geom = 0;  // indices into mounted_geoms
+  std::size_t rod_geom = 0;
+  std::size_t sensor_geom = 0;
+  SensorPayload sensor;  // on the rod, or the last one released
   void applyForces(const StepContext& context);
   void afterStep(const StepContext& context);
   void noteContact(GeomRole own_role, int other_key, bool other_is_ground);
@@ -213,6 +226,7 @@ struct SimulatedVehicle::Impl {
   std::vector<int> touching_before;
   bool tool_touching_now = false;
   int tool_touching_element = -1;
+  bool tool_touching_sensor_now = false;  // the rod on a bonded sensor (its own, just let go of)
   bool feet_touching_now = false;
   VehicleTruth truth;
 };

@@ -15,7 +15,7 @@ using nlohmann::json;
 SiteCatalog sites() { return SiteCatalog({{"pier-wall", Vector3(6.0, 0.0, 3.0), -Vector3::UnitX(), ""}}); }
 
 // A service configured with a team: requests that name no vehicle get these.
-MissionRequestContext withTeam() { return {sites(), "sprayer", "manipulator", {}, {}}; }
+MissionRequestContext withTeam() { return {sites(), "sprayer", "manipulator", {}, {}, std::nullopt}; }
 
 json body() {
   return {{"site", "pier-wall"}, {"force_n", 5.0}, {"cure_s", 300.0}, {"worklife_s", 600.0}, {"sensor", "strain"}};
@@ -57,7 +57,7 @@ TEST(MissionRequest, CoordinatesIdHintsAndVehiclesAreTakenAsGiven) {
 }
 
 TEST(MissionRequest, VehiclesAreRequiredWhenTheServiceHasNoDefault) {
-  const ParsedMissionRequest parsed = readMissionRequest(body(), MissionRequestContext{sites(), "", "", {}, {}});
+  const ParsedMissionRequest parsed = readMissionRequest(body(), MissionRequestContext{sites(), "", "", {}, {}, std::nullopt});
   ASSERT_EQ(parsed.errors.size(), 2u);
   EXPECT_EQ(parsed.errors[0].text(), "sprayer: is required");
   EXPECT_EQ(parsed.errors[1].text(), "manipulator: is required");

@@ -50,7 +50,8 @@ struct Harness : DeskRig {
     api::OrchestratorServiceOptions options;
     options.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator",
                         {},
-                        {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}};
+                        {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}},
+                        std::nullopt};
     auto created = api::OrchestratorMissionService::create(*desk, options);
     if (!created) throw std::runtime_error(created.message());
     service = std::move(created.value());
@@ -335,7 +336,8 @@ TEST_F(OrchestratorServiceTest, OverHttpThePointAndRolesAreCheckedAndHealthShows
   harness.step();
   api::OrchestratorServiceOptions with_world;
   with_world.requests = {SiteCatalog({{"pier-wall", kTarget, -Vector3::UnitX(), "pier wall"}}), "sprayer", "manipulator",
-                         worldChecks(), {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}};
+                         worldChecks(), {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}},
+                         std::nullopt};
   auto service = api::OrchestratorMissionService::create(*harness.desk, with_world);
   ASSERT_TRUE(service) << service.message();
   auto started = api::HttpServer::start(*service.value(), testServerOptions());

@@ -39,7 +39,7 @@ TEST(WorldTest, GivenManipulatorAtRestWhenArmHeldThenForceTorqueReadsToolAndPayl
     world.step();
   }
   const ArmParameters& arm = *vehicle.parameters().arm;
-  const double expected = (arm.tool_mass + arm.payload_mass) * world.parameters().gravity;
+  const double expected = (arm.tool_mass + arm.sensor.mass_kg) * world.parameters().gravity;
   const ForceTorqueSample& reading = vehicle.truth().force_torque;
   EXPECT_NEAR(reading.force_world.z(), expected, 0.01 * expected);
   EXPECT_NEAR(reading.force_world.head<2>().norm(), 0.0, 0.01 * expected);
@@ -74,7 +74,7 @@ TEST(WorldTest, GivenProbePushedOnThePayloadFaceThenForceTorqueReadsThePushPlusT
   }
   ASSERT_LT(probe.velocity().norm(), 1e-4);
   const ArmParameters& arm = *vehicle.parameters().arm;
-  const double tool_weight = (arm.tool_mass + arm.payload_mass) * world.parameters().gravity;
+  const double tool_weight = (arm.tool_mass + arm.sensor.mass_kg) * world.parameters().gravity;
   const Vector3 expected = kPush * normal + Vector3(0.0, 0.0, tool_weight);
   EXPECT_NEAR((vehicle.truth().force_torque.force_world - expected).norm(), 0.0, 0.01 * kPush);
 }

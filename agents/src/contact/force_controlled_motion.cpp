@@ -21,7 +21,8 @@ ForceControlledMotion::ForceControlledMotion(std::shared_ptr<const ArmKinematics
     : kinematics_(std::move(kinematics)),
       controller_(kinematics_->parameters(), parameters),
       schedule_(parameters.impedance.rate_hz),
-      vehicle_mass_(vehicle_mass) {}
+      vehicle_mass_(vehicle_mass),
+      tool_load_mass_(kinematics_->parameters().tool_mass + kinematics_->parameters().sensor.mass_kg) {}
 
 void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
   geometry_ = geometry;
@@ -32,13 +33,26 @@ Quaternion ForceControlledMotion::toolOrientation(const control::VehicleEstimate
   return estimate.pose.orientation * ArmKinematics::endEffectorOrientationInBody(estimate.joint_positions);
 }
 
+Vector3 ForceControlledMotion::compensatedToolForce(const ForceTorqueSample& sample,
+                                                   const control::VehicleEstimate& estimate) const {
+  if (!estimate.has_specific_force) return sample.force_tool;
+  // A free tool load reads its mass times its specific force: the body's
+  // (the IMU's) as the model takes it, the arm's own motion and the body's
+  // rotation neglected (the arm holds its pose while it presses).
+  const Vector3 load_world = tool_load_mass_ * (estimate.pose.orientation * estimate.specific_force);
+  return sample.force_tool - toolOrientation(estimate).conjugate() * load_world;
+}
+
 void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
-  controller_.absorbForce(sample, toolOrientation(estimate));
+  ForceTorqueSample compensated = sample;
+  compensated.force_tool = compensatedToolForce(sample, estimate);
+  controller_.absorbForce(compensated, toolOrientation(estimate));
 }
 
 double ForceControlledMotion::rawNormalForce(const ForceTorqueSample& sample,
                                              const control::VehicleEstimate& estimate) const {
-  return (toolOrientation(estimate) * (sample.force_tool - controller_.sensorOffset())).dot(geometry_.inward);
+  return (toolOrientation(estimate) * (compensatedToolForce(sample, estimate) - controller_.sensorOffset()))
+      .dot(geometry_.inward);
 }
 
 double ForceControlledMotion::toolDepth(const control::VehicleEstimate& estimate) const {

@@ -28,6 +28,10 @@ void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings) {
     estimate.valid = true;
   }
   if (readings.imu && readings.imu->angular_velocity.allFinite()) estimate.angular_velocity = readings.imu->angular_velocity;
+  if (readings.imu && readings.imu->specific_force.allFinite()) {
+    estimate.specific_force = readings.imu->specific_force;
+    estimate.has_specific_force = true;
+  }
   if (readings.joints && readings.joints->position.allFinite() && readings.joints->velocity.allFinite()) {
     estimate.joint_positions = readings.joints->position;
     estimate.joint_velocities = readings.joints->velocity;
@@ -59,7 +63,32 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
       rate_schedule_(parameters.rates.rate_loop_hz),
       joint_schedule_(parameters.rates.joint_servo_hz) {
   command_.rotor_speeds.assign(vehicle.airframe.rotors.size(), 0.0);
-  if (vehicle.arm) joint_setpoint_ = vehicle.arm->home_pose;
+  if (vehicle.arm) {
+    joint_setpoint_ = vehicle.arm->home_pose;
+    arm_load_.emplace(*vehicle.arm, gravity);
+    ArmParameters reference = *vehicle.arm;
+    reference.sensor = SensorPayload{};
+    reference_arm_load_.emplace(reference, gravity);
+  }
+}
+
+void FlightControlStack::setVehicleModel(const VehicleParameters& vehicle) {
+  mass_ = vehicle.totalMass();
+  thrust_attitude_mapping_.setMass(mass_);
+  rate_controller_.setInertia(vehicle.modelInertia());
+  if (arm_load_ && vehicle.arm) arm_load_->setSensor(vehicle.arm->sensor);
+}
+
+Vector3 FlightControlStack::armGravityTorques(const VehicleEstimate& estimate) const {
+  if (!arm_load_ || !estimate.valid) return Vector3::Zero();
+  return arm_load_->gravityTorques(estimate.pose.orientation, estimate.joint_positions);
+}
+
+Vector3 FlightControlStack::jointDampingScale(const Vector3& joint_positions) const {
+  if (!arm_load_) return Vector3::Ones();
+  const Vector3 ratio =
+      arm_load_->jointInertia(joint_positions).cwiseQuotient(reference_arm_load_->jointInertia(joint_positions));
+  return ratio.cwiseMax(Vector3::Ones());
 }
 
 void FlightControlStack::arm() { armed_ = true; }
@@ -80,8 +109,9 @@ void FlightControlStack::resetIntegrators() {
 const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEstimate& estimate) {
   double dt = 0.0;
   if (has_arm_ && joint_schedule_.due(time_s, dt) && estimate.valid) {
+    joint_servo_.setDerivativeScale(jointDampingScale(estimate.joint_positions));
     const auto servo = joint_servo_.update(estimate.joint_positions, estimate.joint_velocities, joint_setpoint_, dt,
-                                             joint_velocity_setpoint_);
+                                             joint_velocity_setpoint_, armGravityTorques(estimate));
     if (servo.ok()) command_.joint_torques = servo.value();
   }
   command_.armed = armed_;

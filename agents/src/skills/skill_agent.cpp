@@ -35,8 +35,11 @@ SkillAgent::SkillAgent(VehicleHardware& hardware, const ControllerParameters& co
                        const SkillParameters& parameters, const PerceptionParameters& perception,
                        AgentServices services)
     : hardware_(hardware),
-      stack_(hardware.parameters(), controller, gravity),
-      executor_(hardware.parameters(), controller, gravity, parameters, services.copies,
+      model_(hardware.parameters()),
+      mounted_sensor_(model_.arm ? model_.arm->sensor : SensorPayload{}),
+      sensors_(services.sensors),
+      stack_(model_, controller, gravity),
+      executor_(model_, controller, gravity, parameters, services.copies,
                 plannerOf(services, inline_planner_, parameters.approach.planning_latency_s)) {
   if (hardware.parameters().camera) {
     ComputeWorker* worker = services.perception;
@@ -55,9 +58,46 @@ void SkillAgent::submit(const SkillGoal& goal, double time_s) {
                   " at agent time " + logging::fixed(time_s) + " s",
               {{}, hardware_.parameters().id});
   }
+  if (!goal.cancel && !goal.payload.empty()) {
+    if (const auto problem = takePayload(goal.payload)) {
+      executor_.refuse(goal, time_s, "payload: " + *problem);
+      return;
+    }
+  }
   // A new search starts from nothing: no stale track, no old estimate.
   if (perception_ && goal.kind == SkillKind::survey && !goal.cancel) perception_->reset(time_s);
   executor_.submit(goal, time_s, estimate_);
+}
+
+std::optional<std::string> SkillAgent::takePayload(const std::string& name) {
+  if (!model_.arm) return "the vehicle has no arm to carry a sensor";
+  const SensorPayload& own = hardware_.parameters().arm->sensor;
+  const SensorPayload* entry = sensors_ ? sensors_->find(name) : (name == own.name ? &own : nullptr);
+  if (!entry) {
+    return "unknown sensor '" + name + "' (known: " + (sensors_ ? sensors_->names() : own.name) + ")";
+  }
+  if (stack_.armed()) {
+    // Only the ground crew mounts sensors.
+    if (sensor_on_rod_ && mounted_sensor_.name == name) return std::nullopt;
+    return sensor_on_rod_ ? "the vehicle is flying with '" + mounted_sensor_.name + "', not '" + name +
+                                "': a sensor is mounted on the ground"
+                          : "the vehicle has released its sensor: '" + name + "' is mounted on the ground";
+  }
+  const bool geometry_changed = entry->thickness() != mounted_sensor_.thickness();
+  mounted_sensor_ = *entry;
+  sensor_on_rod_ = true;
+  applySensorModel(geometry_changed);
+  return std::nullopt;
+}
+
+void SkillAgent::applySensorModel(bool geometry_changed) {
+  if (!model_.arm) return;
+  model_.arm->sensor = mounted_sensor_;
+  // Released: the rod is bare, the geometry stays (the detach backs off from
+  // where the face was).
+  if (!sensor_on_rod_) model_.arm->sensor.mass_kg = 0.0;
+  stack_.setVehicleModel(model_);
+  executor_.setVehicleModel(geometry_changed);
 }
 
 std::vector<DetectionMessage> SkillAgent::takeDetections() {
@@ -105,6 +145,10 @@ void SkillAgent::update(double time_s) {
     // A new flight: the gripper holds whatever sensor is on the rod now (the
     // ground crew may have loaded one since the last release).
     payload_released_ = false;
+    if (!sensor_on_rod_) {
+      sensor_on_rod_ = true;
+      applySensorModel(false);
+    }
   } else if (!command.armed && stack_.armed()) {
     stack_.disarm();
   }
@@ -123,7 +167,12 @@ void SkillAgent::update(double time_s) {
   actuators_ = stack_.update(time_s, estimate_);
   actuators_.spray_on = tick.spray_on;
   actuators_.camera_enabled = tick.camera_enabled;
-  // Once let go, the gripper stays open for the rest of the flight.
+  // Once let go, the gripper stays open for the rest of the flight, and the
+  // vehicle is lighter by the sensor.
+  if (tick.release_payload && !payload_released_ && sensor_on_rod_ && model_.arm) {
+    sensor_on_rod_ = false;
+    applySensorModel(false);
+  }
   payload_released_ = payload_released_ || tick.release_payload;
   actuators_.release_payload = payload_released_;
   hardware_.write(actuators_);

@@ -147,6 +147,22 @@ void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s
   statuses_.push_back(std::move(status));
 }
 
+void SkillExecutor::refuse(const SkillGoal& goal, double time_s, std::string reason) {
+  emit(ActiveGoal{goal.goal_id, goal.kind, true, time_s}, SkillState::failed, time_s, SkillFailure::rejected,
+       "rejected: " + reason);
+}
+
+void SkillExecutor::setVehicleModel(bool geometry_changed) {
+  if (!vehicle_.arm) return;
+  if (geometry_changed || !session_) {
+    kinematics_ = std::make_shared<const ArmKinematics>(*vehicle_.arm);
+    session_.emplace(kinematics_, controller_.contact, vehicle_.totalMass());
+    return;
+  }
+  session_->motion.setVehicleMass(vehicle_.totalMass());
+  session_->motion.setToolLoadMass(vehicle_.arm->tool_mass + vehicle_.arm->sensor.mass_kg);
+}
+
 void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate) {
   if (const auto problem = validate(goal)) {
     emit(ActiveGoal{goal.goal_id, goal.kind, true, time_s}, SkillState::failed, time_s, SkillFailure::rejected,

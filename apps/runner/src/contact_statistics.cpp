@@ -44,7 +44,8 @@ ContactStatistics::ContactStatistics(const VehicleSetup& setup, const WorldParam
       world_(world),
       tool_weight_n_(toolWeightNewtons(*setup.vehicle.arm, world.gravity)),
       inward_(-setup.contact->normal.normalized()),
-      face_half_width_(0.5 * setup.vehicle.arm->payload_width),
+      face_half_width_y_(0.5 * setup.vehicle.arm->sensor.faceWidthY()),
+      face_half_width_z_(0.5 * setup.vehicle.arm->sensor.faceWidthZ()),
       hold_force_(kAveragingSteps) {}
 
 void ContactStatistics::observe(double time_s, const sim::VehicleTruth& truth, const skills::SkillAgent& agent) {
@@ -121,8 +122,8 @@ double ContactStatistics::pressedDepth(const Pose& face) const {
   int count = 0;
   for (const double along_y : {-1.0, 1.0}) {
     for (const double along_z : {-1.0, 1.0}) {
-      const Vector3 corner = face.position + face.orientation * Vector3(0.0, along_y * face_half_width_,
-                                                                        along_z * face_half_width_);
+      const Vector3 corner = face.position + face.orientation * Vector3(0.0, along_y * face_half_width_y_,
+                                                                        along_z * face_half_width_z_);
       const double depth = (corner - *surface_point_).dot(inward_);
       if (depth > 0.0) {
         sum += depth;

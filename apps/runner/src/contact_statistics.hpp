@@ -53,7 +53,8 @@ class ContactStatistics {
   // pressing force over the face's depth below the undeformed surface.
   double end_force_sum_ = 0.0;
   double end_depth_sum_ = 0.0;
-  double face_half_width_ = 0.0;       // m, of the payload's square contact face
+  double face_half_width_y_ = 0.0;     // m, of the sensor's glued face along the tool's y
+  double face_half_width_z_ = 0.0;     // m, and along its z
   std::optional<Vector3> surface_point_;  // on the touched face, undeformed
   int end_count_ = 0;
   std::optional<Vector3> body_at_contact_;

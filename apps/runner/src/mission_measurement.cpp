@@ -19,7 +19,8 @@ void CureForceStatistics::sample(SimulatedFleet& fleet, std::size_t manipulator_
   if (manipulator_index >= fleet.agentCount()) return;
   const sim::SimulatedVehicle& vehicle = fleet.world().vehicle(manipulator_index);
   if (!vehicle.parameters().arm) return;
-  const double tool_weight_n = toolWeightNewtons(*vehicle.parameters().arm, fleet.world().parameters().gravity);
+  const double tool_weight_n =
+      toolWeightNewtons(*vehicle.parameters().arm, vehicle.truth(), fleet.world().parameters().gravity);
   add(-pressingForce(vehicle.truth(), tool_weight_n).dot(surface_normal.normalized()), dt_s);
 }
 
@@ -46,27 +47,39 @@ void CureForceStatistics::writeTo(CureReport& cure, double reference_force_n) co
   cure.cure_s = seconds_;
 }
 
-void ImpactWatch::sample(SimulatedFleet& fleet, std::size_t manipulator_index, bool at_surface) {
+void ImpactWatch::sample(SimulatedFleet& fleet, std::size_t manipulator_index,
+                         std::optional<behaviors::MissionPhase> phase) {
   // Only the mission at the surface reads and clears the peak (another one of
   // the same manipulator may be queued); its first read clears what the
-  // flight before left there.
-  if (manipulator_index >= fleet.agentCount() || !at_surface) {
-    was_at_surface_ = false;
+  // flight before left there, and the read as it leaves the surface counts
+  // the last period.
+  if (manipulator_index >= fleet.agentCount() || (!phase && !previous_)) {
+    previous_.reset();
     return;
   }
   sim::SimulatedVehicle& vehicle = fleet.world().vehicle(manipulator_index);
-  if (was_at_surface_) maximum_ = std::max(maximum_, vehicle.truth().peak_tool_force_n);
+  if (previous_) {
+    using behaviors::MissionPhase;
+    const double peak = vehicle.truth().peak_tool_force_n;
+    double* slot = *previous_ == MissionPhase::approach  ? &by_phase_.approach
+                   : *previous_ == MissionPhase::contact ? &by_phase_.contact
+                   : *previous_ == MissionPhase::cure    ? &by_phase_.cure
+                                                         : &by_phase_.detach;
+    *slot = std::max(*slot, peak);
+    maximum_ = std::max(maximum_, peak);
+  }
   vehicle.clearPeakToolForce();
-  was_at_surface_ = true;
+  previous_ = phase;
 }
 
-bool atSurface(const behaviors::MissionStatePath& path) {
+std::optional<behaviors::MissionPhase> surfacePhase(const behaviors::MissionStatePath& path) {
   using behaviors::MissionPhase;
-  // The detach is left out: a bonded sensor has no collision shape yet, so
-  // once the gripper lets go the bare rod, still pushed by the ramping-down
-  // force, crosses the sensor's thickness and strikes the wall through it
-  // (86 N for 2 ms on the pier wall): the simulation's gap, not the press.
-  return path.in(MissionPhase::approach) || path.in(MissionPhase::contact) || path.in(MissionPhase::cure);
+  const std::optional<MissionPhase> phase = path.phase();
+  if (phase == MissionPhase::approach || phase == MissionPhase::contact || phase == MissionPhase::cure ||
+      phase == MissionPhase::detach) {
+    return phase;
+  }
+  return std::nullopt;
 }
 
 namespace {
@@ -116,7 +129,7 @@ void closeMissionTruthWindow(SimulatedFleet& fleet, MissionTruthWindow& window) 
   if (!window.paint_until_s) window.paint_until_s = fleet.world().timeSeconds();
 }
 
-void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario, const std::string& manipulator_id,
+void measureMissionTruth(SimulatedFleet& fleet, const std::string& manipulator_id,
                          const Vector3& normal, MissionRunReport& entry, const MissionTruthWindow& window) {
   sim::World& world = fleet.world();
   const std::optional<Vector3> paint_centroid =
@@ -154,8 +167,8 @@ void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenar
   entry.bond = sensor->bond.state == sim::BondState::formed ? "formed" : "failed";
   entry.bond_reason = sensor->bond.reason;
   const Vector3 axis = sensor->pose.orientation * Vector3::UnitX();
-  const double half_thickness = 0.5 * scenario.vehicles[manipulator].vehicle.arm->payload_thickness;
-  const Vector3 face_centre = sensor->pose.position + half_thickness * axis;
+  const Vector3 face_centre = sensor->contactFaceCentre();
+  entry.sensor = sensor->sensor.name;
   entry.sensor_position_m = face_centre;
   entry.orientation_dot_given_normal = -axis.dot(normal.normalized());
   entry.face = faceOfSensor(world.scene(), *sensor, face_centre);
@@ -219,6 +232,11 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["blob_normal"] = point(mission.blob_normal);
   entry["sensor_position_m"] = point(mission.sensor_position_m);
   entry["max_impact_n"] = mission.max_impact_n;
+  entry["max_impact_by_phase_n"] = {{"approach", mission.max_impact_by_phase_n.approach},
+                                    {"contact", mission.max_impact_by_phase_n.contact},
+                                    {"cure", mission.max_impact_by_phase_n.cure},
+                                    {"detach", mission.max_impact_by_phase_n.detach}};
+  entry["sensor"] = mission.sensor.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(mission.sensor);
   entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                    {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
                    {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s},

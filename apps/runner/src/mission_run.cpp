@@ -113,7 +113,7 @@ void MissionDriver::exchange(double now_s) {
       window = missionTruthWindowFromNow(self.fleet, self.specs[i].manipulator_id);
     }
     if (window && mission->outcome != behaviors::MissionOutcome::in_progress) closeMissionTruthWindow(self.fleet, *window);
-    self.impacts[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), atSurface(mission->state_path));
+    self.impacts[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), surfacePhase(mission->state_path));
     if (mission->state_path != behaviors::MissionState::cure_hold) continue;
     self.cures[i].sample(self.fleet, self.fleet.indexOf(self.specs[i].manipulator_id), self.specs[i].normal,
                          self.fleet.exchangePeriodSeconds());
@@ -168,7 +168,8 @@ std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<s
     }
     self.cures[i].writeTo(entry.cure, self.specs[i].force_n);
     entry.max_impact_n = self.impacts[i].maximum();
-    measureMissionTruth(self.fleet, self.scenario, self.specs[i].manipulator_id, self.specs[i].normal, entry,
+    entry.max_impact_by_phase_n = self.impacts[i].byPhase();
+    measureMissionTruth(self.fleet, self.specs[i].manipulator_id, self.specs[i].normal, entry,
                         self.windows[i].value_or(MissionTruthWindow{}));
     if (entry.outcome != "completed") problems.push_back(entry.id + " " + entry.outcome + ": " + entry.reason);
     if (entry.bond != "formed") problems.push_back(entry.id + ": bond " + entry.bond + " (" + entry.bond_reason + ")");

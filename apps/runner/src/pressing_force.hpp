@@ -12,8 +12,15 @@
 
 namespace bondline::runner {
 
+// The rod's and the sensor's weight (the sensor the vehicle starts with).
 inline double toolWeightNewtons(const ArmParameters& arm, double gravity) {
-  return (arm.tool_mass + arm.payload_mass) * gravity;
+  return (arm.tool_mass + arm.sensor.mass_kg) * gravity;
+}
+
+// The same for the sensor on the rod now (the one a mission's crew mounted;
+// none once released).
+inline double toolWeightNewtons(const ArmParameters& arm, const sim::VehicleTruth& truth, double gravity) {
+  return (arm.tool_mass + (truth.payload_released ? 0.0 : truth.sensor.mass_kg)) * gravity;
 }
 
 inline Vector3 pressingForce(const sim::VehicleTruth& truth, double tool_weight_n) {

@@ -108,9 +108,8 @@ class RunObservers {
       }
       if (options.output_directory.empty()) continue;
       const std::string name = "telemetry_" + setup.vehicle.id + ".csv";
-      const double tool_weight = setup.vehicle.arm ? toolWeightNewtons(*setup.vehicle.arm, scenario.world.gravity) : 0.0;
-      telemetry_.push_back(
-          std::make_unique<TelemetryWriter>(options.output_directory + "/" + name, setup.vehicle, tool_weight));
+      telemetry_.push_back(std::make_unique<TelemetryWriter>(options.output_directory + "/" + name, setup.vehicle,
+                                                             scenario.world.gravity));
       files.push_back(name);
     }
     observe_every_step_ = std::any_of(contact_.begin(), contact_.end(), [](const auto& c) { return c != nullptr; }) ||

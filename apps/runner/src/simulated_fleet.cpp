@@ -37,13 +37,35 @@ struct FleetMember {
   std::optional<skills::GoalSequence> script;  // scripted
   DurationHistogram ticks;
   std::optional<double> last_state_s;
+  sim::SimulatedVehicle* vehicle = nullptr;
+  const SensorCatalog* sensors = nullptr;
+  bool ground_crew = true;  // SimulatedFleetOptions::reload_sensor_when_landed
+
+  // The ground crew reads the goal's sensor before the agent does: a vehicle
+  // standing disarmed on its feet gets it mounted (in place of another, or
+  // after a release). In the air nothing changes, and the agent refuses a
+  // goal for a sensor it does not carry.
+  void mountNamedSensor(const SkillGoal& goal, double time_s) {
+    if (goal.payload.empty() || goal.cancel || !vehicle->parameters().arm || agent->state(time_s).armed) return;
+    const sim::VehicleTruth& truth = vehicle->truth();
+    if (!truth.feet_on_ground) return;
+    const SensorPayload* wanted = sensors->find(goal.payload);
+    if (!wanted || (!truth.payload_released && truth.sensor.name == goal.payload)) return;
+    if (truth.payload_released && !ground_crew) return;
+    vehicle->mountSensor(*wanted);
+  }
+
+  void submit(const SkillGoal& goal, double time_s) {
+    mountNamedSensor(goal, time_s);
+    agent->submit(goal, time_s);
+  }
 
   void exchange(double time_s, double state_period_s) {
     if (script) {
       script->update(*agent, time_s);
       return;
     }
-    for (const SkillGoal& goal : link->takeGoals()) agent->submit(goal, time_s);
+    for (const SkillGoal& goal : link->takeGoals()) submit(goal, time_s);
     for (const SkillStatus& status : agent->takeStatusUpdates()) report(link->publish(status), agent->id(), "status");
     for (const DetectionMessage& detection : agent->takeDetections()) {
       report(link->publish(detection), agent->id(), "detection");
@@ -68,7 +90,9 @@ struct SimulatedFleet::Implementation {
       if (setup.vehicle.camera) member.perceiver = std::make_unique<ThreadComputeWorker>(perception.processing_latency_s);
       member.agent = std::make_unique<skills::SkillAgent>(
           vehicle, setup.controller, scenario.world.gravity, setup.skills, perception,
-          skills::AgentServices{&copies, member.planner.get(), member.perceiver.get()});
+          skills::AgentServices{&copies, member.planner.get(), member.perceiver.get(), &scenario.sensors});
+      member.vehicle = &vehicle;
+      member.sensors = &scenario.sensors;
       if (domain) {
         member.link = std::make_unique<bus::AgentBusLink>(*domain, setup.vehicle.id);
       } else {
@@ -103,7 +127,10 @@ SimulatedFleet::SimulatedFleet(const ScenarioParameters& scenario, const bus::Bu
   exchange_steps_ = std::max<std::int64_t>(1, std::llround(options_.exchange_period_s / scenario.world.step_s));
   steps_to_exchange_ = exchange_steps_;
   world_ = &implementation_->world;
-  for (const FleetMember& member : implementation_->members) agents_.push_back(member.agent.get());
+  for (FleetMember& member : implementation_->members) {
+    member.ground_crew = options_.reload_sensor_when_landed;
+    agents_.push_back(member.agent.get());
+  }
 }
 
 SimulatedFleet::~SimulatedFleet() = default;

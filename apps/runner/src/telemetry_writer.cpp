@@ -7,11 +7,12 @@
 
 namespace bondline::runner {
 
-TelemetryWriter::TelemetryWriter(const std::string& path, const VehicleParameters& vehicle, double tool_weight_n)
+TelemetryWriter::TelemetryWriter(const std::string& path, const VehicleParameters& vehicle, double gravity)
     : file_(std::fopen(path.c_str(), "w")),
       has_arm_(vehicle.arm.has_value()),
       has_sprayer_(vehicle.sprayer.has_value()),
-      tool_weight_n_(tool_weight_n) {
+      arm_(vehicle.arm),
+      gravity_(gravity) {
   if (!file_) return;
   std::fputs("t,phase,tracking,x,y,z,ref_x,ref_y,ref_z,roll,pitch,yaw,ref_yaw,vx,vy,vz,speed,thrust_n", file_);
   for (std::size_t i = 0; i < vehicle.airframe.rotors.size(); ++i) std::fprintf(file_, ",rotor%zu", i);
@@ -109,7 +110,7 @@ void TelemetryWriter::write(double time_s, const std::string& phase, const skill
         session ? Vector3(session->force_n * session->motion.geometry().inward) : Vector3(Vector3::Zero());
     line.fixed(reference, 4);
     line.fixed(agent.executor().filteredForce(), 4);
-    line.fixed(pressingForce(truth, tool_weight_n_), 4);
+    line.fixed(pressingForce(truth, toolWeightNewtons(*arm_, truth, gravity_)), 4);
     const Vector3 kappa = session ? session->motion.kappa() : Vector3(Vector3::Zero());
     for (int i = 0; i < 3; ++i) line.general(kappa[i], 4);
     line.integer(agent.executor().inContact() ? 1 : 0);

@@ -5,6 +5,7 @@
 // reference, the agent's filtered force, the true pressing force, kappa,
 // contact); a sprayer's nozzle.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "bondline/agents/skills/skill_agent.hpp"
@@ -14,7 +15,9 @@ namespace bondline::runner {
 
 class TelemetryWriter {
  public:
-  TelemetryWriter(const std::string& path, const VehicleParameters& vehicle, double tool_weight_n);
+  // `gravity`: the world's; the true pressing force takes off the weight of
+  // the rod and of the sensor on it at each line.
+  TelemetryWriter(const std::string& path, const VehicleParameters& vehicle, double gravity);
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
@@ -26,7 +29,8 @@ class TelemetryWriter {
   std::FILE* file_ = nullptr;
   bool has_arm_;
   bool has_sprayer_;
-  double tool_weight_n_;
+  std::optional<ArmParameters> arm_;
+  double gravity_;
 };
 
 }  // namespace bondline::runner

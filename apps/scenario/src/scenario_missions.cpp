@@ -176,7 +176,7 @@ std::vector<SiteSetup> readSites(ParameterReader& root, const std::vector<Bridge
 }
 
 std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vector<VehicleSetup>& vehicles,
-                                          const WorldParameters& world) {
+                                          const WorldParameters& world, const SensorCatalog& sensors) {
   constexpr const char* kSubmitAt = "submit_at_s";
   std::vector<ScheduledMission> missions;
   const FieldValue section =
@@ -213,6 +213,7 @@ std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vec
     MissionReadOptions options;
     options.id = MissionReadOptions::Id::given;
     options.given_id = id;
+    options.sensors = &sensors;
     const MissionReading reading = readMission(reader, options);
     scheduled.mission = reading.spec;
     if (reading.issues.empty()) {

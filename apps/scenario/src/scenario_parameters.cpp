@@ -157,13 +157,14 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       scenario.telemetry_rate_hz = header.number("telemetry_rate_hz", between("Hz", scenario.telemetry_rate_hz, 1.0, 1000.0, "telemetry CSV rate"));
     }
     scenario.world = readWorld(root.section("world", false, "the static world"));
+    scenario.sensors = readSensorCatalog(root);
     auto vehicles = root.entries("vehicles", true, "id", "the vehicles, keyed by id");
     if (vehicles.empty() && document->IsMap() && (*document)["vehicles"]) {
       errors.add("vehicles", "must name at least one vehicle");
     }
     for (auto& [id, vehicle_reader] : vehicles) {
       VehicleSetup setup;
-      setup.vehicle = readVehicle(vehicle_reader, id);
+      setup.vehicle = readVehicle(vehicle_reader, id, scenario.sensors);
       setup.controller = readController(vehicle_reader.section("control", false, "on-board control stack"));
       setup.skills = readSkills(vehicle_reader.section("skills", false, "how the agent carries out skills"));
       {
@@ -196,7 +197,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
       }
       scenario.vehicles.push_back(std::move(setup));
     }
-    scenario.missions = readMissions(root, scenario.vehicles, scenario.world);
+    scenario.missions = readMissions(root, scenario.vehicles, scenario.world, scenario.sensors);
     // A scripted run streams the camera only on camera_on waypoints; a
     // mission streams it in the search.
     for (const VehicleSetup& setup : scenario.vehicles) {
@@ -241,6 +242,7 @@ vehicles:
   sprayer: {type: sprayer, start: {position: [5, 0, 0]}, route: {waypoints: [{position: [5, 0, 1], hold_s: 1, spray_on: true}]}}
   presser: {type: manipulator, start: {position: [10, 0, 0]}, contact: {target: [12, 0, 2], normal: [-1, 0, 0]}}
 sites: [{name: face, point: [-0.5, 0, 0], normal: [-1, 0, 0]}]
+sensors: {probe: {mass_kg: 0.1, size_m: [0.05, 0.05, 0.02]}}
 )";
   SchemaRecorder recorder;
   loadScenarioText(kProbe, "schema", &recorder);

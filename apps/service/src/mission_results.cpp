@@ -33,14 +33,14 @@ void MissionResults::update(double now_s, double dt_s) {
       if (event.type == MissionEventType::state) {
         Followed& followed = follow(event.mission_id);
         followed.curing = event.to == behaviors::MissionState::cure_hold;
-        followed.at_surface = runner::atSurface(event.to);
+        followed.surface_phase = runner::surfacePhase(event.to);
         if (!followed.window && event.to != behaviors::MissionState::queued) {
           followed.window = runner::missionTruthWindowFromNow(fleet_, followed.manipulator_id);
         }
       } else if (event.type == MissionEventType::finished) {
         Followed& followed = follow(event.mission_id);
         followed.curing = false;
-        followed.at_surface = false;
+        followed.surface_phase.reset();
         followed.finished_s = now_s;
         if (followed.window) runner::closeMissionTruthWindow(fleet_, *followed.window);
       }
@@ -48,7 +48,7 @@ void MissionResults::update(double now_s, double dt_s) {
     if (page.events.size() < 256) break;
   }
   for (auto& [id, followed] : missions_) {
-    if (!followed.finished_s) followed.impact.sample(fleet_, fleet_.indexOf(followed.manipulator_id), followed.at_surface);
+    if (!followed.finished_s) followed.impact.sample(fleet_, fleet_.indexOf(followed.manipulator_id), followed.surface_phase);
     if (followed.curing) followed.cure.sample(fleet_, fleet_.indexOf(followed.manipulator_id), followed.normal, dt_s);
   }
   for (auto entry = missions_.begin(); entry != missions_.end();) {
@@ -75,12 +75,13 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
   const std::optional<orchestrator::MissionRecord> record = desk_.record(mission_id);
   followed.cure.writeTo(entry.cure, record ? record->spec.force_n : 0.0);
   entry.max_impact_n = followed.impact.maximum();
+  entry.max_impact_by_phase_n = followed.impact.byPhase();
   if (record) {
     entry.cure.contact_lost_count = record->report.cure.contact_lost_count;
     entry.blob_estimate_m = record->report.results.blob_position;
     entry.blob_normal = record->report.results.blob_normal;
   }
-  runner::measureMissionTruth(fleet_, scenario_, followed.manipulator_id, followed.normal, entry,
+  runner::measureMissionTruth(fleet_, followed.manipulator_id, followed.normal, entry,
                               followed.window.value_or(runner::MissionTruthWindow{}));
   // The view has the outcome, reason and phases already; the result is what was measured.
   json result = json::parse(runner::missionReportJson(entry).dump());

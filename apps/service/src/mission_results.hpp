@@ -45,7 +45,7 @@ class MissionResults {
     std::string manipulator_id;
     Vector3 normal = -Vector3::UnitX();
     bool curing = false;
-    bool at_surface = false;
+    std::optional<behaviors::MissionPhase> surface_phase;  // where the mission works at the surface, if it does
     runner::CureForceStatistics cure;
     runner::ImpactWatch impact;
     // Taken when the mission leaves the queue: what of the world is its own.

@@ -72,7 +72,7 @@ ServeSession::Start failed(int exit_code, std::string error) {
 SiteCatalog siteCatalog(const ScenarioParameters& scenario) { return SiteCatalog(scenario.sites); }
 
 api::MissionRequestContext missionRequests(const ScenarioParameters& scenario) {
-  api::MissionRequestContext context{siteCatalog(scenario), {}, {}, {}, {}};
+  api::MissionRequestContext context{siteCatalog(scenario), {}, {}, {}, {}, scenario.sensors};
   context.world_issues = [world = scenario.world, vehicles = scenario.vehicles](const MissionSpec& spec) {
     return missionWorldIssues(spec, world, vehicles);
   };

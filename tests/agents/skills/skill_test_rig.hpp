@@ -212,7 +212,7 @@ struct SpringWall {
     const KinematicState& state = rig.hardware.state();
     const Quaternion tool = state.pose.orientation * kinematics(rig).endEffectorInBody(state.joint_positions).orientation;
     const ArmParameters& arm = *rig.setup.vehicle.arm;
-    const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.payload_mass) * 9.81);  // held up by the arm
+    const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.sensor.mass_kg) * 9.81);  // held up by the arm
     ForceTorqueSample sample;
     sample.time_s = time_s;
     sample.force_world = force(rig) * -normal + weight;

@@ -9,7 +9,7 @@
 //
 //   {"id": "pier-1",                     optional; the service names it otherwise
 //    "site": "pier-wall" | {"point": [x, y, z], "normal": [x, y, z]},
-//    "force_n": 5, "cure_s": 300, "worklife_s": 600, "sensor": "accelerometer",
+//    "force_n": 5, "cure_s": 300, "worklife_s": 600, "sensor": "accelerometer",   a sensor catalog name
 //    "spray_duration_s": 4,              optional
 //    "sprayer": "sprayer", "manipulator": "manipulator",   optional when the service has a team
 //    "hints": {"spray_standoff_m", "detect_standoff_m", "approach_speed_mps"}}   optional
@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bondline/core/mission_spec.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/core/site_setup.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 
@@ -40,6 +41,9 @@ struct MissionRequestContext {
   // The role of each vehicle the service knows: a "sprayer" must be a
   // sprayer (ids it does not know are left to the fleet check).
   std::map<std::string, VehicleType> vehicle_types;
+  // The sensors "sensor" may name (GET /v1/sensors); an unknown name is
+  // refused with the known ones. None: any label (a service without a fleet).
+  std::optional<SensorCatalog> sensors;
 };
 
 struct ParsedMissionRequest {

@@ -99,6 +99,11 @@ class MissionService {
   virtual ServiceReply fleet() = 0;
   virtual ServiceReply vehicle(const std::string& vehicle_id) = 0;
   virtual ServiceReply health() = 0;
+  // GET /v1/sensors: the sensor catalog a mission's "sensor" names from
+  // (world_view.hpp); not_found from a service that has none.
+  virtual ServiceReply sensors() {
+    return ServiceReply::failure(ServiceStatus::not_found, "this service has no sensor catalog");
+  }
   // GET /v1/world: the static scene (world_view.hpp); not_found from a service that describes none.
   virtual ServiceReply world() {
     return ServiceReply::failure(ServiceStatus::not_found, "this service describes no world");

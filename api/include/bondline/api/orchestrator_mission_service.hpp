@@ -43,6 +43,7 @@ class OrchestratorMissionService final : public MissionService {
   ServiceReply vehicle(const std::string& vehicle_id) override;
   ServiceReply health() override;
   ServiceReply world() override;
+  ServiceReply sensors() override;
 
  private:
   OrchestratorMissionService(orchestrator::MissionDesk& desk, OrchestratorServiceOptions options);

@@ -15,6 +15,7 @@
 
 #include "bondline/core/site_setup.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/core/world_parameters.hpp"
 
 namespace bondline::api {
@@ -33,5 +34,10 @@ struct WorldDescription {
 };
 
 nlohmann::json worldView(const WorldDescription& world);
+
+// GET /v1/sensors: {"sensors": [{"name", "mass_kg", "size_m", "centre_of_mass_m",
+// "contact_face", "contact_area_m2", "thickness_m", "description"}, ...]}, in
+// the catalog's order (the embedded entries first).
+nlohmann::json sensorCatalogView(const SensorCatalog& catalog);
 
 }  // namespace bondline::api

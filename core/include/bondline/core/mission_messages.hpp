@@ -45,6 +45,11 @@ struct SkillGoal {
   bool camera_on = false;     // go_to, hover: stream the RGB-D camera (the blob perception runs on it)
   bool spray_on = false;      // hover (sprayer): the nozzle is open for the whole hover
   bool keep_payload = false;  // detach: back off still holding the sensor (a pressing test), not let go
+  // take_off, go_to (manipulator): the sensor on the rod, a sensor catalog
+  // name. On the ground the agent takes it as the one the ground crew mounted
+  // (its model of the vehicle follows); in the air it must be the one carried,
+  // or the goal is rejected. Empty: whatever is on the rod.
+  std::string payload;
 };
 
 enum class SkillState : std::uint8_t { accepted = 0, running, succeeded, failed, cancelled };

@@ -18,6 +18,7 @@
 #include "bondline/core/field_reader.hpp"
 #include "bondline/core/frames.hpp"
 #include "bondline/core/schema_entry.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/core/site_setup.hpp"
 
 namespace bondline {
@@ -38,7 +39,7 @@ struct MissionSpec {
   double force_n = 0.0;                // N, pressing force during contact and cure
   double cure_s = 0.0;                 // s the force must be held
   double worklife_s = 0.0;             // s, resin open time: contact must begin within it
-  std::string sensor_type;
+  std::string sensor_type;             // a sensor catalog name (core/sensor_catalog.hpp)
   double spray_duration_s = kDefaultSprayDurationS;
   std::string sprayer_id;
   std::string manipulator_id;
@@ -58,6 +59,10 @@ struct MissionReadOptions {
   };
   Place place = Place::coordinates;
   const SiteCatalog* sites = nullptr;  // names a Place::site mission may give; none when null
+  // The sensors "sensor" may name: an unknown name is refused, naming the
+  // known ones. Null: any label is read (a journaled spec, checked when it
+  // was submitted; what runs it resolves the name again).
+  const SensorCatalog* sensors = nullptr;
   enum class Id {
     field,     // "id" is required
     optional,  // "id" may be absent: the spec's id stays empty and its owner names it

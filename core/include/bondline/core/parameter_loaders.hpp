@@ -3,12 +3,17 @@
 // declares its values with. Include it from loader .cpp files only: it brings
 // in yaml-cpp (parameter_reader.hpp).
 #include "bondline/core/parameter_reader.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
 
 namespace bondline::loaders {
 
-VehicleParameters readVehicle(ParameterReader& reader, const std::string& id);
+// `sensors`: the catalog a manipulator's `arm.sensor` names its first sensor from.
+VehicleParameters readVehicle(ParameterReader& reader, const std::string& id, const SensorCatalog& sensors);
+// The top-level `sensors:` section: user entries keyed by name, each checked
+// (validateSensor); the catalog is the embedded entries with these added.
+SensorCatalog readSensorCatalog(ParameterReader& root);
 WorldParameters readWorld(ParameterReader reader);
 CameraParameters readCamera(ParameterReader reader);
 SurfaceMaterial readMaterial(ParameterReader& reader, const SurfaceMaterial& defaults);

@@ -9,6 +9,7 @@
 
 #include "bondline/core/camera_parameters.hpp"
 #include "bondline/core/frames.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 
 namespace bondline {
 
@@ -48,9 +49,10 @@ struct ArmParameters {
   double link2_mass = 0.06;                // kg
   double link3_mass = 0.05;                // kg
   double tool_mass = 0.04;                 // kg
-  double payload_mass = 0.05;              // kg, the inspection sensor
-  double payload_thickness = 0.02;         // m, along the tool axis
-  double payload_width = 0.04;             // m, square contact face
+  // The inspection sensor on the rod's tip (a sensor catalog entry: mass,
+  // housing, centre of mass, glued face). This is the one the vehicle starts
+  // with; a mission's take-off names the one the ground crew mounted.
+  SensorPayload sensor;
   Vector3 joint_lower_limits{-1.57, -1.57, -2.3};  // rad
   Vector3 joint_upper_limits{1.57, 1.57, 2.3};     // rad
   Vector3 home_pose{-0.443, 0.907, -0.463};        // rad
@@ -61,7 +63,7 @@ struct ArmParameters {
   Vector3 joint_armature{3e-3, 3e-3, 2e-3};  // kg m^2
 
   // Distance from joint 3 to the payload's contact face along the tool axis.
-  double endEffectorReach() const { return link3_length + tool_length + payload_thickness; }
+  double endEffectorReach() const { return link3_length + tool_length + sensor.thickness(); }
 };
 
 struct SprayerPayloadParameters {

@@ -111,13 +111,18 @@ class PaintMap {
   // Increases with every deposit, so a reader can tell whether anything changed.
   std::uint64_t revision() const { return revision_; }
 
-  // A square of side `side` on a face, centred at `centre`, its edges turned
-  // by `angle` (rad) from the face's u axis; sampled on a grid finer than the
-  // cells (at most 256 x 256 points). Only cells holding a film of at least
-  // `minimum_film_m` count as painted (fraction, first deposit); the mass and
-  // mean thickness take every cell.
+  // A rectangle on a face, `side_u` by `side_v`, centred at `centre`, its
+  // `side_u` edges turned by `angle` (rad) from the face's u axis; sampled on
+  // a grid finer than the cells (at most 256 points along each edge). Only
+  // cells holding a film of at least `minimum_film_m` count as painted
+  // (fraction, first deposit); the mass and mean thickness take every cell.
+  PatchOverlap patchOverlap(int face, const FacePoint& centre, double angle, double side_u, double side_v,
+                            double minimum_film_m) const;
+  // A square of side `side`.
   PatchOverlap patchOverlap(int face, const FacePoint& centre, double angle, double side,
-                            double minimum_film_m = 0.0) const;
+                            double minimum_film_m = 0.0) const {
+    return patchOverlap(face, centre, angle, side, side, minimum_film_m);
+  }
 
   // Every cell holding resin on a face, with its centre in face coordinates.
   void forEachCell(int face, const std::function<void(const FacePoint&, const PaintCell&)>& visit) const;

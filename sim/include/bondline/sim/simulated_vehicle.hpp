@@ -3,6 +3,7 @@
 // agent, and through `truth()` by reports and tests. ODE stays inside sim/src.
 #include <memory>
 
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/core/vehicle_hardware.hpp"
 #include "bondline/sim/bond_monitor.hpp"
 
@@ -31,6 +32,7 @@ struct VehicleTruth {
   // The sensor's bond (manipulator): watched while carried, decided at release.
   BondRecord bond;
   bool payload_released = false;
+  SensorPayload sensor;              // on the rod, or the last one released (manipulator)
   Pose camera_in_world;              // optical frame (a vehicle with a camera)
   double resin_mass_kg = 0.0;        // left in the canister (sprayer)
   bool spraying = false;             // resin left the nozzle in the last step (sprayer)
@@ -54,8 +56,13 @@ class SimulatedVehicle final : public VehicleHardware {
   // the last one was released, with its mass back on the tool and a fresh
   // bond record. False (and nothing changes) when a sensor is still carried
   // or the vehicle has no arm. The caller decides when a crew could do it
-  // (SimulatedFleet: landed and disarmed).
+  // (SimulatedFleet: landed and disarmed). The new one is of the same kind
+  // as the last.
   bool loadSensor();
+  // The ground crew puts `payload` on the rod: after a release, or in place
+  // of the sensor carried. Mass, inertia, geometry, the F/T's carried part and
+  // the bond's footprint follow it. False (nothing changes) without an arm.
+  bool mountSensor(const SensorPayload& payload);
   Impl& impl() { return *impl_; }
 
  private:

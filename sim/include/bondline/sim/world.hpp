@@ -28,8 +28,13 @@ class ProbeBody {
 struct ReleasedSensorTruth {
   std::string vehicle_id;
   Pose pose;            // payload box centre and orientation (x: the tool axis at release)
+  SensorPayload sensor;  // what it is (its box along the tool axes: sensor.sizeInTool())
   bool bonded = false;
   BondRecord bond;      // the bond as decided at release
+  // The glued face's centre (world): half the box's depth along the tool axis.
+  Vector3 contactFaceCentre() const {
+    return pose.position + 0.5 * sensor.thickness() * (pose.orientation * Vector3::UnitX());
+  }
 };
 
 class World {

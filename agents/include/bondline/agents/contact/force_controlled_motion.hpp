@@ -25,6 +25,18 @@ class ForceControlledMotion {
                         double vehicle_mass);
 
   void setGeometry(const ApproachGeometry& geometry);
+  // The vehicle's mass changed (a sensor released): the force reference's
+  // thrust feed-forward is a force, handed to the stack as force / mass.
+  void setVehicleMass(double mass) { vehicle_mass_ = mass; }
+  double vehicleMass() const { return vehicle_mass_; }
+  // What the wrist sensor carries (the rod and the sensor on it; the rod
+  // alone once released), kg: its weight and the body's acceleration acting
+  // on it are taken out of every reading (payload compensation), so the zero
+  // holds only the sensor's bias and a swing of a heavy sensor is no contact.
+  void setToolLoadMass(double mass) { tool_load_mass_ = mass; }
+  double toolLoadMass() const { return tool_load_mass_; }
+  // The reading less the tool load the model expects at this estimate (tool frame, N).
+  Vector3 compensatedToolForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) const;
   const ApproachGeometry& geometry() const { return geometry_; }
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
   // The tool's orientation in the world as the agent estimates it (attitude and arm kinematics).
@@ -62,6 +74,7 @@ class ForceControlledMotion {
   control::ContactController controller_;
   control::LoopSchedule schedule_;
   double vehicle_mass_;
+  double tool_load_mass_;
   ApproachGeometry geometry_;
   Vector3 planned_end_effector_ = Vector3::Zero();
   flight::FlightCommand last_command_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "bondline/agents/control/arm_load_model.hpp"
 #include "bondline/agents/control/attitude_controller.hpp"
 #include "bondline/agents/control/control_allocator.hpp"
 #include "bondline/agents/control/joint_servo_controller.hpp"
@@ -24,6 +25,10 @@ struct VehicleEstimate {
   Vector3 angular_velocity = Vector3::Zero();  // body
   Vector3 joint_positions = Vector3::Zero();
   Vector3 joint_velocities = Vector3::Zero();
+  // The IMU's latest specific force (body frame, m/s^2: acceleration less
+  // gravity); what the wrist sensor's payload compensation needs.
+  Vector3 specific_force = Vector3::Zero();
+  bool has_specific_force = false;
   bool valid = false;
 };
 
@@ -89,6 +94,17 @@ class FlightControlStack {
   const Vector3& torqueSetpoint() const { return torque_setpoint_; }
   const ControlAllocator& allocator() const { return allocator_; }
   double modelMass() const { return mass_; }
+  const Vector3& modelInertia() const { return rate_controller_.inertia(); }
+  // The vehicle's mass, inertia and arm load changed: a sensor was mounted
+  // (on the ground) or released (in flight). The loops keep their state.
+  void setVehicleModel(const VehicleParameters& vehicle);
+  // The joint servos' gravity feed-forward at this estimate (zero without an arm).
+  Vector3 armGravityTorques(const VehicleEstimate& estimate) const;
+  // The joint servos' damping factor at these joints: each joint's inertia
+  // with the sensor mounted over its inertia with the reference sensor the
+  // gains are tuned for (the embedded 0.05 kg accelerometer), never below 1.
+  Vector3 jointDampingScale(const Vector3& joint_positions) const;
+  const ArmLoadModel* armLoad() const { return arm_load_ ? &*arm_load_ : nullptr; }
 
  private:
   double mass_;
@@ -100,6 +116,8 @@ class FlightControlStack {
   RateController rate_controller_;
   ControlAllocator allocator_;
   JointServoController joint_servo_;
+  std::optional<ArmLoadModel> arm_load_;            // the arm with the sensor on the rod
+  std::optional<ArmLoadModel> reference_arm_load_;  // with the reference sensor the servo gains are tuned for
   LoopSchedule position_schedule_;
   LoopSchedule attitude_schedule_;
   LoopSchedule rate_schedule_;

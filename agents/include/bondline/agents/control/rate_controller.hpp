@@ -13,6 +13,9 @@ class RateController {
   Result<Vector3, ControlCode> update(const Vector3& rate, const Vector3& rate_setpoint, double dt);
   void reset();
   const Vector3& integral() const { return integral_; }
+  // The vehicle's inertia changed (a sensor mounted or released).
+  void setInertia(const Vector3& inertia_diagonal) { inertia_ = inertia_diagonal; }
+  const Vector3& inertia() const { return inertia_; }
 
  private:
   AttitudeControlParameters parameters_;

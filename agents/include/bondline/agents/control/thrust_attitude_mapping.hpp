@@ -19,6 +19,9 @@ class ThrustAttitudeMapping {
   ThrustAttitudeMapping(const PositionControlParameters& parameters, double mass, double max_thrust, double gravity);
   Result<ThrustAttitudeSetpoint, ControlCode> update(const Quaternion& attitude, const Vector3& acceleration_setpoint,
                                                      double yaw_setpoint) const;
+  // The vehicle's mass changed (a sensor mounted or released).
+  void setMass(double mass) { mass_ = mass; }
+  double mass() const { return mass_; }
 
  private:
   PositionControlParameters parameters_;

@@ -7,11 +7,13 @@
 // (bus/) or from a scripted sequence in the same process (GoalSequence).
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/agents/perception/off_tick_perception.hpp"
 #include "bondline/agents/skills/skill_executor.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/core/vehicle_hardware.hpp"
 
 namespace bondline::skills {
@@ -34,6 +36,9 @@ struct AgentServices {
   // Runs the camera's perception off the control tick. Null: each job runs
   // inline, usable after perception.processing_latency_s.
   ComputeWorker* perception = nullptr;
+  // The sensors a goal's `payload` may name. Null: only the one the vehicle's
+  // parameters start with.
+  const SensorCatalog* sensors = nullptr;
 };
 
 class SkillAgent {
@@ -65,9 +70,21 @@ class SkillAgent {
   const control::FlightControlStack& controlStack() const { return stack_; }
   const RejectedSetpoints& rejectedSetpoints() const { return rejected_setpoints_; }
   const std::string& id() const { return hardware_.parameters().id; }
+  // The agent's model of its vehicle: the parameters with the sensor now on
+  // the rod (mass 0 once released), what the control stack, the contact
+  // skills and the planner's rehearsals use.
+  const VehicleParameters& model() const { return model_; }
+  // The sensor the ground crew mounted last (the vehicle's own until a goal names another).
+  const SensorPayload* mountedSensor() const { return model_.arm ? &mounted_sensor_ : nullptr; }
+  bool sensorOnRod() const { return sensor_on_rod_; }
 
  private:
   VehicleHardware& hardware_;
+  // Before the stack and the executor: both are built from it and keep referring to it.
+  VehicleParameters model_;
+  SensorPayload mounted_sensor_;
+  bool sensor_on_rod_ = true;
+  const SensorCatalog* sensors_;
   control::FlightControlStack stack_;
   std::unique_ptr<InlineComputeWorker> inline_planner_;  // when no worker was given
   SkillExecutor executor_;
@@ -81,6 +98,11 @@ class SkillAgent {
   RejectedSetpoints rejected_setpoints_;
 
   void holdWhereItIs();
+  // A goal's `payload`: taken on the ground, checked in the air. The reason
+  // when the goal must be refused.
+  std::optional<std::string> takePayload(const std::string& name);
+  // The model follows the rod: the mounted sensor, or nothing after a release.
+  void applySensorModel(bool geometry_changed);
 };
 
 }  // namespace bondline::skills

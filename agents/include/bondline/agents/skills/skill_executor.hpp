@@ -30,6 +30,14 @@ class SkillExecutor {
                 ComputeWorker& planner);
 
   void submit(const SkillGoal& goal, double time_s, const control::VehicleEstimate& estimate);
+  // Answers the goal failed (rejected, `reason`) and changes nothing else: a
+  // goal the agent refused before the executor saw it.
+  void refuse(const SkillGoal& goal, double time_s, std::string reason);
+  // The vehicle parameters it was built with changed (the agent's model: a
+  // sensor mounted or released). With `geometry_changed` (a sensor of another
+  // depth, on the ground) the arm kinematics and the contact session start
+  // afresh; otherwise the session keeps its state and takes the new mass.
+  void setVehicleModel(bool geometry_changed);
   // This tick's, kept until the next update (lastTick()).
   const SkillTick& update(double time_s, const control::VehicleEstimate& estimate);
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);

@@ -47,22 +47,29 @@ class CureForceStatistics {
 };
 
 // The largest force on a manipulator's tool while its mission works at the
-// surface (approach, contact, cure), read from the simulation's
-// per-step peak at every exchange.
+// surface (approach, contact, cure, detach), read from the simulation's
+// per-step peak at every exchange, per phase and overall. The detach counts:
+// the bonded sensor has a collision shape, so a rod that strikes it (or the
+// wall beside it) on the way out is seen.
 class ImpactWatch {
  public:
-  // Reads (and clears) the peak of the fleet's vehicle `manipulator_index`;
-  // counts it when `at_surface`.
-  void sample(SimulatedFleet& fleet, std::size_t manipulator_index, bool at_surface);
+  // Reads (and clears) the peak of the fleet's vehicle `manipulator_index`
+  // and counts it for the phase the mission was in at the previous sample;
+  // `phase`: where it is now (none: not at the surface, nothing read after this).
+  void sample(SimulatedFleet& fleet, std::size_t manipulator_index, std::optional<behaviors::MissionPhase> phase);
   double maximum() const { return maximum_; }
+  // N per surface phase (0 for a phase the mission never reached).
+  const ImpactByPhase& byPhase() const { return by_phase_; }
 
  private:
   double maximum_ = 0.0;
-  bool was_at_surface_ = false;
+  ImpactByPhase by_phase_;
+  std::optional<behaviors::MissionPhase> previous_;
 };
 
-// Whether a mission in this state path works at the surface (ImpactWatch).
-bool atSurface(const behaviors::MissionStatePath& path);
+// The surface phase of a mission in this state path (approach, contact,
+// cure, detach), none elsewhere (ImpactWatch).
+std::optional<behaviors::MissionPhase> surfacePhase(const behaviors::MissionStatePath& path);
 
 // What of the world belongs to one mission when several run one after the
 // other in the same world (`bondline serve`): the sensors its manipulator had
@@ -88,8 +95,7 @@ void closeMissionTruthWindow(SimulatedFleet& fleet, MissionTruthWindow& window);
 // released after the window opened; its resin is what was first deposited
 // inside the window. A mission that released none has a failed bond and no
 // sensor position.
-void measureMissionTruth(SimulatedFleet& fleet, const ScenarioParameters& scenario,
-                         const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry,
+void measureMissionTruth(SimulatedFleet& fleet, const std::string& manipulator_id, const Vector3& normal, MissionRunReport& entry,
                          const MissionTruthWindow& window = {});
 
 // The report's JSON form of one mission (as in `bondline run --report`).

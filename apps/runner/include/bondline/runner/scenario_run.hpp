@@ -130,6 +130,14 @@ struct StiffnessMeasurement {
 
 // One sensor-mount mission, as the orchestrator ended it and as the
 // simulation's truth measured it.
+// N: the largest tool force in each surface phase of a mission.
+struct ImpactByPhase {
+  double approach = 0.0;
+  double contact = 0.0;
+  double cure = 0.0;
+  double detach = 0.0;
+};
+
 struct MissionRunReport {
   std::string id;
   std::string outcome;  // "completed" | "aborted" | "failed"
@@ -152,8 +160,11 @@ struct MissionRunReport {
   std::optional<Vector3> sensor_position_m;  // truth: the released sensor's contact face centre
   CureReport cure;
   // N: the largest force on the tool (weight included) at any physics step
-  // from the approach to the end of the cure, the touch's impact above all.
+  // from the approach to the end of the detach, the touch's impact above all;
+  // and the same per phase.
   double max_impact_n = 0.0;
+  ImpactByPhase max_impact_by_phase_n;
+  std::string sensor;              // the released sensor's catalog name (empty: none released)
   std::optional<StiffnessMeasurement> stiffness;  // the agent's, from the cure's hold
 };
 

@@ -83,6 +83,9 @@ struct ScenarioParameters {
   WorldParameters world;
   std::vector<VehicleSetup> vehicles;
   std::vector<ScheduledMission> missions;  // when set: an orchestrator runs them over the bus
+  // The sensors a mission may mount: the embedded entries and the file's
+  // `sensors:` (core/sensor_catalog.hpp).
+  SensorCatalog sensors;
   std::vector<SiteSetup> sites;        // named places a mission request may give instead of coordinates
   // What the orchestrator plans and supervises every mission with (timeouts,
   // lock, standoffs, margins): `bondline run` and `bondline serve` use it.
