@@ -71,7 +71,8 @@ bondline_test(skills_tests
 # The agents in closed loop on the ODE world: the flight control stack, the
 # model-in-the-loop planner and the skill agent flying simulated vehicles.
 bondline_test(flight_tests
-  SOURCES agents/control/closed_loop_flight_test.cpp agents/planning/model_in_the_loop_test.cpp
+  SOURCES agents/control/closed_loop_flight_test.cpp agents/control/arm_load_model_world_test.cpp
+          agents/planning/model_in_the_loop_test.cpp
           agents/skills/skill_agent_world_test.cpp
   LIBRARIES bondline_agents bondline_sim bondline_scenario)
 # bus/ (issue 6): the peer is a second process the two-process tests start.

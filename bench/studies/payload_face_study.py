@@ -63,10 +63,16 @@ def face_block(angle_deg):
     }
 
 
-def scenario_text(angle_deg, sensor, seed):
+def scenario_text(angle_deg, sensor, seed, arm_payload_keys=False):
     face = face_block(angle_deg)
     sensors = ""
-    if sensor["entry"]:
+    mission_sensor = sensor["name"]
+    if arm_payload_keys:
+        # A build from before the sensor catalog: the mass is the arm's, the
+        # mission's sensor only a label.
+        face = dict(face, manipulator=face["manipulator"] + f"    arm: {{payload_mass: {max(sensor['mass_kg'], 1e-6)}}}\n")
+        mission_sensor = "accelerometer"
+    elif sensor["entry"]:
         sensors = (f"sensors:\n  {sensor['name']}: {{mass_kg: {sensor['mass_kg']}, size_m: [0.04, 0.04, 0.02], "
                    f"description: study payload}}\n")
     vec = lambda v: "[" + ", ".join(f"{x:.6f}" for x in v) + "]"
@@ -87,17 +93,17 @@ def scenario_text(angle_deg, sensor, seed):
         f"    target: {vec(face['target'])}\n"
         f"    normal: {vec(face['normal'])}\n"
         "    force_n: 5.0\n    cure_s: 300\n    worklife_s: 600\n"
-        f"    sensor: {sensor['name']}\n"
+        f"    sensor: {mission_sensor}\n"
         "    spray_duration_s: 4\n    sprayer: sprayer\n    manipulator: manipulator\n"
     )
 
 
 def run(job):
-    binary, angle, sensor, seed, folder = job
+    binary, angle, sensor, seed, folder, arm_payload_keys = job
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "scenario.yaml")
     with open(path, "w") as file:
-        file.write(scenario_text(angle, sensor, seed))
+        file.write(scenario_text(angle, sensor, seed, arm_payload_keys))
     report_path = os.path.join(folder, "report.json")
     completed = subprocess.run([binary, "run", path, "--quiet", "--no-plots", "--out", folder, "--report", report_path],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -129,6 +135,8 @@ def main():
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--work", default=None)
     parser.add_argument("--json", default=None)
+    parser.add_argument("--arm-payload-keys", action="store_true",
+                        help="for a build before the sensor catalog: the mass as arm.payload_mass (no --named)")
     arguments = parser.parse_args()
     work = arguments.work or tempfile.mkdtemp(prefix="bondline-payload-face-")
     sensors = [{"name": f"payload_{int(round(float(m) * 1000))}g", "mass_kg": float(m), "entry": True}
@@ -140,7 +148,7 @@ def main():
         for sensor in sensors:
             for seed in range(arguments.first_seed, arguments.first_seed + arguments.seeds):
                 jobs.append((arguments.binary, angle, sensor, seed,
-                             os.path.join(work, f"{angle}deg", sensor["name"], str(seed))))
+                             os.path.join(work, f"{angle}deg", sensor["name"], str(seed)), arguments.arm_payload_keys))
     results = []
     with ThreadPoolExecutor(arguments.jobs) as pool:
         for done, result in enumerate(pool.map(run, jobs), start=1):

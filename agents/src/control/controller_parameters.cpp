@@ -41,6 +41,9 @@ ControllerParameters readController(ParameterReader reader) {
     c.joint_servo.integral_gain = j.vector3("integral_gain", NumberRule{"N m/(rad s)", {}, {}, 0.0, {}, {}, "per joint"}, d.joint_servo.integral_gain);
     c.joint_servo.derivative_gain = j.vector3("derivative_gain", NumberRule{"N m s/rad", {}, {}, 0.0, {}, {}, "per joint"}, d.joint_servo.derivative_gain);
     c.joint_servo.integral_limit = j.number("integral_limit", nonNegative("N m", d.joint_servo.integral_limit, "anti-windup bound"));
+    c.joint_servo.gravity_feed_forward = j.boolean(
+        "gravity_feed_forward", d.joint_servo.gravity_feed_forward,
+        "add the arm's gravity torques (links, rod, mounted sensor) to the servos; off: the integrators carry them");
   }
   {
     ParameterReader r = reader.section("rates", false, "loop rates, scheduled on the vehicle clock");

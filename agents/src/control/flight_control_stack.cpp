@@ -58,6 +58,7 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
       rate_controller_(parameters.attitude, vehicle.modelInertia()),
       allocator_(vehicle.airframe),
       joint_servo_(parameters.joint_servo, vehicle.arm ? vehicle.arm->joint_max_torque : Vector3::Zero()),
+      gravity_feed_forward_(parameters.joint_servo.gravity_feed_forward),
       position_schedule_(parameters.rates.position_loop_hz),
       attitude_schedule_(parameters.rates.attitude_loop_hz),
       rate_schedule_(parameters.rates.rate_loop_hz),
@@ -111,7 +112,8 @@ const ActuatorCommand& FlightControlStack::update(double time_s, const VehicleEs
   if (has_arm_ && joint_schedule_.due(time_s, dt) && estimate.valid) {
     joint_servo_.setDerivativeScale(jointDampingScale(estimate.joint_positions));
     const auto servo = joint_servo_.update(estimate.joint_positions, estimate.joint_velocities, joint_setpoint_, dt,
-                                             joint_velocity_setpoint_, armGravityTorques(estimate));
+                                             joint_velocity_setpoint_,
+                                             gravity_feed_forward_ ? armGravityTorques(estimate) : Vector3::Zero());
     if (servo.ok()) command_.joint_torques = servo.value();
   }
   command_.armed = armed_;

@@ -226,14 +226,21 @@ SkillTick DetachSkill::update(const SkillInputs& inputs) {
   const double ramp_s = parameters_.force_ramp_s;
   const double release_fraction = ramp_s > 0.0 ? std::max(0.0, 1.0 - elapsed / ramp_s) : 0.0;
   const double retract_speed = 2.0 * parameters_.approach_speed;
-  const double back = std::min(parameters_.retract_m, retract_speed * std::max(0.0, elapsed - ramp_s));
-  const Vector3 outward = -session_.motion.geometry().inward;
   // The grip lets go first, while the sensor is still pressed onto the
   // surface: lowering the force first lets the impedance back the tool off,
-  // and the sensor would be released centimetres short of the wall.
+  // and the sensor would be released centimetres short of the wall. Let go
+  // of, it is a box on the surface that the bare rod must not hit: the rod
+  // backs off along the normal at once while the force ramps down (the
+  // agent's joint servos drop the press they held at the same moment), so a
+  // sideways load the cure left on the arm cannot whip the rod across the
+  // sensor's back and into the surface. Kept (a pressing test), the sensor
+  // eases off first and then backs off with the tool.
+  const double wait_s = release_ ? 0.0 : ramp_s;
+  const double back = std::min(parameters_.retract_m, retract_speed * std::max(0.0, elapsed - wait_s));
+  const Vector3 outward = -session_.motion.geometry().inward;
   const bool released = release_;
   if (release_fraction <= 0.0) session_.established = false;
-  report(std::min(0.99, (elapsed / std::max(ramp_s + parameters_.retract_m / retract_speed, 1e-6))));
+  report(std::min(0.99, (elapsed / std::max(wait_s + parameters_.retract_m / retract_speed, 1e-6))));
   if (back >= parameters_.retract_m) succeed();
   SkillTick tick = forceControlledTick(session_, inputs, start_point_ + back * outward,
                                        release_fraction * start_force_n_, parameters_.beta,

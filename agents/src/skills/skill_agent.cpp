@@ -172,6 +172,10 @@ void SkillAgent::update(double time_s) {
   if (tick.release_payload && !payload_released_ && sensor_on_rod_ && model_.arm) {
     sensor_on_rod_ = false;
     applySensorModel(false);
+    // The press's reaction the joint integrators held is gone with the
+    // sensor: kept on, it would whip the bare arm (a 130-240 N strike of the
+    // rod on the surface after a cure that left a sideways load on the arm).
+    stack_.resetJointIntegrators();
   }
   payload_released_ = payload_released_ || tick.release_payload;
   actuators_.release_payload = payload_released_;

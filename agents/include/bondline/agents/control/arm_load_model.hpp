@@ -2,12 +2,15 @@
 // What the arm's links, the rod and the sensor on its tip load the joints
 // with, from the agent's model of its vehicle (the sensor the ground crew
 // mounted, nothing once it is released):
-//  - the gravity torques at the vehicle's attitude and the arm's pose, the
-//    joint servos' feed-forward: without it the servos' integrators build the
-//    load up after every change of pose or payload, and a 0.25 kg sensor on
-//    the tip is ~1 N m on joint 1, a third of its torque;
 //  - each joint's inertia about its axis (the links beyond it held rigid),
-//    against which the servos' damping is scheduled (FlightControlStack).
+//    against which the servos' damping is scheduled (FlightControlStack): a
+//    0.25 kg sensor on the tip triples it, and the servos tuned for the
+//    0.05 kg reference let the arm and the airframe swing together;
+//  - the gravity torques at the vehicle's attitude and the arm's pose (a
+//    0.25 kg sensor is 1.5 N m on joint 1, half its torque), a feed-forward
+//    the servos take only when control.joint_servo.gravity_feed_forward is
+//    set: the integrators carry the load by default, which measured better
+//    with heavy sensors pressed on a face (BENCHMARKS.md).
 // The parts are point masses at their centres, with their own box inertias,
 // as the simulation builds them (links and rod uniform, the sensor at its
 // catalog centre of mass), plus each joint's servo armature.

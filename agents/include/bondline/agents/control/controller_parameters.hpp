@@ -38,6 +38,11 @@ struct JointServoParameters {
   Vector3 integral_gain{40.0, 30.0, 20.0};     // N m/(rad s)
   Vector3 derivative_gain{0.6, 0.4, 0.2};      // N m s/rad
   double integral_limit = 3.0;                 // N m per joint: up to the servo's torque
+  // Add the arm load model's gravity torques (links, rod, the sensor on the
+  // rod at the vehicle's attitude) to the servos. Off: the integrators carry
+  // the load. Measured worse with heavy sensors in contact (BENCHMARKS.md,
+  // "Sensor catalog"): kept for the study, not the default.
+  bool gravity_feed_forward = false;
 };
 
 struct ControlRates {

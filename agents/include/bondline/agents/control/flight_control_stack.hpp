@@ -86,6 +86,10 @@ class FlightControlStack {
 
   const ActuatorCommand& update(double time_s, const VehicleEstimate& estimate);
   void resetIntegrators();
+  // The joint servos' integrators forget what they held: the reaction of a
+  // press, once the gripper has let go of the sensor (holding it on would
+  // whip the bare arm off the sensor's back).
+  void resetJointIntegrators() { joint_servo_.reset(); }
 
   const FlightSetpoint& flightSetpoint() const { return setpoint_; }
   const Vector3& jointSetpoint() const { return joint_setpoint_; }
@@ -93,12 +97,14 @@ class FlightControlStack {
   const Vector3& rateSetpoint() const { return rate_setpoint_; }
   const Vector3& torqueSetpoint() const { return torque_setpoint_; }
   const ControlAllocator& allocator() const { return allocator_; }
+  const JointServoController& jointServo() const { return joint_servo_; }
   double modelMass() const { return mass_; }
   const Vector3& modelInertia() const { return rate_controller_.inertia(); }
   // The vehicle's mass, inertia and arm load changed: a sensor was mounted
   // (on the ground) or released (in flight). The loops keep their state.
   void setVehicleModel(const VehicleParameters& vehicle);
-  // The joint servos' gravity feed-forward at this estimate (zero without an arm).
+  // The arm's gravity torques at this estimate (zero without an arm): the
+  // joint servos' feed-forward when control.joint_servo.gravity_feed_forward.
   Vector3 armGravityTorques(const VehicleEstimate& estimate) const;
   // The joint servos' damping factor at these joints: each joint's inertia
   // with the sensor mounted over its inertia with the reference sensor the
@@ -116,6 +122,7 @@ class FlightControlStack {
   RateController rate_controller_;
   ControlAllocator allocator_;
   JointServoController joint_servo_;
+  bool gravity_feed_forward_;
   std::optional<ArmLoadModel> arm_load_;            // the arm with the sensor on the rod
   std::optional<ArmLoadModel> reference_arm_load_;  // with the reference sensor the servo gains are tuned for
   LoopSchedule position_schedule_;

@@ -19,6 +19,7 @@ class JointServoController {
   // load's inertia (ArmLoadModel), so a heavier sensor decays as fast.
   void setDerivativeScale(const Vector3& scale) { derivative_scale_ = scale; }
   const Vector3& derivativeScale() const { return derivative_scale_; }
+  const Vector3& integral() const { return integral_; }
 
  private:
   JointServoParameters parameters_;
