@@ -27,6 +27,7 @@ endfunction()
 bondline_test(core_tests
   SOURCES core/arm_kinematics_test.cpp core/frames_test.cpp core/random_test.cpp core/clock_test.cpp core/tick_stopwatch_test.cpp
           core/mission_spec_test.cpp core/result_test.cpp core/logging_test.cpp core/text_rules_test.cpp
+          core/sensor_catalog_test.cpp
   LIBRARIES bondline_core nlohmann_json::nlohmann_json)
 # sim/
 bondline_test(sim_tests
@@ -110,7 +111,7 @@ target_compile_definitions(api_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE
 # apps/scenario
 bondline_test(scenario_tests
   SOURCES apps/scenario/scenario_parameters_test.cpp apps/scenario/sensing_parameters_test.cpp
-          apps/scenario/mission_reader_test.cpp
+          apps/scenario/mission_reader_test.cpp apps/scenario/sensor_catalog_scenario_test.cpp
   LIBRARIES bondline_scenario nlohmann_json::nlohmann_json)
 # apps/runner: whole scenarios in one process (world, agents, orchestrator).
 bondline_test(runner_tests

@@ -63,6 +63,26 @@ TEST(MissionRequest, VehiclesAreRequiredWhenTheServiceHasNoDefault) {
   EXPECT_EQ(parsed.errors[1].text(), "manipulator: is required");
 }
 
+// A service with a sensor catalog: "sensor" names an entry; an unknown name
+// is refused with the names it knows, and a known one goes through as given.
+TEST(MissionRequest, GivenASensorCatalogThenAnUnknownSensorIsRefusedNamingTheKnownOnes) {
+  MissionRequestContext context = withTeam();
+  context.sensors = SensorCatalog();
+  json given = body();
+  given["sensor"] = "thermometer";
+  const ParsedMissionRequest unknown = readMissionRequest(given, context);
+  ASSERT_EQ(unknown.errors.size(), 1u) << joinFieldIssues(unknown.errors);
+  EXPECT_EQ(unknown.errors[0].text(),
+            "sensor: unknown sensor 'thermometer' (known: accelerometer, strain_gauge, tilt_meter)");
+  given["sensor"] = "tilt_meter";
+  const ParsedMissionRequest known = readMissionRequest(given, context);
+  ASSERT_TRUE(known.errors.empty()) << joinFieldIssues(known.errors);
+  EXPECT_EQ(known.spec.sensor_type, "tilt_meter");
+  // Without a catalog (a service with no fleet) the sensor is only a label.
+  given["sensor"] = "thermometer";
+  EXPECT_TRUE(readMissionRequest(given, withTeam()).errors.empty());
+}
+
 TEST(MissionRequest, CommandBodies) {
   std::string reason;
   EXPECT_TRUE(parseAbortCommand(nullptr, reason).empty());

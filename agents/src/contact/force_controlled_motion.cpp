@@ -17,12 +17,14 @@ ApproachGeometry approachGeometry(const ArmKinematics& kinematics, const Vector3
 }
 
 ForceControlledMotion::ForceControlledMotion(std::shared_ptr<const ArmKinematics> kinematics,
-                                             const ContactParameters& parameters, double vehicle_mass)
+                                             const ContactParameters& parameters, double vehicle_mass,
+                                             double gravity)
     : kinematics_(std::move(kinematics)),
       controller_(kinematics_->parameters(), parameters),
       schedule_(parameters.impedance.rate_hz),
       vehicle_mass_(vehicle_mass),
-      tool_load_mass_(kinematics_->parameters().tool_mass + kinematics_->parameters().sensor.mass_kg) {}
+      tool_load_mass_(kinematics_->parameters().tool_mass + kinematics_->parameters().sensor.mass_kg),
+      gravity_(gravity) {}
 
 void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
   geometry_ = geometry;
@@ -35,11 +37,13 @@ Quaternion ForceControlledMotion::toolOrientation(const control::VehicleEstimate
 
 Vector3 ForceControlledMotion::compensatedToolForce(const ForceTorqueSample& sample,
                                                    const control::VehicleEstimate& estimate) const {
-  if (!estimate.has_specific_force) return sample.force_tool;
-  // A free tool load reads its mass times its specific force: the body's
-  // (the IMU's) as the model takes it, the arm's own motion and the body's
-  // rotation neglected (the arm holds its pose while it presses).
-  const Vector3 load_world = tool_load_mass_ * (estimate.pose.orientation * estimate.specific_force);
+  // A tool load at rest reads its weight, held up: along the world's
+  // vertical, at the tool's estimated orientation. Only the weight: the
+  // body's acceleration (the IMU's) would take the load's inertia out too,
+  // but at the touch the arm gives before the body does, and its samples
+  // delayed the contact and biased the stiffness estimate by 11 % on a
+  // 1e3 N/m wall.
+  const Vector3 load_world(0.0, 0.0, tool_load_mass_ * gravity_);
   return sample.force_tool - toolOrientation(estimate).conjugate() * load_world;
 }
 

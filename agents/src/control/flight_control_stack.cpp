@@ -28,10 +28,6 @@ void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings) {
     estimate.valid = true;
   }
   if (readings.imu && readings.imu->angular_velocity.allFinite()) estimate.angular_velocity = readings.imu->angular_velocity;
-  if (readings.imu && readings.imu->specific_force.allFinite()) {
-    estimate.specific_force = readings.imu->specific_force;
-    estimate.has_specific_force = true;
-  }
   if (readings.joints && readings.joints->position.allFinite() && readings.joints->velocity.allFinite()) {
     estimate.joint_positions = readings.joints->position;
     estimate.joint_velocities = readings.joints->velocity;

@@ -21,7 +21,7 @@ SkillExecutor::SkillExecutor(const VehicleParameters& vehicle, const ControllerP
       planner_(planner) {
   if (vehicle.arm) {
     kinematics_ = std::make_shared<const ArmKinematics>(*vehicle.arm);
-    session_.emplace(kinematics_, controller.contact, vehicle.totalMass());
+    session_.emplace(kinematics_, controller.contact, vehicle.totalMass(), gravity);
   }
 }
 
@@ -156,7 +156,7 @@ void SkillExecutor::setVehicleModel(bool geometry_changed) {
   if (!vehicle_.arm) return;
   if (geometry_changed || !session_) {
     kinematics_ = std::make_shared<const ArmKinematics>(*vehicle_.arm);
-    session_.emplace(kinematics_, controller_.contact, vehicle_.totalMass());
+    session_.emplace(kinematics_, controller_.contact, vehicle_.totalMass(), gravity_);
     return;
   }
   session_->motion.setVehicleMass(vehicle_.totalMass());

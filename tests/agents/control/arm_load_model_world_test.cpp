@@ -44,12 +44,13 @@ struct StandingManipulator {
   // The arm held at its home pose on the ground for `seconds`, the vehicle
   // armed with its rotors still (a disarmed vehicle that stands still sleeps,
   // and a sleeping arm answers no torque).
-  void hold(double seconds) {
+  void hold(double seconds, bool release = false) {
     ASSERT_TRUE(stack.setJointSetpoint(model.arm->home_pose));
     const double end = world.timeSeconds() + seconds;
     while (world.timeSeconds() < end) {
       absorbReadings(estimate, vehicle.read());
       ActuatorCommand command = stack.update(world.timeSeconds(), estimate);
+      command.release_payload = release;
       command.armed = true;
       std::fill(command.rotor_speeds.begin(), command.rotor_speeds.end(), 0.0);
       vehicle.write(command);
@@ -115,6 +116,66 @@ TEST(ArmLoadModel, GivenAHeavierSensorThenEachJointsGravityTorqueGrowsByItsWeigh
     EXPECT_NEAR(heavy[joint] - light[joint], expected, 1e-9) << "joint " << joint + 1;
     EXPECT_GT(heavy[joint] - light[joint], 0.25) << "joint " << joint + 1;
   }
+}
+
+// The tool body is reshaped at each release and mount (its origin moved to
+// the new centre of mass, joint 3 re-anchored): the arm's pose, the contact
+// face on the tool and the joint readings come back as they were, though the
+// tilt meter moves the body's centre of mass by 15 cm. (A 0.25 kg sensor
+// rocks the standing vehicle on its gear: not a test of the reshaping.)
+TEST(ArmLoadModel, GivenTheSensorReleasedAndMountedAgainThenTheArmAndTheContactFaceAreWhereTheyWere) {
+  StandingManipulator rig(true);
+  const SensorPayload heavy = *SensorCatalog().find("tilt_meter");
+  rig.mount(heavy);
+  rig.hold(1.0);
+  const auto faceInBody = [&] {
+    const sim::VehicleTruth& truth = rig.vehicle.truth();
+    return truth.pose.inverse().compose(truth.contact_face);
+  };
+  const Pose before = faceInBody();
+  const Vector3 joints_before = rig.vehicle.truth().joint_positions;
+  rig.model.arm->sensor.mass_kg = 0.0;  // released: the model's sensor has no mass
+  rig.stack.setVehicleModel(rig.model);
+  rig.hold(3.0, true);
+  ASSERT_TRUE(rig.vehicle.truth().payload_released);
+  EXPECT_LT((rig.vehicle.truth().joint_positions - joints_before).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((faceInBody().position - before.position).norm(), 1e-3);
+  rig.mount(heavy);
+  rig.hold(3.0);
+  EXPECT_FALSE(rig.vehicle.truth().payload_released);
+  EXPECT_LT((rig.vehicle.truth().joint_positions - joints_before).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT((faceInBody().position - before.position).norm(), 5e-4);
+  EXPECT_LT(faceInBody().orientation.angularDistance(before.orientation), 1e-3);
+}
+
+// The thrust feed-forward follows the sensor: hovering at its setpoint, the
+// stack asks the rotors for the model's weight, 70 g x g more with the tilt
+// meter on the rod than with the accelerometer, and back again once it is
+// let go of (mass 0 in the model).
+TEST(ArmLoadModel, GivenTheSensorOnTheRodChangesThenTheHoverThrustChangesByItsWeight) {
+  const ControllerParameters controller;
+  VehicleParameters vehicle;
+  vehicle.type = VehicleType::manipulator;
+  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
+  vehicle.arm = ArmParameters{};
+  const double g = 9.80665;
+  FlightControlStack stack(vehicle, controller, g);
+  VehicleEstimate estimate;
+  estimate.pose.position = Vector3(0.0, 0.0, 2.0);
+  estimate.valid = true;
+  FlightSetpoint hover;
+  hover.translation.position = estimate.pose.position;
+  ASSERT_TRUE(stack.setFlightSetpoint(hover));
+  stack.arm();
+  const auto thrustAt = [&](double time_s) { return (stack.update(time_s, estimate), stack.thrustAttitude().thrust); };
+  const double with_accelerometer = thrustAt(0.0);
+  EXPECT_NEAR(with_accelerometer, vehicle.totalMass() * g, 1e-9);
+  vehicle.arm->sensor = *SensorCatalog().find("tilt_meter");
+  stack.setVehicleModel(vehicle);
+  EXPECT_NEAR(thrustAt(0.01) - with_accelerometer, 0.07 * g, 1e-9);
+  vehicle.arm->sensor.mass_kg = 0.0;
+  stack.setVehicleModel(vehicle);
+  EXPECT_NEAR(with_accelerometer - thrustAt(0.02), 0.05 * g, 1e-9);
 }
 
 }  // namespace

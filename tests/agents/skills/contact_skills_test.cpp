@@ -409,7 +409,7 @@ TEST(HoldSkill, GivenASessionWithoutContactThenTheSkillFailsNotInContact) {
   EXPECT_EQ(tick.command.contact_normal, Vector3::Zero()) << "not pressing";
 }
 
-TEST(DetachSkill, GivenAHeldContactThenItReleasesFirstRampsTheForceDownAndBacksOffRetractM) {
+TEST(DetachSkill, GivenAHeldContactThenItReleasesFirstAndBacksOffAlongTheNormalAtOnceAsTheForceRampsDown) {
   ContactRig contact;
   pressOn(contact);
   ASSERT_EQ(contact.rig.runGoal(holdGoal(1.0), 5.0)->state, SkillState::succeeded);
@@ -425,15 +425,20 @@ TEST(DetachSkill, GivenAHeldContactThenItReleasesFirstRampsTheForceDownAndBacksO
   EXPECT_TRUE(ticks.front().release);
   EXPECT_GT(ticks.front().true_n, 4.5);
   for (const ContactTick& tick : ticks) EXPECT_TRUE(tick.release);
-  // The reference falls linearly to zero over force_ramp_s, x_e stays on the contact point meanwhile.
+  // Let go of, the sensor is a box the bare rod must not hit: x_e backs off
+  // along the normal from the first tick, at twice the approach speed, while
+  // the reference falls linearly to zero over force_ramp_s.
+  const double retract_speed = 2.0 * parameters.approach_speed;
   EXPECT_NEAR(at(ticks, start + 0.25).reference_n, 0.5 * 5.0, 0.02);
-  EXPECT_TRUE(at(ticks, start + 0.25).planned.isApprox(contact_point, 1e-12));
+  const Vector3 early = at(ticks, start + 0.25).planned - contact_point;
+  EXPECT_NEAR(early.dot(kNormal), retract_speed * 0.25, retract_speed * kTick + 1e-9);
+  EXPECT_LT((early - early.dot(kNormal) * kNormal).norm(), 1e-12) << "straight out along the normal";
   EXPECT_TRUE(at(ticks, start + 0.25).established);
   EXPECT_NEAR(at(ticks, start + parameters.force_ramp_s).reference_n, 0.0, 1e-9);
   EXPECT_FALSE(at(ticks, start + parameters.force_ramp_s + kTick).established);
-  // Then back along the normal at twice the approach speed, retract_m (0.6 m).
-  EXPECT_NEAR((at(ticks, start + 2.0).planned - contact_point).dot(kNormal), 0.2 * 1.5, 1e-9);
-  EXPECT_NEAR(final->agent_time_s - start, parameters.force_ramp_s + parameters.retract_m / 0.2, 1.5 * kTick);
+  EXPECT_NEAR((at(ticks, start + 2.0).planned - contact_point).dot(kNormal), retract_speed * 2.0,
+              retract_speed * kTick + 1e-9);
+  EXPECT_NEAR(final->agent_time_s - start, parameters.retract_m / retract_speed, 1.5 * kTick);
   EXPECT_NEAR((ticks.back().planned - contact_point).dot(kNormal), parameters.retract_m, 1e-9);
   EXPECT_NEAR((contact.face() - contact_point).dot(kNormal), parameters.retract_m, 0.01);
   EXPECT_EQ(contact.trueForce(), 0.0);

@@ -1,6 +1,7 @@
 // The agents' skills in the shared ODE world: goals in, statuses out, the
 // manipulator taking off, approaching on a corrected plan, pressing, holding,
 // detaching and landing; pre-emption and bad goals.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -22,8 +23,9 @@ struct Rig {
   sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, setup.start_position, setup.start_yaw);
   sim::SimulatedVehicleCopyFactory copies{scenario.world.step_s, scenario.world.gravity, scenario.seed};
   SkillParameters parameters;
+  const SensorCatalog sensors;
   SkillAgent agent{vehicle, setup.controller, scenario.world.gravity, parameters, setup.perceptionParameters(),
-                   AgentServices{&copies, nullptr}};
+                   AgentServices{&copies, nullptr, nullptr, &sensors}};
   std::uint64_t next_goal = 1;
   std::vector<SkillStatus> statuses;
 
@@ -137,8 +139,13 @@ TEST(SkillAgent, GivenTheManipulatorWhenTheMountingSkillsRunInOrderThenEachSucce
   EXPECT_GE(running, 30);
 
   EXPECT_FALSE(rig.vehicle.loadSensor()) << "the sensor is still carried";
+  const double mass_with_sensor = rig.agent.model().totalMass();
   const SkillStatus detached = rig.runGoal(goalOf(SkillKind::detach), 20.0);
   ASSERT_EQ(detached.state, SkillState::succeeded) << detached.reason;
+  // Let go of, the sensor is out of the agent's model: 50 g lighter.
+  EXPECT_FALSE(rig.agent.sensorOnRod());
+  EXPECT_NEAR(rig.agent.model().totalMass(), mass_with_sensor - 0.05, 1e-12);
+  EXPECT_NEAR(rig.agent.controlStack().modelMass(), mass_with_sensor - 0.05, 1e-12);
   EXPECT_FALSE(rig.vehicle.truth().tool_in_contact);
   EXPECT_TRUE(rig.agent.lastTick().release_payload);
   // Nothing was sprayed: the sensor falls, and the bond says why.
@@ -164,6 +171,55 @@ TEST(SkillAgent, GivenTheManipulatorWhenTheMountingSkillsRunInOrderThenEachSucce
   EXPECT_EQ(rig.world.releasedSensors()[0].bond.state, sim::BondState::failed);
   for (int i = 0; i < 500; ++i) rig.step();
   EXPECT_EQ(rig.vehicle.truth().collisions, 0);
+}
+
+// A take-off that names the tilt meter, on the pad where the ground crew put
+// it on the rod: the agent's model carries its 120 g (70 g more than the
+// accelerometer the vehicle started with) in the thrust, the joint servos'
+// damping, the wrist sensor's load and the planner's copies; in the air a
+// goal for another sensor is refused, and an unknown name anywhere.
+TEST(SkillAgent, GivenATakeOffNamingTheTiltMeterThenTheAgentsModelAndTheSimulatedBodyCarryItsMass) {
+  Rig rig;
+  const SensorPayload& tilt_meter = *rig.sensors.find("tilt_meter");
+  const double start_mass = rig.agent.model().totalMass();
+  const Vector3 home = rig.setup.vehicle.arm->home_pose;
+  EXPECT_EQ(rig.agent.controlStack().jointDampingScale(home), Vector3::Ones());
+  ASSERT_TRUE(rig.vehicle.mountSensor(tilt_meter));  // the crew
+  SkillGoal takeoff = goalOf(SkillKind::take_off);
+  takeoff.target = Vector3(0.0, 0.0, 2.0);
+  takeoff.payload = "tilt_meter";
+  ASSERT_EQ(rig.runGoal(takeoff, 20.0).state, SkillState::succeeded);
+  EXPECT_EQ(rig.agent.mountedSensor()->name, "tilt_meter");
+  EXPECT_NEAR(rig.agent.model().totalMass() - start_mass, 0.07, 1e-12);
+  EXPECT_NEAR(rig.agent.controlStack().modelMass() - start_mass, 0.07, 1e-12);
+  EXPECT_NEAR(rig.agent.executor().contactSession()->motion.vehicleMass() - start_mass, 0.07, 1e-12);
+  EXPECT_NEAR(rig.agent.executor().contactSession()->motion.toolLoadMass(),
+              rig.setup.vehicle.arm->tool_mass + 0.12, 1e-12);
+  // Each joint carries 1.8 to 2 times the reference's inertia at the home pose; the damping follows.
+  const Vector3 scale = rig.agent.controlStack().jointDampingScale(home);
+  for (int joint = 0; joint < 3; ++joint) {
+    EXPECT_GT(scale[joint], 1.7) << "joint " << joint + 1;
+    EXPECT_LT(scale[joint], 2.1) << "joint " << joint + 1;
+  }
+  // Hovering, the wrist sensor holds up the rod and the tilt meter (the
+  // simulated body is the one the crew mounted), within its noise.
+  for (int i = 0; i < 2000; ++i) rig.step();
+  const double held = rig.vehicle.truth().force_torque.force_world.z();
+  EXPECT_NEAR(held, (rig.setup.vehicle.arm->tool_mass + 0.12) * rig.scenario.world.gravity, 0.05);
+
+  SkillGoal other = goalOf(SkillKind::go_to);
+  other.target = Vector3(0.0, 0.0, 2.0);
+  other.payload = "accelerometer";
+  const SkillStatus refused = rig.runGoal(other, 1.0);
+  EXPECT_EQ(refused.state, SkillState::failed);
+  EXPECT_EQ(refused.failure, SkillFailure::rejected);
+  EXPECT_THAT(refused.reason, ::testing::HasSubstr("payload: the vehicle is flying with 'tilt_meter', not 'accelerometer'"));
+  other.payload = "thermometer";
+  EXPECT_THAT(rig.runGoal(other, 1.0).reason,
+              ::testing::HasSubstr("payload: unknown sensor 'thermometer' (known: accelerometer, strain_gauge, tilt_meter)"));
+  other.payload = "tilt_meter";
+  EXPECT_EQ(rig.runGoal(other, 20.0).state, SkillState::succeeded);
+  EXPECT_NEAR(rig.agent.model().totalMass() - start_mass, 0.07, 1e-12) << "refused goals changed nothing";
 }
 
 TEST(SkillAgent, GivenARunningGoToWhenANewGoalArrivesThenTheOldIsCancelledAndTheVehicleHoldsTheNewSetpoint) {

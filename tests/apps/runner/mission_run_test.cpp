@@ -38,6 +38,13 @@ void expectSensorBondedOnTheBlob(const RunReport& report, double max_impact_n) {
   EXPECT_GE(mission.cure.cure_s, 20.0);
   EXPECT_GT(mission.max_impact_n, 5.0) << "the press itself is 5 N";
   EXPECT_LT(mission.max_impact_n, max_impact_n);
+  // The detach counts: let go of, the sensor is a box on the face and the
+  // rod, backing off, presses on its back as the force ramps down (the press
+  // itself, 5 N measured on it) and does not strike it (before the sensor had
+  // a collision shape the rod met the face through it at 86-154 N).
+  EXPECT_GT(mission.max_impact_by_phase_n.detach, 4.0);
+  EXPECT_LT(mission.max_impact_by_phase_n.detach, 10.0);
+  EXPECT_LE(mission.max_impact_by_phase_n.detach, mission.max_impact_n);
   // The phases in the mission machine's order, each after the one before.
   const std::vector<std::string> expected{"preflight", "spray", "detect", "approach", "contact", "cure", "detach"};
   ASSERT_EQ(mission.phases.size(), expected.size());
@@ -58,15 +65,21 @@ void expectSensorBondedOnTheBlob(const RunReport& report, double max_impact_n) {
 
 TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
   // 8.4 N measured (the 1e5 N/m wall met at the slow approach speed).
-  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission.yaml"), RunOptions{}), 10.0);
+  const RunReport report = runScenario(shortCure("bridge_mission.yaml"), RunOptions{});
+  expectSensorBondedOnTheBlob(report, 10.0);
+  EXPECT_EQ(report.missions.at(0).sensor, "accelerometer");
 }
 
 // The 68 degree girder underside: the tool's weight lies mostly along the
 // normal, so a contact check that still saw it after the sensor was zeroed
 // pressed into free air and met the girder 12 cm up the slope.
+// The mission names the tilt meter: the ground crew mounts it from the
+// take-off goal, so the sensor bonded under the girder is the 120 g one.
 TEST(MissionRun, GivenTheGirderUndersideMissionThenTheSensorIsBondedOnTheBlob) {
   // 14.4 N measured: under the girder the vehicle's weight leans on the touch.
-  expectSensorBondedOnTheBlob(runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{}), 17.0);
+  const RunReport report = runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{});
+  expectSensorBondedOnTheBlob(report, 17.0);
+  EXPECT_EQ(report.missions.at(0).sensor, "tilt_meter");
 }
 
 // A mission runs the perception with the scenario's parameters: a colour

@@ -198,6 +198,8 @@ TEST_F(ServeEmbeddedTest, GivenRequestsThatDoNotFitTheWorldThenEachIs400NamingTh
            {with("force_n", 20.0), "force_n", "more than manipulator 'manipulator' can hold on this face: at most"},
            {with("cure_s", 2.0), "cure_s", "shorter than the resin needs under force, 5 s"},
            {with("worklife_s", 900.0), "worklife_s", "longer than the resin's worklife, 600 s"},
+           {with("sensor", "thermometer"), "sensor",
+            "unknown sensor 'thermometer' (known: accelerometer, strain_gauge, tilt_meter)"},
        }) {
     const api::ClientResponse refused = serve.post("/v1/missions", bad.request);
     EXPECT_EQ(refused.status, 400) << bad.request.dump() << "\n" << refused.body;
@@ -210,6 +212,14 @@ TEST_F(ServeEmbeddedTest, GivenRequestsThatDoNotFitTheWorldThenEachIs400NamingTh
   const json missions = serve.getJson("/v1/missions");
   ASSERT_TRUE(missions.contains("missions")) << missions.dump();
   EXPECT_TRUE(missions["missions"].empty()) << missions.dump();
+  // The catalog the sensor names come from, as the scenario has it.
+  const json sensors = serve.getJson("/v1/sensors");
+  ASSERT_TRUE(sensors.contains("sensors")) << sensors.dump();
+  ASSERT_EQ(sensors["sensors"].size(), 3u) << sensors.dump();
+  EXPECT_EQ(sensors["sensors"][2].value("name", ""), "tilt_meter");
+  EXPECT_EQ(sensors["sensors"][2].value("mass_kg", 0.0), 0.12);
+  EXPECT_EQ(sensors["sensors"][2].value("contact_face", ""), "-z");
+  EXPECT_NEAR(sensors["sensors"][2].value("contact_area_m2", 0.0), 0.07 * 0.05, 1e-12);
   stopCleanly(serve);
 }
 

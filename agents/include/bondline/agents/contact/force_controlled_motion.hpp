@@ -21,8 +21,9 @@ class ForceControlledMotion {
  public:
   // The kinematics is the agent's one instance (its q* cache is shared with
   // the planning worker).
+  // `gravity`: the world's, for the wrist sensor's payload compensation.
   ForceControlledMotion(std::shared_ptr<const ArmKinematics> kinematics, const ContactParameters& parameters,
-                        double vehicle_mass);
+                        double vehicle_mass, double gravity);
 
   void setGeometry(const ApproachGeometry& geometry);
   // The vehicle's mass changed (a sensor released): the force reference's
@@ -30,12 +31,14 @@ class ForceControlledMotion {
   void setVehicleMass(double mass) { vehicle_mass_ = mass; }
   double vehicleMass() const { return vehicle_mass_; }
   // What the wrist sensor carries (the rod and the sensor on it; the rod
-  // alone once released), kg: its weight and the body's acceleration acting
-  // on it are taken out of every reading (payload compensation), so the zero
-  // holds only the sensor's bias and a swing of a heavy sensor is no contact.
+  // alone once released), kg: its weight, along the world's vertical at the
+  // tool's estimated orientation, is taken out of every reading (payload
+  // compensation), so the zero holds only the sensor's bias and a tool that
+  // turns after the zero (the vehicle tilts to press, the arm moves to the
+  // face) does not turn a heavy sensor's weight into a false contact.
   void setToolLoadMass(double mass) { tool_load_mass_ = mass; }
   double toolLoadMass() const { return tool_load_mass_; }
-  // The reading less the tool load the model expects at this estimate (tool frame, N).
+  // The reading less the tool load's weight at this estimate (tool frame, N).
   Vector3 compensatedToolForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) const;
   const ApproachGeometry& geometry() const { return geometry_; }
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
@@ -75,6 +78,7 @@ class ForceControlledMotion {
   control::LoopSchedule schedule_;
   double vehicle_mass_;
   double tool_load_mass_;
+  double gravity_;
   ApproachGeometry geometry_;
   Vector3 planned_end_effector_ = Vector3::Zero();
   flight::FlightCommand last_command_;

@@ -25,10 +25,6 @@ struct VehicleEstimate {
   Vector3 angular_velocity = Vector3::Zero();  // body
   Vector3 joint_positions = Vector3::Zero();
   Vector3 joint_velocities = Vector3::Zero();
-  // The IMU's latest specific force (body frame, m/s^2: acceleration less
-  // gravity); what the wrist sensor's payload compensation needs.
-  Vector3 specific_force = Vector3::Zero();
-  bool has_specific_force = false;
   bool valid = false;
 };
 

@@ -11,6 +11,7 @@
 #include "bondline/agents/contact/surface_stiffness_estimator.hpp"
 #include "bondline/agents/skills/skill.hpp"
 #include "bondline/agents/skills/skill_parameters.hpp"
+#include "bondline/core/units.hpp"
 
 namespace bondline::skills {
 
@@ -21,8 +22,8 @@ enum class StiffnessWindow { none, approach, pressing, steady_hold };
 
 struct ContactSession {
   ContactSession(std::shared_ptr<const ArmKinematics> kinematics, const ContactParameters& contact,
-                 double vehicle_mass)
-      : motion(std::move(kinematics), contact, vehicle_mass) {}
+                 double vehicle_mass, double gravity = kStandardGravity)
+      : motion(std::move(kinematics), contact, vehicle_mass, gravity) {}
 
   // The wrist sensor's sample: into the force chain and, in a window, the estimator.
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
