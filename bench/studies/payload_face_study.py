@@ -12,8 +12,12 @@ with the accelerometer's housing (40 x 40 x 20 mm), so only the mass changes;
 formed, in-plane placement error, the cure's mean force error and the largest
 tool force per mission phase (max_impact_by_phase_n).
 
-  bench/studies/payload_face_study.py --binary build/bondline --seeds 2 \\
-      --angles 0,30,60,80 --masses 0,0.05,0.12,0.25 --named tilt_meter
+  bench/studies/payload_face_study.py --binary build/bondline --seeds 3 \\
+      --angles 0,30,60,80 --masses 0,0.05,0.12,0.25 --named tilt_meter,strain_gauge
+
+`--payload-compensation` sets the manipulator's
+control.contact.payload_compensation; `--arm-payload-keys` writes the mass as
+the arm's payload_mass for a build from before the sensor catalog.
 
 Writes each run's scenario and report under --work (default: a temporary
 folder) and, with --json, every run's figures.
@@ -63,8 +67,10 @@ def face_block(angle_deg):
     }
 
 
-def scenario_text(angle_deg, sensor, seed, arm_payload_keys=False):
+def scenario_text(angle_deg, sensor, seed, arm_payload_keys=False, payload_compensation=False):
     face = face_block(angle_deg)
+    if payload_compensation:
+        face = dict(face, manipulator=face["manipulator"] + "    control: {contact: {payload_compensation: true}}\n")
     sensors = ""
     mission_sensor = sensor["name"]
     if arm_payload_keys:
@@ -99,11 +105,11 @@ def scenario_text(angle_deg, sensor, seed, arm_payload_keys=False):
 
 
 def run(job):
-    binary, angle, sensor, seed, folder, arm_payload_keys = job
+    binary, angle, sensor, seed, folder, arm_payload_keys, payload_compensation = job
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "scenario.yaml")
     with open(path, "w") as file:
-        file.write(scenario_text(angle, sensor, seed, arm_payload_keys))
+        file.write(scenario_text(angle, sensor, seed, arm_payload_keys, payload_compensation))
     report_path = os.path.join(folder, "report.json")
     completed = subprocess.run([binary, "run", path, "--quiet", "--no-plots", "--out", folder, "--report", report_path],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -137,6 +143,8 @@ def main():
     parser.add_argument("--json", default=None)
     parser.add_argument("--arm-payload-keys", action="store_true",
                         help="for a build before the sensor catalog: the mass as arm.payload_mass (no --named)")
+    parser.add_argument("--payload-compensation", action="store_true",
+                        help="set the manipulator's control.contact.payload_compensation")
     arguments = parser.parse_args()
     work = arguments.work or tempfile.mkdtemp(prefix="bondline-payload-face-")
     sensors = [{"name": f"payload_{int(round(float(m) * 1000))}g", "mass_kg": float(m), "entry": True}
@@ -148,7 +156,8 @@ def main():
         for sensor in sensors:
             for seed in range(arguments.first_seed, arguments.first_seed + arguments.seeds):
                 jobs.append((arguments.binary, angle, sensor, seed,
-                             os.path.join(work, f"{angle}deg", sensor["name"], str(seed)), arguments.arm_payload_keys))
+                             os.path.join(work, f"{angle}deg", sensor["name"], str(seed)), arguments.arm_payload_keys,
+                             arguments.payload_compensation))
     results = []
     with ThreadPoolExecutor(arguments.jobs) as pool:
         for done, result in enumerate(pool.map(run, jobs), start=1):

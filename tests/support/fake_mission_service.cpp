@@ -18,7 +18,8 @@ FakeMissionService::FakeMissionService()
                              {"girder-underside", Vector3(2.0, 0.0, 7.6), Vector3(0.0, -0.3746, -0.9272),
                               "68 degree face"}}),
                 "sprayer", "manipulator", {},
-                {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}}} {
+                {{"sprayer", VehicleType::sprayer}, {"manipulator", VehicleType::manipulator}},
+                std::nullopt} {
   for (const auto& [id, flight_time] : {std::pair{"sprayer", 1500.0}, {"manipulator", 1500.0}}) {
     orchestrator::FleetEntry entry;
     entry.vehicle_id = id;

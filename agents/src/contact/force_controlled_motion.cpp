@@ -24,7 +24,8 @@ ForceControlledMotion::ForceControlledMotion(std::shared_ptr<const ArmKinematics
       schedule_(parameters.impedance.rate_hz),
       vehicle_mass_(vehicle_mass),
       tool_load_mass_(kinematics_->parameters().tool_mass + kinematics_->parameters().sensor.mass_kg),
-      gravity_(gravity) {}
+      gravity_(gravity),
+      compensate_payload_(parameters.payload_compensation) {}
 
 void ForceControlledMotion::setGeometry(const ApproachGeometry& geometry) {
   geometry_ = geometry;
@@ -43,6 +44,7 @@ Vector3 ForceControlledMotion::compensatedToolForce(const ForceTorqueSample& sam
   // but at the touch the arm gives before the body does, and its samples
   // delayed the contact and biased the stiffness estimate by 11 % on a
   // 1e3 N/m wall.
+  if (!compensate_payload_) return sample.force_tool;
   const Vector3 load_world(0.0, 0.0, tool_load_mass_ * gravity_);
   return sample.force_tool - toolOrientation(estimate).conjugate() * load_world;
 }

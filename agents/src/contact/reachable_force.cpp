@@ -81,7 +81,7 @@ class PressBalance {
     if (swing <= 0.0 || std::abs(needed) > swing * rotor_lever_sum_) return fail(balance, "rotors");
     // Joint torques: the push and the carried end's weight at the tool, in L0
     // (x body forward, y body up).
-    const Vector3 weight_body = toBody(Vector3(0.0, 0.0, -(arm_.payload_mass + arm_.tool_mass) * gravity_));
+    const Vector3 weight_body = toBody(Vector3(0.0, 0.0, -(arm_.sensor.mass_kg + arm_.tool_mass) * gravity_));
     const Vector3 load = push_on_tool + weight_body;
     const Vector2 load_l0(load.x(), load.z());
     const Vector2 tip_l0 = kinematics_.endEffectorPosition(joints);
@@ -113,7 +113,7 @@ class PressBalance {
     const Vector2 wrist = kinematics_.wristPosition(q);
     const Vector2 tip = kinematics_.endEffectorPosition(q);
     Vector3 moment = arm_.link1_mass * inBody(0.5 * elbow) + arm_.link2_mass * inBody(0.5 * (elbow + wrist)) +
-                     arm_.link3_mass * inBody(wrist) + (arm_.tool_mass + arm_.payload_mass) * inBody(tip);
+                     arm_.link3_mass * inBody(wrist) + (arm_.tool_mass + arm_.sensor.mass_kg) * inBody(tip);
     return moment / mass_;
   }
 

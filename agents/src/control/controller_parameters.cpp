@@ -56,6 +56,9 @@ ControllerParameters readController(ParameterReader reader) {
     ParameterReader contact = reader.section("contact", false, "force measurement, impedance and adaptation");
     const ContactParameters dc;
     c.contact.max_press_depth_m = contact.number("max_press_depth_m", positive("m", dc.max_press_depth_m, "how far the commanded tool point may go past the planned contact point along the normal"));
+    c.contact.payload_compensation = contact.boolean(
+        "payload_compensation", dc.payload_compensation,
+        "take the rod's and the mounted sensor's weight, at the tool's orientation, out of the F/T readings");
     {
       ParameterReader f = contact.section("force_filter", false, "F/T chain: median, lag, moving average");
       c.contact.force_filter.median_window = f.integer("median_window", NumberRule{"samples", 21, {}, 1, 64, {}, "median filter length"});

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bondline/core/random.hpp"
+#include "bondline/core/sensor_catalog.hpp"
 #include "bondline/runner/envelope_study.hpp"
 
 namespace bondline::runner {
@@ -96,8 +97,8 @@ std::vector<std::string> envelopeStudyIssues(const EnvelopeStudyParameters& para
   add(rangeIssues("face-angle-deg", parameters.face_angle_deg, 0.0, 90.0, false));
   add(rangeIssues("stiffness", parameters.stiffness_n_per_m, 1.0, 1e7, true));
   add(rangeIssues("damping", parameters.damping_n_s_per_m, 1.0, 1e5, true));
-  // The arm's model needs a payload (arm.payload_mass > 0).
-  add(rangeIssues("payload-kg", parameters.payload_kg, 0.001, 1.0, true));
+  // A sensor catalog entry's mass (core/sensor_catalog.hpp).
+  add(rangeIssues("payload-kg", parameters.payload_kg, 0.0, kMaxSensorMassKg, false));
   add(rangeIssues("wind", parameters.wind_speed_m_per_s, 0.0, 20.0, false));
   add(rangeIssues("gust", parameters.gust_standard_deviation_m_per_s, 0.0, 5.0, false));
   add(rangeIssues("force-n", parameters.force_n, 0.1, 100.0, true));
@@ -209,12 +210,15 @@ std::string trialScenarioYaml(const EnvelopeTrial& trial, const EnvelopeStudyPar
        << "  manipulator:\n"
        << "    type: manipulator\n"
        << "    start: {position: [0.0, -2.0, 0.0], yaw_deg: 0}\n"
-       << "    arm: {payload_mass: " << trial.payload_kg << "}\n"
+       << "    arm: {sensor: study_payload}\n"
        << "    camera: {rpy: [0.0, " << -angle << ", 0.0]}\n"
        << "  sprayer:\n"
        << "    type: sprayer\n"
        << "    start: {position: [0.0, 2.0, 0.0], yaw_deg: 0}\n"
        << "    sprayer: {nozzle_direction: " << vector3(nozzle) << "}\n"
+       // The trial's payload: the accelerometer's housing with the trial's mass.
+       << "sensors:\n"
+       << "  study_payload: {mass_kg: " << trial.payload_kg << ", size_m: [0.04, 0.04, 0.02]}\n"
        << "missions:\n"
        << "  trial:\n"
        << "    target: " << vector3(face.target_m) << "\n"

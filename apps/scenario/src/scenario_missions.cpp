@@ -217,7 +217,7 @@ std::vector<ScheduledMission> readMissions(ParameterReader& root, const std::vec
     const MissionReading reading = readMission(reader, options);
     scheduled.mission = reading.spec;
     if (reading.issues.empty()) {
-      for (FieldIssue& issue : bondline::missionWorldIssues(scheduled.mission, world, vehicles)) {
+      for (FieldIssue& issue : bondline::missionWorldIssues(scheduled.mission, world, vehicles, &sensors)) {
         reader.fail(issue.field, std::move(issue.reason));
       }
     }
@@ -244,12 +244,15 @@ std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const Wor
 }
 
 std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const WorldParameters& world,
-                                            const VehicleSetup& manipulator) {
+                                            const VehicleSetup& manipulator, const SensorCatalog* sensors) {
   if (!manipulator.vehicle.arm || !(mission.normal.norm() > 0.0)) return std::nullopt;
   // The outward normal's angle below the horizontal.
   const double face_angle = std::asin(std::clamp(-mission.normal.normalized().z(), -1.0, 1.0));
-  const contact::ReachableForce reach = contact::reachablePressingForce(
-      manipulator.vehicle, manipulator.controller, world.gravity, face_angle, world.wind);
+  // What it presses with is the mission's sensor on the rod.
+  VehicleParameters vehicle = manipulator.vehicle;
+  if (const SensorPayload* sensor = sensors ? sensors->find(mission.sensor_type) : nullptr) vehicle.arm->sensor = *sensor;
+  const contact::ReachableForce reach =
+      contact::reachablePressingForce(vehicle, manipulator.controller, world.gravity, face_angle, world.wind);
   if (mission.force_n <= reach.max_force_n) return std::nullopt;
   char text[320];
   std::snprintf(text, sizeof text,
@@ -262,13 +265,13 @@ std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const Wo
 }
 
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world,
-                                           const std::vector<VehicleSetup>& vehicles) {
+                                           const std::vector<VehicleSetup>& vehicles, const SensorCatalog* sensors) {
   std::vector<FieldIssue> issues = missionWorldIssues(mission, world);
   const bool force_refused = std::any_of(issues.begin(), issues.end(),
                                          [](const FieldIssue& issue) { return issue.field == "force_n"; });
   if (!force_refused) {
     if (const VehicleSetup* manipulator = loaders::vehicleById(vehicles, mission.manipulator_id)) {
-      if (std::optional<FieldIssue> issue = missionReachIssue(mission, world, *manipulator)) {
+      if (std::optional<FieldIssue> issue = missionReachIssue(mission, world, *manipulator, sensors)) {
         issues.push_back(std::move(*issue));
       }
     }

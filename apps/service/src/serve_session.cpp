@@ -73,8 +73,9 @@ SiteCatalog siteCatalog(const ScenarioParameters& scenario) { return SiteCatalog
 
 api::MissionRequestContext missionRequests(const ScenarioParameters& scenario) {
   api::MissionRequestContext context{siteCatalog(scenario), {}, {}, {}, {}, scenario.sensors};
-  context.world_issues = [world = scenario.world, vehicles = scenario.vehicles](const MissionSpec& spec) {
-    return missionWorldIssues(spec, world, vehicles);
+  context.world_issues = [world = scenario.world, vehicles = scenario.vehicles,
+                          sensors = scenario.sensors](const MissionSpec& spec) {
+    return missionWorldIssues(spec, world, vehicles, &sensors);
   };
   for (const VehicleSetup& setup : scenario.vehicles) context.vehicle_types[setup.vehicle.id] = setup.vehicle.type;
   // A request that names no vehicle gets the scenario's one of each type; with

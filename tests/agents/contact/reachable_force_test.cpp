@@ -81,7 +81,7 @@ TEST(ReachableForce, GivenTheReferenceManipulatorThenTheForceIsBoundedAndWindNev
   for (const double payload : {0.01, 0.05, 0.12, 0.25}) {
     for (int degrees = 0; degrees <= 90; degrees += 15) {
       VehicleParameters vehicle = manipulator();
-      vehicle.arm->payload_mass = payload;
+      vehicle.arm->sensor.mass_kg = payload;
       const double angle = degrees * M_PI / 180.0;
       const ReachableForce calm = reachablePressingForce(vehicle, controller, kGravity, angle, WindParameters{});
       WindParameters wind;

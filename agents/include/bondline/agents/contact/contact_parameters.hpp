@@ -67,6 +67,13 @@ struct ContactParameters {
   // deeper: unbounded, it once ran 4 m past the wall. 20 N on the softest face
   // of the envelope (1e2 N/m) needs 0.2 m.
   double max_press_depth_m = 0.25;
+  // Take the rod's and the sensor's weight, at the tool's estimated
+  // orientation, out of every wrist-sensor reading (ForceControlledMotion).
+  // Off: the zero at the standoff holds the weight as it was then. On, a
+  // 0.25 kg sensor under a steep face no longer reads a false contact when
+  // the tool turns after the zero (BENCHMARKS.md, "Sensor catalog"); off by
+  // default until its effect on light sensors is measured over seeds.
+  bool payload_compensation = false;
 };
 
 }  // namespace bondline

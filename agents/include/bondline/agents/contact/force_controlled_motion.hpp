@@ -31,14 +31,16 @@ class ForceControlledMotion {
   void setVehicleMass(double mass) { vehicle_mass_ = mass; }
   double vehicleMass() const { return vehicle_mass_; }
   // What the wrist sensor carries (the rod and the sensor on it; the rod
-  // alone once released), kg: its weight, along the world's vertical at the
-  // tool's estimated orientation, is taken out of every reading (payload
-  // compensation), so the zero holds only the sensor's bias and a tool that
-  // turns after the zero (the vehicle tilts to press, the arm moves to the
-  // face) does not turn a heavy sensor's weight into a false contact.
+  // alone once released), kg. With control.contact.payload_compensation its
+  // weight, along the world's vertical at the tool's estimated orientation,
+  // is taken out of every reading, so the zero holds only the sensor's bias
+  // and a tool that turns after the zero (the vehicle tilts to press, the arm
+  // moves to the face) does not turn a heavy sensor's weight into a false
+  // contact. Without it the zero at the standoff holds the weight as it was.
   void setToolLoadMass(double mass) { tool_load_mass_ = mass; }
   double toolLoadMass() const { return tool_load_mass_; }
-  // The reading less the tool load's weight at this estimate (tool frame, N).
+  // The reading less the tool load's weight at this estimate (tool frame, N);
+  // the reading as it is without payload compensation.
   Vector3 compensatedToolForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) const;
   const ApproachGeometry& geometry() const { return geometry_; }
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
@@ -84,6 +86,7 @@ class ForceControlledMotion {
   flight::FlightCommand last_command_;
   double force_trim_ = 0.0;  // N along the inward normal, added to the thrust feed-forward
   bool press_limited_ = false;
+  bool compensate_payload_;  // ContactParameters::payload_compensation
 };
 
 }  // namespace bondline::contact

@@ -106,11 +106,14 @@ std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const Wor
 // The same, and the force against what the mission's manipulator can hold on
 // that face in the world's wind (agents/contact/reachable_force.hpp): a force
 // above it is refused on "force_n", naming the maximum and what binds.
+// The manipulator carries the mission's sensor when `sensors` names it (its
+// catalog mass), else the one it starts with.
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world,
-                                           const std::vector<VehicleSetup>& vehicles);
+                                           const std::vector<VehicleSetup>& vehicles,
+                                           const SensorCatalog* sensors = nullptr);
 // The reach check alone, for one manipulator; empty when the force fits.
 std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const WorldParameters& world,
-                                            const VehicleSetup& manipulator);
+                                            const VehicleSetup& manipulator, const SensorCatalog* sensors = nullptr);
 
 // Declarations of every key with unit, default and range.
 std::vector<SchemaEntry> scenarioSchema();
