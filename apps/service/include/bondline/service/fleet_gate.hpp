@@ -43,6 +43,7 @@ class FleetGate final : public api::MissionService {
   api::ServiceReply vehicle(const std::string& vehicle_id) override { return inner_.vehicle(vehicle_id); }
   api::ServiceReply health() override;
   api::ServiceReply world() override { return inner_.world(); }
+  api::ServiceReply sensors() override { return inner_.sensors(); }
 
  private:
   api::MissionService& inner_;
