@@ -28,8 +28,7 @@ class PressBalance {
  public:
   PressBalance(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
                double face_angle_rad, const WindParameters& wind, const ReachableForceMargins& margins)
-      : vehicle_(vehicle),
-        arm_(*vehicle.arm),
+      : arm_(*vehicle.arm),
         kinematics_(*vehicle.arm),
         margins_(margins),
         gravity_(gravity),
@@ -117,7 +116,6 @@ class PressBalance {
     return moment / mass_;
   }
 
-  const VehicleParameters& vehicle_;
   const ArmParameters& arm_;
   ArmKinematics kinematics_;
   ReachableForceMargins margins_;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bondline/runner/run_index.hpp"
 #include "plot_writer.hpp"
 
 namespace bondline::runner {
@@ -37,18 +38,6 @@ std::vector<Factor> factors(const EnvelopeStudyParameters& parameters) {
       {"gust_m_per_s", "m/s", [](const EnvelopeTrial& t) { return t.gust_standard_deviation_m_per_s; },
        parameters.gust_standard_deviation_m_per_s, 3, false},
   };
-}
-
-std::string escapedHtml(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
 }
 
 // A CSV cell: quoted, with inner quotes doubled, when it holds a separator.
@@ -138,8 +127,7 @@ void writeHeatMap(const std::string& directory, const std::string& stem, const F
   drawScript(directory, stem + ".gp", stem + ".png", written);
 }
 
-void writeStatistics(const std::string& directory, const EnvelopeStudyReport& report, bool write_plots,
-                     std::vector<std::string>& written) {
+void writeStatistics(const std::string& directory, bool write_plots, std::vector<std::string>& written) {
   written.push_back("trials.csv");
   if (!write_plots) return;
   // Placement, orientation and force error of the mounted trials against the face angle.
@@ -156,7 +144,6 @@ void writeStatistics(const std::string& directory, const EnvelopeStudyReport& re
             "unset multiplot\n";
   script.close();
   drawScript(directory, "statistics.gp", "statistics.png", written);
-  (void)report;
 }
 
 void writeIndex(const std::string& directory, const EnvelopeStudyParameters& parameters,
@@ -203,8 +190,8 @@ void writeIndex(const std::string& directory, const EnvelopeStudyParameters& par
                   "<tr><td><a href='trials/trial_%04d/'>%d</a></td><td>%.1f</td><td>%.3f</td><td>%.1f</td>", t.index,
                   t.index, t.face_angle_deg, t.payload_kg, t.force_n);
     html += line;
-    html += "<td>" + escapedHtml(r.outcome) + "</td><td>" + escapedHtml(r.bond) + "</td><td style='text-align:left'>" +
-            escapedHtml(r.reason) + "</td></tr>\n";
+    html += "<td>" + htmlEscaped(r.outcome) + "</td><td>" + htmlEscaped(r.bond) + "</td><td style='text-align:left'>" +
+            htmlEscaped(r.reason) + "</td></tr>\n";
   }
   html += "</table><h2>Files</h2><ul>";
   for (const std::string& file : written) html += "<li><a href='" + file + "'>" + file + "</a></li>";
@@ -263,7 +250,7 @@ std::vector<std::string> writeEnvelopeOutputs(const std::string& directory, cons
   const std::vector<Factor> all = factors(parameters);
   writeHeatMap(directory, "heat_angle_payload", all[0], all[1], report, write_plots, written);
   writeHeatMap(directory, "heat_angle_force", all[0], all[2], report, write_plots, written);
-  writeStatistics(directory, report, write_plots, written);
+  writeStatistics(directory, write_plots, written);
   std::ofstream(directory + "/summary.json") << envelopeSummaryJson(parameters, report) << "\n";
   written.push_back("summary.json");
   writeIndex(directory, parameters, report, rows, written);

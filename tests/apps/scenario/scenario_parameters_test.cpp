@@ -1,4 +1,5 @@
 #include "bondline/scenario/scenario_parameters.hpp"
+#include "scenario_errors.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,14 +18,7 @@ vehicles:
 )";
 
 // Loads `text` and returns the error message, or "" when it is valid.
-std::string errorsOf(const std::string& text) {
-  try {
-    loadScenarioText(text, "test.yaml");
-  } catch (const ConfigError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string errorsOf(const std::string& text) { return testing::scenarioErrorsOf(text); }
 
 TEST(ScenarioParametersTest, GivenMinimalScenarioThenReferenceDefaultsApply) {
   const ScenarioParameters scenario = loadScenarioText(kMinimal, "test.yaml");

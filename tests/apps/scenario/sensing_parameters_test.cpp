@@ -5,20 +5,14 @@
 #include <cmath>
 
 #include "bondline/scenario/scenario_parameters.hpp"
+#include "scenario_errors.hpp"
 
 namespace bondline {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string errorsOf(const std::string& text) {
-  try {
-    loadScenarioText(text, "test.yaml");
-  } catch (const ConfigError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string errorsOf(const std::string& text) { return testing::scenarioErrorsOf(text); }
 
 const VehicleParameters& vehicleNamed(const ScenarioParameters& scenario, const std::string& id) {
   for (const VehicleSetup& setup : scenario.vehicles) {

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "bondline/scenario/scenario_parameters.hpp"
+#include "scenario_errors.hpp"
 
 namespace bondline {
 namespace {
@@ -14,14 +15,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-std::string errorsOf(const std::string& text) {
-  try {
-    loadScenarioText(text, "test.yaml");
-  } catch (const ConfigError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string errorsOf(const std::string& text) { return testing::scenarioErrorsOf(text); }
 
 // The pier wall of the reference bridge, a team, and a mission whose sensor is `sensor`.
 std::string missionScenario(const std::string& sensor, const std::string& sensors_section = "") {

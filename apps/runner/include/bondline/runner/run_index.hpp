@@ -4,11 +4,15 @@
 // link to every file the run wrote, so that a run can be looked at in a
 // browser without reading JSON. Self-contained: no script, no network.
 #include <string>
+#include <string_view>
 
 #include "bondline/runner/scenario_run.hpp"
 #include "bondline/runner/scenario_sweep.hpp"
 
 namespace bondline::runner {
+
+// Text made safe inside HTML elements and attribute values (& < > " ').
+std::string htmlEscaped(std::string_view text);
 
 // The page's HTML for `report` (its files are linked relative to the folder).
 std::string runIndexHtml(const RunReport& report);
