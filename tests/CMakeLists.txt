@@ -60,7 +60,8 @@ bondline_test(perception_tests
           agents/perception/blob_kalman_filter_test.cpp agents/perception/world_transform_test.cpp
           agents/perception/blob_world_estimator_test.cpp agents/perception/blob_pipeline_test.cpp
           agents/perception/perception_parameters_test.cpp agents/perception/blob_perception_test.cpp
-  LIBRARIES bondline_perception bondline_sim nlohmann_json::nlohmann_json)
+          agents/perception/off_tick_perception_test.cpp
+  LIBRARIES bondline_perception bondline_agents bondline_sim nlohmann_json::nlohmann_json)
 # agents/skills (issue 13): the agent, the executor, the goal sequence and every
 # skill on a mock VehicleHardware: no world, no ODE (only bondline_agents).
 bondline_test(skills_tests

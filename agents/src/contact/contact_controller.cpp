@@ -28,6 +28,11 @@ void ContactController::zeroForceSensor() {
   if (force_chain_.zero()) measured_force_world_ = force_chain_.latest().world;
 }
 
+void ContactController::restartForceFiltering() {
+  force_chain_.reset();
+  last_force_time_s_ = -1.0;
+}
+
 void ContactController::setContactNormal(const Vector3& inward) {
   if (!inward.allFinite() || inward.norm() < 1e-9) return;
   contact_frame_ = Quaternion::FromTwoVectors(Vector3::UnitX(), inward.normalized());

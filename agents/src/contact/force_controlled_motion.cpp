@@ -38,15 +38,26 @@ Quaternion ForceControlledMotion::toolOrientation(const control::VehicleEstimate
 
 Vector3 ForceControlledMotion::compensatedToolForce(const ForceTorqueSample& sample,
                                                    const control::VehicleEstimate& estimate) const {
+  if (!compensate_payload_) return sample.force_tool;
+  return compensatedToolForce(sample.force_tool, toolOrientation(estimate));
+}
+
+Vector3 ForceControlledMotion::compensatedToolForce(const Vector3& force_tool, const Quaternion& tool_orientation) const {
   // A tool load at rest reads its weight, held up: along the world's
   // vertical, at the tool's estimated orientation. Only the weight: the
   // body's acceleration (the IMU's) would take the load's inertia out too,
   // but at the touch the arm gives before the body does, and its samples
   // delayed the contact and biased the stiffness estimate by 11 % on a
   // 1e3 N/m wall.
-  if (!compensate_payload_) return sample.force_tool;
+  if (!compensate_payload_) return force_tool;
   const Vector3 load_world(0.0, 0.0, tool_load_mass_ * gravity_);
-  return sample.force_tool - toolOrientation(estimate).conjugate() * load_world;
+  return force_tool - tool_orientation.conjugate() * load_world;
+}
+
+Vector3 ForceControlledMotion::rawForceWorld(const Vector3& force_tool, const Quaternion& body_orientation,
+                                             const Vector3& joints) const {
+  const Quaternion tool = body_orientation * ArmKinematics::endEffectorOrientationInBody(joints);
+  return tool * (compensatedToolForce(force_tool, tool) - controller_.sensorOffset());
 }
 
 void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {

@@ -17,6 +17,12 @@ bool usable(const OdometrySample& odometry) {
          odometry.angular_velocity.allFinite();
 }
 
+// Everything ArmLoadModel reads of a sensor.
+bool sameLoad(const SensorPayload& a, const SensorPayload& b) {
+  return a.mass_kg == b.mass_kg && a.size_m == b.size_m && a.centre_of_mass_m == b.centre_of_mass_m &&
+         a.contact_face == b.contact_face;
+}
+
 }  // namespace
 
 void absorbReadings(VehicleEstimate& estimate, const SensorReadings& readings) {
@@ -66,6 +72,7 @@ FlightControlStack::FlightControlStack(const VehicleParameters& vehicle, const C
     ArmParameters reference = *vehicle.arm;
     reference.sensor = SensorPayload{};
     reference_arm_load_.emplace(reference, gravity);
+    carries_reference_load_ = sameLoad(vehicle.arm->sensor, reference.sensor);
   }
 }
 
@@ -73,7 +80,10 @@ void FlightControlStack::setVehicleModel(const VehicleParameters& vehicle) {
   mass_ = vehicle.totalMass();
   thrust_attitude_mapping_.setMass(mass_);
   rate_controller_.setInertia(vehicle.modelInertia());
-  if (arm_load_ && vehicle.arm) arm_load_->setSensor(vehicle.arm->sensor);
+  if (arm_load_ && vehicle.arm) {
+    arm_load_->setSensor(vehicle.arm->sensor);
+    carries_reference_load_ = sameLoad(vehicle.arm->sensor, reference_arm_load_->sensor());
+  }
 }
 
 Vector3 FlightControlStack::armGravityTorques(const VehicleEstimate& estimate) const {
@@ -82,7 +92,7 @@ Vector3 FlightControlStack::armGravityTorques(const VehicleEstimate& estimate) c
 }
 
 Vector3 FlightControlStack::jointDampingScale(const Vector3& joint_positions) const {
-  if (!arm_load_) return Vector3::Ones();
+  if (!arm_load_ || carries_reference_load_) return Vector3::Ones();
   const Vector3 ratio =
       arm_load_->jointInertia(joint_positions).cwiseQuotient(reference_arm_load_->jointInertia(joint_positions));
   return ratio.cwiseMax(Vector3::Ones());

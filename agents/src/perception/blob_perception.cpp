@@ -59,16 +59,27 @@ void BlobPerception::reset() {
   fresh_ = false;
 }
 
-void BlobPerception::recordPose(const OdometrySample& odometry, const control::VehicleEstimate& estimate) {
-  if (!std::isfinite(odometry.time_s) || !allFinite(estimate.pose.position) ||
-      !allFinite(estimate.pose.orientation) || !allFinite(estimate.linear_velocity) ||
-      !allFinite(estimate.angular_velocity) || estimate.pose.orientation.norm() < 1e-9) {
+PerceptionInput PerceptionInput::take(SensorReadings& readings, const control::VehicleEstimate& estimate) {
+  PerceptionInput input;
+  if (readings.odometry) {
+    input.pose = EstimatedPose{readings.odometry->time_s, estimate.pose, estimate.linear_velocity,
+                               estimate.angular_velocity};
+  }
+  input.color_image = std::move(readings.color_image);
+  input.depth_image = std::move(readings.depth_image);
+  return input;
+}
+
+void BlobPerception::recordPose(const EstimatedPose& sample) {
+  if (!std::isfinite(sample.time_s) || !allFinite(sample.pose.position) || !allFinite(sample.pose.orientation) ||
+      !allFinite(sample.linear_velocity) || !allFinite(sample.angular_velocity) ||
+      sample.pose.orientation.norm() < 1e-9) {
     return;
   }
-  if (!poses_.empty() && odometry.time_s <= poses_.back().time_s) return;
-  poses_.push_back(PoseSample{odometry.time_s, Pose{estimate.pose.position, estimate.pose.orientation.normalized()},
-                              estimate.linear_velocity, estimate.angular_velocity});
-  while (poses_.size() > 2 && poses_.front().time_s < odometry.time_s - parameters_.frame_pose.history_s) {
+  if (!poses_.empty() && sample.time_s <= poses_.back().time_s) return;
+  poses_.push_back(EstimatedPose{sample.time_s, Pose{sample.pose.position, sample.pose.orientation.normalized()},
+                                 sample.linear_velocity, sample.angular_velocity});
+  while (poses_.size() > 2 && poses_.front().time_s < sample.time_s - parameters_.frame_pose.history_s) {
     poses_.pop_front();
   }
 }
@@ -76,7 +87,7 @@ void BlobPerception::recordPose(const OdometrySample& odometry, const control::V
 std::optional<Pose> BlobPerception::poseAt(double time_s) const {
   if (poses_.empty() || !std::isfinite(time_s)) return std::nullopt;
   const double limit = parameters_.frame_pose.max_extrapolation_s;
-  const auto extrapolate = [&](const PoseSample& sample) -> std::optional<Pose> {
+  const auto extrapolate = [&](const EstimatedPose& sample) -> std::optional<Pose> {
     const double dt = time_s - sample.time_s;
     if (std::abs(dt) > limit) return std::nullopt;
     return Pose{sample.pose.position + dt * sample.linear_velocity,
@@ -85,9 +96,9 @@ std::optional<Pose> BlobPerception::poseAt(double time_s) const {
   if (time_s >= poses_.back().time_s) return extrapolate(poses_.back());
   if (time_s <= poses_.front().time_s) return extrapolate(poses_.front());
   const auto after = std::upper_bound(poses_.begin(), poses_.end(), time_s,
-                                      [](double t, const PoseSample& sample) { return t < sample.time_s; });
-  const PoseSample& later = *after;
-  const PoseSample& earlier = *std::prev(after);
+                                      [](double t, const EstimatedPose& sample) { return t < sample.time_s; });
+  const EstimatedPose& later = *after;
+  const EstimatedPose& earlier = *std::prev(after);
   const double share = (time_s - earlier.time_s) / (later.time_s - earlier.time_s);
   return Pose{earlier.pose.position + share * (later.pose.position - earlier.pose.position),
               earlier.pose.orientation.slerp(share, later.pose.orientation).normalized()};
@@ -95,14 +106,22 @@ std::optional<Pose> BlobPerception::poseAt(double time_s) const {
 
 std::vector<PerceptionFrameReport> BlobPerception::absorb(const SensorReadings& readings,
                                                           const control::VehicleEstimate& estimate) {
-  if (readings.odometry) recordPose(*readings.odometry, estimate);
-  if (readings.color_image) {
+  SensorReadings frames;  // copies: the caller keeps its readings
+  frames.odometry = readings.odometry;
+  frames.color_image = readings.color_image;
+  frames.depth_image = readings.depth_image;
+  return absorb(PerceptionInput::take(frames, estimate));
+}
+
+std::vector<PerceptionFrameReport> BlobPerception::absorb(PerceptionInput input) {
+  if (input.pose) recordPose(*input.pose);
+  if (input.color_image) {
     ++counters_.color_frames;
-    if (!synchronizer_.pushFirst(*readings.color_image)) ++counters_.rejected_frames;
+    if (!synchronizer_.pushFirst(std::move(*input.color_image))) ++counters_.rejected_frames;
   }
-  if (readings.depth_image) {
+  if (input.depth_image) {
     ++counters_.depth_frames;
-    if (!synchronizer_.pushSecond(*readings.depth_image)) ++counters_.rejected_frames;
+    if (!synchronizer_.pushSecond(std::move(*input.depth_image))) ++counters_.rejected_frames;
   }
   std::vector<PerceptionFrameReport> reports;
   while (auto pair = synchronizer_.takePair()) reports.push_back(process(std::move(pair->first), pair->second));

@@ -1,5 +1,6 @@
 #include "bondline/agents/perception/off_tick_perception.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace bondline::perception {
@@ -13,13 +14,7 @@ OffTickPerception::OffTickPerception(const PerceptionParameters& parameters, con
 void OffTickPerception::absorb(SensorReadings&& readings, const control::VehicleEstimate& estimate, double time_s) {
   if (!readings.odometry && !readings.color_image && !readings.depth_image) return;
   const bool frame = readings.color_image || readings.depth_image;
-  Slice slice;
-  slice.time_s = time_s;
-  slice.readings.odometry = readings.odometry;
-  slice.readings.color_image = std::move(readings.color_image);
-  slice.readings.depth_image = std::move(readings.depth_image);
-  slice.estimate = estimate;
-  pending_.push_back(std::move(slice));
+  pushPending(Slice{time_s, PerceptionInput::take(readings, estimate)});
   if (frame) {
     start(false);
     return;
@@ -27,22 +22,34 @@ void OffTickPerception::absorb(SensorReadings&& readings, const control::Vehicle
   // No frame yet (the camera is off): odometry older than the pose history
   // would be dropped by the perception before any frame could ask for it, so
   // it is dropped here, and no job (a thread wake-up) runs for odometry alone.
-  while (pending_.front().time_s < time_s - history_s_) pending_.pop_front();
+  while (pendingAt(0).time_s < time_s - history_s_) {
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_count_;
+  }
+}
+
+void OffTickPerception::pushPending(Slice slice) {
+  if (pending_count_ == pending_.size()) {
+    std::vector<Slice> larger(std::max<std::size_t>(64, 2 * pending_.size()));
+    for (std::size_t i = 0; i < pending_count_; ++i) larger[i] = std::move(pendingAt(i));
+    pending_ = std::move(larger);
+    pending_head_ = 0;
+  }
+  pending_[(pending_head_ + pending_count_) % pending_.size()] = std::move(slice);
+  ++pending_count_;
 }
 
 void OffTickPerception::reset(double time_s) {
-  if (pending_.empty()) {
-    Slice marker;  // nothing to absorb: the job only resets
-    marker.time_s = time_s;
-    pending_.push_back(std::move(marker));
-  }
+  if (pending_count_ == 0) pushPending(Slice{time_s, {}});  // nothing to absorb: the job only resets
   start(true);
   ++search_;
 }
 
 void OffTickPerception::start(bool reset_after) {
-  auto slices = std::make_shared<std::deque<Slice>>(std::move(pending_));
-  pending_.clear();
+  auto slices = std::make_shared<std::vector<Slice>>();
+  slices->reserve(pending_count_);
+  for (std::size_t i = 0; i < pending_count_; ++i) slices->push_back(std::move(pendingAt(i)));
+  pending_head_ = pending_count_ = 0;  // the storage stays for the next slices
   auto output = std::make_shared<Output>();
   const double stamp_s = slices->back().time_s;
   std::shared_ptr<BlobPerception> perception = perception_;
@@ -51,7 +58,7 @@ void OffTickPerception::start(bool reset_after) {
   started.search = search_;
   started.ticket = worker_.start(stamp_s, [perception, slices, output, stamp_s, reset_after] {
     for (Slice& slice : *slices) {
-      for (PerceptionFrameReport& report : perception->absorb(slice.readings, slice.estimate)) {
+      for (PerceptionFrameReport& report : perception->absorb(std::move(slice.input))) {
         output->reports.push_back(std::move(report));
       }
     }

@@ -91,7 +91,9 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
     case Stage::settle:
       session_.window = StiffnessWindow::none;
       report(0.1 * std::min(1.0, elapsed / parameters_.settle_s));
-      if (elapsed >= parameters_.settle_s) {
+      // A contact straight after a flight skill starts the filters afresh:
+      // the zero waits for their windows to fill (tens of milliseconds).
+      if (elapsed >= parameters_.settle_s && session_.motion.forceFilterWarm()) {
         // Hovering still at the standoff, the sensor reads only the tool's
         // weight and its own offset: that is the zero.
         session_.motion.zeroForceSensor();

@@ -201,7 +201,22 @@ void SkillExecutor::startPending(const control::VehicleEstimate& estimate) {
 }
 
 void SkillExecutor::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
-  if (session_) session_->absorbForce(sample, estimate);
+  if (!session_) return;
+  if (!skill_ || !skill_->usesForceSensor()) {
+    force_filtering_ = false;
+    idle_force_ = IdleForceReading{sample.force_tool, estimate.pose.orientation, estimate.joint_positions};
+    return;
+  }
+  if (!force_filtering_) session_->motion.restartForceFiltering();
+  force_filtering_ = true;
+  session_->absorbForce(sample, estimate);
+}
+
+Vector3 SkillExecutor::filteredForce() const {
+  if (!session_) return Vector3::Zero();
+  if (force_filtering_) return session_->motion.measuredForce();
+  if (!idle_force_) return Vector3::Zero();
+  return session_->motion.rawForceWorld(idle_force_->force_tool, idle_force_->body_orientation, idle_force_->joints);
 }
 
 void SkillExecutor::setpointRejected(double time_s, const std::string& reason, const control::FlightSetpoint& flown,
@@ -221,7 +236,7 @@ const SkillTick& SkillExecutor::update(double time_s, const control::VehicleEsti
     kept_setpoint_.reset();
     return tick_;
   }
-  if (session_) session_->absorbPose(estimate);
+  if (force_filtering_) session_->absorbPose(estimate);
   const control::FlightSetpoint* flown = nullptr;
   if (tick_.command.armed) flown = kept_setpoint_ ? &*kept_setpoint_ : &tick_.command.setpoint;
   // `flown` may point into tick_: the skill has returned before tick_ is overwritten.

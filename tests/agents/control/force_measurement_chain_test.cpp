@@ -182,5 +182,18 @@ TEST_F(ForceMeasurementChainTest, GivenHistoryWhenResetThenRestartsOnNextSampleA
   EXPECT_NEAR((output - Vector3(2.0, 2.0, 2.0)).norm(), 0.0, 1e-9);  // no history, offset still applied
 }
 
+TEST_F(ForceMeasurementChainTest, GivenTheWindowsFillingThenWarmOnlyFromTheSampleThatFillsTheLongerOneAndAgainAfterAReset) {
+  // Median 21 and average 10: the median window is the longer.
+  EXPECT_FALSE(chain_.warm());
+  feed(chain_, Vector3(1.0, 2.0, 3.0), 20);
+  EXPECT_FALSE(chain_.warm()) << "20 of 21 median samples";
+  feed(chain_, Vector3(1.0, 2.0, 3.0), 1);
+  EXPECT_TRUE(chain_.warm());
+  chain_.reset();
+  EXPECT_FALSE(chain_.warm());
+  feed(chain_, Vector3(1.0, 2.0, 3.0), 21);
+  EXPECT_TRUE(chain_.warm());
+}
+
 }  // namespace
 }  // namespace bondline::control

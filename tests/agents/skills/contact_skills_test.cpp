@@ -36,14 +36,16 @@ testing::SpringWall referenceWall() {
 
 class ContactRig {
  public:
-  explicit ContactRig(testing::SpringWall wall_in = referenceWall()) : wall(wall_in), rig(options(wall)) {
+  explicit ContactRig(testing::SpringWall wall_in = referenceWall(), const SkillParameters& skills = {})
+      : wall(wall_in), rig(options(wall, skills)) {
     wall.attach(rig);
   }
   ContactRig(const ContactRig&) = delete;
   ContactRig& operator=(const ContactRig&) = delete;
 
-  static RigOptions options(const testing::SpringWall& wall) {
+  static RigOptions options(const testing::SpringWall& wall, const SkillParameters& skills = {}) {
     RigOptions options;
+    options.skills = skills;
     options.start = wall.standoffState(testing::referenceSetup(VehicleType::manipulator), SkillParameters{}.contact.standoff_m);
     // The reference sensor rates: odometry 250 Hz, IMU and encoders 500 Hz.
     options.mirror.odometry_period_s = 0.004;
@@ -157,6 +159,49 @@ TEST(ContactSkill, GivenTheStandoffThenItSettlesForSettleSThenZeroesTheSensorAnd
   EXPECT_NEAR(face_speed(4.0, 6.0), 0.1, 0.002);
   EXPECT_NEAR(face_speed(7.0, 7.9), 0.025, 0.001);
   EXPECT_FALSE(ticks.back().established);
+}
+
+TEST(ContactSkill, GivenAHoverFirstThenTheForceChainIsIdleAndTheContactWithoutSettleZeroesOnceItsWindowsAreFull) {
+  SkillParameters skills;
+  skills.contact.settle_s = 0.0;
+  ContactRig contact(referenceWall(), skills);
+  SkillGoal hover = goalOf(SkillKind::hover);
+  hover.duration_s = 0.5;
+  ASSERT_EQ(contact.rig.runGoal(hover, 2.0)->state, SkillState::succeeded);
+  contact.rig.run(0.3);  // hovering on after the goal
+  // A flight skill does not use the sensor: the chain is idle, and the force
+  // the agent shows is the latest reading as it came, in the world frame
+  // (no zero yet: the tool's weight and the bias), not a stale filter output.
+  const skills::SkillExecutor& executor = contact.rig.agent.executor();
+  EXPECT_FALSE(executor.forceFiltering());
+  const testing::KinematicState& state = contact.rig.hardware.state();
+  const ArmKinematics kinematics(*contact.rig.setup.vehicle.arm);
+  const Quaternion tool = state.pose.orientation * kinematics.endEffectorInBody(state.joint_positions).orientation;
+  const ArmParameters& arm = *contact.rig.setup.vehicle.arm;
+  const Vector3 weight(0.0, 0.0, (arm.tool_mass + arm.sensor.mass_kg) * 9.81);
+  const Vector3 expected = weight + tool * contact.wall.bias_tool;
+  EXPECT_LT((executor.filteredForce() - expected).norm(), 1e-12);
+
+  // The contact starts the chain afresh. Without a settle the zero waits for
+  // the median (21 samples) and the average (10) windows: 21 samples at
+  // 500 Hz, i.e. 40-42 ms, not the first tick, where one sample would be
+  // taken for the zero.
+  const double start = contact.rig.time();
+  const std::uint64_t id = contact.rig.submit(contact.contactGoal());
+  std::vector<ContactTick> ticks;
+  record(contact, id, 0.2, ticks);
+  EXPECT_TRUE(executor.forceFiltering());
+  double zeroed_at = -1.0;
+  for (const ContactTick& tick : ticks) {
+    if (tick.window == StiffnessWindow::approach) {
+      zeroed_at = tick.time_s;
+      break;
+    }
+  }
+  ASSERT_GE(zeroed_at, 0.0) << "the zero never came";
+  EXPECT_NEAR(zeroed_at - start, 0.041, 0.0025);
+  EXPECT_NEAR(at(ticks, zeroed_at).filtered_n, 0.0, 1e-6);
+  EXPECT_NEAR(at(ticks, zeroed_at + 0.1).filtered_n, 0.0, 1e-6) << "the zero took the bias and the weight";
 }
 
 TEST(ContactSkill, GivenTheWallThenContactIsTheFilteredForceCrossingTheThresholdAndTheForceRampsAndSettles) {

@@ -41,6 +41,11 @@ class ContactController {
   // contact check in between would otherwise see the tool's weight (on a surface
   // seen from below, most of it lies along the normal) and take it for contact.
   void zeroForceSensor();
+  // The filter chain forgets its history (the offset is kept) and starts
+  // again with the next sample: after an idle stretch, whose stale history
+  // and long first interval would otherwise run through the filters.
+  void restartForceFiltering();
+  bool forceFilterWarm() const { return force_chain_.warm(); }
   // The surface's inward normal (the direction the tool pushes); default +x.
   void setContactNormal(const Vector3& inward);
   // Forget impedance and adaptation state (a new contact).

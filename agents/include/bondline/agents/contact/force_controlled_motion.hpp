@@ -42,11 +42,16 @@ class ForceControlledMotion {
   // The reading less the tool load's weight at this estimate (tool frame, N);
   // the reading as it is without payload compensation.
   Vector3 compensatedToolForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) const;
+  // One reading unfiltered, compensated as above, less the sensor offset, in
+  // the world frame (N), at the body attitude and joints it was read with.
+  Vector3 rawForceWorld(const Vector3& force_tool, const Quaternion& body_orientation, const Vector3& joints) const;
   const ApproachGeometry& geometry() const { return geometry_; }
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
   // The tool's orientation in the world as the agent estimates it (attitude and arm kinematics).
   Quaternion toolOrientation(const control::VehicleEstimate& estimate) const;
   void zeroForceSensor() { controller_.zeroForceSensor(); }
+  void restartForceFiltering() { controller_.restartForceFiltering(); }
+  bool forceFilterWarm() const { return controller_.forceFilterWarm(); }
   // A new contact: impedance and adaptation state forgotten, trim cleared.
   void resetForceControl();
 
@@ -75,6 +80,8 @@ class ForceControlledMotion {
   const ArmKinematics& kinematics() const { return *kinematics_; }
 
  private:
+  Vector3 compensatedToolForce(const Vector3& force_tool, const Quaternion& tool_orientation) const;
+
   std::shared_ptr<const ArmKinematics> kinematics_;
   control::ContactController controller_;
   control::LoopSchedule schedule_;

@@ -121,6 +121,10 @@ class FlightControlStack {
   bool gravity_feed_forward_;
   std::optional<ArmLoadModel> arm_load_;            // the arm with the sensor on the rod
   std::optional<ArmLoadModel> reference_arm_load_;  // with the reference sensor the servo gains are tuned for
+  // The sensor on the rod loads the arm as the reference does: the damping
+  // scale is one, and its two inertia models (six sines and cosines and two
+  // layouts per servo tick) need not run.
+  bool carries_reference_load_ = true;
   LoopSchedule position_schedule_;
   LoopSchedule attitude_schedule_;
   LoopSchedule rate_schedule_;

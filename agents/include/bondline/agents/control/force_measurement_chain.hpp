@@ -42,6 +42,11 @@ class ForceMeasurementChain {
   void reset();
 
   const FilteredForce& latest() const { return latest_; }
+  // Both windows are full: the output is the filters' own, not a start-up
+  // transient of the first few samples.
+  bool warm() const {
+    return median_window_.count == median_window_.length && average_window_.count == average_window_.length;
+  }
 
  private:
   // The last `capacity` samples, oldest overwritten first.

@@ -80,6 +80,28 @@ struct PerceptionCounters {
   SynchronizerCounters synchronizer;
 };
 
+// The agent's estimate at an odometry sample's stamp: what the perception
+// interpolates a frame's pose in.
+struct EstimatedPose {
+  double time_s = 0.0;  // the odometry sample's stamp
+  Pose pose;
+  Vector3 linear_velocity = Vector3::Zero();   // world
+  Vector3 angular_velocity = Vector3::Zero();  // body
+};
+
+// What the perception takes from one hardware read, and nothing else: a
+// fraction of the readings and the estimate, so that queueing it per
+// odometry sample (OffTickPerception) stays cheap.
+struct PerceptionInput {
+  std::optional<EstimatedPose> pose;  // with an odometry sample
+  std::optional<ColorImage> color_image;
+  std::optional<DepthImage> depth_image;
+
+  // `estimate`: the agent's, after absorbing `readings` (its pose is taken as
+  // the pose at the odometry sample's stamp). The frames are moved out.
+  static PerceptionInput take(SensorReadings& readings, const control::VehicleEstimate& estimate);
+};
+
 class BlobPerception {
  public:
   BlobPerception(const PerceptionParameters& parameters, const CameraParameters& camera, std::string vehicle_id);
@@ -89,6 +111,7 @@ class BlobPerception {
   // pose at the odometry sample's stamp) and colour and depth frames. Returns
   // a report for each pair processed, oldest first (usually none or one).
   std::vector<PerceptionFrameReport> absorb(const SensorReadings& readings, const control::VehicleEstimate& estimate);
+  std::vector<PerceptionFrameReport> absorb(PerceptionInput input);
 
   const PerceptionEstimate& estimate() const { return estimate_; }
   const PerceptionCounters& counters() const { return counters_; }
@@ -108,14 +131,7 @@ class BlobPerception {
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
 
  private:
-  struct PoseSample {
-    double time_s;
-    Pose pose;
-    Vector3 linear_velocity;   // world
-    Vector3 angular_velocity;  // body
-  };
-
-  void recordPose(const OdometrySample& odometry, const control::VehicleEstimate& estimate);
+  void recordPose(const EstimatedPose& pose);
   std::optional<Pose> poseAt(double time_s) const;
   PerceptionFrameReport process(ColorImage color, const DepthImage& depth);
   void updateEstimate(const WorldBlobEstimate& world, const std::optional<TrackedBlob>& tracked, bool detected,
@@ -128,7 +144,7 @@ class BlobPerception {
   ApproximateTimeSynchronizer<ColorImage, DepthImage> synchronizer_;
   BlobPipeline pipeline_;
   BlobWorldEstimator world_;
-  std::deque<PoseSample> poses_;
+  std::deque<EstimatedPose> poses_;
   PerceptionEstimate estimate_;
   PerceptionCounters counters_;
   ColorImage last_color_;

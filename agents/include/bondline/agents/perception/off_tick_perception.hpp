@@ -56,8 +56,7 @@ class OffTickPerception {
  private:
   struct Slice {
     double time_s = 0.0;
-    SensorReadings readings;  // odometry and frames only
-    control::VehicleEstimate estimate;
+    PerceptionInput input;
   };
   struct Output {
     std::vector<PerceptionFrameReport> reports;
@@ -73,13 +72,21 @@ class OffTickPerception {
   };
 
   void start(bool reset_after);
+  void pushPending(Slice slice);
+  Slice& pendingAt(std::size_t index) { return pending_[(pending_head_ + index) % pending_.size()]; }
 
   // Shared by this object and the jobs it started: a job may still run when
   // the agent is destroyed (the worker finishes the running one).
   std::shared_ptr<BlobPerception> perception_;
   ComputeWorker& worker_;
   double history_s_;
-  std::deque<Slice> pending_;
+  // A ring, oldest at pending_head_, whose storage is kept across hand-overs:
+  // not a deque, which at this element size allocates a node per odometry
+  // sample (a fresh stretch of memory every 4 ms, evicting the physics'
+  // working set from the cache). It grows only when full.
+  std::vector<Slice> pending_;
+  std::size_t pending_head_ = 0;
+  std::size_t pending_count_ = 0;
   std::deque<InFlight> in_flight_;
   std::uint64_t search_ = 0;
   std::vector<PerceptionFrameReport> reports_;

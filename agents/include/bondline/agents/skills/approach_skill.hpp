@@ -62,6 +62,7 @@ class ApproachSkill final : public Skill {
                 const Vector3& target, const Vector3& normal, const SkillParameters& parameters,
                 ComputeWorker& worker);
   SkillTick update(const SkillInputs& inputs) override;
+  bool usesForceSensor() const override { return true; }
   const ApproachReport& approachReport() const { return report_; }
   // The plan has been taken from the worker (or failed).
   bool planned() const { return trajectory_.has_value() || phase() == SkillPhase::failed; }

@@ -48,6 +48,7 @@ class ContactSkill final : public Skill {
   ContactSkill(ContactSession& session, const Vector3& target, const Vector3& normal, double force_n,
                const ContactSkillParameters& parameters);
   SkillTick update(const SkillInputs& inputs) override;
+  bool usesForceSensor() const override { return true; }
 
  private:
   enum class Stage { settle, approach, press };
@@ -67,6 +68,7 @@ class HoldSkill final : public Skill {
  public:
   HoldSkill(ContactSession& session, double force_n, double duration_s, const ContactSkillParameters& parameters);
   SkillTick update(const SkillInputs& inputs) override;
+  bool usesForceSensor() const override { return true; }
 
  private:
   ContactSession& session_;
@@ -85,6 +87,7 @@ class DetachSkill final : public Skill {
   // force and back off; false backs off with it.
   DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters);
   SkillTick update(const SkillInputs& inputs) override;
+  bool usesForceSensor() const override { return true; }
 
  private:
   ContactSession& session_;

@@ -40,6 +40,11 @@ class Skill {
  public:
   virtual ~Skill() = default;
   virtual SkillTick update(const SkillInputs& inputs) = 0;
+  // The skill needs the wrist sensor's filtered force: the contact skills,
+  // and the approach, which ends at the standoff where the contact takes the
+  // sensor's zero (its filters must be warm by then). The filter chain and
+  // the stiffness estimator run only during such skills.
+  virtual bool usesForceSensor() const { return false; }
 
   SkillPhase phase() const { return phase_; }
   double progress() const { return progress_; }

@@ -60,7 +60,14 @@ class SkillExecutor {
   // The running skill's own account of its timed part (a hold: the cure still to go).
   double activeRemainingSeconds() const { return skill_ ? skill_->remainingSeconds() : 0.0; }
   bool inContact() const { return session_ && session_->established; }
-  Vector3 filteredForce() const { return session_ ? session_->motion.measuredForce() : Vector3::Zero(); }
+  // The wrist sensor's force in the world frame, less its offset (N): filtered
+  // while the skill uses the sensor (Skill::usesForceSensor); otherwise the
+  // filter chain is idle (it would run 500 times a second through the whole
+  // flight for a figure only the telemetry shows) and this is the latest raw
+  // reading.
+  Vector3 filteredForce() const;
+  // The filter chain runs (the skill uses the sensor).
+  bool forceFiltering() const { return force_filtering_; }
   const ContactSession* contactSession() const { return session_ ? &*session_ : nullptr; }
 
   static constexpr double running_report_period_s = 0.5;
@@ -90,6 +97,15 @@ class SkillExecutor {
   ComputeWorker& planner_;
   std::shared_ptr<const ArmKinematics> kinematics_;  // with an arm: shared by the contact session and the plans
   std::optional<ContactSession> session_;
+  bool force_filtering_ = false;
+  // The latest reading while the chain is idle, as it came: rotated into the
+  // world only when asked for (filteredForce).
+  struct IdleForceReading {
+    Vector3 force_tool = Vector3::Zero();
+    Quaternion body_orientation = Quaternion::Identity();
+    Vector3 joints = Vector3::Zero();
+  };
+  std::optional<IdleForceReading> idle_force_;
   std::unique_ptr<Skill> skill_;
   std::optional<ActiveGoal> active_;
   std::optional<SkillGoal> pending_;  // accepted, waiting for a valid estimate
