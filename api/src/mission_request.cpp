@@ -73,6 +73,18 @@ std::vector<FieldIssue> parseEmptyCommand(const json& body) {
   return errors;
 }
 
+std::vector<FieldIssue> parseRequeueCommand(const json& body, std::string& new_id) {
+  new_id.clear();
+  if (body.is_null()) return {};
+  if (auto issue = notAnObject(body, "must be empty or a JSON object")) return {*issue};
+  std::vector<FieldIssue> errors;
+  const FieldValue value = fieldValueFromJson(body);
+  FieldReader fields(value, "", errors);
+  if (const auto given = fields.text("id", false)) new_id = *given;
+  fields.rejectUnknown();
+  return errors;
+}
+
 std::vector<FieldIssue> parseAbortCommand(const json& body, std::string& reason) {
   reason = kDefaultAbortReason;
   if (body.is_null()) return {};

@@ -107,6 +107,25 @@ ServiceReply OrchestratorMissionService::command(const std::string& mission_id, 
   return ServiceReply::success(missionView(*done.value().mission));
 }
 
+ServiceReply OrchestratorMissionService::requeue(const std::string& mission_id, const std::string& new_id) {
+  if (const std::string error = desk_.journalError(); !error.empty()) {
+    return ServiceReply::failure(ServiceStatus::unavailable, "the journal cannot be written: " + error);
+  }
+  // The world this service runs in may not be the one the mission was
+  // accepted in (a restart with another scenario): it is checked again.
+  if (const auto record = desk_.record(mission_id); record && options_.requests.world_issues) {
+    if (std::vector<FieldIssue> issues = options_.requests.world_issues(record->spec); !issues.empty()) {
+      return ServiceReply::failure(ServiceStatus::invalid, "the mission no longer fits the world it would run in",
+                                   issues);
+    }
+  }
+  const Result<DeskChange, DeskCode> requeued = desk_.requeue(mission_id, new_id);
+  if (!requeued.ok()) return failureOf(requeued.status());
+  const DeskChange& change = requeued.value();
+  return ServiceReply::success(change.view.is_object() ? change.view : missionView(*change.mission),
+                               ServiceStatus::created);
+}
+
 EventPage OrchestratorMissionService::events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) {
   const orchestrator::MissionEventPage logged = desk_.events(mission_id, after_id, limit);
   EventPage page;

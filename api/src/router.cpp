@@ -474,6 +474,14 @@ void Router::addApiRoutes() {
     add({"POST", {"v1", "missions", "{id}", behaviors::missionCommandName(kind)}, RouteAccess::write, {},
          RouteBody::optional, [this, kind](const RouteCall& call) { return missionCommand(call, kind); }});
   }
+  add({"POST", {"v1", "missions", "{id}", "requeue"}, RouteAccess::write, {}, RouteBody::optional,
+       [this](const RouteCall& call) {
+         std::string new_id;
+         if (auto errors = parseRequeueCommand(call.body, new_id); !errors.empty()) {
+           return errorResponse(400, "invalid_request", "the requeue has invalid fields", errors);
+         }
+         return fromReply(service_.requeue(call.path[2], new_id));  // 201 with the new mission's Location
+       }});
 }
 
 // The pages beside the API: the metrics (a read like the API's) and the

@@ -85,6 +85,7 @@ struct MissionCommands::State {
   CLI::App* pause = nullptr;
   CLI::App* resume = nullptr;
   CLI::App* abort = nullptr;
+  CLI::App* requeue = nullptr;
   CLI::App* watch = nullptr;
 
   std::string server = environment("BONDLINE_SERVER", "http://127.0.0.1:8080");
@@ -102,6 +103,7 @@ struct MissionCommands::State {
   std::string sensor, sprayer, manipulator;
   std::string state_filter;
   std::string reason;
+  std::string new_id;
   std::optional<std::uint64_t> after;
   double idle_s = 60.0;
 
@@ -117,7 +119,7 @@ MissionCommands::MissionCommands(CLI::App& app) : state_(std::make_unique<State>
   s.group = app.add_subcommand("mission", "Missions on a running `bondline serve` (HTTP client)");
   s.group->require_subcommand(1);
   s.group->add_option("--server", s.server, "Server address (default $BONDLINE_SERVER or http://127.0.0.1:8080)");
-  s.group->add_option("--token", s.token, "Bearer token for submit/pause/resume/abort (default $BONDLINE_TOKEN)");
+  s.group->add_option("--token", s.token, "Bearer token for submit/pause/resume/abort/requeue (default $BONDLINE_TOKEN)");
   s.group->add_option("--timeout", s.timeout_s, "Seconds to wait for each answer")->check(CLI::Range(0.1, 3600.0));
   s.group->add_flag("--json", s.raw_json, "Print the server's JSON as it came");
 
@@ -145,7 +147,9 @@ MissionCommands::MissionCommands(CLI::App& app) : state_(std::make_unique<State>
   s.resume = s.group->add_subcommand("resume", "Resume a paused mission");
   s.abort = s.group->add_subcommand("abort", "Abort a mission; the vehicles are made safe");
   s.abort->add_option("--reason", s.reason, "Why (kept in the mission's record)");
-  for (CLI::App* command : {s.get, s.pause, s.resume, s.abort}) {
+  s.requeue = s.group->add_subcommand("requeue", "Queue an interrupted mission again (its site, vehicles, force, cure)");
+  s.requeue->add_option("--id", s.new_id, "The new mission's id (default: ID-r1, -r2, ...)");
+  for (CLI::App* command : {s.get, s.pause, s.resume, s.abort, s.requeue}) {
     command->add_option("id", s.id, "Mission id")->required();
   }
   s.watch = s.group->add_subcommand("watch", "Follow a mission's events (or every mission's) as they happen");
@@ -318,6 +322,10 @@ int MissionCommands::State::run() const {
   if (abort->parsed()) {
     const std::string body = reason.empty() ? std::string() : json{{"reason", reason}}.dump();
     return print(client.request("POST", mission + "/abort", body), 200);
+  }
+  if (requeue->parsed()) {
+    const std::string body = new_id.empty() ? std::string() : json{{"id", new_id}}.dump();
+    return print(client.request("POST", mission + "/requeue", body), 201);
   }
   if (watch->parsed()) return watchEvents(client);
   return kExitBadInput;

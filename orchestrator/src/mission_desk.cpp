@@ -411,7 +411,37 @@ Result<DeskChange, DeskCode> MissionDesk::submit(MissionSpec spec, const std::op
   return onceDurable(lock, submitStaged(std::move(spec), site_name));
 }
 
-Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const std::optional<std::string>& site_name) {
+Result<DeskChange, DeskCode> MissionDesk::requeue(const std::string& mission_id, const std::string& new_id) {
+  std::unique_lock lock(mutex_);
+  const auto found = missions_.find(mission_id);
+  if (found == missions_.end()) return failure(DeskCode::not_found, "no mission '" + mission_id + "'");
+  const MissionRecord record = recordOf(mission_id, *found->second);
+  if (record.report.outcome != MissionOutcome::interrupted) {
+    return failure(DeskCode::conflict, "only an interrupted mission can be re-queued; '" + mission_id + "' is " +
+                                           (record.report.outcome == MissionOutcome::in_progress
+                                                ? std::string("still in progress")
+                                                : std::string(behaviors::missionOutcomeName(record.report.outcome))));
+  }
+  MissionSpec spec = record.spec;
+  spec.id = new_id;
+  if (spec.id.empty()) {
+    for (int attempt = 1; spec.id.empty() || missions_.contains(spec.id); ++attempt) {
+      spec.id = mission_id + "-r" + std::to_string(attempt);
+    }
+  }
+  // The request as shown names the site it gave ({"name": ...}; null for coordinates).
+  std::optional<std::string> site_name;
+  if (const json* site = record.request_view.is_object() && record.request_view.contains("site")
+                             ? &record.request_view["site"]
+                             : nullptr;
+      site && site->is_object() && site->contains("name") && (*site)["name"].is_string()) {
+    site_name = (*site)["name"].get<std::string>();
+  }
+  return onceDurable(lock, submitStaged(std::move(spec), site_name, mission_id));
+}
+
+Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const std::optional<std::string>& site_name,
+                                                       const std::string& requeued_from) {
   if (!journal_error_.empty()) return failure(DeskCode::unavailable, "the journal cannot be written: " + journal_error_);
   if (spec.id.empty()) spec.id = nextMissionId();
   std::vector<FieldIssue> issues = validateMissionSpec(spec);
@@ -424,6 +454,7 @@ Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const s
   Tracked& tracked = *owned;
   tracked.spec = spec;
   tracked.request_view = options_.presenter ? options_.presenter->request(spec, site_name) : json();
+  if (!requeued_from.empty() && tracked.request_view.is_object()) tracked.request_view["requeued_from"] = requeued_from;
   tracked.submitted_s = now_s_;
   // The mission as it waits in the queue, for the journal's first view of it.
   MissionRecord queued;

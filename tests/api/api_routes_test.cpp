@@ -307,7 +307,7 @@ TEST(ApiRoutes, FleetHealthAndOpenApiAreServed) {
   ASSERT_TRUE(openapi.is_object()) << document.body.substr(0, 200);
   EXPECT_EQ(openapi["openapi"].get<std::string>().substr(0, 2), "3.");
   for (const char* path : {"/v1/missions", "/v1/missions/{id}", "/v1/missions/{id}/pause", "/v1/missions/{id}/resume",
-                           "/v1/missions/{id}/abort", "/v1/missions/{id}/events", "/v1/events", "/v1/fleet",
+                           "/v1/missions/{id}/abort", "/v1/missions/{id}/requeue", "/v1/missions/{id}/events", "/v1/events", "/v1/fleet",
                            "/v1/fleet/{vehicle}", "/v1/world", "/v1/health", "/v1/openapi.json", "/metrics", "/",
                            "/dashboard/{file}"}) {
     EXPECT_TRUE(openapi["paths"].contains(path)) << path;

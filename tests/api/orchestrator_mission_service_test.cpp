@@ -264,6 +264,62 @@ TEST_F(OrchestratorServiceTest, RestartShowsEverythingAgainAndMarksTheMissionInF
   EXPECT_GT(restarted.agents.received.front().goal_id, last_goal);
 }
 
+TEST_F(OrchestratorServiceTest, OverHttpAnInterruptedMissionIsRequeuedByOneCommandAndNothingElseIs) {
+  {
+    Harness harness(journalPath());
+    harness.step();
+    ASSERT_EQ(harness.service->submit(request()).status, ServiceStatus::created);
+    ASSERT_TRUE(harness.runUntil([&] { return harness.view("m-1")["outcome"] == "completed"; }));
+    json second = request(30.0);
+    second["force_n"] = 6.0;
+    ASSERT_EQ(harness.service->submit(second).status, ServiceStatus::created);
+    ASSERT_TRUE(harness.reaches("m-2", "cure/hold"));
+  }  // gone without a word, as after SIGKILL
+  {
+    Harness restarted(journalPath(), true);
+    restarted.step();
+    ASSERT_EQ(restarted.view("m-2")["outcome"], "interrupted");
+    auto started = api::HttpServer::start(*restarted.service, testServerOptions());
+    ASSERT_TRUE(started) << started.message();
+    api::ClientOptions options;
+    options.port = started.value()->port();
+    const api::HttpClient client(options);
+    const std::size_t events_before = restarted.events().size();
+    // Refused, each for its reason, and nothing is journaled for them.
+    const api::ClientResponse completed = client.request("POST", "/v1/missions/m-1/requeue");
+    EXPECT_EQ(completed.status, 409) << completed.body;
+    EXPECT_THAT(completed.body, HasSubstr("only an interrupted mission can be re-queued; 'm-1' is completed"));
+    EXPECT_EQ(client.request("POST", "/v1/missions/nope/requeue").status, 404);
+    const api::ClientResponse unknown_field = client.request("POST", "/v1/missions/m-2/requeue", R"({"force_n": 9})");
+    EXPECT_EQ(unknown_field.status, 400) << unknown_field.body;
+    EXPECT_THAT(unknown_field.body, HasSubstr("force_n"));
+    const api::ClientResponse bad_id = client.request("POST", "/v1/missions/m-2/requeue", R"({"id": "pier 1/.."})");
+    EXPECT_EQ(bad_id.status, 400) << bad_id.body;
+    EXPECT_EQ(json::parse(bad_id.body)["fields"][0]["field"], "id") << bad_id.body;
+    EXPECT_EQ(restarted.events().size(), events_before);
+
+    const api::ClientResponse requeued = client.request("POST", "/v1/missions/m-2/requeue");
+    ASSERT_EQ(requeued.status, 201) << requeued.body;
+    EXPECT_EQ(requeued.header("Location"), "/v1/missions/m-2-r1");
+    const json view = json::parse(requeued.body);
+    EXPECT_EQ(view["id"], "m-2-r1");
+    EXPECT_EQ(view["request"]["requeued_from"], "m-2");
+    EXPECT_EQ(view["request"]["site"]["name"], "pier-wall");
+    EXPECT_EQ(view["request"]["force_n"], 6.0);
+    EXPECT_EQ(view["request"]["cure_s"], 30.0);
+    EXPECT_EQ(restarted.view("m-2")["outcome"], "interrupted") << "the original stays as it was";
+    const api::ClientResponse named = client.request("POST", "/v1/missions/m-2/requeue", R"({"id": "pier-again"})");
+    EXPECT_EQ(named.status, 201) << named.body;
+    EXPECT_EQ(client.request("POST", "/v1/missions/m-2/requeue", R"({"id": "pier-again"})").status, 409);
+    started.value()->stop();
+    ASSERT_TRUE(restarted.runUntil([&] { return restarted.view("m-2-r1")["outcome"] == "completed"; }));
+  }
+  // Journaled like any submission: a second restart shows it.
+  Harness again(journalPath(), true);
+  EXPECT_EQ(again.view("m-2-r1")["outcome"], "completed");
+  EXPECT_EQ(again.view("m-2-r1")["request"]["requeued_from"], "m-2");
+}
+
 TEST_F(OrchestratorServiceTest, RestartReattachesAMissionWhoseAgentsStillRunItsGoals) {
   // GIVEN a service killed mid-cure while its agents keep holding the force
   ScriptedVehicleLink agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX());

@@ -305,6 +305,57 @@ TEST_F(MissionDeskTest, GivenAReloadThenTheLogComesBackTypedAndIdsAndNamesContin
   expectLogIsJournaled(reloaded);
 }
 
+TEST_F(MissionDeskTest, GivenAMissionARestartInterruptedThenOneRequeueQueuesItsSpecAgainAndOnlyAnInterruptedOne) {
+  {
+    DeskHarness harness(journalPath());
+    harness.step();
+    ASSERT_TRUE(harness.desk->submit(mission("done")).ok());
+    ASSERT_TRUE(harness.runUntil([&] { return harness.desk->record("done")->report.outcome != MissionOutcome::in_progress; }));
+    MissionSpec cut = mission("cut", 25.0);
+    cut.force_n = 6.5;
+    ASSERT_TRUE(harness.desk->submit(cut).ok());
+    ASSERT_TRUE(harness.reaches("cut", MissionState::cure_hold));
+  }  // the world went away with the process
+  DeskHarness reloaded(journalPath(), true);
+  reloaded.step();
+  ASSERT_EQ(reloaded.desk->record("cut")->report.outcome, MissionOutcome::interrupted);
+  const std::uint64_t events_before = reloaded.events().size();
+
+  // Only an interrupted mission: a completed one, a live one and an unknown
+  // id are refused, and nothing is journaled for them.
+  const Result<DeskChange, DeskCode> completed = reloaded.desk->requeue("done");
+  EXPECT_EQ(completed.code(), DeskCode::conflict);
+  EXPECT_THAT(completed.message(), HasSubstr("'done' is completed"));
+  EXPECT_EQ(reloaded.desk->requeue("nobody").code(), DeskCode::not_found);
+  EXPECT_EQ(reloaded.events().size(), events_before);
+
+  const Result<DeskChange, DeskCode> again = reloaded.desk->requeue("cut");
+  ASSERT_TRUE(again.ok()) << again.message();
+  EXPECT_EQ(again.value().mission_id, "cut-r1");
+  const orchestrator::MissionRecord requeued = *reloaded.desk->record("cut-r1");
+  EXPECT_TRUE(requeued.live);
+  EXPECT_EQ(requeued.spec.cure_s, 25.0) << "the interrupted mission's own spec";
+  EXPECT_EQ(requeued.spec.force_n, 6.5);
+  EXPECT_EQ(requeued.spec.target, reloaded.desk->record("cut")->spec.target);
+  const std::vector<orchestrator::MissionLogEvent> after = reloaded.events();
+  ASSERT_GT(after.size(), events_before);
+  EXPECT_EQ(after[events_before].type, MissionEventType::submitted);
+  EXPECT_EQ(after[events_before].mission_id, "cut-r1");
+  EXPECT_EQ(reloaded.desk->record("cut")->report.outcome, MissionOutcome::interrupted) << "the original stays as it was";
+  // A live mission is no interrupted one; a second requeue takes the next name,
+  // or the one given.
+  EXPECT_EQ(reloaded.desk->requeue("cut-r1").code(), DeskCode::conflict);
+  const Result<DeskChange, DeskCode> named = reloaded.desk->requeue("cut", "pier-again");
+  ASSERT_TRUE(named.ok()) << named.message();
+  EXPECT_EQ(named.value().mission_id, "pier-again");
+  EXPECT_EQ(reloaded.desk->requeue("cut", "pier-again").code(), DeskCode::conflict) << "the id is taken";
+  EXPECT_EQ(reloaded.desk->requeue("cut").value().mission_id, "cut-r2");
+  // The requeued mission runs to its end like any other.
+  ASSERT_TRUE(reloaded.runUntil([&] { return reloaded.desk->record("cut-r1")->report.outcome != MissionOutcome::in_progress; }));
+  EXPECT_EQ(reloaded.desk->record("cut-r1")->report.outcome, MissionOutcome::completed);
+  expectLogIsJournaled(reloaded);
+}
+
 TEST_F(MissionDeskTest, GivenAgentsThatKeptRunningThenTheReloadedDeskCarriesTheMissionOn) {
   ScriptedVehicleLink agents(kTarget + Vector3(0.0, 0.02, -0.01), -Vector3::UnitX());
   double killed_at = 0.0;

@@ -49,6 +49,11 @@ TEST(MissionCli, SubmitGetListAndCommands) {
   ASSERT_EQ(aborted.exit_code, 0) << aborted.output;
   EXPECT_THAT(aborted.output, HasSubstr("aborted): rain coming"));
   EXPECT_EQ(runBondline("mission " + at + " get nope").exit_code, 1);
+  // The requeue reaches the service (this fake re-queues nothing: the real
+  // one is OrchestratorServiceTest's), its answer shown as any other.
+  const CommandResult requeue = runBondline("mission " + at + " requeue m-1 --id m-1-again");
+  EXPECT_EQ(requeue.exit_code, 1);
+  EXPECT_THAT(requeue.output, HasSubstr("error: 409 conflict: this service does not re-queue missions"));
 }
 
 TEST(MissionCli, BadInputExitsTwoNamingEveryField) {

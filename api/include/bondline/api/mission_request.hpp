@@ -62,6 +62,9 @@ nlohmann::json missionRequestJson(const MissionSpec& spec, const std::optional<s
 // empty, {} or {"reason": "1 to 200 characters, no control characters"}.
 [[nodiscard]] std::vector<FieldIssue> parseEmptyCommand(const nlohmann::json& body);
 [[nodiscard]] std::vector<FieldIssue> parseAbortCommand(const nlohmann::json& body, std::string& reason);
+// POST .../requeue: empty, {} or {"id": "the new mission's id"} (checked as a
+// submission's id is; empty: the service names it).
+[[nodiscard]] std::vector<FieldIssue> parseRequeueCommand(const nlohmann::json& body, std::string& new_id);
 
 inline constexpr const char* kDefaultAbortReason = "aborted by the operator";
 

@@ -93,6 +93,13 @@ class MissionService {
   // POST /v1/missions/{id}/pause|resume|abort: ok + the mission view after the
   // command; conflict (409) when the state machine refuses it.
   virtual ServiceReply command(const std::string& mission_id, const behaviors::MissionCommand& command) = 0;
+  // POST /v1/missions/{id}/requeue: created + the new mission's view (the
+  // interrupted mission's spec queued again, `new_id` or a name the service
+  // gives); conflict for a mission that is not interrupted; invalid when the
+  // spec no longer fits (the fleet, the world) or `new_id` is not a valid id.
+  virtual ServiceReply requeue(const std::string& /*mission_id*/, const std::string& /*new_id*/) {
+    return ServiceReply::failure(ServiceStatus::conflict, "this service does not re-queue missions");
+  }
   // Events after `after_id`, at most `limit`; `mission_id` empty = every mission.
   virtual EventPage events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) = 0;
   // GET /v1/fleet: {"vehicles": [...]}; GET /v1/fleet/{vehicle}; GET /v1/health.

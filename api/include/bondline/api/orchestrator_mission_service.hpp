@@ -38,6 +38,7 @@ class OrchestratorMissionService final : public MissionService {
   ServiceReply list(const std::string& state_filter) override;
   ServiceReply get(const std::string& mission_id) override;
   ServiceReply command(const std::string& mission_id, const behaviors::MissionCommand& command) override;
+  ServiceReply requeue(const std::string& mission_id, const std::string& new_id) override;
   EventPage events(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) override;
   ServiceReply fleet() override;
   ServiceReply vehicle(const std::string& vehicle_id) override;

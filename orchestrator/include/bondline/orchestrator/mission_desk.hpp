@@ -177,6 +177,13 @@ class MissionDesk {
   // the named site the request gave, for the request as shown.
   Result<DeskChange, DeskCode> submit(MissionSpec spec, const std::optional<std::string>& site_name = std::nullopt);
   Result<DeskChange, DeskCode> command(const std::string& mission_id, const behaviors::MissionCommand& command);
+  // Takes up a mission a restart cut short (outcome `interrupted`: its world
+  // or its agents went away with it): a new mission with its spec (site,
+  // vehicles, force, cure, resin), checked and queued as any submission, its
+  // request showing `requeued_from`. `new_id` empty: "<id>-r<n>", the first
+  // n not taken. Conflict for a mission with any other outcome (a completed,
+  // failed or aborted one is submitted afresh, knowingly) or still running.
+  Result<DeskChange, DeskCode> requeue(const std::string& mission_id, const std::string& new_id = {});
   // Measured details the run loop adds to a mission (placement_error_m, bond,
   // cure statistics...): kept in its record, journaled as a "mission.result" event.
   Result<DeskChange, DeskCode> setResult(const std::string& mission_id, nlohmann::json result);
@@ -202,7 +209,8 @@ class MissionDesk {
   MissionDesk(Orchestrator& orchestrator, Journal& journal, MissionDeskOptions options);
   // The calls' work under the lock; their writes are staged, not yet durable.
   Status<OrchestratorCode> stepStaged(double now_s);
-  Result<DeskChange, DeskCode> submitStaged(MissionSpec spec, const std::optional<std::string>& site_name);
+  Result<DeskChange, DeskCode> submitStaged(MissionSpec spec, const std::optional<std::string>& site_name,
+                                            const std::string& requeued_from = {});
   Result<DeskChange, DeskCode> commandStaged(const std::string& mission_id, const behaviors::MissionCommand& command);
   Result<DeskChange, DeskCode> setResultStaged(const std::string& mission_id, nlohmann::json result);
   MissionEventPage eventsStaged(const std::string& mission_id, std::uint64_t after_id, std::size_t limit) const;
