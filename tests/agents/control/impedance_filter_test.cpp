@@ -54,6 +54,37 @@ TEST(ImpedanceFilterTest, GivenConstantForceErrorWhenSettledThenOffsetIsErrorOve
   }
 }
 
+// Known answer for the discrete coefficients, worked by hand. Tustin puts
+// s = c (1 - z^-1) / (1 + z^-1), c = 2/dt, into G(s) = 1 / (M s^2 + B s + K);
+// multiplying through by (1 + z^-1)^2, with (1 - z^-1)^2 = 1 - 2z^-1 + z^-2,
+// (1 - z^-1)(1 + z^-1) = 1 - z^-2 and (1 + z^-1)^2 = 1 + 2z^-1 + z^-2:
+//   G(z) = (1 + 2z^-1 + z^-2) / (d0 + d1 z^-1 + d2 z^-2),
+//   d0 = M c^2 + B c + K,  d1 = 2 (K - M c^2),  d2 = M c^2 - B c + K.
+// dt = 0.5 s (c = 4, c^2 = 16). x: M = 1, B = 2, K = 4 -> d = (28, -24, 12);
+// y: M = 2, B = 1, K = 3 -> d = (39, -58, 31). A unit step of e from n = 0,
+// y[n] = (u[n] + 2u[n-1] + u[n-2] - d1 y[n-1] - d2 y[n-2]) / d0:
+//   x: y0 = 1/28, y1 = (3 + 24/28)/28 = 108/784, y2 = (4 + 24*108/784 - 12/28)/28 = 5392/21952
+//   y: y0 = 1/39, y1 = (3 + 58/39)/39 = 175/1521, y2 = (4 + 58*175/1521 - 31/39)/39 = 15025/59319
+// On top of the position reference, with e = f_r - f (eq. 11).
+TEST(ImpedanceFilterTest, GivenAStepAtHalfSecondStepsThenTheOutputsAreTheHandWorkedTustinSamples) {
+  ImpedanceParameters parameters;
+  parameters.mass = Vector3(1.0, 2.0, 25.0);
+  parameters.damping = Vector3(2.0, 1.0, 100.0);
+  parameters.stiffness = Vector3(4.0, 3.0, 100.0);
+  ImpedanceFilter filter(parameters);
+  const Vector3 reference(0.5, -1.0, 2.0);
+  const Vector3 force_reference(3.0, 1.0, 0.0), force(2.0, 0.0, 0.0);  // e = (1, 1, 0)
+  const double expected_x[] = {1.0 / 28.0, 108.0 / 784.0, 5392.0 / 21952.0};
+  const double expected_y[] = {1.0 / 39.0, 175.0 / 1521.0, 15025.0 / 59319.0};
+  for (int n = 0; n < 3; ++n) {
+    const Result<Vector3, ControlCode> result = filter.update(reference, force_reference, force, 0.5);
+    ASSERT_TRUE(result.ok());
+    EXPECT_NEAR(result.value().x() - reference.x(), expected_x[n], 1e-15) << n;
+    EXPECT_NEAR(result.value().y() - reference.y(), expected_y[n], 1e-15) << n;
+    EXPECT_EQ(result.value().z(), reference.z()) << n;
+  }
+}
+
 TEST(ImpedanceFilterTest, GivenReferenceImpedanceAt100HzWhenErrorStepsThenMatchesContinuousResponse) {
   // M = 25, B = 100, K = 100: critically damped, double pole at -2 rad/s. The
   // bilinear map's error is of order (w dt)^2 / 12 = 3e-5; allow 2e-4 of 1/K.

@@ -40,6 +40,57 @@ TEST(BlobKalmanFilterTest, GivenTimeThenItPredictsInWholeStepsAtItsOwnRate) {
   EXPECT_EQ(later.value().steps_since_measurement, 25);
 }
 
+// Known answer for eqs. (23)-(24), worked by hand. Ts = 0.1 s (rate 10 Hz),
+// acceleration noise 3 (q = 9), sigma = 0.1 m (R = sigma^2 = 0.01), initial
+// velocity std 1 m/s. Start at t = 0 with z0 = 0: x = [0, 0], P0 = diag(R, 1).
+// Predict one step, F = [1 Ts; 0 1], Q = q [Ts^3/3 Ts^2/2; Ts^2/2 Ts]:
+//   F P0 F' = [R + Ts^2  Ts; Ts  1] = [0.02 0.1; 0.1 1]
+//   Q       = 9 [0.001/3 0.005; 0.005 0.1] = [0.003 0.045; 0.045 0.9]
+//   P-      = [0.023 0.145; 0.145 1.9]       -> position std sqrt(0.023)
+// Correct with z1 = 1 at t = 0.1 (innovation 1 on x):
+//   S = P-00 + R = 0.033,  K = P-(:,0) / S = [23/33, 145/33]
+//   x = [23/33, 145/33];   P+ = P- - K P-(0,:):
+//   P+00 = 0.023 (10/33) = 0.23/33,  P+01 = 0.145 (10/33) = 1.45/33,
+//   P+11 = 1.9 - 145/33 * 0.145 = 41.675/33
+// One more prediction (no measurement) reads the whole P+ through the std:
+//   P00 = P+00 + 2 Ts P+01 + Ts^2 P+11 + q Ts^3/3 = (0.23 + 0.29 + 0.41675)/33 + 0.003.
+// Q built with Ts^2 in place of Ts^3/3 makes P-00 = 0.11; R taken as sigma
+// (0.1) in place of sigma^2 makes S = 0.123: both miss every figure below.
+TEST(BlobKalmanFilterTest, GivenOneStepAndOneMeasurementThenGainAndCovarianceAreTheHandWorkedValues) {
+  BlobKalmanParameters parameters;
+  parameters.rate_hz = 10.0;
+  parameters.acceleration_noise = 3.0;
+  parameters.measurement_noise_m = 0.1;
+  parameters.initial_velocity_std = 1.0;
+  parameters.reset_silence_s = 10.0;
+  {
+    BlobKalmanFilter predicted_only(parameters);
+    ASSERT_TRUE(predicted_only.update(0.0, Vector3::Zero()).ok());
+    EXPECT_NEAR(predicted_only.estimate().position_std, 0.1, 1e-15) << "P0 = R: sigma, not sqrt(sigma)";
+    const auto predicted = predicted_only.update(0.1, std::nullopt);
+    ASSERT_TRUE(predicted.ok());
+    EXPECT_EQ(predicted.value().steps_since_measurement, 1);
+    EXPECT_NEAR(predicted.value().position_std, std::sqrt(0.023), 1e-12) << "P- = F P0 F' + Q";
+  }
+  BlobKalmanFilter filter(parameters);
+  ASSERT_TRUE(filter.update(0.0, Vector3::Zero()).ok());
+  const auto corrected = filter.update(0.1, Vector3(1.0, -2.0, 0.0));
+  ASSERT_TRUE(corrected.ok());
+  // The gain on each axis: K0 on the position, K1 on the velocity.
+  EXPECT_NEAR(corrected.value().position.x(), 23.0 / 33.0, 1e-12);
+  EXPECT_NEAR(corrected.value().position.y(), -2.0 * 23.0 / 33.0, 1e-12);
+  EXPECT_NEAR(corrected.value().position.z(), 0.0, 1e-15);
+  EXPECT_NEAR(corrected.value().velocity.x(), 145.0 / 33.0, 1e-11);
+  EXPECT_NEAR(corrected.value().velocity.y(), -2.0 * 145.0 / 33.0, 1e-11);
+  EXPECT_NEAR(corrected.value().position_std, std::sqrt(0.23 / 33.0), 1e-12) << "P+00";
+  const auto next = filter.update(0.2, std::nullopt);
+  ASSERT_TRUE(next.ok());
+  EXPECT_NEAR(next.value().position_std, std::sqrt((0.23 + 0.29 + 0.41675) / 33.0 + 0.003), 1e-12)
+      << "P+01 and P+11 through the next prediction";
+  // The velocity carries the prediction: x = 23/33 + Ts 145/33.
+  EXPECT_NEAR(next.value().position.x(), 23.0 / 33.0 + 0.1 * 145.0 / 33.0, 1e-12);
+}
+
 // A blob drifting at constant velocity (the vehicle's odometry drifting),
 // measured at 30 Hz with 3 mm noise (the detector's error is ~1 mm), then
 // lost for 10 frames: the filter keeps predicting along the learnt velocity,
