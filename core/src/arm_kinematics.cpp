@@ -128,7 +128,9 @@ OptimalArmPose ArmKinematics::optimalPose(double approach_angle) const {
     for (int j = 0; j < kGridSamples; ++j) {
       const double q2 = lo[1] + (hi[1] - lo[1]) * j / (kGridSamples - 1);
       const double value = manifold(q1, q2, approach_angle, n);
-      if (value > best) {
+      // Mirror-image optima differ only by rounding: a tie goes to the larger q2 (see the header).
+      const double tie = 1e-9 * std::max(best, 0.0);
+      if (value > best + tie || (value >= best - tie && value > 0.0 && q2 > best_q2)) {
         best = value;
         best_q1 = q1;
         best_q2 = q2;

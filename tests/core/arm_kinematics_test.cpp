@@ -86,6 +86,27 @@ TEST_F(ArmKinematicsTest, GivenZeroApproachAngleThenOptimalPoseIsInteriorNeither
   EXPECT_EQ(kinematics_.optimalPose(0.0).joints, pose.joints);
 }
 
+// The tie-break of optimalPose, on purpose. With the reference arm's symmetric
+// limits the measure is even under q -> -q (det J, |p| and eq. 6 all are), so
+// at delta = 0 the pose and its mirror image about L0's x axis are both optima
+// of the same value. The rule (arm_kinematics.hpp): the larger q2 wins, i.e.
+// the elbow bent towards L0 +y and the contact face above the base axis.
+TEST_F(ArmKinematicsTest, GivenZeroApproachAngleThenTheMirrorImageTieGoesToThePositiveElbowAsStated) {
+  const OptimalArmPose pose = kinematics_.optimalPose(0.0);
+  const Vector3 mirror = -pose.joints;
+  // A real tie: the mirror has the same value.
+  EXPECT_NEAR(kinematics_.measures(mirror).manifold, pose.measures.manifold, 1e-12);
+  EXPECT_NEAR(ArmKinematics::approachAngle(mirror), 0.0, 1e-12);
+  // The rule's pick.
+  EXPECT_GT(pose.joints[1], 0.3);
+  EXPECT_GT(kinematics_.endEffectorPosition(pose.joints).y(), 0.0);
+  EXPECT_LT(kinematics_.endEffectorPosition(mirror).y(), 0.0);
+  // Away from zero there is no tie: delta and -delta give each other's mirror images.
+  const OptimalArmPose up = kinematics_.optimalPose(0.3);
+  const OptimalArmPose down = kinematics_.optimalPose(-0.3);
+  EXPECT_TRUE(down.joints.isApprox(-up.joints, 1e-6)) << up.joints.transpose() << " / " << down.joints.transpose();
+}
+
 TEST_F(ArmKinematicsTest, LimitMeasureMatchesEquationSixForSymmetricLimits) {
   const double q1 = 0.3, q2 = -0.7, limit = 1.57;
   const double paper = (q1 * q1 - limit * limit) * (q2 * q2 - limit * limit) / (limit * limit * limit * limit);

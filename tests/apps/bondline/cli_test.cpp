@@ -146,6 +146,9 @@ TEST(CliTest, GivenASweepWhenRunThenItsFolderHasAnIndexLinkingEveryPointsReport)
 TEST(CliTest, ArmOptimalPrintsTheOptimalPoseAndItsMeasures) {
   const CommandResult result = runBondline("arm optimal --delta-deg 0");
   EXPECT_EQ(result.exit_code, 0);
+  // delta = 0 has two mirror-image optima of equal value; the stated tie-break
+  // (ArmKinematics::optimalPose: the larger q2) picks this one, q2 = +0.953
+  // (ArmKinematicsTest.GivenZeroApproachAngleThenTheMirrorImageTieGoes...).
   EXPECT_THAT(result.output, HasSubstr("q* = [-0.1505"));
   EXPECT_THAT(result.output, HasSubstr("dexterity"));
   EXPECT_THAT(result.output, HasSubstr("reach"));

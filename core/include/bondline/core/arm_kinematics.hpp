@@ -79,6 +79,12 @@ class ArmKinematics {
   // normalised by their maxima over the feasible (q1, q2) for that delta.
   ManipulabilityMeasures measures(const Vector3& joints) const;
   // q*: global grid search over feasible (q1, q2), then local refinement. Cached per delta.
+  // Tie-break: grid points whose manifold values agree to a relative 1e-9 are a
+  // tie, and the one with the larger q2 (the elbow bent towards L0 +y) wins.
+  // With symmetric joint limits at delta = 0 the measure is even under
+  // (q1, q2, q3) -> (-q1, -q2, -q3), so there are two mirror-image optima of
+  // equal value; the rule picks the one with q2 > 0 (contact face above the
+  // base axis) by intent, not by whichever rounding the grid scan meets first.
   OptimalArmPose optimalPose(double approach_angle) const;
 
   const ArmParameters& parameters() const { return arm_; }
