@@ -8,7 +8,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <thread>
 
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/bus_reader.hpp"
@@ -228,9 +227,29 @@ TEST_F(BusRoundTripTest, GivenAReaderForOneVehicleThenOtherVehiclesGoalsAreNotDe
   ASSERT_EQ(received.size(), 1u);
   EXPECT_EQ(received[0].vehicle_id, "sprayer");
   EXPECT_EQ(received[0].goal_id, 2u);
-  // Reliable delivery and no further sample: the manipulator's goal was dropped, not late.
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_TRUE(sprayer_goals.takeAll().empty());
+  // Dropped, not late: one writer, reliable, delivers in the order written, so
+  // once a sprayer goal written after another manipulator goal has arrived,
+  // that manipulator goal has arrived too (no later manipulator sample can
+  // replace it in the keep-last-1 history). A reader that let it through would
+  // hand it over by then; a fixed sleep could only hope so.
+  SkillGoal late_for_manipulator = for_manipulator;
+  late_for_manipulator.goal_id = 3;
+  SkillGoal sentinel = for_sprayer;
+  sentinel.goal_id = 4;
+  ASSERT_TRUE(writer.publish(late_for_manipulator).ok());
+  ASSERT_TRUE(writer.publish(sentinel).ok());
+  std::vector<SkillGoal> after;
+  ASSERT_TRUE(pollUntil(
+      [&] {
+        for (SkillGoal& goal : sprayer_goals.takeAll()) after.push_back(std::move(goal));
+        return !after.empty() && after.back().goal_id == 4u;
+      },
+      kDeliveryTimeout_s))
+      << "the sentinel did not arrive";
+  for (const SkillGoal& goal : after) {
+    EXPECT_EQ(goal.vehicle_id, "sprayer") << "goal " << goal.goal_id;
+    EXPECT_NE(goal.goal_id, 3u);
+  }
 }
 
 TEST_F(BusRoundTripTest, GivenGoalsFasterThanTheAgentPollsThenTheLatestGoalWins) {

@@ -25,8 +25,13 @@ struct Tilt {
 };
 
 // Frames of known truth at 1-2 m, five orientations (up to 60 deg off the
-// optical axis), bright and dim light, three noise seeds each: the goals of
-// issue 5 are a position RMSE <= 1 cm and a normal error <= 1 deg.
+// optical axis), bright and dim light, three noise seeds each (90 frames, the
+// frames of BM_DetectionAccuracy): the goals of issue 5 are a position RMSE
+// <= 1 cm and a normal error <= 1 deg. Measured (main at cef0f79, issue 18):
+// position error max 1.49 mm, RMSE 0.65 mm overall and 1.05 mm at the worst
+// distance, normal error max 0.52 deg. The limits sit near those: 2.5 mm per
+// frame (1 mm above the worst of 90), 0.8 deg (0.28 deg above), RMSE 1.6 mm at
+// each distance and 1 mm overall (about 1.5x).
 TEST(Blob3dTest, GivenFramesOfKnownTruthAt1To2MetresThenPositionAndNormalMeetTheGoals) {
   const Tilt tilts[] = {{0, 0}, {30, 0}, {0, 45}, {20, -30}, {0, 60}};
   double squared_error_sum = 0.0;
@@ -48,8 +53,8 @@ TEST(Blob3dTest, GivenFramesOfKnownTruthAt1To2MetresThenPositionAndNormalMeetThe
           const Blob3d& blob = detections.blobs.front();
           const double error = (blob.position_m - discCenterOnPlane(scene, 0)).norm();
           const double normal_error = angleDegrees(blob.normal, scene.plane_normal);
-          EXPECT_LT(error, 0.01) << distance << " m, tilt " << tilt.about_x_deg << "/" << tilt.about_y_deg;
-          EXPECT_LT(normal_error, 1.0) << distance << " m, tilt " << tilt.about_x_deg << "/" << tilt.about_y_deg;
+          EXPECT_LT(error, 2.5e-3) << distance << " m, tilt " << tilt.about_x_deg << "/" << tilt.about_y_deg;
+          EXPECT_LT(normal_error, 0.8) << distance << " m, tilt " << tilt.about_x_deg << "/" << tilt.about_y_deg;
           EXPECT_NEAR(blob.normal.norm(), 1.0, 1e-9);
           EXPECT_LT(blob.normal.dot(blob.position_m), 0.0);  // faces the camera
           EXPECT_GT(blob.inlier_ratio, 0.95);
@@ -59,11 +64,11 @@ TEST(Blob3dTest, GivenFramesOfKnownTruthAt1To2MetresThenPositionAndNormalMeetThe
       }
     }
     const double rmse_at_distance = std::sqrt(squared_error_at_distance / frames_at_distance);
-    EXPECT_LT(rmse_at_distance, 0.005) << distance << " m";
+    EXPECT_LT(rmse_at_distance, 1.6e-3) << distance << " m";
     squared_error_sum += squared_error_at_distance;
     frames += frames_at_distance;
   }
-  EXPECT_LT(std::sqrt(squared_error_sum / frames), 0.01);
+  EXPECT_LT(std::sqrt(squared_error_sum / frames), 1e-3);
 }
 
 TEST(Blob3dTest, GivenNoDepthNoiseThenTheEstimateIsExactToAFractionOfAMillimetre) {
@@ -99,8 +104,9 @@ TEST(Blob3dTest, GivenManyHolesThenTheBlobIsStillFoundAccurately) {
   scene.hole_probability = 0.5;
   const FrameDetections detections = detectOnce(renderSyntheticFrame(scene));
   ASSERT_EQ(detections.blobs.size(), 1u);
-  EXPECT_LT((detections.blobs[0].position_m - discCenterOnPlane(scene, 0)).norm(), 0.005);
-  EXPECT_LT(angleDegrees(detections.blobs[0].normal, scene.plane_normal), 1.0);
+  // Measured 0.29 mm and 0.19 deg: 1.5 mm and 0.5 deg.
+  EXPECT_LT((detections.blobs[0].position_m - discCenterOnPlane(scene, 0)).norm(), 1.5e-3);
+  EXPECT_LT(angleDegrees(detections.blobs[0].normal, scene.plane_normal), 0.5);
 }
 
 // Depth spikes (flying pixels, a second surface behind) on a third of the
@@ -116,8 +122,9 @@ TEST(Blob3dTest, GivenOutliersOnAThirdOfThePointsThenThePlaneIgnoresThem) {
   }
   const FrameDetections detections = detectOnce(frame);
   ASSERT_EQ(detections.blobs.size(), 1u);
-  EXPECT_LT((detections.blobs[0].position_m - discCenterOnPlane(scene, 0)).norm(), 0.005);
-  EXPECT_LT(angleDegrees(detections.blobs[0].normal, scene.plane_normal), 1.0);
+  // Measured 0.44 mm and 0.06 deg: 1.5 mm and 0.3 deg.
+  EXPECT_LT((detections.blobs[0].position_m - discCenterOnPlane(scene, 0)).norm(), 1.5e-3);
+  EXPECT_LT(angleDegrees(detections.blobs[0].normal, scene.plane_normal), 0.3);
   EXPECT_NEAR(detections.blobs[0].inlier_ratio, 0.67, 0.05);
 }
 

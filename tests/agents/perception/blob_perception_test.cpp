@@ -113,8 +113,10 @@ TEST_F(BlobPerceptionTest, GivenASurveyPassAtOneAndAHalfMetresThenItLocksWithinO
   ASSERT_TRUE(estimate.valid);
   EXPECT_TRUE(estimate.locked);
   EXPECT_EQ(estimate.track_id, 1);
-  EXPECT_LT((estimate.position - scene.paintCentroid()).norm(), 0.01);
-  EXPECT_LT(testing::angleDegrees(estimate.normal, -Vector3::UnitX()), 1.0);
+  // The goals are 1 cm and 1 deg; measured 0.41 mm and 0.047 deg (issue 18):
+  // 1.5 mm and 0.25 deg, three and five times that (one rendered pass).
+  EXPECT_LT((estimate.position - scene.paintCentroid()).norm(), 1.5e-3);
+  EXPECT_LT(testing::angleDegrees(estimate.normal, -Vector3::UnitX()), 0.25);
   EXPECT_NEAR(estimate.radius_m, kBlobRadius, 0.1 * kBlobRadius);
   EXPECT_LE(estimate.position_std_m, parameters.lock.max_position_std_m);
   // 3 s at 30 Hz: 90 frames, every one paired and with a pose.
@@ -124,8 +126,8 @@ TEST_F(BlobPerceptionTest, GivenASurveyPassAtOneAndAHalfMetresThenItLocksWithinO
   EXPECT_EQ(counters.failed_frames, 0u);
   EXPECT_GE(counters.detected_frames, 87u);
   EXPECT_EQ(log.detection_messages, static_cast<int>(counters.frames));
-  // Every measurement after the lock lies within a centimetre too, and the
-  // lock came after the configured run of detections.
+  // Every estimate after the lock lies within 1.5 mm too (the worst of 80
+  // measured 0.50 mm), and the lock came after the configured run of detections.
   int first_locked = -1;
   for (std::size_t i = 0; i < log.reports.size(); ++i) {
     const PerceptionFrameReport& report = log.reports[i];
@@ -133,7 +135,7 @@ TEST_F(BlobPerceptionTest, GivenASurveyPassAtOneAndAHalfMetresThenItLocksWithinO
     EXPECT_NEAR(report.depth_stamp_s - report.color_stamp_s, 0.003, 1e-9);
     if (report.estimate.locked && first_locked < 0) first_locked = static_cast<int>(i);
     if (first_locked >= 0) {
-      EXPECT_LT((report.estimate.position - scene.paintCentroid()).norm(), 0.01) << i;
+      EXPECT_LT((report.estimate.position - scene.paintCentroid()).norm(), 1.5e-3) << i;
     }
   }
   EXPECT_GE(first_locked, parameters.lock.min_consecutive_detections - 1);
@@ -156,7 +158,7 @@ TEST_F(BlobPerceptionTest, GivenSparseOdometryOnAFastPassThenTheExposurePoseIsIn
     if (report.detected) ++measured;
   }
   EXPECT_GT(measured, 25);
-  EXPECT_LT((perception.estimate().position - scene.paintCentroid()).norm(), 0.01);
+  EXPECT_LT((perception.estimate().position - scene.paintCentroid()).norm(), 1.5e-3) << "0.17 mm measured";
 }
 
 TEST_F(BlobPerceptionTest, GivenFramesWithoutOdometryThenTheyHaveNoPoseAndNoDetectionIsMade) {
@@ -253,7 +255,7 @@ TEST_F(BlobPerceptionTest, GivenADropoutThenTheLockIsLostAndRegained) {
   EXPECT_TRUE(lost_during);
   EXPECT_TRUE(locked_after);
   EXPECT_EQ(perception.estimate().track_id, 1) << "the tracker kept the blob through the dropout";
-  EXPECT_LT((perception.estimate().position - scene.paintCentroid()).norm(), 0.01);
+  EXPECT_LT((perception.estimate().position - scene.paintCentroid()).norm(), 1.5e-3) << "0.20 mm measured";
 }
 
 TEST(BlobPerceptionMountTest, GivenACameraPitchedDownAndOffsetThenTheMountIsUsed) {
@@ -269,8 +271,9 @@ TEST(BlobPerceptionMountTest, GivenACameraPitchedDownAndOffsetThenTheMountIsUsed
   plan.body_at = [](double t) { return PaintedBridgeScene::bodyPose(Vector3(4.7, 0.25 + 0.1 * t, 3.2), 0.0); };
   fly(perception, scene, plan);
   ASSERT_TRUE(perception.estimate().locked);
-  EXPECT_LT((perception.estimate().position - scene.paintCentroid()).norm(), 0.01);
-  EXPECT_LT(testing::angleDegrees(perception.estimate().normal, -Vector3::UnitX()), 1.0);
+  // Measured 0.39 mm and 0.039 deg: 1.5 mm and 0.25 deg.
+  EXPECT_LT((perception.estimate().position - scene.paintCentroid()).norm(), 1.5e-3);
+  EXPECT_LT(testing::angleDegrees(perception.estimate().normal, -Vector3::UnitX()), 0.25);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -34,6 +35,20 @@ double durationOf(const CubicSplinePath& path, const ToppraLimits& limits, int g
 // everywhere (not only at gridpoints), the planner cannot beat T*; the stage
 // where it switches from accelerating to braking can do neither fully, which
 // costs at most about one stage, T* / N.
+// A lower bound on any trajectory's duration through `waypoints` (rows in
+// order, one column per DoF): each DoF covers at least the sum of its steps
+// between waypoints, at no more than its velocity limit.
+double travelTimeBound(const Eigen::MatrixXd& waypoints, const ToppraLimits& limits) {
+  double bound = 0.0;
+  for (Eigen::Index dof = 0; dof < waypoints.cols(); ++dof) {
+    if (!std::isfinite(limits.velocity[dof])) continue;
+    double travel = 0.0;
+    for (Eigen::Index k = 0; k + 1 < waypoints.rows(); ++k) travel += std::abs(waypoints(k + 1, dof) - waypoints(k, dof));
+    bound = std::max(bound, travel / limits.velocity[dof]);
+  }
+  return bound;
+}
+
 TEST(ToppraTest, GivenOneDofAndTwoWaypointsThenTheDurationIsTheBangBangOptimum) {
   struct Case {
     double distance, velocity, acceleration, optimum;
@@ -156,12 +171,17 @@ TEST(ToppraTest, GivenRandomPathsThenItNeverFailsAndTheLimitsHoldAtEverySample) 
     EXPECT_LE(solution.value().slowdown, 1.0 + 1e-6) << "trial " << trial;
     const auto trajectory = sampleTrajectory(path, solution.value());
     ASSERT_TRUE(trajectory.ok()) << trajectory.message();
-    EXPECT_GT(trajectory.value().duration, 0.0);
+    // No faster than the velocity limits allow: every DoF travels at least the
+    // sum of its waypoint-to-waypoint steps, at no more than its limit.
+    EXPECT_GE(trajectory.value().duration, (1.0 - 1e-9) * travelTimeBound(problem.waypoints, problem.limits))
+        << "trial " << trial;
     EXPECT_TRUE(trajectory.value().position.allFinite() && trajectory.value().velocity.allFinite() &&
                 trajectory.value().acceleration.allFinite());
     const LimitRatios ratios = maxLimitRatios(trajectory.value(), problem.limits);
     EXPECT_LE(ratios.velocity, 1.0 + 1e-3) << "trial " << trial;
     EXPECT_LE(ratios.acceleration, 1.0 + 1e-3) << "trial " << trial;
+    // Time-optimal: somewhere a limit is reached.
+    EXPECT_GT(std::max(ratios.velocity, ratios.acceleration), 0.99) << "trial " << trial;
   }
 }
 
@@ -209,8 +229,9 @@ TEST(ToppraTest, GivenRepeatedWaypointsThenTheLimitsHoldAndTheDurationIsFinite) 
   const auto trajectory = sampleTrajectory(path, solution.value());
   ASSERT_TRUE(trajectory.ok());
   EXPECT_TRUE(std::isfinite(trajectory.value().duration));
-  EXPECT_GT(trajectory.value().duration, 0.0);
+  EXPECT_GE(trajectory.value().duration, (1.0 - 1e-9) * travelTimeBound(waypoints, limits));
   const LimitRatios ratios = maxLimitRatios(trajectory.value(), limits);
+  EXPECT_GT(std::max(ratios.velocity, ratios.acceleration), 0.99) << "time-optimal: some limit is reached";
   EXPECT_LE(ratios.velocity, 1.0 + 1e-3);
   EXPECT_LE(ratios.acceleration, 1.0 + 1e-3);
   EXPECT_NEAR((trajectory.value().position.bottomRows(1).transpose() - waypoints.bottomRows(1).transpose()).norm(), 0.0,

@@ -272,8 +272,11 @@ TEST(SkillAgent, GivenBadGoalsThenEachIsRejectedByNameAndTheRunningGoalContinues
     EXPECT_NE(status->reason.find(expected), std::string::npos) << status->reason;
   }
   EXPECT_EQ(rig.agent.executor().activeGoalId(), takeoff_id);
-  const auto done = rig.runGoal(goalOf(SkillKind::hover), 0.5);  // pre-empts the take-off cleanly
-  (void)done;
+  // A short hover pre-empts the take-off cleanly, and itself runs to the end.
+  SkillGoal hover = goalOf(SkillKind::hover);
+  hover.duration_s = 0.2;
+  const SkillStatus done = rig.runGoal(hover, 1.0);
+  EXPECT_EQ(done.state, SkillState::succeeded) << done.reason;
   const auto takeoff_status = rig.finalStatus(takeoff_id);
   ASSERT_TRUE(takeoff_status);
   EXPECT_EQ(takeoff_status->state, SkillState::cancelled);

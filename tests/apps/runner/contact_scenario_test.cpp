@@ -55,16 +55,56 @@ void expectStiffnessMeasured(const ContactReport& contact) {
   EXPECT_GT(contact.stiffness_lower_bound_n_per_m, 0.0);
 }
 
-void expectSustainedContact(const RunReport& report, double stiffness) {
+// The contact goals docs/BENCHMARKS.md states as met (issue 3): settling < 3 s,
+// mean force error < 2 %, overshoot < 50 %, no contact lost, orientation dot
+// >= 0.9995, placement <= 1 cm. Each limit below is at or inside its goal,
+// near what these runs measure (10 s holds; `runner_tests` on main at
+// cef0f79), with the margin stated; the runs are deterministic per seed, and
+// the margins cover the scatter over seeds 1-10 of the full scenarios
+// (`bench/studies/scenario_seeds.py --seeds 10`, docs/BENCHMARKS.md, issue 18).
+struct ContactLimits {
+  double settling_s;
+  double force_error_pct;
+  double overshoot_pct;
+  double orientation_dot;
+  double placement_m;
+};
+
+// The pier-wall family: default seed, seeds 101/202/303, walls 1e2-1e5 N/m, beta 0 and 1.
+// - settling: measured 0.94-1.04 s; over seeds 1-10 (120 s hold) 0.94-2.51 s:
+//   the goal itself, 3 s, is the limit (0.5 s above the worst seed).
+// - force error: measured 0.03-0.95 % (a 10 s hold keeps part of the approach's
+//   transient; the 120 s hold gives 0.01-0.16 %): 1.5 %, 0.55 points above the worst.
+// - overshoot: measured 1.8-3.9 %, seeds 1-10 3.2-6.0 %: 10 %, 1.7x the worst seed.
+// - orientation: measured >= 0.99985 (the 1e2 N/m walls; >= 0.999996 on stiff
+//   walls): 0.9997, twice the worst deficit from 1.
+// - placement: measured 0.39-0.87 mm, seeds 1-10 0.33-1.55 mm: 3 mm, 2x the worst seed.
+constexpr ContactLimits kPierWallLimits{3.0, 1.5, 10.0, 0.9997, 3e-3};
+// The 68 degree girder underside, default seed, 10 s hold.
+// - settling: measured 2.41 s; over seeds 1-10 2.29-3.24 s (seed 3 misses the
+//   goal: docs/BENCHMARKS.md says so): the goal, 3 s, 0.59 s above this run.
+// - force error: measured 0.27 %: 1 %. Overshoot: measured 28.9 %, seeds 27.4-30.1 %: 35 %.
+// - orientation: measured 0.999994, seeds >= 0.99995: 0.9999, twice the worst seed's deficit.
+// - placement: measured 1.38 mm (the 120 s hold creeps to 5.9-8.8 mm): 3 mm.
+constexpr ContactLimits kGirderLimits{3.0, 1.0, 35.0, 0.9999, 3e-3};
+static_assert(kPierWallLimits.settling_s <= 3.0 && kPierWallLimits.force_error_pct <= 2.0 &&
+              kPierWallLimits.overshoot_pct <= 50.0 && kPierWallLimits.orientation_dot >= 0.9995 &&
+              kPierWallLimits.placement_m <= 0.01);
+static_assert(kGirderLimits.settling_s <= 3.0 && kGirderLimits.force_error_pct <= 2.0 &&
+              kGirderLimits.overshoot_pct <= 50.0 && kGirderLimits.orientation_dot >= 0.9995 &&
+              kGirderLimits.placement_m <= 0.01);
+
+void expectSustainedContact(const RunReport& report, double stiffness, const ContactLimits& limits = kPierWallLimits) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   const ContactReport& contact = contactOf(report);
   ASSERT_TRUE(contact.contact_made);
-  EXPECT_LT(contact.settling_time_s, 5.0) << "within 5 % of the reference within 5 s of contact";
-  EXPECT_LT(contact.force_mean_error_pct, 5.0);
+  EXPECT_LT(contact.settling_time_s, limits.settling_s) << "within 5 % of the reference after contact";
+  EXPECT_LT(std::abs(contact.force_mean_error_pct), limits.force_error_pct);
+  EXPECT_LT(contact.overshoot_pct, limits.overshoot_pct);
   EXPECT_EQ(contact.contact_lost_count, 0);
   EXPECT_GT(contact.hold_s, 9.9);
-  EXPECT_GT(contact.orientation_dot, 0.999);
-  EXPECT_LT(contact.contact_point_error_m, 0.02);
+  EXPECT_GE(contact.orientation_dot, limits.orientation_dot);
+  EXPECT_LE(contact.contact_point_error_m, limits.placement_m);
   EXPECT_DOUBLE_EQ(contact.stiffness_true_n_per_m, stiffness);
   for (const VehicleReport& vehicle : report.vehicles) EXPECT_EQ(vehicle.collisions, 0) << vehicle.id;
   expectStiffnessMeasured(contact);
@@ -75,7 +115,7 @@ TEST(ContactScenarioTest, GivenPierWallWhenPressingFiveNewtonsThenForceSettlesAn
 }
 
 TEST(ContactScenarioTest, GivenGirderUndersideAt68DegreesWhenPressingThenForceSettlesAndContactHolds) {
-  expectSustainedContact(runScenario(shortened("contact_incline68.yaml", 10.0), RunOptions{}), 2e5);
+  expectSustainedContact(runScenario(shortened("contact_incline68.yaml", 10.0), RunOptions{}), 2e5, kGirderLimits);
 }
 
 // The stiffness sweep scenario (hold shortened): one run per wall stiffness,
@@ -191,7 +231,14 @@ TEST(ContactScenarioTest, GivenHoldThenKappaIsReportedFromTheHoldNotFromTheRetra
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   const ContactReport& contact = contactOf(report);
   ASSERT_TRUE(std::isfinite(contact.kappa_m_per_n));
-  EXPECT_NE(contact.kappa_m_per_n, 0.0) << "kappa adapted during the hold";
+  // kappa ~ 1/k_e adapts from 0 (control.contact.initial_kappa) during the
+  // hold: 2.49e-5 m/N measured here, 2.8-3.3e-5 on seeds 101-303, 6.3-6.8e-5
+  // on the 1e2 N/m wall. The retract ramps the reference (which sigma divides
+  // by) to zero and walks x_e off the surface, which says nothing about the
+  // surface. Held within -40 %/+80 % of the measured 2.49e-5 (the seeds' 3.3e-5
+  // is +31 %).
+  EXPECT_GT(contact.kappa_m_per_n, 1.5e-5) << "kappa adapted during the hold";
+  EXPECT_LT(contact.kappa_m_per_n, 4.5e-5) << "the hold's kappa, not the retract's";
 }
 
 // A 2-sigma interval is a claim about frequency: over twenty seeds of the
@@ -224,7 +271,11 @@ TEST(ContactScenarioTest, GivenHalfNewtonAsInThePaperThenForceIsHeld) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   const ContactReport& contact = contactOf(report);
   EXPECT_EQ(contact.contact_lost_count, 0);
-  EXPECT_LT(contact.force_mean_error_pct, 5.0);
+  // Measured 1.23 %: 2.5 %, about twice that. (No settling or overshoot goal
+  // at 0.5 N: the 5 % band, 25 mN, is a third of the force noise's 0.077 N
+  // std, and the 0.5 N touch overshoots by 64 %.)
+  EXPECT_LT(std::abs(contact.force_mean_error_pct), 2.5);
+  EXPECT_LE(contact.contact_point_error_m, 5e-3) << "2.4 mm measured";
 }
 
 }  // namespace

@@ -21,19 +21,27 @@ ScenarioParameters shortCure(const std::string& file) {
   return scenario;
 }
 
-// Issue 6's goals for a one-mission scenario with a shortened cure; the
-// touch's impact (the largest force on the tool from the approach to the end
-// of the cure) below `max_impact_n`.
+// Issue 6's goals for a one-mission scenario with a shortened cure, each
+// limit inside its goal and near what these runs measure (default seeds, 20 s
+// cures, main at cef0f79; issue 18): placement 0.61 mm (pier wall) and 0.82 mm
+// (girder) against the contact goal of 1 cm: 3 mm, 2.2 mm of margin (one seed
+// each and deterministic; over seeds 1-10 the full missions scatter 2.6-11 mm
+// and 1.0-47 mm, docs/BENCHMARKS.md, which is why no multi-seed placement goal
+// is claimed for the missions); orientation 0.99998 and 0.99997 against
+// >= 0.9995: 0.9998, seven times the worst measured deficit from 1; the cure force
+// 5.032 and 5.016 N: within 0.1 N of 5 N (the 2 % goal; three times the
+// worst); the touch's impact (the largest force on the tool from the approach
+// to the end of the cure) below `max_impact_n`.
 void expectSensorBondedOnTheBlob(const RunReport& report, double max_impact_n) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   ASSERT_EQ(report.missions.size(), 1u);
   const MissionRunReport& mission = report.missions[0];
   EXPECT_EQ(mission.outcome, "completed") << mission.reason;
   EXPECT_EQ(mission.bond, "formed") << mission.bond_reason;
-  EXPECT_LT(mission.placement_error_m, 0.02);
-  EXPECT_GE(mission.orientation_dot, 0.9995);
+  EXPECT_LT(mission.placement_error_m, 3e-3);
+  EXPECT_GE(mission.orientation_dot, 0.9998);
   // The force the sensor is pressed on with, not the sensor's reading with the tool's weight in it.
-  EXPECT_NEAR(mission.cure.force_mean_n, 5.0, 0.25);
+  EXPECT_NEAR(mission.cure.force_mean_n, 5.0, 0.1);
   EXPECT_EQ(mission.cure.contact_lost_count, 0);
   EXPECT_GE(mission.cure.cure_s, 20.0);
   EXPECT_GT(mission.max_impact_n, 5.0) << "the press itself is 5 N";
@@ -54,9 +62,10 @@ void expectSensorBondedOnTheBlob(const RunReport& report, double max_impact_n) {
       EXPECT_GE(mission.phases[i].start_s, mission.phases[i - 1].start_s);
     }
   }
-  // The detection the mission acted on is where the resin really is.
+  // The detection the mission acted on is where the resin really is: 2.10 and
+  // 2.00 mm measured against the 1 cm goal; 4 mm, about twice that.
   ASSERT_TRUE(mission.paint_centroid_m && mission.blob_estimate_m);
-  EXPECT_LT((*mission.paint_centroid_m - *mission.blob_estimate_m).norm(), 0.01);
+  EXPECT_LT((*mission.paint_centroid_m - *mission.blob_estimate_m).norm(), 4e-3);
   for (const VehicleReport& vehicle : report.vehicles) {
     EXPECT_EQ(vehicle.collisions, 0) << vehicle.id;
     EXPECT_TRUE(vehicle.finished) << vehicle.id << " is still armed";
@@ -160,7 +169,7 @@ TEST(MissionRun, GivenTwoQueuedMissionsThenEachIsMeasuredOnItsOwnSensorAndResin)
     EXPECT_NEAR(mission.placement_depth_m, 0.0, 1e-4);
     // The given normal is the wall's: both orientation figures agree.
     EXPECT_NEAR(mission.orientation_dot, mission.orientation_dot_given_normal, 1e-9);
-    EXPECT_GE(mission.orientation_dot, 0.9995);
+    EXPECT_GE(mission.orientation_dot, 0.9998);  // 0.99998, 0.99999 measured (goal 0.9995)
     // The force error keeps its sign: it is the mean minus the reference.
     EXPECT_EQ(mission.cure.force_reference_n, 5.0);
     EXPECT_DOUBLE_EQ(mission.cure.force_error_n, mission.cure.force_mean_n - 5.0);

@@ -32,10 +32,14 @@ void expectTheGoals(const RunReport& report) {
   EXPECT_GT(detection.frames, 90);
   EXPECT_GE(detection.detected_frames, 0.9 * detection.frames);
   EXPECT_GT(detection.locked_frames, 0.8 * detection.frames);
+  // Issue 5's goals are 1 cm and 1 deg. Measured on the default seed 1.14 mm
+  // and 0.085 deg; over seeds 1-10 1.13-1.33 mm and 0.064-0.162 deg
+  // (`bench/studies/scenario_seeds.py --seeds 10 --scenarios spray_detect`,
+  // issue 18): 2 mm and 0.3 deg, 1.5x and 1.9x the worst seed.
   ASSERT_TRUE(detection.rmse_m.has_value());
-  EXPECT_LE(*detection.rmse_m, 0.01);
+  EXPECT_LE(*detection.rmse_m, 2e-3);
   ASSERT_TRUE(detection.normal_error_deg.has_value());
-  EXPECT_LE(*detection.normal_error_deg, 1.0);
+  EXPECT_LE(*detection.normal_error_deg, 0.3);
   // The resin landed on the pier wall in front of the nozzle, and the last
   // estimate is where it landed.
   ASSERT_TRUE(detection.truth_m.has_value());
@@ -43,7 +47,7 @@ void expectTheGoals(const RunReport& report) {
   EXPECT_NEAR(detection.truth_m->y(), 0.0, 0.05);
   EXPECT_NEAR(detection.truth_m->z(), 3.0, 0.1);
   ASSERT_TRUE(detection.estimate_m.has_value());
-  EXPECT_LT((*detection.estimate_m - *detection.truth_m).norm(), 0.01);
+  EXPECT_LT((*detection.estimate_m - *detection.truth_m).norm(), 2.5e-3) << "1.11 mm measured";
   EXPECT_GT(detection.time_per_frame_ms, 0.0);
   for (const VehicleReport& vehicle : report.vehicles) {
     EXPECT_EQ(vehicle.collisions, 0) << vehicle.id;

@@ -96,9 +96,16 @@ TEST_F(ServeSessionTest, GivenTheEmbeddedWorldThenAMissionRunsToTheEndWithTheMea
   EXPECT_EQ(mission["outcome"], "completed") << mission["reason"];
   const json& result = mission["result"];
   EXPECT_EQ(result["bond"], "formed") << result.dump();
-  EXPECT_LT(result["placement_error_m"].get<double>(), 0.05) << result.dump();
-  EXPECT_GT(result["orientation_dot"].get<double>(), 0.99) << result.dump();
-  EXPECT_NEAR(result["cure"]["force_mean_n"].get<double>(), 5.0, 1.0) << result.dump();
+  // The embedded world's mission (5 s cure) is not deterministic: it starts
+  // at whatever mission time the submission lands. Over eight such missions
+  // (this test and the next, four runs, issue 18): placement 1.5-4.0 mm,
+  // orientation >= 0.99996, cure force 5.07-5.13 N. Limits: the 1 cm
+  // placement goal (2.5x the worst), 0.9998 (goal 0.9995; 5x the worst
+  // deficit), 5 +- 0.3 N (2.3x the worst; a 5 s cure still holds the touch's
+  // transient, so the 2 % goal of a full cure is not claimed here).
+  EXPECT_LT(result["placement_error_m"].get<double>(), 0.01) << result.dump();
+  EXPECT_GE(result["orientation_dot"].get<double>(), 0.9998) << result.dump();
+  EXPECT_NEAR(result["cure"]["force_mean_n"].get<double>(), 5.0, 0.3) << result.dump();
   EXPECT_NEAR(result["cure"]["cure_s"].get<double>(), 5.0, 0.5) << result.dump();
   for (const char* key : {"paint_centroid_m", "sensor_position_m", "blob_estimate_m", "blob_normal"}) {
     EXPECT_TRUE(result[key].is_array()) << key << ": " << result.dump();
@@ -133,7 +140,8 @@ TEST_F(ServeSessionTest, GivenTwoMissionsThenTheSecondQueuesAndIsMeasuredOnItsOw
   ASSERT_TRUE(result["sensor_position_m"].is_array()) << result.dump();
   EXPECT_NEAR(result["sensor_position_m"][1].get<double>(), 1.0, 0.05) << result.dump();
   ASSERT_TRUE(result["placement_error_m"].is_number()) << result.dump();
-  EXPECT_LT(result["placement_error_m"].get<double>(), 0.02) << result.dump();
+  EXPECT_LT(result["placement_error_m"].get<double>(), 0.01) << result.dump();  // 3.8-4.0 mm measured
+  EXPECT_GE(result["orientation_dot"].get<double>(), 0.9998) << result.dump();
   ASSERT_TRUE(first["result"]["sensor_position_m"].is_array()) << first["result"].dump();
   EXPECT_NEAR(first["result"]["sensor_position_m"][1].get<double>(), 0.0, 0.05) << first["result"].dump();
 }
