@@ -12,15 +12,23 @@ find_program(BONDLINE_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PAT
 
 # The tests mirror the source tree; one executable per layer or library keeps
 # link times short and failures easy to place (tests/README.md has the map).
+# LABELS and TIMEOUT (s, default 600) go to every test the executable holds.
 function(bondline_test name)
-  cmake_parse_arguments(TEST "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(TEST "" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  if(NOT TEST_TIMEOUT)
+    set(TEST_TIMEOUT 600)
+  endif()
   add_executable(${name} ${TEST_SOURCES})
   target_link_libraries(${name} PRIVATE ${TEST_LIBRARIES} bondline_test_support GTest::gtest_main GTest::gmock
                                         bondline_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE BONDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                BONDLINE_BINARY="$<TARGET_FILE:bondline>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(TEST_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${TEST_TIMEOUT} LABELS "${TEST_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${TEST_TIMEOUT})
+  endif()
 endfunction()
 
 # core/
@@ -120,6 +128,15 @@ bondline_test(runner_tests
           apps/runner/moving_mean_statistics_test.cpp apps/runner/run_index_test.cpp
           apps/runner/spray_detect_scenario_test.cpp apps/runner/envelope_study_test.cpp
   LIBRARIES bondline_runner bondline_image_io nlohmann_json::nlohmann_json)
+# The shipped scenarios whole (issue 18): both missions with their 300 s
+# cures, the contact scenarios' 120 s holds over ten seeds. About 60 s of CPU
+# in all on one core (docs/BENCHMARKS.md, "Tests at the goals"); label
+# full_scenario, so `ctest -L full_scenario` runs them alone and `-LE` leaves them out.
+bondline_test(full_scenario_tests
+  SOURCES apps/runner/full_scenario_test.cpp
+  LIBRARIES bondline_runner
+  LABELS full_scenario
+  TIMEOUT 300)
 # apps/image_io: PNG files.
 bondline_test(image_io_tests
   SOURCES apps/image_io/png_file_test.cpp
