@@ -52,7 +52,9 @@ TEST_F(PlanCommandTest, GivenValidFilesThenTheJsonHasTheContractFieldsAndTheCsvI
       false);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const auto json = nlohmann::json::parse(run.output);
-  EXPECT_GT(json["duration_s"].get<double>(), 0.0);
+  // 9.6417 s measured (docs/BENCHMARKS.md, "Motion planning": 9.64 s, 966
+  // samples); within 0.01 s, about the 0.09 % a doubled grid moves a path like this.
+  EXPECT_NEAR(json["duration_s"].get<double>(), 9.6417, 0.01);
   EXPECT_EQ(json["gridpoints"].get<int>(), 100);
   EXPECT_GT(json["solve_time_ms"].get<double>(), 0.0);
   EXPECT_LE(json["max_velocity_ratio"].get<double>(), 1.0 + 1e-3);
