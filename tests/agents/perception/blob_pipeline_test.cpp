@@ -105,8 +105,11 @@ TEST(BlobPipelineTest, GivenAMovingVehicleThenTheFilteredWorldEstimateMeetsTheGo
   }
   EXPECT_EQ(detected, 34);  // 44 pairs out (the last waits for its successor), 10 not looked at
   ASSERT_GT(compared, 30);
-  EXPECT_LT(std::sqrt(squared_error / compared), 0.01);
-  EXPECT_LT(worst_normal_deg, 1.0);
+  // The goals are RMSE < 1 cm and normal < 1 deg (docs/BENCHMARKS.md,
+  // Perception); measured 0.26 mm and 0.13 deg (issue 18): 1 mm and 0.4 deg,
+  // about four and three times that (one deterministic pass).
+  EXPECT_LT(std::sqrt(squared_error / compared), 1e-3);
+  EXPECT_LT(worst_normal_deg, 0.4);
 }
 
 }  // namespace
