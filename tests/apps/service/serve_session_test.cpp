@@ -148,6 +148,7 @@ TEST_F(ServeSessionTest, GivenTwoMissionsThenTheSecondQueuesAndIsMeasuredOnItsOw
 
 TEST_F(ServeSessionTest, GivenARestartOnTheSameJournalThenTheStartedMissionIsInterruptedAndTimeGoesOn) {
   std::vector<api::MissionEvent> before;
+  double entered_phase_s = 0.0;
   {
     auto session = start(options());
     ASSERT_TRUE(session);
@@ -157,12 +158,18 @@ TEST_F(ServeSessionTest, GivenARestartOnTheSameJournalThenTheStartedMissionIsInt
     ASSERT_TRUE(waitFor([&] { return flying(view(*session, "first")); }))
         << view(*session, "first").dump();
     EXPECT_EQ(view(*session, "second")["state"], "queued");
+    const json flying_view = view(*session, "first");
+    ASSERT_FALSE(flying_view["phases"].empty()) << flying_view.dump();
+    entered_phase_s = flying_view["phases"].back()["start_s"].get<double>();
     session->stop();
     before = events(*session);
     EXPECT_GE(session->missionTime(), before.back().time_s);
   }
   ASSERT_FALSE(before.empty());
-  EXPECT_GT(before.back().time_s, 0.0);
+  // The log reaches at least the phase the mission was flying in (its start
+  // is mission time after the fleet connected and the preflight passed).
+  EXPECT_GT(entered_phase_s, 0.0);
+  EXPECT_GE(before.back().time_s, entered_phase_s);
 
   auto session = start(options());
   ASSERT_TRUE(session);
