@@ -33,7 +33,7 @@ bondline_test(core_tests
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
-          sim/sensing_world_test.cpp sim/bond_monitor_test.cpp
+          sim/sensing_world_test.cpp sim/bond_monitor_test.cpp sim/wind_field_test.cpp sim/vehicle_sensors_test.cpp
   LIBRARIES bondline_sim bondline_scenario)
 # agents/control, agents/contact, agents/flight: one loop at a time, no world.
 bondline_test(agents_tests
@@ -41,7 +41,7 @@ bondline_test(agents_tests
           agents/control/position_controller_test.cpp agents/control/control_allocator_test.cpp
           agents/control/joint_servo_controller_test.cpp agents/control/beta_split_test.cpp
           agents/control/force_measurement_chain_test.cpp agents/control/impedance_filter_test.cpp
-          agents/control/stiffness_adaptation_test.cpp
+          agents/control/stiffness_adaptation_test.cpp agents/control/thrust_attitude_mapping_test.cpp
           agents/contact/contact_controller_test.cpp agents/contact/surface_stiffness_estimator_test.cpp
           agents/contact/reachable_force_test.cpp
           agents/flight/straight_segment_test.cpp
@@ -97,7 +97,7 @@ bondline_test(behaviors_tests
 # real orchestrator and journal, without HTTP) and the SQLite journal.
 bondline_test(orchestrator_tests
   SOURCES support/scripted_vehicle_link.cpp support/desk_rig.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
-          orchestrator/journal_group_commit_test.cpp
+          orchestrator/journal_group_commit_test.cpp orchestrator/fleet_registry_test.cpp
   LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # api/ (issue 7): HTTP API on real loopback sockets against the in-memory fake,
 # and the service over a real orchestrator and journal.
