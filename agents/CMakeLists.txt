@@ -38,7 +38,6 @@ target_link_libraries(bondline_agents PUBLIC bondline_core bondline_planning bon
 # Planning (issue 4): time parametrisation of waypoint paths. Its own target:
 # it depends on nothing but core, and the planner tools need nothing else.
 add_library(bondline_planning
-  src/planning/planning_status.cpp
   src/planning/cubic_spline_path.cpp
   src/planning/stage_lp.cpp
   src/planning/in_stage_limits.cpp
@@ -52,7 +51,6 @@ target_link_libraries(bondline_planning PUBLIC bondline_core PRIVATE bondline_wa
 # Perception (issue 5): the blob detection framework of the paper's Figure 6.
 # OpenCV and PCL stay private: no public header includes them.
 add_library(bondline_perception
-  src/perception/perception_status.cpp
   src/perception/blob_detector.cpp
   src/perception/blob_3d.cpp
   src/perception/pose_tracker.cpp

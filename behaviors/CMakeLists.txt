@@ -1,7 +1,6 @@
 # Hierarchical state machines (issue 6): the engine and the sensor-mount
 # mission. Core and nlohmann_json only: no bus, no agents, no clock.
 add_library(bondline_behaviors
-  src/behavior_result.cpp
   src/state_machine.cpp
   src/state_machine_snapshot.cpp
   src/json_fields.cpp

@@ -42,6 +42,7 @@ bondline_test(agents_tests
           agents/control/joint_servo_controller_test.cpp agents/control/beta_split_test.cpp
           agents/control/force_measurement_chain_test.cpp agents/control/impedance_filter_test.cpp
           agents/control/stiffness_adaptation_test.cpp agents/control/thrust_attitude_mapping_test.cpp
+          agents/control/control_status_test.cpp
           agents/contact/contact_controller_test.cpp agents/contact/surface_stiffness_estimator_test.cpp
           agents/contact/reachable_force_test.cpp
           agents/flight/straight_segment_test.cpp
@@ -82,7 +83,7 @@ add_executable(bus_peer bus/bus_peer.cpp)
 target_link_libraries(bus_peer PRIVATE bondline_bus bondline_core bondline_warnings)
 bondline_test(bus_tests
   SOURCES bus/bus_configuration_test.cpp bus/bus_round_trip_test.cpp bus/vehicle_health_monitor_test.cpp
-          bus/bus_two_process_test.cpp
+          bus/bus_two_process_test.cpp bus/bus_vehicle_link_test.cpp
   LIBRARIES bondline_bus)
 target_compile_definitions(bus_tests PRIVATE BONDLINE_BUS_PEER="$<TARGET_FILE:bus_peer>")
 add_dependencies(bus_tests bus_peer)
@@ -119,7 +120,10 @@ bondline_test(runner_tests
   SOURCES apps/runner/scenario_run_test.cpp apps/runner/contact_scenario_test.cpp apps/runner/mission_run_test.cpp
           apps/runner/moving_mean_statistics_test.cpp apps/runner/run_index_test.cpp
           apps/runner/spray_detect_scenario_test.cpp apps/runner/envelope_study_test.cpp
-  LIBRARIES bondline_runner bondline_image_io nlohmann_json::nlohmann_json)
+          apps/runner/telemetry_writer_test.cpp apps/runner/plot_writer_test.cpp support/mock_vehicle_hardware.cpp
+  LIBRARIES bondline_runner bondline_image_io bondline_agents bondline_sim nlohmann_json::nlohmann_json)
+# The telemetry and plot writers are the runner's own (apps/runner/src), tested directly.
+target_include_directories(runner_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/runner/src)
 # apps/image_io: PNG files.
 bondline_test(image_io_tests
   SOURCES apps/image_io/png_file_test.cpp

@@ -15,6 +15,4 @@ enum class BehaviorCode {
   invalid_table,  // the state table cannot run: a history target without history, a timer re-arming forever
 };
 
-const char* toString(BehaviorCode code);
-
 }  // namespace bondline::behaviors

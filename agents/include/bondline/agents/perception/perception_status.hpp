@@ -14,6 +14,4 @@ enum class PerceptionCode {
   out_of_order,         // a stamp not after the stream's previous one
 };
 
-const char* toString(PerceptionCode code);
-
 }  // namespace bondline::perception

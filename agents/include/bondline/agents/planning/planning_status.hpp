@@ -8,6 +8,4 @@ namespace bondline::planning {
 
 enum class PlanningCode { ok, infeasible, invalid_input };
 
-const char* toString(PlanningCode code);
-
 }  // namespace bondline::planning
