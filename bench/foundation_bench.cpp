@@ -1,8 +1,13 @@
 // Costs of the foundation: one world step with both vehicles flying, one
-// control-stack step, and the real-time factor of the embedded fly scenario.
+// control-stack step (best case and flying), and the real-time factor of the
+// embedded fly scenario.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <tuple>
+#include <vector>
 
 #include "bondline/agents/control/flight_control_stack.hpp"
 #include "bondline/runner/scenario_run.hpp"
@@ -37,6 +42,9 @@ void BM_SimulatedSecondBothVehiclesFlying(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulatedSecondBothVehiclesFlying)->Unit(benchmark::kMillisecond)->Iterations(10);
 
+// The best case: a frozen estimate on its setpoint. Nothing moves, so every
+// loop's error is zero; it times the stack's arithmetic on its nominal path,
+// not what a flying vehicle costs (BM_ControlStackStepFlying is that).
 void BM_ControlStackStep(benchmark::State& state) {
   const bondline::ScenarioParameters scenario = flyScenario();
   const auto& setup = scenario.vehicles.front();
@@ -58,8 +66,105 @@ void BM_ControlStackStep(benchmark::State& state) {
     benchmark::DoNotOptimize(stack.update(time, estimate).rotor_speeds.data());
   }
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel("best case: frozen estimate on its setpoint");
 }
 BENCHMARK(BM_ControlStackStep);
+
+// What one physics-rate call costs on a vehicle that flies: 12 s of the fly
+// scenario's first vehicle under its own stack in an empty world (take-off to
+// 2 m, then a 1 m circle at 0.5 rad/s with velocity feed-forward), recorded
+// once: each step's sensor readings and setpoint. Each iteration replays one
+// step: the setpoint set, the readings absorbed into the estimate
+// (absorbReadings) and the stack updated -- what the agent does per tick for
+// flight. Replayed from t = 0 on a fresh stack, so the stack computes what it
+// computed in the recording: a moving state, real errors, integrators working.
+struct FlightRecording {
+  std::vector<bondline::SensorReadings> readings;
+  std::vector<bondline::control::FlightSetpoint> setpoints;
+  std::vector<double> times;
+  double worst_tracking_m = 0.0;  // on the circle (t >= 6 s): that it really flew
+};
+
+bondline::control::FlightSetpoint circleSetpoint(double time_s) {
+  bondline::control::FlightSetpoint setpoint;
+  constexpr double kClimb_s = 4.0;
+  constexpr double kRadius = 1.0;
+  constexpr double kRate = 0.5;  // rad/s: 0.5 m/s along the circle
+  if (time_s < kClimb_s) {
+    setpoint.translation.position = bondline::Vector3(kRadius, 0.0, 2.0);
+    return setpoint;
+  }
+  const double angle = kRate * (time_s - kClimb_s);
+  setpoint.translation.position = bondline::Vector3(kRadius * std::cos(angle), kRadius * std::sin(angle), 2.0);
+  setpoint.translation.velocity =
+      bondline::Vector3(-kRadius * kRate * std::sin(angle), kRadius * kRate * std::cos(angle), 0.0);
+  setpoint.yaw = angle;
+  return setpoint;
+}
+
+FlightRecording recordCircleFlight(const bondline::ScenarioParameters& scenario) {
+  const auto& setup = scenario.vehicles.front();
+  bondline::WorldParameters world_parameters = scenario.world;
+  world_parameters.bridge.clear();
+  bondline::sim::World world(world_parameters, scenario.seed);
+  bondline::sim::SimulatedVehicle& vehicle = world.addVehicle(setup.vehicle, bondline::Vector3(1.0, 0.0, 0.0), 0.0);
+  bondline::control::FlightControlStack stack(setup.vehicle, setup.controller, world_parameters.gravity);
+  stack.arm();
+  bondline::control::VehicleEstimate estimate;
+  FlightRecording recording;
+  const int steps = static_cast<int>(std::lround(12.0 / world.stepSeconds()));
+  for (int i = 0; i < steps; ++i) {
+    const double time_s = world.timeSeconds();
+    recording.times.push_back(time_s);
+    recording.setpoints.push_back(circleSetpoint(time_s));
+    recording.readings.push_back(vehicle.read());
+    std::ignore = stack.setFlightSetpoint(recording.setpoints.back());
+    bondline::control::absorbReadings(estimate, recording.readings.back());
+    vehicle.write(stack.update(time_s, estimate));
+    world.step();
+    if (time_s >= 6.0) {
+      const double error = (vehicle.truth().pose.position - recording.setpoints.back().translation.position).norm();
+      recording.worst_tracking_m = std::max(recording.worst_tracking_m, error);
+    }
+  }
+  return recording;
+}
+
+void BM_ControlStackStepFlying(benchmark::State& state) {
+  const bondline::ScenarioParameters scenario = flyScenario();
+  const auto& setup = scenario.vehicles.front();
+  const FlightRecording recording = recordCircleFlight(scenario);
+  // A recording of a vehicle that did not fly the circle would time something else.
+  if (!(recording.worst_tracking_m < 0.3)) {
+    state.SkipWithError("the recorded flight did not track its circle within 0.3 m");
+    return;
+  }
+  std::optional<bondline::control::FlightControlStack> stack;
+  bondline::control::VehicleEstimate estimate;
+  const auto restart = [&] {
+    stack.emplace(setup.vehicle, setup.controller, scenario.world.gravity);
+    stack->arm();
+    estimate = {};
+  };
+  restart();
+  std::size_t step = 0;
+  for (auto _ : state) {
+    if (step == recording.times.size()) {
+      state.PauseTiming();  // once per 12 000 calls
+      restart();
+      step = 0;
+      state.ResumeTiming();
+    }
+    std::ignore = stack->setFlightSetpoint(recording.setpoints[step]);
+    bondline::control::absorbReadings(estimate, recording.readings[step]);
+    benchmark::DoNotOptimize(stack->update(recording.times[step], estimate).rotor_speeds.data());
+    ++step;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["recorded_worst_tracking_m"] = recording.worst_tracking_m;
+  state.SetLabel("flying: moving estimate from replayed readings");
+}
+BENCHMARK(BM_ControlStackStepFlying);
 
 void BM_FlyScenarioRealTimeFactor(benchmark::State& state) {
   const bondline::ScenarioParameters scenario = flyScenario();

@@ -33,18 +33,23 @@ void BM_BridgeMission(benchmark::State& state) {
     simulated += report.sim_time_s;
     wall += report.wall_time_s;
     completed = completed && report.outcome == "completed";
+    // A failed mission's real-time factor is not the mission's: no figures then.
+    if (report.outcome != "completed") {
+      state.SkipWithError(("mission " + report.outcome + ": " + report.reason).c_str());
+      break;
+    }
     for (const auto& vehicle : report.vehicles) {
       tick_p50_us = std::max(tick_p50_us, vehicle.agent_tick_wall_us.p50_us);
       tick_p99_us = std::max(tick_p99_us, vehicle.agent_tick_wall_us.p99_us);
       tick_max_us = std::max(tick_max_us, vehicle.agent_tick_wall_us.max_us);
     }
   }
+  if (!completed) return;
   state.counters["agent_tick_p50_us"] = tick_p50_us;
   state.counters["agent_tick_p99_us"] = tick_p99_us;
   state.counters["agent_tick_max_us"] = tick_max_us;
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["simulated_s"] = simulated / static_cast<double>(state.iterations());
-  state.counters["completed"] = completed ? 1.0 : 0.0;
 }
 BENCHMARK(BM_BridgeMission)->Unit(benchmark::kSecond)->Iterations(1);
 

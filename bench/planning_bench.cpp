@@ -5,6 +5,8 @@
 // sampling the result at 100 Hz.
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <Eigen/Core>
 
 #include "bondline/agents/planning/cubic_spline_path.hpp"
@@ -61,12 +63,21 @@ BENCHMARK(BM_Parametrise)
     ->Args({13, 1000})
     ->Unit(benchmark::kMicrosecond);
 
-// args: DoFs, gridpoints. Sampling at Ts = 0.01 s only, the parametrisation given.
-void BM_Sample(benchmark::State& state) {
+// args: DoFs, gridpoints. Sampling at Ts = 0.01 s only, the parametrisation
+// given. The result is 0.7-1.1 MB (three samples x DoFs matrices): warm, the
+// allocator hands back the pages the last iteration freed (main() pins its
+// thresholds so that holds in any order); cold, every page is a fresh one
+// from the kernel (BM_SampleColdPages).
+void sampleCase(benchmark::State& state, bool cold_pages) {
   const Problem problem = randomProblem(static_cast<int>(state.range(0)));
   const auto solution = solveToppra(problem.path, problem.limits, {static_cast<int>(state.range(1))});
   std::size_t samples = 0;
   for (auto _ : state) {
+    if (cold_pages) {
+      state.PauseTiming();
+      ::malloc_trim(0);  // the freed result's pages go back to the kernel
+      state.ResumeTiming();
+    }
     const auto trajectory = sampleTrajectory(problem.path, solution.value());
     benchmark::DoNotOptimize(trajectory.value().position.data());
     samples = trajectory.value().time.size();
@@ -75,8 +86,33 @@ void BM_Sample(benchmark::State& state) {
   state.counters["samples_per_s"] =
       benchmark::Counter(static_cast<double>(samples * state.iterations()), benchmark::Counter::kIsRate);
 }
+void BM_Sample(benchmark::State& state) {
+  sampleCase(state, false);
+  state.SetLabel("warm heap");
+}
+void BM_SampleColdPages(benchmark::State& state) {
+  sampleCase(state, true);
+  state.SetLabel("cold: fresh pages each call");
+}
 BENCHMARK(BM_Sample)->Args({6, 100})->Args({13, 100})->Args({13, 1000})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SampleColdPages)->Args({6, 100})->Args({13, 100})->Args({13, 1000})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// glibc's malloc moves its mmap and trim thresholds up as large blocks are
+// freed, so whether a result's 0.2-0.4 MB matrices come from pages already
+// mapped or from fresh, kernel-zeroed ones depended on the cases run before
+// it: BM_Sample/6/100
+// measured 223 us in suite order and 950-1266 us alone (issue 18; one run of
+// it alone took 116 926 minor page faults, 359 with the thresholds pinned).
+// Pinned here, every case sees the same heap in any order;
+// BM_SampleColdPages measures the cold cost.
+int main(int argc, char** argv) {
+  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
