@@ -82,7 +82,7 @@ TEST(WindFieldTest, GivenGustsOverASeededLongRunThenMeanSigmaAndCorrelationTimeA
   }
 }
 
-TEST(WindFieldTest, GivenTheStepSizeHalvedThenTheGustSigmaStaysTheConfiguredOne) {
+TEST(WindFieldTest, GivenAFiftyTimesLongerStepThenTheGustSigmaStaysTheConfiguredOne) {
   // The drive is scaled with the step (sigma sqrt(1 - exp(-2 dt / tau))), so
   // the gusts' spread does not depend on the physics rate.
   WindParameters parameters;
