@@ -41,7 +41,7 @@ bondline_test(core_tests
 bondline_test(sim_tests
   SOURCES sim/motor_model_test.cpp sim/contact_model_test.cpp sim/world_test.cpp sim/battery_model_test.cpp
           sim/scene_raycaster_test.cpp sim/paint_map_test.cpp sim/spray_nozzle_test.cpp sim/rgbd_renderer_test.cpp
-          sim/sensing_world_test.cpp sim/bond_monitor_test.cpp
+          sim/sensing_world_test.cpp sim/bond_monitor_test.cpp sim/wind_field_test.cpp sim/vehicle_sensors_test.cpp
   LIBRARIES bondline_sim bondline_scenario)
 # agents/control, agents/contact, agents/flight: one loop at a time, no world.
 bondline_test(agents_tests
@@ -49,7 +49,8 @@ bondline_test(agents_tests
           agents/control/position_controller_test.cpp agents/control/control_allocator_test.cpp
           agents/control/joint_servo_controller_test.cpp agents/control/beta_split_test.cpp
           agents/control/force_measurement_chain_test.cpp agents/control/impedance_filter_test.cpp
-          agents/control/stiffness_adaptation_test.cpp
+          agents/control/stiffness_adaptation_test.cpp agents/control/thrust_attitude_mapping_test.cpp
+          agents/control/control_status_test.cpp
           agents/contact/contact_controller_test.cpp agents/contact/surface_stiffness_estimator_test.cpp
           agents/contact/reachable_force_test.cpp
           agents/flight/straight_segment_test.cpp
@@ -90,7 +91,7 @@ add_executable(bus_peer bus/bus_peer.cpp)
 target_link_libraries(bus_peer PRIVATE bondline_bus bondline_core bondline_warnings)
 bondline_test(bus_tests
   SOURCES bus/bus_configuration_test.cpp bus/bus_round_trip_test.cpp bus/vehicle_health_monitor_test.cpp
-          bus/bus_two_process_test.cpp
+          bus/bus_two_process_test.cpp bus/bus_vehicle_link_test.cpp
   LIBRARIES bondline_bus)
 target_compile_definitions(bus_tests PRIVATE BONDLINE_BUS_PEER="$<TARGET_FILE:bus_peer>")
 add_dependencies(bus_tests bus_peer)
@@ -105,7 +106,7 @@ bondline_test(behaviors_tests
 # real orchestrator and journal, without HTTP) and the SQLite journal.
 bondline_test(orchestrator_tests
   SOURCES support/scripted_vehicle_link.cpp support/desk_rig.cpp orchestrator/mission_desk_test.cpp orchestrator/journal_test.cpp
-          orchestrator/journal_group_commit_test.cpp
+          orchestrator/journal_group_commit_test.cpp orchestrator/fleet_registry_test.cpp
   LIBRARIES bondline_mission_desk bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # api/ (issue 7): HTTP API on real loopback sockets against the in-memory fake,
 # and the service over a real orchestrator and journal.
@@ -127,7 +128,10 @@ bondline_test(runner_tests
   SOURCES apps/runner/scenario_run_test.cpp apps/runner/contact_scenario_test.cpp apps/runner/mission_run_test.cpp
           apps/runner/moving_mean_statistics_test.cpp apps/runner/run_index_test.cpp
           apps/runner/spray_detect_scenario_test.cpp apps/runner/envelope_study_test.cpp
-  LIBRARIES bondline_runner bondline_image_io nlohmann_json::nlohmann_json)
+          apps/runner/telemetry_writer_test.cpp apps/runner/plot_writer_test.cpp support/mock_vehicle_hardware.cpp
+  LIBRARIES bondline_runner bondline_image_io bondline_agents bondline_sim nlohmann_json::nlohmann_json)
+# The telemetry and plot writers are the runner's own (apps/runner/src), tested directly.
+target_include_directories(runner_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/runner/src)
 # The shipped scenarios whole (issue 18): both missions with their 300 s
 # cures, the contact scenarios' 120 s holds over ten seeds. About 60 s of CPU
 # in all on one core (docs/BENCHMARKS.md, "Tests at the goals"); label
