@@ -66,6 +66,8 @@ struct MissionContext {
   // cure.remaining_s arrived, and when the current loss of contact began.
   double cure_status_at_s = 0.0;
   std::optional<double> contact_lost_at_s;
+  // The manipulator state the resin window was last accounted at.
+  std::optional<double> resin_window_sample_at_s;
 
   MissionOutcome outcome = MissionOutcome::in_progress;
   std::string reason;

@@ -179,7 +179,8 @@ json toJson(const CureProgress& cure) {
           {"end_s", optionalToJson(cure.end_s)},
           {"deadline_s", optionalToJson(cure.deadline_s)},
           {"contact_lost_count", cure.contact_lost_count},
-          {"out_of_contact_s", cure.out_of_contact_s}};
+          {"out_of_contact_s", cure.out_of_contact_s},
+          {"outside_resin_window_s", cure.outside_resin_window_s}};
 }
 
 json toJson(const MissionResults& results) {
@@ -261,6 +262,8 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
     cure_fields.optionalNumber("deadline_s", parsed.cure.deadline_s);
     cure_fields.integer("contact_lost_count", parsed.cure.contact_lost_count);
     cure_fields.number("out_of_contact_s", parsed.cure.out_of_contact_s);
+    // Snapshots journaled before the resin window was accounted lack it.
+    cure_fields.number("outside_resin_window_s", parsed.cure.outside_resin_window_s, false);
     cure_fields.rejectUnknown();
   }
   if (const json* results = fields.object("results")) {

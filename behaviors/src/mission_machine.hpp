@@ -27,6 +27,7 @@ inline constexpr const char* kResumeEvent = "resume";
 inline constexpr const char* kAbortEvent = "abort";
 inline constexpr const char* kPreflightCheckEvent = "preflight_check";
 inline constexpr const char* kBlobLockedEvent = "blob_locked";
+inline constexpr const char* kResinSpoiledEvent = "resin_spoiled";
 // Timer names (each fires an event of the same name).
 inline constexpr const char* kPreflightTimeout = "preflight_timeout";
 inline constexpr const char* kStepDeadline = "step_deadline";
@@ -103,6 +104,11 @@ class MissionMachine {
   bool usableDetection(const Event& event) const;
   void addLockSample(const DetectionMessage& detection);
   void markContactStart();
+  // MissionPolicy::resin: adds the time since the previous manipulator state
+  // when the pressing force read is outside the window (from the first touch
+  // to the detach); true once the interruptions exceed the resin's allowance.
+  bool accountResinWindow(const VehicleStateMessage& state);
+  std::string resinSpoiledReason() const;
   void markCureComplete();
   void restartCureDeadline();
   void startRecoverDeadline();

@@ -49,6 +49,9 @@ void MissionMachine::startReturn(VehicleContext& vehicle, bool detach_first) {
       SkillGoal detach = goalFor(vehicle, SkillKind::detach);
       detach.target = blobPosition();
       detach.normal = blobNormal();
+      // A mission that did not complete has no bond to leave the sensor on
+      // (a spoiled cure, a lost press, an abort): it comes home on the rod.
+      detach.keep_payload = true;
       send(vehicle, detach);
     }
     vehicle.duty = DutyStage::detaching;
@@ -138,7 +141,10 @@ void MissionMachine::onVehicleState(const VehicleStateMessage& state) {
     vehicle->home_hover =
         state.armed ? state.pose.position : Vector3(state.pose.position + Vector3::UnitZ() * policy_.return_altitude_m);
   }
-  if (!finished()) engine_.dispatch(Event(kVehicleStateEvent, state));
+  if (finished()) return;
+  const bool spoiled = vehicle == &context_.manipulator && accountResinWindow(state);
+  engine_.dispatch(Event(kVehicleStateEvent, state));
+  if (spoiled && !finished()) engine_.dispatch(Event(kResinSpoiledEvent));
 }
 
 void MissionMachine::onDetection(const DetectionMessage& detection) {

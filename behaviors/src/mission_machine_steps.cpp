@@ -313,6 +313,38 @@ void MissionMachine::markContactStart() {
   engine_.cancelTimer(kWorklifeExpired);
 }
 
+bool MissionMachine::accountResinWindow(const VehicleStateMessage& state) {
+  const MissionPolicy::ResinWindow& resin = policy_.resin;
+  const bool touched = context_.results.contact_start_s.has_value();
+  const bool pressing_step = engine_.isActive(contact_) || engine_.isActive(cure_);
+  if (!touched || !pressing_step || !std::isfinite(resin.max_interruption_s)) {
+    context_.resin_window_sample_at_s.reset();
+    return false;
+  }
+  const double now = engine_.now();
+  if (context_.resin_window_sample_at_s) {
+    // A state stands for the time since the one before, up to a few state
+    // periods: a longer silence is no measurement (the link's, not the press').
+    const double since = std::min(now - *context_.resin_window_sample_at_s, 4.0 * policy_.state_freshness_s);
+    const double pressing_n = std::abs(state.filtered_force_world.dot(normal_));
+    if (!state.in_contact || pressing_n < resin.force_min_n || pressing_n > resin.force_max_n) {
+      context_.cure.outside_resin_window_s += std::max(0.0, since);
+    }
+  }
+  context_.resin_window_sample_at_s = now;
+  return context_.cure.outside_resin_window_s > resin.max_interruption_s;
+}
+
+std::string MissionMachine::resinSpoiledReason() const {
+  const MissionPolicy::ResinWindow& resin = policy_.resin;
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "cure: the wrist sensor read the pressing force outside the resin's %.1f-%.1f N (or the tool off the "
+                "surface) for %.1f s since the first touch, more than the %.1f s the resin allows: the bond is spoiled",
+                resin.force_min_n, resin.force_max_n, context_.cure.outside_resin_window_s, resin.max_interruption_s);
+  return text;
+}
+
 void MissionMachine::markCureComplete() {
   context_.cure.remaining_s = 0.0;
   if (!context_.cure.end_s) context_.cure.end_s = engine_.now();

@@ -264,6 +264,9 @@ void MissionMachine::addCureTransitions() {
                   [this](const Event&) { beginRecovery(); });
   m.addTransition(recover_, kSkillStatusEvent, TransitionTarget::to(hold_), succeeded,
                   [this](const Event&) { endRecovery(); });
+  for (const StateId step : {contact_, cure_}) {
+    failWith(step, kResinSpoiledEvent, {}, [this](const Event&) { return resinSpoiledReason(); });
+  }
   failWith(recover_, kRecoverDeadline, {}, [this](const Event&) {
     return "cure: out of contact for more than " + seconds(policy_.max_out_of_contact_s) + " in total";
   });

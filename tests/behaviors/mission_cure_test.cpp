@@ -10,6 +10,8 @@ namespace bondline::behaviors {
 namespace {
 
 using testing::MissionHarness;
+using testing::testPolicy;
+using testing::testSpec;
 using Strings = std::vector<std::string>;
 using States = std::vector<MissionStatePath>;
 
@@ -131,6 +133,48 @@ TEST(MissionCureTest, GivenAHoldFailingForAnotherReasonThenTheMissionFailsWithou
   ASSERT_TRUE(harness.runToEnd());
   EXPECT_EQ(harness.mission->reason(), "cure/hold: hold on manipulator failed: arm servo overheated");
   EXPECT_EQ(harness.mission->report().cure.contact_lost_count, 0);
+}
+
+// The resin's window (MissionPolicy::resin, from world.bond): 3-25 N, 5 s of
+// interruption allowed in all.
+MissionPolicy withResin() {
+  MissionPolicy policy = testPolicy();
+  policy.resin = {3.0, 25.0, 5.0};
+  return policy;
+}
+
+TEST(MissionCureTest, GivenAPressThatSagsOutOfTheResinsWindowThenTheCureIsSpoiledOnceItsAllowanceIsSpentAndTheSensorComesHome) {
+  MissionHarness harness(testSpec(), withResin());
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
+  const double sag_from = harness.now + 4.0;
+  // The wrist sensor reads 1.2 N (the resin needs 3 N) from then on, in contact.
+  harness.fleet.pressing_n = [sag_from](double now) { return now >= sag_from ? 1.2 : 5.0; };
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_NE(harness.mission->reason().find("outside the resin's 3.0-25.0 N"), std::string::npos) << harness.mission->reason();
+  const MissionReport report = harness.mission->report();
+  // Each state stands for the 0.1 s since the one before: the allowance is
+  // spent one step past 5 s of sag.
+  EXPECT_NEAR(report.cure.outside_resin_window_s, 5.1, 1e-6);
+  const PhaseRecord& last = report.phases.back();
+  EXPECT_NEAR(last.end_s.value_or(harness.now), sag_from + 5.1, 0.15);
+  // No bond to leave it on: the detach keeps the sensor.
+  const std::vector<SkillGoal> detaches = goalsOfKind(harness, SkillKind::detach);
+  ASSERT_EQ(detaches.size(), 1U);
+  EXPECT_TRUE(detaches[0].keep_payload);
+}
+
+TEST(MissionCureTest, GivenAPressInsideTheResinsWindowAndOneShortSagThenTheCureCompletesCountingTheSag) {
+  MissionHarness harness(testSpec(), withResin());
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
+  const double sag_from = harness.now + 4.0;
+  harness.fleet.pressing_n = [sag_from](double now) { return now >= sag_from && now < sag_from + 2.0 ? 30.0 : 5.0; };
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::completed) << harness.mission->reason();
+  EXPECT_NEAR(harness.mission->report().cure.outside_resin_window_s, 2.0, 0.11) << "the 2 s above 25 N";
+  const std::vector<SkillGoal> detaches = goalsOfKind(harness, SkillKind::detach);
+  ASSERT_EQ(detaches.size(), 1U);
+  EXPECT_FALSE(detaches[0].keep_payload) << "a completed cure releases the sensor";
 }
 
 TEST(MissionCureTest, GivenContactBeginsWhilePausedThenItCountsForTheWorklife) {

@@ -161,6 +161,10 @@ void ScriptedFleet::step(SensorMountMission& mission, RecordingDispatcher& dispa
       state.remaining_flight_time_s = vehicle->remaining_flight_time_s;
       state.state_of_charge = 0.9;
       state.in_contact = vehicle->in_contact;
+      if (vehicle == &manipulator && vehicle->in_contact) {
+        const double pressing = pressing_n ? pressing_n(now) : (vehicle->goal ? vehicle->goal->force_n : 0.0);
+        state.filtered_force_world = pressing * blob_normal.normalized();
+      }
       state.armed = vehicle->armed;
       state.active_skill = vehicle->goal ? vehicle->goal->kind : SkillKind::none;
       state.active_goal_id = vehicle->goal ? vehicle->goal->goal_id : 0;

@@ -81,6 +81,10 @@ class ScriptedFleet {
   // Mission-time windows [from, to) in which the sensor is off the surface.
   std::vector<std::pair<double, double>> contact_gaps;
   bool hold_fails_on_contact_loss = true;
+  // The pressing force the manipulator's wrist sensor reads (state's
+  // filtered_force_world along the site normal) at a mission time while in
+  // contact; unset: the force of its contact or hold goal.
+  std::function<double(double now)> pressing_n;
   double contact_loss_report_delay_s = 0.3;
   bool send_states = true;
   FakeVehicle sprayer;

@@ -239,7 +239,8 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["sensor"] = mission.sensor.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(mission.sensor);
   entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                    {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
-                   {"contact_lost_count", mission.cure.contact_lost_count}, {"cure_s", mission.cure.cure_s},
+                   {"contact_lost_count", mission.cure.contact_lost_count},
+                   {"outside_resin_window_s", mission.cure.outside_resin_window_s}, {"cure_s", mission.cure.cure_s},
                    {"force_reference_n", mission.cure.force_reference_n},
                    {"force_error_n", mission.cure.force_error_n},
                    {"force_error_pct", mission.cure.force_error_pct}};

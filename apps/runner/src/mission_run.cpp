@@ -160,6 +160,7 @@ std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<s
             PhaseSpan{behaviors::missionPhaseName(phase.phase), phase.start_s, phase.end_s.value_or(end_s)});
       }
       entry.cure.contact_lost_count = mission->cure.contact_lost_count;
+      entry.cure.outside_resin_window_s = mission->cure.outside_resin_window_s;
       entry.blob_estimate_m = mission->results.blob_position;
       entry.blob_normal = mission->results.blob_normal;
     } else {

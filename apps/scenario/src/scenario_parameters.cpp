@@ -211,6 +211,9 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
     scenario.sites = readSites(root, scenario.world.bridge);
     scenario.mission_policy = readMissionPolicy(root.section("mission_policy", false,
                                                              "what the orchestrator plans and supervises missions with"));
+    // The missions judge their cure against the world's resin, as its bond does.
+    scenario.mission_policy.resin = {scenario.world.bond.force_min_n, scenario.world.bond.force_max_n,
+                                     scenario.world.bond.max_interruption_s};
   }
   if (!errors.empty()) throw ConfigError(errors);
   return scenario;

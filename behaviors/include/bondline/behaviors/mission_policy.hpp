@@ -70,6 +70,22 @@ struct MissionPolicy {
   // (docs/BENCHMARKS.md, "The envelope study").
   int contact_retries = 0;
   double max_out_of_contact_s = 30.0;  // in total over the cure
+
+  // The resin's cure window, from the world's resin (world.bond) by whoever
+  // builds the orchestrator; not a mission_policy key. The hardener starts to
+  // cure at the first touch of the resin: from then until the detach, the
+  // time the manipulator's wrist sensor reads the pressing force outside
+  // [force_min_n, force_max_n] (a touch that bounced, a press that sagged or
+  // overshot, a tool off the surface) adds up, and past
+  // max_interruption_s the cure is spoiled: the mission fails, the sensor
+  // kept, instead of releasing it onto a bond that cannot hold. Infinite: no
+  // resin given, no check.
+  struct ResinWindow {
+    double force_min_n = 0.0;
+    double force_max_n = std::numeric_limits<double>::infinity();
+    double max_interruption_s = std::numeric_limits<double>::infinity();
+  };
+  ResinWindow resin;
 };
 
 std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy);

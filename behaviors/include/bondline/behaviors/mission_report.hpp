@@ -47,6 +47,9 @@ struct CureProgress {
   std::optional<double> deadline_s;
   int contact_lost_count = 0;
   double out_of_contact_s = 0.0;  // in total over the cure
+  // Since the first touch: the wrist sensor's pressing force outside the
+  // resin's window (MissionPolicy::resin), in manipulator states.
+  double outside_resin_window_s = 0.0;
 };
 
 struct MissionResults {

@@ -109,6 +109,9 @@ struct CureReport {
   double force_min_n = 0.0;
   double force_max_n = 0.0;
   int contact_lost_count = 0;
+  // The mission's own account (from the wrist sensor, since the first touch)
+  // of the time the press was outside the resin's window (world.bond).
+  double outside_resin_window_s = 0.0;
   double cure_s = 0.0;  // simulation time spent in cure/hold
   double force_reference_n = 0.0;  // what the mission asked for
   // Mean minus reference, with its sign (negative: pressed too lightly); zero

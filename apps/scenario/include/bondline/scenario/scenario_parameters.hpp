@@ -89,6 +89,7 @@ struct ScenarioParameters {
   std::vector<SiteSetup> sites;        // named places a mission request may give instead of coordinates
   // What the orchestrator plans and supervises every mission with (timeouts,
   // lock, standoffs, margins): `bondline run` and `bondline serve` use it.
+  // Its `resin` is the world's (world.bond's force window and interruption).
   behaviors::MissionPolicy mission_policy;
 };
 
