@@ -7,28 +7,18 @@
 
 #include "bondline/sim/world.hpp"
 #include "sensing_test_support.hpp"
+#include "sim_test_vehicles.hpp"
 
 namespace bondline::sim {
 namespace {
 
 VehicleParameters manipulatorWithCamera() {
-  VehicleParameters vehicle;
-  vehicle.id = "manipulator";
-  vehicle.type = VehicleType::manipulator;
-  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
-  vehicle.arm = ArmParameters{};
+  VehicleParameters vehicle = testing::plainManipulator();
   vehicle.camera = CameraParameters{};
   return vehicle;
 }
 
-VehicleParameters sprayerVehicle() {
-  VehicleParameters vehicle;
-  vehicle.id = "sprayer";
-  vehicle.type = VehicleType::sprayer;
-  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
-  vehicle.sprayer = SprayerPayloadParameters{};
-  return vehicle;
-}
+VehicleParameters sprayerVehicle() { return testing::plainSprayer(); }
 
 // Steps the world with the vehicle idle on the ground, collecting its images.
 struct Collected {

@@ -9,18 +9,12 @@
 
 #include "bondline/scenario/scenario_parameters.hpp"
 #include "bondline/sim/world.hpp"
+#include "sim_test_vehicles.hpp"
 
 namespace bondline::sim {
 namespace {
 
-VehicleParameters manipulatorParameters() {
-  VehicleParameters vehicle;
-  vehicle.id = "manipulator";
-  vehicle.type = VehicleType::manipulator;
-  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
-  vehicle.arm = ArmParameters{};
-  return vehicle;
-}
+VehicleParameters manipulatorParameters() { return testing::plainManipulator(); }
 
 WorldParameters emptyWorld() {
   WorldParameters world;

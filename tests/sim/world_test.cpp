@@ -4,16 +4,13 @@
 
 #include "bondline/core/arm_kinematics.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
+#include "sim_test_vehicles.hpp"
 
 namespace bondline::sim {
 namespace {
 
 VehicleParameters manipulatorParameters() {
-  VehicleParameters vehicle;
-  vehicle.id = "manipulator";
-  vehicle.type = VehicleType::manipulator;
-  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
-  vehicle.arm = ArmParameters{};
+  VehicleParameters vehicle = testing::plainManipulator();
   vehicle.sensors.force_noise = 0.0;
   vehicle.sensors.torque_noise = 0.0;
   return vehicle;

@@ -1,0 +1,27 @@
+#pragma once
+// The plain vehicles the sim tests fly: the reference airframe (plus, 4
+// rotors, 0.314 m arms) as a manipulator with the default arm or as a
+// sprayer; a test adds what it needs (a camera, no F/T noise).
+#include "bondline/core/vehicle_parameters.hpp"
+
+namespace bondline::sim::testing {
+
+inline VehicleParameters plainManipulator() {
+  VehicleParameters vehicle;
+  vehicle.id = "manipulator";
+  vehicle.type = VehicleType::manipulator;
+  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
+  vehicle.arm = ArmParameters{};
+  return vehicle;
+}
+
+inline VehicleParameters plainSprayer() {
+  VehicleParameters vehicle;
+  vehicle.id = "sprayer";
+  vehicle.type = VehicleType::sprayer;
+  vehicle.airframe.rotors = makeRotorLayout("plus", 4, 0.314);
+  vehicle.sprayer = SprayerPayloadParameters{};
+  return vehicle;
+}
+
+}  // namespace bondline::sim::testing
