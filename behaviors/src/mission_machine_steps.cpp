@@ -316,15 +316,18 @@ void MissionMachine::markContactStart() {
 bool MissionMachine::accountResinWindow(const VehicleStateMessage& state) {
   const MissionPolicy::ResinWindow& resin = policy_.resin;
   const bool touched = context_.results.contact_start_s.has_value();
-  const bool pressing_step = engine_.isActive(contact_) || engine_.isActive(cure_);
+  // Paused in contact or the cure, the agent keeps pressing: the resin keeps curing.
+  const std::optional<StateId> last_step = engine_.historyRecord(active_);
+  const bool pressing_step = engine_.isActive(contact_) || engine_.isActive(cure_) ||
+                             (engine_.isActive(paused_) && last_step && holdsOnPause(*last_step));
   if (!touched || !pressing_step || !std::isfinite(resin.max_interruption_s)) {
     context_.resin_window_sample_at_s.reset();
     return false;
   }
   const double now = engine_.now();
   if (context_.resin_window_sample_at_s) {
-    // A state stands for the time since the one before, up to a few state
-    // periods: a longer silence is no measurement (the link's, not the press').
+    // A state stands for the time since the one before, up to four times the
+    // freshness a state must have: a longer silence measures the link, not the press.
     const double since = std::min(now - *context_.resin_window_sample_at_s, 4.0 * policy_.state_freshness_s);
     const double pressing_n = std::abs(state.filtered_force_world.dot(normal_));
     if (!state.in_contact || pressing_n < resin.force_min_n || pressing_n > resin.force_max_n) {

@@ -164,6 +164,23 @@ TEST(MissionCureTest, GivenAPressThatSagsOutOfTheResinsWindowThenTheCureIsSpoile
   EXPECT_TRUE(detaches[0].keep_payload);
 }
 
+TEST(MissionCureTest, GivenAPauseDuringASagThenThePausedPressStillCountsAndTheResumeEndsTheSpoiledCure) {
+  MissionHarness harness(testSpec(), withResin());
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
+  const double sag_from = harness.now + 1.0;
+  harness.fleet.pressing_n = [sag_from](double now) { return now >= sag_from ? 1.2 : 5.0; };
+  harness.runUntil([&] { return harness.now >= sag_from + 2.0; });
+  ASSERT_TRUE(harness.mission->command(MissionCommand::pause()).ok());
+  // Paused, the agent keeps pressing (and sagging): the resin's clock runs on.
+  harness.runUntil([&] { return harness.now >= sag_from + 8.0; });
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::in_progress) << "a paused mission waits for its operator";
+  EXPECT_GT(harness.mission->report().cure.outside_resin_window_s, 7.5);
+  ASSERT_TRUE(harness.mission->command(MissionCommand::resume()).ok());
+  ASSERT_TRUE(harness.runToEnd());
+  EXPECT_EQ(harness.mission->outcome(), MissionOutcome::failed);
+  EXPECT_NE(harness.mission->reason().find("the bond is spoiled"), std::string::npos) << harness.mission->reason();
+}
+
 TEST(MissionCureTest, GivenAPressInsideTheResinsWindowAndOneShortSagThenTheCureCompletesCountingTheSag) {
   MissionHarness harness(testSpec(), withResin());
   ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
