@@ -1,5 +1,6 @@
-# The HTTP mission API (issue 7). Boost.Beast is included by http_server.cpp
-# and http_client.cpp only; everything else sees the small headers in include/.
+# The HTTP mission API (issue 7). Boost.Beast is included by http_server.cpp,
+# http_client.cpp and request_reader.cpp (the parser alone, no Asio I/O) only;
+# everything else sees the small headers in include/.
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 add_library(bondline_api
@@ -7,6 +8,7 @@ add_library(bondline_api
   src/mission_view.cpp
   src/router.cpp
   src/request_framing.cpp
+  src/request_reader.cpp
   src/connection_ledger.cpp
   src/server_sent_event_parser.cpp
   src/orchestrator_mission_service.cpp

@@ -115,7 +115,7 @@ bondline_test(api_tests
           support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
           api/api_dashboard_test.cpp
           api/orchestrator_mission_service_test.cpp api/metrics_registry_test.cpp support/metrics_parser.cpp
-          api/api_framing_test.cpp api/api_validation_test.cpp api/api_sharing_test.cpp
+          api/api_framing_test.cpp api/api_validation_test.cpp api/api_sharing_test.cpp api/api_refusals_test.cpp
   LIBRARIES bondline_api bondline_scenario bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 target_compile_definitions(api_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
 # apps/scenario
@@ -164,7 +164,8 @@ target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
   apps/service/serve_external_agents_test.cpp apps/service/serve_kill_burst_test.cpp apps/service/serve_idle_test.cpp)
 # GET /metrics of a real serve, read by the reference Prometheus parser (issue 17).
-target_sources(service_tests PRIVATE apps/service/serve_metrics_test.cpp support/metrics_parser.cpp)
+target_sources(service_tests PRIVATE apps/service/serve_metrics_test.cpp support/metrics_parser.cpp
+  support/api_test_support.cpp)
 target_compile_definitions(service_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
 # apps/bondline: the bondline executable as a user runs it (run, config, arm,
 # plan, detect, mission, serve), against files, a fake API server, a real port.

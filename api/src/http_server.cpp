@@ -1,6 +1,6 @@
-// The only translation unit of the server that includes Boost.Beast (it costs
-// about 30 s and 1 GiB to compile): sockets, parsing within limits, timeouts,
-// and the event streams. What to answer is the Router's business.
+// The server's sockets (Boost.Beast and Asio; it costs about 30 s and 1 GiB to
+// compile): parsing within limits, timeouts, and the event streams. The header
+// -> request steps are request_reader.cpp's; what to answer is the Router's.
 #include "bondline/api/http_server.hpp"
 
 #include <boost/asio.hpp>
@@ -19,6 +19,7 @@
 #include "bondline/core/logging.hpp"
 #include "connection_ledger.hpp"
 #include "embedded_documents.hpp"
+#include "request_header.hpp"
 
 namespace bondline::api {
 namespace {
@@ -60,12 +61,6 @@ FramingPolicy framingPolicy(const ServerOptions& options) {
   return {options.allowed_hosts.empty() ? defaultAllowedHosts(options.address) : options.allowed_hosts};
 }
 
-std::vector<std::string> fieldValues(const http::fields& fields, http::field name) {
-  std::vector<std::string> values;
-  for (auto [at, end] = fields.equal_range(name); at != end; ++at) values.emplace_back(at->value());
-  return values;
-}
-
 HttpResponse withRetryAfter(HttpResponse response) {
   response.headers.emplace_back("Retry-After", "1");
   return response;
@@ -85,6 +80,9 @@ struct HttpServer::Implementation {
         retry_timer(context) {}
 
   void accept();
+  void countRefusal(const std::string& reason, int status) const {
+    if (options.on_refusal) options.on_refusal(RefusalRecord{reason, status});
+  }
 
   MissionService& service;
   ServerOptions options;
@@ -148,38 +146,20 @@ class Session : public std::enable_shared_from_this<Session> {
                             });
   }
 
-  HttpResponse headerTooLarge() const {
-    return errorResponse(431, "request_header_fields_too_large",
-                         "the request headers exceed " + std::to_string(options().max_header_bytes) + " bytes");
-  }
+  ReadLimits limits() const { return {options().max_header_bytes, options().max_body_bytes}; }
 
   void onHeader(beast::error_code error, std::size_t header_bytes) {
     head_ = !error && parser_->get().method() == http::verb::head;
     if (error) return onReadError(error);
-    // The limit on the whole header by the bytes it took, whatever the
-    // parser's own limit did with the way they arrived (issue 15 saw 12 KiB
-    // pass in one write; Boost 1.74 here refuses every pattern in the tests).
-    if (header_bytes > options().max_header_bytes) return answerAndClose(headerTooLarge());
-    const auto& header = parser_->get();
-    RequestFraming framing{header.version(), std::string(header.target()), fieldValues(header, http::field::host),
-                           fieldValues(header, http::field::content_type),
-                           fieldValues(header, http::field::transfer_encoding)};
-    if (auto refused = checkFraming(framing, server_.framing)) return answerAndClose(*refused);
-    request_ = HttpRequest{};
-    request_.method = std::string(header.method_string());
-    request_.target = std::move(framing.target);
-    request_.content_type = framing.content_types.empty() ? std::string() : framing.content_types.front();
-    request_.authorization = std::string(header[http::field::authorization]);
-    request_.if_none_match = std::string(header[http::field::if_none_match]);
-    if (const auto found = header.find("Last-Event-ID"); found != header.end()) {
-      request_.last_event_id = std::string(found->value());
-    }
-    if (auto refused = refuseReserved()) return answerAndClose(*refused);
+    HeaderReading reading = readRequestHeader(parser_->get(), header_bytes, limits(), server_.framing);
+    if (reading.refusal) return refuseAndClose(std::move(*reading.refusal));
+    request_ = std::move(reading.request);
+    if (auto refused = refuseReserved()) return refuseAndClose(std::move(*refused));
     if (parser_->is_done()) return handle();
     // A body is coming: a request that fails whatever it holds is answered now,
     // before it is read (and in place of "100 Continue").
     if (auto refused = server_.router.refuseBeforeBody(request_)) return answerAndClose(*refused);
-    if (beast::iequals(header[http::field::expect], "100-continue")) {
+    if (beast::iequals(parser_->get()[http::field::expect], "100-continue")) {
       stream_.expires_after(options().write_timeout);
       static const char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
       asio::async_write(stream_, asio::buffer(kContinue, sizeof kContinue - 1),
@@ -193,15 +173,15 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   // A connection admitted over a cap serves health and the token holder only.
-  std::optional<HttpResponse> refuseReserved() const {
+  std::optional<EarlyRefusal> refuseReserved() const {
     if (admission_ != Admission::reserved) return std::nullopt;
     const std::string_view path = std::string_view(request_.target).substr(0, request_.target.find('?'));
     const bool health = path == "/v1/health" && (request_.method == "GET" || request_.method == "HEAD");
     if (health || server_.router.authorized(request_)) return std::nullopt;
-    return withRetryAfter(errorResponse(
-        503, "unavailable",
-        "too many connections (from your address or in all): only GET /v1/health and the token holder are served "
-        "now; try again later"));
+    return EarlyRefusal{"reserved_only",
+                        withRetryAfter(errorResponse(503, "unavailable",
+                                                     "too many connections (from your address or in all): only GET "
+                                                     "/v1/health and the token holder are served now; try again later"))};
   }
 
   void readBody() {
@@ -214,15 +194,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void onReadError(beast::error_code error) {
-    if (error == http::error::header_limit) return answerAndClose(headerTooLarge());
-    if (error == http::error::body_limit) {
-      return answerAndClose(errorResponse(413, "payload_too_large",
-                                          "the body exceeds " + std::to_string(options().max_body_bytes) + " bytes"));
-    }
-    if (error.category() == beast::error_code(http::error::end_of_stream).category() && error != http::error::end_of_stream &&
-        error != http::error::partial_message) {
-      return answerAndClose(errorResponse(400, "bad_request", "malformed HTTP request: " + error.message()));
-    }
+    if (auto refusal = refusalOfReadError(error, limits())) return refuseAndClose(std::move(*refusal));
     close();  // the peer went away, timed out, or the socket failed: nobody to answer
   }
 
@@ -278,6 +250,12 @@ class Session : public std::enable_shared_from_this<Session> {
     });
   }
 
+  // A refusal of the server's own, before any route: counted, answered, closed.
+  void refuseAndClose(EarlyRefusal refusal) {
+    server_.countRefusal(refusal.reason, refusal.response.status);
+    answerAndClose(refusal.response);
+  }
+
   // After a refused request the client may still be sending: answer, stop
   // sending, and read what comes (briefly) so the answer is not lost to a reset.
   void answerAndClose(const HttpResponse& response) {
@@ -301,6 +279,7 @@ class Session : public std::enable_shared_from_this<Session> {
   // --- Server-Sent Events ---
   void startStream(const EventStreamRequest& request) {
     if (!server_.ledger.openStream(client_)) {
+      server_.countRefusal("stream_limit", 429);
       return write(withRetryAfter(errorResponse(
                        429, "too_many_streams",
                        "too many event streams (at most " + std::to_string(options().max_streams_per_client) +
@@ -408,6 +387,7 @@ void HttpServer::Implementation::accept() {
     const std::string client = peer_error ? std::string("?") : peer.address().to_string();
     const Admission admission = ledger.admit(client);
     if (admission == Admission::refused) {
+      countRefusal("connection_limit", 503);
       beast::error_code ignored;
       socket.non_blocking(true, ignored);
       socket.write_some(asio::buffer(busy_response), ignored);

@@ -29,8 +29,8 @@ std::string lowercase(std::string_view text) {
   return lower;
 }
 
-HttpResponse badRequest(const std::string& field, const std::string& reason) {
-  return errorResponse(400, "bad_request", field + ": " + reason, {{field, reason}});
+FramingRefusal badRequest(std::string kind, const std::string& field, const std::string& reason) {
+  return {std::move(kind), errorResponse(400, "bad_request", field + ": " + reason, {{field, reason}})};
 }
 
 // uri-host [":" port] (RFC 9110 section 7.2): the host name, lower case and
@@ -71,28 +71,31 @@ std::optional<std::string> hostName(std::string_view authority) {
 }
 
 // "http://authority/path?query" -> the authority, and the target in origin form.
-std::optional<HttpResponse> toOriginForm(RequestFraming& framing, std::optional<std::string>& authority) {
+std::optional<FramingRefusal> toOriginForm(RequestFraming& framing, std::optional<std::string>& authority) {
   std::string& target = framing.target;
   if (target.empty() || target.front() == '/') return std::nullopt;
-  if (target == "*") return badRequest("target", "'*' is for OPTIONS, which this server does not offer");
+  if (target == "*") return badRequest("target_invalid",
+                                       "target", "'*' is for OPTIONS, which this server does not offer");
   const std::size_t scheme_end = target.find("://");
   if (scheme_end == std::string::npos || lowercase(target.substr(0, scheme_end)) != "http") {
-    return badRequest("target", "must be a path ('/v1/...') or an absolute http:// URI");
+    return badRequest("target_invalid", "target", "must be a path ('/v1/...') or an absolute http:// URI");
   }
   const std::size_t authority_start = scheme_end + 3;
   const std::size_t path_start = target.find_first_of("/?#", authority_start);
   authority = target.substr(authority_start, path_start - authority_start);
-  if (authority->find('@') != std::string::npos) return badRequest("target", "must not carry user information");
+  if (authority->find('@') != std::string::npos) return badRequest("target_invalid",
+                                                                   "target", "must not carry user information");
   std::string rest = path_start == std::string::npos ? std::string() : target.substr(path_start);
-  if (!rest.empty() && rest.front() == '#') return badRequest("target", "must not carry a fragment");
+  if (!rest.empty() && rest.front() == '#') return badRequest("target_invalid", "target", "must not carry a fragment");
   if (rest.empty() || rest.front() == '?') rest.insert(0, "/");
   target = std::move(rest);
   return std::nullopt;
 }
 
-std::optional<HttpResponse> checkTransferCoding(const RequestFraming& framing) {
+std::optional<FramingRefusal> checkTransferCoding(const RequestFraming& framing) {
   if (framing.transfer_encodings.empty()) return std::nullopt;
-  if (framing.version < 11) return badRequest("Transfer-Encoding", "is not allowed in an HTTP/1.0 request");
+  if (framing.version < 11) return badRequest("transfer_coding_invalid",
+                                              "Transfer-Encoding", "is not allowed in an HTTP/1.0 request");
   std::vector<std::string> codings;
   for (const std::string& field : framing.transfer_encodings) {
     std::string_view rest = field;
@@ -110,10 +113,11 @@ std::optional<HttpResponse> checkTransferCoding(const RequestFraming& framing) {
                                            "transfer coding '" + coding + "' is not supported (only chunked)",
                                            {{"Transfer-Encoding", "coding '" + coding + "' is not supported"}});
       refused.headers.emplace_back("Connection", "close");
-      return refused;
+      return FramingRefusal{"transfer_coding_unsupported", std::move(refused)};
     }
   }
-  if (codings.size() != 1) return badRequest("Transfer-Encoding", "chunked must be given exactly once");
+  if (codings.size() != 1) return badRequest("transfer_coding_invalid",
+                                             "Transfer-Encoding", "chunked must be given exactly once");
   return std::nullopt;
 }
 
@@ -125,28 +129,34 @@ bool hostAllowed(const std::string& host, const FramingPolicy& policy) {
 
 }  // namespace
 
-std::optional<HttpResponse> checkFraming(RequestFraming& framing, const FramingPolicy& policy) {
-  if (framing.hosts.size() > 1) return badRequest("Host", "given " + std::to_string(framing.hosts.size()) + " times");
-  if (framing.hosts.empty() && framing.version >= 11) return badRequest("Host", "is required in an HTTP/1.1 request");
+std::optional<FramingRefusal> checkFraming(RequestFraming& framing, const FramingPolicy& policy) {
+  if (framing.hosts.size() > 1) return badRequest("host_repeated",
+                                                  "Host", "given " + std::to_string(framing.hosts.size()) + " times");
+  if (framing.hosts.empty() && framing.version >= 11) return badRequest("host_missing",
+                                                                        "Host", "is required in an HTTP/1.1 request");
   std::optional<std::string> host;
   if (!framing.hosts.empty()) {
     host = hostName(trimmed(framing.hosts.front()));
-    if (!host) return badRequest("Host", "'" + framing.hosts.front().substr(0, 100) + "' is not a host[:port]");
+    if (!host) return badRequest("host_invalid",
+                                 "Host", "'" + framing.hosts.front().substr(0, 100) + "' is not a host[:port]");
   }
   std::optional<std::string> authority;
   if (auto refused = toOriginForm(framing, authority)) return refused;
   if (authority) {
     // The target's authority is the one that counts (RFC 9112 section 3.2.2).
     host = hostName(*authority);
-    if (!host) return badRequest("target", "'" + authority->substr(0, 100) + "' is not a host[:port]");
+    if (!host) return badRequest("target_invalid",
+                                 "target", "'" + authority->substr(0, 100) + "' is not a host[:port]");
   }
   if (host && !hostAllowed(*host, policy)) {
-    return errorResponse(421, "misdirected_request",
-                         "this server does not answer for host '" + *host + "' (see --allowed-host)",
-                         {{"Host", "'" + *host + "' is not an allowed host name"}});
+    return FramingRefusal{"host_not_allowed",
+                          errorResponse(421, "misdirected_request",
+                                        "this server does not answer for host '" + *host + "' (see --allowed-host)",
+                                        {{"Host", "'" + *host + "' is not an allowed host name"}})};
   }
   if (framing.content_types.size() > 1) {
-    return badRequest("Content-Type", "given " + std::to_string(framing.content_types.size()) + " times");
+    return badRequest("content_type_repeated",
+                      "Content-Type", "given " + std::to_string(framing.content_types.size()) + " times");
   }
   return checkTransferCoding(framing);
 }

@@ -102,6 +102,9 @@ int runServe(const ServeOptions& options, const api::ServerOptions& server) {
   api::ServerOptions served_options = server;
   served_options.metrics_page = [&session] { return session.metricsPage(); };
   served_options.on_request = [&session](const api::RequestRecord& record) { session.onRequest(record); };
+  served_options.on_refusal = [&session](const api::RefusalRecord& refusal) {
+    session.onRefusal(refusal.reason, refusal.status);
+  };
   const int served = api::runService(
       session.service(), served_options,
       [&](std::uint16_t port) {

@@ -428,5 +428,8 @@ double ServeSession::missionTime() const { return implementation_->mission_time_
 const StartupSummary& ServeSession::startup() const { return implementation_->summary; }
 std::string ServeSession::metricsPage() const { return implementation_->metrics->page(); }
 void ServeSession::onRequest(const api::RequestRecord& record) { implementation_->metrics->onRequest(record); }
+void ServeSession::onRefusal(const std::string& reason, int status) {
+  implementation_->metrics->onRefusal(reason, status);
+}
 
 }  // namespace bondline::service

@@ -63,6 +63,10 @@ ServiceMetrics::ServiceMetrics(double since_mission_time_s)
                                   "Mission time of the vehicle's latest state", {"vehicle"})),
       requests_(registry_.counter("bondline_http_requests_total", "HTTP requests answered, by route template and status",
                                   {"method", "route", "status"})),
+      refusals_(registry_.counter("bondline_http_refusals_total",
+                                  "Connections and requests the HTTP server refused itself before any route, by "
+                                  "reason (connection_limit, header_too_large, host_missing, ...) and status",
+                                  {"reason", "status"})),
       request_durations_(registry_.histogram("bondline_http_request_duration_seconds",
                                              "Wall time the router took to answer a request", {"method", "route"},
                                              kRequestBounds)),
@@ -84,6 +88,11 @@ void ServiceMetrics::onRequest(const api::RequestRecord& record) {
     kLog.debug(record.method + " " + record.route + " " + std::to_string(record.status) + " in " +
                logging::fixed(record.seconds * 1e3, 3) + " ms");
   }
+}
+
+void ServiceMetrics::onRefusal(const std::string& reason, int status) {
+  refusals_.increment({reason, std::to_string(status)});
+  if (kLog.enabled(logging::Level::debug)) kLog.debug("refused (" + reason + ") with " + std::to_string(status));
 }
 
 void ServiceMetrics::onCommit(std::chrono::nanoseconds waited, bool stored) {

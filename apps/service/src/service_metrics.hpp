@@ -33,6 +33,9 @@ class ServiceMetrics {
   void watch(const orchestrator::MissionDesk& desk) { desk_ = &desk; }
 
   void onRequest(const api::RequestRecord& record);
+  // A refusal the HTTP server answered itself, before any route (connection
+  // limit, header too large, bad framing, ...): bondline_http_refusals_total.
+  void onRefusal(const std::string& reason, int status);
   void onCommit(std::chrono::nanoseconds waited, bool stored);
   // The run loop's simulation (or agent) time against its wall time; the
   // factor is taken over windows of at least a second of wall time.
@@ -54,6 +57,7 @@ class ServiceMetrics {
   api::GaugeFamily& vehicle_health_;
   api::GaugeFamily& last_heard_;
   api::CounterFamily& requests_;
+  api::CounterFamily& refusals_;
   api::HistogramFamily& request_durations_;
   api::CounterFamily& commits_;
   api::HistogramFamily& commit_durations_;

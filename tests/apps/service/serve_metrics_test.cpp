@@ -1,6 +1,7 @@
 // GET /metrics of a real `bondline serve` (embedded world, loopback socket)
 // read by the reference Prometheus parser while a mission goes through its
-// cure to completion, and the same run's JSON log file read back line by line.
+// cure to completion, and the same run's JSON log file read back line by line;
+// and the server's own refusals before any route, counted by reason.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +12,10 @@
 #include <set>
 #include <thread>
 
+#include <unistd.h>
+
 #include "apps/service/service_test_support.hpp"
+#include "support/api_test_support.hpp"
 #include "support/metrics_parser.hpp"
 
 namespace bondline::testing {
@@ -220,6 +224,63 @@ TEST_F(ServeMetricsTest, GivenAMissionThroughItsCureThenTheParsedPageShowsItTheF
   EXPECT_GE(mission_lines, kPhases.size()) << "a line per transition at least, naming the mission";
   EXPECT_EQ(vehicles, std::set<std::string>(kVehicles.begin(), kVehicles.end()));
   std::printf("%zu log lines, %zu naming the mission\n", lines.size(), mission_lines);
+}
+
+// One request from `source` (a loopback address) on a new connection; the raw answer.
+std::string exchangeFrom(std::uint16_t port, const std::string& source, const std::string& request) {
+  const int socket = connectLoopbackFrom(port, source);
+  if (socket < 0) return {};
+  sendAll(socket, request);
+  const std::string answer = readUntilClosed(socket, std::chrono::milliseconds(3000));
+  ::close(socket);
+  return answer;
+}
+
+TEST_F(ServeMetricsTest, RefusalsBeforeAnyRouteAreCountedByReasonAndStatus) {
+  // Two connections per source address and no reserve: a third from one address is refused at accept.
+  ServeProcess serve(journal_, {"--scenario", scenario_, "--rtf", "0", "--max-connections-per-client", "2",
+                                "--reserved-connections", "0"});
+  ASSERT_TRUE(serve.ready()) << serve.failure();
+  struct Refused {
+    std::string bytes;
+    std::string reason;
+    int status;
+  };
+  const std::vector<Refused> refused{
+      {"GET /v1/health HTTP/1.1\r\n\r\n", "host_missing", 400},
+      {"GET /v1/health HTTP/1.1\r\nHost: rebound.example\r\n\r\n", "host_not_allowed", 421},
+      {"GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Pad: " + std::string(12 * 1024, 'a') + "\r\n\r\n",
+       "header_too_large", 431},
+      {"POST /v1/missions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+       "Transfer-Encoding: gzip, chunked\r\n\r\n0\r\n\r\n",
+       "transfer_coding_unsupported", 501},
+      {"HELLO THERE\r\n\r\n", "malformed", 400},
+  };
+  // Each from an address of its own, so that none waits for another's connection to go.
+  int source = 10;
+  for (const Refused& request : refused) {
+    const std::string answer = exchangeFrom(serve.port(), "127.0.0." + std::to_string(source++), request.bytes);
+    EXPECT_EQ(statusOf(answer), request.status) << request.reason << "\n" << answer;
+  }
+  std::vector<int> held;
+  for (int i = 0; i < 2; ++i) held.push_back(connectLoopbackFrom(serve.port(), "127.0.0.9"));
+  const std::string busy = exchangeFrom(serve.port(), "127.0.0.9", "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_EQ(statusOf(busy), 503) << busy;
+  for (const int socket : held) ::close(socket);
+
+  const ParsedMetrics page = scrape(serve);
+  ASSERT_TRUE(page.parsed);
+  // The reference parser names a counter's family without "_total".
+  ASSERT_NE(page.family("bondline_http_refusals"), nullptr);
+  EXPECT_EQ((*page.family("bondline_http_refusals"))["type"], "counter");
+  for (const Refused& request : refused) {
+    EXPECT_EQ(page.value("bondline_http_refusals_total",
+                         {{"reason", request.reason}, {"status", std::to_string(request.status)}}),
+              1.0)
+        << request.reason;
+  }
+  EXPECT_EQ(page.value("bondline_http_refusals_total", {{"reason", "connection_limit"}, {"status", "503"}}), 1.0);
+  EXPECT_EQ(page.samples("bondline_http_refusals_total").size(), refused.size() + 1) << "nothing else refused";
 }
 
 }  // namespace

@@ -39,6 +39,14 @@
 
 namespace bondline::api {
 
+// A connection or request the server refused itself, before any route (the
+// router's answers are RequestRecords): `reason` as EarlyRefusal names it
+// (request_reader.hpp), `status` the status it was answered with.
+struct RefusalRecord {
+  std::string reason;
+  int status = 0;
+};
+
 struct ServerOptions {
   std::string address = "127.0.0.1";  // loopback unless told otherwise
   std::uint16_t port = 8080;          // 0: any free port (see HttpServer::port())
@@ -66,6 +74,8 @@ struct ServerOptions {
   // GET /metrics and the per-request hook (RouterOptions says what they do).
   std::function<std::string()> metrics_page;
   std::function<void(const RequestRecord&)> on_request;
+  // Called for every refusal of the server's own (any thread).
+  std::function<void(const RefusalRecord&)> on_refusal;
 };
 
 class HttpServer {

@@ -31,9 +31,19 @@ struct FramingPolicy {
   std::vector<std::string> allowed_hosts;
 };
 
-// The refusal (400, 421 or 501, with the reason), or nothing when the request
-// may go on; `framing.target` is then in origin form.
-[[nodiscard]] std::optional<HttpResponse> checkFraming(RequestFraming& framing, const FramingPolicy& policy);
+// A request refused by these rules: the answer (400, 421 or 501, naming the
+// field and the reason) and the refusal's kind as the metrics count it
+// (bondline_http_refusals_total's reason): host_missing, host_repeated,
+// host_invalid, host_not_allowed, target_invalid, content_type_repeated,
+// transfer_coding_unsupported, transfer_coding_invalid.
+struct FramingRefusal {
+  std::string reason;
+  HttpResponse response;
+};
+
+// The refusal, or nothing when the request may go on; `framing.target` is
+// then in origin form.
+[[nodiscard]] std::optional<FramingRefusal> checkFraming(RequestFraming& framing, const FramingPolicy& policy);
 
 // The host names a server listening on `listen_address` answers to by default:
 // that address (unless it is a wildcard), "localhost", "127.0.0.1" and "::1".

@@ -84,10 +84,12 @@ class ServeSession {
   std::string failure() const;
   double missionTime() const;
   const StartupSummary& startup() const;
-  // GET /metrics (text format 0.0.4) and the router's hook that counts
-  // requests: for api::ServerOptions::metrics_page and on_request.
+  // GET /metrics (text format 0.0.4), the router's hook that counts requests
+  // and the server's that counts its own refusals: for
+  // api::ServerOptions::metrics_page, on_request and on_refusal.
   std::string metricsPage() const;
   void onRequest(const api::RequestRecord& record);
+  void onRefusal(const std::string& reason, int status);
   // Stops the run loop and joins it. Idempotent.
   void stop();
 
