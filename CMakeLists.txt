@@ -23,6 +23,20 @@ endif()
 
 option(BONDLINE_BUILD_TESTS "Build the test suite" ON)
 option(BONDLINE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The libFuzzer harnesses (tests/fuzz, scripts/fuzz.sh): clang only, and in a
+# build tree of their own, because every library they reach is compiled with
+# the fuzzer's coverage and AddressSanitizer + UBSan.
+option(BONDLINE_FUZZ "Build the libFuzzer harnesses (clang; its own build tree)" OFF)
+if(BONDLINE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BONDLINE_FUZZ needs clang (libFuzzer), the compiler is ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure a separate tree with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang "
+                        "(scripts/fuzz.sh does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -58,6 +72,9 @@ if(BONDLINE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(BONDLINE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(BONDLINE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

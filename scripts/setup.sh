@@ -23,6 +23,8 @@ tests_and_benchmarks=(
   # The metrics test's reference parser; the dashboard test's browser.
   python3 python3-prometheus-client
   chromium chromium-driver python3-selenium
+  # The fuzzers (scripts/fuzz.sh): clang and its libFuzzer and sanitizer runtimes.
+  clang libclang-rt-14-dev
 )
 
 case "${1:-all}" in

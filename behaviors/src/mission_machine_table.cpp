@@ -91,11 +91,12 @@ void MissionMachine::buildTable() {
     m.onExit(phase, [this](const Event& cause) { exitPhase(cause); });
   }
   for (const auto& [state, phase] : {std::pair{spray_, MissionPhase::spray}, {detect_, MissionPhase::detect}}) {
-    m.onEntry(state, [this, phase](const Event& cause) { enterPhase(phase, cause); });
+    // Init-captures: clang 14 (the fuzzers' compiler) cannot capture structured bindings.
+    m.onEntry(state, [this, phase = phase](const Event& cause) { enterPhase(phase, cause); });
   }
   for (const auto& [state, phase] : {std::pair{approach_, MissionPhase::approach}, {contact_, MissionPhase::contact},
                                     {detach_, MissionPhase::detach}}) {
-    m.onEntry(state, [this, state, phase](const Event& cause) {
+    m.onEntry(state, [this, state = state, phase = phase](const Event& cause) {
       enterPhase(phase, cause);
       enterStep(state, cause);
     });
