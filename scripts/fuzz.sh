@@ -44,9 +44,11 @@ for harness in "${harnesses[@]}"; do
   mkdir -p "$corpus" "$findings" "$(dirname "$log")"
   seeds=("tests/fuzz/corpus/${harness}_fuzzer")
   [ "$harness" = scenario_loader ] && seeds+=(configs/scenarios)
+  dictionary=()
+  [ -f "tests/fuzz/$harness.dict" ] && dictionary=(-dict="tests/fuzz/$harness.dict")
   if "build-fuzz/tests/fuzz/${harness}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
        -max_len="${max_len[$harness]}" -artifact_prefix="$findings/" -print_final_stats=1 \
-       "$corpus" "${seeds[@]}" >"$log" 2>&1; then
+       "${dictionary[@]}" "$corpus" "${seeds[@]}" >"$log" 2>&1; then
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
     echo "fuzz: $harness: no finding in ${seconds} s (${runs:-?} runs, corpus $(ls "$corpus" | wc -l) inputs)"
   else
