@@ -55,7 +55,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   std::string reason;
+  std::string new_id;
   (void)api::parseEmptyCommand(body);
   (void)api::parseAbortCommand(body, reason);
+  (void)api::parseRequeueCommand(body, new_id);
   return 0;
 }
