@@ -9,6 +9,7 @@
 
 #include "bondline/image_io/png_file.hpp"
 #include "support/perception_test_support.hpp"
+#include "uniform_png.hpp"
 #include "support/painted_bridge_scene.hpp"
 #include "support/child_process.hpp"
 #include "support/scratch_directory.hpp"
@@ -36,17 +37,7 @@ class DetectCommandTest : public ::testing::Test {
 
   // A uniform image of any channel count and bit depth (the bad-input cases).
   void writeUniform(const std::string& name, int width, int height, int channels, int bit_depth, int value) const {
-    image_io::PngImage image;
-    image.width = width;
-    image.height = height;
-    image.channels = channels;
-    image.bit_depth = bit_depth;
-    if (bit_depth == 8) {
-      image.samples8.assign(image.sampleCount(), static_cast<std::uint8_t>(value));
-    } else {
-      image.samples16.assign(image.sampleCount(), static_cast<std::uint16_t>(value));
-    }
-    const auto written = image_io::writePng(path(name), image);
+    const auto written = image_io::writePng(path(name), testing::uniformPng(width, height, channels, bit_depth, value));
     ASSERT_TRUE(written.ok()) << written.message();
   }
 

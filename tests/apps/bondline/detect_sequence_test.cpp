@@ -14,6 +14,7 @@
 #include "bondline/image_io/png_file.hpp"
 #include "support/child_process.hpp"
 #include "support/perception_test_support.hpp"
+#include "uniform_png.hpp"
 #include "support/scratch_directory.hpp"
 
 namespace bondline {
@@ -69,17 +70,7 @@ class DetectSequenceTest : public ::testing::Test {
   }
 
   void writeUniform(const std::string& name, int width, int height, int channels, int bit_depth, int value) const {
-    image_io::PngImage image;
-    image.width = width;
-    image.height = height;
-    image.channels = channels;
-    image.bit_depth = bit_depth;
-    if (bit_depth == 8) {
-      image.samples8.assign(image.sampleCount(), static_cast<std::uint8_t>(value));
-    } else {
-      image.samples16.assign(image.sampleCount(), static_cast<std::uint16_t>(value));
-    }
-    ASSERT_TRUE(image_io::writePng(path(name), image).ok());
+    ASSERT_TRUE(image_io::writePng(path(name), testing::uniformPng(width, height, channels, bit_depth, value)).ok());
   }
 
   // Three pairs <stem>_color.png/<stem>_depth.png in `folder`, named so that
