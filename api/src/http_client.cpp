@@ -157,6 +157,11 @@ StreamOutcome HttpClient::streamEvents(const std::string& target, const std::opt
         return false;
       }
     }
+    if (events.overflowed()) {
+      outcome.error = "an event over " + std::to_string(ServerSentEventParser::kMaximumEventBytes) +
+                      " bytes: not an event stream this client reads";
+      return false;
+    }
     return true;
   };
   std::function<void()> read_more = [&] {

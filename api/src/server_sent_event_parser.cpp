@@ -5,6 +5,7 @@ namespace bondline::api {
 
 std::vector<ServerSentEvent> ServerSentEventParser::feed(std::string_view chunk) {
   std::vector<ServerSentEvent> out;
+  if (overflowed_) return out;
   for (const char c : chunk) {
     if (c == '\n' && last_was_cr_) {  // the second half of "\r\n"
       last_was_cr_ = false;
@@ -15,6 +16,12 @@ std::vector<ServerSentEvent> ServerSentEventParser::feed(std::string_view chunk)
       line(pending_, out);
       pending_.clear();
     } else {
+      if (pending_.size() + current_.data.size() >= kMaximumEventBytes) {
+        overflowed_ = true;
+        pending_.clear();
+        current_.data.clear();
+        return out;
+      }
       pending_.push_back(c);
     }
   }

@@ -168,5 +168,27 @@ TEST(ApiEvents, ParserFollowsTheEventStreamFraming) {
   EXPECT_EQ(events[2].data, "third");
 }
 
+TEST(ApiEvents, ParserGivesUpOnAnEventLargerThanItsBoundAndReadsNothingMore) {
+  api::ServerSentEventParser parser;
+  // A line that never ends, fed in pieces as a hostile server would send it.
+  const std::string piece(64 * 1024, 'x');
+  std::size_t fed = 0;
+  std::vector<api::ServerSentEvent> events = parser.feed("data: ");
+  while (!parser.overflowed() && fed < 2 * api::ServerSentEventParser::kMaximumEventBytes) {
+    events = parser.feed(piece);
+    fed += piece.size();
+  }
+  EXPECT_TRUE(parser.overflowed());
+  EXPECT_LE(fed, api::ServerSentEventParser::kMaximumEventBytes + piece.size()) << "it stops at the bound, not later";
+  EXPECT_TRUE(parser.feed("\n\ndata: next\n\n").empty()) << "nothing is read after the overflow";
+  // Below the bound, a large event is read whole.
+  api::ServerSentEventParser big;
+  const std::string data(api::ServerSentEventParser::kMaximumEventBytes / 2, 'y');
+  events = big.feed("data: " + data + "\n\n");
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].data.size(), data.size());
+  EXPECT_FALSE(big.overflowed());
+}
+
 }  // namespace
 }  // namespace bondline::testing

@@ -3,6 +3,7 @@
 // and the tests), Boost.Beast inside http_client.cpp only. One connection per
 // request; every step is bounded by the timeout.
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -73,8 +74,15 @@ class HttpClient {
 // rules: "\n", "\r\n" or "\r" line ends, comments, multi-line data).
 class ServerSentEventParser {
  public:
-  // Events completed by this chunk.
+  // An event (its data and the line being read) larger than this is no
+  // stream this client reads: a server that never ends a line would
+  // otherwise grow the parser without bound.
+  static constexpr std::size_t kMaximumEventBytes = 1 << 20;
+
+  // Events completed by this chunk; none once overflowed().
   std::vector<ServerSentEvent> feed(std::string_view chunk);
+  // An event passed kMaximumEventBytes: the parser reads nothing more.
+  bool overflowed() const { return overflowed_; }
 
  private:
   void line(std::string_view text, std::vector<ServerSentEvent>& out);
@@ -82,6 +90,7 @@ class ServerSentEventParser {
   ServerSentEvent current_;
   bool has_data_ = false;
   bool last_was_cr_ = false;
+  bool overflowed_ = false;
 };
 
 }  // namespace bondline::api
