@@ -26,10 +26,10 @@ struct Balance {
 
 class PressBalance {
  public:
-  PressBalance(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
-               double face_angle_rad, const WindParameters& wind, const ReachableForceMargins& margins)
+  PressBalance(const VehicleParameters& vehicle, const ArmKinematics& kinematics, const ControllerParameters& controller,
+               double gravity, double face_angle_rad, const WindParameters& wind, const ReachableForceMargins& margins)
       : arm_(*vehicle.arm),
-        kinematics_(*vehicle.arm),
+        kinematics_(kinematics),
         margins_(margins),
         gravity_(gravity),
         mass_(vehicle.totalMass()),
@@ -117,7 +117,7 @@ class PressBalance {
   }
 
   const ArmParameters& arm_;
-  ArmKinematics kinematics_;
+  const ArmKinematics& kinematics_;
   ReachableForceMargins margins_;
   double gravity_;
   double mass_;
@@ -136,12 +136,20 @@ class PressBalance {
 ReachableForce reachablePressingForce(const VehicleParameters& vehicle, const ControllerParameters& controller,
                                       double gravity, double face_angle_rad, const WindParameters& wind,
                                       const ReachableForceMargins& margins) {
+  if (!vehicle.arm) return ReachableForce{0.0, "no arm", 0.0};
+  const ArmKinematics kinematics(*vehicle.arm);
+  return reachablePressingForce(vehicle, kinematics, controller, gravity, face_angle_rad, wind, margins);
+}
+
+ReachableForce reachablePressingForce(const VehicleParameters& vehicle, const ArmKinematics& kinematics,
+                                      const ControllerParameters& controller, double gravity, double face_angle_rad,
+                                      const WindParameters& wind, const ReachableForceMargins& margins) {
   ReachableForce result;
   if (!vehicle.arm) {
     result.limit = "no arm";
     return result;
   }
-  const PressBalance balance(vehicle, controller, gravity, face_angle_rad, wind, margins);
+  const PressBalance balance(vehicle, kinematics, controller, gravity, face_angle_rad, wind, margins);
   const Balance at_zero = balance.at(0.0);
   if (!at_zero.feasible) {
     result.limit = "hover (" + at_zero.limit + ")";

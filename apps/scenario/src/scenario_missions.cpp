@@ -243,8 +243,16 @@ std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const Wor
   return issues;
 }
 
+const ArmKinematics& ReachKinematics::forArm(const std::string& manipulator_id, const ArmParameters& arm) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_ptr<ArmKinematics>& kept = kinematics_[manipulator_id + "/" + arm.sensor.name];
+  if (!kept) kept = std::make_unique<ArmKinematics>(arm);
+  return *kept;
+}
+
 std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const WorldParameters& world,
-                                            const VehicleSetup& manipulator, const SensorCatalog* sensors) {
+                                            const VehicleSetup& manipulator, const SensorCatalog* sensors,
+                                            ReachKinematics* kinematics) {
   if (!manipulator.vehicle.arm || !(mission.normal.norm() > 0.0)) return std::nullopt;
   // The outward normal's angle below the horizontal.
   const double face_angle = std::asin(std::clamp(-mission.normal.normalized().z(), -1.0, 1.0));
@@ -252,7 +260,10 @@ std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const Wo
   VehicleParameters vehicle = manipulator.vehicle;
   if (const SensorPayload* sensor = sensors ? sensors->find(mission.sensor_type) : nullptr) vehicle.arm->sensor = *sensor;
   const contact::ReachableForce reach =
-      contact::reachablePressingForce(vehicle, manipulator.controller, world.gravity, face_angle, world.wind);
+      kinematics ? contact::reachablePressingForce(vehicle, kinematics->forArm(vehicle.id, *vehicle.arm),
+                                                   manipulator.controller, world.gravity, face_angle, world.wind)
+                 : contact::reachablePressingForce(vehicle, manipulator.controller, world.gravity, face_angle,
+                                                   world.wind);
   if (mission.force_n <= reach.max_force_n) return std::nullopt;
   char text[320];
   std::snprintf(text, sizeof text,
@@ -265,13 +276,14 @@ std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const Wo
 }
 
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world,
-                                           const std::vector<VehicleSetup>& vehicles, const SensorCatalog* sensors) {
+                                           const std::vector<VehicleSetup>& vehicles, const SensorCatalog* sensors,
+                                           ReachKinematics* kinematics) {
   std::vector<FieldIssue> issues = missionWorldIssues(mission, world);
   const bool force_refused = std::any_of(issues.begin(), issues.end(),
                                          [](const FieldIssue& issue) { return issue.field == "force_n"; });
   if (!force_refused) {
     if (const VehicleSetup* manipulator = loaders::vehicleById(vehicles, mission.manipulator_id)) {
-      if (std::optional<FieldIssue> issue = missionReachIssue(mission, world, *manipulator, sensors)) {
+      if (std::optional<FieldIssue> issue = missionReachIssue(mission, world, *manipulator, sensors, kinematics)) {
         issues.push_back(std::move(*issue));
       }
     }

@@ -73,9 +73,11 @@ SiteCatalog siteCatalog(const ScenarioParameters& scenario) { return SiteCatalog
 
 api::MissionRequestContext missionRequests(const ScenarioParameters& scenario) {
   api::MissionRequestContext context{siteCatalog(scenario), {}, {}, {}, {}, scenario.sensors};
-  context.world_issues = [world = scenario.world, vehicles = scenario.vehicles,
-                          sensors = scenario.sensors](const MissionSpec& spec) {
-    return missionWorldIssues(spec, world, vehicles, &sensors);
+  // Shared by the copies of the check (it is a std::function): one arm
+  // kinematics per manipulator and sensor for the service's life.
+  context.world_issues = [world = scenario.world, vehicles = scenario.vehicles, sensors = scenario.sensors,
+                          kinematics = std::make_shared<ReachKinematics>()](const MissionSpec& spec) {
+    return missionWorldIssues(spec, world, vehicles, &sensors, kinematics.get());
   };
   for (const VehicleSetup& setup : scenario.vehicles) context.vehicle_types[setup.vehicle.id] = setup.vehicle.type;
   // A request that names no vehicle gets the scenario's one of each type; with

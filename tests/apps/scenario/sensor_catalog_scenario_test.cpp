@@ -116,5 +116,29 @@ TEST(SensorCatalogScenario, GivenTheSchemaThenItListsTheSensorKeysWithUnitsAndRa
   EXPECT_EQ(by_path["sensors.<name>.contact_face"].default_text, "-z");
 }
 
+TEST(SensorCatalogScenario, GivenKeptReachKinematicsThenTheReachCheckAnswersAsAFreshOneWithOneArmPerManipulatorAndSensor) {
+  const ScenarioParameters scenario = loadScenarioText(missionScenario("tilt_meter"), "sensors");
+  MissionSpec mission = scenario.missions.front().mission;
+  ReachKinematics kept;
+  // Over the force range and for two sensors: the kept kinematics answer
+  // exactly as a fresh one per call (what `bondline serve` checked before).
+  for (const char* sensor : {"tilt_meter", "accelerometer"}) {
+    mission.sensor_type = sensor;
+    for (const double force_n : {5.0, 15.0, 25.0, 40.0}) {
+      mission.force_n = force_n;
+      const auto fresh = missionWorldIssues(mission, scenario.world, scenario.vehicles, &scenario.sensors);
+      const auto reused = missionWorldIssues(mission, scenario.world, scenario.vehicles, &scenario.sensors, &kept);
+      EXPECT_EQ(joinFieldIssues(reused), joinFieldIssues(fresh)) << sensor << " at " << force_n << " N";
+    }
+  }
+  // One arm per manipulator and sensor, the same instance each time.
+  ArmParameters arm = *scenario.vehicles.front().vehicle.arm;
+  arm.sensor = *scenario.sensors.find("tilt_meter");
+  const ArmKinematics& first = kept.forArm("manipulator", arm);
+  EXPECT_EQ(&kept.forArm("manipulator", arm), &first);
+  arm.sensor = *scenario.sensors.find("accelerometer");
+  EXPECT_NE(&kept.forArm("manipulator", arm), &first);
+}
+
 }  // namespace
 }  // namespace bondline

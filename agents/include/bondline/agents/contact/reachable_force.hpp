@@ -21,6 +21,7 @@
 #include <string>
 
 #include "bondline/agents/control/controller_parameters.hpp"
+#include "bondline/core/arm_kinematics.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
 
@@ -48,5 +49,12 @@ struct ReachableForce {
 ReachableForce reachablePressingForce(const VehicleParameters& vehicle, const ControllerParameters& controller,
                                       double gravity, double face_angle_rad, const WindParameters& wind,
                                       const ReachableForceMargins& margins = {});
+// The same with the arm's kinematics given: `kinematics` must be built from
+// vehicle.arm (the sensor on it included). Its optimal poses are cached per
+// face angle, so a caller that checks many missions keeps one per arm: a
+// fresh one spends ~5 ms on q* (a 241 x 241 grid of sines and cosines).
+ReachableForce reachablePressingForce(const VehicleParameters& vehicle, const ArmKinematics& kinematics,
+                                      const ControllerParameters& controller, double gravity, double face_angle_rad,
+                                      const WindParameters& wind, const ReachableForceMargins& margins = {});
 
 }  // namespace bondline::contact

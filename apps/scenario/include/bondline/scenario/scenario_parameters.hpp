@@ -2,6 +2,9 @@
 // A scenario: the world, the vehicles in it, and what each one is asked to do.
 // Loaded once from YAML and validated as a whole; nothing starts on an error.
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +20,7 @@
 #include "bondline/agents/skills/skill_parameters.hpp"
 #include "bondline/core/world_parameters.hpp"
 #include "bondline/behaviors/mission_policy.hpp"
+#include "bondline/core/arm_kinematics.hpp"
 
 namespace bondline {
 
@@ -104,17 +108,34 @@ ScenarioParameters loadScenarioFile(const std::string& path);
 // within the resin's (world.bond). Fields as in the mission's JSON form
 // ("target", "normal", "force_n", "cure_s", "worklife_s"); empty when it fits.
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world);
+// The arm kinematics the reach check builds, kept across missions, one per
+// manipulator and sensor: each caches its optimal poses per face angle, so a
+// service that checks every submission computes q* once per face angle
+// instead of once per request (~5 ms of CPU each, most of a durable POST's).
+// Thread-safe. The arms must not change while it is in use.
+class ReachKinematics {
+ public:
+  const ArmKinematics& forArm(const std::string& manipulator_id, const ArmParameters& arm);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<ArmKinematics>> kinematics_;  // by "manipulator/sensor"
+};
+
 // The same, and the force against what the mission's manipulator can hold on
 // that face in the world's wind (agents/contact/reachable_force.hpp): a force
 // above it is refused on "force_n", naming the maximum and what binds.
 // The manipulator carries the mission's sensor when `sensors` names it (its
-// catalog mass), else the one it starts with.
+// catalog mass), else the one it starts with. `kinematics`: kept across calls
+// (null: built for this call).
 std::vector<FieldIssue> missionWorldIssues(const MissionSpec& mission, const WorldParameters& world,
                                            const std::vector<VehicleSetup>& vehicles,
-                                           const SensorCatalog* sensors = nullptr);
+                                           const SensorCatalog* sensors = nullptr,
+                                           ReachKinematics* kinematics = nullptr);
 // The reach check alone, for one manipulator; empty when the force fits.
 std::optional<FieldIssue> missionReachIssue(const MissionSpec& mission, const WorldParameters& world,
-                                            const VehicleSetup& manipulator, const SensorCatalog* sensors = nullptr);
+                                            const VehicleSetup& manipulator, const SensorCatalog* sensors = nullptr,
+                                            ReachKinematics* kinematics = nullptr);
 
 // Declarations of every key with unit, default and range.
 std::vector<SchemaEntry> scenarioSchema();
