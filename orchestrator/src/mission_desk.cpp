@@ -99,6 +99,7 @@ std::optional<FieldIssue> checkCureFitsFlightTime(const MissionSpec& spec, doubl
 // holds of it (the last commit), which is all there is of a journal-only one.
 struct MissionDesk::Tracked {
   MissionSpec spec;
+  std::optional<std::string> site_name;  // the named site the request gave (none: coordinates)
   json request_view;
   double submitted_s = 0.0;
   bool live = false;
@@ -145,6 +146,11 @@ Status<DeskCode> MissionDesk::load() {
     auto tracked = std::make_unique<Tracked>();
     if (!missionSpecFromJson(stored.spec, tracked->spec).empty()) tracked->spec.id = stored.id;
     tracked->request_view = stored.request;
+    // The journaled request names the site as the client gave it ({"name": ...}, null for coordinates).
+    const json* site = stored.request.is_object() && stored.request.contains("site") ? &stored.request["site"] : nullptr;
+    if (site && site->is_object() && site->contains("name") && (*site)["name"].is_string()) {
+      tracked->site_name = (*site)["name"].get<std::string>();
+    }
     tracked->submitted_s = stored.submitted_s;
     tracked->stored_view = stored.view;
     tracked->started = stored.started;
@@ -415,7 +421,8 @@ Result<DeskChange, DeskCode> MissionDesk::requeue(const std::string& mission_id,
   std::unique_lock lock(mutex_);
   const auto found = missions_.find(mission_id);
   if (found == missions_.end()) return failure(DeskCode::not_found, "no mission '" + mission_id + "'");
-  const MissionRecord record = recordOf(mission_id, *found->second);
+  const Tracked& interrupted = *found->second;
+  const MissionRecord record = recordOf(mission_id, interrupted);
   if (record.report.outcome != MissionOutcome::interrupted) {
     return failure(DeskCode::conflict, "only an interrupted mission can be re-queued; '" + mission_id + "' is " +
                                            (record.report.outcome == MissionOutcome::in_progress
@@ -429,15 +436,7 @@ Result<DeskChange, DeskCode> MissionDesk::requeue(const std::string& mission_id,
       spec.id = mission_id + "-r" + std::to_string(attempt);
     }
   }
-  // The request as shown names the site it gave ({"name": ...}; null for coordinates).
-  std::optional<std::string> site_name;
-  if (const json* site = record.request_view.is_object() && record.request_view.contains("site")
-                             ? &record.request_view["site"]
-                             : nullptr;
-      site && site->is_object() && site->contains("name") && (*site)["name"].is_string()) {
-    site_name = (*site)["name"].get<std::string>();
-  }
-  return onceDurable(lock, submitStaged(std::move(spec), site_name, mission_id));
+  return onceDurable(lock, submitStaged(std::move(spec), interrupted.site_name, mission_id));
 }
 
 Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const std::optional<std::string>& site_name,
@@ -453,6 +452,7 @@ Result<DeskChange, DeskCode> MissionDesk::submitStaged(MissionSpec spec, const s
   auto owned = std::make_unique<Tracked>();
   Tracked& tracked = *owned;
   tracked.spec = spec;
+  tracked.site_name = site_name;
   tracked.request_view = options_.presenter ? options_.presenter->request(spec, site_name) : json();
   if (!requeued_from.empty() && tracked.request_view.is_object()) tracked.request_view["requeued_from"] = requeued_from;
   tracked.submitted_s = now_s_;

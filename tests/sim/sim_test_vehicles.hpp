@@ -24,4 +24,10 @@ inline VehicleParameters plainSprayer() {
   return vehicle;
 }
 
+// Joint torques of a stiff PD hold of the arm at `target` (the tests' own
+// servo: 20 N m/rad, damping 0.6, 0.4, 0.2 N m s/rad from joint 1 to 3).
+inline Vector3 jointHoldTorques(const Vector3& target, const Vector3& joint_positions, const Vector3& joint_velocities) {
+  return 20.0 * (target - joint_positions) - Vector3(0.6, 0.4, 0.2).cwiseProduct(joint_velocities);
+}
+
 }  // namespace bondline::sim::testing

@@ -76,8 +76,8 @@ Recording record(std::uint64_t seed, double settle_s, double record_s) {
   const auto step = [&] {
     ActuatorCommand command;
     command.rotor_speeds.assign(4, 0.0);
-    command.joint_torques = 20.0 * (home - vehicle.truth().joint_positions) -
-                            Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    command.joint_torques =
+        testing::jointHoldTorques(home, vehicle.truth().joint_positions, vehicle.truth().joint_velocities);
     vehicle.write(command);
     world.step();
     return vehicle.read();

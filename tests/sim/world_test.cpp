@@ -53,8 +53,8 @@ TEST(WorldTest, GivenProbePushedOnThePayloadFaceThenForceTorqueReadsThePushPlusT
     ActuatorCommand command;
     command.armed = true;  // armed on the ground with the rotors still: it never sleeps
     command.rotor_speeds.assign(4, 0.0);
-    command.joint_torques = 20.0 * (home - vehicle.truth().joint_positions) -
-                            Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    command.joint_torques =
+        testing::jointHoldTorques(home, vehicle.truth().joint_positions, vehicle.truth().joint_velocities);
     vehicle.write(command);
     world.step();
   };
@@ -83,8 +83,8 @@ TEST(WorldTest, GivenArmMovedWhenComparedWithKinematicsThenSimulatedContactFaceM
   for (int step = 0; step < 3000; ++step) {
     ActuatorCommand command;
     command.rotor_speeds.assign(4, 0.0);
-    command.joint_torques = 20.0 * (target - vehicle.truth().joint_positions) -
-                            Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    command.joint_torques =
+        testing::jointHoldTorques(target, vehicle.truth().joint_positions, vehicle.truth().joint_velocities);
     vehicle.write(command);
     world.step();
   }
@@ -106,8 +106,8 @@ TEST(WorldTest, GivenDisarmedVehicleStandingStillThenItKeepsReportingAndTakesOff
     ActuatorCommand actuators;
     actuators.armed = armed;
     actuators.rotor_speeds.assign(4, rotor_speed);
-    actuators.joint_torques = 20.0 * (home - vehicle.truth().joint_positions) -
-                              Vector3(0.6, 0.4, 0.2).cwiseProduct(vehicle.truth().joint_velocities);
+    actuators.joint_torques =
+        testing::jointHoldTorques(home, vehicle.truth().joint_positions, vehicle.truth().joint_velocities);
     return actuators;
   };
   // Three seconds standing disarmed: long enough to be put to sleep.

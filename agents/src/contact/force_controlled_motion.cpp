@@ -68,8 +68,7 @@ void ForceControlledMotion::absorbForce(const ForceTorqueSample& sample, const c
 
 double ForceControlledMotion::rawNormalForce(const ForceTorqueSample& sample,
                                              const control::VehicleEstimate& estimate) const {
-  return (toolOrientation(estimate) * (compensatedToolForce(sample, estimate) - controller_.sensorOffset()))
-      .dot(geometry_.inward);
+  return rawForceWorld(sample.force_tool, estimate.pose.orientation, estimate.joint_positions).dot(geometry_.inward);
 }
 
 double ForceControlledMotion::toolDepth(const control::VehicleEstimate& estimate) const {
