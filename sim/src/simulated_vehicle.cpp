@@ -28,6 +28,9 @@ constexpr double kRestSpeed = 0.005;         // m/s below which a disarmed, stan
 constexpr double kRestAngularSpeed = 0.01;   // rad/s, body and joints
 constexpr double kRestJointSpeed = 0.05;     // rad/s: servos chatter on encoder noise
 constexpr double kRestDelay = 0.5;           // s of stillness before it does
+// The armature motor's torque bound: far above any servo's, so the motor is
+// only the rotor's inertia and never a limit on it.
+constexpr double kArmatureMotorMaxTorque = 1.0e3;  // N m
 
 }  // namespace
 
@@ -157,7 +160,6 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     if (i < 2) {
       dMass link_mass;
       dMassSetBoxTotal(&link_mass, masses[i], lengths[i], kArmLinkWidth, kArmLinkWidth);
-      link_mass.I[5] += arm.joint_armature[i];  // about the link's y axis, the hinge axis
       dBodySetMass(links[i], &link_mass);
       setPose(links[i], body_position + heading * link_centre, heading * link_rotation);
       addBox(links[i], GeomRole::arm_link, link_size, Vector3::Zero());
@@ -190,6 +192,22 @@ void SimulatedVehicle::Impl::build(const Vector3& feet_position, double yaw) {
     joint_position += lengths[i] * direction;
     parent = links[i];
   }
+}
+
+void SimulatedVehicle::Impl::holdArmatureMotor(int joint, double dt) {
+  const double armature = parameters.arm->joint_armature[joint];
+  if (!(armature > 0.0)) return;
+  dJointID hinge = hinges[joint];
+  // On a stop ODE merges the motor into the stop's row and pushes the motor's
+  // whole torque bound into the stop as an explicit torque: the stop holds the
+  // joint then, and the motor stays off until it leaves (ODE tests the stop
+  // with this same angle when it steps).
+  const double angle = dJointGetHingeAngle(hinge);
+  const bool on_a_stop =
+      angle <= dJointGetHingeParam(hinge, dParamLoStop) || angle >= dJointGetHingeParam(hinge, dParamHiStop);
+  dJointSetHingeParam(hinge, dParamFMax, on_a_stop ? 0.0 : kArmatureMotorMaxTorque);
+  dJointSetHingeParam(hinge, dParamVel, dJointGetHingeAngleRate(hinge));
+  dJointSetHingeParam(hinge, dParamCFM, dt / armature);
 }
 
 void SimulatedVehicle::Impl::setAsleep(bool asleep) {
@@ -254,6 +272,7 @@ void SimulatedVehicle::Impl::applyForces(const StepContext& context) {
       // moved since.
       torque -= parameters.arm->joint_viscous_friction[i] * truth.joint_velocities[i];
       dJointAddHingeTorque(hinges[i], torque);
+      holdArmatureMotor(i, context.dt);
     }
   }
   touching_before.swap(touching_now);

@@ -38,7 +38,6 @@ void SimulatedVehicle::Impl::shapeTool(bool with_sensor) {
   }
   dMass whole;
   dMassSetBoxTotal(&whole, arm.link3_mass, arm.link3_length, kArmLinkWidth, kArmLinkWidth);
-  whole.I[5] += arm.joint_armature[2];  // about the hinge axis
   dMassAdd(&whole, &carried);
   const Vector3 centre = centreOf(whole);
 

@@ -103,6 +103,14 @@ struct SimulatedVehicle::Impl {
   std::size_t sensor_geom = 0;
   SensorPayload sensor;  // on the rod, or the last one released
   void applyForces(const StepContext& context);
+  // A servo's reflected rotor inertia acts on its joint's own rate, relative to
+  // the parent link, not on the link's absolute rotation (adding it to the
+  // link's inertia would put it on every joint nearer the base and leave the
+  // joints' relative motion without it). ODE has no joint inertia, so each
+  // joint carries a velocity motor that holds the rate it starts the step with,
+  // softened by a constraint force mixing of dt / armature: the torque it needs
+  // to change that rate by dv is armature * dv / dt, implicit in ODE's solve.
+  void holdArmatureMotor(int joint, double dt);
   void afterStep(const StepContext& context);
   void noteContact(GeomRole own_role, int other_key, bool other_is_ground);
   // A disarmed vehicle standing still on its feet sleeps: its bodies are

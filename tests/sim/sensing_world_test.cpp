@@ -33,6 +33,12 @@ Collected run(World& world, SimulatedVehicle& vehicle, int steps, bool camera_en
   command.rotor_speeds.assign(4, 0.0);
   command.camera_enabled = camera_enabled;
   for (int k = 0; k < steps; ++k) {
+    // A manipulator holds its arm at home, as its servos would: an unpowered
+    // arm falls in front of the camera.
+    if (vehicle.parameters().arm) {
+      command.joint_torques = testing::jointHoldTorques(vehicle.parameters().arm->home_pose,
+                                                        vehicle.truth().joint_positions, vehicle.truth().joint_velocities);
+    }
     vehicle.write(command);
     world.step();
     SensorReadings readings = vehicle.read();
@@ -87,8 +93,14 @@ TEST(SensingWorldTest, GivenSprayerSprayingAtWallThenPaintLandsResinDropsAndTheC
   command.rotor_speeds.assign(4, 0.0);
   command.spray_on = true;
   bool sample_seen_spraying = false;
+  ActuatorCommand manipulator_command;
+  manipulator_command.rotor_speeds.assign(4, 0.0);
   for (int k = 0; k < 500; ++k) {
     sprayer.write(command);
+    manipulator_command.joint_torques =
+        testing::jointHoldTorques(manipulator.parameters().arm->home_pose, manipulator.truth().joint_positions,
+                                  manipulator.truth().joint_velocities);
+    manipulator.write(manipulator_command);
     world.step();
     const SensorReadings readings = sprayer.read();
     if (readings.sprayer && readings.sprayer->spraying) sample_seen_spraying = true;

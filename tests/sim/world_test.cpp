@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "bondline/core/arm_kinematics.hpp"
 #include "bondline/scenario/scenario_parameters.hpp"
 #include "sim_test_vehicles.hpp"
@@ -40,6 +43,71 @@ TEST(WorldTest, GivenManipulatorAtRestWhenArmHeldThenForceTorqueReadsToolAndPayl
   const ForceTorqueSample& reading = vehicle.truth().force_torque;
   EXPECT_NEAR(reading.force_world.z(), expected, 0.01 * expected);
   EXPECT_NEAR(reading.force_world.head<2>().norm(), 0.0, 0.01 * expected);
+}
+
+// A servo's rotor inertia is on its joint's own rate. Were it on the link's
+// absolute rotation, joints 2 and 3 turning against each other (link 3 keeping
+// its direction) would see none of joint 3's, and servos whose damping is
+// scheduled for a quarter-kilogram sensor (ArmLoadModel, diagonal armature)
+// chattered at a quarter of their 500 Hz rate with the arm raised: the wrist
+// read +16 / -11 N alternating every 2 ms (envelope study, deck underside).
+TEST(WorldTest, GivenAQuarterKilogramSensorWhenScheduledServosHoldTheArmRaisedThenTheWristIsQuiet) {
+  WorldParameters parameters = emptyWorld();
+  parameters.gravity = 0.0;  // the wrist then reads only the tool's own motion
+  World world(parameters, 1);
+  VehicleParameters vehicle_parameters = manipulatorParameters();
+  vehicle_parameters.arm->sensor.mass_kg = 0.224;
+  SimulatedVehicle& vehicle = world.addVehicle(vehicle_parameters, Vector3(0.0, 0.0, 5.0), 0.0);
+  // The agent's servo gains at 500 Hz, their damping times the inertia ratio
+  // the agent's load model gives this sensor against the 0.05 kg reference at
+  // this pose (FlightControlStack::jointDampingScale).
+  const Vector3 proportional(15.0, 10.0, 5.0);
+  const Vector3 damping = Vector3(0.6, 0.4, 0.2).cwiseProduct(Vector3(2.97, 3.08, 3.25));
+  const Vector3 raised(0.3, 1.0, 0.25);
+  ActuatorCommand command;
+  command.rotor_speeds.assign(4, 0.0);
+  double largest_wrist_force = 0.0;
+  for (int step = 0; step < 3000; ++step) {
+    if (step % 2 == 0) {
+      const VehicleTruth& truth = vehicle.truth();
+      command.joint_torques = proportional.cwiseProduct(raised - truth.joint_positions) -
+                              damping.cwiseProduct(truth.joint_velocities);
+    }
+    vehicle.write(command);
+    world.step();
+    if (step >= 2000) largest_wrist_force = std::max(largest_wrist_force, vehicle.truth().force_torque.force_world.norm());
+  }
+  // Measured 5e-5 N and 0 rad; with the armature on the link instead, 14.2 N
+  // and 0.038 rad.
+  EXPECT_LT(largest_wrist_force, 1e-3);
+  EXPECT_LT((vehicle.truth().joint_positions - raised).norm(), 0.01);
+}
+
+// ODE pushes a powered joint motor's whole torque bound into a stop it sits
+// on: the armature's motor (bound 1 kN m) is off while a joint is on a stop.
+TEST(WorldTest, GivenAJointDrivenIntoItsStopThenTheArmatureAddsNoTorque) {
+  WorldParameters parameters = emptyWorld();
+  parameters.gravity = 0.0;
+  World world(parameters, 1);
+  SimulatedVehicle& vehicle = world.addVehicle(manipulatorParameters(), Vector3(0.0, 0.0, 5.0), 0.0);
+  const ArmParameters& arm = *vehicle.parameters().arm;
+  ActuatorCommand command;
+  command.rotor_speeds.assign(4, 0.0);
+  double fastest_body_rate = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    // Joint 1 pressed down onto its lower stop with a third of its torque, the
+    // others held.
+    command.joint_torques = testing::jointHoldTorques(arm.home_pose, vehicle.truth().joint_positions,
+                                                      vehicle.truth().joint_velocities);
+    command.joint_torques[0] = -1.0;
+    vehicle.write(command);
+    world.step();
+    fastest_body_rate = std::max(fastest_body_rate, vehicle.truth().angular_velocity.norm());
+  }
+  EXPECT_NEAR(vehicle.truth().joint_positions[0], arm.joint_lower_limits[0], 0.02);
+  // The arm's swing onto the stop turns the floating airframe (measured
+  // 1.22 rad/s); the motor's bound pushed into the stop spun it at 232 rad/s.
+  EXPECT_NEAR(fastest_body_rate, 1.22, 0.2);
 }
 
 TEST(WorldTest, GivenProbePushedOnThePayloadFaceThenForceTorqueReadsThePushPlusTheToolWeight) {
