@@ -28,9 +28,12 @@ constexpr double kRestSpeed = 0.005;         // m/s below which a disarmed, stan
 constexpr double kRestAngularSpeed = 0.01;   // rad/s, body and joints
 constexpr double kRestJointSpeed = 0.05;     // rad/s: servos chatter on encoder noise
 constexpr double kRestDelay = 0.5;           // s of stillness before it does
-// The armature motor's torque bound: far above any servo's, so the motor is
-// only the rotor's inertia and never a limit on it.
-constexpr double kArmatureMotorMaxTorque = 1.0e3;  // N m
+// The armature motor's torque bound: none, so the motor is only the rotor's
+// inertia and never a limit on it, and its row is one ODE solves with the
+// joints' own (an unbounded row needs no pivoting; a bounded one took the
+// step's constraint solve from 0.72 to 0.97 G instructions per simulated
+// second of two vehicles).
+constexpr double kArmatureMotorMaxTorque = dInfinity;
 
 }  // namespace
 

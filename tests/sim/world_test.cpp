@@ -84,7 +84,8 @@ TEST(WorldTest, GivenAQuarterKilogramSensorWhenScheduledServosHoldTheArmRaisedTh
 }
 
 // ODE pushes a powered joint motor's whole torque bound into a stop it sits
-// on: the armature's motor (bound 1 kN m) is off while a joint is on a stop.
+// on: the armature's motor is off while a joint is on a stop (with an
+// unbounded motor the pushed torque would be infinite).
 TEST(WorldTest, GivenAJointDrivenIntoItsStopThenTheArmatureAddsNoTorque) {
   WorldParameters parameters = emptyWorld();
   parameters.gravity = 0.0;

@@ -60,25 +60,28 @@ void expectTheFullMission(const RunReport& report, const MissionLimits& limits) 
   }
 }
 
-// Pier wall, 300 s cure (360.6 s simulated). Measured: placement 0.74 mm,
-// orientation 0.999996, cure force error -0.008 %, largest tool force 8.39 N
-// (the touch), detach 5.33 N. Limits: placement 3 mm (goal 1 cm; 2.3 mm of
-// margin, one deterministic seed: over seeds 1-10 it scatters 2.6-11 mm, so
+// Pier wall, 300 s cure (364.3 s simulated). Measured: placement 3.73 mm,
+// orientation 0.99998, cure force error +0.034 %, largest tool force 11.14 N
+// (the touch), detach 5.53 N. Limits: placement 5 mm (goal 1 cm; 1.3 mm of
+// margin, one deterministic seed: over seeds 1-6 it scatters 1.0-6.2 mm, so
 // the missions claim no placement goal over seeds), orientation 0.9999 (goal
-// 0.9995; 25x the measured deficit), force error 0.5 % (goal 2 %; seeds 1-10
-// -0.07 to +0.20 %), impact 10 N (1.6 N above; seeds 7.4-12.2 N).
+// 0.9995; 5x the measured deficit), force error 0.5 % (goal 2 %), impact 13 N
+// (1.9 N above; seeds 1-6 9.2-13.3 N). Before the servos' rotor inertia sat
+// on the joints' own rates (docs/BENCHMARKS.md, "The arm's rotor inertia"):
+// 0.74 mm and 8.39 N on this seed, 2.6-7.9 mm and 7.4-12.2 N over seeds.
 TEST(FullScenario, GivenThePierWallMissionWithItsWholeCureThenTheSensorIsBondedWithinTheGoals) {
-  expectTheFullMission(runScenario(shipped("bridge_mission"), RunOptions{}), {3e-3, 0.9999, 0.5, 10.0});
+  expectTheFullMission(runScenario(shipped("bridge_mission"), RunOptions{}), {5e-3, 0.9999, 0.5, 13.0});
 }
 
 // The 68 degree girder underside with the tilt meter, 300 s cure (363.1 s
-// simulated). Measured: placement 0.83 mm, orientation 0.99995, cure force
-// error -0.15 %, largest tool force 15.99 N (the touch), detach 7.89 N.
-// Limits: placement 3 mm (seeds 1-10 scatter 1.0-47 mm: issue 14's creep
-// along steep faces), orientation 0.9998 (4x the deficit), force error 0.5 %
-// (seeds -0.26 to +0.25 %), impact 17 N (1 N above; seeds 13.4-15.9 N).
+// simulated). Measured: placement 1.65 mm, orientation 0.99996, cure force
+// error -0.22 %, largest tool force 18.53 N (the touch), detach 7.71 N.
+// Limits: placement 3 mm (seeds 1-6 scatter 1.4-43 mm: issue 14's creep
+// along steep faces), orientation 0.9998 (5x the deficit), force error 0.5 %,
+// impact 21 N (2.5 N above; seeds 1-6 16.3-21.0 N; 13.4-15.9 N before the
+// rotor inertia's fix).
 TEST(FullScenario, GivenTheGirderUndersideMissionWithItsWholeCureThenTheSensorIsBondedWithinTheGoals) {
-  expectTheFullMission(runScenario(shipped("bridge_mission_incline"), RunOptions{}), {3e-3, 0.9998, 0.5, 17.0});
+  expectTheFullMission(runScenario(shipped("bridge_mission_incline"), RunOptions{}), {3e-3, 0.9998, 0.5, 21.0});
 }
 
 struct ContactLimits {
@@ -90,7 +93,7 @@ struct ContactLimits {
   double placement_m;      // goal <= 1 cm
 };
 
-void expectTheContactGoals(const RunReport& report, const ContactLimits& limits, bool check_settling = true) {
+void expectTheContactGoals(const RunReport& report, const ContactLimits& limits) {
   ASSERT_EQ(report.outcome, "completed") << report.reason;
   const ContactReport& contact = contactOf(report);
   ASSERT_TRUE(contact.contact_made) << contact.failure;
@@ -98,7 +101,7 @@ void expectTheContactGoals(const RunReport& report, const ContactLimits& limits,
   EXPECT_EQ(contact.contact_lost_count, 0);
   EXPECT_LT(std::abs(contact.force_mean_error_pct), limits.force_error_pct);
   EXPECT_LT(contact.force_std_n, limits.force_std_n);
-  if (check_settling) EXPECT_LT(contact.settling_time_s, limits.settling_s);
+  EXPECT_LT(contact.settling_time_s, limits.settling_s);
   EXPECT_LT(contact.overshoot_pct, limits.overshoot_pct);
   EXPECT_GE(contact.orientation_dot, limits.orientation_dot);
   EXPECT_LE(contact.contact_point_error_m, limits.placement_m);
@@ -111,14 +114,14 @@ void expectTheContactGoals(const RunReport& report, const ContactLimits& limits,
 // (7 % above the worst), settling the goal's 3 s (0.5 s above seed 1's 2.51 s),
 // overshoot 10 % (1.7x the worst), orientation 0.9999, placement 3 mm (2x).
 constexpr ContactLimits kWall{0.3, 0.085, 3.0, 10.0, 0.9999, 3e-3};
-// The 68 degree girder (2e5 N/m), 120 s hold, seeds 1-10: error 0.012-0.12 %,
-// std 0.071-0.074 N, settling 2.29-3.24 s, overshoot 27.4-30.1 %, orientation
-// 0.99995-0.99997, placement 5.9-8.8 mm. Limits: error 0.3 %, std 0.085 N,
-// overshoot 35 % (goal 50 %), orientation 0.9998, placement the goal's 1 cm
-// (1.2 mm above the worst seed). Settling: seed 3 takes 3.24 s, past the 3 s
-// goal (docs/BENCHMARKS.md says so); the goal is asserted on the other nine.
+// The 68 degree girder (2e5 N/m), 120 s hold, seeds 1-10: error 0.007-0.11 %,
+// std 0.067-0.070 N, settling 2.29-2.95 s, overshoot 27.1-30.3 %, orientation
+// 0.99994-0.99997, placement 5.3-9.9 mm. Limits: error 0.3 %, std 0.085 N,
+// settling the goal's 3 s (seed 10 is 0.05 s under it), overshoot 35 % (goal
+// 50 %), orientation 0.9998, placement the goal's 1 cm (0.15 mm above the
+// worst seed). Before the servos' rotor inertia sat on the joints' own rates
+// (docs/BENCHMARKS.md, "The arm's rotor inertia"), seed 3 took 3.24 s.
 constexpr ContactLimits kGirder{0.3, 0.085, 3.0, 35.0, 0.9998, 1e-2};
-constexpr std::uint64_t kGirderSeedPastTheSettlingGoal = 3;
 
 TEST(FullScenario, GivenThePierWallContactOverTenSeedsThenEveryRunMeetsTheGoals) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
@@ -135,11 +138,7 @@ TEST(FullScenario, GivenTheGirderContactOverTenSeedsThenEveryRunMeetsTheGoals) {
     ScenarioParameters scenario = shipped("contact_incline68");
     scenario.seed = seed;
     const RunReport report = runScenario(scenario, RunOptions{});
-    expectTheContactGoals(report, kGirder, seed != kGirderSeedPastTheSettlingGoal);
-    if (seed == kGirderSeedPastTheSettlingGoal) {
-      // Pinned, so that a fix (or a further slip) shows: 3.239 s measured.
-      EXPECT_NEAR(contactOf(report).settling_time_s, 3.24, 0.3);
-    }
+    expectTheContactGoals(report, kGirder);
   }
 }
 

@@ -73,9 +73,11 @@ void expectSensorBondedOnTheBlob(const RunReport& report, double max_impact_n) {
 }
 
 TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
-  // 8.4 N measured (the 1e5 N/m wall met at the slow approach speed).
+  // 11.1 N measured (the 1e5 N/m wall met at the slow approach speed; 8.4 N
+  // before the servos' rotor inertia sat on the joints' own rates, seeds 1-6
+  // now 9.2-13.3 N): 13 N.
   const RunReport report = runScenario(shortCure("bridge_mission.yaml"), RunOptions{});
-  expectSensorBondedOnTheBlob(report, 10.0);
+  expectSensorBondedOnTheBlob(report, 13.0);
   EXPECT_EQ(report.missions.at(0).sensor, "accelerometer");
 }
 
@@ -85,9 +87,11 @@ TEST(MissionRun, GivenThePierWallMissionThenTheSensorIsBondedOnTheBlob) {
 // The mission names the tilt meter: the ground crew mounts it from the
 // take-off goal, so the sensor bonded under the girder is the 120 g one.
 TEST(MissionRun, GivenTheGirderUndersideMissionThenTheSensorIsBondedOnTheBlob) {
-  // 14.4 N measured: under the girder the vehicle's weight leans on the touch.
+  // 18.5 N measured: under the girder the vehicle's weight leans on the touch
+  // (14.4 N before the servos' rotor inertia sat on the joints' own rates;
+  // seeds 1-6 now 16.3-21.0 N): 21 N.
   const RunReport report = runScenario(shortCure("bridge_mission_incline.yaml"), RunOptions{});
-  expectSensorBondedOnTheBlob(report, 17.0);
+  expectSensorBondedOnTheBlob(report, 21.0);
   EXPECT_EQ(report.missions.at(0).sensor, "tilt_meter");
 }
 
