@@ -168,9 +168,12 @@ TEST(MissionRun, GivenTwoQueuedMissionsThenEachIsMeasuredOnItsOwnSensorAndResin)
     EXPECT_NEAR(mission.sensor_position_m->y(), target_y, 0.02);
     EXPECT_EQ(mission.face, report.missions[0].face);  // the same pier wall face
     EXPECT_LT(mission.placement_error_m, 0.01);  // 0.6 and 5.0 mm measured
-    // On a 1e5 N/m wall the sensor sits on the surface: depth within 0.1 mm
-    // (-65 and -28 um measured: the contact solver's margin).
-    EXPECT_NEAR(mission.placement_depth_m, 0.0, 1e-4);
+    // On a 1e5 N/m wall the sensor sits on the surface: depth within 0.2 mm
+    // (the contact solver's margin: -131 um and under 100 um measured; -65
+    // and -28 um before the servos' rotor inertia sat on the joints' own
+    // rates, docs/BENCHMARKS.md "The arm's rotor inertia"; a 5 N press on
+    // this wall alone is 50 um).
+    EXPECT_NEAR(mission.placement_depth_m, 0.0, 2e-4);
     // The given normal is the wall's: both orientation figures agree.
     EXPECT_NEAR(mission.orientation_dot, mission.orientation_dot_given_normal, 1e-9);
     EXPECT_GE(mission.orientation_dot, 0.9998);  // 0.99998, 0.99999 measured (goal 0.9995)
