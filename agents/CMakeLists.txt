@@ -14,6 +14,7 @@ add_library(bondline_agents
   src/control/stiffness_adaptation.cpp
   src/control/beta_split.cpp
   src/flight/straight_segment.cpp
+  src/contact/blob_overlap.cpp
   src/contact/contact_controller.cpp
   src/contact/force_controlled_motion.cpp
   src/contact/reachable_force.cpp

@@ -76,7 +76,7 @@ bondline_test(perception_tests
 bondline_test(skills_tests
   SOURCES support/mock_vehicle_hardware.cpp support/mock_vehicle_hardware_test.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
           agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
-          agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
+          agents/skills/contact_skills_test.cpp agents/skills/bond_verdict_test.cpp agents/skills/skill_executor_test.cpp
           agents/skills/skill_agent_test.cpp agents/skills/goal_sequence_test.cpp support/synthetic_rgbd_frame.cpp
   LIBRARIES bondline_agents bondline_scenario)
 # The agents in closed loop on the ODE world: the flight control stack, the
@@ -100,7 +100,7 @@ bondline_test(behaviors_tests
   SOURCES behaviors/state_machine_test.cpp behaviors/state_machine_history_timer_test.cpp behaviors/state_machine_snapshot_test.cpp
           behaviors/mission_test_support.cpp behaviors/sensor_mount_mission_test.cpp
           behaviors/mission_pause_abort_test.cpp behaviors/mission_cure_test.cpp behaviors/mission_policy_test.cpp
-          behaviors/mission_state_test.cpp
+          behaviors/mission_state_test.cpp behaviors/mission_bond_verdict_test.cpp
   LIBRARIES bondline_behaviors nlohmann_json::nlohmann_json)
 # orchestrator/ (issue 13): the mission desk (the typed mission service over a
 # real orchestrator and journal, without HTTP) and the SQLite journal.

@@ -24,6 +24,7 @@ struct GoalRecord {
   double last_status_at_s = 0.0;
   SkillFailure failure = SkillFailure::none;
   std::string reason;
+  double outside_window_s = 0.0;  // hold: the agent's figure, as last reported
 
   bool sent() const { return goal.goal_id != 0; }
   bool live() const { return sent() && (!state || *state == SkillState::accepted || *state == SkillState::running); }
@@ -48,6 +49,7 @@ struct VehicleContext {
 struct LockSample {
   Vector3 position = Vector3::Zero();
   Vector3 normal = Vector3::Zero();
+  double radius_m = 0.0;
 };
 
 struct MissionContext {
@@ -68,6 +70,10 @@ struct MissionContext {
   std::optional<double> contact_lost_at_s;
   // The manipulator state the resin window was last accounted at.
   std::optional<double> resin_window_sample_at_s;
+  // The resin window's time the mission counted itself (outside the holds),
+  // and the agent's figures of the holds that have ended.
+  double resin_window_mission_s = 0.0;
+  double resin_window_ended_holds_s = 0.0;
 
   MissionOutcome outcome = MissionOutcome::in_progress;
   std::string reason;

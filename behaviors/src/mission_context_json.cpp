@@ -33,7 +33,11 @@ json toJson(const SkillGoal& goal) {
           {"camera_on", goal.camera_on},
           {"spray_on", goal.spray_on},
           {"keep_payload", goal.keep_payload},
-          {"payload", goal.payload}};
+          {"payload", goal.payload},
+          {"window_min_n", goal.window_min_n},
+          {"window_max_n", goal.window_max_n},
+          {"blob_radius_m", goal.blob_radius_m},
+          {"required_overlap", goal.required_overlap}};
 }
 
 json toJson(const VehicleContext& vehicle) {
@@ -55,7 +59,8 @@ json toJson(const VehicleContext& vehicle) {
             {"sent_at_s", record.sent_at_s},
             {"last_status_at_s", record.last_status_at_s},
             {"failure", skillFailureName(record.failure)},
-            {"reason", record.reason}}}};
+            {"reason", record.reason},
+            {"outside_window_s", record.outside_window_s}}}};
 }
 
 void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, std::vector<FieldIssue>& errors) {
@@ -76,6 +81,11 @@ void readGoal(const json& object, const std::string& prefix, SkillGoal& goal, st
   fields.boolean("spray_on", goal.spray_on, false);
   fields.boolean("keep_payload", goal.keep_payload, false);
   fields.text("payload", goal.payload, false);  // absent before the sensor catalog
+  // Absent before the agent judged the bond: no window, no blob.
+  fields.number("window_min_n", goal.window_min_n, false);
+  fields.number("window_max_n", goal.window_max_n, false);
+  fields.number("blob_radius_m", goal.blob_radius_m, false);
+  fields.number("required_overlap", goal.required_overlap, false);
   fields.rejectUnknown();
   if (const auto parsed = skillKindFromName(kind)) {
     goal.kind = *parsed;
@@ -117,6 +127,7 @@ void readVehicle(const json& object, const std::string& prefix, VehicleContext& 
     goal_fields.number("sent_at_s", record.sent_at_s);
     goal_fields.number("last_status_at_s", record.last_status_at_s);
     goal_fields.text("reason", record.reason);
+    goal_fields.number("outside_window_s", record.outside_window_s, false);  // absent before the agent counted
     std::string failure;
     goal_fields.text("failure", failure, false);  // absent in older snapshots: none
     if (!failure.empty()) {
@@ -180,7 +191,9 @@ json toJson(const CureProgress& cure) {
           {"deadline_s", optionalToJson(cure.deadline_s)},
           {"contact_lost_count", cure.contact_lost_count},
           {"out_of_contact_s", cure.out_of_contact_s},
-          {"outside_resin_window_s", cure.outside_resin_window_s}};
+          {"outside_resin_window_s", cure.outside_resin_window_s},
+          {"outside_resin_window_agent_s", cure.outside_resin_window_agent_s},
+          {"min_face_overlap", optionalToJson(cure.min_face_overlap)}};
 }
 
 json toJson(const MissionResults& results) {
@@ -189,7 +202,9 @@ json toJson(const MissionResults& results) {
           {"worklife_deadline_s", optionalToJson(results.worklife_deadline_s)},
           {"blob_position", optionalToJson(results.blob_position)},
           {"blob_normal", optionalToJson(results.blob_normal)},
+          {"blob_radius_m", optionalToJson(results.blob_radius_m)},
           {"contact_start_s", optionalToJson(results.contact_start_s)},
+          {"release_face_overlap", optionalToJson(results.release_face_overlap)},
           {"retries", results.retries}};
 }
 
@@ -200,7 +215,9 @@ json toJson(const MissionContext& context) {
   for (const PauseRecord& pause : context.pauses) pauses.push_back(toJson(pause));
   json samples = json::array();
   for (const LockSample& sample : context.lock_samples) {
-    samples.push_back({{"position", vectorToJson(sample.position)}, {"normal", vectorToJson(sample.normal)}});
+    samples.push_back({{"position", vectorToJson(sample.position)},
+                       {"normal", vectorToJson(sample.normal)},
+                       {"radius_m", sample.radius_m}});
   }
   return {{"sprayer", toJson(context.sprayer)},
           {"manipulator", toJson(context.manipulator)},
@@ -210,6 +227,8 @@ json toJson(const MissionContext& context) {
           {"lock_samples", std::move(samples)},
           {"cure_status_at_s", context.cure_status_at_s},
           {"contact_lost_at_s", optionalToJson(context.contact_lost_at_s)},
+          {"resin_window_mission_s", context.resin_window_mission_s},
+          {"resin_window_ended_holds_s", context.resin_window_ended_holds_s},
           {"outcome", missionOutcomeName(context.outcome)},
           {"reason", context.reason},
           {"phases", std::move(phases)},
@@ -237,12 +256,17 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
       LockSample sample;
       sample_fields.vector3("position", sample.position);
       sample_fields.vector3("normal", sample.normal);
+      sample_fields.number("radius_m", sample.radius_m, false);  // absent before the radius was kept
       sample_fields.rejectUnknown();
       parsed.lock_samples.push_back(sample);
     }
   }
   fields.number("cure_status_at_s", parsed.cure_status_at_s);
   fields.optionalNumber("contact_lost_at_s", parsed.contact_lost_at_s);
+  // Absent before the holds counted the window: the mission counted it all.
+  const bool split = object.is_object() && object.contains("resin_window_mission_s");
+  fields.number("resin_window_mission_s", parsed.resin_window_mission_s, false);
+  fields.number("resin_window_ended_holds_s", parsed.resin_window_ended_holds_s, false);
   std::string outcome;
   fields.text("outcome", outcome);
   if (const auto known = missionOutcomeFromName(outcome); known && *known != MissionOutcome::interrupted) {
@@ -264,7 +288,10 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
     cure_fields.number("out_of_contact_s", parsed.cure.out_of_contact_s);
     // Snapshots journaled before the resin window was accounted lack it.
     cure_fields.number("outside_resin_window_s", parsed.cure.outside_resin_window_s, false);
+    cure_fields.number("outside_resin_window_agent_s", parsed.cure.outside_resin_window_agent_s, false);
+    cure_fields.optionalNumber("min_face_overlap", parsed.cure.min_face_overlap);
     cure_fields.rejectUnknown();
+    if (!split) parsed.resin_window_mission_s = parsed.cure.outside_resin_window_s;
   }
   if (const json* results = fields.object("results")) {
     JsonFields result_fields(*results, "context.results", errors);
@@ -274,6 +301,8 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
     result_fields.optionalVector3("blob_position", parsed.results.blob_position);
     result_fields.optionalVector3("blob_normal", parsed.results.blob_normal);
     result_fields.optionalNumber("contact_start_s", parsed.results.contact_start_s);
+    result_fields.optionalNumber("blob_radius_m", parsed.results.blob_radius_m);
+    result_fields.optionalNumber("release_face_overlap", parsed.results.release_face_overlap);
     // Absent in snapshots journaled before retries existed.
     if (const json* retries = result_fields.array("retries", false)) {
       for (const json& retry : *retries) {

@@ -106,8 +106,16 @@ class MissionMachine {
   void markContactStart();
   // MissionPolicy::resin: adds the time since the previous manipulator state
   // when the pressing force read is outside the window (from the first touch
-  // to the detach); true once the interruptions exceed the resin's allowance.
+  // to the detach), except while a hold runs: the hold counts at the agent's
+  // rate and reports it (takeHoldFigures). True once the interruptions
+  // exceed the resin's allowance.
   bool accountResinWindow(const VehicleStateMessage& state);
+  // A hold's or detach's status: its bond figures into the cure and results;
+  // true once the interruptions exceed the resin's allowance.
+  bool takeBondFigures(const SkillStatus& status);
+  void sumResinWindow();
+  // The hold and detach goals carry the resin's window and the locked blob.
+  SkillGoal withBondCheck(SkillGoal goal) const;
   std::string resinSpoiledReason() const;
   void markCureComplete();
   void restartCureDeadline();

@@ -25,6 +25,20 @@ SkillGoal MissionMachine::goalFor(const VehicleContext& vehicle, SkillKind kind)
   return goal;
 }
 
+SkillGoal MissionMachine::withBondCheck(SkillGoal goal) const {
+  const MissionPolicy::ResinWindow& resin = policy_.resin;
+  if (goal.kind == SkillKind::hold && std::isfinite(resin.max_interruption_s) && std::isfinite(resin.force_max_n)) {
+    goal.window_min_n = resin.force_min_n;
+    goal.window_max_n = resin.force_max_n;
+  }
+  const double radius = context_.results.blob_radius_m.value_or(0.0);
+  if (resin.required_overlap > 0.0 && radius > 0.0 && context_.results.blob_position) {
+    goal.blob_radius_m = radius;
+    goal.required_overlap = resin.required_overlap;
+  }
+  return goal;
+}
+
 std::uint64_t MissionMachine::send(VehicleContext& vehicle, SkillGoal goal) {
   goal.goal_id = dispatcher_.nextGoalId();
   vehicle.goal = GoalRecord{};
@@ -110,6 +124,7 @@ void MissionMachine::onSkillStatus(const SkillStatus& status) {
   record.failure = status.failure;
   record.reason = status.reason;
   record.last_status_at_s = engine_.now();
+  const bool spoiled = vehicle == &context_.manipulator && takeBondFigures(status);
   if (vehicle->duty != DutyStage::in_mission) {
     advanceReturn(*vehicle, status);
     return;
@@ -117,6 +132,12 @@ void MissionMachine::onSkillStatus(const SkillStatus& status) {
   if (record.goal.kind == SkillKind::hold && status.state == SkillState::running) {
     context_.cure.remaining_s = std::max(0.0, status.remaining_s);
     context_.cure_status_at_s = engine_.now();
+  }
+  // Spoiled by what the hold counted: that verdict comes before the hold's
+  // own word (a hold that ended its time on a spoiled bond did not cure it).
+  if (spoiled && !finished()) {
+    engine_.dispatch(Event(kResinSpoiledEvent));
+    if (finished()) return;
   }
   SkillStatus checked = status;
   checked.kind = record.goal.kind;  // what we asked for, whatever the agent echoed

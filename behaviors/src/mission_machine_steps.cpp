@@ -142,10 +142,10 @@ void MissionMachine::issueStepGoal(StateId step) {
   } else if (step == contact_ || step == recover_) {
     goal = atBlob(goalFor(vehicle, SkillKind::contact));
   } else if (step == hold_) {
-    goal = atBlob(goalFor(vehicle, SkillKind::hold));
+    goal = withBondCheck(atBlob(goalFor(vehicle, SkillKind::hold)));
     goal.duration_s = context_.cure.remaining_s;
   } else if (step == detach_) {
-    goal = atBlob(goalFor(vehicle, SkillKind::detach));
+    goal = withBondCheck(atBlob(goalFor(vehicle, SkillKind::detach)));
   } else {
     return;
   }
@@ -285,12 +285,14 @@ bool MissionMachine::usableDetection(const Event& event) const {
 
 void MissionMachine::addLockSample(const DetectionMessage& detection) {
   auto& samples = context_.lock_samples;
-  samples.push_back(LockSample{detection.position, detection.normal.normalized()});
+  samples.push_back(LockSample{detection.position, detection.normal.normalized(), detection.radius_m});
   Vector3 mean_position = Vector3::Zero();
   Vector3 mean_normal = Vector3::Zero();
+  double mean_radius = 0.0;
   for (const LockSample& sample : samples) {
     mean_position += sample.position / static_cast<double>(samples.size());
     mean_normal += sample.normal;
+    mean_radius += sample.radius_m / static_cast<double>(samples.size());
   }
   const bool agree = std::all_of(samples.begin(), samples.end(), [&](const LockSample& sample) {
     return (sample.position - mean_position).norm() <= policy_.lock_tolerance_m;
@@ -300,10 +302,12 @@ void MissionMachine::addLockSample(const DetectionMessage& detection) {
     samples.erase(samples.begin(), samples.end() - 1);
     mean_position = samples.front().position;
     mean_normal = samples.front().normal;
+    mean_radius = samples.front().radius_m;
   }
   if (static_cast<int>(samples.size()) < policy_.lock_detections) return;
   context_.results.blob_position = mean_position;
   context_.results.blob_normal = mean_normal.normalized();
+  context_.results.blob_radius_m = mean_radius;
   engine_.dispatch(Event(kBlobLockedEvent));
 }
 
@@ -325,26 +329,55 @@ bool MissionMachine::accountResinWindow(const VehicleStateMessage& state) {
     return false;
   }
   const double now = engine_.now();
-  if (context_.resin_window_sample_at_s) {
+  const GoalRecord& goal = context_.manipulator.goal;
+  const bool agent_counts = goal.goal.kind == SkillKind::hold && goal.live();
+  if (context_.resin_window_sample_at_s && !agent_counts) {
     // A state stands for the time since the one before, up to four times the
     // freshness a state must have: a longer silence measures the link, not the press.
     const double since = std::min(now - *context_.resin_window_sample_at_s, 4.0 * policy_.state_freshness_s);
     const double pressing_n = std::abs(state.filtered_force_world.dot(normal_));
     if (!state.in_contact || pressing_n < resin.force_min_n || pressing_n > resin.force_max_n) {
-      context_.cure.outside_resin_window_s += std::max(0.0, since);
+      context_.resin_window_mission_s += std::max(0.0, since);
+      sumResinWindow();
     }
   }
   context_.resin_window_sample_at_s = now;
   return context_.cure.outside_resin_window_s > resin.max_interruption_s;
 }
 
+void MissionMachine::sumResinWindow() {
+  const GoalRecord& goal = context_.manipulator.goal;
+  const double live_hold = goal.goal.kind == SkillKind::hold && goal.live() ? goal.outside_window_s : 0.0;
+  context_.cure.outside_resin_window_agent_s = context_.resin_window_ended_holds_s + live_hold;
+  context_.cure.outside_resin_window_s = context_.resin_window_mission_s + context_.cure.outside_resin_window_agent_s;
+}
+
+bool MissionMachine::takeBondFigures(const SkillStatus& status) {
+  GoalRecord& record = context_.manipulator.goal;
+  if (record.goal.kind == SkillKind::detach && status.face_overlap >= 0.0) {
+    context_.results.release_face_overlap = status.face_overlap;
+  }
+  if (record.goal.kind != SkillKind::hold) return false;
+  if (status.face_overlap >= 0.0) {
+    context_.cure.min_face_overlap = std::min(context_.cure.min_face_overlap.value_or(1.0), status.face_overlap);
+  }
+  // A hold's figure only grows; the one at its end joins the ended holds'.
+  record.outside_window_s = std::max(record.outside_window_s, status.outside_window_s);
+  if (!record.live()) context_.resin_window_ended_holds_s += record.outside_window_s;
+  sumResinWindow();
+  return context_.results.contact_start_s && std::isfinite(policy_.resin.max_interruption_s) &&
+         context_.cure.outside_resin_window_s > policy_.resin.max_interruption_s;
+}
+
 std::string MissionMachine::resinSpoiledReason() const {
   const MissionPolicy::ResinWindow& resin = policy_.resin;
-  char text[240];
+  char text[320];
   std::snprintf(text, sizeof text,
                 "cure: the wrist sensor read the pressing force outside the resin's %.1f-%.1f N (or the tool off the "
-                "surface) for %.1f s since the first touch, more than the %.1f s the resin allows: the bond is spoiled",
-                resin.force_min_n, resin.force_max_n, context_.cure.outside_resin_window_s, resin.max_interruption_s);
+                "surface, or the glued face off the blob) for %.1f s since the first touch (%.1f s of it counted by "
+                "the agent's hold), more than the %.1f s the resin allows: the bond is spoiled",
+                resin.force_min_n, resin.force_max_n, context_.cure.outside_resin_window_s,
+                context_.cure.outside_resin_window_agent_s, resin.max_interruption_s);
   return text;
 }
 
@@ -382,6 +415,7 @@ void MissionMachine::beginRetry(const Event& event) {
   context_.lock_samples.clear();
   context_.results.blob_position.reset();
   context_.results.blob_normal.reset();
+  context_.results.blob_radius_m.reset();
 }
 
 void MissionMachine::beginRecovery() {

@@ -1,6 +1,8 @@
 #include "bondline/behaviors/mission_policy.hpp"
 
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <type_traits>
@@ -133,6 +135,43 @@ std::vector<FieldIssue> missionPolicyFromJson(const nlohmann::json& json, Missio
   errors = validateMissionPolicy(parsed);
   for (FieldIssue& error : errors) error.field = "policy." + error.field;
   if (errors.empty()) policy = parsed;
+  return errors;
+}
+
+nlohmann::json toJson(const MissionPolicy::ResinWindow& resin) {
+  const auto bound = [](double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); };
+  return {{"force_min_n", resin.force_min_n},
+          {"force_max_n", bound(resin.force_max_n)},
+          {"max_interruption_s", bound(resin.max_interruption_s)},
+          {"required_overlap", resin.required_overlap}};
+}
+
+std::vector<FieldIssue> resinWindowFromJson(const nlohmann::json& json, MissionPolicy::ResinWindow& resin) {
+  std::vector<FieldIssue> errors;
+  if (!json.is_object()) return {{"resin", "must be an object"}};
+  MissionPolicy::ResinWindow parsed;
+  const auto read = [&](const char* key, double& out, bool null_is_infinite) {
+    const auto found = json.find(key);
+    if (found == json.end()) {
+      errors.push_back({std::string("resin.") + key, "is required"});
+    } else if (found->is_null() && null_is_infinite) {
+      out = std::numeric_limits<double>::infinity();
+    } else if (!found->is_number() || !std::isfinite(found->get<double>()) || found->get<double>() < 0.0) {
+      errors.push_back({std::string("resin.") + key, "must be a number >= 0"});
+    } else {
+      out = found->get<double>();
+    }
+  };
+  read("force_min_n", parsed.force_min_n, false);
+  read("force_max_n", parsed.force_max_n, true);
+  read("max_interruption_s", parsed.max_interruption_s, true);
+  read("required_overlap", parsed.required_overlap, false);
+  for (const auto& [key, value] : json.items()) {
+    if (key != "force_min_n" && key != "force_max_n" && key != "max_interruption_s" && key != "required_overlap") {
+      errors.push_back({"resin." + key, "unknown field"});
+    }
+  }
+  if (errors.empty()) resin = parsed;
   return errors;
 }
 

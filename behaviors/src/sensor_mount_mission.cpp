@@ -60,6 +60,12 @@ Result<std::unique_ptr<SensorMountMission>, BehaviorCode> SensorMountMission::re
   } else {
     errors.push_back({"policy", "is required"});
   }
+  // The resin is the world's, not a policy key: without it a restored
+  // mission (a service restart mid-cure) would judge no window at all.
+  // Absent in snapshots written before it was kept: no resin, as then.
+  if (snapshot.contains("resin")) {
+    for (FieldIssue& error : resinWindowFromJson(snapshot["resin"], policy.resin)) errors.push_back(std::move(error));
+  }
   if (!errors.empty()) return failure(BehaviorCode::invalid_input, "mission snapshot: " + joinFieldIssues(errors), errors);
   auto machine = std::make_unique<detail::MissionMachine>(std::move(spec), policy, dispatcher);
   const Status<BehaviorCode> restored = machine->engine().restore(snapshot.value("machine", nlohmann::json()));
@@ -163,6 +169,7 @@ nlohmann::json SensorMountMission::snapshot() const {
   return {{"format", kMissionSnapshotFormat},
           {"spec", missionSpecToJson(spec())},
           {"policy", toJson(policy())},
+          {"resin", toJson(policy().resin)},
           {"machine", machine_->engine().snapshot()}};
 }
 

@@ -115,6 +115,7 @@ std::optional<bondline_bus_SkillFailure> toWire(SkillFailure failure) {
     case SkillFailure::not_in_contact: return bondline_bus_FAILURE_NOT_IN_CONTACT;
     case SkillFailure::contact_lost: return bondline_bus_FAILURE_CONTACT_LOST;
     case SkillFailure::invalid_setpoint: return bondline_bus_FAILURE_INVALID_SETPOINT;
+    case SkillFailure::off_resin: return bondline_bus_FAILURE_OFF_RESIN;
   }
   return std::nullopt;
 }
@@ -131,6 +132,7 @@ std::optional<SkillFailure> fromWire(bondline_bus_SkillFailure failure) {
     case bondline_bus_FAILURE_NOT_IN_CONTACT: return SkillFailure::not_in_contact;
     case bondline_bus_FAILURE_CONTACT_LOST: return SkillFailure::contact_lost;
     case bondline_bus_FAILURE_INVALID_SETPOINT: return SkillFailure::invalid_setpoint;
+    case bondline_bus_FAILURE_OFF_RESIN: return SkillFailure::off_resin;
   }
   return std::nullopt;
 }
@@ -154,6 +156,10 @@ std::optional<std::string> toWire(const SkillGoal& message, bondline_bus_SkillGo
                                  requireFinite(message.yaw, "yaw"), requireFinite(message.force_n, "force_n"),
                                  requireFinite(message.duration_s, "duration_s"),
                                  requireFinite(message.speed, "speed"),
+                                 requireFinite(message.window_min_n, "window_min_n"),
+                                 requireFinite(message.window_max_n, "window_max_n"),
+                                 requireFinite(message.blob_radius_m, "blob_radius_m"),
+                                 requireFinite(message.required_overlap, "required_overlap"),
                                  copyString(message.payload, wire.payload, "payload", false)})) {
     return problem;
   }
@@ -169,6 +175,10 @@ std::optional<std::string> toWire(const SkillGoal& message, bondline_bus_SkillGo
   wire.camera_on = message.camera_on;
   wire.spray_on = message.spray_on;
   wire.keep_payload = message.keep_payload;
+  wire.window_min_n = message.window_min_n;
+  wire.window_max_n = message.window_max_n;
+  wire.blob_radius_m = message.blob_radius_m;
+  wire.required_overlap = message.required_overlap;
   return std::nullopt;
 }
 
@@ -177,7 +187,9 @@ std::optional<SkillGoal> fromWire(const bondline_bus_SkillGoal& wire) {
   const auto payload = readString(wire.payload);
   const auto kind = fromWire(wire.kind);
   if (!vehicle_id || !payload || !kind || !isFinite(wire.target) || !isFinite(wire.normal) || !std::isfinite(wire.yaw) ||
-      !std::isfinite(wire.force_n) || !std::isfinite(wire.duration_s) || !std::isfinite(wire.speed)) {
+      !std::isfinite(wire.force_n) || !std::isfinite(wire.duration_s) || !std::isfinite(wire.speed) ||
+      !std::isfinite(wire.window_min_n) || !std::isfinite(wire.window_max_n) || !std::isfinite(wire.blob_radius_m) ||
+      !std::isfinite(wire.required_overlap)) {
     return std::nullopt;
   }
   SkillGoal message;
@@ -195,6 +207,10 @@ std::optional<SkillGoal> fromWire(const bondline_bus_SkillGoal& wire) {
   message.spray_on = wire.spray_on;
   message.keep_payload = wire.keep_payload;
   message.payload = *payload;
+  message.window_min_n = wire.window_min_n;
+  message.window_max_n = wire.window_max_n;
+  message.blob_radius_m = wire.blob_radius_m;
+  message.required_overlap = wire.required_overlap;
   return message;
 }
 
@@ -210,7 +226,9 @@ std::optional<std::string> toWire(const SkillStatus& message, bondline_bus_Skill
                                  copyString(message.reason, wire.reason, "reason", false),
                                  requireFinite(message.progress, "progress"),
                                  requireFinite(message.remaining_s, "remaining_s"),
-                                 requireFinite(message.agent_time_s, "agent_time_s")})) {
+                                 requireFinite(message.agent_time_s, "agent_time_s"),
+                                 requireFinite(message.outside_window_s, "outside_window_s"),
+                                 requireFinite(message.face_overlap, "face_overlap")})) {
     return problem;
   }
   wire.goal_id = message.goal_id;
@@ -220,6 +238,8 @@ std::optional<std::string> toWire(const SkillStatus& message, bondline_bus_Skill
   wire.remaining_s = message.remaining_s;
   wire.agent_time_s = message.agent_time_s;
   wire.failure = *failure;
+  wire.outside_window_s = message.outside_window_s;
+  wire.face_overlap = message.face_overlap;
   return std::nullopt;
 }
 
@@ -230,7 +250,8 @@ std::optional<SkillStatus> fromWire(const bondline_bus_SkillStatus& wire) {
   const auto state = fromWire(wire.state);
   const auto failure = fromWire(wire.failure);
   if (!vehicle_id || !reason || !kind || !state || !failure || !std::isfinite(wire.progress) ||
-      !std::isfinite(wire.remaining_s) || !std::isfinite(wire.agent_time_s)) {
+      !std::isfinite(wire.remaining_s) || !std::isfinite(wire.agent_time_s) || !std::isfinite(wire.outside_window_s) ||
+      !std::isfinite(wire.face_overlap)) {
     return std::nullopt;
   }
   SkillStatus message;
@@ -243,6 +264,8 @@ std::optional<SkillStatus> fromWire(const bondline_bus_SkillStatus& wire) {
   message.agent_time_s = wire.agent_time_s;
   message.failure = *failure;
   message.reason = *reason;
+  message.outside_window_s = wire.outside_window_s;
+  message.face_overlap = wire.face_overlap;
   return message;
 }
 

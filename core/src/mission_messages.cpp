@@ -20,7 +20,7 @@ constexpr std::array<std::pair<SkillKind, const char*>, 11> kSkillNames{{
     {SkillKind::land, "land"},
 }};
 
-constexpr std::array<std::pair<SkillFailure, const char*>, 10> kFailureNames{{
+constexpr std::array<std::pair<SkillFailure, const char*>, 11> kFailureNames{{
     {SkillFailure::none, "none"},
     {SkillFailure::rejected, "rejected"},
     {SkillFailure::cancelled, "cancelled"},
@@ -31,6 +31,7 @@ constexpr std::array<std::pair<SkillFailure, const char*>, 10> kFailureNames{{
     {SkillFailure::not_in_contact, "not_in_contact"},
     {SkillFailure::contact_lost, "contact_lost"},
     {SkillFailure::invalid_setpoint, "invalid_setpoint"},
+    {SkillFailure::off_resin, "off_resin"},
 }};
 
 }  // namespace

@@ -56,6 +56,10 @@ void ScriptedFleet::report(SensorMountMission& mission, const FakeVehicle& vehic
   status.agent_time_s = now;
   status.failure = failure;
   status.reason = reason;
+  if (vehicle.goal->kind == SkillKind::hold) status.outside_window_s = vehicle.outside_window_s;
+  if (vehicle.goal->kind == SkillKind::detach && vehicle.goal->blob_radius_m > 0.0) {
+    status.face_overlap = detach_face_overlap.value_or(0.79);
+  }
   mission.onSkillStatus(status);
 }
 
@@ -72,6 +76,7 @@ void ScriptedFleet::receive(SensorMountMission& mission, const SkillGoal& goal, 
   vehicle->goal = goal;
   vehicle->started_at_s = now;
   vehicle->contact_loss_reported = false;
+  vehicle->outside_window_s = 0.0;
   if (goal.kind == SkillKind::take_off) vehicle->armed = true;
   if (goal.kind == SkillKind::detach) vehicle->in_contact = false;
   report(mission, *vehicle, SkillState::accepted, now);
@@ -90,6 +95,15 @@ void ScriptedFleet::execute(SensorMountMission& mission, FakeVehicle& vehicle, d
     finished = finished && !inGap(now);
   } else if (goal.kind == SkillKind::hold) {
     vehicle.in_contact = !inGap(now);
+    // The agent's account of the resin's window: each step stands for the
+    // one before it (the harness steps every 0.1 s).
+    if (goal.window_max_n > 0.0 && elapsed > 0.0) {
+      const double reads = !vehicle.in_contact ? 0.0
+                           : agent_pressing_n ? agent_pressing_n(now)
+                           : pressing_n       ? pressing_n(now)
+                                              : goal.force_n;
+      if (reads < goal.window_min_n || reads > goal.window_max_n) vehicle.outside_window_s += MissionHarness::kStep;
+    }
     if (!vehicle.in_contact && hold_fails_on_contact_loss && !vehicle.contact_loss_reported) {
       const auto gap = std::find_if(contact_gaps.begin(), contact_gaps.end(),
                                     [now](const auto& g) { return now >= g.first && now < g.second; });
@@ -141,6 +155,10 @@ void ScriptedFleet::execute(SensorMountMission& mission, FakeVehicle& vehicle, d
   if (transient != transient_failures.end() && transient->second.times > 0) {
     --transient->second.times;
     report(mission, vehicle, SkillState::failed, now, 0.0, transient->second.failure, transient->second.reason);
+  } else if (goal.kind == SkillKind::detach && !goal.keep_payload && goal.blob_radius_m > 0.0 &&
+             detach_face_overlap.value_or(0.79) < goal.required_overlap) {
+    report(mission, vehicle, SkillState::failed, now, 0.0, SkillFailure::off_resin,
+           "the glued face is off the blob: not released, the sensor kept");
   } else if (failure != failures.end()) {
     report(mission, vehicle, SkillState::failed, now, 0.0, SkillFailure::not_settled, failure->second);
   } else {

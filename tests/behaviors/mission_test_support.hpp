@@ -54,6 +54,7 @@ struct FakeVehicle {
   std::optional<SkillGoal> goal;
   double started_at_s = 0.0;
   bool contact_loss_reported = false;
+  double outside_window_s = 0.0;  // hold: what the agent counted, at each step
 };
 
 class ScriptedFleet {
@@ -85,6 +86,13 @@ class ScriptedFleet {
   // filtered_force_world along the site normal) at a mission time while in
   // contact; unset: the force of its contact or hold goal.
   std::function<double(double now)> pressing_n;
+  // What the agent's hold reads at its own rate (for its window account);
+  // unset: as the states (pressing_n, or the goal's force).
+  std::function<double(double now)> agent_pressing_n;
+  // The glued face's fraction over the blob as the agent estimates it at
+  // the detach: below the goal's required_overlap the detach keeps the
+  // sensor and fails off_resin. Unset: on the blob's centre (0.79).
+  std::optional<double> detach_face_overlap;
   double contact_loss_report_delay_s = 0.3;
   bool send_states = true;
   FakeVehicle sprayer;

@@ -35,7 +35,29 @@ std::string pressRunAwayReason(const ContactSession& session, double force_n) {
   return text;
 }
 
+std::string percent(double fraction) { return std::to_string(static_cast<int>(std::lround(100.0 * fraction))) + " %"; }
+
 }  // namespace
+
+BondCheck BondCheck::fromGoal(const SkillGoal& goal) {
+  BondCheck check;
+  check.window_min_n = goal.window_min_n;
+  check.window_max_n = goal.window_max_n;
+  if (goal.blob_radius_m > 0.0) {
+    check.blob = contact::LockedBlob{goal.target, goal.normal.normalized(), goal.blob_radius_m};
+    check.required_overlap = goal.required_overlap;
+  }
+  return check;
+}
+
+double BondCheck::faceOverlap(const ContactSession& session, const control::VehicleEstimate& estimate) const {
+  if (!blob) return -1.0;
+  const ArmKinematics& kinematics = session.motion.kinematics();
+  const SensorPayload& sensor = kinematics.parameters().sensor;
+  const contact::GluedFace face{kinematics.endEffectorInWorld(estimate.pose, estimate.joint_positions),
+                                sensor.faceWidthY(), sensor.faceWidthZ()};
+  return contact::faceOverlapWithBlob(face, *blob);
+}
 
 void ContactSession::absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate) {
   motion.absorbForce(sample, estimate);
@@ -164,8 +186,9 @@ SkillTick ContactSkill::update(const SkillInputs& inputs) {
 }
 
 HoldSkill::HoldSkill(ContactSession& session, double force_n, double duration_s,
-                     const ContactSkillParameters& parameters)
-    : session_(session), force_n_(force_n), duration_s_(duration_s), parameters_(parameters) {}
+                     const ContactSkillParameters& parameters, BondCheck check)
+    : session_(session), force_n_(force_n), duration_s_(duration_s), parameters_(parameters),
+      check_(std::move(check)) {}
 
 SkillTick HoldSkill::update(const SkillInputs& inputs) {
   const double now = inputs.time_s;
@@ -189,6 +212,14 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
   const double force = previous < force_n_ ? std::min(force_n_, previous + ramp_rate * dt)
                                            : std::max(force_n_, previous - ramp_rate * dt);
   if (phase() == SkillPhase::running) {
+    // The resin's window at the tick rate: each tick stands for the time
+    // since the one before, judged by what the agent reads now.
+    const double pressing_n = session_.motion.measuredNormalForce();
+    const double overlap = check_.faceOverlap(session_, inputs.estimate);
+    const bool force_outside = check_.hasWindow() && (pressing_n < check_.window_min_n || pressing_n > check_.window_max_n);
+    const bool off_blob = check_.blob && overlap < check_.required_overlap;
+    if (force_outside || off_blob) outside_window_s_ += std::max(0.0, dt);
+    reportBond(outside_window_s_, overlap);
     if (session_.motion.measuredNormalForce() < parameters_.contact_threshold_n) {
       if (below_since_s_ < 0.0) below_since_s_ = now;
       if (now - below_since_s_ >= parameters_.contact_lost_s) {
@@ -213,8 +244,9 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
                              std::abs(force - force_n_) < 1e-9, false);
 }
 
-DetachSkill::DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters)
-    : session_(session), release_(release), parameters_(parameters) {}
+DetachSkill::DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters,
+                         BondCheck check)
+    : session_(session), release_(release), parameters_(parameters), check_(std::move(check)) {}
 
 SkillTick DetachSkill::update(const SkillInputs& inputs) {
   const double now = inputs.time_s;
@@ -223,6 +255,24 @@ SkillTick DetachSkill::update(const SkillInputs& inputs) {
     start_s_ = now;
     start_force_n_ = session_.force_n;
     start_point_ = session_.established ? session_.contact_point : session_.motion.plannedEndEffector();
+    // Let go only where the face is on the resin: off it, a release leaves a
+    // sensor that falls; kept, it comes home and the mission says why.
+    const double overlap = check_.faceOverlap(session_, inputs.estimate);
+    reportBond(0.0, overlap);
+    if (release_ && check_.blob && overlap < check_.required_overlap) {
+      release_ = false;
+      char text[200];
+      std::snprintf(text, sizeof text, "%.1f mm from its centre",
+                    1e3 * contact::inPlaneOffset(session_.motion.kinematics()
+                                                     .endEffectorInWorld(inputs.estimate.pose,
+                                                                         inputs.estimate.joint_positions)
+                                                     .position,
+                                                 *check_.blob));
+      kept_because_ = "the glued face is " + percent(overlap) + " over the blob (radius " +
+                      std::to_string(static_cast<int>(std::lround(1e3 * check_.blob->radius_m))) + " mm, face " +
+                      text + "), a bond needs " + percent(check_.required_overlap) +
+                      ": not released, the sensor kept";
+    }
   }
   const double elapsed = now - *start_s_;
   const double ramp_s = parameters_.force_ramp_s;
@@ -243,7 +293,13 @@ SkillTick DetachSkill::update(const SkillInputs& inputs) {
   const bool released = release_;
   if (release_fraction <= 0.0) session_.established = false;
   report(std::min(0.99, (elapsed / std::max(wait_s + parameters_.retract_m / retract_speed, 1e-6))));
-  if (back >= parameters_.retract_m) succeed();
+  if (back >= parameters_.retract_m) {
+    if (kept_because_) {
+      fail(SkillFailure::off_resin, *kept_because_);
+    } else {
+      succeed();
+    }
+  }
   SkillTick tick = forceControlledTick(session_, inputs, start_point_ + back * outward,
                                        release_fraction * start_force_n_, parameters_.beta,
                                        release_fraction > 0.0, false, back > 0.0);

@@ -12,6 +12,30 @@ namespace {
 
 bool finite(const Vector3& vector) { return vector.allFinite(); }
 
+// The resin's window (hold) and the locked blob (hold, detach): SkillGoal.
+std::optional<std::string> validateBondCheck(const SkillGoal& goal) {
+  const auto figure = [](double value) { return std::to_string(value); };
+  if (!std::isfinite(goal.window_min_n) || !std::isfinite(goal.window_max_n) || !std::isfinite(goal.blob_radius_m) ||
+      !std::isfinite(goal.required_overlap)) {
+    return "window_min_n, window_max_n, blob_radius_m and required_overlap: must be finite";
+  }
+  const bool windowed = goal.window_min_n != 0.0 || goal.window_max_n != 0.0;
+  if (windowed && goal.kind != SkillKind::hold) return "window_min_n, window_max_n: only for hold";
+  if (windowed && !(goal.window_min_n >= 0.0 && goal.window_max_n > goal.window_min_n)) {
+    return "window_min_n, window_max_n: need 0 <= min < max, got " + figure(goal.window_min_n) + " and " +
+           figure(goal.window_max_n);
+  }
+  const bool blob = goal.blob_radius_m != 0.0 || goal.required_overlap != 0.0;
+  if (blob && goal.kind != SkillKind::hold && goal.kind != SkillKind::detach) {
+    return "blob_radius_m, required_overlap: only for hold and detach";
+  }
+  if (blob && !(goal.blob_radius_m > 0.0)) return "blob_radius_m: must be > 0, got " + figure(goal.blob_radius_m);
+  if (blob && !(goal.required_overlap > 0.0 && goal.required_overlap <= 1.0)) {
+    return "required_overlap: must be in (0, 1], got " + figure(goal.required_overlap);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SkillExecutor::SkillExecutor(const VehicleParameters& vehicle, const ControllerParameters& controller, double gravity,
@@ -55,6 +79,7 @@ std::optional<std::string> SkillExecutor::validate(const SkillGoal& goal) const 
   if (goal.spray_on && !vehicle_.sprayer) return "spray_on: the vehicle has no nozzle";
   if (goal.spray_on && !(goal.duration_s > 0.0)) return "spray_on: the hover needs a duration_s > 0";
   if (goal.keep_payload && goal.kind != SkillKind::detach) return "keep_payload: only for detach";
+  if (const auto problem = validateBondCheck(goal)) return problem;
   switch (goal.kind) {
     case SkillKind::take_off:
     case SkillKind::go_to:
@@ -114,9 +139,11 @@ std::unique_ptr<Skill> SkillExecutor::makeSkill(const SkillGoal& goal, const con
     case SkillKind::contact:
       return std::make_unique<ContactSkill>(*session_, goal.target, goal.normal, goal.force_n, parameters_.contact);
     case SkillKind::hold:
-      return std::make_unique<HoldSkill>(*session_, goal.force_n, goal.duration_s, parameters_.contact);
+      return std::make_unique<HoldSkill>(*session_, goal.force_n, goal.duration_s, parameters_.contact,
+                                         BondCheck::fromGoal(goal));
     case SkillKind::detach:
-      return std::make_unique<DetachSkill>(*session_, !goal.keep_payload, parameters_.contact);
+      return std::make_unique<DetachSkill>(*session_, !goal.keep_payload, parameters_.contact,
+                                           BondCheck::fromGoal(goal));
     case SkillKind::land:
       return std::make_unique<LandSkill>(flight, arm_pose);
     case SkillKind::survey:
@@ -139,9 +166,12 @@ void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s
   status.agent_time_s = time_s;
   status.failure = failure;
   status.reason = std::move(reason);
-  if (skill_) {
+  // A refused goal never had a skill: the one running is another goal's.
+  if (skill_ && active_ && active_->goal_id == goal.goal_id) {
     status.progress = skill_->progress();
     status.remaining_s = skill_->remainingSeconds();
+    status.outside_window_s = skill_->outsideWindowSeconds();
+    status.face_overlap = skill_->faceOverlap();
   }
   if (state == SkillState::succeeded) status.progress = 1.0;
   statuses_.push_back(std::move(status));

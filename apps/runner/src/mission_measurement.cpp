@@ -230,6 +230,11 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["paint_centroid_m"] = point(mission.paint_centroid_m);
   entry["blob_estimate_m"] = point(mission.blob_estimate_m);
   entry["blob_normal"] = point(mission.blob_normal);
+  const auto optional = [](const std::optional<double>& value) {
+    return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+  };
+  entry["blob_radius_m"] = optional(mission.blob_radius_m);
+  entry["release_face_overlap"] = optional(mission.release_face_overlap);
   entry["sensor_position_m"] = point(mission.sensor_position_m);
   entry["max_impact_n"] = mission.max_impact_n;
   entry["max_impact_by_phase_n"] = {{"approach", mission.max_impact_by_phase_n.approach},
@@ -240,7 +245,9 @@ nlohmann::ordered_json missionReportJson(const MissionRunReport& mission) {
   entry["cure"] = {{"force_mean_n", mission.cure.force_mean_n}, {"force_std_n", mission.cure.force_std_n},
                    {"force_min_n", mission.cure.force_min_n},   {"force_max_n", mission.cure.force_max_n},
                    {"contact_lost_count", mission.cure.contact_lost_count},
-                   {"outside_resin_window_s", mission.cure.outside_resin_window_s}, {"cure_s", mission.cure.cure_s},
+                   {"outside_resin_window_s", mission.cure.outside_resin_window_s},
+                   {"outside_resin_window_agent_s", mission.cure.outside_resin_window_agent_s},
+                   {"min_face_overlap", optional(mission.cure.min_face_overlap)}, {"cure_s", mission.cure.cure_s},
                    {"force_reference_n", mission.cure.force_reference_n},
                    {"force_error_n", mission.cure.force_error_n},
                    {"force_error_pct", mission.cure.force_error_pct}};

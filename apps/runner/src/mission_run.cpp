@@ -161,8 +161,12 @@ std::vector<MissionRunReport> MissionDriver::reports(double end_s, std::vector<s
       }
       entry.cure.contact_lost_count = mission->cure.contact_lost_count;
       entry.cure.outside_resin_window_s = mission->cure.outside_resin_window_s;
+      entry.cure.outside_resin_window_agent_s = mission->cure.outside_resin_window_agent_s;
+      entry.cure.min_face_overlap = mission->cure.min_face_overlap;
       entry.blob_estimate_m = mission->results.blob_position;
       entry.blob_normal = mission->results.blob_normal;
+      entry.blob_radius_m = mission->results.blob_radius_m;
+      entry.release_face_overlap = mission->results.release_face_overlap;
     } else {
       entry.outcome = "failed";
       entry.reason = "never submitted";

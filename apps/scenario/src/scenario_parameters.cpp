@@ -213,7 +213,7 @@ ScenarioParameters loadScenarioText(std::string_view yaml_text, std::string_view
                                                              "what the orchestrator plans and supervises missions with"));
     // The missions judge their cure against the world's resin, as its bond does.
     scenario.mission_policy.resin = {scenario.world.bond.force_min_n, scenario.world.bond.force_max_n,
-                                     scenario.world.bond.max_interruption_s};
+                                     scenario.world.bond.max_interruption_s, scenario.world.bond.required_overlap};
   }
   if (!errors.empty()) throw ConfigError(errors);
   return scenario;

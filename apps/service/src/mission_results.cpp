@@ -80,6 +80,11 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
     entry.cure.contact_lost_count = record->report.cure.contact_lost_count;
     entry.blob_estimate_m = record->report.results.blob_position;
     entry.blob_normal = record->report.results.blob_normal;
+    entry.blob_radius_m = record->report.results.blob_radius_m;
+    entry.release_face_overlap = record->report.results.release_face_overlap;
+    entry.cure.outside_resin_window_s = record->report.cure.outside_resin_window_s;
+    entry.cure.outside_resin_window_agent_s = record->report.cure.outside_resin_window_agent_s;
+    entry.cure.min_face_overlap = record->report.cure.min_face_overlap;
   }
   runner::measureMissionTruth(fleet_, followed.manipulator_id, followed.normal, entry,
                               followed.window.value_or(runner::MissionTruthWindow{}));

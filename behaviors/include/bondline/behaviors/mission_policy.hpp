@@ -79,16 +79,23 @@ struct MissionPolicy {
   // overshot, a tool off the surface) adds up, and past
   // max_interruption_s the cure is spoiled: the mission fails, the sensor
   // kept, instead of releasing it onto a bond that cannot hold. Infinite: no
-  // resin given, no check.
+  // resin given, no check. During the hold the agent counts that time itself
+  // (the window goes on the hold goal); the glued face off the locked blob
+  // (less than required_overlap over it) counts too, and the detach keeps a
+  // sensor it would release there. required_overlap 0: no placement verdict.
   struct ResinWindow {
     double force_min_n = 0.0;
     double force_max_n = std::numeric_limits<double>::infinity();
     double max_interruption_s = std::numeric_limits<double>::infinity();
+    double required_overlap = 0.0;
   };
   ResinWindow resin;
 };
 
 std::vector<FieldIssue> validateMissionPolicy(const MissionPolicy& policy);
+// The resin's window for a mission's snapshot (an infinite bound is null).
+nlohmann::json toJson(const MissionPolicy::ResinWindow& resin);
+[[nodiscard]] std::vector<FieldIssue> resinWindowFromJson(const nlohmann::json& json, MissionPolicy::ResinWindow& resin);
 nlohmann::json toJson(const MissionPolicy& policy);
 // Fields not given keep their defaults; unknown fields are errors.
 [[nodiscard]] std::vector<FieldIssue> missionPolicyFromJson(const nlohmann::json& json, MissionPolicy& policy);

@@ -48,8 +48,15 @@ struct CureProgress {
   int contact_lost_count = 0;
   double out_of_contact_s = 0.0;  // in total over the cure
   // Since the first touch: the wrist sensor's pressing force outside the
-  // resin's window (MissionPolicy::resin), in manipulator states.
+  // resin's window (MissionPolicy::resin), or the glued face off the blob.
+  // During the holds the agent's own figure (SkillStatus::outside_window_s,
+  // counted at its tick rate); in contact and recovery the mission's, from
+  // manipulator states. The part the agent counted is apart.
   double outside_resin_window_s = 0.0;
+  double outside_resin_window_agent_s = 0.0;
+  // The lowest fraction of the glued face over the blob a hold reported
+  // (the agent's estimate); none before a hold judged it.
+  std::optional<double> min_face_overlap;
 };
 
 struct MissionResults {
@@ -58,7 +65,11 @@ struct MissionResults {
   std::optional<double> worklife_deadline_s;
   std::optional<Vector3> blob_position;
   std::optional<Vector3> blob_normal;
+  std::optional<double> blob_radius_m;  // the locked detections' mean radius
   std::optional<double> contact_start_s;
+  // The glued face's fraction over the blob when the detach decided to let
+  // go or keep the sensor (the agent's estimate).
+  std::optional<double> release_face_overlap;
   // Why each retry of the approach and contact was made (mission_policy.contact_retries).
   std::vector<std::string> retries;
 };

@@ -50,6 +50,20 @@ struct SkillGoal {
   // (its model of the vehicle follows); in the air it must be the one carried,
   // or the goal is rejected. Empty: whatever is on the rod.
   std::string payload;
+  // hold: the resin's force window along the normal (N). The hold accounts,
+  // at its tick rate, the time its filtered force lies outside it (or the
+  // contact face off the blob, below) and reports it (SkillStatus). A
+  // window_max_n of 0: no window given, nothing accounted.
+  double window_min_n = 0.0;
+  double window_max_n = 0.0;
+  // hold, detach: the blob the mission locked is `target` (its centre) and
+  // `normal`; this is its radius. With it the agent judges, from its own
+  // estimate, how much of the sensor's glued face lies over the blob: the
+  // hold counts the time below `required_overlap` as outside the window, and
+  // a releasing detach keeps the sensor (SkillFailure::off_resin) rather than
+  // let go of it there. 0: no blob given, no placement verdict.
+  double blob_radius_m = 0.0;
+  double required_overlap = 0.0;  // fraction of the glued face, (0, 1]
 };
 
 enum class SkillState : std::uint8_t { accepted = 0, running, succeeded, failed, cancelled };
@@ -69,6 +83,7 @@ enum class SkillFailure : std::uint8_t {
   not_in_contact,  // a hold asked for while the tool is not on the surface
   contact_lost,    // the surface was lost during a hold
   invalid_setpoint,  // the control stack rejected the skill's setpoint (not finite); the vehicle kept the previous one
+  off_resin,         // detach: the glued face was not over the blob, so the sensor was kept, not released
 };
 
 const char* skillFailureName(SkillFailure failure);
@@ -84,6 +99,13 @@ struct SkillStatus {
   double agent_time_s = 0.0; // agent clock when this status was produced
   SkillFailure failure = SkillFailure::none;  // set when failed or cancelled
   std::string reason;        // the failure in words, with its figures
+  // hold: s this goal's filtered force was outside the goal's window, or its
+  // face off the blob (SkillGoal::window_max_n, blob_radius_m), counted at
+  // the agent's tick rate.
+  double outside_window_s = 0.0;
+  // hold, detach: the fraction of the glued face over the blob as the agent
+  // estimates it now (detach: when it decided to release or keep); -1: not judged.
+  double face_overlap = -1.0;
 };
 
 struct VehicleStateMessage {

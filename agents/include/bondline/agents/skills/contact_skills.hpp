@@ -7,6 +7,7 @@
 // stiffness measurement carry over from one skill to the next.
 #include <optional>
 
+#include "bondline/agents/contact/blob_overlap.hpp"
 #include "bondline/agents/contact/force_controlled_motion.hpp"
 #include "bondline/agents/contact/surface_stiffness_estimator.hpp"
 #include "bondline/agents/skills/skill.hpp"
@@ -43,6 +44,20 @@ struct ContactSession {
   std::optional<double> last_pose_time_s_;
 };
 
+// What a hold and a detach judge the bond by (SkillGoal::window_min_n ...
+// required_overlap): the resin's force window and the blob the mission locked.
+struct BondCheck {
+  double window_min_n = 0.0;
+  double window_max_n = 0.0;  // 0: no window
+  std::optional<contact::LockedBlob> blob;
+  double required_overlap = 0.0;
+
+  static BondCheck fromGoal(const SkillGoal& goal);
+  bool hasWindow() const { return window_max_n > 0.0; }
+  // The glued face's fraction over the blob at this estimate; -1 without a blob.
+  double faceOverlap(const ContactSession& session, const control::VehicleEstimate& estimate) const;
+};
+
 class ContactSkill final : public Skill {
  public:
   ContactSkill(ContactSession& session, const Vector3& target, const Vector3& normal, double force_n,
@@ -66,7 +81,11 @@ class ContactSkill final : public Skill {
 
 class HoldSkill final : public Skill {
  public:
-  HoldSkill(ContactSession& session, double force_n, double duration_s, const ContactSkillParameters& parameters);
+  // `check`: the hold accounts, at every tick, the time the filtered force
+  // along the normal is outside the window or the face is off the blob
+  // (reported as Skill::outsideWindowSeconds); the mission decides the bond.
+  HoldSkill(ContactSession& session, double force_n, double duration_s, const ContactSkillParameters& parameters,
+            BondCheck check = {});
   SkillTick update(const SkillInputs& inputs) override;
   bool usesForceSensor() const override { return true; }
 
@@ -79,13 +98,19 @@ class HoldSkill final : public Skill {
   double last_s_ = 0.0;
   double below_since_s_ = -1.0;
   double limited_since_s_ = -1.0;
+  BondCheck check_;
+  double outside_window_s_ = 0.0;
 };
 
 class DetachSkill final : public Skill {
  public:
   // `release`: let go of the sensor at once (a cure completed), then lower the
-  // force and back off; false backs off with it.
-  DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters);
+  // force and back off; false backs off with it. With a blob in `check`, a
+  // release is decided at the first tick: a glued face less than
+  // required_overlap over the blob (the agent's estimate) is not let go of,
+  // the sensor is kept and the skill fails (SkillFailure::off_resin) once
+  // backed off.
+  DetachSkill(ContactSession& session, bool release, const ContactSkillParameters& parameters, BondCheck check = {});
   SkillTick update(const SkillInputs& inputs) override;
   bool usesForceSensor() const override { return true; }
 
@@ -96,6 +121,8 @@ class DetachSkill final : public Skill {
   std::optional<double> start_s_;
   double start_force_n_ = 0.0;
   Vector3 start_point_ = Vector3::Zero();
+  BondCheck check_;
+  std::optional<std::string> kept_because_;  // the release refused: why
 };
 
 // The force-controlled command for this tick: x_e at `planned`, the force

@@ -51,6 +51,10 @@ class Skill {
   double remainingSeconds() const { return remaining_s_; }
   SkillFailure failure() const { return failure_; }
   const std::string& reason() const { return reason_; }
+  // The bond as the skill judges it (hold, detach; SkillStatus::outside_window_s
+  // and face_overlap): the others leave them at 0 and -1.
+  double outsideWindowSeconds() const { return outside_window_s_; }
+  double faceOverlap() const { return face_overlap_; }
 
  protected:
   void succeed() {
@@ -71,11 +75,17 @@ class Skill {
     progress_ = progress;
     remaining_s_ = remaining_s;
   }
+  void reportBond(double outside_window_s, double face_overlap) {
+    outside_window_s_ = outside_window_s;
+    face_overlap_ = face_overlap;
+  }
 
  private:
   SkillPhase phase_ = SkillPhase::running;
   double progress_ = 0.0;
   double remaining_s_ = 0.0;
+  double outside_window_s_ = 0.0;
+  double face_overlap_ = -1.0;
   SkillFailure failure_ = SkillFailure::none;
   std::string reason_;
 };

@@ -112,6 +112,8 @@ struct CureReport {
   // The mission's own account (from the wrist sensor, since the first touch)
   // of the time the press was outside the resin's window (world.bond).
   double outside_resin_window_s = 0.0;
+  double outside_resin_window_agent_s = 0.0;  // the part the agent's holds counted (at its tick rate)
+  std::optional<double> min_face_overlap;     // the holds' lowest glued-face fraction over the blob
   double cure_s = 0.0;  // simulation time spent in cure/hold
   double force_reference_n = 0.0;  // what the mission asked for
   // Mean minus reference, with its sign (negative: pressed too lightly); zero
@@ -160,6 +162,8 @@ struct MissionRunReport {
   std::optional<Vector3> paint_centroid_m;   // truth: the resin's mass-weighted centroid
   std::optional<Vector3> blob_estimate_m;    // what the mission acted on (the locked detection)
   std::optional<Vector3> blob_normal;        // and its surface normal
+  std::optional<double> blob_radius_m;       // and its radius
+  std::optional<double> release_face_overlap;  // the agent's glued-face fraction over the blob at the detach
   std::optional<Vector3> sensor_position_m;  // truth: the released sensor's contact face centre
   CureReport cure;
   // N: the largest force on the tool (weight included) at any physics step
