@@ -74,6 +74,11 @@ struct MissionContext {
   // and the agent's figures of the holds that have ended.
   double resin_window_mission_s = 0.0;
   double resin_window_ended_holds_s = 0.0;
+  // A hold replaced by the next goal before its last word (a contact loss
+  // the mission saw first): its final status still brings the ticks it
+  // counted since its last running one.
+  std::uint64_t replaced_hold_goal_id = 0;
+  double replaced_hold_outside_s = 0.0;
 
   MissionOutcome outcome = MissionOutcome::in_progress;
   std::string reason;

@@ -229,6 +229,8 @@ json toJson(const MissionContext& context) {
           {"contact_lost_at_s", optionalToJson(context.contact_lost_at_s)},
           {"resin_window_mission_s", context.resin_window_mission_s},
           {"resin_window_ended_holds_s", context.resin_window_ended_holds_s},
+          {"replaced_hold_goal_id", context.replaced_hold_goal_id},
+          {"replaced_hold_outside_s", context.replaced_hold_outside_s},
           {"outcome", missionOutcomeName(context.outcome)},
           {"reason", context.reason},
           {"phases", std::move(phases)},
@@ -267,6 +269,8 @@ std::vector<FieldIssue> missionContextFromJson(const json& object, MissionContex
   const bool split = object.is_object() && object.contains("resin_window_mission_s");
   fields.number("resin_window_mission_s", parsed.resin_window_mission_s, false);
   fields.number("resin_window_ended_holds_s", parsed.resin_window_ended_holds_s, false);
+  fields.unsignedInteger("replaced_hold_goal_id", parsed.replaced_hold_goal_id, false);
+  fields.number("replaced_hold_outside_s", parsed.replaced_hold_outside_s, false);
   std::string outcome;
   fields.text("outcome", outcome);
   if (const auto known = missionOutcomeFromName(outcome); known && *known != MissionOutcome::interrupted) {

@@ -113,6 +113,11 @@ class MissionMachine {
   // A hold's or detach's status: its bond figures into the cure and results;
   // true once the interruptions exceed the resin's allowance.
   bool takeBondFigures(const SkillStatus& status);
+  // Before the manipulator's goal record is replaced: a hold still live
+  // joins the ended holds with its figure so far, and is remembered.
+  void foldReplacedHold();
+  // The replaced hold's final status: the rest of its count (true: it was that).
+  bool lateWordOfReplacedHold(const SkillStatus& status);
   void sumResinWindow();
   // The hold and detach goals carry the resin's window and the locked blob.
   SkillGoal withBondCheck(SkillGoal goal) const;

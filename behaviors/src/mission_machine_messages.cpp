@@ -40,6 +40,7 @@ SkillGoal MissionMachine::withBondCheck(SkillGoal goal) const {
 }
 
 std::uint64_t MissionMachine::send(VehicleContext& vehicle, SkillGoal goal) {
+  if (&vehicle == &context_.manipulator) foldReplacedHold();
   goal.goal_id = dispatcher_.nextGoalId();
   vehicle.goal = GoalRecord{};
   vehicle.goal.goal = goal;
@@ -108,6 +109,7 @@ void MissionMachine::advanceReturn(VehicleContext& vehicle, const SkillStatus& s
 }
 
 void MissionMachine::onSkillStatus(const SkillStatus& status) {
+  if (engine_.running() && lateWordOfReplacedHold(status)) return;
   VehicleContext* vehicle = vehicleById(status.vehicle_id);
   if (vehicle == nullptr || !engine_.running() || status.goal_id == 0 || status.goal_id != vehicle->goal.goal.goal_id ||
       !std::isfinite(status.remaining_s) || !std::isfinite(status.progress)) {

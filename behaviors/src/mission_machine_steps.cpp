@@ -352,6 +352,32 @@ void MissionMachine::sumResinWindow() {
   context_.cure.outside_resin_window_s = context_.resin_window_mission_s + context_.cure.outside_resin_window_agent_s;
 }
 
+void MissionMachine::foldReplacedHold() {
+  const GoalRecord& record = context_.manipulator.goal;
+  if (record.goal.kind != SkillKind::hold || !record.live()) return;
+  context_.resin_window_ended_holds_s += record.outside_window_s;
+  context_.replaced_hold_goal_id = record.goal.goal_id;
+  context_.replaced_hold_outside_s = record.outside_window_s;
+}
+
+bool MissionMachine::lateWordOfReplacedHold(const SkillStatus& status) {
+  if (context_.replaced_hold_goal_id == 0 || status.goal_id != context_.replaced_hold_goal_id ||
+      status.vehicle_id != context_.manipulator.id || !std::isfinite(status.outside_window_s)) {
+    return false;
+  }
+  if (status.outside_window_s > context_.replaced_hold_outside_s) {
+    context_.resin_window_ended_holds_s += status.outside_window_s - context_.replaced_hold_outside_s;
+    context_.replaced_hold_outside_s = status.outside_window_s;
+    sumResinWindow();
+  }
+  if (status.state != SkillState::accepted && status.state != SkillState::running) context_.replaced_hold_goal_id = 0;
+  ++context_.ignored_messages;  // for the mission's steps it is a stale word, as before
+  const bool spoiled = context_.results.contact_start_s && std::isfinite(policy_.resin.max_interruption_s) &&
+                       context_.cure.outside_resin_window_s > policy_.resin.max_interruption_s;
+  if (spoiled && !finished()) engine_.dispatch(Event(kResinSpoiledEvent));
+  return true;
+}
+
 bool MissionMachine::takeBondFigures(const SkillStatus& status) {
   GoalRecord& record = context_.manipulator.goal;
   if (record.goal.kind == SkillKind::detach && status.face_overlap >= 0.0) {

@@ -127,5 +127,34 @@ TEST(MissionBondVerdictTest, GivenARestoreMidSagThenTheAgentsCountCarriesOver) {
               original.mission->report().phases.back().end_s.value_or(-2.0), 1e-9);
 }
 
+// GIVEN a hold that counted 2 s of sag and then 0.5 s of nothing read (the
+// contact gone) WHEN the mission sees the loss first (its debounce) and
+// sends the recovery's contact, and the replaced hold's last word arrives
+// after that with 3 s THEN its whole count stays in the cure: 2.5 s folded in
+// at the replacement, the 0.5 s more from its late final status.
+TEST(MissionBondVerdictTest, GivenAHoldReplacedByTheRecoveryThenItsCountAndItsLateFinalWordStayInTheCure) {
+  MissionHarness harness(testSpec(), withResin());
+  harness.fleet.hold_fails_on_contact_loss = false;
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
+  const double sag_from = harness.now + 1.0;
+  harness.fleet.pressing_n = [](double) { return 5.0; };
+  harness.fleet.agent_pressing_n = [sag_from](double now) { return now >= sag_from && now < sag_from + 2.0 ? 2.0 : 5.0; };
+  harness.fleet.contact_gaps = {{sag_from + 3.0, sag_from + 3.5}};
+  harness.runUntil([&] { return harness.now >= sag_from + 2.95; });
+  const std::uint64_t hold_id = goalsOfKind(harness, SkillKind::hold).back().goal_id;
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_recover, 10.0));
+  EXPECT_NEAR(harness.mission->report().cure.outside_resin_window_agent_s, 2.5, 1e-6);
+  SkillStatus late;
+  late.vehicle_id = harness.fleet.manipulator.id;
+  late.goal_id = hold_id;
+  late.kind = SkillKind::hold;
+  late.state = SkillState::cancelled;
+  late.failure = SkillFailure::preempted;
+  late.outside_window_s = 3.0;
+  harness.mission->onSkillStatus(late);
+  EXPECT_NEAR(harness.mission->report().cure.outside_resin_window_agent_s, 3.0, 1e-6);
+  EXPECT_EQ(harness.mission->statePath(), MissionState::cure_recover) << "for the steps it is a stale word";
+}
+
 }  // namespace
 }  // namespace bondline::behaviors
