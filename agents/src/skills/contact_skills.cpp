@@ -213,10 +213,16 @@ SkillTick HoldSkill::update(const SkillInputs& inputs) {
                                            : std::max(force_n_, previous - ramp_rate * dt);
   if (phase() == SkillPhase::running) {
     // The resin's window at the tick rate: each tick stands for the time
-    // since the one before, judged by what the agent reads now.
+    // since the one before, judged by what the agent reads now. The glue is
+    // pressed along the glued face's own normal, the tool axis (the agent's
+    // attitude and encoders): a tool that wobbles or tips on the face presses
+    // less along it than along the surface's normal, so both must lie inside.
     const double pressing_n = session_.motion.measuredNormalForce();
+    const Vector3 tool_axis = session_.motion.toolOrientation(inputs.estimate) * Vector3::UnitX();
+    const double along_tool_n = session_.motion.measuredForce().dot(tool_axis);
+    const auto outside = [this](double force) { return force < check_.window_min_n || force > check_.window_max_n; };
     const double overlap = check_.faceOverlap(session_, inputs.estimate);
-    const bool force_outside = check_.hasWindow() && (pressing_n < check_.window_min_n || pressing_n > check_.window_max_n);
+    const bool force_outside = check_.hasWindow() && (outside(pressing_n) || outside(along_tool_n));
     const bool off_blob = check_.blob && overlap < check_.required_overlap;
     if (force_outside || off_blob) outside_window_s_ += std::max(0.0, dt);
     reportBond(outside_window_s_, overlap);
