@@ -76,7 +76,7 @@ bondline_test(perception_tests
 bondline_test(skills_tests
   SOURCES support/mock_vehicle_hardware.cpp support/mock_vehicle_hardware_test.cpp agents/skills/flight_skills_test.cpp agents/skills/spray_skill_test.cpp
           agents/skills/survey_skill_test.cpp agents/skills/approach_skill_test.cpp
-          agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp
+          agents/skills/contact_skills_test.cpp agents/skills/skill_executor_test.cpp agents/skills/skill_patience_test.cpp
           agents/skills/skill_agent_test.cpp agents/skills/goal_sequence_test.cpp support/synthetic_rgbd_frame.cpp
   LIBRARIES bondline_agents bondline_scenario)
 # The agents in closed loop on the ODE world: the flight control stack, the
@@ -162,7 +162,8 @@ add_dependencies(service_tests fleet_peer bondline)
 # loopback sockets and a private DDS domain; the tests drive them over HTTP.
 target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
-  apps/service/serve_external_agents_test.cpp apps/service/serve_kill_burst_test.cpp apps/service/serve_idle_test.cpp)
+  apps/service/serve_external_agents_test.cpp apps/service/serve_kill_burst_test.cpp apps/service/serve_idle_test.cpp
+  apps/service/serve_patience_test.cpp)
 # GET /metrics of a real serve, read by the reference Prometheus parser (issue 17).
 target_sources(service_tests PRIVATE apps/service/serve_metrics_test.cpp support/metrics_parser.cpp
   support/api_test_support.cpp)

@@ -110,6 +110,10 @@ class MissionMachine {
   bool accountResinWindow(const VehicleStateMessage& state);
   std::string resinSpoiledReason() const;
   void markCureComplete();
+  // The manipulator's state tells that its agent, with no orchestrator, ended
+  // this mission's completed hold by detaching on its own (UnattendedDetach).
+  bool detachedUnattendedAfterHold(const Event& event) const;
+  void takeUnattendedAccount(const Event& event);
   void restartCureDeadline();
   void startRecoverDeadline();
   void beginRecovery();

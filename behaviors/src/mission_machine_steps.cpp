@@ -17,6 +17,12 @@ std::string wholeSeconds(double value) {
   return text;
 }
 
+std::string tenthsOfSeconds(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", value);
+  return text;
+}
+
 }  // namespace
 
 MissionMachine::Role MissionMachine::roleOf(StateId step) const {
@@ -316,6 +322,8 @@ void MissionMachine::markContactStart() {
 bool MissionMachine::accountResinWindow(const VehicleStateMessage& state) {
   const MissionPolicy::ResinWindow& resin = policy_.resin;
   const bool touched = context_.results.contact_start_s.has_value();
+  // Off the surface because the cure was done (the agent's own detach): not an interruption.
+  if (state.unattended && state.unattended->after_goal_id == context_.manipulator.goal.goal.goal_id) return false;
   // Paused in contact or the cure, the agent keeps pressing: the resin keeps curing.
   const std::optional<StateId> last_step = engine_.historyRecord(active_);
   const bool pressing_step = engine_.isActive(contact_) || engine_.isActive(cure_) ||
@@ -352,6 +360,24 @@ void MissionMachine::markCureComplete() {
   context_.cure.remaining_s = 0.0;
   if (!context_.cure.end_s) context_.cure.end_s = engine_.now();
   engine_.cancelTimer(kCureDeadline);
+}
+
+bool MissionMachine::detachedUnattendedAfterHold(const Event& event) const {
+  const auto* state = event.payloadAs<VehicleStateMessage>();
+  const GoalRecord& hold = context_.manipulator.goal;
+  return state->vehicle_id == spec_.manipulator_id && state->unattended && hold.sent() &&
+         hold.goal.kind == SkillKind::hold && state->unattended->after_goal_id == hold.goal.goal_id &&
+         state->unattended->after_kind == SkillKind::hold;
+}
+
+void MissionMachine::takeUnattendedAccount(const Event& event) {
+  const UnattendedDetach& account = *event.payloadAs<VehicleStateMessage>()->unattended;
+  // The cure ended when the agent's hold did, not when this state arrived.
+  context_.cure.end_s = account.goal_end_s;
+  markCureComplete();
+  context_.reason = "the cure completed at t = " + tenthsOfSeconds(account.goal_end_s) +
+                    "; no orchestrator came back, and the manipulator's agent detached on its own at t = " +
+                    tenthsOfSeconds(account.start_s) + (account.released_payload ? ", leaving the sensor on the surface" : "");
 }
 
 void MissionMachine::restartCureDeadline() {

@@ -243,6 +243,14 @@ void MissionMachine::addStepFailures() {
 void MissionMachine::addCureTransitions() {
   StateMachine& m = engine_;
   const auto succeeded = [this](const Event& e) { return stepStatusIs(e, SkillState::succeeded); };
+  // Before the contact debounce: the tool left the surface because the cure
+  // was done and nobody came to say so (the hold's own status may be gone
+  // with the orchestrator that was away). The detach step's goal takes the
+  // agent's detach over.
+  m.addTransition(
+      hold_, kVehicleStateEvent, TransitionTarget::to(detach_),
+      [this](const Event& e) { return detachedUnattendedAfterHold(e); },
+      [this](const Event& e) { takeUnattendedAccount(e); });
   const auto too_many = [this](const Event&) {
     return "cure: contact lost " + std::to_string(context_.cure.contact_lost_count + 1) + " times, more than the " +
            std::to_string(policy_.max_recoveries) + " recoveries allowed";

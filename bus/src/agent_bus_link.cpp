@@ -36,4 +36,6 @@ bool AgentBusLink::connected() const {
          implementation_->states.matchedReaderCount() > 0 && implementation_->detections.matchedReaderCount() > 0;
 }
 
+bool AgentBusLink::orchestratorPresent() const { return implementation_->goals.aliveWriterCount() > 0; }
+
 }  // namespace bondline::bus

@@ -150,6 +150,14 @@ int BusReader<Message>::matchedWriterCount() const {
 }
 
 template <typename Message>
+int BusReader<Message>::aliveWriterCount() const {
+  dds_liveliness_changed_status_t status{};
+  detail::checkReturn(dds_get_liveliness_changed_status(implementation_->reader->entity, &status),
+                      "dds_get_liveliness_changed_status", topicName());
+  return static_cast<int>(status.alive_count);
+}
+
+template <typename Message>
 std::uint64_t BusReader<Message>::rejectedSampleCount() const {
   return implementation_->rejected;
 }

@@ -276,6 +276,25 @@ std::optional<std::string> toWire(const VehicleStateMessage& message, bondline_b
   wire.armed = message.armed;
   wire.active_skill = *active_skill;
   wire.active_goal_id = message.active_goal_id;
+  wire.unattended_after_kind = bondline_bus_SKILL_NONE;
+  wire.unattended_end_s = -1.0;
+  if (const auto& unattended = message.unattended) {
+    const auto after_kind = toWire(unattended->after_kind);
+    if (!after_kind) return std::string("unattended.after_kind is not a known SkillKind");
+    if (unattended->after_goal_id == 0) return std::string("unattended.after_goal_id must be > 0");
+    if (Problem problem = firstOf({requireFinite(unattended->goal_end_s, "unattended.goal_end_s"),
+                                   requireFinite(unattended->start_s, "unattended.start_s"),
+                                   requireFinite(unattended->end_s.value_or(0.0), "unattended.end_s")})) {
+      return problem;
+    }
+    if (unattended->end_s && *unattended->end_s < 0.0) return std::string("unattended.end_s must be >= 0");
+    wire.unattended_after_goal_id = unattended->after_goal_id;
+    wire.unattended_after_kind = *after_kind;
+    wire.unattended_goal_end_s = unattended->goal_end_s;
+    wire.unattended_start_s = unattended->start_s;
+    wire.unattended_end_s = unattended->end_s.value_or(-1.0);
+    wire.unattended_released_payload = unattended->released_payload;
+  }
   return std::nullopt;
 }
 
@@ -303,6 +322,21 @@ std::optional<VehicleStateMessage> fromWire(const bondline_bus_VehicleState& wir
   message.armed = wire.armed;
   message.active_skill = *active_skill;
   message.active_goal_id = wire.active_goal_id;
+  if (wire.unattended_after_goal_id != 0) {
+    const auto after_kind = fromWire(wire.unattended_after_kind);
+    if (!after_kind || !std::isfinite(wire.unattended_goal_end_s) || !std::isfinite(wire.unattended_start_s) ||
+        !std::isfinite(wire.unattended_end_s)) {
+      return std::nullopt;
+    }
+    UnattendedDetach unattended;
+    unattended.after_goal_id = wire.unattended_after_goal_id;
+    unattended.after_kind = *after_kind;
+    unattended.goal_end_s = wire.unattended_goal_end_s;
+    unattended.start_s = wire.unattended_start_s;
+    if (wire.unattended_end_s >= 0.0) unattended.end_s = wire.unattended_end_s;
+    unattended.released_payload = wire.unattended_released_payload;
+    message.unattended = unattended;
+  }
   return message;
 }
 

@@ -90,6 +90,14 @@ Status<OrchestratorCode> Orchestrator::adopt(const nlohmann::json& snapshot, dou
     logTransition(id, transition);
     if (transition_listener_) transition_listener_({id, transition.time_s, transition.from, transition.to});
   });
+  // What the vehicles did while no orchestrator was there (an agent that
+  // detached on its own after the cure) is in their latest states: the
+  // mission reads them before its first advance can fire a deadline the
+  // agents have already answered.
+  for (const std::string& vehicle : held) {
+    const FleetEntry* entry = fleet_.find(vehicle);
+    if (entry && entry->state && slot->mission->holdsVehicle(vehicle)) slot->mission->onVehicleState(*entry->state);
+  }
   by_id_[id] = slot.get();
   missions_.push_back(std::move(slot));
   return {};

@@ -206,6 +206,7 @@ VehicleStateMessage SkillAgent::state(double time_s) const {
   message.armed = stack_.armed();
   message.active_skill = executor_.activeKind();
   message.active_goal_id = executor_.activeGoalId();
+  message.unattended = executor_.unattended();
   return message;
 }
 

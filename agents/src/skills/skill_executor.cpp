@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "bondline/core/logging.hpp"
+
 #include "bondline/agents/skills/approach_skill.hpp"
 #include "bondline/agents/skills/flight_skills.hpp"
 #include "bondline/agents/skills/spray_skill.hpp"
@@ -145,6 +147,10 @@ void SkillExecutor::emit(const ActiveGoal& goal, SkillState state, double time_s
   }
   if (state == SkillState::succeeded) status.progress = 1.0;
   statuses_.push_back(std::move(status));
+  if (active_ && active_->goal_id == goal.goal_id && state != SkillState::accepted && state != SkillState::running) {
+    active_->final_state = state;
+    active_->ended_s = time_s;
+  }
 }
 
 void SkillExecutor::refuse(const SkillGoal& goal, double time_s, std::string reason) {
@@ -176,6 +182,7 @@ void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::
   if (goal.cancel) {
     active_.reset();
     pending_.reset();
+    unattended_skill_ = false;
     // Only a flying vehicle needs the safe behaviour. Landed, or before the
     // first odometry, "hover where it is" would spin the rotors up on the pad
     // (or fly to the origin of an unknown pose): it stays idle instead.
@@ -188,6 +195,15 @@ void SkillExecutor::submit(const SkillGoal& goal, double time_s, const control::
   }
   active_ = ActiveGoal{goal.goal_id, goal.kind, false, time_s, goal.camera_on, goal.spray_on};
   emit(*active_, SkillState::accepted, time_s);
+  if (unattended_skill_ && goal.kind == SkillKind::detach) {
+    // The agent is detaching (or has detached) on its own: the goal takes that
+    // detach over. A fresh one would start again from the surface.
+    pending_.reset();
+    return;
+  }
+  // Any other goal: the orchestrator has read the account and moved on.
+  unattended_skill_ = false;
+  unattended_.reset();
   // A skill starts from where the vehicle is: before the first odometry
   // sample that is unknown, so the goal waits for it.
   skill_.reset();
@@ -226,10 +242,32 @@ void SkillExecutor::setpointRejected(double time_s, const std::string& reason, c
   emit(*active_, SkillState::failed, time_s, SkillFailure::invalid_setpoint, reason);
   active_->final_reported = true;
   skill_ = safeBehaviour(estimate);
+  unattended_skill_ = false;
+}
+
+void SkillExecutor::detachIfUnattended(double time_s) {
+  if (supervised_ || unattended_skill_ || !active_ || !active_->final_reported ||
+      active_->final_state != SkillState::succeeded || !session_ || !session_->established) {
+    return;
+  }
+  if (active_->kind != SkillKind::hold && active_->kind != SkillKind::contact) return;
+  if (time_s - active_->ended_s < parameters_.contact.unattended_margin_s) return;
+  // A completed hold made the bond: the sensor stays on the surface. After a
+  // bare contact nothing is bonded: the sensor comes away with the rod.
+  const bool release = active_->kind == SkillKind::hold;
+  skill_ = std::make_unique<DetachSkill>(*session_, release, parameters_.contact);
+  unattended_skill_ = true;
+  unattended_ = UnattendedDetach{active_->goal_id, active_->kind, active_->ended_s, time_s, std::nullopt, release};
+  logging::logger(logging::Component::agents)
+      .warn("no orchestrator " + logging::fixed(time_s - active_->ended_s) + " s after goal " +
+                std::to_string(active_->goal_id) + " (" + skillKindName(active_->kind) + ") ended on the surface: " +
+                "detaching on its own" + (release ? ", leaving the sensor" : ", keeping the sensor"),
+            {{}, vehicle_.id});
 }
 
 const SkillTick& SkillExecutor::update(double time_s, const control::VehicleEstimate& estimate) {
   if (pending_ && estimate.valid) startPending(estimate);
+  detachIfUnattended(time_s);
   if (!skill_) {
     tick_ = SkillTick{};  // disarmed where it stands, the arm folded
     if (vehicle_.arm) tick_.command.joints = vehicle_.arm->home_pose;
@@ -242,6 +280,9 @@ const SkillTick& SkillExecutor::update(double time_s, const control::VehicleEsti
   // `flown` may point into tick_: the skill has returned before tick_ is overwritten.
   tick_ = skill_->update(SkillInputs{time_s, estimate, flown});
   kept_setpoint_.reset();
+  if (unattended_skill_ && unattended_ && !unattended_->end_s && skill_->phase() == SkillPhase::succeeded) {
+    unattended_->end_s = time_s;
+  }
   // The goal's equipment runs with its skill, and stops when the skill ends
   // (a hover that has held its time keeps hovering, not spraying).
   if (active_ && !active_->final_reported && skill_->phase() == SkillPhase::running) {
@@ -264,6 +305,7 @@ const SkillTick& SkillExecutor::update(double time_s, const control::VehicleEsti
         emit(*active_, SkillState::failed, time_s, skill_->failure(), skill_->reason());
         active_->final_reported = true;
         skill_ = safeBehaviour(estimate);
+        unattended_skill_ = false;
         break;
     }
   }

@@ -34,6 +34,10 @@ ContactSkillParameters readContactSkills(ParameterReader reader) {
   p.contact_lost_s = reader.number("contact_lost_s", between("s", d.contact_lost_s, 0.01, 10.0, "below the threshold this long is contact lost"));
   p.retract_m = reader.number("retract_m", between("m", d.retract_m, 0.05, 3.0, "backed off along the normal on detach"));
   p.beta = reader.number("beta", between("", d.beta, 0.0, 1.0, "share of the correction flown by the UAV (eqs. 3-4)"));
+  p.unattended_margin_s = reader.number(
+      "unattended_margin_s",
+      between("s", d.unattended_margin_s, 1.0, 600.0,
+              "after a contact or hold ends on the surface with no orchestrator, the agent detaches on its own this late"));
   return p;
 }
 

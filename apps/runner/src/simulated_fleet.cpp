@@ -65,6 +65,8 @@ struct FleetMember {
       script->update(*agent, time_s);
       return;
     }
+    // The agent's patience counts only while no orchestrator is there.
+    agent->setSupervised(link->orchestratorPresent());
     for (const SkillGoal& goal : link->takeGoals()) submit(goal, time_s);
     for (const SkillStatus& status : agent->takeStatusUpdates()) report(link->publish(status), agent->id(), "status");
     for (const DetectionMessage& detection : agent->takeDetections()) {

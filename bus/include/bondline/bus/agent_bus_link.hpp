@@ -31,6 +31,9 @@ class AgentBusLink {
   // Discovery is asynchronous: true once an orchestrator's goal writer and its
   // status, state and detection readers are matched.
   bool connected() const;
+  // An orchestrator's goal writer is alive now (its liveliness lease runs):
+  // a killed orchestrator is absent within the lease.
+  bool orchestratorPresent() const;
 
  private:
   struct Implementation;

@@ -63,6 +63,10 @@ class BusReader {
   bool waitForData(std::chrono::nanoseconds timeout);
 
   int matchedWriterCount() const;
+  // Matched writers whose liveliness lease has not run out: a killed
+  // writer's process drops out of this within its lease (1 s by default),
+  // long before its participant is unmatched.
+  int aliveWriterCount() const;
   std::uint64_t rejectedSampleCount() const;
   const char* topicName() const;
 

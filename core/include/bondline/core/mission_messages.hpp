@@ -86,6 +86,21 @@ struct SkillStatus {
   std::string reason;        // the failure in words, with its figures
 };
 
+// The agent's own account of what it did with no orchestrator to tell it:
+// its goal `after_goal_id` (a contact or a hold) had ended with the tool on
+// the surface, no orchestrator was there `skills.contact.unattended_margin_s`
+// later, and the agent detached on its own (the failsafe). It is carried in
+// every state until a goal other than a detach arrives, so an orchestrator
+// that comes back reads what happened from the vehicle.
+struct UnattendedDetach {
+  std::uint64_t after_goal_id = 0;
+  SkillKind after_kind = SkillKind::none;  // hold (the cure held in full) or contact
+  double goal_end_s = 0.0;                 // agent clock: when that goal ended
+  double start_s = 0.0;                    // agent clock: when the agent began to detach
+  std::optional<double> end_s;             // agent clock: backed off (retract_m), hovering; none while backing off
+  bool released_payload = false;           // the sensor was left on the surface (after a completed hold only)
+};
+
 struct VehicleStateMessage {
   std::string vehicle_id;
   double time_s = 0.0;  // agent clock
@@ -99,6 +114,7 @@ struct VehicleStateMessage {
   bool armed = false;
   SkillKind active_skill = SkillKind::none;
   std::uint64_t active_goal_id = 0;
+  std::optional<UnattendedDetach> unattended;  // none unless the failsafe acted (see UnattendedDetach)
 };
 
 // The manipulator's current estimate of a paint blob, in the world frame.

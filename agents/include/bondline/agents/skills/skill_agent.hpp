@@ -48,6 +48,9 @@ class SkillAgent {
              const SkillParameters& parameters, const PerceptionParameters& perception, AgentServices services);
 
   void submit(const SkillGoal& goal, double time_s);
+  // Whether an orchestrator is there (SkillExecutor::setSupervised: the
+  // bound on the agent's patience). Scripted agents are always supervised.
+  void setSupervised(bool orchestrator_present) { executor_.setSupervised(orchestrator_present); }
   // One control tick at the physics rate.
   void update(double time_s);
 

@@ -7,6 +7,17 @@
 // always has a setpoint. A cancel to a vehicle that is not flying (landed, idle,
 // before its first odometry) leaves it disarmed. Timed skills (hover, hold) count on this clock, so a
 // slow orchestrator cannot shorten or stretch a cure.
+//
+// Bounded patience: a contact or hold that succeeded leaves the tool pressed
+// on the surface until the next goal. With no orchestrator there (setSupervised)
+// `contact.unattended_margin_s` after that goal ended, the executor detaches
+// on its own -- releasing the sensor after a completed hold (the bond is
+// made), keeping it after a contact -- and hovers backed off. It never acts
+// while a goal runs (the cure is never cut short), nor while an orchestrator is
+// there (a mission paused in the cure keeps pressing). unattended() is its
+// account; a detach goal that arrives afterwards takes the running detach over
+// (it succeeds once the agent's own one has backed off) instead of starting a
+// second one from the surface.
 #include <memory>
 #include <optional>
 #include <vector>
@@ -41,6 +52,11 @@ class SkillExecutor {
   // This tick's, kept until the next update (lastTick()).
   const SkillTick& update(double time_s, const control::VehicleEstimate& estimate);
   void absorbForce(const ForceTorqueSample& sample, const control::VehicleEstimate& estimate);
+  // Whether an orchestrator is there to send the next goal (the agent's bus
+  // link sees its goal writer alive). True until told otherwise.
+  void setSupervised(bool orchestrator_present) { supervised_ = orchestrator_present; }
+  // The failsafe's account (see the class comment); none unless it acted.
+  const std::optional<UnattendedDetach>& unattended() const { return unattended_; }
   // The control stack rejected this tick's setpoint and flies `flown`, the
   // one it kept: a skill that commands what cannot be flown has failed. The
   // active goal fails (invalid_setpoint, `reason`) and the safe behaviour
@@ -80,7 +96,11 @@ class SkillExecutor {
     double last_report_s = -1e9;
     bool camera_on = false;  // the goal's equipment, while its skill runs
     bool spray_on = false;
+    std::optional<SkillState> final_state;
+    double ended_s = 0.0;  // when the final state was reported
   };
+  // The patience ran out: start the agent's own detach (see the class comment).
+  void detachIfUnattended(double time_s);
   std::optional<std::string> validate(const SkillGoal& goal) const;
   std::unique_ptr<Skill> makeSkill(const SkillGoal& goal, const control::VehicleEstimate& estimate);
   std::unique_ptr<Skill> safeBehaviour(const control::VehicleEstimate& estimate);
@@ -116,6 +136,9 @@ class SkillExecutor {
   // what the vehicle flies until the next update.
   std::optional<control::FlightSetpoint> kept_setpoint_;
   std::vector<SkillStatus> statuses_;
+  bool supervised_ = true;
+  std::optional<UnattendedDetach> unattended_;
+  bool unattended_skill_ = false;  // skill_ is the agent's own detach
 };
 
 }  // namespace bondline::skills

@@ -28,6 +28,10 @@ struct ContactSkillParameters {
   double contact_lost_s = 0.3;        // s below the threshold that counts as contact lost
   double retract_m = 0.6;             // m backed off along the normal on detach
   double beta = 0.5;                  // share of the correction flown by the UAV (eqs. 3-4)
+  // The agent's patience: a contact or hold goal that ended with the tool on
+  // the surface and no orchestrator there this long after (agent clock) is
+  // followed by a detach the agent starts on its own (the failsafe).
+  double unattended_margin_s = 10.0;
 };
 
 struct ApproachSkillParameters {
