@@ -163,7 +163,7 @@ add_dependencies(service_tests fleet_peer bondline)
 target_sources(service_tests PRIVATE apps/service/service_test_support.cpp
   apps/service/sim_process_test.cpp apps/service/serve_embedded_test.cpp apps/service/serve_restart_test.cpp
   apps/service/serve_external_agents_test.cpp apps/service/serve_kill_burst_test.cpp apps/service/serve_idle_test.cpp
-  apps/service/serve_patience_test.cpp)
+  apps/service/serve_patience_test.cpp apps/service/serve_sim_restart_test.cpp)
 # GET /metrics of a real serve, read by the reference Prometheus parser (issue 17).
 target_sources(service_tests PRIVATE apps/service/serve_metrics_test.cpp support/metrics_parser.cpp
   support/api_test_support.cpp)

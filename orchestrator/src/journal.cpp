@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "bondline/orchestrator/journal.hpp"
@@ -208,6 +211,14 @@ Result<StagedWrite, JournalCode> Journal::stage(const JournalWrite& write) {
     if (insert.step() != SQLITE_DONE) return failed("cannot store goal " + std::to_string(goal.goal_id));
     goal_id = std::max(goal_id, goal.goal_id);
   }
+  if (write.mission_time_mark) {
+    detail::SqliteStatement& mark = sql.mark_mission_time;
+    mark.reset();
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", *write.mission_time_mark);
+    mark.bind(1, std::string(text));
+    if (mark.step() != SQLITE_DONE) return failed("cannot store the mission time mark");
+  }
   sql.commit.reset();
   if (sql.commit.step() != SQLITE_DONE) {
     const std::string error = sqlite3_errmsg(database_);
@@ -216,7 +227,8 @@ Result<StagedWrite, JournalCode> Journal::stage(const JournalWrite& write) {
   }
   // Statements keep no row or lock between writes.
   for (detail::SqliteStatement* statement :
-       {&sql.begin, &sql.commit, &sql.insert_mission, &sql.update_mission, &sql.insert_event, &sql.insert_goal}) {
+       {&sql.begin, &sql.commit, &sql.insert_mission, &sql.update_mission, &sql.insert_event, &sql.insert_goal,
+        &sql.mark_mission_time}) {
     statement->reset();
   }
   last_event_id_ = event_id;
@@ -263,6 +275,14 @@ std::vector<JournalEvent> Journal::events(std::uint64_t after_id, std::size_t li
     events.push_back(std::move(event));
   }
   return events;
+}
+
+double Journal::missionTimeMark() const {
+  std::lock_guard lock(mutex_);
+  SqliteStatement query(database_, "SELECT value FROM meta WHERE key = 'mission_time_mark'");
+  if (!query.prepared() || query.step() != SQLITE_ROW) return 0.0;
+  const double mark = std::strtod(query.text(0).c_str(), nullptr);
+  return std::isfinite(mark) ? mark : 0.0;
 }
 
 std::uint64_t Journal::lastEventId() const {

@@ -23,6 +23,9 @@ Result<ReconciliationOutcome, JournalCode> reconcileInFlightMissions(
     view["state"] = "interrupted";
     view["outcome"] = "interrupted";
     view["reason"] = reason;
+    // The journaled view was last written at its last event; the restart's
+    // time is later than any the service showed (Journal::missionTimeMark).
+    view["now_s"] = now_s;
     write.updates.push_back({mission.id, "interrupted", "interrupted", reason, true, view, nullptr, now_s});
     write.events.push_back({0, mission.id, "mission.interrupted", now_s,
                             {{"mission_id", mission.id}, {"from", mission.state}, {"reason", reason}}});

@@ -18,11 +18,14 @@ struct JournalStatements {
                        "snapshot = CASE WHEN ? THEN ? ELSE snapshot END, updated_s = ? WHERE id = ?"),
         insert_event(database, "INSERT INTO events(id, mission_id, type, time_s, data) VALUES (?, ?, ?, ?, ?)"),
         insert_goal(database,
-                    "INSERT INTO goals(goal_id, vehicle_id, kind, cancel, time_s, goal) VALUES (?, ?, ?, ?, ?, ?)") {}
+                    "INSERT INTO goals(goal_id, vehicle_id, kind, cancel, time_s, goal) VALUES (?, ?, ?, ?, ?, ?)"),
+        mark_mission_time(database,
+                          "INSERT INTO meta(key, value) VALUES ('mission_time_mark', ?) "
+                          "ON CONFLICT(key) DO UPDATE SET value = excluded.value") {}
 
   bool prepared() const {
     return begin.prepared() && commit.prepared() && insert_mission.prepared() && update_mission.prepared() &&
-           insert_event.prepared() && insert_goal.prepared();
+           insert_event.prepared() && insert_goal.prepared() && mark_mission_time.prepared();
   }
 
   SqliteStatement begin;
@@ -31,6 +34,7 @@ struct JournalStatements {
   SqliteStatement update_mission;
   SqliteStatement insert_event;
   SqliteStatement insert_goal;
+  SqliteStatement mark_mission_time;
 };
 
 }  // namespace bondline::orchestrator::detail

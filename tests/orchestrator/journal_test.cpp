@@ -138,6 +138,25 @@ TEST_F(JournalTest, ReopenShowsEverythingAndContinuesTheIds) {
   EXPECT_EQ(journal->events(3, 10).size(), 1u);
 }
 
+TEST_F(JournalTest, TheMissionTimeMarkIsKeptAcrossAReopenAndTheLatestWins) {
+  {
+    auto journal = openOrFail(path());
+    ASSERT_TRUE(journal);
+    EXPECT_DOUBLE_EQ(journal->missionTimeMark(), 0.0) << "none yet";
+    JournalWrite mark;
+    mark.mission_time_mark = 62.5;
+    EXPECT_FALSE(mark.empty()) << "a mark alone is a write";
+    ASSERT_TRUE(journal->stage(mark));
+    mark.mission_time_mark = 72.25;
+    ASSERT_TRUE(journal->stage(mark));  // staged, never synced: as serve writes it
+    EXPECT_DOUBLE_EQ(journal->missionTimeMark(), 72.25);
+  }
+  auto reopened = openOrFail(path());
+  ASSERT_TRUE(reopened);
+  EXPECT_DOUBLE_EQ(reopened->missionTimeMark(), 72.25);
+  EXPECT_EQ(reopened->lastEventId(), 0u) << "the mark is no event";
+}
+
 TEST_F(JournalTest, FailedWriteStoresNothingAndUsesNoIds) {
   auto journal = openOrFail(path());
   ASSERT_TRUE(journal);

@@ -43,6 +43,10 @@ constexpr double kExternalPollPeriod = 0.01;  // s of wall time between steps wi
 constexpr double kProgressPeriod = 0.25;   // s of wall time between status lines
 // The embedded world's pace while idle (worldIdle) when --rtf asks for faster (0: as fast as possible).
 constexpr double kIdleRealTimeFactor = 1.0;
+// The journal's mission time mark runs this far ahead of the time the service
+// shows, renewed when the shown time is within half of it: one small write
+// (no fsync of its own) per 5 s of mission time.
+constexpr double kMissionTimeMarkLead = 10.0;  // s of mission time
 
 const char* kEmbeddedRestartReason =
     "the service restarted with a new simulated world: the mission's vehicles were reset";
@@ -125,6 +129,8 @@ struct ServeSession::Implementation {
   std::atomic<bool> stop_requested{false};
   std::atomic<bool> loop_failed{false};
   std::atomic<double> mission_time_s{0.0};
+  double mission_time_mark = 0.0;  // the journal's (Journal::missionTimeMark)
+  bool mark_failure_shown = false;
   mutable std::mutex failure_mutex;
   std::string failure;
 
@@ -133,6 +139,7 @@ struct ServeSession::Implementation {
   void waitForExternalAgents(const std::function<bool()>& cancelled);
   Status<orchestrator::JournalCode> reconcile();
   void runEmbedded();
+  void markMissionTime(double now_s);
   void runExternal();
   void stepService(double now_s);
   // Nothing for the embedded world to do: the fleet is connected, no mission
@@ -162,7 +169,26 @@ void ServeSession::Implementation::noteRefusals(const Status<orchestrator::Orche
   std::fprintf(stderr, "%sbondline serve: %s\n", progress_line ? "\r\033[K" : "", refused.c_str());
 }
 
+// Before any view shows `now_s`: the journal holds a mark past it, so a
+// service killed now starts again at or after every time it has shown.
+void ServeSession::Implementation::markMissionTime(double now_s) {
+  if (now_s <= mission_time_mark - 0.5 * kMissionTimeMarkLead) return;
+  orchestrator::JournalWrite write;
+  write.mission_time_mark = now_s + kMissionTimeMarkLead;
+  // Staged, not synced: a killed process keeps it; the next durable write syncs it.
+  if (const auto staged = journal->stage(write); !staged) {
+    if (!mark_failure_shown) {
+      logging::logger(logging::Component::service)
+          .warn("the mission time mark was not journaled (a restart may show earlier times): " + staged.message());
+    }
+    mark_failure_shown = true;
+    return;
+  }
+  mission_time_mark = *write.mission_time_mark;
+}
+
 void ServeSession::Implementation::stepService(double now_s) {
+  markMissionTime(now_s);
   clock_link->setMissionTime(now_s);
   mission_time_s.store(now_s);
   noteRefusals(desk->step(now_s));
@@ -357,7 +383,8 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
   self.journal = std::move(opened.value());
   self.summary.journaled_missions = self.journal->missions().size();
   self.summary.last_event_id = self.journal->lastEventId();
-  self.clock = MissionClock(lastJournaledTime(*self.journal));
+  self.mission_time_mark = self.journal->missionTimeMark();
+  self.clock = MissionClock(std::max(lastJournaledTime(*self.journal), self.mission_time_mark));
   self.metrics = std::make_unique<ServiceMetrics>(self.clock.now());
   self.journal->observeCommits(
       [metrics = self.metrics.get()](std::chrono::nanoseconds waited, bool stored) { metrics->onCommit(waited, stored); });

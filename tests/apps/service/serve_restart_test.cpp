@@ -6,7 +6,9 @@
 // `interrupted` with a reason); new events and missions continue the ids.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
+#include <thread>
 
 #include "apps/service/service_test_support.hpp"
 
@@ -32,6 +34,7 @@ TEST(ServeRestart, GivenServeKilledMidMissionThenTheRestartShowsEverythingAndRec
 
   std::vector<StreamedEvent> before_kill;
   json view_before_kill;
+  double latest_shown_s = 0.0;
   {
     ServeProcess serve(journal, arguments);
     ASSERT_TRUE(serve.ready()) << serve.failure();
@@ -45,6 +48,12 @@ TEST(ServeRestart, GivenServeKilledMidMissionThenTheRestartShowsEverythingAndRec
     ASSERT_TRUE(!before_kill.empty() && in_cure(before_kill.back())) << serve.failure();
     view_before_kill = serve.getJson("/v1/missions/flying-2");
     ASSERT_EQ(view_before_kill.value("outcome", ""), "in_progress");
+    // The latest mission time the service showed (it runs on between events).
+    for (int i = 0; i < 10; ++i) {
+      latest_shown_s = std::max(latest_shown_s, serve.getJson("/v1/missions/flying-2").value("now_s", 0.0));
+      latest_shown_s = std::max(latest_shown_s, serve.getJson("/v1/health").value("time_s", 0.0));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     serve.process().sendSignal(SIGKILL);
     ASSERT_TRUE(serve.process().waitForExit(10.0));
     ASSERT_TRUE(serve.process().killedBy(SIGKILL));
@@ -72,6 +81,11 @@ TEST(ServeRestart, GivenServeKilledMidMissionThenTheRestartShowsEverythingAndRec
   EXPECT_EQ(flying.value("state", ""), "interrupted");
   EXPECT_FALSE(flying.value("reason", "").empty());
   EXPECT_EQ(flying["request"], view_before_kill["request"]);
+  // Mission time never goes back: not in the reconciled view, not in the service's clock.
+  EXPECT_GE(flying.value("now_s", 0.0), latest_shown_s) << "the interrupted view's time";
+  EXPECT_GE(serve.getJson("/v1/health").value("time_s", 0.0), latest_shown_s) << "the restarted clock";
+  std::printf("restart: latest mission time shown before SIGKILL %.3f s, the interrupted view's %.3f s\n",
+              latest_shown_s, flying.value("now_s", 0.0));
   // Its timeline up to the kill is kept.
   ASSERT_GE(flying["phases"].size(), 6u) << flying["phases"].dump();
   EXPECT_EQ(flying["phases"][5].value("name", ""), "cure");

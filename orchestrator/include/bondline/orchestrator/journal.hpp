@@ -105,7 +105,13 @@ struct JournalWrite {
   std::vector<JournalMissionUpdate> updates;
   std::vector<JournalEvent> events;  // their ids are ignored and assigned in order
   std::vector<JournalGoal> goals;
-  bool empty() const { return new_missions.empty() && updates.empty() && events.empty() && goals.empty(); }
+  // The mission time no restart may start below (Journal::missionTimeMark):
+  // written ahead of the time the service shows, so a killed service that comes
+  // back never shows an earlier one.
+  std::optional<double> mission_time_mark;
+  bool empty() const {
+    return new_missions.empty() && updates.empty() && events.empty() && goals.empty() && !mission_time_mark;
+  }
 };
 
 // Why a journal call failed (core/result.hpp); the message names the file.
@@ -176,6 +182,8 @@ class Journal {
   std::uint64_t lastEventId() const;
   std::uint64_t lastGoalId() const;
   std::int64_t lastMissionSequence() const;
+  // The latest JournalWrite::mission_time_mark stored (0 when none was).
+  double missionTimeMark() const;
   // The latest goal journaled for each vehicle (what its agent should be running).
   std::map<std::string, JournalGoal> lastGoalPerVehicle() const;
 
