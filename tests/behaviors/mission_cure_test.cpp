@@ -312,3 +312,50 @@ TEST(MissionSnapshotTest, GivenABrokenSnapshotThenRestoreRefusesItSayingWhy) {
 
 }  // namespace
 }  // namespace bondline::behaviors
+
+namespace bondline::behaviors {
+namespace {
+
+// The manipulator's agent ended the cure on its own with no orchestrator
+// there (a re-attached mission hears it from the agent's state, its hold's
+// own status gone): the mission moves to its detach, takes the agent's times
+// and says so; a state with an account for another goal changes nothing.
+TEST(MissionCureTest, GivenTheAgentsAccountOfADetachOnItsOwnAfterTheHoldThenTheMissionDetachesWithThatReason) {
+  testing::MissionHarness harness;
+  ASSERT_TRUE(harness.runUntilState(MissionState::cure_hold));
+  const std::vector<SkillGoal> holds = goalsOfKind(harness, SkillKind::hold);
+  ASSERT_EQ(holds.size(), 1U);
+  VehicleStateMessage state;
+  state.vehicle_id = harness.mission->spec().manipulator_id;
+  state.time_s = harness.now;
+  state.pose.position = Vector3(5.0, 0.0, 3.0);
+  state.armed = true;
+  state.in_contact = false;
+  state.active_goal_id = holds[0].goal_id;
+  UnattendedDetach account;
+  account.after_goal_id = holds[0].goal_id + 1000;  // not this mission's hold
+  account.after_kind = SkillKind::hold;
+  account.goal_end_s = harness.now + 0.01;
+  account.start_s = harness.now + 0.02;
+  account.released_payload = true;
+  state.unattended = account;
+  harness.mission->onVehicleState(state);
+  EXPECT_EQ(harness.mission->statePath(), MissionState::cure_hold) << "another goal's account";
+
+  account.after_goal_id = holds[0].goal_id;
+  state.unattended = account;
+  const std::size_t goals_before = harness.dispatcher.goals.size();
+  harness.mission->onVehicleState(state);
+  EXPECT_EQ(harness.mission->statePath(), MissionState::detach);
+  const CureProgress cure = harness.mission->report().cure;
+  ASSERT_TRUE(cure.end_s);
+  EXPECT_DOUBLE_EQ(*cure.end_s, account.goal_end_s) << "the cure ended when the agent's hold did";
+  EXPECT_DOUBLE_EQ(cure.remaining_s, 0.0);
+  EXPECT_EQ(cure.contact_lost_count, 0) << "leaving the surface after the cure is no loss";
+  EXPECT_NE(harness.mission->reason().find("detached on its own"), std::string::npos) << harness.mission->reason();
+  ASSERT_GT(harness.dispatcher.goals.size(), goals_before);
+  EXPECT_EQ(harness.dispatcher.goals.back().kind, SkillKind::detach) << "the goal that takes the agent's detach over";
+}
+
+}  // namespace
+}  // namespace bondline::behaviors

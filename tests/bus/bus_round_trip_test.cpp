@@ -151,6 +151,10 @@ VehicleStateMessage stateOf(const std::string& vehicle_id, double offset) {
   state.armed = true;
   state.active_skill = offset > 0.0 ? SkillKind::hold : SkillKind::spray;
   state.active_goal_id = 7 + static_cast<std::uint64_t>(offset);
+  if (offset > 0.0) {
+    // The failsafe's account (the manipulator), once still backing off.
+    state.unattended = UnattendedDetach{7, SkillKind::hold, 40.25, 48.25, std::nullopt, true};
+  }
   return state;
 }
 
@@ -170,6 +174,15 @@ void expectSameState(const VehicleStateMessage& got, const VehicleStateMessage& 
   EXPECT_EQ(got.armed, expected.armed);
   EXPECT_EQ(got.active_skill, expected.active_skill);
   EXPECT_EQ(got.active_goal_id, expected.active_goal_id);
+  ASSERT_EQ(got.unattended.has_value(), expected.unattended.has_value());
+  if (expected.unattended) {
+    EXPECT_EQ(got.unattended->after_goal_id, expected.unattended->after_goal_id);
+    EXPECT_EQ(got.unattended->after_kind, expected.unattended->after_kind);
+    EXPECT_EQ(got.unattended->goal_end_s, expected.unattended->goal_end_s);
+    EXPECT_EQ(got.unattended->start_s, expected.unattended->start_s);
+    EXPECT_EQ(got.unattended->end_s, expected.unattended->end_s);
+    EXPECT_EQ(got.unattended->released_payload, expected.unattended->released_payload);
+  }
 }
 
 TEST_F(BusRoundTripTest, GivenTwoVehiclesStatesThenEachArrivesUnderItsOwnKey) {
