@@ -20,6 +20,7 @@ add_library(bondline_runner
   runner/src/mission_run.cpp
   runner/src/simulated_fleet.cpp
   runner/src/mission_measurement.cpp
+  runner/src/sensor_truth_recorder.cpp
   runner/src/envelope_trials.cpp
   runner/src/envelope_study.cpp
   runner/src/envelope_outputs.cpp)

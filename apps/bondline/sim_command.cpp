@@ -13,9 +13,11 @@
 #include "bondline/bus/bus_configuration.hpp"
 #include "bondline/bus/bus_error.hpp"
 #include "bondline/bus/bus_participant.hpp"
+#include "bondline/bus/bus_writer.hpp"
 #include "bondline/core/clock.hpp"
 #include "bondline/core/mission_messages.hpp"
 #include "bondline/runner/run_loop.hpp"
+#include "bondline/runner/sensor_truth_recorder.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 
 namespace bondline::apps {
@@ -128,10 +130,15 @@ int SimCommand::State::run() const {
   installStopHandlers();
   std::optional<bus::BusDomain> domain;
   std::unique_ptr<runner::SimulatedFleet> fleet;
+  // The truth record for reports (bondline_sensor_truth): no agent reads it.
+  std::optional<bus::BusParticipant> truth_participant;
+  std::optional<bus::SensorTruthWriter> truth_writer;
   try {
     domain.emplace(domain_id, *configuration);
     fleet = std::make_unique<runner::SimulatedFleet>(scenario, *domain,
                                                      runner::SimulatedFleetOptions{kExchangePeriod_s, kStateRate_hz});
+    truth_participant.emplace(*domain, bus::ParticipantOptions{"bondline-sim-truth"});
+    truth_writer.emplace(*truth_participant);
   } catch (const bus::BusError& error) {
     std::cerr << "error: DDS domain " << domain_id << " (" << configuration->source() << "): " << error.what()
               << "\n";
@@ -144,6 +151,15 @@ int SimCommand::State::run() const {
   const double start_sim_s = fleet->timeSeconds();
   runner::RunLoopHooks hooks;
   hooks.stop_requested = [] { return stop_signal.load() != 0; };
+  runner::SensorTruthRecorder truth;
+  hooks.after_exchange = [&](double) {
+    for (const SensorTruthMessage& record : truth.update(*fleet)) {
+      if (const auto published = truth_writer->publish(record); !published) {
+        std::fprintf(stderr, "bondline sim: the truth record of %s's sensor %u was not published: %s\n",
+                     record.vehicle_id.c_str(), record.release_index, published.message().c_str());
+      }
+    }
+  };
   hooks.progress = [&](double) { return progressLine(scenario.name, *fleet, wall_clock.nowSeconds()); };
   runner::RunLoopOptions loop;
   loop.real_time_factor = real_time_factor;
@@ -160,6 +176,7 @@ int SimCommand::State::run() const {
   // The fleet's writers dispose their instances on destruction: the
   // orchestrator sees a clean exit, not a lost vehicle.
   fleet.reset();
+  truth_writer.reset();
   return kExitDone;
 }
 

@@ -171,5 +171,6 @@ template class BusReader<SkillGoal>;
 template class BusReader<SkillStatus>;
 template class BusReader<VehicleStateMessage>;
 template class BusReader<DetectionMessage>;
+template class BusReader<SensorTruthMessage>;
 
 }  // namespace bondline::bus

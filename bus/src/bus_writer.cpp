@@ -97,5 +97,6 @@ template class BusWriter<SkillGoal>;
 template class BusWriter<SkillStatus>;
 template class BusWriter<VehicleStateMessage>;
 template class BusWriter<DetectionMessage>;
+template class BusWriter<SensorTruthMessage>;
 
 }  // namespace bondline::bus

@@ -375,4 +375,67 @@ std::optional<DetectionMessage> fromWire(const bondline_bus_Detection& wire) {
   return message;
 }
 
+std::optional<std::string> toWire(const SensorTruthMessage& message, bondline_bus_SensorTruth& wire) {
+  wire = {};
+  const auto optionalFinite = [](const std::optional<double>& value, const char* field) -> Problem {
+    return value ? requireFinite(*value, field) : std::nullopt;
+  };
+  if (Problem problem = firstOf({copyString(message.vehicle_id, wire.vehicle_id, "vehicle_id", true),
+                                 copyString(message.sensor, wire.sensor, "sensor", false),
+                                 copyString(message.bond_reason, wire.bond_reason, "bond_reason", false),
+                                 requireFinite(message.time_s, "time_s"), requireFinite(message.position, "position"),
+                                 requireFinite(message.axis, "axis"),
+                                 optionalFinite(message.orientation_dot, "orientation_dot"),
+                                 optionalFinite(message.placement_depth_m, "placement_depth_m"),
+                                 optionalFinite(message.placement_error_m, "placement_error_m"),
+                                 message.paint_centroid ? requireFinite(*message.paint_centroid, "paint_centroid")
+                                                        : std::nullopt})) {
+    return problem;
+  }
+  wire.release_index = message.release_index;
+  wire.time_s = message.time_s;
+  wire.bond_formed = message.bond_formed;
+  wire.position = toWire(message.position);
+  wire.axis = toWire(message.axis);
+  wire.face = message.face;
+  wire.has_orientation_dot = message.orientation_dot.has_value();
+  wire.orientation_dot = message.orientation_dot.value_or(0.0);
+  wire.has_placement_depth_m = message.placement_depth_m.has_value();
+  wire.placement_depth_m = message.placement_depth_m.value_or(0.0);
+  wire.has_placement_error_m = message.placement_error_m.has_value();
+  wire.placement_error_m = message.placement_error_m.value_or(0.0);
+  wire.has_paint_centroid = message.paint_centroid.has_value();
+  wire.paint_centroid = toWire(message.paint_centroid.value_or(Vector3::Zero()));
+  return std::nullopt;
+}
+
+std::optional<SensorTruthMessage> fromWire(const bondline_bus_SensorTruth& wire) {
+  const auto vehicle_id = readString(wire.vehicle_id);
+  const auto sensor = readString(wire.sensor);
+  const auto bond_reason = readString(wire.bond_reason);
+  if (!vehicle_id || vehicle_id->empty() || !sensor || !bond_reason || !std::isfinite(wire.time_s) ||
+      !isFinite(wire.position) || !isFinite(wire.axis) ||
+      (wire.has_orientation_dot && !std::isfinite(wire.orientation_dot)) ||
+      (wire.has_placement_depth_m && !std::isfinite(wire.placement_depth_m)) ||
+      (wire.has_placement_error_m && !std::isfinite(wire.placement_error_m)) ||
+      (wire.has_paint_centroid && !isFinite(wire.paint_centroid))) {
+    return std::nullopt;
+  }
+  SensorTruthMessage message;
+  message.vehicle_id = *vehicle_id;
+  message.release_index = wire.release_index;
+  message.time_s = wire.time_s;
+  message.sensor = *sensor;
+  message.bond_formed = wire.bond_formed;
+  message.bond_reason = *bond_reason;
+  message.position = fromWire(wire.position);
+  message.axis = fromWire(wire.axis);
+  message.face = wire.face;
+  if (wire.has_orientation_dot) message.orientation_dot = wire.orientation_dot;
+  if (wire.has_placement_depth_m) message.placement_depth_m = wire.placement_depth_m;
+  if (wire.has_placement_error_m) message.placement_error_m = wire.placement_error_m;
+  if (wire.has_paint_centroid) message.paint_centroid = fromWire(wire.paint_centroid);
+  return message;
+}
+
 }  // namespace bondline::bus::detail

@@ -19,6 +19,10 @@
 //   The blob estimate is refined continuously; the latest one (in particular
 //   the first `locked` one) must arrive, also at a late joiner.
 //
+// Sensor truth (reports only): reliable, transient-local, keep last 8 per
+//   vehicle. Each sample is one released sensor, final once measured; a
+//   service that (re)starts later still gets the recent ones.
+//
 // Liveliness: every writer is AUTOMATIC with a finite lease (default 1 s,
 // WriterOptions): Cyclone's own threads assert it, so a busy agent loop
 // cannot starve it, and a killed process is noticed once the lease runs out.
@@ -42,6 +46,7 @@ Profile profileOf(TopicKind kind) {
     case TopicKind::skill_status: return {DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 8};
     case TopicKind::vehicle_state: return {DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 1};
     case TopicKind::detection: return {DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1};
+    case TopicKind::sensor_truth: return {DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 8};
   }
   return {DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 1};
 }

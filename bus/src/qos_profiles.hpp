@@ -4,7 +4,7 @@
 
 namespace bondline::bus::detail {
 
-enum class TopicKind { skill_goal, skill_status, vehicle_state, detection };
+enum class TopicKind { skill_goal, skill_status, vehicle_state, detection, sensor_truth };
 
 QosPointer topicQos(TopicKind kind);
 QosPointer writerQos(TopicKind kind, double liveliness_lease_s);

@@ -40,6 +40,14 @@ struct TopicTraits<DetectionMessage> {
   static const dds_topic_descriptor_t* descriptor() { return &bondline_bus_Detection_desc; }
 };
 
+template <>
+struct TopicTraits<SensorTruthMessage> {
+  using Wire = bondline_bus_SensorTruth;
+  static constexpr const char* kName = "bondline_sensor_truth";
+  static constexpr TopicKind kKind = TopicKind::sensor_truth;
+  static const dds_topic_descriptor_t* descriptor() { return &bondline_bus_SensorTruth_desc; }
+};
+
 // Creates (or finds) the topic of `Message` in `participant`.
 template <typename Message>
 dds_entity_t createTopic(dds_entity_t participant) {

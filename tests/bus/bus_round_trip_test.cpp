@@ -222,6 +222,54 @@ TEST_F(BusRoundTripTest, GivenADetectionThenEveryFieldArrives) {
   EXPECT_EQ(received[0].locked, detection.locked);
 }
 
+TEST_F(BusRoundTripTest, GivenASensorTruthRecordThenEveryFieldArrivesAndAbsentFiguresStayAbsent) {
+  SensorTruthWriter writer(agent_);
+  SensorTruthReader reader(orchestrator_);
+  waitForMatch(writer, reader);
+  SensorTruthMessage measured;
+  measured.vehicle_id = "manipulator";
+  measured.release_index = 2;
+  measured.time_s = 88.5;
+  measured.sensor = "accelerometer";
+  measured.bond_formed = true;
+  measured.position = Vector3(6.0, 0.001, 3.002);
+  measured.axis = Vector3(1.0, 0.0, 0.0);
+  measured.face = 4;
+  measured.orientation_dot = 0.99998;
+  measured.placement_depth_m = -0.0001;
+  measured.placement_error_m = 0.0011;
+  measured.paint_centroid = Vector3(6.0, 0.0, 3.001);
+  SensorTruthMessage failed = measured;
+  failed.release_index = 3;
+  failed.bond_formed = false;
+  failed.bond_reason = "no paint under the sensor";
+  failed.face = -1;
+  failed.orientation_dot.reset();
+  failed.placement_depth_m.reset();
+  failed.placement_error_m.reset();
+  failed.paint_centroid.reset();
+  ASSERT_TRUE(writer.publish(measured).ok());
+  ASSERT_TRUE(writer.publish(failed).ok());
+  const std::vector<SensorTruthMessage> received = receive(reader, 2);
+  ASSERT_EQ(received.size(), 2u);
+  EXPECT_EQ(received[0].release_index, 2u);
+  EXPECT_TRUE(received[0].bond_formed);
+  EXPECT_EQ(received[0].sensor, "accelerometer");
+  expectEqual(received[0].position, measured.position);
+  expectEqual(received[0].axis, measured.axis);
+  EXPECT_EQ(received[0].face, 4);
+  EXPECT_EQ(received[0].orientation_dot, measured.orientation_dot);
+  EXPECT_EQ(received[0].placement_depth_m, measured.placement_depth_m);
+  EXPECT_EQ(received[0].placement_error_m, measured.placement_error_m);
+  ASSERT_TRUE(received[0].paint_centroid);
+  expectEqual(*received[0].paint_centroid, *measured.paint_centroid);
+  EXPECT_EQ(received[1].bond_reason, "no paint under the sensor");
+  EXPECT_FALSE(received[1].orientation_dot);
+  EXPECT_FALSE(received[1].placement_error_m);
+  EXPECT_FALSE(received[1].paint_centroid);
+  EXPECT_EQ(received[1].face, -1);
+}
+
 TEST_F(BusRoundTripTest, GivenAReaderForOneVehicleThenOtherVehiclesGoalsAreNotDelivered) {
   SkillGoalWriter writer(orchestrator_);
   SkillGoalReader sprayer_goals(agent_, {"sprayer"});

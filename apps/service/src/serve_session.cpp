@@ -13,6 +13,7 @@
 #include "bondline/api/orchestrator_mission_service.hpp"
 #include "bondline/behaviors/mission_policy.hpp"
 #include "bondline/bus/bus_error.hpp"
+#include "bondline/bus/bus_reader.hpp"
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/bus/domain_claim.hpp"
 #include "bondline/core/clock.hpp"
@@ -30,6 +31,7 @@
 #include "bondline/service/serve.hpp"
 #include "bondline/service/mission_clock_link.hpp"
 #include "mission_results.hpp"
+#include "truth_record_results.hpp"
 #include "service_metrics.hpp"
 
 namespace bondline::service {
@@ -122,7 +124,10 @@ struct ServeSession::Implementation {
   std::unique_ptr<orchestrator::MissionDesk> desk;
   std::unique_ptr<api::OrchestratorMissionService> service;
   std::unique_ptr<FleetGate> gate;
-  std::unique_ptr<MissionResults> results;
+  std::unique_ptr<MissionResults> results;  // embedded: measured on the world
+  // External: from the sim's truth record.
+  std::unique_ptr<bus::SensorTruthReader> truth_reader;
+  std::unique_ptr<TruthRecordResults> truth_results;
   MissionClock clock;
 
   std::thread loop;
@@ -262,6 +267,8 @@ void ServeSession::Implementation::runExternal() {
   double next_progress_wall = 0.0;
   while (!stop_requested.load()) {
     stepService(clock.now());
+    for (const SensorTruthMessage& record : truth_reader->takeAll()) truth_results->onRecord(record);
+    truth_results->update(clock.now());
     if (const auto agent = clock_link->latestAgentTime()) {
       clock.onAgentTime(*agent);
       metrics->onSimulationTime(*agent, wall.nowSeconds());
@@ -416,6 +423,13 @@ ServeSession::Start ServeSession::start(const ServeOptions& options, const std::
   if (self.fleet) {
     self.results = std::make_unique<MissionResults>(*self.desk, *self.fleet, self.options.scenario,
                                                     self.journal->lastEventId());
+  } else {
+    try {
+      self.truth_reader = std::make_unique<bus::SensorTruthReader>(*self.participant);
+    } catch (const bus::BusError& error) {
+      return failed(1, std::string("the truth record reader: ") + error.what());
+    }
+    self.truth_results = std::make_unique<TruthRecordResults>(*self.desk, self.journal->lastEventId());
   }
   self.loop = std::thread([&self] {
     try {

@@ -144,10 +144,31 @@ TEST_F(ServeExternalAgentsTest, GivenTheSimInAnotherProcessThenAMissionCompletes
   const json view = serve->getJson("/v1/missions/remote-2");
   EXPECT_EQ(view.value("outcome", ""), "completed") << describeMission(view);
   EXPECT_EQ(view["phases"].size(), 7u) << view["phases"].dump();
-  // What the mission itself learnt over the bus (serve has no world of its
-  // own here to measure the bond on): where the manipulator found the resin.
+  // What the mission itself learnt over the bus: where the manipulator found the resin.
   ASSERT_TRUE(view["results"].is_object());
   EXPECT_TRUE(view["results"]["blob_position"].is_array()) << view["results"].dump();
+  // What the sim measured on its world (its truth record for reports,
+  // bondline_sensor_truth), as the embedded service measures its own: the
+  // same goals (ServeEmbedded's pier-1).
+  bool measured = false;
+  const json measured_view = serve->waitForMission(
+      "remote-2", [](const json& mission) { return mission["result"].is_object(); }, 15.0, &measured);
+  ASSERT_TRUE(measured) << describeMission(measured_view) << "\n" << measured_view.dump();
+  const json& result = measured_view["result"];
+  EXPECT_EQ(result.value("measured_by", ""), "the sim's truth record (bondline_sensor_truth)") << result.dump();
+  EXPECT_EQ(result.value("bond", ""), "formed") << result.dump();
+  EXPECT_EQ(result.value("sensor", ""), "accelerometer") << result.dump();
+  ASSERT_TRUE(result["placement_error_m"].is_number()) << result.dump();
+  EXPECT_LT(result["placement_error_m"].get<double>(), 0.02);
+  ASSERT_TRUE(result["orientation_dot"].is_number()) << result.dump();
+  EXPECT_GE(result["orientation_dot"].get<double>(), 0.9995);
+  ASSERT_TRUE(result["orientation_dot_given_normal"].is_number()) << result.dump();
+  EXPECT_GE(result["orientation_dot_given_normal"].get<double>(), 0.9995) << "the mission's normal is the wall's";
+  ASSERT_TRUE(result["sensor_position_m"].is_array()) << result.dump();
+  EXPECT_NEAR(result["sensor_position_m"][0].get<double>(), 6.0, 0.02) << "on the pier wall's face (x = 6 m)";
+  std::printf("remote-2 (sim truth record): placement %.4f m, depth %.4f m, orientation %.6f, bond %s\n",
+              result["placement_error_m"].get<double>(), result.value("placement_depth_m", -1.0),
+              result["orientation_dot"].get<double>(), result.value("bond", "").c_str());
   // The manipulator flies home and lands, on the sim's world.
   json vehicle = nullptr;
   EXPECT_TRUE(pollFor(

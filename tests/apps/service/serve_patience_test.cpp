@@ -4,7 +4,8 @@
 // dead past the cure plus the manipulator's `skills.contact.unattended_margin_s`:
 // the agent holds the cure in full, then detaches on its own at the margin,
 // leaves the sensor on the wall and hovers (its states say so, and are read
-// here straight off the bus, as a third participant). A serve restarted on the
+// here straight off the bus, as a third participant, with the sim's truth
+// record of the sensor: bonded on the wall). A serve restarted on the
 // same journal reads the agent's account and ends the mission completed with
 // that reason, not interrupted or lost.
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 
 #include "apps/service/service_test_support.hpp"
 #include "bondline/bus/bus_participant.hpp"
+#include "bondline/bus/bus_reader.hpp"
 #include "bondline/bus/vehicle_health_monitor.hpp"
 
 namespace bondline::testing {
@@ -81,6 +83,7 @@ TEST_F(ServePatienceTest, GivenServeKilledInTheCureAndGoneForLongerThanTheMargin
   bus::BusDomain domain(domain_id_);
   bus::BusParticipant observer(domain, {"test-observer"});
   bus::VehicleHealthMonitor monitor(observer);
+  bus::SensorTruthReader truth(observer);  // the sim's truth record for reports
   const auto start = std::chrono::steady_clock::now();
   const auto manipulator = [&]() -> std::optional<VehicleStateMessage> {
     EXPECT_TRUE(monitor.update(secondsSince(start)).ok());
@@ -141,6 +144,25 @@ TEST_F(ServePatienceTest, GivenServeKilledInTheCureAndGoneForLongerThanTheMargin
   EXPECT_LT(later->twist.linear.norm(), 0.05);
   EXPECT_TRUE(later->armed);
   EXPECT_FALSE(later->in_contact);
+
+  // The truth (the sim's record, not the agent's word): the sensor is on the
+  // wall, bonded, where the resin is.
+  std::optional<SensorTruthMessage> record;
+  ASSERT_TRUE(pollFor(
+      [&] {
+        for (const SensorTruthMessage& received : truth.takeAll()) {
+          if (received.vehicle_id == "manipulator") record = received;
+        }
+        return record.has_value();
+      },
+      30.0))
+      << "no truth record of the released sensor\n" << sim.stderrText();
+  EXPECT_EQ(record->release_index, 0u);
+  EXPECT_TRUE(record->bond_formed) << record->bond_reason;
+  EXPECT_NEAR(record->position.x(), 6.0, 0.02) << "on the pier wall's face";
+  ASSERT_TRUE(record->placement_error_m);
+  EXPECT_LT(*record->placement_error_m, 0.02);
+  EXPECT_LT(state->pose.position.x() , record->position.x() - 0.3) << "the rod is clear of the sensor";
 
   // serve comes back on the same journal: it re-attaches and reads the account.
   const auto serve = startServe();

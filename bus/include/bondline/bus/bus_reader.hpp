@@ -14,6 +14,7 @@
 
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/core/mission_messages.hpp"
+#include "bondline/core/truth_messages.hpp"
 
 namespace bondline::bus {
 
@@ -79,10 +80,12 @@ extern template class BusReader<SkillGoal>;
 extern template class BusReader<SkillStatus>;
 extern template class BusReader<VehicleStateMessage>;
 extern template class BusReader<DetectionMessage>;
+extern template class BusReader<SensorTruthMessage>;
 
 using SkillGoalReader = BusReader<SkillGoal>;
 using SkillStatusReader = BusReader<SkillStatus>;
 using VehicleStateReader = BusReader<VehicleStateMessage>;
 using DetectionReader = BusReader<DetectionMessage>;
+using SensorTruthReader = BusReader<SensorTruthMessage>;
 
 }  // namespace bondline::bus

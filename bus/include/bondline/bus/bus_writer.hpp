@@ -20,6 +20,7 @@
 #include "bondline/bus/bus_error.hpp"
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/core/mission_messages.hpp"
+#include "bondline/core/truth_messages.hpp"
 
 namespace bondline::bus {
 
@@ -58,10 +59,12 @@ extern template class BusWriter<SkillGoal>;
 extern template class BusWriter<SkillStatus>;
 extern template class BusWriter<VehicleStateMessage>;
 extern template class BusWriter<DetectionMessage>;
+extern template class BusWriter<SensorTruthMessage>;
 
 using SkillGoalWriter = BusWriter<SkillGoal>;
 using SkillStatusWriter = BusWriter<SkillStatus>;
 using VehicleStateWriter = BusWriter<VehicleStateMessage>;
 using DetectionWriter = BusWriter<DetectionMessage>;
+using SensorTruthWriter = BusWriter<SensorTruthMessage>;
 
 }  // namespace bondline::bus
