@@ -7,6 +7,7 @@ add_library(bondline_api
   src/mission_request.cpp
   src/mission_view.cpp
   src/router.cpp
+  src/stream_tickets.cpp
   src/request_framing.cpp
   src/request_reader.cpp
   src/connection_ledger.cpp

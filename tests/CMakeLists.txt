@@ -115,7 +115,7 @@ bondline_test(api_tests
           support/desk_rig.cpp api/mission_request_test.cpp api/router_commands_test.cpp api/api_routes_test.cpp api/api_events_test.cpp api/api_limits_test.cpp
           api/api_dashboard_test.cpp
           api/orchestrator_mission_service_test.cpp api/metrics_registry_test.cpp support/metrics_parser.cpp
-          api/api_framing_test.cpp api/api_validation_test.cpp api/api_sharing_test.cpp api/api_refusals_test.cpp
+          api/api_framing_test.cpp api/api_stream_tickets_test.cpp api/api_validation_test.cpp api/api_sharing_test.cpp api/api_refusals_test.cpp
   LIBRARIES bondline_api bondline_scenario bondline_journal bondline_orchestrator SQLite::SQLite3 nlohmann_json::nlohmann_json)
 target_compile_definitions(api_tests PRIVATE BONDLINE_SYSTEM_PYTHON3="${BONDLINE_SYSTEM_PYTHON3}")
 # apps/scenario

@@ -160,13 +160,37 @@
     byId('state-path').append(item);
   }
 
-  function followMission(id) {
+  // With a token, an event stream is opened with a single-use stream ticket
+  // (an EventSource cannot send the Authorization header, and under
+  // `serve --protect-reads` the streams need it). Without one, the plain URL.
+  async function streamUrl(path) {
+    if (!bearerToken()) return path;
+    const reply = await callApi('POST', '/v1/stream-tickets');
+    if (!reply.ok || !reply.data || !reply.data.ticket) return path;  // the stream's 401 then shows
+    return `${path}${path.includes('?') ? '&' : '?'}ticket=${encodeURIComponent(reply.data.ticket)}`;
+  }
+
+  // A ticket opens its stream once: when the browser's own reconnect is
+  // refused (the stream is CLOSED), open it again with a new ticket, after
+  // the last event seen.
+  function reopenWhenClosed(stream, reopen) {
+    stream.addEventListener('error', () => {
+      if (stream.readyState === EventSource.CLOSED) window.setTimeout(reopen, 1000);
+    });
+  }
+
+  async function followMission(id, afterId = 0) {
     if (state.missionStream) state.missionStream.close();
+    state.missionStream = null;
     state.missionEnded = false;
-    const stream = new EventSource(`/v1/missions/${encodeURIComponent(id)}/events`);
+    const url = await streamUrl(`/v1/missions/${encodeURIComponent(id)}/events?after=${afterId}`);
+    if (state.selectedId !== id) return;  // another mission was chosen meanwhile
+    const stream = new EventSource(url);
+    let lastId = afterId;
     for (const type of kEventTypes) {
       stream.addEventListener(type, (message) => {
         if (state.selectedId !== id) return;
+        if (message.lastEventId) lastId = Number(message.lastEventId);
         const event = JSON.parse(message.data);
         appendStatePath(event);
         if (type === 'mission.finished' || type === 'mission.interrupted') state.missionEnded = true;
@@ -176,6 +200,9 @@
     // A mission's stream closes after its last event: do not reconnect then.
     stream.addEventListener('error', () => {
       if (state.missionEnded) stream.close();
+    });
+    reopenWhenClosed(stream, () => {
+      if (state.selectedId === id && !state.missionEnded && state.missionStream === stream) followMission(id, lastId);
     });
     state.missionStream = stream;
   }
@@ -315,8 +342,10 @@
     return reply;
   }
 
-  function followAllMissions(afterId) {
-    const stream = new EventSource(`/v1/events?after=${afterId}`);
+  async function followAllMissions(afterId) {
+    const stream = new EventSource(await streamUrl(`/v1/events?after=${afterId}`));
+    let lastId = afterId;
+    reopenWhenClosed(stream, () => followAllMissions(lastId));
     const badge = byId('stream-status');
     stream.addEventListener('open', () => {
       badge.textContent = 'events: live';
@@ -328,6 +357,7 @@
     });
     for (const type of kEventTypes) {
       stream.addEventListener(type, (message) => {
+        if (message.lastEventId) lastId = Number(message.lastEventId);
         const event = JSON.parse(message.data);
         state.listDirty = true;
         if (event.mission_id === state.selectedId) state.viewDirty = true;

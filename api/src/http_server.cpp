@@ -52,6 +52,7 @@ RouterOptions routerOptions(const ServerOptions& options) {
   router.bearer_token = options.bearer_token;
   router.openapi_document = openApiDocument();
   router.protect_reads = options.protect_reads;
+  router.stream_ticket_s = options.stream_ticket_s;
   router.metrics_page = options.metrics_page;
   router.on_request = options.on_request;
   return router;

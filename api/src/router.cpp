@@ -305,7 +305,8 @@ struct Router::Match {
   std::string route_template = "other";  // of the first route with this path, whatever its method
 };
 
-Router::Router(MissionService& service, RouterOptions options) : service_(service), options_(std::move(options)) {
+Router::Router(MissionService& service, RouterOptions options)
+    : service_(service), options_(std::move(options)), tickets_(options_.stream_ticket_s) {
   addApiRoutes();
   addPageRoutes();
 }
@@ -348,7 +349,15 @@ std::optional<HttpResponse> Router::refused(const HttpRequest& request, const Ma
   const bool token_needed = !options_.bearer_token.empty() &&
                             (route.access == RouteAccess::write ||
                              (route.access == RouteAccess::read && options_.protect_reads));
-  if (token_needed && !authorized(request)) return unauthorized();
+  if (token_needed && !authorized(request)) {
+    // A stream ticket opens one stream once: checked on the header, used up
+    // when the request is answered.
+    const auto ticket = found.target.query.find("ticket");
+    const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    const bool ticketed = route.accepts_ticket && ticket != found.target.query.end() &&
+                          (body_read ? tickets_.redeem(ticket->second, now_s) : tickets_.valid(ticket->second, now_s));
+    if (!ticketed) return unauthorized();
+  }
   std::vector<FieldIssue> errors = found.target.errors;
   for (const auto& [key, value] : found.target.query) {
     if (std::find(route.query_keys.begin(), route.query_keys.end(), key) == route.query_keys.end()) {
@@ -467,8 +476,24 @@ void Router::addApiRoutes() {
   const auto stream = [this](bool one_mission) {
     return [this, one_mission](const RouteCall& call) { return eventStream(call, one_mission); };
   };
-  add({"GET", {"v1", "events"}, RouteAccess::read, {"after"}, RouteBody::none, stream(false)});
-  add({"GET", {"v1", "missions", "{id}", "events"}, RouteAccess::read, {"after"}, RouteBody::none, stream(true)});
+  add({"GET", {"v1", "events"}, RouteAccess::read, {"after", "ticket"}, RouteBody::none, stream(false), true});
+  add({"GET", {"v1", "missions", "{id}", "events"}, RouteAccess::read, {"after", "ticket"}, RouteBody::none,
+       stream(true), true});
+  add({"POST", {"v1", "stream-tickets"}, RouteAccess::write, {}, RouteBody::optional, [this](const RouteCall& call) {
+         if (auto errors = parseEmptyCommand(call.body); !errors.empty()) {
+           return errorResponse(400, "invalid_request", "a stream ticket takes no fields", errors);
+         }
+         const double now_s =
+             std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+         HttpResponse response;
+         response.status = 201;
+         response.body = nlohmann::json{{"ticket", tickets_.issue(now_s)},
+                                        {"expires_in_s", tickets_.validitySeconds()},
+                                        {"single_use", true}}
+                             .dump();
+         response.headers.push_back({"Cache-Control", "no-store"});
+         return response;
+       }});
   for (const behaviors::MissionCommandKind kind :
        {behaviors::MissionCommandKind::pause, behaviors::MissionCommandKind::resume, behaviors::MissionCommandKind::abort}) {
     add({"POST", {"v1", "missions", "{id}", behaviors::missionCommandName(kind)}, RouteAccess::write, {},

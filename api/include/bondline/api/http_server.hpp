@@ -61,6 +61,7 @@ struct ServerOptions {
   std::chrono::milliseconds write_timeout{10'000};
   std::string bearer_token;  // empty: no auth
   bool protect_reads = false;  // with a token: every read but health and the dashboard's files needs it too
+  double stream_ticket_s = 30.0;  // how long a ticket of POST /v1/stream-tickets opens an event stream
   // Host names the server answers to (see FramingPolicy); empty: the listen
   // address, localhost, 127.0.0.1 and ::1 (defaultAllowedHosts); "*": any.
   std::vector<std::string> allowed_hosts;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bondline/api/mission_service.hpp"
+#include "bondline/api/stream_tickets.hpp"
 
 namespace bondline::api {
 
@@ -68,6 +69,8 @@ struct RouterOptions {
   // With a token set: the reads need it too (all but GET /v1/health and the
   // dashboard's files, which a browser loads before it is given the token).
   bool protect_reads = false;
+  // How long a stream ticket (POST /v1/stream-tickets) stays valid.
+  double stream_ticket_s = 30.0;
 };
 
 // Who may call a route: anyone (open), whoever may read (the token holder when
@@ -96,6 +99,8 @@ struct Route {
   std::vector<std::string> query_keys;
   RouteBody body = RouteBody::none;
   std::function<HttpResponse(const RouteCall&)> handler;
+  // An event stream: a valid stream ticket (?ticket=) stands in for the token.
+  bool accepts_ticket = false;
 };
 
 class Router {
@@ -135,6 +140,7 @@ class Router {
   MissionService& service_;
   RouterOptions options_;
   std::vector<Route> routes_;
+  mutable StreamTicketBook tickets_;
 };
 
 // {"error": code, "message": message, "fields": [{"field", "reason"}]} with the
