@@ -131,16 +131,23 @@ TEST_F(ServePatienceTest, GivenServeKilledInTheCureAndGoneForLongerThanTheMargin
   EXPECT_TRUE(state->armed) << "hovering, backed off";
   EXPECT_GT(state->pose.position.z(), 1.0) << "airborne, not fallen";
   EXPECT_LT(state->pose.position.x(), 6.0 - 0.3) << "backed off the wall (x = 6 m)";
-  // And it stays there: 3 s later (agent clock) it hovers where it backed off.
-  const Vector3 backed_off = state->pose.position;
-  std::optional<VehicleStateMessage> later;
-  ASSERT_TRUE(pollFor(
-      [&] {
-        later = manipulator();
-        return later && later->time_s >= *account.end_s + 3.0;
-      },
-      30.0));
-  EXPECT_LT((later->pose.position - backed_off).norm(), 0.1) << "hovering where it backed off";
+  // And it holds there once the retract has settled: 3 s and 5 s after it
+  // ended (agent clock) it has not moved (at end_s it may still be moving
+  // out at the retract speed).
+  const auto stateAt = [&](double time_s) {
+    std::optional<VehicleStateMessage> sampled;
+    EXPECT_TRUE(pollFor(
+        [&] {
+          sampled = manipulator();
+          return sampled && sampled->time_s >= time_s;
+        },
+        30.0));
+    return sampled;
+  };
+  const std::optional<VehicleStateMessage> settled = stateAt(*account.end_s + 3.0);
+  const std::optional<VehicleStateMessage> later = stateAt(*account.end_s + 5.0);
+  ASSERT_TRUE(settled && later);
+  EXPECT_LT((later->pose.position - settled->pose.position).norm(), 0.02) << "hovering where it backed off";
   EXPECT_LT(later->twist.linear.norm(), 0.05);
   EXPECT_TRUE(later->armed);
   EXPECT_FALSE(later->in_contact);
