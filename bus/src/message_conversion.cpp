@@ -299,6 +299,25 @@ std::optional<std::string> toWire(const VehicleStateMessage& message, bondline_b
   wire.armed = message.armed;
   wire.active_skill = *active_skill;
   wire.active_goal_id = message.active_goal_id;
+  wire.unattended_after_kind = bondline_bus_SKILL_NONE;
+  wire.unattended_end_s = -1.0;
+  if (const auto& unattended = message.unattended) {
+    const auto after_kind = toWire(unattended->after_kind);
+    if (!after_kind) return std::string("unattended.after_kind is not a known SkillKind");
+    if (unattended->after_goal_id == 0) return std::string("unattended.after_goal_id must be > 0");
+    if (Problem problem = firstOf({requireFinite(unattended->goal_end_s, "unattended.goal_end_s"),
+                                   requireFinite(unattended->start_s, "unattended.start_s"),
+                                   requireFinite(unattended->end_s.value_or(0.0), "unattended.end_s")})) {
+      return problem;
+    }
+    if (unattended->end_s && *unattended->end_s < 0.0) return std::string("unattended.end_s must be >= 0");
+    wire.unattended_after_goal_id = unattended->after_goal_id;
+    wire.unattended_after_kind = *after_kind;
+    wire.unattended_goal_end_s = unattended->goal_end_s;
+    wire.unattended_start_s = unattended->start_s;
+    wire.unattended_end_s = unattended->end_s.value_or(-1.0);
+    wire.unattended_released_payload = unattended->released_payload;
+  }
   return std::nullopt;
 }
 
@@ -326,6 +345,21 @@ std::optional<VehicleStateMessage> fromWire(const bondline_bus_VehicleState& wir
   message.armed = wire.armed;
   message.active_skill = *active_skill;
   message.active_goal_id = wire.active_goal_id;
+  if (wire.unattended_after_goal_id != 0) {
+    const auto after_kind = fromWire(wire.unattended_after_kind);
+    if (!after_kind || !std::isfinite(wire.unattended_goal_end_s) || !std::isfinite(wire.unattended_start_s) ||
+        !std::isfinite(wire.unattended_end_s)) {
+      return std::nullopt;
+    }
+    UnattendedDetach unattended;
+    unattended.after_goal_id = wire.unattended_after_goal_id;
+    unattended.after_kind = *after_kind;
+    unattended.goal_end_s = wire.unattended_goal_end_s;
+    unattended.start_s = wire.unattended_start_s;
+    if (wire.unattended_end_s >= 0.0) unattended.end_s = wire.unattended_end_s;
+    unattended.released_payload = wire.unattended_released_payload;
+    message.unattended = unattended;
+  }
   return message;
 }
 
@@ -361,6 +395,69 @@ std::optional<DetectionMessage> fromWire(const bondline_bus_Detection& wire) {
   message.radius_m = wire.radius_m;
   message.track_id = wire.track_id;
   message.locked = wire.locked;
+  return message;
+}
+
+std::optional<std::string> toWire(const SensorTruthMessage& message, bondline_bus_SensorTruth& wire) {
+  wire = {};
+  const auto optionalFinite = [](const std::optional<double>& value, const char* field) -> Problem {
+    return value ? requireFinite(*value, field) : std::nullopt;
+  };
+  if (Problem problem = firstOf({copyString(message.vehicle_id, wire.vehicle_id, "vehicle_id", true),
+                                 copyString(message.sensor, wire.sensor, "sensor", false),
+                                 copyString(message.bond_reason, wire.bond_reason, "bond_reason", false),
+                                 requireFinite(message.time_s, "time_s"), requireFinite(message.position, "position"),
+                                 requireFinite(message.axis, "axis"),
+                                 optionalFinite(message.orientation_dot, "orientation_dot"),
+                                 optionalFinite(message.placement_depth_m, "placement_depth_m"),
+                                 optionalFinite(message.placement_error_m, "placement_error_m"),
+                                 message.paint_centroid ? requireFinite(*message.paint_centroid, "paint_centroid")
+                                                        : std::nullopt})) {
+    return problem;
+  }
+  wire.release_index = message.release_index;
+  wire.time_s = message.time_s;
+  wire.bond_formed = message.bond_formed;
+  wire.position = toWire(message.position);
+  wire.axis = toWire(message.axis);
+  wire.face = message.face;
+  wire.has_orientation_dot = message.orientation_dot.has_value();
+  wire.orientation_dot = message.orientation_dot.value_or(0.0);
+  wire.has_placement_depth_m = message.placement_depth_m.has_value();
+  wire.placement_depth_m = message.placement_depth_m.value_or(0.0);
+  wire.has_placement_error_m = message.placement_error_m.has_value();
+  wire.placement_error_m = message.placement_error_m.value_or(0.0);
+  wire.has_paint_centroid = message.paint_centroid.has_value();
+  wire.paint_centroid = toWire(message.paint_centroid.value_or(Vector3::Zero()));
+  return std::nullopt;
+}
+
+std::optional<SensorTruthMessage> fromWire(const bondline_bus_SensorTruth& wire) {
+  const auto vehicle_id = readString(wire.vehicle_id);
+  const auto sensor = readString(wire.sensor);
+  const auto bond_reason = readString(wire.bond_reason);
+  if (!vehicle_id || vehicle_id->empty() || !sensor || !bond_reason || !std::isfinite(wire.time_s) ||
+      !isFinite(wire.position) || !isFinite(wire.axis) ||
+      (wire.has_orientation_dot && !std::isfinite(wire.orientation_dot)) ||
+      (wire.has_placement_depth_m && !std::isfinite(wire.placement_depth_m)) ||
+      (wire.has_placement_error_m && !std::isfinite(wire.placement_error_m)) ||
+      (wire.has_paint_centroid && !isFinite(wire.paint_centroid))) {
+    return std::nullopt;
+  }
+  SensorTruthMessage message;
+  message.vehicle_id = *vehicle_id;
+  message.release_index = wire.release_index;
+  message.time_s = wire.time_s;
+  message.sensor = *sensor;
+  message.bond_formed = wire.bond_formed;
+  message.bond_reason = *bond_reason;
+  message.position = fromWire(wire.position);
+  message.axis = fromWire(wire.axis);
+  message.face = wire.face;
+  if (wire.has_orientation_dot) message.orientation_dot = wire.orientation_dot;
+  if (wire.has_placement_depth_m) message.placement_depth_m = wire.placement_depth_m;
+  if (wire.has_placement_error_m) message.placement_error_m = wire.placement_error_m;
+  if (wire.has_paint_centroid) message.paint_centroid = fromWire(wire.paint_centroid);
   return message;
 }
 

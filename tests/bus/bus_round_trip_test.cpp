@@ -151,6 +151,10 @@ VehicleStateMessage stateOf(const std::string& vehicle_id, double offset) {
   state.armed = true;
   state.active_skill = offset > 0.0 ? SkillKind::hold : SkillKind::spray;
   state.active_goal_id = 7 + static_cast<std::uint64_t>(offset);
+  if (offset > 0.0) {
+    // The failsafe's account (the manipulator), once still backing off.
+    state.unattended = UnattendedDetach{7, SkillKind::hold, 40.25, 48.25, std::nullopt, true};
+  }
   return state;
 }
 
@@ -170,6 +174,15 @@ void expectSameState(const VehicleStateMessage& got, const VehicleStateMessage& 
   EXPECT_EQ(got.armed, expected.armed);
   EXPECT_EQ(got.active_skill, expected.active_skill);
   EXPECT_EQ(got.active_goal_id, expected.active_goal_id);
+  ASSERT_EQ(got.unattended.has_value(), expected.unattended.has_value());
+  if (expected.unattended) {
+    EXPECT_EQ(got.unattended->after_goal_id, expected.unattended->after_goal_id);
+    EXPECT_EQ(got.unattended->after_kind, expected.unattended->after_kind);
+    EXPECT_EQ(got.unattended->goal_end_s, expected.unattended->goal_end_s);
+    EXPECT_EQ(got.unattended->start_s, expected.unattended->start_s);
+    EXPECT_EQ(got.unattended->end_s, expected.unattended->end_s);
+    EXPECT_EQ(got.unattended->released_payload, expected.unattended->released_payload);
+  }
 }
 
 TEST_F(BusRoundTripTest, GivenTwoVehiclesStatesThenEachArrivesUnderItsOwnKey) {
@@ -207,6 +220,54 @@ TEST_F(BusRoundTripTest, GivenADetectionThenEveryFieldArrives) {
   EXPECT_EQ(received[0].radius_m, detection.radius_m);
   EXPECT_EQ(received[0].track_id, detection.track_id);
   EXPECT_EQ(received[0].locked, detection.locked);
+}
+
+TEST_F(BusRoundTripTest, GivenASensorTruthRecordThenEveryFieldArrivesAndAbsentFiguresStayAbsent) {
+  SensorTruthWriter writer(agent_);
+  SensorTruthReader reader(orchestrator_);
+  waitForMatch(writer, reader);
+  SensorTruthMessage measured;
+  measured.vehicle_id = "manipulator";
+  measured.release_index = 2;
+  measured.time_s = 88.5;
+  measured.sensor = "accelerometer";
+  measured.bond_formed = true;
+  measured.position = Vector3(6.0, 0.001, 3.002);
+  measured.axis = Vector3(1.0, 0.0, 0.0);
+  measured.face = 4;
+  measured.orientation_dot = 0.99998;
+  measured.placement_depth_m = -0.0001;
+  measured.placement_error_m = 0.0011;
+  measured.paint_centroid = Vector3(6.0, 0.0, 3.001);
+  SensorTruthMessage failed = measured;
+  failed.release_index = 3;
+  failed.bond_formed = false;
+  failed.bond_reason = "no paint under the sensor";
+  failed.face = -1;
+  failed.orientation_dot.reset();
+  failed.placement_depth_m.reset();
+  failed.placement_error_m.reset();
+  failed.paint_centroid.reset();
+  ASSERT_TRUE(writer.publish(measured).ok());
+  ASSERT_TRUE(writer.publish(failed).ok());
+  const std::vector<SensorTruthMessage> received = receive(reader, 2);
+  ASSERT_EQ(received.size(), 2u);
+  EXPECT_EQ(received[0].release_index, 2u);
+  EXPECT_TRUE(received[0].bond_formed);
+  EXPECT_EQ(received[0].sensor, "accelerometer");
+  expectEqual(received[0].position, measured.position);
+  expectEqual(received[0].axis, measured.axis);
+  EXPECT_EQ(received[0].face, 4);
+  EXPECT_EQ(received[0].orientation_dot, measured.orientation_dot);
+  EXPECT_EQ(received[0].placement_depth_m, measured.placement_depth_m);
+  EXPECT_EQ(received[0].placement_error_m, measured.placement_error_m);
+  ASSERT_TRUE(received[0].paint_centroid);
+  expectEqual(*received[0].paint_centroid, *measured.paint_centroid);
+  EXPECT_EQ(received[1].bond_reason, "no paint under the sensor");
+  EXPECT_FALSE(received[1].orientation_dot);
+  EXPECT_FALSE(received[1].placement_error_m);
+  EXPECT_FALSE(received[1].paint_centroid);
+  EXPECT_EQ(received[1].face, -1);
 }
 
 TEST_F(BusRoundTripTest, GivenAReaderForOneVehicleThenOtherVehiclesGoalsAreNotDelivered) {

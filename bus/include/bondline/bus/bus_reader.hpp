@@ -14,6 +14,7 @@
 
 #include "bondline/bus/bus_participant.hpp"
 #include "bondline/core/mission_messages.hpp"
+#include "bondline/core/truth_messages.hpp"
 
 namespace bondline::bus {
 
@@ -63,6 +64,10 @@ class BusReader {
   bool waitForData(std::chrono::nanoseconds timeout);
 
   int matchedWriterCount() const;
+  // Matched writers whose liveliness lease has not run out: a killed
+  // writer's process drops out of this within its lease (1 s by default),
+  // long before its participant is unmatched.
+  int aliveWriterCount() const;
   std::uint64_t rejectedSampleCount() const;
   const char* topicName() const;
 
@@ -75,10 +80,12 @@ extern template class BusReader<SkillGoal>;
 extern template class BusReader<SkillStatus>;
 extern template class BusReader<VehicleStateMessage>;
 extern template class BusReader<DetectionMessage>;
+extern template class BusReader<SensorTruthMessage>;
 
 using SkillGoalReader = BusReader<SkillGoal>;
 using SkillStatusReader = BusReader<SkillStatus>;
 using VehicleStateReader = BusReader<VehicleStateMessage>;
 using DetectionReader = BusReader<DetectionMessage>;
+using SensorTruthReader = BusReader<SensorTruthMessage>;
 
 }  // namespace bondline::bus
