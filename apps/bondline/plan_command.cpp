@@ -337,7 +337,7 @@ int runPlanCommand(const PlanOptions& options) {
     model["passes"] = options.model_correction->passes;
     model["closest_solutions"] = correction->closest_solutions;
     model["initial_flight"] = flightSummary(correction->initial_flight);
-    model["corrected_flight"] = flightSummary(correction->corrected_flight);
+    model["corrected_flight"] = flightSummary(*correction->corrected_flight);  // flown: the default options
     report["model_correction"] = model;
   }
   std::cout << report.dump(2) << "\n";

@@ -187,6 +187,8 @@ Result<RehearsalTrace, PlanningCode> ModelInTheLoopCorrector::fly(const SampledT
           std::max(trace.max_joint_tracking_error_rad,
                    (copy->trueJointPositions() - plannedJoints(plan, columns, std::max(0, recorded - 1))).cwiseAbs().maxCoeff());
       ++recorded;
+      // Every sample is recorded: nothing after this changes the trace's samples.
+      if (recorded >= samples && !options_.measure_settling) break;
     }
     control::FlightSetpoint setpoint;
     setpoint.translation.position = rowVector(plan.position, row, columns.x, columns.y, columns.z);
@@ -275,8 +277,11 @@ Result<ModelCorrection, PlanningCode> ModelInTheLoopCorrector::correct(const Sam
   // Moving the arm moves the vehicle's centre of mass and reacts on the body,
   // so the corrected plan tilts a little differently from the one recorded:
   // each further pass records the attitude under the previous correction.
-  for (int pass = 0; pass < std::max(1, options_.passes); ++pass) {
+  const int passes = std::max(1, options_.passes);
+  for (int pass = 0; pass < passes; ++pass) {
     correction.corrected = correctedFor(plan, flown.value(), columns, correction.closest_solutions);
+    // The last pass's flight feeds no further correction: it only measures.
+    if (pass == passes - 1 && !options_.fly_corrected_plan) return correction;
     // Judged against the original intent, not against its own joint columns.
     flown = fly(correction.corrected, plan, columns);
     if (!flown.ok()) return flown.status();

@@ -62,17 +62,21 @@ ApproachPlan planApproach(const ApproachProblem& problem) {
   if (!sampled.ok()) return fail("approach sampling: " + sampled.message());
   plan.trajectory = std::move(sampled.value());
   if (problem.copies && limits.model_correction) {
+    // The skill flies the corrected plan and reports the initial rehearsal's
+    // errors only: the settling after the plan and a flight of the corrected
+    // plan would change nothing it flies (see model_in_the_loop.hpp).
+    planning::RehearsalOptions rehearsal;
+    rehearsal.measure_settling = false;
+    rehearsal.fly_corrected_plan = false;
     const planning::ModelInTheLoopCorrector corrector(problem.vehicle, problem.controller, problem.gravity,
-                                                      *problem.copies);
+                                                      *problem.copies, rehearsal);
     const auto columns = planning::manipulatorDofColumns(kNames);
     const auto correction = corrector.correct(*plan.trajectory, columns.value());
     if (!correction.ok()) return fail("model-in-the-loop correction: " + correction.message());
     plan.trajectory = correction.value().corrected;
     plan.report.corrected = true;
     plan.report.initial_rms_orientation_rad = correction.value().initial_flight.error.rms_orientation_rad;
-    plan.report.corrected_rms_orientation_rad = correction.value().corrected_flight.error.rms_orientation_rad;
     plan.report.initial_rms_position_m = correction.value().initial_flight.error.rms_position_m;
-    plan.report.corrected_rms_position_m = correction.value().corrected_flight.error.rms_position_m;
   }
   plan.report.duration_s = plan.trajectory->duration;
   return plan;

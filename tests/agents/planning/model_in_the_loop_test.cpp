@@ -66,7 +66,8 @@ TEST(ModelInTheLoop, GivenAnAggressiveDashWhenCorrectedThenTheEndEffectorTracksI
   ASSERT_TRUE(result.ok()) << result.message();
   const ModelCorrection& correction = result.value();
   const RehearsalTrace& before = correction.initial_flight;
-  const RehearsalTrace& after = correction.corrected_flight;
+  ASSERT_TRUE(correction.corrected_flight.has_value());
+  const RehearsalTrace& after = *correction.corrected_flight;
   double max_pitch = 0.0;
   for (double pitch : before.pitch) max_pitch = std::max(max_pitch, std::abs(pitch));
   std::printf("max |pitch| %.3f rad; end-effector orientation rms %.4f -> %.4f rad (max %.4f -> %.4f), "
@@ -109,8 +110,108 @@ TEST(ModelInTheLoop, GivenASecondPassWhenCorrectedThenTheAttitudeUnderTheCorrect
   ASSERT_TRUE(once.ok() && twice.ok());
   EXPECT_DOUBLE_EQ(once.value().initial_flight.error.rms_orientation_rad,
                    twice.value().initial_flight.error.rms_orientation_rad);  // the copies replay exactly
-  EXPECT_LT(twice.value().corrected_flight.error.rms_orientation_rad,
-            once.value().corrected_flight.error.rms_orientation_rad);
+  ASSERT_TRUE(once.value().corrected_flight && twice.value().corrected_flight);
+  EXPECT_LT(twice.value().corrected_flight->error.rms_orientation_rad,
+            once.value().corrected_flight->error.rms_orientation_rad);
+}
+
+// Counts the physics steps of every copy it makes: the rehearsal's cost.
+class CountingCopies final : public VehicleSimulationFactory {
+ public:
+  explicit CountingCopies(const VehicleSimulationFactory& copies) : copies_(copies) {}
+  std::unique_ptr<VehicleSimulation> create(const VehicleParameters& vehicle, const Vector3& feet_position,
+                                            double yaw) const override {
+    return std::make_unique<Counted>(copies_.create(vehicle, feet_position, yaw), steps_);
+  }
+  long steps() const { return steps_; }
+
+ private:
+  class Counted final : public VehicleSimulation {
+   public:
+    Counted(std::unique_ptr<VehicleSimulation> copy, long& steps) : copy_(std::move(copy)), steps_(steps) {}
+    VehicleHardware& hardware() override { return copy_->hardware(); }
+    void step() override {
+      ++steps_;
+      copy_->step();
+    }
+    double timeSeconds() const override { return copy_->timeSeconds(); }
+    double stepSeconds() const override { return copy_->stepSeconds(); }
+    Pose trueBodyPose() const override { return copy_->trueBodyPose(); }
+    Vector3 trueJointPositions() const override { return copy_->trueJointPositions(); }
+
+   private:
+    std::unique_ptr<VehicleSimulation> copy_;
+    long& steps_;
+  };
+  const VehicleSimulationFactory& copies_;
+  mutable long steps_ = 0;
+};
+
+void expectSameTrajectory(const SampledTrajectory& a, const SampledTrajectory& b) {
+  ASSERT_EQ(a.time, b.time);
+  EXPECT_TRUE(a.position == b.position);  // bit for bit, not within a tolerance
+  EXPECT_TRUE(a.velocity == b.velocity);
+  EXPECT_TRUE(a.acceleration == b.acceleration);
+}
+
+// The correction reads only the attitude at the plan's samples: without the
+// settling after the plan and without the corrected plan's flight (what the
+// approach skill asks for) it is the same plan, for less than half the steps.
+TEST(ModelInTheLoop, GivenTheMeasurementsOffWhenCorrectedThenThePlanIsTheSameBitForBitInUnderHalfTheSteps) {
+  const Fixture fixture = manipulator();
+  const sim::SimulatedVehicleCopyFactory real_copies(0.001, 9.80665, 7);
+  const CountingCopies full_copies(real_copies);
+  const CountingCopies lean_copies(real_copies);
+  const auto columns = manipulatorDofColumns(kNames).value();
+  const SampledTrajectory plan = dash(*fixture.vehicle.arm, 4.0, 1.5, 1.5);
+  RehearsalOptions lean;
+  lean.measure_settling = false;
+  lean.fly_corrected_plan = false;
+  const auto full = ModelInTheLoopCorrector(fixture.vehicle, fixture.controller, 9.80665, full_copies).correct(plan, columns);
+  const auto cheap =
+      ModelInTheLoopCorrector(fixture.vehicle, fixture.controller, 9.80665, lean_copies, lean).correct(plan, columns);
+  ASSERT_TRUE(full.ok() && cheap.ok());
+
+  expectSameTrajectory(cheap.value().corrected, full.value().corrected);
+  EXPECT_EQ(cheap.value().closest_solutions, full.value().closest_solutions);
+  // AND the initial flight's samples are the same; only its settling is not measured
+  const RehearsalTrace& lean_flight = cheap.value().initial_flight;
+  const RehearsalTrace& full_flight = full.value().initial_flight;
+  EXPECT_EQ(lean_flight.roll, full_flight.roll);
+  EXPECT_EQ(lean_flight.pitch, full_flight.pitch);
+  EXPECT_EQ(lean_flight.end_effector_position_error, full_flight.end_effector_position_error);
+  EXPECT_DOUBLE_EQ(lean_flight.error.rms_orientation_rad, full_flight.error.rms_orientation_rad);
+  EXPECT_TRUE(full_flight.settled);
+  EXPECT_FALSE(lean_flight.settled);
+  EXPECT_TRUE(full.value().corrected_flight.has_value());
+  EXPECT_FALSE(cheap.value().corrected_flight.has_value());
+  // AND it costs less than half the physics steps (one flight, no settling hold of 2 s)
+  std::printf("copy steps: full %ld, lean %ld\n", full_copies.steps(), lean_copies.steps());
+  EXPECT_LT(lean_copies.steps(), full_copies.steps() / 2);
+}
+
+// With two passes the first corrected plan's flight does feed the second
+// correction: only the last flight is skipped, and the plan is the same.
+TEST(ModelInTheLoop, GivenTwoPassesWithoutTheCorrectedFlightWhenCorrectedThenThePlanIsTheSameAsWithIt) {
+  const Fixture fixture = manipulator();
+  const sim::SimulatedVehicleCopyFactory copies(0.001, 9.80665, 7);
+  const auto columns = manipulatorDofColumns(kNames).value();
+  const SampledTrajectory plan = dash(*fixture.vehicle.arm, 4.0, 1.5, 1.5);
+  RehearsalOptions full;
+  full.passes = 2;
+  RehearsalOptions lean = full;
+  lean.measure_settling = false;
+  lean.fly_corrected_plan = false;
+  const auto with_flight = ModelInTheLoopCorrector(fixture.vehicle, fixture.controller, 9.80665, copies, full).correct(plan, columns);
+  const auto without =
+      ModelInTheLoopCorrector(fixture.vehicle, fixture.controller, 9.80665, copies, lean).correct(plan, columns);
+  ASSERT_TRUE(with_flight.ok() && without.ok());
+  expectSameTrajectory(without.value().corrected, with_flight.value().corrected);
+  RehearsalOptions one_pass;
+  const auto once = ModelInTheLoopCorrector(fixture.vehicle, fixture.controller, 9.80665, copies, one_pass).correct(plan, columns);
+  ASSERT_TRUE(once.ok());
+  // (and the second pass did change the plan: the flight it kept was needed)
+  EXPECT_FALSE(once.value().corrected.position == without.value().corrected.position);
 }
 
 TEST(ModelInTheLoop, GivenAPlanWithoutJointsWhenColumnsAreResolvedThenTheMissingDofsAreNamed) {

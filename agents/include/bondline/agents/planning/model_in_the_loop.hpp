@@ -20,7 +20,14 @@
 // hold time (reference: 0.1 rad for 2 s). The corrected plan is then flown
 // on a fresh copy too, so the report compares measured end-effector errors
 // of both flights, not predictions.
+//
+// The correction itself reads only the attitude at the plan's samples: the
+// settling after the plan's end and the flight of the final corrected plan
+// are measurements for a report. A caller that reports neither (the approach
+// skill) turns them off and gets the same corrected plan to the last bit for
+// less than half the simulated seconds.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +47,8 @@ struct RehearsalOptions {
   double start_tolerance_m = 0.02;   // the hover counts as settled inside this
   double max_start_s = 60.0;         // give up reaching the start after this
   int passes = 1;                    // rehearse-and-correct rounds (the paper: one)
+  bool measure_settling = true;      // false: a rehearsal ends at the plan's last sample (settled stays false)
+  bool fly_corrected_plan = true;    // false: the final corrected plan is not flown (no corrected_flight)
 };
 
 // Where the DoFs of eq. (18) sit in a trajectory's columns, from their names:
@@ -72,7 +81,7 @@ struct RehearsalTrace {
 struct ModelCorrection {
   SampledTrajectory corrected;      // q1..q3 replaced (positions, velocities, accelerations), roll/pitch recorded
   RehearsalTrace initial_flight;    // the plan as TOPP-RA made it
-  RehearsalTrace corrected_flight;  // the corrected plan, on a fresh copy
+  std::optional<RehearsalTrace> corrected_flight;  // the corrected plan, on a fresh copy (fly_corrected_plan)
   int closest_solutions = 0;        // samples where no exact inverse kinematics existed (last pass)
 };
 

@@ -23,10 +23,11 @@ namespace bondline::skills {
 struct ApproachReport {
   double duration_s = 0.0;
   bool corrected = false;
-  double initial_rms_orientation_rad = 0.0;    // rehearsed end-effector errors, when corrected
-  double corrected_rms_orientation_rad = 0.0;
+  // The rehearsed end-effector errors of the plan as TOPP-RA made it, when
+  // corrected (the corrected plan is not rehearsed again: `bondline plan
+  // --model-correct` measures it).
+  double initial_rms_orientation_rad = 0.0;
   double initial_rms_position_m = 0.0;
-  double corrected_rms_position_m = 0.0;
 };
 
 // Everything the plan needs, copied: the job may outlive the skill.
