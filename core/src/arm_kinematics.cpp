@@ -80,8 +80,8 @@ ArmKinematics::Normalisation ArmKinematics::normalisation(double approach_angle)
     for (int j = 0; j < kGridSamples; ++j) {
       const double q2 = lo[1] + (hi[1] - lo[1]) * j / (kGridSamples - 1);
       if (!feasible(q1, q2, approach_angle)) continue;
-      result.max_dexterity = std::max(result.max_dexterity, reducedJacobian(q1, q2).determinant() *
-                                                                reducedJacobian(q1, q2).determinant());
+      const double determinant = reducedJacobian(q1, q2).determinant();
+      result.max_dexterity = std::max(result.max_dexterity, determinant * determinant);
       result.max_reach = std::max(result.max_reach,
                                   endEffectorPosition(Vector3(q1, q2, approach_angle - q1 - q2)).squaredNorm());
     }
@@ -99,8 +99,10 @@ double ArmKinematics::manifold(double q1, double q2, double approach_angle, cons
 }
 
 ManipulabilityMeasures ArmKinematics::measures(const Vector3& q) const {
-  const double approach_angle = approachAngle(q);
-  const Normalisation n = normalisation(approach_angle);
+  return measures(q, normalisation(approachAngle(q)));
+}
+
+ManipulabilityMeasures ArmKinematics::measures(const Vector3& q, const Normalisation& n) const {
   const double determinant = reducedJacobian(q[0], q[1]).determinant();
   ManipulabilityMeasures result;
   result.dexterity = determinant * determinant / n.max_dexterity;
@@ -155,7 +157,9 @@ OptimalArmPose ArmKinematics::optimalPose(double approach_angle) const {
   OptimalArmPose pose;
   pose.approach_angle = approach_angle;
   pose.joints = Vector3(best_q1, best_q2, approach_angle - best_q1 - best_q2);
-  pose.measures = measures(pose.joints);
+  // The grid's normalisation again, unless q3's rounding moved the approach angle.
+  const double pose_angle = approachAngle(pose.joints);
+  pose.measures = pose_angle == approach_angle ? measures(pose.joints, n) : measures(pose.joints);
   const std::lock_guard<std::mutex> lock(cache_mutex_);
   cache_.emplace(key, pose);
   return pose;

@@ -98,6 +98,7 @@ class ArmKinematics {
   bool withinLimits(const Vector3& joints, double tolerance = 1e-12) const;
   bool feasible(double q1, double q2, double approach_angle) const;
   Normalisation normalisation(double approach_angle) const;
+  ManipulabilityMeasures measures(const Vector3& joints, const Normalisation& normalisation) const;
   double manifold(double q1, double q2, double approach_angle, const Normalisation& normalisation) const;
   ArmInverseKinematics closestReachable(const Vector2& target, double approach_angle) const;
 
