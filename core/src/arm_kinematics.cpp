@@ -71,8 +71,9 @@ double ArmKinematics::limitMeasure(double q1, double q2) const {
   return measure;
 }
 
-ArmKinematics::Normalisation ArmKinematics::normalisation(double approach_angle) const {
+ArmKinematics::Normalisation ArmKinematics::normalisation(double approach_angle, GridTerms* terms) const {
   Normalisation result{0.0, 0.0};
+  if (terms) terms->assign(static_cast<std::size_t>(kGridSamples) * kGridSamples, GridTerm{});
   const Vector3& lo = arm_.joint_lower_limits;
   const Vector3& hi = arm_.joint_upper_limits;
   for (int i = 0; i < kGridSamples; ++i) {
@@ -81,9 +82,10 @@ ArmKinematics::Normalisation ArmKinematics::normalisation(double approach_angle)
       const double q2 = lo[1] + (hi[1] - lo[1]) * j / (kGridSamples - 1);
       if (!feasible(q1, q2, approach_angle)) continue;
       const double determinant = reducedJacobian(q1, q2).determinant();
+      const double reach = endEffectorPosition(Vector3(q1, q2, approach_angle - q1 - q2)).squaredNorm();
       result.max_dexterity = std::max(result.max_dexterity, determinant * determinant);
-      result.max_reach = std::max(result.max_reach,
-                                  endEffectorPosition(Vector3(q1, q2, approach_angle - q1 - q2)).squaredNorm());
+      result.max_reach = std::max(result.max_reach, reach);
+      if (terms) (*terms)[static_cast<std::size_t>(i) * kGridSamples + j] = GridTerm{true, determinant, reach};
     }
   }
   if (result.max_dexterity <= 0.0) result.max_dexterity = 1.0;
@@ -119,7 +121,10 @@ OptimalArmPose ArmKinematics::optimalPose(double approach_angle) const {
     const auto found = cache_.find(key);
     if (found != cache_.end()) return found->second;
   }
-  const Normalisation n = normalisation(approach_angle);
+  // The grid's determinants and reaches, kept from the normalisation's pass:
+  // the search below scores the same points with the same numbers (manifold()).
+  GridTerms terms;
+  const Normalisation n = normalisation(approach_angle, &terms);
   const Vector3& lo = arm_.joint_lower_limits;
   const Vector3& hi = arm_.joint_upper_limits;
   double best_q1 = 0.5 * (lo[0] + hi[0]);
@@ -129,7 +134,10 @@ OptimalArmPose ArmKinematics::optimalPose(double approach_angle) const {
     const double q1 = lo[0] + (hi[0] - lo[0]) * i / (kGridSamples - 1);
     for (int j = 0; j < kGridSamples; ++j) {
       const double q2 = lo[1] + (hi[1] - lo[1]) * j / (kGridSamples - 1);
-      const double value = manifold(q1, q2, approach_angle, n);
+      const GridTerm& term = terms[static_cast<std::size_t>(i) * kGridSamples + j];
+      const double value = term.feasible ? (term.determinant * term.determinant / n.max_dexterity) *
+                                               (term.reach / n.max_reach) * limitMeasure(q1, q2)
+                                         : 0.0;
       // Mirror-image optima differ only by rounding: a tie goes to the larger q2 (see the header).
       const double tie = 1e-9 * std::max(best, 0.0);
       if (value > best + tie || (value >= best - tie && value > 0.0 && q2 > best_q2)) {

@@ -107,6 +107,22 @@ TEST_F(ArmKinematicsTest, GivenZeroApproachAngleThenTheMirrorImageTieGoesToThePo
   EXPECT_TRUE(down.joints.isApprox(-up.joints, 1e-6)) << up.joints.transpose() << " / " << down.joints.transpose();
 }
 
+// q* keeps the grid's normalisation and terms for its own measures and search
+// (no second normalisation pass): the measures it reports are exactly those a
+// fresh measures() call gives, whether or not q3's rounding moved the angle.
+TEST_F(ArmKinematicsTest, GivenAnyApproachAngleWhenOptimisedThenItsMeasuresAreExactlyAFreshEvaluations) {
+  for (const double delta : {0.0, 0.3, -0.3, 0.1, 1.0, -0.7, 1.187}) {
+    const ArmKinematics fresh(arm_);  // no cache
+    const OptimalArmPose pose = fresh.optimalPose(delta);
+    const ManipulabilityMeasures again = fresh.measures(pose.joints);
+    EXPECT_EQ(pose.measures.manifold, again.manifold) << delta;
+    EXPECT_EQ(pose.measures.dexterity, again.dexterity) << delta;
+    EXPECT_EQ(pose.measures.reach, again.reach) << delta;
+    EXPECT_EQ(pose.measures.limits, again.limits) << delta;
+    EXPECT_GT(pose.measures.manifold, 0.0) << delta;
+  }
+}
+
 TEST_F(ArmKinematicsTest, LimitMeasureMatchesEquationSixForSymmetricLimits) {
   const double q1 = 0.3, q2 = -0.7, limit = 1.57;
   const double paper = (q1 * q1 - limit * limit) * (q2 * q2 - limit * limit) / (limit * limit * limit * limit);

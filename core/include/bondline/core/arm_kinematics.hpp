@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <mutex>
+#include <vector>
 
 #include "bondline/core/frames.hpp"
 #include "bondline/core/vehicle_parameters.hpp"
@@ -97,7 +98,15 @@ class ArmKinematics {
   };
   bool withinLimits(const Vector3& joints, double tolerance = 1e-12) const;
   bool feasible(double q1, double q2, double approach_angle) const;
-  Normalisation normalisation(double approach_angle) const;
+  // One grid point's terms of the manifold measure (see manifold()).
+  struct GridTerm {
+    bool feasible = false;
+    double determinant = 0.0;
+    double reach = 0.0;  // squared
+  };
+  using GridTerms = std::vector<GridTerm>;
+  // `terms`, when given, receives every grid point's terms (row q1, column q2).
+  Normalisation normalisation(double approach_angle, GridTerms* terms = nullptr) const;
   ManipulabilityMeasures measures(const Vector3& joints, const Normalisation& normalisation) const;
   double manifold(double q1, double q2, double approach_angle, const Normalisation& normalisation) const;
   ArmInverseKinematics closestReachable(const Vector2& target, double approach_angle) const;
