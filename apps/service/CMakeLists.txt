@@ -8,6 +8,7 @@ add_library(bondline_service
   src/mission_clock_link.cpp
   src/fleet_gate.cpp
   src/mission_results.cpp
+  src/result_posting.cpp
   src/truth_record_results.cpp
   src/service_metrics.cpp)
 target_include_directories(bondline_service PUBLIC include PRIVATE src)

@@ -1,7 +1,7 @@
 #include "mission_results.hpp"
 
 
-#include "bondline/core/logging.hpp"
+#include "result_posting.hpp"
 #include "bondline/runner/simulated_fleet.hpp"
 
 namespace bondline::service {
@@ -97,13 +97,7 @@ void MissionResults::post(const std::string& mission_id, Followed& followed) {
       result[key] = nullptr;
     }
   }
-  const auto recorded = desk_.setResult(mission_id, std::move(result));
-  if (!recorded.ok()) {
-    logging::logger(logging::Component::service)
-        .warn("the result was not recorded: " + recorded.message(), {mission_id, {}});
-    return;
-  }
-  ++posted_;
+  if (postMissionResult(desk_, mission_id, std::move(result))) ++posted_;
 }
 
 }  // namespace bondline::service

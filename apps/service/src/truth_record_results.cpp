@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "bondline/core/logging.hpp"
+#include "result_posting.hpp"
 
 namespace bondline::service {
 
@@ -94,13 +94,7 @@ void TruthRecordResults::post(const std::string& mission_id, const Followed& fol
     result["paint_centroid_m"] = point(record->paint_centroid);
     result["measured_at_s"] = record->time_s;  // the sim's clock
   }
-  const auto recorded = desk_.setResult(mission_id, std::move(result));
-  if (!recorded.ok()) {
-    logging::logger(logging::Component::service)
-        .warn("the result was not recorded: " + recorded.message(), {mission_id, {}});
-    return;
-  }
-  ++posted_;
+  if (postMissionResult(desk_, mission_id, std::move(result))) ++posted_;
 }
 
 }  // namespace bondline::service

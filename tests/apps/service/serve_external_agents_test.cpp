@@ -42,12 +42,7 @@ class ServeExternalAgentsTest : public ::testing::Test {
   }
   // Waits until serve's fleet has both vehicles alive.
   static bool waitForFleet(const ServeProcess& serve) {
-    return pollFor(
-        [&] {
-          const json health = serve.getJson("/v1/health");
-          return health.is_object() && health["vehicles"].value("alive", 0) == 2;
-        },
-        kDiscoveryTimeout_s, std::chrono::milliseconds(50));
+    return pollFor([&] { return bothVehiclesAlive(serve); }, kDiscoveryTimeout_s, std::chrono::milliseconds(50));
   }
 
   ScratchDirectory directory_;

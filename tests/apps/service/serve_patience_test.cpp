@@ -62,12 +62,7 @@ class ServePatienceTest : public ::testing::Test {
                                                                              "--domain", std::to_string(domain_id_)});
   }
   static bool waitForFleet(const ServeProcess& serve) {
-    return pollFor(
-        [&] {
-          const json health = serve.getJson("/v1/health");
-          return health.is_object() && health["vehicles"].value("alive", 0) == 2;
-        },
-        kDiscoveryTimeout_s, std::chrono::milliseconds(50));
+    return pollFor([&] { return bothVehiclesAlive(serve); }, kDiscoveryTimeout_s, std::chrono::milliseconds(50));
   }
 
   ScratchDirectory directory_;

@@ -81,12 +81,7 @@ TEST(ServeSimRestart, GivenTheSimKilledAndStartedAgainWhileServeLivesThenMission
   ServeProcess serve(directory.path("journal.sqlite"),
                      {"--scenario", scenario, "--external-agents", "--domain", domain});
   ASSERT_TRUE(serve.ready()) << serve.failure();
-  ASSERT_TRUE(pollFor(
-      [&] {
-        const json health = serve.getJson("/v1/health");
-        return health.is_object() && health["vehicles"].value("alive", 0) == 2;
-      },
-      kDiscoveryTimeout_s, std::chrono::milliseconds(50)))
+  ASSERT_TRUE(pollFor([&] { return bothVehiclesAlive(serve); }, kDiscoveryTimeout_s, std::chrono::milliseconds(50)))
       << serve.failure();
   ASSERT_EQ(serve.post("/v1/missions", missionRequest("restart-1", kResinCure_s)).status, 201);
 
@@ -111,8 +106,7 @@ TEST(ServeSimRestart, GivenTheSimKilledAndStartedAgainWhileServeLivesThenMission
     ASSERT_TRUE(pollFor(
         [&] {
           watch.poll("restart-1");
-          const json health = serve.getJson("/v1/health");
-          return health.is_object() && health["vehicles"].value("alive", 0) == 2;
+          return bothVehiclesAlive(serve);
         },
         kDiscoveryTimeout_s, std::chrono::milliseconds(20)))
         << serve.failure();

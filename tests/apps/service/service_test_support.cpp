@@ -157,6 +157,11 @@ std::vector<StreamedEvent> ServeProcess::follow(const std::string& target, std::
   return events;
 }
 
+bool bothVehiclesAlive(const ServeProcess& serve) {
+  const json health = serve.getJson("/v1/health");
+  return health.is_object() && health["vehicles"].value("alive", 0) == 2;
+}
+
 std::string describeMission(const json& view) {
   if (!view.is_object()) return "(no mission view)";
   std::string text = "state " + view.value("state", std::string("?")) + ", outcome " +

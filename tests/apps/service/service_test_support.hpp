@@ -82,6 +82,9 @@ class ServeProcess {
 };
 
 // The state and the phase names of a mission view, for messages.
+// serve's /v1/health shows both vehicles of the two-process scenarios alive.
+bool bothVehiclesAlive(const ServeProcess& serve);
+
 std::string describeMission(const nlohmann::json& view);
 bool isFinished(const nlohmann::json& view);
 
